@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.22)
+project(forcenet VERSION 0.1.0
+        DESCRIPTION "Persistent homology of granular force networks"
+        LANGUAGES CXX)
+
+# Options default on only when forcenet is the top-level project, so a parent
+# project that adds us with add_subdirectory gets the libraries and nothing else.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FORCENET_IS_TOP_LEVEL)
+option(FORCENET_BUILD_TESTS "Build the test suite" ${FORCENET_IS_TOP_LEVEL})
+option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${FORCENET_IS_TOP_LEVEL})
+option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(ForcenetDependencies)
+
+add_subdirectory(topology)
+add_subdirectory(io)
+if(EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
+  add_subdirectory(dem)
+endif()
+
+if(FORCENET_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(FORCENET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(ForcenetInstall)

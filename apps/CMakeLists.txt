@@ -1,0 +1,7 @@
+add_subdirectory(pd-tool)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/compress-demo/CMakeLists.txt" AND TARGET forcenet_dem)
+  add_subdirectory(compress-demo)
+endif()
+if(FORCENET_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,57 @@
+// What every pd-tool subcommand shares: the network and filtration options,
+// loading a network, and writing an output file (atomically) or stdout.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include "forcenet/topology/contact_network.hpp"
+#include "forcenet/topology/diagram.hpp"
+#include "forcenet/topology/filtration.hpp"
+
+namespace pdtool {
+
+struct NetworkOptions {
+  std::string file;
+  std::string positions;       // empty: the companion FILE.positions if it exists
+  bool no_positions = false;
+  std::string normalize = "mean";
+  std::string rattlers = "remove";
+  std::string three_cycles = "fill";
+  int dim = 0;
+  int max_hom = -1;
+  std::string backend;
+  bool timing = false;
+};
+
+// Adds FILE and every network/filtration option to a subcommand.
+void add_network_options(CLI::App& cmd, NetworkOptions& options);
+
+forcenet::topology::FiltrationOptions filtration_options(const NetworkOptions& options);
+forcenet::topology::ContactNetwork load_network(const NetworkOptions& options);
+// Loads, filters and computes persistence, printing stage times with --timing.
+forcenet::topology::PersistenceResult run_persistence(const NetworkOptions& options);
+
+// Writes to `path` through a temporary file and rename, or to stdout when path is empty or "-".
+void write_output(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+class StageTimer {
+public:
+  explicit StageTimer(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+  void lap(const char* stage);
+
+private:
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Subcommand registration, one per cmd_*.cpp.
+void add_diagrams_command(CLI::App& app);
+void add_betti_command(CLI::App& app);
+void add_summary_command(CLI::App& app);
+
+}  // namespace pdtool

@@ -1,0 +1,12 @@
+add_library(forcenet_io
+  src/atomic_file.cpp
+  src/contact_file.cpp
+  src/diagram_file.cpp)
+add_library(forcenet::io ALIAS forcenet_io)
+set_target_properties(forcenet_io PROPERTIES EXPORT_NAME io OUTPUT_NAME forcenet_io)
+target_include_directories(forcenet_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(forcenet_io PUBLIC forcenet::topology
+                                  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+forcenet_set_warnings(forcenet_io)

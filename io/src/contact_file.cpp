@@ -1,0 +1,334 @@
+#include "forcenet/io/contact_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <utility>
+
+#include "forcenet/error.hpp"
+#include "text_fields.hpp"
+
+namespace forcenet::io {
+
+using topology::ContactNetwork;
+using topology::Wall;
+
+namespace {
+
+std::ifstream open_input(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ParseError(path.string(), 0, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
+  return in;
+}
+
+// Recognises "# dim 3", "# dim: 3", "# dim = 3" and "# columns: name name ...".
+struct Directive {
+  int dim = 0;                      // 0 when the line is not a dim directive
+  std::vector<std::string> columns; // empty when not a columns directive
+};
+
+Directive parse_directive(std::string_view line, const std::string& name, std::size_t line_no) {
+  Directive d;
+  auto hash = line.find('#');
+  if (hash == std::string_view::npos) return d;
+  std::string_view rest = line.substr(hash + 1);
+  if (!rest.empty() && rest.back() == '\r') rest.remove_suffix(1);
+  std::vector<std::string_view> words;
+  std::string cleaned(rest);
+  std::replace(cleaned.begin(), cleaned.end(), ':', ' ');
+  std::replace(cleaned.begin(), cleaned.end(), '=', ' ');
+  detail::split_fields(cleaned, words);
+  if (words.empty()) return d;
+  if ((words[0] == "dim" || words[0] == "dimension") && words.size() == 2) {
+    if (words[1] == "2") d.dim = 2;
+    else if (words[1] == "3") d.dim = 3;
+    else throw ParseError(name, line_no, "dimension must be 2 or 3, got " + detail::quote(words[1]));
+  } else if (words[0] == "columns" && words.size() > 1) {
+    for (std::size_t k = 1; k < words.size(); ++k) d.columns.emplace_back(words[k]);
+  }
+  return d;
+}
+
+bool starts_with_hash(std::string_view line) {
+  auto first = line.find_first_not_of(" \t");
+  return first != std::string_view::npos && line[first] == '#';
+}
+
+class LineParser {
+public:
+  LineParser(const std::string& name, std::size_t line) : name_(name), line_(line) {}
+
+  [[noreturn]] void fail(const std::string& problem) const { throw ParseError(name_, line_, problem); }
+
+  std::int64_t id(std::string_view field, int column) const {
+    std::int64_t value = 0;
+    switch (detail::parse_non_negative(field, value)) {
+      case detail::IntStatus::Ok: return value;
+      case detail::IntStatus::Negative:
+        fail("field " + std::to_string(column) + ": particle id " + detail::quote(field) + " is negative");
+      case detail::IntStatus::TooLarge:
+        fail("field " + std::to_string(column) + ": particle id " + detail::quote(field) + " is too large");
+      case detail::IntStatus::NotInteger: break;
+    }
+    fail("field " + std::to_string(column) + ": particle id " + detail::quote(field) +
+         " is not a non-negative integer");
+  }
+
+  double number(std::string_view field, int column, const char* what) const {
+    auto value = detail::parse_double(field);
+    if (!value) fail("field " + std::to_string(column) + ": " + what + " " + detail::quote(field) + " is not a number");
+    if (std::isnan(*value)) fail("field " + std::to_string(column) + ": " + what + " is NaN");
+    if (std::isinf(*value)) fail("field " + std::to_string(column) + ": " + what + " " + detail::quote(field) + " is infinite or out of range");
+    return *value;
+  }
+
+  double force(std::string_view field, int column, const char* what) const {
+    double f = number(field, column, what);
+    if (f < 0) fail("field " + std::to_string(column) + ": " + what + " " + detail::quote(field) + " is negative");
+    return f;
+  }
+
+private:
+  const std::string& name_;
+  std::size_t line_;
+};
+
+bool looks_numeric(std::string_view field) {
+  return !field.empty() && (std::isdigit(static_cast<unsigned char>(field[0])) || field[0] == '-' ||
+                            field[0] == '+' || field[0] == '.');
+}
+
+struct Seen {
+  std::uint64_t key;
+  std::size_t line;
+};
+
+// Reports the later line of the first duplicate key, if any.
+template <class Describe>
+void check_unique(std::vector<Seen>& seen, const std::string& name, Describe describe) {
+  std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) {
+    return a.key != b.key ? a.key < b.key : a.line < b.line;
+  });
+  const Seen* worst = nullptr;
+  const Seen* first = nullptr;
+  for (std::size_t k = 1; k < seen.size(); ++k) {
+    if (seen[k].key != seen[k - 1].key) continue;
+    // Report the duplicate that occurs earliest in the file.
+    if (!worst || seen[k].line < worst->line) {
+      worst = &seen[k];
+      first = &seen[k - 1];
+      while (first != seen.data() && (first - 1)->key == first->key) --first;
+    }
+  }
+  if (worst)
+    throw ParseError(name, worst->line, describe(worst->key) + " appears twice (first on line " +
+                                            std::to_string(first->line) + ")");
+}
+
+}  // namespace
+
+ContactNetwork read_positions(std::istream& in, const std::string& name) {
+  ContactNetwork network;
+  std::string line;
+  std::size_t line_no = 0;
+  std::size_t expected_fields = 0, first_line = 0;
+  std::vector<std::string_view> fields;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (starts_with_hash(line)) continue;
+    detail::split_fields(detail::strip_comment(line), fields);
+    if (fields.empty()) continue;
+    LineParser p(name, line_no);
+    if (expected_fields == 0) {
+      if (fields.size() != 4 && fields.size() != 5)
+        p.fail("expected 4 fields (id x y r) or 5 (id x y z r), got " + std::to_string(fields.size()));
+      expected_fields = fields.size();
+      first_line = line_no;
+      network.set_dim(expected_fields == 4 ? 2 : 3);
+    } else if (fields.size() != expected_fields) {
+      p.fail("expected " + std::to_string(expected_fields) + " fields as on line " + std::to_string(first_line) +
+             ", got " + std::to_string(fields.size()));
+    }
+    const auto id = p.id(fields[0], 1);
+    std::array<Coord, 3> x{0, 0, 0};
+    const std::size_t coords = expected_fields - 2;
+    for (std::size_t k = 0; k < coords; ++k) x[k] = p.number(fields[1 + k], static_cast<int>(2 + k), "coordinate");
+    const double r = p.number(fields[expected_fields - 1], static_cast<int>(expected_fields), "radius");
+    if (!(r > 0)) p.fail("field " + std::to_string(expected_fields) + ": radius " + detail::quote(fields.back()) + " is not positive");
+    if (network.find(id)) p.fail("particle id " + std::to_string(id) + " appears twice");
+    network.set_geometry(network.add_particle(id), x, r);
+  }
+  if (in.bad()) throw ParseError(name, line_no, "read error");
+  if (network.particle_count() == 0) throw ParseError(name, 0, "no particles (the file is empty)");
+  return network;
+}
+
+ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactNetwork network) {
+  const bool ids_fixed = network.particle_count() > 0;
+  std::string line;
+  std::size_t line_no = 0, records = 0;
+  std::size_t normal_column = 3, tangential_column = 4;  // 0-based; changed by "# columns:"
+  std::vector<std::string_view> fields;
+  std::vector<Seen> contacts_seen, walls_seen;
+
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (starts_with_hash(line)) {
+      const Directive d = parse_directive(line, name, line_no);
+      if (d.dim != 0) {
+        if (network.dim() != 0 && network.dim() != d.dim)
+          throw ParseError(name, line_no, "dim " + std::to_string(d.dim) + " disagrees with the " +
+                                              std::to_string(network.dim()) + "D positions file");
+        network.set_dim(d.dim);
+      }
+      if (!d.columns.empty()) {
+        normal_column = tangential_column = std::size_t(-1);
+        for (std::size_t k = 3; k < d.columns.size(); ++k) {
+          if (d.columns[k] == "normal") normal_column = k;
+          if (d.columns[k] == "tangential") tangential_column = k;
+        }
+      }
+      continue;
+    }
+    detail::split_fields(detail::strip_comment(line), fields);
+    if (fields.empty()) continue;
+    ++records;
+    LineParser p(name, line_no);
+    if (fields.size() < 3)
+      p.fail("expected at least 3 fields (i j force), got " + std::to_string(fields.size()));
+
+    const auto id_i = p.id(fields[0], 1);
+    std::optional<Wall> wall;
+    std::int64_t id_j = -1;
+    if (looks_numeric(fields[1])) {
+      id_j = p.id(fields[1], 2);
+    } else {
+      wall = topology::parse_wall(fields[1]);
+      if (!wall) p.fail("field 2: unknown wall name " + detail::quote(fields[1]) + " (walls are x- x+ y- y+ z- z+)");
+      if (network.dim() == 2 && topology::wall_axis(*wall) == 2)
+        p.fail("field 2: wall " + std::string(fields[1]) + " in a 2D network");
+    }
+    const double f = p.force(fields[2], 3, "force");
+    double fn = ContactNetwork::kUnknown, ft = ContactNetwork::kUnknown;
+    for (std::size_t k = 3; k < fields.size(); ++k) {
+      const int column = static_cast<int>(k + 1);
+      if (k == normal_column) fn = p.force(fields[k], column, "normal force");
+      else if (k == tangential_column) ft = p.force(fields[k], column, "tangential force");
+      else p.number(fields[k], column, "value");  // further columns: checked, not kept
+    }
+
+    auto index = [&](std::int64_t id) {
+      if (ids_fixed) {
+        auto found = network.find(id);
+        if (!found) p.fail("particle " + std::to_string(id) + " is not in the positions file");
+        return *found;
+      }
+      return network.particle(id);
+    };
+    const auto pi = index(id_i);
+    if (wall) {
+      network.add_wall_contact(pi, *wall, f, fn, ft);
+      walls_seen.push_back({(std::uint64_t{pi} << 3) | static_cast<std::uint64_t>(*wall), line_no});
+    } else {
+      if (id_i == id_j) p.fail("particle " + std::to_string(id_i) + " is in contact with itself");
+      const auto pj = index(id_j);
+      network.add_contact(pi, pj, f, fn, ft);
+      const auto lo = std::min(pi, pj), hi = std::max(pi, pj);
+      contacts_seen.push_back({(std::uint64_t{lo} << 32) | hi, line_no});
+    }
+  }
+  if (in.bad()) throw ParseError(name, line_no, "read error");
+  if (records == 0) throw ParseError(name, 0, "no contacts (the file is empty or only comments)");
+
+  check_unique(contacts_seen, name, [&](std::uint64_t key) {
+    return "contact between particles " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 32))) +
+           " and " + std::to_string(network.id(static_cast<ParticleIndex>(key & 0xffffffffu)));
+  });
+  check_unique(walls_seen, name, [&](std::uint64_t key) {
+    return "contact of particle " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 3))) +
+           " with wall " + std::string(topology::wall_name(static_cast<Wall>(key & 7)));
+  });
+  return network;
+}
+
+std::optional<std::filesystem::path> companion_positions(const std::filesystem::path& contacts) {
+  auto candidate = contacts;
+  candidate.replace_extension(".positions");
+  std::error_code ec;
+  if (candidate != contacts && std::filesystem::is_regular_file(candidate, ec)) return candidate;
+  return std::nullopt;
+}
+
+ContactNetwork read_contact_file(const std::filesystem::path& contacts,
+                                 const std::optional<std::filesystem::path>& positions) {
+  ContactNetwork network;
+  if (positions) {
+    auto in = open_input(*positions);
+    network = read_positions(in, positions->string());
+  }
+  auto in = open_input(contacts);
+  return read_contacts(in, contacts.string(), std::move(network));
+}
+
+namespace {
+void put_number(std::ostream& out, double value) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);  // shortest round-trip form
+  (void)ec;
+  out.write(buffer, end - buffer);
+}
+}  // namespace
+
+void write_contacts(std::ostream& out, const ContactNetwork& network, const std::string& provenance) {
+  out << "# forcenet contacts" << (provenance.empty() ? "" : ": " + provenance) << '\n';
+  if (network.dim() != 0) out << "# dim " << network.dim() << '\n';
+  bool parts = true;
+  for (std::size_t c = 0; c < network.contact_count() && parts; ++c)
+    parts = !std::isnan(network.normal_force(c)) && !std::isnan(network.tangential_force(c));
+  for (std::size_t c = 0; c < network.wall_contact_count() && parts; ++c)
+    parts = !std::isnan(network.wall_contact_normal(c)) && !std::isnan(network.wall_contact_tangential(c));
+  out << (parts ? "# columns: i j force normal tangential\n" : "# columns: i j force\n");
+  auto tail = [&](double f, double fn, double ft) {
+    put_number(out, f);
+    if (parts) {
+      out << ' ';
+      put_number(out, fn);
+      out << ' ';
+      put_number(out, ft);
+    }
+    out << '\n';
+  };
+  for (std::size_t c = 0; c < network.contact_count(); ++c) {
+    out << network.id(network.contact_i(c)) << ' ' << network.id(network.contact_j(c)) << ' ';
+    tail(network.force(c), network.normal_force(c), network.tangential_force(c));
+  }
+  for (std::size_t c = 0; c < network.wall_contact_count(); ++c) {
+    out << network.id(network.wall_contact_particle(c)) << ' '
+        << topology::wall_name(network.wall_contact_wall(c)) << ' ';
+    tail(network.wall_contact_force(c), network.wall_contact_normal(c), network.wall_contact_tangential(c));
+  }
+}
+
+void write_positions(std::ostream& out, const ContactNetwork& network, const std::string& provenance) {
+  if (!network.has_geometry()) throw Error("write_positions: the network has no positions");
+  const int dim = network.dim() == 3 ? 3 : 2;
+  out << "# forcenet positions" << (provenance.empty() ? "" : ": " + provenance) << '\n';
+  out << (dim == 2 ? "# columns: id x y r\n" : "# columns: id x y z r\n");
+  for (ParticleIndex p = 0; p < network.particle_count(); ++p) {
+    out << network.id(p);
+    for (int k = 0; k < dim; ++k) {
+      out << ' ';
+      put_number(out, network.position(p)[static_cast<std::size_t>(k)]);
+    }
+    out << ' ';
+    put_number(out, network.radius(p));
+    out << '\n';
+  }
+}
+
+}  // namespace forcenet::io

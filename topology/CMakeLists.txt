@@ -1,0 +1,17 @@
+add_library(forcenet_topology
+  src/contact_network.cpp
+  src/diagram.cpp
+  src/filtration.cpp
+  src/gudhi_backend.cpp
+  src/measures.cpp
+  src/persistence.cpp)
+add_library(forcenet::topology ALIAS forcenet_topology)
+set_target_properties(forcenet_topology PROPERTIES EXPORT_NAME topology OUTPUT_NAME forcenet_topology)
+target_include_directories(forcenet_topology PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(forcenet_topology PUBLIC cxx_std_20)
+# GUDHI is used only inside the library's sources.
+target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:forcenet::gudhi>)
+include(ForcenetWarnings)
+forcenet_set_warnings(forcenet_topology)

@@ -1,0 +1,106 @@
+// ContactNetwork: the one network type every front-end produces and the
+// topology library consumes. Particles are dense indices 0..N-1 that remember
+// the id the input gave them; particle-particle contacts form the graph; wall
+// contacts are kept apart and are never vertices.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "forcenet/topology/types.hpp"
+
+namespace forcenet::topology {
+
+enum class Wall : std::uint8_t { XMinus, XPlus, YMinus, YPlus, ZMinus, ZPlus };
+
+// "x-", "x+", "y-", "y+", "z-", "z+".
+std::string_view wall_name(Wall wall) noexcept;
+std::optional<Wall> parse_wall(std::string_view name) noexcept;
+// Index of the axis a wall is normal to (0, 1 or 2).
+int wall_axis(Wall wall) noexcept;
+
+class ContactNetwork {
+public:
+  // dim is 2, 3, or 0 for "not known" (a contact file without a dim line or positions).
+  explicit ContactNetwork(int dim = 0);
+
+  int dim() const noexcept { return dim_; }
+  void set_dim(int dim);
+
+  // --- particles ---------------------------------------------------------
+  // Adds a particle with the given original id; throws InputError if the id exists.
+  ParticleIndex add_particle(ParticleId id);
+  // The index of an id, adding the particle if it is new.
+  ParticleIndex particle(ParticleId id);
+  std::optional<ParticleIndex> find(ParticleId id) const;
+
+  std::size_t particle_count() const noexcept { return ids_.size(); }
+  ParticleId id(ParticleIndex p) const { return ids_[p]; }
+  std::span<const ParticleId> ids() const noexcept { return ids_; }
+
+  // Optional geometry: either every particle has a position and radius, or none.
+  void set_geometry(ParticleIndex p, const std::array<Coord, 3>& position, Coord radius);
+  bool has_geometry() const noexcept;
+  const std::array<Coord, 3>& position(ParticleIndex p) const { return positions_[p]; }
+  Coord radius(ParticleIndex p) const { return radii_[p]; }
+
+  // --- particle-particle contacts ---------------------------------------
+  // force is the magnitude used by the filtration; normal and tangential are
+  // optional parts (NaN when unknown). Throws InputError for i == j, a negative
+  // or non-finite force, or an index out of range. Duplicates are not checked
+  // here (readers check them with a line number; the filtration rejects them).
+  void add_contact(ParticleIndex i, ParticleIndex j, Force force, Force normal = kUnknown,
+                   Force tangential = kUnknown);
+
+  std::size_t contact_count() const noexcept { return force_.size(); }
+  ParticleIndex contact_i(std::size_t c) const { return i_[c]; }
+  ParticleIndex contact_j(std::size_t c) const { return j_[c]; }
+  Force force(std::size_t c) const { return force_[c]; }
+  Force normal_force(std::size_t c) const { return normal_[c]; }
+  Force tangential_force(std::size_t c) const { return tangential_[c]; }
+  std::span<const ParticleIndex> contact_i() const noexcept { return i_; }
+  std::span<const ParticleIndex> contact_j() const noexcept { return j_; }
+  std::span<const Force> forces() const noexcept { return force_; }
+
+  // --- wall contacts -----------------------------------------------------
+  void add_wall_contact(ParticleIndex p, Wall wall, Force force, Force normal = kUnknown,
+                        Force tangential = kUnknown);
+  std::size_t wall_contact_count() const noexcept { return wall_particle_.size(); }
+  ParticleIndex wall_contact_particle(std::size_t c) const { return wall_particle_[c]; }
+  Wall wall_contact_wall(std::size_t c) const { return wall_[c]; }
+  Force wall_contact_force(std::size_t c) const { return wall_force_[c]; }
+  Force wall_contact_normal(std::size_t c) const { return wall_normal_[c]; }
+  Force wall_contact_tangential(std::size_t c) const { return wall_tangential_[c]; }
+
+  // Number of contacts (particle-particle plus wall) of every particle.
+  std::vector<std::size_t> degrees(bool count_walls = true) const;
+
+  static constexpr Force kUnknown = std::numeric_limits<Force>::quiet_NaN();
+
+private:
+  void check_particle(ParticleIndex p) const;
+  static void check_force(Force f, const char* what);
+
+  int dim_ = 0;
+  std::vector<ParticleId> ids_;
+  std::unordered_map<ParticleId, ParticleIndex> index_of_;
+  std::vector<std::array<Coord, 3>> positions_;
+  std::vector<Coord> radii_;
+  std::vector<unsigned char> has_geometry_;
+  std::size_t geometry_count_ = 0;
+
+  std::vector<ParticleIndex> i_, j_;
+  std::vector<Force> force_, normal_, tangential_;
+
+  std::vector<ParticleIndex> wall_particle_;
+  std::vector<Wall> wall_;
+  std::vector<Force> wall_force_, wall_normal_, wall_tangential_;
+};
+
+}  // namespace forcenet::topology
