@@ -1,0 +1,1 @@
+forcenet_add_test(test_io SOURCES test_contact_file.cpp test_atomic_file.cpp test_diagram_file.cpp)
