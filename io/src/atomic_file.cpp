@@ -30,7 +30,7 @@ void write_file_atomically(const std::filesystem::path& path,
   try {
     {
       std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      if (!out) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
+      if (!out) throw InputError(path.string() + ": cannot write: " + std::strerror(errno));
       write(out);
       out.flush();
       if (!out) throw Error(path.string() + ": write failed: " + std::strerror(errno));

@@ -1,0 +1,235 @@
+// Persistence of small networks whose diagrams are worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "forcenet/error.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "network_builders.hpp"
+
+namespace forcenet::testing {
+namespace {
+
+using topology::Diagram;
+using topology::PersistencePair;
+
+class KnownNetworks : public ::testing::TestWithParam<std::string> {
+protected:
+  topology::PersistenceResult run(const topology::ContactNetwork& net, topology::FiltrationOptions o) {
+    return persistence_of(net, o, GetParam());
+  }
+};
+
+TEST_P(KnownNetworks, FourCycleHasOneLoopBornAtItsWeakestContact) {
+  auto net = network_of({{10, 20, 1.0}, {20, 30, 2.0}, {30, 40, 3.0}, {40, 10, 4.0}});
+  auto r = run(net, raw_options());
+  ASSERT_EQ(r.diagrams.size(), 2u);
+  // Every vertex merges the moment it appears: no finite H0 pair.
+  EXPECT_TRUE(r.diagram(0).pairs.empty());
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({4.0}));
+  EXPECT_TRUE(r.diagram(1).pairs.empty());
+  EXPECT_EQ(r.diagram(1).essential, std::vector<double>({1.0}));
+  EXPECT_EQ(topology::betti_number(r.diagram(1), 0.0), 1u);
+  EXPECT_EQ(topology::betti_number(r.diagram(1), 1.0), 0u);  // f > t: the weakest contact is gone at t = 1
+  EXPECT_EQ(topology::betti_number(r.diagram(1), 0.999), 1u);
+}
+
+TEST_P(KnownNetworks, ChordFillsTheFourCycleWhenItEnters) {
+  // The chord 10-30 (force 0.5) splits the square into two triangles, which
+  // are filled when it enters: the loop born at 1 dies at 0.5.
+  auto net = network_of({{10, 20, 1.0}, {20, 30, 2.0}, {30, 40, 3.0}, {40, 10, 4.0}, {10, 30, 0.5}});
+  auto r = run(net, raw_options());
+  EXPECT_EQ(r.diagram(1).pairs, std::vector<PersistencePair>({{1.0, 0.5}}));
+  EXPECT_TRUE(r.diagram(1).essential.empty());
+}
+
+TEST_P(KnownNetworks, TriangleIsNotALoopUnlessThreeCyclesAreKept) {
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 2.0}, {3, 1, 3.0}});
+  auto filled = run(net, raw_options());
+  EXPECT_EQ(filled.diagram(1).size(), 0u);
+  auto o = raw_options();
+  o.three_cycles = topology::ThreeCycles::Keep;
+  auto kept = run(net, o);
+  EXPECT_TRUE(kept.diagram(1).pairs.empty());
+  EXPECT_EQ(kept.diagram(1).essential, std::vector<double>({1.0}));
+}
+
+TEST_P(KnownNetworks, TwoClustersMergeAtTheBridgingForce) {
+  auto net = network_of({{1, 2, 5.0}, {3, 4, 3.0}, {2, 3, 1.0}});
+  auto r = run(net, raw_options());
+  // The younger cluster (born at 3) dies when the bridge (force 1) enters.
+  EXPECT_EQ(r.diagram(0).pairs, std::vector<PersistencePair>({{3.0, 1.0}}));
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({5.0}));
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 0.0), 1u);
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 2.0), 2u);
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 4.0), 1u);
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 5.0), 0u);
+}
+
+TEST_P(KnownNetworks, TetrahedronHasNoVoidInThreeDimensions) {
+  auto net = network_of({{1, 2, 1.0}, {1, 3, 2.0}, {1, 4, 3.0}, {2, 3, 4.0}, {2, 4, 5.0}, {3, 4, 6.0}}, 3);
+  auto r = run(net, raw_options());
+  ASSERT_EQ(r.diagrams.size(), 3u);
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({6.0}));
+  EXPECT_EQ(r.diagram(1).size(), 0u);
+  EXPECT_EQ(r.diagram(2).size(), 0u);
+}
+
+TEST_P(KnownNetworks, OctahedronCageEnclosesOneVoid) {
+  // Octahedron: 6 particles, each touching all but its opposite (pairs 1-6, 2-5, 3-4).
+  topology::ContactNetwork net(3);
+  double f = 1.0;
+  for (int a = 1; a <= 6; ++a)
+    for (int b = a + 1; b <= 6; ++b)
+      if (a + b != 7) net.add_contact(net.particle(a), net.particle(b), f++);
+  ASSERT_EQ(net.contact_count(), 12u);
+  auto r = run(net, raw_options());
+  // The cage closes when its weakest contact (force 1) enters.
+  EXPECT_EQ(r.diagram(2).essential, std::vector<double>({1.0}));
+  EXPECT_TRUE(r.diagram(2).pairs.empty());
+  EXPECT_EQ(topology::betti_number(r.diagram(2), 0.0), 1u);
+  EXPECT_EQ(topology::betti_number(r.diagram(1), 0.0), 0u);
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 0.0), 1u);
+  // With only H0 and H1 asked for, no H2 is built or reported.
+  auto h1 = run(net, raw_options(1));
+  EXPECT_EQ(h1.diagrams.size(), 2u);
+}
+
+TEST_P(KnownNetworks, IsolatedParticlesNeverEnterTheComplex) {
+  auto net = network_of({{5, 6, 2.0}, {6, 7, 1.0}, {7, 5, 1.5}});
+  net.add_particle(100);  // no contact at all
+  net.add_particle(3);
+  auto r = run(net, raw_options());
+  EXPECT_EQ(r.particles, 5u);
+  EXPECT_EQ(r.vertices, 3u);
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({2.0}));
+}
+
+TEST_P(KnownNetworks, RattlersAreRemovedBeforeTheFiltration) {
+  // Triangle 1-2-3 with a dangling particle 4 (one contact) and particle 5
+  // whose second contact is a wall: 4 is a rattler, 5 is not.
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 1.0}, {3, 1, 1.0}, {3, 4, 7.0}, {2, 5, 9.0}});
+  net.add_wall_contact(*net.find(5), topology::Wall::XMinus, 4.0);
+  auto o = raw_options();
+  o.rattlers = topology::RattlerPolicy::Remove;
+  auto r = run(net, o);
+  EXPECT_EQ(r.rattlers_removed, 1u);
+  EXPECT_EQ(r.contacts, 4u);
+  EXPECT_EQ(r.vertices, 4u);
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({9.0}));
+  o.rattlers = topology::RattlerPolicy::Keep;
+  EXPECT_EQ(run(net, o).vertices, 5u);
+}
+
+TEST_P(KnownNetworks, RattlerRemovalIsOnePassNotIterated) {
+  // A path 1-2-3: the ends are rattlers; the middle keeps degree 2 in the
+  // input and stays, but has no contact left, so nothing enters the complex.
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 1.0}});
+  auto o = raw_options();
+  o.rattlers = topology::RattlerPolicy::Remove;
+  auto r = run(net, o);
+  EXPECT_EQ(r.rattlers_removed, 2u);
+  EXPECT_EQ(r.vertices, 0u);
+  EXPECT_EQ(r.diagram(0).size(), 0u);
+}
+
+TEST_P(KnownNetworks, ZeroForceContactsNeverJoinClusters) {
+  auto net = network_of({{1, 2, 2.0}, {3, 4, 1.0}, {2, 3, 0.0}});
+  auto r = run(net, raw_options());
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({2.0, 1.0}));
+  EXPECT_EQ(topology::betti_number(r.diagram(0), 0.0), 2u);
+  EXPECT_EQ(r.contacts, 3u);
+  EXPECT_EQ(r.edges, 2u);
+}
+
+TEST_P(KnownNetworks, MeanNormalisationDividesByTheMeanContactForce) {
+  auto net = network_of({{1, 2, 5.0}, {3, 4, 3.0}, {2, 3, 1.0}});
+  auto o = raw_options();
+  o.normalize = topology::Normalization::Mean;
+  auto r = run(net, o);
+  EXPECT_DOUBLE_EQ(r.mean_force, 3.0);
+  ASSERT_EQ(r.diagram(0).pairs.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.diagram(0).pairs[0].birth, 1.0);
+  EXPECT_DOUBLE_EQ(r.diagram(0).pairs[0].death, 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(r.diagram(0).essential[0], 5.0 / 3.0);
+}
+
+TEST_P(KnownNetworks, EmptyNetworkHasEmptyDiagrams) {
+  topology::ContactNetwork net(3);
+  net.add_particle(1);
+  auto r = run(net, raw_options());
+  ASSERT_EQ(r.diagrams.size(), 3u);
+  for (const auto& d : r.diagrams) EXPECT_EQ(d.size(), 0u);
+}
+
+TEST_P(KnownNetworks, EqualForcesGiveOnlyEssentialClasses) {
+  // A square with all forces equal: everything appears at once.
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 1.0}, {3, 4, 1.0}, {4, 1, 1.0}});
+  auto r = run(net, raw_options());
+  EXPECT_TRUE(r.diagram(0).pairs.empty());
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({1.0}));
+  EXPECT_EQ(r.diagram(1).essential, std::vector<double>({1.0}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, KnownNetworks, ::testing::ValuesIn(topology::backend_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(Filtration, DuplicateContactsAreRejected) {
+  auto net = network_of({{1, 2, 1.0}, {2, 1, 2.0}});
+  try {
+    topology::build_filtration(net, raw_options());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "particles 1 and 2 are in contact twice");
+  }
+}
+
+TEST(Filtration, OnlyTheNeededSkeletonIsRequested) {
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 2.0}, {3, 1, 3.0}}, 3);
+  EXPECT_EQ(topology::build_filtration(net, raw_options(0)).max_simplex_dim, 1);
+  EXPECT_EQ(topology::build_filtration(net, raw_options(1)).max_simplex_dim, 2);
+  EXPECT_EQ(topology::build_filtration(net, raw_options()).max_simplex_dim, 3);
+  auto o = raw_options();
+  o.three_cycles = topology::ThreeCycles::Keep;
+  EXPECT_EQ(topology::build_filtration(net, o).max_simplex_dim, 1);
+  // Triangles are never built for H0 alone: the reference counts simplices.
+  auto r = persistence_of(net, raw_options(0));
+  EXPECT_EQ(r.simplices, 6u);  // 3 vertices + 3 edges, no triangle
+}
+
+TEST(Filtration, DimensionComesFromNetworkThenOptionThenDefault) {
+  topology::ContactNetwork unknown;
+  EXPECT_EQ(topology::resolve_dimensions(unknown, {}), std::make_pair(2, 1));
+  topology::ContactNetwork three(3);
+  EXPECT_EQ(topology::resolve_dimensions(three, {}), std::make_pair(3, 2));
+  topology::FiltrationOptions o;
+  o.dim = 2;
+  EXPECT_EQ(topology::resolve_dimensions(three, o), std::make_pair(2, 1));
+  o.max_hom = 3;
+  EXPECT_THROW(topology::resolve_dimensions(three, o), InputError);
+}
+
+TEST(ContactNetwork, RejectsImpossibleContacts) {
+  topology::ContactNetwork net(2);
+  auto a = net.add_particle(1), b = net.add_particle(2);
+  EXPECT_THROW(net.add_contact(a, a, 1.0), InputError);
+  EXPECT_THROW(net.add_contact(a, b, -1.0), InputError);
+  EXPECT_THROW(net.add_contact(a, b, std::nan("")), InputError);
+  EXPECT_THROW(net.add_contact(a, b, INFINITY), InputError);
+  EXPECT_THROW(net.add_contact(a, 7, 1.0), InputError);
+  EXPECT_THROW(net.add_wall_contact(a, topology::Wall::ZPlus, 1.0), InputError);  // no z wall in 2D
+  EXPECT_THROW(net.add_particle(1), InputError);
+  EXPECT_THROW(net.add_particle(-4), InputError);
+}
+
+TEST(ContactNetwork, WallNamesRoundTrip) {
+  for (const char* name : {"x-", "x+", "y-", "y+", "z-", "z+"}) {
+    auto wall = topology::parse_wall(name);
+    ASSERT_TRUE(wall.has_value());
+    EXPECT_EQ(topology::wall_name(*wall), name);
+  }
+  EXPECT_FALSE(topology::parse_wall("w+").has_value());
+}
+
+}  // namespace
+}  // namespace forcenet::testing
