@@ -9,6 +9,7 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FORCENET_IS_T
 option(FORCENET_BUILD_TESTS "Build the test suite" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
+option(FORCENET_WITH_DEM "Build the built-in DEM front-end (dem/, compress-demo)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -25,7 +26,7 @@ include(ForcenetDependencies)
 
 add_subdirectory(topology)
 add_subdirectory(io)
-if(EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
+if(FORCENET_WITH_DEM AND EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
   add_subdirectory(dem)
 endif()
 

@@ -26,3 +26,25 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt" AND TARGET forcenet_dem)
   add_subdirectory(dem)
 endif()
+
+# Independent oracle: python3-gudhi recomputes the diagrams of every real
+# network shipped with the project and compares them with pd-tool's.
+find_program(FORCENET_PYTHON3 NAMES python3 HINTS /usr/bin NO_CACHE)
+file(GLOB FORCENET_REAL_NETWORKS CONFIGURE_DEPENDS
+     "${PROJECT_SOURCE_DIR}/tests/data/*.contacts" "${PROJECT_SOURCE_DIR}/examples/*.contacts")
+if(FORCENET_BUILD_APPS AND FORCENET_PYTHON3 AND FORCENET_REAL_NETWORKS)
+  add_test(NAME oracle.gudhi_python_matches_pd_tool
+           COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/oracle/gudhi_oracle.py"
+                   $<TARGET_FILE:pd-tool> ${FORCENET_REAL_NETWORKS})
+  set_tests_properties(oracle.gudhi_python_matches_pd_tool PROPERTIES LABELS "oracle")
+endif()
+
+# find_package(forcenet) from an installed tree, proven by building a consumer.
+add_test(NAME install.find_package_consumer
+         COMMAND ${CMAKE_COMMAND}
+                 -DFORCENET_BINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" TIMEOUT 600)
