@@ -29,12 +29,16 @@ endif()
 
 # Independent oracle: python3-gudhi recomputes the diagrams of every real
 # network shipped with the project and compares them with pd-tool's.
-find_program(FORCENET_PYTHON3 NAMES python3 HINTS /usr/bin NO_CACHE)
+# Debian's python3 (the one python3-gudhi is installed for), not whatever python3 is first on PATH.
+find_program(FORCENET_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 file(GLOB FORCENET_REAL_NETWORKS CONFIGURE_DEPENDS
      "${PROJECT_SOURCE_DIR}/tests/data/*.contacts" "${PROJECT_SOURCE_DIR}/examples/*.contacts")
-if(FORCENET_BUILD_APPS AND FORCENET_PYTHON3 AND FORCENET_REAL_NETWORKS)
+if(NOT FORCENET_PYTHON3)
+  set(FORCENET_PYTHON3 /usr/bin/python3)  # the oracle test then fails and says so: run scripts/install-deps.sh
+endif()
+if(FORCENET_BUILD_APPS AND FORCENET_REAL_NETWORKS)
   add_test(NAME oracle.gudhi_python_matches_pd_tool
-           COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/oracle/gudhi_oracle.py"
+           COMMAND ${FORCENET_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/oracle/gudhi_oracle.py"
                    $<TARGET_FILE:pd-tool> ${FORCENET_REAL_NETWORKS})
   set_tests_properties(oracle.gudhi_python_matches_pd_tool PROPERTIES LABELS "oracle")
 endif()

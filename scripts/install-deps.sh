@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs the Debian packages forcenet needs to build, test and regenerate its
+# examples, and only those that are missing. Safe to run again: with nothing
+# missing it changes nothing and takes a fraction of a second.
+#
+#   scripts/install-deps.sh           install what is missing
+#   scripts/install-deps.sh --check   list what is missing, exit 1 if anything is
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build
+  # libraries (all used through their Debian packages, nothing vendored)
+  libgudhi-dev libcgal-dev libboost-graph-dev libeigen3-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-gudhi python3-numpy
+  # the LAMMPS GRANULAR reference (examples/lammps, DEM comparisons)
+  lammps
+)
+
+if ! command -v dpkg-query >/dev/null 2>&1; then
+  echo "install-deps: this script needs a Debian-based system (dpkg and apt-get); install by hand: ${packages[*]}" >&2
+  exit 2
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if [[ "${1:-}" == "--check" ]]; then
+  if ((${#missing[@]})); then echo "missing: ${missing[*]}"; exit 1; fi
+  echo "all ${#packages[@]} packages present"; exit 0
+fi
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
+    echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 2
+  fi
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" apt-get update -q
+"${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
