@@ -4,6 +4,7 @@ add_library(forcenet_topology
   src/filtration.cpp
   src/gudhi_backend.cpp
   src/measures.cpp
+  src/native_backend.cpp
   src/persistence.cpp)
 add_library(forcenet::topology ALIAS forcenet_topology)
 set_target_properties(forcenet_topology PROPERTIES EXPORT_NAME topology OUTPUT_NAME forcenet_topology)

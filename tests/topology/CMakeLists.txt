@@ -2,3 +2,4 @@ forcenet_add_test(test_topology_known
   SOURCES test_known_networks.cpp test_measures.cpp)
 forcenet_add_test(test_topology_brute_force
   SOURCES test_brute_force.cpp LABELS property)
+forcenet_add_test(test_native_vs_gudhi SOURCES test_native_vs_gudhi.cpp LABELS property)

@@ -4,17 +4,19 @@
 
 #include "forcenet/error.hpp"
 #include "gudhi_backend.hpp"
+#include "native_backend.hpp"
 
 namespace forcenet::topology {
 
 std::unique_ptr<PersistenceBackend> make_backend(std::string_view name) {
   if (name == "gudhi") return std::make_unique<GudhiBackend>();
+  if (name == "native") return std::make_unique<NativeBackend>();
   std::string known;
   for (const auto& n : backend_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown backend '" + std::string(name) + "' (known: " + known + ")");
 }
 
-std::vector<std::string> backend_names() { return {"gudhi"}; }
+std::vector<std::string> backend_names() { return {"gudhi", "native"}; }
 
 std::string_view default_backend_name() noexcept { return "gudhi"; }
 

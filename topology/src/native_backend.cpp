@@ -1,0 +1,113 @@
+#include "native_backend.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "forcenet/error.hpp"
+#include "native/cohomology.hpp"
+#include "native/flag_complex.hpp"
+
+namespace forcenet::topology {
+
+namespace {
+
+using native::EdgeRank;
+using native::SimplexKey;
+using native::Vertex;
+
+// H0 by union-find over the edges in filtration order (decreasing value).
+// Elder rule: when two components meet at an edge, the one born later (lower
+// birth value) dies there. Returns which edges joined two components: they
+// are the pivots of dimension 0, cleared from the H1 columns.
+std::vector<bool> zero_dimensional(const FilteredGraph& graph, Diagram& diagram) {
+  const std::size_t n = graph.vertex_count();
+  std::vector<Vertex> parent(n);
+  for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Vertex>(v);
+  // The root of a component is its eldest vertex, so its birth is vertex_value[root].
+  auto find = [&](Vertex v) {
+    while (parent[v] != v) {
+      parent[v] = parent[parent[v]];  // path halving
+      v = parent[v];
+    }
+    return v;
+  };
+  std::vector<bool> joins(graph.edges.size(), false);
+  for (std::size_t r = 0; r < graph.edges.size(); ++r) {
+    const auto& e = graph.edges[r];
+    Vertex a = find(e.u), b = find(e.v);
+    if (a == b) continue;
+    joins[r] = true;
+    if (graph.vertex_value[a] < graph.vertex_value[b]) std::swap(a, b);  // a is the elder
+    parent[b] = a;
+    const Force birth = graph.vertex_value[b];
+    if (birth > e.value) diagram.pairs.push_back({birth, e.value});
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (parent[v] == v) diagram.essential.push_back(graph.vertex_value[v]);
+  return joins;
+}
+
+// Reduces dimension K from `columns` (a callable that calls its argument
+// with every column in decreasing key order), then, if more dimensions are
+// wanted, assembles the uncleared (K+1)-simplices and recurses.
+template <int K>
+void reduce_from(const native::FlagComplex& complex, const FilteredGraph& graph,
+                 const std::vector<SimplexKey<K>>& columns, std::vector<Diagram>& diagrams);
+
+template <int K>
+void reduce_next(const native::FlagComplex& complex, const FilteredGraph& graph,
+                 const native::CoboundaryReduction<K>& previous, std::vector<Diagram>& diagrams) {
+  if constexpr (K + 1 <= 3) {
+    if (graph.max_hom < K + 1) return;
+    std::vector<SimplexKey<K + 1>> columns;
+    complex.for_each_simplex_descending<K + 1>([&](const SimplexKey<K + 1>& s) {
+      if (!previous.is_pivot(s)) columns.push_back(s);
+    });
+    reduce_from<K + 1>(complex, graph, columns, diagrams);
+  } else {
+    // FiltrationOptions allows max_hom <= 3 (H3 needs 4-simplices as cofacets).
+    if (graph.max_hom > K) throw InputError("native backend: homology above dimension 3 is not supported");
+  }
+}
+
+template <int K>
+void reduce_from(const native::FlagComplex& complex, const FilteredGraph& graph,
+                 const std::vector<SimplexKey<K>>& columns, std::vector<Diagram>& diagrams) {
+  native::CoboundaryReduction<K> reduction(complex);
+  Diagram& diagram = diagrams[K];
+  for (const auto& c : columns) reduction.reduce(c, diagram);
+  reduce_next<K>(complex, graph, reduction, diagrams);
+}
+
+}  // namespace
+
+std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::size_t* simplices) const {
+  std::vector<Diagram> diagrams(static_cast<std::size_t>(graph.max_hom) + 1);
+  for (int k = 0; k <= graph.max_hom; ++k) diagrams[static_cast<std::size_t>(k)].dim = k;
+  if (simplices) *simplices = 0;
+  if (graph.edges.size() >= std::numeric_limits<EdgeRank>::max() - 1)
+    throw InputError("native backend: more than 4 294 967 293 contacts");
+
+  const std::vector<bool> joins = zero_dimensional(graph, diagrams[0]);
+  if (graph.max_hom >= 1) {
+    if (graph.max_simplex_dim < 2) {
+      // No triangles: every cycle of the graph is a loop that never dies.
+      for (std::size_t r = 0; r < graph.edges.size(); ++r)
+        if (!joins[r]) diagrams[1].essential.push_back(graph.edges[r].value);
+    } else {
+      const native::Adjacency adjacency(graph);
+      const native::FlagComplex complex(graph, adjacency);
+      native::CoboundaryReduction<1> reduction(complex);
+      // Columns of dimension 1 are the edges that closed a cycle, latest first.
+      for (std::size_t r = graph.edges.size(); r-- > 0;)
+        if (!joins[r]) reduction.reduce({static_cast<EdgeRank>(r)}, diagrams[1]);
+      reduce_next<1>(complex, graph, reduction, diagrams);
+    }
+  }
+  for (auto& d : diagrams) d.canonicalize();
+  return diagrams;
+}
+
+}  // namespace forcenet::topology
