@@ -18,7 +18,10 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   // Unique per process and call; starts with '.' so a glob of outputs skips it.
   static thread_local std::mt19937_64 rng{std::random_device{}()};
   const auto tag = std::to_string(::getpid()) + "." + std::to_string(rng() % 1000000007ULL);
-  auto name = "." + path.filename().string() + ".tmp." + tag;
+  std::string name(1, '.');  // built by appending: GCC 12 warns falsely on "." + std::string
+  name += path.filename().string();
+  name += ".tmp.";
+  name += tag;
   return path.parent_path() / name;
 }
 }  // namespace
