@@ -171,6 +171,22 @@ TEST_P(KnownNetworks, EqualForcesGiveOnlyEssentialClasses) {
   EXPECT_EQ(r.diagram(1).essential, std::vector<double>({1.0}));
 }
 
+TEST_P(KnownNetworks, HugeSparseIdsAndIsolatedParticlesAreSafe) {
+  // GUDHI's fast options need vertex ids 0..n-1 without gaps; the filtration
+  // renumbers, so ids with huge gaps and particles that never enter are fine.
+  topology::ContactNetwork net(3);
+  const ParticleId big = 4'000'000'000'000'000'000;
+  for (ParticleId id : {big, ParticleId{0}, big - 17, ParticleId{123456789}}) net.add_particle(id);
+  net.add_contact(*net.find(big), *net.find(123456789), 2.0);
+  net.add_contact(*net.find(123456789), *net.find(big - 17), 1.0);
+  net.add_contact(*net.find(big - 17), *net.find(big), 0.5);
+  auto r = run(net, raw_options());
+  EXPECT_EQ(r.vertices, 3u);
+  EXPECT_EQ(r.diagram(0).essential, std::vector<double>({2.0}));
+  EXPECT_EQ(r.diagram(1).size(), 0u);
+  EXPECT_EQ(r.diagram(2).size(), 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, KnownNetworks, ::testing::ValuesIn(topology::backend_names()),
                          [](const auto& info) { return info.param; });
 
