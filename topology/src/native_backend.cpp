@@ -101,8 +101,19 @@ std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::siz
       const native::FlagComplex complex(graph, adjacency);
       native::CoboundaryReduction<1> reduction(complex);
       // Columns of dimension 1 are the edges that closed a cycle, latest first.
-      for (std::size_t r = graph.edges.size(); r-- > 0;)
+      constexpr std::size_t ahead = native::Adjacency::kPrefetchDistance;
+      for (std::size_t r = graph.edges.size(); r-- > 0;) {
+        // Columns come in value order, their rows at random: prefetch.
+        if (r >= ahead) {
+          adjacency.prefetch_offsets(graph.edges[r - ahead].u);
+          adjacency.prefetch_offsets(graph.edges[r - ahead].v);
+        }
+        if (r >= ahead / 2) {
+          adjacency.prefetch_row(graph.edges[r - ahead / 2].u);
+          adjacency.prefetch_row(graph.edges[r - ahead / 2].v);
+        }
         if (!joins[r]) reduction.reduce({static_cast<EdgeRank>(r)}, diagrams[1]);
+      }
       reduce_next<1>(complex, graph, reduction, diagrams);
     }
   }

@@ -59,7 +59,20 @@ public:
     // increasing v would need a sort by endpoint; rows are short (the contact
     // number), so sorting each row afterwards is cheaper than a global sort.
     std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
-    for (std::size_t r = 0; r < graph.edges.size(); ++r) {
+    const std::size_t m = graph.edges.size();
+    for (std::size_t r = 0; r < m; ++r) {
+      // Edges come in value order, so the rows are touched at random: ask for
+      // the cache lines of a later edge now, so the misses overlap.
+      if (r + kPrefetchDistance < m) {
+        const auto& ahead = graph.edges[r + kPrefetchDistance];
+        __builtin_prefetch(&fill[ahead.u], 1);
+        __builtin_prefetch(&fill[ahead.v], 1);
+      }
+      if (r + kPrefetchDistance / 2 < m) {
+        const auto& ahead = graph.edges[r + kPrefetchDistance / 2];
+        __builtin_prefetch(&neighbors_[fill[ahead.u]], 1);
+        __builtin_prefetch(&neighbors_[fill[ahead.v]], 1);
+      }
       const auto& e = graph.edges[r];
       const auto rank = static_cast<EdgeRank>(r);
       neighbors_[fill[e.u]++] = {e.v, rank};
@@ -83,6 +96,14 @@ public:
                                      [](const Neighbor& a, Vertex x) { return a.vertex < x; });
     return (it != row.end() && it->vertex == w) ? it->rank : kNoEdge;
   }
+
+  // Hints that the row of v is needed soon: first its offsets, then (once
+  // those are cached) the row itself.
+  void prefetch_offsets(Vertex v) const noexcept { __builtin_prefetch(&offsets_[v]); }
+  void prefetch_row(Vertex v) const noexcept { __builtin_prefetch(neighbors_.data() + offsets_[v]); }
+
+  // How many edges ahead the loops that walk edges in value order prefetch.
+  static constexpr std::size_t kPrefetchDistance = 16;
 
   std::size_t memory_bytes() const noexcept {
     return offsets_.capacity() * sizeof(std::size_t) + neighbors_.capacity() * sizeof(Neighbor);

@@ -1,0 +1,5 @@
+# Benchmark programs (built with -DFORCENET_BUILD_BENCH=ON). They print ratios
+# against GUDHI measured in the same run; docs/performance.md has the figures.
+add_executable(persistence_bench persistence_bench.cpp)
+target_link_libraries(persistence_bench PRIVATE forcenet::io forcenet::topology forcenet::gudhi CLI11::CLI11)
+forcenet_set_warnings(persistence_bench)
