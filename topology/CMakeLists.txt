@@ -4,6 +4,7 @@ add_library(forcenet_topology
   src/filtration.cpp
   src/gudhi_backend.cpp
   src/measures.cpp
+  src/network_stats.cpp
   src/native_backend.cpp
   src/persistence.cpp)
 add_library(forcenet::topology ALIAS forcenet_topology)
