@@ -3,7 +3,9 @@ add_executable(pd-tool
   common.cpp
   cmd_betti.cpp
   cmd_diagrams.cpp
-  cmd_summary.cpp)
-target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cmd_stats.cpp
+  cmd_summary.cpp
+  cmd_batch.cpp)
+target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 forcenet_set_warnings(pd-tool)
 install(TARGETS pd-tool RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   pdtool::add_diagrams_command(app);
   pdtool::add_betti_command(app);
   pdtool::add_summary_command(app);
+  pdtool::add_stats_commands(app);
+  pdtool::add_batch_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
