@@ -1,0 +1,170 @@
+// pd-tool stats: the paper's network statistics (clusters, percolation, <S>/N,
+// S_p, Z, phi_c) at force thresholds, one CSV row per threshold.
+// pd-tool pdf: the force PDF, one CSV row per bin.
+// Definitions: docs/statistics.md.
+#include "common.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "forcenet/error.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/network_stats.hpp"
+
+namespace pdtool {
+
+namespace ft = forcenet::topology;
+
+namespace {
+
+double parse_number(const std::string& text, const char* option) {
+  double value = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+    throw forcenet::InputError(std::string(option) + ": '" + text + "' is not a number");
+  return value;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto end = text.find(sep, start);
+    parts.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) return parts;
+    start = end + 1;
+  }
+}
+
+// "START:STOP:STEP" (an inclusive grid, as in `betti`) or "T1,T2,...".
+std::vector<double> parse_thresholds(const std::string& spec) {
+  const bool grid = spec.find(':') != std::string::npos;
+  std::vector<double> values;
+  for (const auto& part : split(spec, grid ? ':' : ',')) values.push_back(parse_number(part, "--thresholds"));
+  if (grid) {
+    if (values.size() != 3)
+      throw forcenet::InputError("--thresholds: a grid is START:STOP:STEP, got '" + spec + "'");
+    values = ft::threshold_grid(values[0], values[1], values[2]);
+  }
+  for (double t : values)
+    if (!(t >= 0)) throw forcenet::InputError("--thresholds: thresholds must be non-negative, got '" + spec + "'");
+  return values;
+}
+
+std::string number(double value) {
+  if (std::isnan(value)) return "nan";
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  (void)ec;
+  return std::string(buffer, end);
+}
+
+// The options that decide what a contact, a rattler and a force unit are;
+// the persistence-only ones (--three-cycles, --max-hom, --backend) do not apply.
+void add_statistics_network_options(CLI::App& cmd, NetworkOptions& o) {
+  cmd.add_option("FILE", o.file, "Contact file (docs/formats.md)")->required();
+  cmd.add_option("--positions", o.positions,
+                 "Positions file (id x y [z] r); default: FILE with extension .positions, if it exists");
+  cmd.add_flag("--no-positions", o.no_positions, "Ignore any companion positions file");
+  cmd.add_option("--normalize", o.normalize, "Divide forces by the mean contact force, or not")
+      ->check(CLI::IsMember({"mean", "none"}))
+      ->capture_default_str();
+  cmd.add_option("--rattlers", o.rattlers, "Remove particles with fewer than 2 contacts, or keep them")
+      ->check(CLI::IsMember({"remove", "keep"}))
+      ->capture_default_str();
+  cmd.add_option("--dim", o.dim, "Dimension 2 or 3 (default: from the file or positions, else 2)")
+      ->check(CLI::IsMember({2, 3}));
+}
+
+ft::StatsGraph load_stats_graph(const NetworkOptions& o, ft::WallRule walls) {
+  const auto network = load_network(o);
+  ft::StatsOptions options;
+  options.filtration = filtration_options(o);
+  options.walls = walls;
+  return ft::build_stats_graph(network, options);
+}
+
+void add_stats(CLI::App& app) {
+  struct State {
+    NetworkOptions network;
+    std::string thresholds = "0:3:0.05";
+    std::string walls = "threshold";
+    std::string output;
+  };
+  auto state = std::make_shared<State>();
+  auto* cmd = app.add_subcommand("stats", "Clusters, percolation, <S>/N, S_p, Z and phi_c at force thresholds (CSV)");
+  add_statistics_network_options(*cmd, state->network);
+  cmd->add_option("-t,--thresholds", state->thresholds, "START:STOP:STEP (inclusive) or a list T1,T2,...")
+      ->capture_default_str();
+  cmd->add_option("--walls", state->walls,
+                  "threshold: a wall contact joins a cluster to its wall only if its force > F_th; any: always")
+      ->check(CLI::IsMember({"threshold", "any"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  cmd->callback([state] {
+    const auto thresholds = parse_thresholds(state->thresholds);
+    const auto g = load_stats_graph(state->network, state->walls == "any" ? ft::WallRule::Any : ft::WallRule::Threshold);
+    const auto z = ft::contact_number(g);
+    const auto rows = ft::cluster_summaries(g, thresholds);
+    write_output(state->output, [&](std::ostream& out) {
+      out << "threshold,N,clusters,particles_in_clusters,contacts_in_clusters,largest_cluster,"
+             "percolating_clusters,percolating_axes,N_per,N_per_over_N,finite_clusters,S_over_N,S_plain_over_N,"
+             "Sp,Sp_cluster_mean,Z,k2,phi_c\n";
+      for (const auto& s : rows) {
+        out << number(s.threshold) << ',' << s.particles << ',' << s.clusters << ',' << s.particles_in_clusters << ','
+            << s.contacts_in_clusters << ',' << s.largest_cluster << ',' << s.percolating_clusters << ','
+            << ft::axes_name(s.percolating_axes) << ',' << s.percolating_particles << ','
+            << number(s.percolating_fraction()) << ',' << s.finite_clusters << ',' << number(s.mean_size_fraction())
+            << ',' << number(s.plain_mean_size_fraction()) << ',' << number(s.shape) << ','
+            << number(s.shape_cluster_mean) << ',' << number(z.z) << ',' << number(z.k2) << ',' << number(z.phi_c)
+            << '\n';
+      }
+    });
+  });
+}
+
+void add_pdf(CLI::App& app) {
+  struct State {
+    NetworkOptions network;
+    std::size_t bins = 50;
+    std::string range;
+    std::string output;
+  };
+  auto state = std::make_shared<State>();
+  auto* cmd = app.add_subcommand("pdf", "Histogram of the (normalised) contact forces, as CSV bin_lo,bin_hi,count,density");
+  add_statistics_network_options(*cmd, state->network);
+  cmd->add_option("-b,--bins", state->bins, "Number of equal-width bins")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10'000'000}))
+      ->capture_default_str();
+  cmd->add_option("--range", state->range, "LO:HI, the range cut into bins (default: 0 to the largest force)");
+  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  cmd->callback([state] {
+    ft::HistogramOptions options;
+    options.bins = state->bins;
+    if (!state->range.empty()) {
+      const auto parts = split(state->range, ':');
+      if (parts.size() != 2) throw forcenet::InputError("--range: expected LO:HI, got '" + state->range + "'");
+      options.lo = parse_number(parts[0], "--range");
+      options.hi = parse_number(parts[1], "--range");
+      if (!(*options.lo < *options.hi))
+        throw forcenet::InputError("--range: LO must be below HI, got '" + state->range + "'");
+    }
+    const auto g = load_stats_graph(state->network, ft::WallRule::Threshold);
+    const auto h = ft::force_pdf(g, options);
+    write_output(state->output, [&](std::ostream& out) {
+      out << "bin_lo,bin_hi,count,density\n";
+      for (std::size_t k = 0; k < h.counts.size(); ++k)
+        out << number(h.edges[k]) << ',' << number(h.edges[k + 1]) << ',' << h.counts[k] << ','
+            << number(h.density[k]) << '\n';
+    });
+  });
+}
+
+}  // namespace
+
+void add_stats_commands(CLI::App& app) {
+  add_stats(app);
+  add_pdf(app);
+}
+
+}  // namespace pdtool

@@ -1,0 +1,195 @@
+// End-to-end tests of `pd-tool stats` and `pd-tool pdf`: exact CSV on a
+// hand-checked network, agreement with `pd-tool betti` on B0, and a one-line
+// error with exit code 2 (and no output file) for bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "run_command.hpp"
+
+namespace forcenet::testing {
+namespace {
+
+const std::string kTool = PD_TOOL;
+
+class PdToolStats : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = scratch_dir("pd-tool-stats-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  CommandResult tool(const std::string& args) { return run_command(shell_quote(kTool) + " " + args); }
+
+  std::filesystem::path dir_;
+};
+
+// A chain 1-2-3-4-5 from wall x- to wall x+ and a triangle 10-11-12 apart.
+const char* kChain =
+    "# dim 2\n"
+    "1 2 2\n2 3 3\n3 4 1\n4 5 2\n"
+    "10 11 5\n11 12 5\n12 10 5\n"
+    "1 x- 4\n5 x+ 4\n";
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) row.push_back(f);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const char* kHeader =
+    "threshold,N,clusters,particles_in_clusters,contacts_in_clusters,largest_cluster,"
+    "percolating_clusters,percolating_axes,N_per,N_per_over_N,finite_clusters,S_over_N,S_plain_over_N,"
+    "Sp,Sp_cluster_mean,Z,k2,phi_c\n";
+
+TEST_F(PdToolStats, ExactRowsOnAChainThatSpansAndBreaks) {
+  const auto file = write("chain.contacts", kChain);
+  const auto r = tool("stats " + shell_quote(file) + " --normalize none -t 0,1,4.5,5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Every particle is kept (1 and 5 have a wall contact): degrees 1 2 2 2 1 2 2 2,
+  // Z = 14/8, <k^2> = 26/8, phi_c = 1.75 / 1.5.
+  // t = 0: the chain (5 particles, 4 contacts) spans x; the triangle (3, 3) does not.
+  // t = 1: 3-4 is gone: clusters 1-2-3, 4-5 and the triangle, sizes 3 2 3:
+  //        sum s^2 / sum s = 22/8 (/N = 0.34375), plain mean 8/3 (/N = 1/3).
+  // t = 4.5: only the triangle; the wall contacts (force 4) no longer count.
+  // t = 5: nothing.
+  EXPECT_EQ(r.out, std::string(kHeader) +
+                       "0,8,2,8,7,5,1,x,5,0.625,1,0.375,0.375,0.875,0.9,1.75,3.25,1.1666666666666667\n"
+                       "1,8,3,8,6,3,0,none,0,0,3,0.34375,0.3333333333333333,0.75,0.7222222222222222,1.75,3.25,"
+                       "1.1666666666666667\n"
+                       "4.5,8,1,3,3,3,0,none,0,0,1,0.375,0.375,1,1,1.75,3.25,1.1666666666666667\n"
+                       "5,8,0,0,0,0,0,none,0,0,0,0,0,0,0,1.75,3.25,1.1666666666666667\n");
+}
+
+TEST_F(PdToolStats, WallRuleAny) {
+  // The wall contacts are weaker than the chain: at t = 1.5 (raw forces) the chain
+  // 1-2-3-4-5 (all > 1.5) spans only if wall contacts count whatever their force.
+  const auto file = write("weak-walls.contacts", "1 2 2\n2 3 3\n3 4 2\n4 5 2\n1 x- 1\n5 x+ 1\n");
+  auto r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse_csv(r.out)[1][7], "none");
+  r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5 --walls any");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse_csv(r.out)[1][7], "x");
+  EXPECT_EQ(parse_csv(r.out)[1][9], "1");
+}
+
+TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
+  // A denser network with ties, mean-normalised, rattlers removed (the defaults).
+  std::string text = "# dim 2\n";
+  for (int i = 0; i < 40; ++i)
+    for (int j = i + 1; j < 40; ++j)
+      if ((i * 7 + j * 3) % 11 == 0) text += std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(1 + (i + j) % 5) + "\n";
+  const auto file = write("dense.contacts", text);
+  const auto stats = tool("stats " + shell_quote(file) + " -t 0:3:0.1");
+  const auto betti = tool("betti " + shell_quote(file) + " -t 0:3:0.1 --max-hom 0");
+  ASSERT_EQ(stats.exit_code, 0) << stats.err;
+  ASSERT_EQ(betti.exit_code, 0) << betti.err;
+  const auto s = parse_csv(stats.out), b = parse_csv(betti.out);
+  ASSERT_EQ(s.size(), 32u);
+  ASSERT_EQ(b.size(), s.size());
+  bool varies = false;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    EXPECT_EQ(s[k][0], b[k][0]);
+    EXPECT_EQ(s[k][2], b[k][1]) << "threshold " << s[k][0];
+    varies |= s[k][2] != s[1][2];
+  }
+  EXPECT_TRUE(varies);
+}
+
+TEST_F(PdToolStats, PdfWithExplicitBinsAndRange) {
+  // Raw forces 0 1 2 2 3 5, four bins over [0, 4]: 5 is above the range.
+  const auto file = write("pdf.contacts", "1 2 0\n2 3 1\n3 4 2\n4 1 2\n1 3 3\n2 4 5\n");
+  const auto out = (dir_ / "pdf.csv").string();
+  const auto r = tool("pdf " + shell_quote(file) + " --normalize none --bins 4 --range 0:4 -o " + shell_quote(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(read_text(out),
+            "bin_lo,bin_hi,count,density\n"
+            "0,1,1,0.16666666666666666\n"
+            "1,2,1,0.16666666666666666\n"
+            "2,3,2,0.3333333333333333\n"
+            "3,4,1,0.16666666666666666\n");
+}
+
+TEST_F(PdToolStats, DefaultPdfIntegratesToOne) {
+  std::string text;
+  for (int i = 0; i < 60; ++i) text += std::to_string(i) + " " + std::to_string((i + 1) % 60) + " " + std::to_string(0.1 + (i * 37 % 23) * 0.17) + "\n";
+  const auto file = write("ring.contacts", text);
+  const auto r = tool("pdf " + shell_quote(file) + " -b 9");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 10u);
+  double integral = 0, mean = 0;
+  std::size_t count = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const double lo = std::stod(rows[k][0]), hi = std::stod(rows[k][1]);
+    integral += std::stod(rows[k][3]) * (hi - lo);
+    count += std::stoul(rows[k][2]);
+    mean += std::stod(rows[k][2]) * (lo + hi) / 2;
+  }
+  EXPECT_EQ(count, 60u);
+  EXPECT_NEAR(integral, 1.0, 1e-12);
+  EXPECT_EQ(rows[1][0], "0");
+  EXPECT_NEAR(mean / 60, 1.0, 0.1);  // forces are normalised by their mean
+}
+
+TEST_F(PdToolStats, HelpOnBothSubcommands) {
+  for (const char* sub : {"stats", "pdf"}) {
+    const auto r = tool(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("--normalize"), std::string::npos) << sub;
+  }
+}
+
+TEST_F(PdToolStats, BadInputGivesOneLineExitTwoAndNoOutput) {
+  const auto good = write("good.contacts", kChain);
+  const auto bad = write("bad.contacts", "1 2 1\n1 3 abc\n");
+  const auto duplicate = write("dup.contacts", "1 2 1\n2 1 3\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"stats " + shell_quote(bad), "pd-tool: " + bad + ":2: field 3: force 'abc' is not a number\n"},
+      {"pdf " + shell_quote(bad), "pd-tool: " + bad + ":2: field 3: force 'abc' is not a number\n"},
+      {"stats /nonexistent/x.contacts", "pd-tool: /nonexistent/x.contacts: cannot open: No such file or directory\n"},
+      {"stats " + shell_quote(good) + " -t -1,2", ""},
+      {"stats " + shell_quote(good) + " -t 0:1", ""},
+      {"stats " + shell_quote(good) + " -t 0,x", "pd-tool: --thresholds: 'x' is not a number\n"},
+      {"stats " + shell_quote(good) + " --walls some", ""},
+      {"stats " + shell_quote(good) + " --backend gudhi", ""},
+      {"pdf " + shell_quote(good) + " --bins 0", ""},
+      {"pdf " + shell_quote(good) + " --range 2:1", "pd-tool: --range: LO must be below HI, got '2:1'\n"},
+      {"pdf " + shell_quote(good) + " --range 1", ""},
+      {"pdf " + shell_quote(good) + " --range a:2", "pd-tool: --range: 'a' is not a number\n"},
+      {"stats " + shell_quote(duplicate),
+       "pd-tool: " + duplicate + ":2: contact between particles 1 and 2 appears twice (first on line 1)\n"},
+      {"pdf " + shell_quote(good) + " --dim 4", ""},
+      {"stats", ""},
+  };
+  int n = 0;
+  for (const auto& [args, message] : cases) {
+    const auto out = dir_ / ("out-" + std::to_string(n++) + ".csv");
+    const auto r = tool(args + " -o " + shell_quote(out.string()));
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    if (!message.empty()) EXPECT_EQ(r.err, message) << args;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+}
+
+}  // namespace
+}  // namespace forcenet::testing
