@@ -4,7 +4,6 @@ add_executable(pd-tool
   cmd_betti.cpp
   cmd_diagrams.cpp
   cmd_stats.cpp
-  cmd_stats.cpp
   cmd_summary.cpp
   cmd_batch.cpp)
 target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

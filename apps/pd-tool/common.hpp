@@ -54,7 +54,6 @@ void add_diagrams_command(CLI::App& app);
 void add_betti_command(CLI::App& app);
 void add_summary_command(CLI::App& app);
 void add_stats_commands(CLI::App& app);  // stats and pdf
-void add_stats_commands(CLI::App& app);  // stats and pdf
 void add_batch_command(CLI::App& app);
 
 }  // namespace pdtool

@@ -15,7 +15,6 @@ int main(int argc, char** argv) {
   pdtool::add_betti_command(app);
   pdtool::add_summary_command(app);
   pdtool::add_stats_commands(app);
-  pdtool::add_stats_commands(app);
   pdtool::add_batch_command(app);
   try {
     app.parse(argc, argv);
