@@ -1,12 +1,14 @@
 add_library(forcenet_topology
   src/contact_network.cpp
   src/diagram.cpp
+  src/distance.cpp
   src/filtration.cpp
   src/gudhi_backend.cpp
   src/measures.cpp
   src/network_stats.cpp
   src/native_backend.cpp
-  src/persistence.cpp)
+  src/persistence.cpp
+  src/representatives.cpp)
 add_library(forcenet::topology ALIAS forcenet_topology)
 set_target_properties(forcenet_topology PROPERTIES EXPORT_NAME topology OUTPUT_NAME forcenet_topology)
 target_include_directories(forcenet_topology PUBLIC
@@ -15,5 +17,7 @@ target_include_directories(forcenet_topology PUBLIC
 target_compile_features(forcenet_topology PUBLIC cxx_std_20)
 # GUDHI is used only inside the library's sources.
 target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:forcenet::gudhi>)
+# CGAL only for GUDHI's Bottleneck.h (src/distance.cpp); TBB for distance matrices.
+target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> TBB::tbb)
 include(ForcenetWarnings)
 forcenet_set_warnings(forcenet_topology)

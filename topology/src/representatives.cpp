@@ -1,0 +1,224 @@
+#include "forcenet/topology/representatives.hpp"
+
+#include <iostream>  // GUDHI 3.7 Persistent_cohomology.h uses std::cout without including it
+
+#include <gudhi/Persistent_cohomology.h>
+#include <gudhi/Simplex_tree.h>
+
+#include <algorithm>
+#include <deque>
+#include <limits>
+#include <string>
+#include <unordered_map>
+
+#include "forcenet/error.hpp"
+
+namespace forcenet::topology {
+
+namespace {
+
+struct StOptions : Gudhi::Simplex_tree_options_fast_persistence {
+  typedef double Filtration_value;  // forces need double, as in the backend
+};
+using SimplexTree = Gudhi::Simplex_tree<StOptions>;
+using Field = Gudhi::persistent_cohomology::Field_Zp;
+using Cohomology = Gudhi::persistent_cohomology::Persistent_cohomology<SimplexTree, Field>;
+
+}  // namespace
+
+Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
+  max_hom_ = std::min(graph.max_hom, 1);
+  origins_.resize(static_cast<std::size_t>(max_hom_) + 1);
+
+  const std::size_t nv = graph.vertex_count();
+  offsets_.assign(nv + 1, 0);
+  for (const auto& e : graph.edges) {
+    ++offsets_[e.u + 1];
+    ++offsets_[e.v + 1];
+  }
+  for (std::size_t k = 0; k < nv; ++k) offsets_[k + 1] += offsets_[k];
+  neighbors_.resize(offsets_[nv]);
+  if (nv == 0) return;
+
+  // The same superlevel flag filtration as the GUDHI backend (forces enter as
+  // -force, vertices before their edges), kept so that each pair's creating
+  // simplex can be read back.
+  SimplexTree st;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const int vertex[1] = {static_cast<int>(v)};
+    st.insert_simplex(vertex, -graph.vertex_value[v]);
+  }
+  for (const auto& e : graph.edges) {
+    const int edge[2] = {static_cast<int>(e.u), static_cast<int>(e.v)};
+    st.insert_simplex(edge, -e.value);
+  }
+  // H1 needs the triangles that fill 3-cycles (when they are filled); nothing higher.
+  const int top = std::min(graph.max_simplex_dim, max_hom_ + 1);
+  if (top > 1) st.expansion(top);
+  Cohomology pcoh(st, /*persistence_dim_max=*/true);
+
+  // Ties in force are broken by GUDHI's total order, and a loop's
+  // representative must use only contacts that precede its creating contact
+  // in that order (a path through a tied contact that comes later may bound a
+  // triangle of the same force).
+  std::unordered_map<std::uint64_t, std::size_t> edge_order;
+  auto edge_key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+  std::size_t position = 0;
+  for (auto sh : st.filtration_simplex_range()) {
+    if (st.dimension(sh) == 1) {
+      std::uint64_t ends[2];
+      int k = 0;
+      for (auto vertex : st.simplex_vertex_range(sh)) ends[k++] = static_cast<std::uint64_t>(vertex);
+      edge_order.emplace(edge_key(ends[0], ends[1]), position);
+    }
+    ++position;
+  }
+  std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (const auto& e : graph.edges) {
+    const std::size_t order = edge_order.at(edge_key(e.u, e.v));
+    neighbors_[fill[e.u]++] = {e.v, e.value, order};
+    neighbors_[fill[e.v]++] = {e.u, e.value, order};
+  }
+
+  pcoh.init_coefficients(2);
+  pcoh.compute_persistent_cohomology(0.0);
+
+  for (const auto& [birth_sh, death_sh, coeff] : pcoh.get_persistent_pairs()) {
+    (void)coeff;
+    const int k = st.dimension(birth_sh);
+    if (k > max_hom_) continue;
+    Origin o;
+    o.point.birth = -st.filtration(birth_sh);
+    if (death_sh == SimplexTree::null_simplex()) {
+      o.point.essential = true;
+      o.point.death = 0;
+    } else {
+      o.point.death = -st.filtration(death_sh);
+      if (!(o.point.birth > o.point.death)) continue;  // zero-length pairs are dropped
+    }
+    std::vector<std::uint32_t> vertices;
+    for (auto vertex : st.simplex_vertex_range(birth_sh)) vertices.push_back(static_cast<std::uint32_t>(vertex));
+    std::sort(vertices.begin(), vertices.end());
+    o.u = vertices.front();
+    o.v = vertices.back();
+    if (k == 1) o.order = edge_order.at(edge_key(o.u, o.v));
+    origins_[static_cast<std::size_t>(k)].push_back(o);
+  }
+  // Canonical order; equal points (interchangeable) by their creating simplex,
+  // so the numbering is reproducible.
+  for (auto& list : origins_) {
+    std::sort(list.begin(), list.end(), [](const Origin& a, const Origin& b) {
+      if (a.point.essential != b.point.essential) return !a.point.essential;
+      if (a.point.birth != b.point.birth) return a.point.birth > b.point.birth;
+      if (a.point.death != b.point.death) return a.point.death > b.point.death;
+      if (a.u != b.u) return a.u < b.u;
+      return a.v < b.v;
+    });
+  }
+}
+
+std::size_t Representatives::size(int dim) const {
+  if (dim < 0 || dim > max_hom_) return 0;
+  return origins_[static_cast<std::size_t>(dim)].size();
+}
+
+const Representatives::Origin& Representatives::origin(int dim, std::size_t index) const {
+  if (dim < 0 || dim > 1)
+    throw InputError("representatives exist for H0 (clusters) and H1 (loops) only, not H" + std::to_string(dim));
+  if (dim > max_hom_)
+    throw InputError("H" + std::to_string(dim) + " was not computed (--max-hom " + std::to_string(max_hom_) + ")");
+  const auto& list = origins_[static_cast<std::size_t>(dim)];
+  if (index >= list.size())
+    throw InputError("point " + std::to_string(index) + " does not exist: diagram H" + std::to_string(dim) + " has " +
+                     std::to_string(list.size()) + " points (numbered from 0)");
+  return list[index];
+}
+
+const DiagramPoint& Representatives::point(int dim, std::size_t index) const { return origin(dim, index).point; }
+
+Diagram Representatives::diagram(int dim) const {
+  Diagram d;
+  d.dim = dim;
+  if (dim < 0 || dim > max_hom_) return d;
+  for (const auto& o : origins_[static_cast<std::size_t>(dim)]) {
+    if (o.point.essential) d.essential.push_back(o.point.birth);
+    else d.pairs.push_back({o.point.birth, o.point.death});
+  }
+  return d;
+}
+
+std::vector<std::size_t> Representatives::top(int dim, std::size_t n) const {
+  std::vector<std::size_t> order(size(dim));
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  if (order.empty()) return order;
+  const auto& list = origins_[static_cast<std::size_t>(dim)];
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return list[a].point.persistence() > list[b].point.persistence();
+  });
+  order.resize(std::min(n, order.size()));
+  return order;
+}
+
+std::vector<ParticleIndex> Representatives::component(std::uint32_t start, Force threshold, bool inclusive) const {
+  std::vector<char> seen(graph_->vertex_count(), 0);
+  std::vector<std::uint32_t> stack{start};
+  std::vector<ParticleIndex> members;
+  seen[start] = 1;
+  while (!stack.empty()) {
+    const auto x = stack.back();
+    stack.pop_back();
+    members.push_back(graph_->vertex_particle[x]);
+    for (std::size_t k = offsets_[x]; k < offsets_[x + 1]; ++k) {
+      const auto& nb = neighbors_[k];
+      const bool present = inclusive ? nb.value >= threshold : nb.value > threshold;
+      if (present && !seen[nb.vertex]) {
+        seen[nb.vertex] = 1;
+        stack.push_back(nb.vertex);
+      }
+    }
+  }
+  std::sort(members.begin(), members.end());
+  return members;
+}
+
+ClusterRepresentative Representatives::cluster(std::size_t index) const {
+  const auto& o = origin(0, index);
+  ClusterRepresentative r;
+  r.point = o.point;
+  r.at_birth = component(o.u, o.point.birth, /*inclusive=*/true);
+  r.before_death = component(o.u, o.point.death, /*inclusive=*/false);
+  return r;
+}
+
+CycleRepresentative Representatives::cycle(std::size_t index) const {
+  const auto& o = origin(1, index);
+  CycleRepresentative r;
+  r.point = o.point;
+  // The class was created by the contact (u, v) at f = b: u and v were already
+  // joined by contacts before it in the filtration order (all with f >= b),
+  // and any such path closed by (u, v) is a cycle that carries the class: two
+  // choices differ by a cycle of older classes. A shortest path (fewest
+  // contacts, by breadth-first search) keeps the loop tight.
+  constexpr std::uint32_t kUnseen = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> parent(graph_->vertex_count(), kUnseen);
+  std::deque<std::uint32_t> queue{o.u};
+  parent[o.u] = o.u;
+  while (!queue.empty() && parent[o.v] == kUnseen) {
+    const auto x = queue.front();
+    queue.pop_front();
+    for (std::size_t k = offsets_[x]; k < offsets_[x + 1]; ++k) {
+      const auto& nb = neighbors_[k];
+      // Only contacts before the creating one (which itself closes the loop).
+      if (nb.order >= o.order || parent[nb.vertex] != kUnseen) continue;
+      parent[nb.vertex] = x;
+      queue.push_back(nb.vertex);
+    }
+  }
+  if (parent[o.v] == kUnseen) throw Error("internal: the contact that created an H1 class closes no cycle");
+  for (auto x = o.v; x != o.u; x = parent[x]) r.cycle.push_back(graph_->vertex_particle[x]);
+  r.cycle.push_back(graph_->vertex_particle[o.u]);
+  std::reverse(r.cycle.begin(), r.cycle.end());  // u first, then around to v
+  return r;
+}
+
+}  // namespace forcenet::topology
