@@ -99,22 +99,29 @@ std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::siz
     } else {
       const native::Adjacency adjacency(graph);
       const native::FlagComplex complex(graph, adjacency);
-      native::CoboundaryReduction<1> reduction(complex);
-      // Columns of dimension 1 are the edges that closed a cycle, latest first.
-      constexpr std::size_t ahead = native::Adjacency::kPrefetchDistance;
-      for (std::size_t r = graph.edges.size(); r-- > 0;) {
-        // Columns come in value order, their rows at random: prefetch.
-        if (r >= ahead) {
-          adjacency.prefetch_offsets(graph.edges[r - ahead].u);
-          adjacency.prefetch_offsets(graph.edges[r - ahead].v);
+      std::vector<SimplexKey<2>> triangles;
+      {
+        native::CoboundaryReduction<1> reduction(complex);
+        if (graph.max_hom >= 2) reduction.collect_triangles(&triangles);
+        // Columns of dimension 1 are the edges that closed a cycle, latest first.
+        constexpr std::size_t ahead = native::Adjacency::kPrefetchDistance;
+        for (std::size_t r = graph.edges.size(); r-- > 0;) {
+          // Columns come in value order, their rows at random: prefetch.
+          if (r >= ahead) {
+            adjacency.prefetch_offsets(graph.edges[r - ahead].u);
+            adjacency.prefetch_offsets(graph.edges[r - ahead].v);
+          }
+          if (r >= ahead / 2) {
+            adjacency.prefetch_row(graph.edges[r - ahead / 2].u);
+            adjacency.prefetch_row(graph.edges[r - ahead / 2].v);
+          }
+          if (!joins[r]) reduction.reduce({static_cast<EdgeRank>(r)}, diagrams[1]);
         }
-        if (r >= ahead / 2) {
-          adjacency.prefetch_row(graph.edges[r - ahead / 2].u);
-          adjacency.prefetch_row(graph.edges[r - ahead / 2].v);
-        }
-        if (!joins[r]) reduction.reduce({static_cast<EdgeRank>(r)}, diagrams[1]);
+        // Clearing: triangles that were pivots reduce to zero in dimension 2.
+        std::erase_if(triangles, [&](const SimplexKey<2>& t) { return reduction.is_pivot(t); });
+        triangles.shrink_to_fit();
       }
-      reduce_next<1>(complex, graph, reduction, diagrams);
+      if (graph.max_hom >= 2) reduce_from<2>(complex, graph, triangles, diagrams);
     }
   }
   for (auto& d : diagrams) d.canonicalize();

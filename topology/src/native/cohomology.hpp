@@ -5,7 +5,8 @@
 //               zero and are never offered as columns (the caller filters);
 //   apparent  - if a column's earliest cofacet has the column as its latest
 //               facet, the two are a (zero-length) pair with no reduction and
-//               nothing stored; a pivot met later is recognised the same way;
+//               no cochain stored; a pivot met later is recognised the same
+//               way (in dimension 1 from a 4-byte-per-edge table);
 //   emergent  - a column whose earliest cofacet is no one's pivot yet is paired
 //               at once, without building its coboundary heap.
 // Only pairs that needed more than that are stored, as the pivot and the
@@ -30,19 +31,38 @@ public:
   using Column = SimplexKey<K>;
   using Cofacet = SimplexKey<K + 1>;
 
-  explicit CoboundaryReduction(const FlagComplex& complex) : complex_(complex) {}
+  explicit CoboundaryReduction(const FlagComplex& complex) : complex_(complex) {
+    if constexpr (K == 1) apparent_apex_.assign(complex.edge_count(), kNoApex);
+  }
+
+  // Dimension 1 only: also append every triangle, in decreasing key order, to
+  // `triangles` (the columns of dimension 2 before clearing). Each triangle's
+  // latest edge closed a cycle, so it is one of this dimension's columns and
+  // its triangles are seen there without a separate pass over the edges.
+  void collect_triangles(std::vector<Cofacet>* triangles) noexcept { triangles_ = triangles; }
 
   // Reduces one column; columns must come in strictly decreasing key order.
   // Appends a finite point or an essential birth to `diagram`.
   void reduce(const Column& column, Diagram& diagram) {
     cofacets_.clear();
     complex_.for_each_cofacet<K>(column, [&](const Cofacet& c) { cofacets_.push_back(c); });
+    if constexpr (K == 1) {
+      if (triangles_) {
+        const std::size_t begin = triangles_->size();
+        for (const auto& c : cofacets_)
+          if (c[0] == column[0]) triangles_->push_back(c);
+        std::sort(triangles_->begin() + static_cast<std::ptrdiff_t>(begin), triangles_->end(), std::greater<>());
+      }
+    }
     if (cofacets_.empty()) {
       diagram.essential.push_back(complex_.value<K>(column));
       return;
     }
     const Cofacet first = *std::min_element(cofacets_.begin(), cofacets_.end());
-    if (FlagComplex::latest_facet<K>(first) == column) return;  // apparent: zero length, nothing stored
+    if (FlagComplex::latest_facet<K>(first) == column) {  // apparent: zero length, nothing stored
+      if constexpr (K == 1) apparent_apex_[column[0]] = first[1];
+      return;
+    }
     if (owner(first, column) == kNobody) {                      // emergent
       record(first, column, &column, &column + 1, diagram);
       return;
@@ -90,13 +110,15 @@ public:
   // this dimension was reduced.
   bool is_pivot(const Cofacet& c) const {
     if (pivots_.find(c)) return true;
+    if constexpr (K == 1) return apparent_apex_[c[0]] == c[1];
     Cofacet earliest;
     return complex_.earliest_cofacet<K>(FlagComplex::latest_facet<K>(c), earliest) && earliest == c;
   }
 
   std::size_t stored_pairs() const noexcept { return pivots_.size(); }
   std::size_t memory_bytes() const noexcept {
-    return pivots_.memory_bytes() + cochains_.capacity() * sizeof(Column) +
+    return pivots_.memory_bytes() + apparent_apex_.capacity() * sizeof(Vertex) +
+           cochains_.capacity() * sizeof(Column) +
            offsets_.capacity() * sizeof(std::size_t) + heap_.capacity() * sizeof(Cofacet);
   }
 
@@ -110,6 +132,7 @@ private:
     if (const auto* j = pivots_.find(c)) return *j;
     const Column facet = FlagComplex::latest_facet<K>(c);
     if (facet == column) return kNobody;
+    if constexpr (K == 1) return apparent_apex_[c[0]] == c[1] ? kApparent : kNobody;
     // An apparent pair's facet was reduced before (it is later than column),
     // and it cannot be a cleared simplex: apparent pairs are persistence pairs.
     Cofacet earliest;
@@ -153,8 +176,15 @@ private:
     if (birth > death) diagram.pairs.push_back({birth, death});
   }
 
+  static constexpr Vertex kNoApex = 0xffffffffu;
+
   const FlagComplex& complex_;
   PivotMap<K + 1> pivots_;
+  // Dimension 1: for each edge in an apparent pair, the triangle's apex. The
+  // pair could be recomputed from the adjacency, but looking it up here costs
+  // one cache miss instead of a chain of five, and 4 bytes an edge.
+  std::vector<Vertex> apparent_apex_;
+  std::vector<Cofacet>* triangles_ = nullptr;
   std::vector<Column> cochains_;       // stored cochains, back to back
   std::vector<std::size_t> offsets_;   // cochain j is cochains_[offsets_[j] .. offsets_[j+1])
   std::vector<Cofacet> cofacets_, heap_;

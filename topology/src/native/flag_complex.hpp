@@ -42,8 +42,10 @@ struct Neighbor {
   EdgeRank rank;  // of the edge to that neighbour
 };
 
-// Compressed sparse rows of the contact graph, each row sorted by neighbour
-// id so that common neighbours are found by merging rows.
+// Compressed sparse rows of the contact graph. Each row lists a vertex's
+// neighbours in edge-rank order, which is the order the edges are filled in,
+// so no row needs sorting; rows are short (the contact number), so looking a
+// neighbour up is a scan, and common neighbours are found by a double loop.
 class Adjacency {
 public:
   explicit Adjacency(const FilteredGraph& graph) {
@@ -55,9 +57,6 @@ public:
     }
     for (std::size_t v = 0; v < n; ++v) offsets_[v + 1] += offsets_[v];
     neighbors_.resize(2 * graph.edges.size());
-    // Filling rows by increasing u of the (u < v) edges first and then by
-    // increasing v would need a sort by endpoint; rows are short (the contact
-    // number), so sorting each row afterwards is cheaper than a global sort.
     std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
     const std::size_t m = graph.edges.size();
     for (std::size_t r = 0; r < m; ++r) {
@@ -78,12 +77,9 @@ public:
       neighbors_[fill[e.u]++] = {e.v, rank};
       neighbors_[fill[e.v]++] = {e.u, rank};
     }
-    for (std::size_t v = 0; v < n; ++v)
-      std::sort(neighbors_.begin() + static_cast<std::ptrdiff_t>(offsets_[v]),
-                neighbors_.begin() + static_cast<std::ptrdiff_t>(offsets_[v + 1]),
-                [](const Neighbor& a, const Neighbor& b) { return a.vertex < b.vertex; });
   }
 
+  // The neighbours of v, by increasing edge rank.
   std::span<const Neighbor> neighbors(Vertex v) const noexcept {
     return {neighbors_.data() + offsets_[v], offsets_[v + 1] - offsets_[v]};
   }
@@ -91,10 +87,9 @@ public:
 
   // Rank of the edge {v, w}, or kNoEdge.
   EdgeRank rank(Vertex v, Vertex w) const noexcept {
-    const auto row = neighbors(v);
-    const auto it = std::lower_bound(row.begin(), row.end(), w,
-                                     [](const Neighbor& a, Vertex x) { return a.vertex < x; });
-    return (it != row.end() && it->vertex == w) ? it->rank : kNoEdge;
+    for (const auto& nb : neighbors(v))
+      if (nb.vertex == w) return nb.rank;
+    return kNoEdge;
   }
 
   // Hints that the row of v is needed soon: first its offsets, then (once
@@ -145,21 +140,12 @@ public:
   void for_each_cofacet(const SimplexKey<K>& s, F&& f) const {
     const auto vs = vertices<K>(s);
     if constexpr (K == 1) {
-      // Merge the two sorted rows: their common vertices are the apexes.
+      // Common neighbours of the two ends are the apexes.
       const auto a = adjacency_.neighbors(vs[0]);
       const auto b = adjacency_.neighbors(vs[1]);
-      std::size_t i = 0, j = 0;
-      while (i < a.size() && j < b.size()) {
-        if (a[i].vertex < b[j].vertex) {
-          ++i;
-        } else if (b[j].vertex < a[i].vertex) {
-          ++j;
-        } else {
-          f(cofacet_key<1>(s, vs, a[i].vertex, {a[i].rank, b[j].rank}));
-          ++i;
-          ++j;
-        }
-      }
+      for (const auto& x : a)
+        for (const auto& y : b)
+          if (x.vertex == y.vertex) f(cofacet_key<1>(s, vs, x.vertex, {x.rank, y.rank}));
     } else {
       // Walk the shortest row and look the apex up in the others.
       std::size_t shortest = 0;
@@ -210,20 +196,15 @@ public:
       const auto rank = static_cast<EdgeRank>(r);
       // Apexes: common neighbours joined to both ends by earlier edges.
       apex.clear();
-      const auto a = adjacency_.neighbors(edges_[r].u);
-      const auto b = adjacency_.neighbors(edges_[r].v);
-      std::size_t i = 0, j = 0;
-      while (i < a.size() && j < b.size()) {
-        if (a[i].vertex < b[j].vertex) {
-          ++i;
-        } else if (b[j].vertex < a[i].vertex) {
-          ++j;
-        } else {
-          if (a[i].rank < rank && b[j].rank < rank) apex.push_back(a[i].vertex);
-          ++i;
-          ++j;
+      // Rows are in rank order: only their prefixes below `rank` can hold apexes.
+      for (const auto& x : adjacency_.neighbors(edges_[r].u)) {
+        if (x.rank >= rank) break;
+        for (const auto& y : adjacency_.neighbors(edges_[r].v)) {
+          if (y.rank >= rank) break;
+          if (x.vertex == y.vertex) apex.push_back(x.vertex);
         }
       }
+      std::sort(apex.begin(), apex.end());
       if (apex.size() < static_cast<std::size_t>(K - 1)) continue;
       key[0] = rank;
       choose_descending<K>(apex, apex.size(), 1, rank, key, f);
