@@ -1,7 +1,8 @@
 add_library(forcenet_io
   src/atomic_file.cpp
   src/contact_file.cpp
-  src/diagram_file.cpp)
+  src/diagram_file.cpp
+  src/diagram_json.cpp)
 add_library(forcenet::io ALIAS forcenet_io)
 set_target_properties(forcenet_io PROPERTIES EXPORT_NAME io OUTPUT_NAME forcenet_io)
 target_include_directories(forcenet_io PUBLIC
