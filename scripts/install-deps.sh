@@ -16,6 +16,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-gudhi python3-numpy
+  gnuplot-nox  # scripts/plot-distance-series.sh
   # the LAMMPS GRANULAR reference (examples/lammps, DEM comparisons)
   lammps
 )

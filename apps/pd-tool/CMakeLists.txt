@@ -5,7 +5,9 @@ add_executable(pd-tool
   cmd_diagrams.cpp
   cmd_stats.cpp
   cmd_summary.cpp
-  cmd_batch.cpp)
+  cmd_batch.cpp
+  cmd_distance.cpp
+  cmd_locate.cpp)
 target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 forcenet_set_warnings(pd-tool)
 install(TARGETS pd-tool RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

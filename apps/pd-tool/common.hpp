@@ -55,5 +55,7 @@ void add_betti_command(CLI::App& app);
 void add_summary_command(CLI::App& app);
 void add_stats_commands(CLI::App& app);  // stats and pdf
 void add_batch_command(CLI::App& app);
+void add_distance_command(CLI::App& app);
+void add_locate_command(CLI::App& app);
 
 }  // namespace pdtool

@@ -1,0 +1,284 @@
+// pd-tool distance: bottleneck or Wasserstein distances between persistence
+// diagrams. Inputs are contact files (diagrams computed on the fly) or diagram
+// JSON files (`pd-tool diagrams` output), told apart by their content. Two
+// inputs give one distance per dimension; more (or --matrix) give the
+// pairwise matrix of one dimension, computed in parallel; --series DIR gives
+// the distances along a run, to the previous snapshot and to the first.
+#include "common.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "forcenet/error.hpp"
+#include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/diagram_json.hpp"
+#include "forcenet/topology/distance.hpp"
+#include "forcenet/topology/persistence.hpp"
+
+namespace pdtool {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ft = forcenet::topology;
+
+struct Options {
+  std::vector<std::string> inputs;
+  std::string series;
+  bool matrix = false;
+  int hom_dim = -1;  // -1: every dimension (pairs, series); 0 for a matrix
+  std::string metric = "bottleneck";
+  double p = 2;
+  std::string essential = "match";
+  bool serial = false;
+  std::string output;
+  // Network options for contact-file inputs (as in the other subcommands,
+  // except that --dim here is the homology dimension).
+  NetworkOptions network;
+};
+
+std::string number(double value) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  (void)ec;
+  return std::string(buffer, end);
+}
+
+// A CSV field: quoted when it holds a comma, quote or line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+struct Loaded {
+  std::string name;
+  ft::PersistenceResult result;
+};
+
+Loaded load(const std::string& file, const Options& o) {
+  Loaded l;
+  l.name = file;
+  if (forcenet::io::is_json_file(file)) {
+    l.result = forcenet::io::read_diagram_json(fs::path(file));
+  } else {
+    NetworkOptions n = o.network;
+    n.file = file;
+    if (o.hom_dim >= 0 && n.max_hom < 0) n.max_hom = o.hom_dim;  // build only what is compared
+    l.result = run_persistence(n);
+  }
+  return l;
+}
+
+ft::DistanceOptions distance_options(const Options& o) {
+  ft::DistanceOptions d;
+  d.metric = o.metric == "wasserstein" ? ft::Metric::Wasserstein : ft::Metric::Bottleneck;
+  d.p = o.p;
+  d.essential = o.essential == "cap" ? ft::EssentialPolicy::Cap : ft::EssentialPolicy::Match;
+  if (d.metric == ft::Metric::Wasserstein && !(o.p >= 1 && std::isfinite(o.p)))
+    throw forcenet::InputError("--p must be a finite number >= 1, got " + number(o.p));
+  return d;
+}
+
+// Distances between diagrams of differently normalised forces mean nothing.
+void check_comparable(const std::vector<Loaded>& all) {
+  for (const auto& l : all)
+    if (l.result.normalization != all.front().result.normalization)
+      throw forcenet::InputError(l.name + " has " +
+                                 (l.result.normalization == ft::Normalization::Mean ? "mean-normalised" : "raw") +
+                                 " forces but " + all.front().name + " does not: compare like with like (--normalize)");
+}
+
+const ft::Diagram& diagram_of(const Loaded& l, int k) {
+  if (k >= static_cast<int>(l.result.diagrams.size()))
+    throw forcenet::InputError(l.name + ": has no H" + std::to_string(k) + " diagram (it goes up to H" +
+                               std::to_string(static_cast<int>(l.result.diagrams.size()) - 1) + ")");
+  return l.result.diagram(k);
+}
+
+void run_pair(const Options& o) {
+  const std::vector<Loaded> all{load(o.inputs[0], o), load(o.inputs[1], o)};
+  check_comparable(all);
+  const auto options = distance_options(o);
+  std::vector<int> dims;
+  if (o.hom_dim >= 0) {
+    dims.push_back(o.hom_dim);
+  } else {
+    const auto n = std::min(all[0].result.diagrams.size(), all[1].result.diagrams.size());
+    for (std::size_t k = 0; k < n; ++k) dims.push_back(static_cast<int>(k));
+  }
+  std::vector<double> values;
+  for (int k : dims) values.push_back(ft::diagram_distance(diagram_of(all[0], k), diagram_of(all[1], k), options));
+  write_output(o.output, [&](std::ostream& out) {
+    out << "dim,distance\n";
+    for (std::size_t i = 0; i < dims.size(); ++i) out << dims[i] << ',' << number(values[i]) << '\n';
+  });
+}
+
+void run_matrix(const Options& o) {
+  std::vector<Loaded> all;
+  for (const auto& f : o.inputs) all.push_back(load(f, o));
+  check_comparable(all);
+  const int k = o.hom_dim >= 0 ? o.hom_dim : 0;
+  std::vector<ft::Diagram> diagrams;
+  for (const auto& l : all) diagrams.push_back(diagram_of(l, k));
+  const auto matrix = ft::distance_matrix(diagrams, distance_options(o), !o.serial);
+  const std::size_t n = all.size();
+  write_output(o.output, [&](std::ostream& out) {
+    out << "file";
+    for (const auto& l : all) out << ',' << csv_field(l.name);
+    out << '\n';
+    for (std::size_t i = 0; i < n; ++i) {
+      out << csv_field(all[i].name);
+      for (std::size_t j = 0; j < n; ++j) out << ',' << number(matrix[i * n + j]);
+      out << '\n';
+    }
+  });
+}
+
+// Digit runs compare by value, so snap2 < snap10; other text by bytes.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && digit(a[ie])) ++ie;
+      while (je < b.size() && digit(b[je])) ++je;
+      std::size_t is = i, js = j;  // skip leading zeros
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      if (const int c = a.compare(is, ie - is, b, js, je - js); c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i < je - j;  // "01" before "1" only as a tie-break
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return static_cast<unsigned char>(a[i]) < static_cast<unsigned char>(b[j]);
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+// The snapshots of a run stored as a directory of contact files, in natural
+// order of their names (with each file's companion positions, if any).
+class DirectorySource final : public ft::SnapshotSource {
+public:
+  DirectorySource(const std::string& dir, bool positions) : positions_(positions) {
+    if (!fs::is_directory(dir)) throw forcenet::InputError(dir + ": not a directory");
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_regular_file() && entry.path().extension() == ".contacts") files_.push_back(entry.path());
+    if (files_.empty()) throw forcenet::InputError(dir + ": no *.contacts file in this directory");
+    std::sort(files_.begin(), files_.end(),
+              [](const fs::path& x, const fs::path& y) { return natural_less(x.filename().string(), y.filename().string()); });
+  }
+  std::optional<ft::Snapshot> next() override {
+    if (next_ >= files_.size()) return std::nullopt;
+    const auto& file = files_[next_++];
+    const auto positions = positions_ ? forcenet::io::companion_positions(file) : std::nullopt;
+    ft::Snapshot s;
+    s.network = forcenet::io::read_contact_file(file, positions);
+    s.label = file.filename().string();
+    return s;
+  }
+
+private:
+  bool positions_;
+  std::vector<fs::path> files_;
+  std::size_t next_ = 0;
+};
+
+void run_series(const Options& o) {
+  DirectorySource source(o.series, !o.network.no_positions);
+  const auto backend = ft::make_backend(o.network.backend);
+  auto filtration = filtration_options(o.network);
+  if (o.hom_dim >= 0 && filtration.max_hom < 0) filtration.max_hom = o.hom_dim;
+  const auto rows = ft::distance_series(source, filtration, *backend, distance_options(o));
+  std::vector<int> dims;
+  const std::size_t n = rows.front().to_first.size();
+  for (std::size_t k = 0; k < n; ++k)
+    if (o.hom_dim < 0 || static_cast<int>(k) == o.hom_dim) dims.push_back(static_cast<int>(k));
+  write_output(o.output, [&](std::ostream& out) {
+    out << "index,file";
+    for (int k : dims) out << ",H" << k << "_previous,H" << k << "_first";
+    out << '\n';
+    for (const auto& r : rows) {
+      out << r.index << ',' << csv_field(r.label);
+      for (int k : dims) {
+        const auto kk = static_cast<std::size_t>(k);
+        out << ',' << (r.to_previous.empty() ? std::string() : number(r.to_previous[kk])) << ','
+            << number(r.to_first[kk]);
+      }
+      out << '\n';
+    }
+  });
+}
+
+}  // namespace
+
+void add_distance_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "distance",
+      "Bottleneck or Wasserstein distance between diagrams (contact files or diagram JSON): "
+      "two inputs give CSV dim,distance; more inputs (or --matrix) the pairwise matrix; --series DIR "
+      "the distances along a run");
+  cmd->add_option("INPUTS", o->inputs, "Contact files or diagram JSON files (pd-tool diagrams output)");
+  cmd->add_option("--series", o->series,
+                  "A directory of contact files (natural order of names): distance of each to the previous and "
+                  "to the first, per dimension, as CSV");
+  cmd->add_flag("--matrix", o->matrix, "Pairwise matrix even for two inputs");
+  cmd->add_option("--dim", o->hom_dim,
+                  "Homology dimension to compare (default: every dimension; 0 for a matrix)")
+      ->check(CLI::Range(0, 3));
+  cmd->add_option("--metric", o->metric, "Distance")
+      ->check(CLI::IsMember({"bottleneck", "wasserstein"}))
+      ->capture_default_str();
+  cmd->add_option("--p", o->p, "Order of the Wasserstein distance W_p (p >= 1)")->capture_default_str();
+  cmd->add_option("--essential", o->essential,
+                  "Essential classes: matched among themselves by birth (match; infinite if their numbers "
+                  "differ) or taken as points (b, 0) (cap)")
+      ->check(CLI::IsMember({"match", "cap"}))
+      ->capture_default_str();
+  cmd->add_flag("--serial", o->serial, "Compute a matrix on one thread (the result is identical)");
+  cmd->add_option("-o,--output", o->output, "Output file (default: standard output)");
+
+  auto& n = o->network;
+  cmd->add_option("--normalize", n.normalize, "For contact files: divide forces by the mean contact force, or not")
+      ->check(CLI::IsMember({"mean", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--rattlers", n.rattlers, "For contact files: remove particles with fewer than 2 contacts, or keep them")
+      ->check(CLI::IsMember({"remove", "keep"}))
+      ->capture_default_str();
+  cmd->add_option("--three-cycles", n.three_cycles, "For contact files: fill 3-cycles, or keep them as loops")
+      ->check(CLI::IsMember({"fill", "keep"}))
+      ->capture_default_str();
+  cmd->add_option("--space-dim", n.dim, "For contact files: spatial dimension 2 or 3 (default: from the file)")
+      ->check(CLI::IsMember({2, 3}));
+  n.backend = std::string(ft::default_backend_name());
+  cmd->add_option("--backend", n.backend, "For contact files: persistence backend")->capture_default_str();
+  cmd->add_flag("--no-positions", n.no_positions, "For contact files: ignore companion positions files");
+
+  cmd->callback([o] {
+    if (!o->series.empty()) {
+      if (!o->inputs.empty()) throw forcenet::InputError("give either --series DIR or input files, not both");
+      run_series(*o);
+    } else if (o->inputs.size() < 2) {
+      throw forcenet::InputError("distance needs at least two inputs (or --series DIR)");
+    } else if (o->inputs.size() == 2 && !o->matrix) {
+      run_pair(*o);
+    } else {
+      run_matrix(*o);
+    }
+  });
+}
+
+}  // namespace pdtool
