@@ -18,7 +18,9 @@ std::unique_ptr<PersistenceBackend> make_backend(std::string_view name) {
 
 std::vector<std::string> backend_names() { return {"gudhi", "native"}; }
 
-std::string_view default_backend_name() noexcept { return "gudhi"; }
+// native is the default since it matched gudhi on every property test
+// (tests/topology/test_native_vs_gudhi.cpp); gudhi stays for cross-checks.
+std::string_view default_backend_name() noexcept { return "native"; }
 
 PersistenceResult compute_persistence(const FilteredGraph& graph, const PersistenceBackend& backend) {
   PersistenceResult result;

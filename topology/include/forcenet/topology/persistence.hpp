@@ -23,7 +23,8 @@ public:
                                        std::size_t* simplices = nullptr) const = 0;
 };
 
-// "gudhi": GUDHI Simplex_tree + Persistent_cohomology over Z/2 (the reference).
+// "gudhi": GUDHI Simplex_tree + Persistent_cohomology over Z/2 (the reference);
+// "native" (the default): union-find and implicit cohomology, same diagrams.
 std::unique_ptr<PersistenceBackend> make_backend(std::string_view name);
 std::vector<std::string> backend_names();
 std::string_view default_backend_name() noexcept;
