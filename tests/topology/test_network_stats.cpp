@@ -506,6 +506,68 @@ TEST(NetworkStats, PercolationOnsetOfASeriesOfSnapshots) {
   EXPECT_EQ(onset.stable, rho[3]);
 }
 
+// A W x W square lattice whose bonds are present with probability p, with
+// walls on its four sides: a compression run in miniature, where p plays the
+// part of the contact probability rising with rho.
+ContactNetwork bond_lattice(int side, double p, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ContactNetwork net(2);
+  for (int k = 0; k < side * side; ++k) net.add_particle(k);
+  auto at = [&](int x, int y) { return static_cast<ParticleIndex>(y * side + x); };
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      if (x + 1 < side && unit(rng) < p) net.add_contact(at(x, y), at(x + 1, y), 0.2 + unit(rng));
+      if (y + 1 < side && unit(rng) < p) net.add_contact(at(x, y), at(x, y + 1), 0.2 + unit(rng));
+    }
+  for (int k = 0; k < side; ++k) {
+    net.add_wall_contact(at(0, k), Wall::XMinus, 1.0);
+    net.add_wall_contact(at(side - 1, k), Wall::XPlus, 1.0);
+    net.add_wall_contact(at(k, 0), Wall::YMinus, 1.0);
+    net.add_wall_contact(at(k, side - 1), Wall::YPlus, 1.0);
+  }
+  return net;
+}
+
+TEST(NetworkStats, RunStatisticsOfASeriesGiveRhoJAndRhoP) {
+  // p(rho) rises as a tanh centred on rho = 0.84, where p = 1/2, the bond
+  // percolation threshold of the square lattice: Z(rho) inflects there and a
+  // spanning cluster appears near there.
+  std::vector<Snapshot> run;
+  for (int k = 0; k <= 40; ++k) {
+    const double rho = 0.80 + 0.002 * k;
+    const double p = 0.5 + 0.45 * std::tanh((rho - 0.84) / 0.012);
+    Snapshot s{bond_lattice(40, p, 100 + static_cast<std::uint64_t>(k)), "stage " + std::to_string(k)};
+    s.packing_fraction = rho;
+    s.realization = 3;
+    run.push_back(std::move(s));
+  }
+  VectorSnapshotSource source(std::move(run));
+  StatsOptions o;
+  o.walls = WallRule::Any;  // every wall contact counts: percolation is the geometry alone
+  const Force zero[] = {0.0};
+  const auto table = run_statistics(source, o, zero);
+  ASSERT_EQ(table.size(), 41u);
+  EXPECT_EQ(table[7].label, "stage 7");
+  EXPECT_EQ(table[7].realization, 3);
+  std::vector<double> rho, z, per;
+  for (const auto& row : table) {
+    rho.push_back(*row.packing_fraction);
+    z.push_back(row.stats.contact_number.z);
+    per.push_back(row.stats.clusters.front().percolating_fraction());
+  }
+  const auto fit = fit_jamming(rho, z);
+  EXPECT_TRUE(fit.bracketed);
+  EXPECT_NEAR(fit.rho_j, 0.84, 0.004);
+  const auto onset = percolation_onset(rho, per);
+  ASSERT_TRUE(onset.first);
+  ASSERT_TRUE(onset.stable);
+  EXPECT_NEAR(*onset.first, 0.84, 0.01);
+  EXPECT_GE(*onset.stable, *onset.first);
+  EXPECT_EQ(per.front(), 0.0);
+  EXPECT_GT(per.back(), 0.9);
+}
+
 TEST(NetworkStats, DuplicateContactsAreRejectedAsByTheFiltration) {
   const auto net = network_of({{1, 2, 1.0}, {2, 1, 2.0}});
   EXPECT_THROW(build_stats_graph(net), InputError);

@@ -454,4 +454,17 @@ NetworkStatistics network_statistics(const ContactNetwork& network, const StatsO
   return {contact_number(g), cluster_summaries(g, thresholds)};
 }
 
+SnapshotStatistics snapshot_statistics(const Snapshot& snapshot, const StatsOptions& options,
+                                       std::span<const Force> thresholds) {
+  return {snapshot.label, snapshot.step, snapshot.time, snapshot.packing_fraction, snapshot.realization,
+          network_statistics(snapshot.network, options, thresholds)};
+}
+
+std::vector<SnapshotStatistics> run_statistics(SnapshotSource& source, const StatsOptions& options,
+                                               std::span<const Force> thresholds) {
+  std::vector<SnapshotStatistics> out;
+  while (auto snapshot = source.next()) out.push_back(snapshot_statistics(*snapshot, options, thresholds));
+  return out;
+}
+
 }  // namespace forcenet::topology

@@ -20,6 +20,7 @@
 
 #include "forcenet/topology/contact_network.hpp"
 #include "forcenet/topology/filtration.hpp"
+#include "forcenet/topology/snapshot.hpp"
 #include "forcenet/topology/types.hpp"
 
 namespace forcenet::topology {
@@ -204,5 +205,24 @@ struct NetworkStatistics {
 
 NetworkStatistics network_statistics(const ContactNetwork& network, const StatsOptions& options,
                                      std::span<const Force> thresholds);
+
+// --- a run: one entry per snapshot -----------------------------------------------
+
+// A snapshot's statistics with what is known about when and where it was
+// taken: the rows of a per-snapshot table are its (snapshot, threshold) pairs.
+struct SnapshotStatistics {
+  std::string label;
+  std::optional<std::int64_t> step;
+  std::optional<double> time;
+  std::optional<double> packing_fraction;
+  std::optional<int> realization;
+  NetworkStatistics stats;
+};
+
+SnapshotStatistics snapshot_statistics(const Snapshot& snapshot, const StatsOptions& options,
+                                       std::span<const Force> thresholds);
+// Every snapshot of a source, in the order it yields them.
+std::vector<SnapshotStatistics> run_statistics(SnapshotSource& source, const StatsOptions& options,
+                                               std::span<const Force> thresholds);
 
 }  // namespace forcenet::topology
