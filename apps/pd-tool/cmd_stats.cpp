@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "forcenet/error.hpp"
 #include "forcenet/topology/measures.hpp"
@@ -76,8 +77,11 @@ void add_statistics_network_options(CLI::App& cmd, NetworkOptions& o) {
       ->check(CLI::IsMember({2, 3}));
 }
 
-ft::StatsGraph load_stats_graph(const NetworkOptions& o, ft::WallRule walls) {
+ft::StatsGraph load_stats_graph(const NetworkOptions& o, ft::WallRule walls, bool warn_without_walls) {
   const auto network = load_network(o);
+  // Without walls nothing percolates, and the giant cluster silently joins <S>.
+  if (warn_without_walls && network.wall_contact_count() == 0)
+    std::fprintf(stderr, "pd-tool: note: %s has no wall contacts, so no cluster can percolate\n", o.file.c_str());
   ft::StatsOptions options;
   options.filtration = filtration_options(o);
   options.walls = walls;
@@ -103,7 +107,8 @@ void add_stats(CLI::App& app) {
   cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
   cmd->callback([state] {
     const auto thresholds = parse_thresholds(state->thresholds);
-    const auto g = load_stats_graph(state->network, state->walls == "any" ? ft::WallRule::Any : ft::WallRule::Threshold);
+    const auto g = load_stats_graph(state->network, state->walls == "any" ? ft::WallRule::Any : ft::WallRule::Threshold,
+                                    /*warn_without_walls=*/true);
     const auto z = ft::contact_number(g);
     const auto rows = ft::cluster_summaries(g, thresholds);
     write_output(state->output, [&](std::ostream& out) {
@@ -149,7 +154,7 @@ void add_pdf(CLI::App& app) {
       if (!(*options.lo < *options.hi))
         throw forcenet::InputError("--range: LO must be below HI, got '" + state->range + "'");
     }
-    const auto g = load_stats_graph(state->network, ft::WallRule::Threshold);
+    const auto g = load_stats_graph(state->network, ft::WallRule::Threshold, /*warn_without_walls=*/false);
     const auto h = ft::force_pdf(g, options);
     write_output(state->output, [&](std::ostream& out) {
       out << "bin_lo,bin_hi,count,density\n";

@@ -112,6 +112,16 @@ TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
   EXPECT_TRUE(varies);
 }
 
+TEST_F(PdToolStats, ANetworkWithoutWallsGetsANote) {
+  const auto file = write("nowalls.contacts", "1 2 1\n2 3 1\n3 1 1\n");
+  const auto r = tool("stats " + shell_quote(file) + " -t 0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "pd-tool: note: " + file + " has no wall contacts, so no cluster can percolate\n");
+  // The triangle is then a non-percolating cluster: <S>/N = 3/3.
+  EXPECT_EQ(parse_csv(r.out)[1][11], "1");
+  EXPECT_EQ(tool("stats " + shell_quote(write("walls.contacts", kChain)) + " -t 0").err, "");
+}
+
 TEST_F(PdToolStats, PdfWithExplicitBinsAndRange) {
   // Raw forces 0 1 2 2 3 5, four bins over [0, 4]: 5 is above the range.
   const auto file = write("pdf.contacts", "1 2 0\n2 3 1\n3 4 2\n4 1 2\n1 3 3\n2 4 5\n");
