@@ -339,6 +339,109 @@ TEST(NetworkStats, ClusterCountsEqualB0AndBoostComponentsOnRandomNetworks) {
   EXPECT_GT(checked, 1000u);
 }
 
+// The whole summary recomputed from scratch: components by Boost.Graph, walls
+// from the raw network's wall contacts (kept particles, force / scale > t).
+ClusterSummary brute_force_summary(const ContactNetwork& net, const StatsGraph& g, Force t, WallRule rule) {
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
+  const auto n = g.graph.vertex_count();
+  Graph graph(n);
+  std::vector<unsigned char> used(n, 0);
+  for (const auto& e : g.graph.edges)
+    if (e.value > t) {
+      boost::add_edge(e.u, e.v, graph);
+      used[e.u] = used[e.v] = 1;
+    }
+  std::vector<int> component(n);
+  boost::connected_components(graph, component.data());
+  std::map<ParticleIndex, std::size_t> vertex_of;
+  for (std::size_t v = 0; v < n; ++v) vertex_of[g.graph.vertex_particle[v]] = v;
+  struct Totals {
+    std::size_t s = 0, e = 0;
+    unsigned walls = 0;
+  };
+  std::map<int, Totals> totals;
+  for (std::size_t v = 0; v < n; ++v)
+    if (used[v]) ++totals[component[v]].s;
+  for (const auto& e : g.graph.edges)
+    if (e.value > t) ++totals[component[e.u]].e;
+  const auto degree = net.degrees(true);
+  for (std::size_t c = 0; c < net.wall_contact_count(); ++c) {
+    const auto p = net.wall_contact_particle(c);
+    if (degree[p] < 2 || !vertex_of.count(p)) continue;  // rattler, or never a vertex
+    const auto v = vertex_of[p];
+    if (!used[v]) continue;
+    if (rule == WallRule::Threshold && !(net.wall_contact_force(c) / g.graph.scale > t)) continue;
+    totals[component[v]].walls |= 1u << static_cast<unsigned>(net.wall_contact_wall(c));
+  }
+  ClusterSummary s;
+  s.particles = net.particle_count();
+  double sum = 0, sum2 = 0, shapes = 0;
+  for (const auto& [id, c] : totals) {
+    ++s.clusters;
+    s.particles_in_clusters += c.s;
+    s.contacts_in_clusters += c.e;
+    shapes += static_cast<double>(c.e) / static_cast<double>(c.s);
+    const bool spans = (c.walls & 3u) == 3u || (c.walls & 12u) == 12u || (c.walls & 48u) == 48u;
+    if (spans) {
+      ++s.percolating_clusters;
+      s.percolating_particles += c.s;
+    } else {
+      ++s.finite_clusters;
+      sum += static_cast<double>(c.s);
+      sum2 += static_cast<double>(c.s) * static_cast<double>(c.s);
+    }
+  }
+  s.mean_size = s.finite_clusters ? sum2 / sum : 0;
+  s.plain_mean_size = s.finite_clusters ? sum / static_cast<double>(s.finite_clusters) : 0;
+  s.shape = s.clusters ? static_cast<double>(s.contacts_in_clusters) / static_cast<double>(s.particles_in_clusters) : 0;
+  s.shape_cluster_mean = s.clusters ? shapes / static_cast<double>(s.clusters) : 0;
+  return s;
+}
+
+TEST(NetworkStats, PercolationAndSizesMatchABruteForceOnRandomNetworksWithWalls) {
+  std::size_t percolating = 0, not_percolating = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    RandomNetworkSpec spec;
+    spec.dim = seed % 2 ? 2 : 3;
+    spec.particles = 60 + seed % 40;
+    spec.mean_degree = 2.5 + static_cast<double>(seed % 3);
+    spec.forces = seed % 3 == 0 ? ForceLaw::Ties : ForceLaw::Exponential;
+    spec.pieces = 1 + seed % 2;
+    auto net = random_contact_network(spec, seed);
+    // Random wall contacts with forces like the contacts': about one particle in six.
+    std::mt19937_64 rng(seed * 977);
+    std::exponential_distribution<double> force(1.0);
+    const int walls = spec.dim == 2 ? 4 : 6;
+    for (ParticleIndex p = 0; p < net.particle_count(); ++p)
+      if (rng() % 6 == 0) net.add_wall_contact(p, static_cast<Wall>(rng() % walls), force(rng));
+    for (WallRule rule : {WallRule::Threshold, WallRule::Any}) {
+      StatsOptions o;
+      o.walls = rule;
+      const auto g = build_stats_graph(net, o);
+      std::vector<Force> thresholds;
+      for (double t = 0; t <= 3; t += 0.1) thresholds.push_back(t);
+      const auto summaries = cluster_summaries(g, thresholds);
+      for (std::size_t k = 0; k < thresholds.size(); ++k) {
+        const auto want = brute_force_summary(net, g, thresholds[k], rule);
+        const auto& got = summaries[k];
+        const auto where = "seed " + std::to_string(seed) + " t " + std::to_string(thresholds[k]);
+        ASSERT_EQ(got.clusters, want.clusters) << where;
+        ASSERT_EQ(got.percolating_clusters, want.percolating_clusters) << where;
+        ASSERT_EQ(got.percolating_particles, want.percolating_particles) << where;
+        ASSERT_EQ(got.finite_clusters, want.finite_clusters) << where;
+        ASSERT_DOUBLE_EQ(got.mean_size, want.mean_size) << where;
+        ASSERT_DOUBLE_EQ(got.plain_mean_size, want.plain_mean_size) << where;
+        ASSERT_DOUBLE_EQ(got.shape, want.shape) << where;
+        ASSERT_NEAR(got.shape_cluster_mean, want.shape_cluster_mean, 1e-12) << where;
+        (got.percolating_clusters ? percolating : not_percolating) += 1;
+      }
+    }
+  }
+  // Both outcomes occur often enough for the comparison to mean something.
+  EXPECT_GT(percolating, 200u);
+  EXPECT_GT(not_percolating, 200u);
+}
+
 TEST(NetworkStats, SummariesDoNotDependOnTheOrderOfThresholds) {
   const auto net = spanning_chain();
   const auto g = build_stats_graph(net, raw_stats());
