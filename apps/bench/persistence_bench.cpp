@@ -11,7 +11,8 @@
 // the input once; the child resets its peak-RSS mark (/proc/self/clear_refs),
 // runs one method, and reports its wall time, its peak RSS and that peak
 // minus the RSS at the start (the memory the method itself added on top of
-// the input graph). Nothing measured shares a heap with anything else.
+// the input graph; free heap pages are returned first with malloc_trim so
+// that reusing them counts). Nothing measured shares a heap with anything else.
 //
 // Methods: uf (union-find H0 alone = native with max_hom 0), gudhi,
 // collapse (GUDHI's Flag_complex_edge_collapser, then gudhi on what remains),
@@ -20,6 +21,7 @@
 
 #include <gudhi/Flag_complex_edge_collapser.h>
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -110,7 +112,12 @@ ft::FilteredGraph filtration(const ft::ContactNetwork& net, int max_hom) {
 
 // --- measuring in a child ---------------------------------------------------
 
+// Stage times of the end-to-end runs (read, filtration, persistence, write),
+// filled by the child and passed back in its Measurement.
+double g_stage_ms[4] = {};
+
 struct Measurement {
+  double stage_ms[4] = {};
   double ms = 0;
   double peak_mb = 0;   // peak RSS of the child during the method
   double extra_mb = 0;  // that peak minus the RSS when the method started
@@ -145,27 +152,34 @@ std::uint64_t checksum(const std::vector<ft::Diagram>& diagrams) {
 
 // Runs `method` (returning simplices and a checksum) in a child process.
 template <class F>
-Measurement in_child(F&& method) {
+Measurement in_child(F&& method, int best_of = 1) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
     Measurement m;
+    // Free heap pages inherited from the parent would otherwise be reused
+    // without ever counting as new resident memory.
+    malloc_trim(0);
     if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
       std::fputs("5", f);  // resets VmHWM to the current RSS
       std::fclose(f);
     }
     const double start_mb = status_mb("VmRSS:");
-    const auto t0 = Clock::now();
-    try {
-      std::tie(m.simplices, m.checksum) = method();
-      m.ok = true;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "persistence_bench: %s\n", e.what());
+    m.ms = 1e300;
+    for (int k = 0; k < best_of; ++k) {
+      const auto t0 = Clock::now();
+      try {
+        std::tie(m.simplices, m.checksum) = method();
+        m.ok = true;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "persistence_bench: %s\n", e.what());
+      }
+      m.ms = std::min(m.ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
-    m.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     m.peak_mb = status_mb("VmHWM:");
+    std::copy(std::begin(g_stage_ms), std::end(g_stage_ms), m.stage_ms);
     m.extra_mb = m.peak_mb - start_mb;
     (void)!write(fds[1], &m, sizeof m);
     _exit(0);
@@ -212,13 +226,25 @@ std::pair<std::size_t, std::uint64_t> run_file(const char* backend, const std::f
                                                const std::filesystem::path& out, int reps) {
   std::size_t simplices = 0;
   std::uint64_t sum = 0;
+  auto lap = [](Clock::time_point& t, int stage) {
+    const auto now = Clock::now();
+    g_stage_ms[stage] += std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+  };
   for (int r = 0; r < reps; ++r) {
+    auto t = Clock::now();
+    const auto backend_ptr = ft::make_backend(backend);
     const auto net = forcenet::io::read_contact_file(file, forcenet::io::companion_positions(file));
-    ft::FiltrationOptions o;
-    const auto result = ft::compute_persistence(net, o, *ft::make_backend(backend));
+    lap(t, 0);
+    const auto graph = ft::build_filtration(net, ft::FiltrationOptions{});
+    lap(t, 1);
+    auto result = ft::compute_persistence(graph, *backend_ptr);
+    result.wall_contacts = net.wall_contact_count();
+    lap(t, 2);
     forcenet::io::write_file_atomically(out, [&](std::ostream& os) {
       forcenet::io::write_diagrams(os, result, forcenet::io::DiagramFormat::Json);
     });
+    lap(t, 3);
     simplices = result.simplices;
     sum = checksum(result.diagrams);
   }
@@ -257,9 +283,9 @@ int main(int argc, char** argv) {
   auto wants = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
 
   std::printf("Backends (each a fresh child process; peak = VmHWM after clear_refs)\n");
-  std::printf("%3s %9s %9s %10s | %9s %9s %9s %9s | %8s %8s | %8s %8s | %s\n", "dim", "N", "E", "simplices",
-              "uf ms", "gudhi ms", "coll. ms", "native ms", "gudhi/nat", "nat/uf", "gudhiMB", "nativeMB",
-              "diagrams");
+  std::printf("%3s %8s %8s %9s | %8s %9s %9s %9s | %8s %7s | %8s %8s %7s | %7s %7s | %s\n", "dim", "N", "E",
+              "simplices", "uf ms", "gudhi ms", "coll. ms", "native ms", "gudhi/nat", "nat/uf", "uf+f ms",
+              "nat+f ms", "ratio", "gudhiMB", "natMB", "diagrams");
   for (int dim : {2, 3}) {
     for (double size : dim == 2 ? sizes2 : sizes3) {
       const auto n = static_cast<std::size_t>(size);
@@ -269,15 +295,23 @@ int main(int argc, char** argv) {
       ft::FilteredGraph h0 = graph;
       h0.max_hom = 0;
       h0.max_simplex_dim = 1;
-      Measurement uf, gudhi, collapse, native;
-      if (wants("uf")) uf = in_child([&] { return run_backend("native", h0); });
-      if (wants("gudhi")) gudhi = in_child([&] { return run_backend("gudhi", graph); });
-      if (wants("collapse")) collapse = in_child([&] { return run_collapse(graph); });
-      if (wants("native")) native = in_child([&] { return run_backend("native", graph); });
-      std::printf("%3d %9zu %9zu %10zu | %9.1f %9.1f %9.1f %9.1f | %8.1fx %7.2fx | %8.1f %8.1f | collapse %s, native %s\n",
+      // Small inputs are timed best of 3 (the machine is shared); large ones once.
+      const int best = n >= 1000000 ? 1 : 3;
+      Measurement uf, gudhi, collapse, native, uf_net, native_net;
+      if (wants("uf")) uf = in_child([&] { return run_backend("native", h0); }, best);
+      if (wants("gudhi")) gudhi = in_child([&] { return run_backend("gudhi", graph); }, best);
+      if (wants("collapse")) collapse = in_child([&] { return run_collapse(graph); }, best);
+      if (wants("native")) native = in_child([&] { return run_backend("native", graph); }, best);
+      // The same from the network: building the filtration (sorting the
+      // contacts) included, which is what an H0-only user pays too.
+      if (wants("uf")) uf_net = in_child([&] { return run_backend("native", filtration(net, 0)); }, best);
+      if (wants("native")) native_net = in_child([&] { return run_backend("native", filtration(net, max_hom)); }, best);
+      std::printf("%3d %8zu %8zu %9zu | %8.1f %9.1f %9.1f %9.1f | %7.1fx %6.2fx | %8.1f %8.1f %6.2fx | %7.1f %7.1f | "
+                  "collapse %s, native %s\n",
                   dim, graph.vertex_count(), graph.edges.size(), gudhi.simplices, uf.ms, gudhi.ms, collapse.ms,
-                  native.ms, gudhi.ms / native.ms, native.ms / uf.ms, gudhi.extra_mb, native.extra_mb,
-                  check_mark(collapse, gudhi).c_str(), check_mark(native, gudhi).c_str());
+                  native.ms, gudhi.ms / native.ms, native.ms / uf.ms, uf_net.ms, native_net.ms,
+                  native_net.ms / uf_net.ms, gudhi.extra_mb, native.extra_mb, check_mark(collapse, gudhi).c_str(),
+                  check_mark(native, gudhi).c_str());
       std::fflush(stdout);
       if (n >= 1000000 || (dim == 3 && n >= 100000)) {
         print_memory_line(uf, "uf");
@@ -304,13 +338,17 @@ int main(int argc, char** argv) {
     }
   for (const auto& f : files) inputs.emplace_back(f);
   std::printf("\nEnd to end from a file (read + filtration + persistence + JSON), mean of %d runs\n", reps);
-  std::printf("%-40s %12s %12s %10s %s\n", "file", "gudhi ms", "native ms", "gudhi/nat", "diagrams");
+  std::printf("%-28s %10s %10s %9s | %-31s | %-31s | %s\n", "file", "gudhi ms", "native ms", "gudhi/nat",
+              "gudhi: read filt pers write", "native: read filt pers write", "diagrams");
   const auto out = std::filesystem::path(tmp) / "out.json";
   for (const auto& file : inputs) {
     const auto g = in_child([&] { return run_file("gudhi", file, out, reps); });
     const auto nat = in_child([&] { return run_file("native", file, out, reps); });
-    std::printf("%-40s %12.2f %12.2f %9.1fx %s\n", file.filename().c_str(), g.ms / reps, nat.ms / reps, g.ms / nat.ms,
-                check_mark(nat, g).c_str());
+    const double n = reps;
+    std::printf("%-28s %10.2f %10.2f %8.1fx | %7.2f %7.2f %7.2f %7.2f | %7.2f %7.2f %7.2f %7.2f | %s\n",
+                file.filename().c_str(), g.ms / n, nat.ms / n, g.ms / nat.ms, g.stage_ms[0] / n, g.stage_ms[1] / n,
+                g.stage_ms[2] / n, g.stage_ms[3] / n, nat.stage_ms[0] / n, nat.stage_ms[1] / n, nat.stage_ms[2] / n,
+                nat.stage_ms[3] / n, check_mark(nat, g).c_str());
   }
   return 0;
 }

@@ -129,10 +129,16 @@ private:
   // Who has `c` as pivot: a stored column, an apparent pair, or nobody yet.
   // `column` is the one being reduced: an apparent pair with it is its own.
   std::uint32_t owner(const Cofacet& c, const Column& column) const {
+    if constexpr (K == 1) {
+      // The table first: a simplex is the pivot of one column at most, and
+      // apparent pivots are the common case.
+      if (c[0] != column[0] && apparent_apex_[c[0]] == c[1]) return kApparent;
+      const auto* j = pivots_.find(c);
+      return j ? *j : kNobody;
+    }
     if (const auto* j = pivots_.find(c)) return *j;
     const Column facet = FlagComplex::latest_facet<K>(c);
     if (facet == column) return kNobody;
-    if constexpr (K == 1) return apparent_apex_[c[0]] == c[1] ? kApparent : kNobody;
     // An apparent pair's facet was reduced before (it is later than column),
     // and it cannot be a cleared simplex: apparent pairs are persistence pairs.
     Cofacet earliest;
