@@ -2,7 +2,12 @@ add_library(forcenet_io
   src/atomic_file.cpp
   src/contact_file.cpp
   src/diagram_file.cpp
-  src/diagram_json.cpp)
+  src/diagram_json.cpp
+  src/lammps_dump.cpp
+  src/lammps_dump_reader.cpp
+  src/mercury_fstat.cpp
+  src/snapshot_sources.cpp
+  src/vtk.cpp)
 add_library(forcenet::io ALIAS forcenet_io)
 set_target_properties(forcenet_io PROPERTIES EXPORT_NAME io OUTPUT_NAME forcenet_io)
 target_include_directories(forcenet_io PUBLIC

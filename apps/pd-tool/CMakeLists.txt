@@ -6,6 +6,8 @@ add_executable(pd-tool
   cmd_stats.cpp
   cmd_summary.cpp
   cmd_batch.cpp
+  cmd_series.cpp
+  cmd_vtk.cpp
   cmd_distance.cpp
   cmd_locate.cpp)
 target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

@@ -35,6 +35,23 @@ void add_network_options(CLI::App& cmd, NetworkOptions& o) {
   o.backend = std::string(ft::default_backend_name());
   cmd.add_option("--backend", o.backend, "Persistence backend (" + known + ")")->capture_default_str();
   cmd.add_flag("--timing", o.timing, "Print the time of each stage to stderr");
+  const char* group = "External formats (docs/lammps.md)";
+  cmd.add_option("--atoms", o.atoms, "LAMMPS atom dump (dump custom) of a dump local FILE; default: FILE.atoms")
+      ->group(group);
+  cmd.add_option("--lammps-id1", o.lammps_id1, "dump local column of the first atom id")->group(group);
+  cmd.add_option("--lammps-id2", o.lammps_id2, "dump local column of the second atom id")->group(group);
+  cmd.add_option("--lammps-normal", o.lammps_normal, "dump local column of the normal force")->group(group);
+  cmd.add_option("--lammps-tangential", o.lammps_tangential,
+                 "dump local column(s) of the tangential force: its magnitude, or 2-3 components")
+      ->delimiter(',')
+      ->group(group);
+  cmd.add_option("--lammps-force", o.lammps_force, "dump local column that is the force magnitude itself")->group(group);
+  cmd.add_option("--lammps-wall", o.lammps_walls,
+                 "WALL=FIX: wall contacts from the per-atom array of a fix wall/gran(/region) ... contacts "
+                 "in the atom dump, e.g. y-=f_floor (repeatable)")
+      ->group(group);
+  cmd.add_option("--fstat-wall", o.fstat_walls, "WALL=J: the MercuryDPM wall listed as partner j < 0, e.g. y-=-1")
+      ->group(group);
 }
 
 ft::FiltrationOptions filtration_options(const NetworkOptions& o) {
@@ -47,11 +64,78 @@ ft::FiltrationOptions filtration_options(const NetworkOptions& o) {
   return f;
 }
 
+namespace {
+
+ft::Wall wall_option(const std::string& name, const std::string& option) {
+  if (auto w = ft::parse_wall(name)) return *w;
+  throw forcenet::InputError(option + ": unknown wall name '" + name + "' (walls are x- x+ y- y+ z- z+)");
+}
+
+std::pair<std::string, std::string> split_assignment(const std::string& text, const std::string& option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw forcenet::InputError(option + ": expected WALL=VALUE, got '" + text + "'");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace
+
+forcenet::io::SourceOptions source_options(const NetworkOptions& o) {
+  forcenet::io::SourceOptions s;
+  if (!o.positions.empty()) s.positions = o.positions;
+  s.no_positions = o.no_positions;
+  if (!o.atoms.empty()) s.atoms = o.atoms;
+  auto& local = s.lammps.local;
+  local.id1 = o.lammps_id1;
+  local.id2 = o.lammps_id2;
+  local.force = o.lammps_force;
+  local.normal = o.lammps_normal;
+  local.tangential = o.lammps_tangential;
+  for (const auto& w : o.lammps_walls) {
+    auto [wall, fix] = split_assignment(w, "--lammps-wall");
+    s.lammps.atoms.walls.push_back({wall_option(wall, "--lammps-wall"), fix});
+  }
+  for (const auto& w : o.fstat_walls) {
+    auto [wall, j] = split_assignment(w, "--fstat-wall");
+    std::size_t used = 0;
+    long long value = 0;
+    try {
+      value = std::stoll(j, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != j.size() || value >= 0)
+      throw forcenet::InputError("--fstat-wall: J must be a negative integer (the partner index of the wall), got '" + j + "'");
+    s.fstat.walls.emplace_back(value, wall_option(wall, "--fstat-wall"));
+  }
+  s.lammps.dim = o.dim;
+  s.fstat.dim = o.dim;
+  return s;
+}
+
+std::unique_ptr<ft::SnapshotSource> open_source(const NetworkOptions& o) {
+  return forcenet::io::open_snapshot_source(o.file, source_options(o));
+}
+
 ft::ContactNetwork load_network(const NetworkOptions& o) {
-  std::optional<std::filesystem::path> positions;
-  if (!o.positions.empty()) positions = o.positions;
-  else if (!o.no_positions) positions = forcenet::io::companion_positions(o.file);
-  return forcenet::io::read_contact_file(o.file, positions);
+  // Contact files (and anything that is not a LAMMPS dump or .fstat) keep the
+  // contact reader's own messages, e.g. for a missing file or a directory.
+  std::error_code ec;
+  const bool external = std::filesystem::is_regular_file(o.file, ec) &&
+                        forcenet::io::detect_source_kind(o.file) != forcenet::io::SourceKind::ContactFile;
+  if (!external) {
+    std::optional<std::filesystem::path> positions;
+    if (!o.positions.empty()) positions = o.positions;
+    else if (!o.no_positions) positions = forcenet::io::companion_positions(o.file);
+    return forcenet::io::read_contact_file(o.file, positions);
+  }
+  auto source = open_source(o);
+  auto first = source->next();
+  if (!first) throw forcenet::ParseError(o.file, 0, "holds no snapshot");
+  if (auto second = source->next())
+    throw forcenet::ParseError(o.file, 0, "holds more than one snapshot (" + first->label + ", " + second->label +
+                                              ", ...); pd-tool series walks them all");
+  return std::move(first->network);
 }
 
 ft::PersistenceResult run_persistence(const NetworkOptions& o) {

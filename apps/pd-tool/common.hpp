@@ -6,9 +6,12 @@
 
 #include <chrono>
 #include <functional>
+#include <memory>
+#include <vector>
 #include <ostream>
 #include <string>
 
+#include "forcenet/io/snapshot_sources.hpp"
 #include "forcenet/topology/contact_network.hpp"
 #include "forcenet/topology/diagram.hpp"
 #include "forcenet/topology/filtration.hpp"
@@ -26,13 +29,23 @@ struct NetworkOptions {
   int max_hom = -1;
   std::string backend;
   bool timing = false;
+  // External formats (LAMMPS dumps, MercuryDPM .fstat; docs/lammps.md).
+  std::string atoms;                         // LAMMPS atom dump; empty: FILE.atoms if it exists
+  std::string lammps_id1, lammps_id2, lammps_force, lammps_normal;
+  std::vector<std::string> lammps_tangential;
+  std::vector<std::string> lammps_walls;     // WALL=FIX, e.g. y-=f_wylo
+  std::vector<std::string> fstat_walls;      // WALL=J, e.g. y-=-1
 };
 
 // Adds FILE and every network/filtration option to a subcommand.
 void add_network_options(CLI::App& cmd, NetworkOptions& options);
 
 forcenet::topology::FiltrationOptions filtration_options(const NetworkOptions& options);
+// Reads FILE as any snapshot source (contact file, LAMMPS dump, .fstat,
+// directory) and requires exactly one snapshot in it.
 forcenet::topology::ContactNetwork load_network(const NetworkOptions& options);
+forcenet::io::SourceOptions source_options(const NetworkOptions& options);
+std::unique_ptr<forcenet::topology::SnapshotSource> open_source(const NetworkOptions& options);
 // Loads, filters and computes persistence, printing stage times with --timing.
 forcenet::topology::PersistenceResult run_persistence(const NetworkOptions& options);
 
@@ -55,6 +68,8 @@ void add_betti_command(CLI::App& app);
 void add_summary_command(CLI::App& app);
 void add_stats_commands(CLI::App& app);  // stats and pdf
 void add_batch_command(CLI::App& app);
+void add_series_command(CLI::App& app);
+void add_vtk_command(CLI::App& app);
 void add_distance_command(CLI::App& app);
 void add_locate_command(CLI::App& app);
 

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   pdtool::add_summary_command(app);
   pdtool::add_stats_commands(app);
   pdtool::add_batch_command(app);
+  pdtool::add_series_command(app);
+  pdtool::add_vtk_command(app);
   pdtool::add_distance_command(app);
   pdtool::add_locate_command(app);
   try {

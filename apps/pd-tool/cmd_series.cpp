@@ -1,0 +1,217 @@
+// pd-tool series: one CSV row of measures per snapshot of a run (a LAMMPS
+// dump with many timesteps, a directory of contact files or per-timestep
+// dumps, a MercuryDPM .fstat file, or one contact file). Snapshots are read
+// one at a time, in order, and their persistence is computed in parallel (a
+// TBB pipeline); rows are written in input order, so the bytes are the same
+// whatever the number of threads.
+#include "common.hpp"
+
+#include <oneapi/tbb/parallel_pipeline.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "forcenet/error.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/persistence.hpp"
+
+namespace pdtool {
+
+namespace ft = forcenet::topology;
+
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+// A CSV field: quoted only when it must be.
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string header(int top, const std::vector<double>& thresholds) {
+  std::string h = "snapshot,label,step,time,rho,particles,rattlers_removed,contacts,wall_contacts,mean_force,Z";
+  for (int k = 0; k <= top; ++k) h += ",B" + std::to_string(k) + "_at_0";
+  for (double t : thresholds)
+    for (int k = 0; k <= top; ++k) h += ",B" + std::to_string(k) + "_at_" + number(t);
+  for (int k = 0; k <= top; ++k) h += ",TP" + std::to_string(k);
+  h += ",rough,weak,medium,strong\n";
+  return h;
+}
+
+// Every row has the columns of H0..H_top, top fixed by the first snapshot.
+std::string row(std::size_t index, const ft::Snapshot& s, const NetworkOptions& o, int top,
+                const std::vector<double>& thresholds) {
+  auto options = filtration_options(o);
+  if (options.max_hom < 0) options.max_hom = top;
+  if (options.dim == 0 && s.network.dim() == 0) options.dim = top >= 2 ? 3 : 2;
+  const auto backend = ft::make_backend(o.backend);
+  const auto r = ft::compute_persistence(s.network, options, *backend);
+  // Appended piece by piece (GCC 12 warns falsely about chains of + on strings).
+  std::string line;
+  auto field = [&line](const std::string& text) {
+    if (!line.empty()) line += ',';
+    line += text;
+  };
+  field(std::to_string(index));
+  field(csv_text(s.label));
+  field(s.step ? std::to_string(*s.step) : std::string());
+  field(s.time ? number(*s.time) : std::string());
+  field(s.packing_fraction ? number(*s.packing_fraction) : std::string());
+  const auto kept = r.particles - r.rattlers_removed;
+  const double z = kept ? 2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept) : 0.0;
+  field(std::to_string(r.particles));
+  field(std::to_string(r.rattlers_removed));
+  field(std::to_string(r.contacts));
+  field(std::to_string(s.network.wall_contact_count()));
+  field(number(r.mean_force));
+  field(number(z));
+  for (const auto& d : r.diagrams) field(std::to_string(ft::betti_number(d, 0.0)));
+  for (double t : thresholds)
+    for (const auto& d : r.diagrams) field(std::to_string(ft::betti_number(d, t)));
+  for (const auto& d : r.diagrams) field(number(ft::total_persistence(d)));
+  const auto bins = ft::persistence_bins(r.diagram(0));
+  for (auto n : {bins.rough, bins.weak, bins.medium, bins.strong}) field(std::to_string(n));
+  line += '\n';
+  return line;
+}
+
+class Progress {
+public:
+  explicit Progress(bool enabled) : enabled_(enabled) {}
+  void done(std::size_t n, bool last) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!last && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    std::fprintf(stderr, "\rpd-tool series: %zu snapshots%s", n, last ? "\n" : "");
+    std::fflush(stderr);
+  }
+
+private:
+  bool enabled_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+struct Item {
+  std::size_t index = 0;
+  ft::Snapshot snapshot;
+  std::string text;
+  std::exception_ptr error;
+};
+
+}  // namespace
+
+void add_series_command(CLI::App& app) {
+  struct State {
+    NetworkOptions network;
+    std::vector<double> thresholds;
+    std::string output;
+    int jobs = 0;
+    bool quiet = false;
+  };
+  auto state = std::make_shared<State>();
+  auto* cmd = app.add_subcommand("series", "One CSV row of measures per snapshot of a run (LAMMPS dump, directory, .fstat)");
+  add_network_options(*cmd, state->network);
+  cmd->remove_option(cmd->get_option("--timing"));
+  cmd->get_option("FILE")->description(
+      "A LAMMPS dump local file, a MercuryDPM .fstat file, a directory of contact files or of per-timestep "
+      "LAMMPS dumps, or one contact file");
+  cmd->add_option("--thresholds", state->thresholds, "Betti numbers also at these thresholds (comma separated)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("-o,--output", state->output, "Output CSV file (default: stdout)");
+  cmd->add_option("-j,--jobs", state->jobs, "Threads (default: one per core; 1 = serial)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("-q,--quiet", state->quiet, "No progress line on stderr");
+  cmd->callback([state] {
+    const auto& o = state->network;
+    (void)ft::make_backend(o.backend);  // an unknown name fails before any reading
+    auto source = open_source(o);
+    // The first snapshot fixes the columns (H0..H_{dim-1} unless --max-hom says otherwise).
+    std::optional<ft::Snapshot> first = source->next();
+    int top = o.max_hom;
+    if (top < 0) {
+      if (first) top = ft::resolve_dimensions(first->network, filtration_options(o)).second;
+      else top = (o.dim == 3 ? 3 : 2) - 1;
+    }
+    const int threads = state->jobs > 0 ? state->jobs : tbb::this_task_arena::max_concurrency();
+    Progress progress(!state->quiet);
+    write_output(state->output, [&](std::ostream& out) {
+      out << header(top, state->thresholds);
+      std::size_t read = 0, written = 0;
+      bool exhausted = false;
+      auto input = [&](tbb::flow_control& fc) -> Item* {
+        if (exhausted) {
+          fc.stop();
+          return nullptr;
+        }
+        auto item = std::make_unique<Item>();
+        item->index = read;
+        try {
+          auto s = first ? std::move(first) : source->next();
+          first.reset();
+          if (!s) {
+            fc.stop();
+            return nullptr;
+          }
+          item->snapshot = std::move(*s);
+        } catch (...) {
+          // Reported in order by the output stage; nothing after it is read.
+          item->error = std::current_exception();
+          exhausted = true;
+        }
+        ++read;
+        return item.release();
+      };
+      auto compute = [&](Item* item) -> Item* {
+        if (!item->error) {
+          try {
+            item->text = row(item->index, item->snapshot, o, top, state->thresholds);
+          } catch (...) {
+            item->error = std::current_exception();
+          }
+          item->snapshot.network = ft::ContactNetwork{};  // free the network early
+        }
+        return item;
+      };
+      bool failed = false;
+      std::exception_ptr first_error;
+      auto output = [&](Item* item) {
+        std::unique_ptr<Item> owned(item);
+        if (failed) return;
+        if (item->error) {
+          failed = true;
+          first_error = item->error;
+          return;
+        }
+        out << item->text;
+        progress.done(++written, false);
+      };
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        tbb::parallel_pipeline(
+            static_cast<std::size_t>(2 * threads),
+            tbb::make_filter<void, Item*>(tbb::filter_mode::serial_in_order, input) &
+                tbb::make_filter<Item*, Item*>(tbb::filter_mode::parallel, compute) &
+                tbb::make_filter<Item*, void>(tbb::filter_mode::serial_in_order, output));
+      });
+      progress.done(written, true);
+      if (first_error) std::rethrow_exception(first_error);
+    });
+  });
+}
+
+}  // namespace pdtool

@@ -1,0 +1,37 @@
+// VTK XML PolyData (.vtp) output of a force network for ParaView: particles
+// as points (with id and radius), particle-particle contacts as lines (with
+// force), and per contact the H0 birth of the cluster it belongs to at its own
+// threshold, so force chains can be coloured by persistence. Layout and the
+// meaning of every array: docs/formats.md "VTK PolyData".
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <vector>
+
+#include "forcenet/topology/filtration.hpp"
+#include "forcenet/topology/snapshot.hpp"
+
+namespace forcenet::io {
+
+// For every contact c of the network (in network order): let f be its force in
+// the filtration's units (normalised as the options say). At thresholds t just
+// below f, c is in K(t); it lies in one connected component there, and by the
+// elder rule that component's H0 class is the one with the largest birth,
+// which is the largest force among the component's contacts (all of force >= f).
+// That birth is the value, so it is >= f and is the birth of a point of the H0
+// diagram (finite or essential). Contacts outside the filtration (removed with
+// a rattler, or of force 0) get -1.
+std::vector<Force> contact_cluster_births(const topology::ContactNetwork& network,
+                                          const topology::FiltrationOptions& options);
+
+// Writes the network as one XML PolyData piece (ASCII). Throws InputError if
+// the network has no positions and radii.
+void write_vtk_polydata(std::ostream& out, const topology::Snapshot& snapshot,
+                        const topology::FiltrationOptions& options);
+
+// The same through a temporary file and rename.
+void write_vtk_file(const std::filesystem::path& path, const topology::Snapshot& snapshot,
+                    const topology::FiltrationOptions& options);
+
+}  // namespace forcenet::io

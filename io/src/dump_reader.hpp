@@ -1,0 +1,73 @@
+// The block structure shared by every LAMMPS text dump: a header of ITEM:
+// sections (TIMESTEP, TIME, UNITS, NUMBER OF ..., BOX BOUNDS) closed by the
+// ITEM: ENTRIES or ITEM: ATOMS line that names the columns, then exactly the
+// announced number of rows. DumpReader walks it one block at a time and turns
+// every departure from that shape into a one-line ParseError.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "forcenet/topology/snapshot.hpp"
+
+namespace forcenet::io::detail {
+
+struct DumpBlockHeader {
+  std::int64_t step = 0;
+  std::size_t step_line = 0;
+  std::optional<double> time;
+  std::optional<topology::Box> box;
+  bool local = false;            // ITEM: ENTRIES (dump local) or ITEM: ATOMS (dump custom)
+  std::size_t count = 0;         // rows announced by ITEM: NUMBER OF ...
+  std::size_t count_line = 0;
+  std::vector<std::string> columns;
+  std::size_t columns_line = 0;
+
+  // Index of a column by name, or -1.
+  int column(std::string_view name) const;
+};
+
+class DumpReader {
+public:
+  explicit DumpReader(const std::filesystem::path& path);
+
+  const std::string& name() const noexcept { return name_; }
+  std::size_t line() const noexcept { return line_no_; }
+
+  // Reads the header of the next block; false at the end of the file.
+  bool read_header(DumpBlockHeader& header);
+  // Reads the block's rows; row(fields, line) is called for each.
+  template <class Row>
+  void read_rows(const DumpBlockHeader& header, Row&& row) {
+    std::vector<std::string_view> fields;
+    for (std::size_t k = 0; k < header.count; ++k) {
+      next_row(header, k, fields);
+      row(fields, line_no_);
+    }
+  }
+  void skip_rows(const DumpBlockHeader& header) {
+    read_rows(header, [](const auto&, std::size_t) {});
+  }
+
+  [[noreturn]] void fail(const std::string& problem) const;
+  [[noreturn]] void fail(std::size_t line, const std::string& problem) const;
+
+private:
+  bool getline();
+  void next_row(const DumpBlockHeader& header, std::size_t k, std::vector<std::string_view>& fields);
+
+  std::ifstream in_;
+  std::string name_;
+  std::string line_;
+  std::size_t line_no_ = 0;
+  bool have_previous_ = false;
+  std::int64_t previous_step_ = 0;
+  std::size_t previous_count_ = 0, previous_count_line_ = 0;
+};
+
+}  // namespace forcenet::io::detail
