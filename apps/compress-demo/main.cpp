@@ -1,0 +1,292 @@
+// compress-demo: the paper's compression-and-relaxation protocol with the
+// built-in DEM, a snapshot at every stage (plain contact + positions files),
+// a per-stage table, and the topology summary of every snapshot.
+// Exit codes: 0 success, 2 bad input or usage, 1 any other failure.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "forcenet/dem/protocol.hpp"
+#include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
+#include "forcenet/io/contact_file.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/persistence.hpp"
+
+namespace fs = std::filesystem;
+namespace dem = forcenet::dem;
+namespace ft = forcenet::topology;
+
+namespace {
+
+struct Config {
+  std::string preset = "2d-hertz";
+  std::string size = "small";
+  std::uint64_t seed = 1;
+  std::string out_dir = "compress-out";
+  bool resume = false;
+  std::string integrator;  // empty: the preset's
+  double dt = 0;           // 0: the preset's
+  double restitution = 0.5;
+  double mu = 0.5;
+  std::uint64_t relax_window = 0;  // 0: the preset's
+  double rho_max = 0;              // 0: the preset's
+  double mean_force_cap = 0;       // 0: none
+  bool topology = true;
+};
+
+// Everything that determines the trajectory, one "key = value" per line:
+// a resumed run must match it exactly.
+std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "preset = %s\nsize = %s\nseed = %llu\nintegrator = %s\ndt = %.17g\nlaw = %s\nrule = %s\n"
+                "k_n = %.17g\ngamma_n = %.17g\nk_t = %.17g\ngamma_t = %.17g\nmu = %.17g\ndamping_limit = %.17g\n"
+                "count = %zu\nbox_side = %.17g\nrelax_window = %llu\nke_sample_interval = %u\nrho_max = %.17g\n"
+                "delta_rho = %.17g\nwall_speed = %.17g\nmean_force_cap = %.17g\n",
+                p.name.c_str(), p.size.c_str(), static_cast<unsigned long long>(p.packing.seed),
+                dem::integrator_name(so.integrator).c_str(), so.dt, dem::law_name(so.model.law).c_str(),
+                dem::rule_name(so.model.rule).c_str(), so.model.k_n, so.model.gamma_n, so.model.k_t,
+                so.model.gamma_t, so.model.mu, so.damping_limit, p.packing.count, p.packing.box_side,
+                static_cast<unsigned long long>(p.protocol.relax_window), p.protocol.ke_sample_interval,
+                p.protocol.rho_max, p.protocol.delta_rho, p.protocol.wall_speed, p.protocol.mean_force_cap);
+  return buf;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw forcenet::InputError(path.string() + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string stage_name(std::size_t stage) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "stage-%03zu", stage);
+  return buf;
+}
+
+std::string format_seconds(double s) {
+  char buf[32];
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+struct TopologyLine {
+  bool ok = false;
+  std::string error;
+  ft::PersistenceResult result;
+};
+
+TopologyLine topology_of(const ft::ContactNetwork& net, const ft::PersistenceBackend& backend) {
+  TopologyLine t;
+  if (net.contact_count() == 0) {
+    t.error = "no contacts";
+    return t;
+  }
+  try {
+    t.result = ft::compute_persistence(net, ft::FiltrationOptions{}, backend);
+    t.ok = true;
+  } catch (const forcenet::InputError& e) {
+    t.error = e.what();
+  }
+  return t;
+}
+
+const char* kCsvHeader =
+    "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
+    "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,B0,B1,B2,TP0,TP1,TP2\n";
+
+template <int D>
+int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so) {
+  const fs::path out(cfg.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw forcenet::InputError(out.string() + ": cannot create the output directory: " + ec.message());
+  const std::string print = fingerprint(preset, so);
+  const fs::path run_file = out / "run.txt", checkpoint = out / "checkpoint.bin", table = out / "stages.csv";
+
+  const dem::Packing packing = dem::make_grid_packing(preset.packing);
+  dem::CompressionProtocol<D> proto(so, packing, preset.protocol);
+  std::fprintf(stderr, "%zu particles, box %.4g d_ave, rho0 = %.4f -> rho_max = %.4g in steps of %.3g; dt = %.4g tau_c (%s)\n",
+               packing.size(), packing.hi[0], proto.simulation().packing_fraction(), preset.protocol.rho_max,
+               preset.protocol.delta_rho, so.dt, dem::integrator_name(so.integrator).c_str());
+  std::vector<std::string> rows;
+  if (cfg.resume) {
+    if (!fs::exists(checkpoint)) throw forcenet::InputError(checkpoint.string() + ": no checkpoint to resume from");
+    if (read_text(run_file) != print)
+      throw forcenet::InputError(run_file.string() + ": the checkpoint was made with other parameters");
+    std::ifstream in(checkpoint, std::ios::binary);
+    proto.load(in);
+    // Keep the table rows of the stages that the checkpoint covers.
+    std::istringstream old(fs::exists(table) ? read_text(table) : std::string());
+    std::string line;
+    std::getline(old, line);  // header
+    while (rows.size() < proto.stage() && std::getline(old, line)) rows.push_back(line + "\n");
+    std::fprintf(stderr, "resuming %s at stage %zu (step %llu)\n", cfg.out_dir.c_str(), proto.stage(),
+                 static_cast<unsigned long long>(proto.simulation().step_count()));
+  } else {
+    forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) { o << print; });
+    fs::remove(checkpoint, ec);
+  }
+  auto backend = ft::make_backend(ft::default_backend_name());
+  const auto t0 = std::chrono::steady_clock::now();
+  const double rho_start = proto.simulation().packing_fraction();
+  dem::StageResult r;
+  TopologyLine topo;
+  bool any = false;
+  while (!proto.done()) {
+    r = proto.run_stage();
+    any = true;
+    const std::string base = stage_name(r.stage);
+    char provenance[256];
+    std::snprintf(provenance, sizeof provenance, "compress-demo %s %s seed %llu stage %zu rho %.6f step %llu",
+                  preset.name.c_str(), preset.size.c_str(), static_cast<unsigned long long>(cfg.seed), r.stage, r.rho,
+                  static_cast<unsigned long long>(r.total_steps));
+    forcenet::io::write_file_atomically(out / (base + ".contacts"),
+                                        [&](std::ostream& o) { forcenet::io::write_contacts(o, r.network, provenance); });
+    forcenet::io::write_file_atomically(out / (base + ".positions"),
+                                        [&](std::ostream& o) { forcenet::io::write_positions(o, r.network, provenance); });
+    topo = cfg.topology ? topology_of(r.network, *backend) : TopologyLine{};
+    std::array<std::size_t, 3> betti{0, 0, 0};
+    std::array<double, 3> tp{0, 0, 0};
+    if (topo.ok)
+      for (std::size_t k = 0; k < topo.result.diagrams.size() && k < 3; ++k) {
+        betti[k] = ft::betti_number(topo.result.diagrams[k], 0.0);
+        tp[k] = ft::total_persistence(topo.result.diagrams[k]);
+      }
+    char row[640];
+    std::snprintf(row, sizeof row, "%zu,%.6f,%.8f,%.6f,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f,%zu,%zu,%zu,%.8g,%.8g,%.8g\n",
+                  r.stage, r.target_rho, r.rho, r.mean_contact_number, r.mean_force, r.pressure, r.kinetic_energy,
+                  r.contacts, r.wall_contacts, static_cast<unsigned long long>(r.compression_steps),
+                  static_cast<unsigned long long>(r.relaxation_steps), static_cast<unsigned long long>(r.total_steps),
+                  r.relax_windows, r.relaxed ? 1 : 0, r.wall_seconds, betti[0], betti[1], betti[2], tp[0], tp[1], tp[2]);
+    rows.emplace_back(row);
+    forcenet::io::write_file_atomically(table, [&](std::ostream& o) {
+      o << kCsvHeader;
+      for (const auto& line : rows) o << line;
+    });
+    forcenet::io::write_file_atomically(checkpoint, [&](std::ostream& o) { proto.save(o); });
+
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double done_rho = r.rho - rho_start, left_rho = preset.protocol.rho_max - r.rho;
+    const std::string eta = r.last ? "done" : done_rho > 0 ? format_seconds(elapsed / done_rho * left_rho) : "?";
+    std::fprintf(stderr,
+                 "[stage %2zu] rho %.4f  Z %.3f  <F> %.4g  KE %.3g  steps %llu (+%llu relax, %u window%s%s)  "
+                 "elapsed %s  ETA %s\n",
+                 r.stage, r.rho, r.mean_contact_number, r.mean_force, r.kinetic_energy,
+                 static_cast<unsigned long long>(r.total_steps), static_cast<unsigned long long>(r.relaxation_steps),
+                 r.relax_windows, r.relax_windows == 1 ? "" : "s", r.relaxed ? "" : ", NOT relaxed",
+                 format_seconds(elapsed).c_str(), eta.c_str());
+    if (topo.ok)
+      std::fprintf(stderr, "           topology: B0 %zu  B1 %zu%s  TP0 %.4g  TP1 %.4g\n", betti[0], betti[1],
+                   D == 3 ? ("  B2 " + std::to_string(betti[2])).c_str() : "", tp[0], tp[1]);
+    else if (cfg.topology)
+      std::fprintf(stderr, "           topology: n/a (%s)\n", topo.error.c_str());
+  }
+  if (!any) {
+    std::fprintf(stderr, "the checkpoint in %s is already complete; nothing to do\n", cfg.out_dir.c_str());
+    return 0;
+  }
+  // The summary of the last snapshot, on stdout.
+  std::printf("%s: %dD, %zu particles, rho = %.4f, Z = %.3f, <F> = %.6g (m_bar d_ave / tau_c^2), wall pressure %.6g\n",
+              (out / (stage_name(r.stage) + ".contacts")).string().c_str(), D, r.network.particle_count(), r.rho,
+              r.mean_contact_number, r.mean_force, r.pressure);
+  if (topo.ok) {
+    const auto& t = topo.result;
+    std::printf("  topology (%s backend, forces / mean): %zu rattlers removed, %zu contacts, %zu wall contacts\n",
+                t.backend.c_str(), t.rattlers_removed, t.contacts, t.wall_contacts);
+    std::printf("  Betti numbers at threshold 0:");
+    for (std::size_t k = 0; k < t.diagrams.size(); ++k)
+      std::printf("%s B%zu = %zu", k ? "," : "", k, ft::betti_number(t.diagrams[k], 0.0));
+    std::printf("\n  points (finite + essential):");
+    for (std::size_t k = 0; k < t.diagrams.size(); ++k)
+      std::printf("%s H%zu %zu + %zu", k ? "," : "", k, t.diagrams[k].pairs.size(), t.diagrams[k].essential.size());
+    std::printf("\n  total persistence:");
+    for (std::size_t k = 0; k < t.diagrams.size(); ++k)
+      std::printf("%s TP%zu = %.6g", k ? "," : "", k, ft::total_persistence(t.diagrams[k]));
+    const auto bins = ft::persistence_bins(t.diagram(0));
+    std::printf("\n  B0 bins: rough %zu, weak %zu, medium %zu, strong %zu\n", bins.rough, bins.weak, bins.medium,
+                bins.strong);
+  } else if (cfg.topology) {
+    std::printf("  topology: n/a (%s)\n", topo.error.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"compress-demo: the paper's compression protocol with forcenet's built-in DEM"};
+  app.set_version_flag("--version", "compress-demo (forcenet) 0.1.0");
+  Config cfg;
+  app.add_option("--preset", cfg.preset, "System: 2d-hertz, 2d-linear or 3d-hertz")
+      ->check(CLI::IsMember({"2d-hertz", "2d-linear", "3d-hertz"}))
+      ->capture_default_str();
+  app.add_option("--size", cfg.size, "small (25x25 / 10^3, 500 particles) or paper (50x50 / 20^3)")
+      ->check(CLI::IsMember({"small", "paper"}))
+      ->capture_default_str();
+  app.add_option("--seed", cfg.seed, "Seed of the initial sizes, sites and velocities")->capture_default_str();
+  app.add_option("--out-dir", cfg.out_dir, "Directory for snapshots, stages.csv and the checkpoint")->capture_default_str();
+  app.add_flag("--resume", cfg.resume, "Continue the run in --out-dir from its last completed stage");
+  app.add_option("--integrator", cfg.integrator, "verlet (default) or gear")->check(CLI::IsMember({"verlet", "gear"}));
+  app.add_option("--dt", cfg.dt, "Time step in tau_c (default: the paper's, 0.02 in 2D, 0.005 in 3D)");
+  app.add_option("--restitution", cfg.restitution, "Coefficient of restitution gamma_n is calibrated to")->capture_default_str();
+  app.add_option("--mu", cfg.mu, "Friction coefficient (0: no friction, no rotation)")->capture_default_str();
+  app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");
+  app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
+  app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
+  app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "compress-demo: %s (see --help)\n", e.what());
+    return 2;
+  }
+  try {
+    dem::Preset preset = dem::make_preset(cfg.preset, cfg.size, cfg.seed);
+    if (!cfg.integrator.empty()) preset.integrator = dem::parse_integrator(cfg.integrator);
+    if (cfg.dt != 0) preset.dt = cfg.dt;
+    if (cfg.relax_window != 0) preset.protocol.relax_window = cfg.relax_window;
+    if (cfg.rho_max != 0) preset.protocol.rho_max = cfg.rho_max;
+    if (cfg.mean_force_cap != 0) preset.protocol.mean_force_cap = cfg.mean_force_cap;
+    preset.model.restitution = cfg.restitution;
+    preset.model.mu = cfg.mu;
+    const dem::Units units = dem::make_units(dem::MaterialParameters{}, preset.law);
+    dem::SimulationOptions so;
+    so.model = dem::make_contact_model(preset.model, units);
+    so.integrator = preset.integrator;
+    so.dt = preset.dt;
+    std::fprintf(stderr, "compress-demo %s (%s), seed %llu\n%s", preset.name.c_str(), preset.size.c_str(),
+                 static_cast<unsigned long long>(cfg.seed), units.describe().c_str());
+    std::fprintf(stderr,
+                 "  e = %.3g (calibrated at impact speed v0, zero-force rule '%s'): gamma_n = %.6g, k_t = %.6g, "
+                 "gamma_t = %.6g, mu = %.3g\n",
+                 preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
+                 so.model.gamma_t, so.model.mu);
+    return preset.dim == 2 ? run<2>(cfg, preset, so) : run<3>(cfg, preset, so);
+  } catch (const forcenet::InputError& e) {
+    std::fprintf(stderr, "compress-demo: %s\n", e.what());
+    return 2;
+  } catch (const forcenet::Error& e) {
+    std::fprintf(stderr, "compress-demo: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "compress-demo: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,61 @@
+// Initial conditions of the paper's protocol (Sec. III): bidisperse disks or
+// spheres (diameters 1 : 1.4, numbers small : large = 2 : 1) on a square or
+// cubic grid with seeded random velocities, in units of d_ave and m_bar.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "forcenet/dem/types.hpp"
+
+namespace forcenet::dem {
+
+struct PackingSpec {
+  int dim = 2;
+  std::size_t count = 2000;       // particles
+  Real size_ratio = 1.4;          // d_large / d_small
+  Real small_per_large = 2.0;     // number ratio small : large
+  // The box side the paper starts from (50 in 2D, 20 in 3D). The grid must
+  // also fit: its spacing is at least d_large * (1 + grid_gap), so the box is
+  // max(box_side, sites per side * that spacing) (docs/dem.md explains why).
+  Real box_side = 50;
+  Real grid_gap = 0.01;
+  Real initial_speed = 0;         // each velocity component uniform in [-s, s], then zero mean
+  std::uint64_t seed = 1;
+};
+
+// Particles of a packing: diameters scaled so their mean is exactly 1 (d_ave),
+// masses proportional to d^dim with mean exactly 1 (m_bar; for 2D this is
+// the disk thickness the paper chooses), moments of inertia of a uniform disk
+// (m r^2 / 2) or sphere (2 m r^2 / 5).
+struct Packing {
+  int dim = 2;
+  std::array<Real, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  std::vector<std::array<Real, 3>> position, velocity;
+  std::vector<Real> radius, mass, inertia;
+  std::size_t size() const noexcept { return radius.size(); }
+};
+
+// Throws InputError for impossible specs (count 0, ratio < 1, ...).
+Packing make_grid_packing(const PackingSpec& spec);
+
+// A small seeded generator whose stream is the same on every platform
+// (splitmix64), so that a seed means the same initial state everywhere.
+class SplitMix64 {
+public:
+  explicit SplitMix64(std::uint64_t seed) noexcept : state_(seed) {}
+  std::uint64_t next() noexcept {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  Real uniform() noexcept { return static_cast<Real>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  std::uint64_t below(std::uint64_t n) noexcept { return next() % n; }
+
+private:
+  std::uint64_t state_;
+};
+
+}  // namespace forcenet::dem

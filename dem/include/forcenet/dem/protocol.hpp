@@ -1,0 +1,105 @@
+// The paper's compression-and-relaxation protocol (Sec. III): walls move in
+// at v0 until the packing fraction has grown by delta_rho, stop, and the
+// system relaxes until the kinetic energy's fluctuation over a window falls
+// below a fraction of its mean; then a snapshot. Presets for the paper's
+// systems, and checkpoints that make an interrupted run resumable bit for bit.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <iosfwd>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "forcenet/dem/contact_model.hpp"
+#include "forcenet/dem/packing.hpp"
+#include "forcenet/dem/simulation.hpp"
+#include "forcenet/dem/units.hpp"
+#include "forcenet/topology/contact_network.hpp"
+
+namespace forcenet::dem {
+
+struct ProtocolOptions {
+  Real delta_rho = 0.02;         // compression step in packing fraction
+  Real rho_max = 0.9;            // stop after the stage that reaches this
+  Real mean_force_cap = std::numeric_limits<Real>::infinity();  // ... or when <F> passes this
+  Real wall_speed = 0;           // v0 in d_ave / tau_c (each wall moves in at this speed)
+  std::uint64_t relax_window = 150000;  // steps per kinetic-energy window (paper: 1.5e5)
+  std::uint32_t ke_sample_interval = 100;  // steps between kinetic-energy samples in a window
+  Real ke_fluctuation = 0.1;     // relaxed when std(KE) <= this * mean(KE) over a window ...
+  // ... or when mean(KE) per particle is below this (a fully arrested packing
+  // only has round-off left, whose relative fluctuation never settles).
+  Real ke_floor = 1e-24;
+  std::uint32_t max_relax_windows = 40;  // give up relaxing after this many windows (reported)
+};
+
+// One protocol stage's outcome.
+struct StageResult {
+  std::size_t stage = 0;          // 0, 1, ...
+  Real target_rho = 0;
+  Real rho = 0;
+  std::uint64_t compression_steps = 0, relaxation_steps = 0, total_steps = 0;
+  std::uint32_t relax_windows = 0;
+  bool relaxed = false;           // the criterion was met (else max_relax_windows ran out)
+  Real kinetic_energy = 0;        // at the snapshot
+  Real ke_mean = 0, ke_std = 0;   // over the last window
+  std::size_t contacts = 0, wall_contacts = 0;
+  Real mean_contact_number = 0;   // 2 contacts / N (particle-particle only)
+  Real mean_force = 0;            // mean total particle-particle contact force
+  Real pressure = 0;              // mean over walls of normal force / wall area (length in 2D)
+  double wall_seconds = 0;        // this stage
+  bool last = false;              // the protocol stops after this stage
+  topology::ContactNetwork network;
+};
+
+// A paper system: "2d-hertz", "2d-linear", "3d-hertz"; size "small" (25x25,
+// 10^3) or "paper" (50x50, 20^3).
+struct Preset {
+  std::string name;
+  std::string size;
+  int dim = 2;
+  NormalLaw law = NormalLaw::Hertz;
+  PackingSpec packing;
+  ModelSpec model;
+  // Velocity Verlet: Gear's predictor-corrector is unstable at the paper's dt
+  // once the packing is dense (docs/dem.md, "Stability").
+  IntegratorKind integrator = IntegratorKind::Verlet;
+  Real dt = 0.02;
+  ProtocolOptions protocol;
+};
+Preset make_preset(const std::string& name, const std::string& size, std::uint64_t seed);
+
+template <int D>
+class CompressionProtocol {
+public:
+  // Builds the simulation from the packing (walls on every face).
+  CompressionProtocol(const SimulationOptions& sim_options, const Packing& packing, const ProtocolOptions& options);
+
+  bool done() const noexcept { return done_; }
+  std::size_t stage() const noexcept { return stage_; }
+  Real next_target() const;
+  Simulation<D>& simulation() noexcept { return sim_; }
+  const Simulation<D>& simulation() const noexcept { return sim_; }
+
+  // Compresses to the next target, relaxes, takes the snapshot. Errors from
+  // the simulation come back naming the stage.
+  StageResult run_stage();
+
+  // Protocol position plus the whole simulation state.
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+private:
+  Simulation<D> sim_;
+  ProtocolOptions options_;
+  std::int64_t first_index_ = 0;  // target of stage k is (first_index_ + k) * delta_rho, capped at rho_max
+  std::size_t stage_ = 0;
+  bool done_ = false;
+};
+
+extern template class CompressionProtocol<2>;
+extern template class CompressionProtocol<3>;
+
+}  // namespace forcenet::dem

@@ -1,0 +1,195 @@
+// The DEM engine: bidisperse (or any) disks / spheres between flat walls under
+// the contact law of contact_model.hpp, integrated by Gear's 5-value
+// predictor-corrector or velocity Verlet, with a Verlet neighbour list built
+// from cell lists. The force law, friction on/off, zero-force rule and
+// integrator are chosen at run time and resolved once, in the constructor, to
+// one compiled stepping loop, so no contact branches on the model.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "forcenet/dem/contact_model.hpp"
+#include "forcenet/dem/types.hpp"
+#include "forcenet/topology/contact_network.hpp"
+
+namespace forcenet::dem {
+
+enum class IntegratorKind { Gear, Verlet };
+std::string integrator_name(IntegratorKind kind);
+IntegratorKind parse_integrator(const std::string& name);  // "gear" or "verlet"
+
+// Gear's corrector coefficients for y'' = f(y, y') with 5 values (scaled
+// derivatives up to the 4th): c0 = 19/90 (19/120 is the value for forces
+// that depend on positions alone), c1 = 3/4, c2 = 1, c3 = 1/2, c4 = 1/12.
+// Source: C. W. Gear, Numerical Initial Value Problems in Ordinary
+// Differential Equations (1971); Allen & Tildesley, Computer Simulation of
+// Liquids (1987), Appendix E, and the note on velocity-dependent forces there.
+inline constexpr std::array<Real, 5> kGearCorrector = {19.0 / 90.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0};
+
+// Bits of SimulationOptions::walls: bit 2*axis is the lower wall of that axis
+// (x-, y-, z-), bit 2*axis+1 the upper one. Matches topology::Wall.
+inline constexpr unsigned kAllWalls = 0x3f;
+
+struct SimulationOptions {
+  ContactModel model;
+  IntegratorKind integrator = IntegratorKind::Gear;
+  Real dt = 0.02;      // in tau_c
+  Real skin = 0.3;     // Verlet-list skin in d_ave: larger means fewer rebuilds, longer lists
+  std::array<Real, 3> gravity = {0, 0, 0};  // acceleration, d_ave / tau_c^2
+  unsigned walls = kAllWalls;  // which walls exist (masked to the dimension)
+  // Blow-up detection: stop when an overlap exceeds this fraction of the
+  // contact distance (r_i + r_j, or r_i for a wall), ...
+  Real max_overlap_fraction = 0.25;
+  // ... or the kinetic energy per particle exceeds this (m_bar d_ave^2 / tau_c^2;
+  // the paper's systems move at ~v0 ~ 1e-4, so 1 means velocities ~ d_ave / tau_c).
+  Real max_kinetic_energy_per_particle = 1.0;
+  // Stability limit on viscous damping (docs/dem.md, "Stability"): a
+  // contact's damping coefficient c (gamma x^nu m_bar) is capped so that
+  // c * (inverse effective mass) * dt <= damping_limit, the effective mass
+  // including rotation for the tangential part. Where the cap acts the
+  // paper's damping would relax the relative velocity within a fraction of
+  // one step, which an explicit integrator cannot follow; 0 disables the cap.
+  // 0.2 keeps velocity Verlet stable with up to ~6 contacts per particle at
+  // the paper's dt (docs/dem.md).
+  Real damping_limit = 0.2;
+  // Steps between blow-up checks (every run() also checks at its end).
+  std::uint32_t check_interval = 64;
+};
+
+// Counters for reports and benchmarks.
+struct SimulationCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t neighbour_builds = 0;
+  std::uint64_t pair_checks = 0;  // pair-list entries visited by the force loop
+  std::uint64_t damping_limited = 0;  // contact evaluations where damping_limit capped a coefficient
+};
+
+template <int D>
+class Simulation {
+  static_assert(D == 2 || D == 3, "the DEM runs in 2 or 3 dimensions");
+
+public:
+  using V = Vec<D>;
+  using S = Spin<D>;
+
+  // The box [lo, hi] (first D components used) bounds the domain; its faces
+  // are the walls that options.walls enables. Throws InputError for invalid
+  // options (see validate()).
+  Simulation(const SimulationOptions& options, const std::array<Real, 3>& lo, const std::array<Real, 3>& hi);
+
+  // Adds a particle; inertia is the moment of inertia about its centre.
+  // Particles can only be added before the first step.
+  std::uint32_t add_particle(const V& position, const V& velocity, Real radius, Real mass, Real inertia,
+                             const S& spin = S::Zero());
+
+  // Advances `steps` time steps. Throws Error on blow-up (NaN, overlap beyond
+  // max_overlap_fraction, kinetic-energy explosion) naming the step and a
+  // smaller dt to try.
+  void run(std::uint64_t steps);
+
+  // Every enabled wall moves inward at this speed (d_ave / tau_c); 0 stops them.
+  void set_wall_speed(Real inward_speed) noexcept { wall_speed_ = inward_speed; }
+  Real wall_speed() const noexcept { return wall_speed_; }
+
+  std::size_t size() const noexcept { return radius_.size(); }
+  const SimulationOptions& options() const noexcept { return options_; }
+  std::uint64_t step_count() const noexcept { return step_; }
+  Real time() const noexcept { return static_cast<Real>(step_) * options_.dt; }
+  V box_lo() const { return lo_; }
+  V box_hi() const { return hi_; }
+  Real box_volume() const;
+  Real particle_volume() const;  // sum of disk areas (2D) or sphere volumes (3D)
+  Real packing_fraction() const { return particle_volume() / box_volume(); }
+
+  const V& position(std::size_t p) const { return x_[p]; }
+  V velocity(std::size_t p) const;
+  S spin(std::size_t p) const;
+  Real radius(std::size_t p) const { return radius_[p]; }
+  Real mass(std::size_t p) const { return mass_[p]; }
+  Real kinetic_energy() const;   // translational + rotational
+  V momentum() const;
+  const SimulationCounters& counters() const noexcept { return counters_; }
+
+  // The force network now: every particle with position and radius, every
+  // particle-particle contact with overlap > 0 (force = |F_n n + F_t|, normal
+  // = F_n, tangential = |F_t|), every wall contact. Does not change the state.
+  topology::ContactNetwork snapshot() const;
+
+  // Total normal force on each of the 2D walls (index as topology::Wall), now.
+  std::array<Real, 6> wall_forces() const;
+
+  // The whole dynamic state, in a binary format. load_state() requires a
+  // Simulation built with the same options and particles and restores it
+  // exactly, so that running on gives the same bits as never stopping.
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in);
+
+private:
+  template <class Law, bool Friction, ZeroForceRule Rule, bool Record>
+  void compute_forces(Real xi_dt);
+  template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
+  void run_impl(std::uint64_t steps);
+  template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
+  void select();
+  void select_dispatch();
+  void prepare();
+  void build_neighbours();
+  bool needs_rebuild() const;
+  void move_walls();
+  void check_health(const char* where) const;
+  [[noreturn]] void blow_up(const std::string& why) const;
+  bool wall_enabled(int w) const noexcept { return (walls_ >> w) & 1u; }
+
+  SimulationOptions options_;
+  unsigned walls_ = 0;
+  V lo_, hi_;
+  Real wall_speed_ = 0;
+  std::uint64_t step_ = 0;
+  bool prepared_ = false;
+  Real radius_max_ = 0;
+
+  // Per particle (struct of arrays).
+  std::vector<Real> radius_, mass_, inv_mass_, inv_inertia_;
+  std::vector<Real> lever_;  // r^2 / I: the rotational part of the tangential inverse mass
+  std::vector<V> x_, v_, f_, acc_;    // acc_: Verlet's stored acceleration
+  std::vector<V> d1_, d2_, d3_, d4_;  // Gear: dt^k/k! times the k-th derivative of x
+  std::vector<S> w_, torque_, wacc_;  // spin, torque, Verlet's angular acceleration
+  std::vector<S> s1_, s2_, s3_, s4_;  // Gear on the rotation angle (whose value is never needed)
+
+  // Neighbour list: pairs (i < j) sorted by (i, j), with the Cundall-Strack
+  // spring of each (zero while not touching) and the last normal and
+  // tangential force magnitude.
+  std::vector<std::uint32_t> pair_i_, pair_j_;
+  std::vector<V> xi_;
+  std::vector<V> x_build_;
+  V lo_build_, hi_build_;
+  // Particles near enough a wall to touch it before the next build, with a
+  // bit mask of those walls; wall springs indexed particle * 2D + wall.
+  std::vector<std::uint32_t> near_wall_;
+  std::vector<std::uint8_t> near_mask_;
+  std::vector<V> wall_xi_;
+
+  // Cell list scratch.
+  std::vector<std::int32_t> cell_head_, cell_next_;
+  std::vector<std::uint32_t> scratch_;
+
+  // Largest overlap / contact distance seen since the last health check.
+  Real worst_overlap_ = 0;
+
+  SimulationCounters counters_;
+  void (Simulation::*runner_)(std::uint64_t) = nullptr;
+  void (Simulation::*forces_)(Real) = nullptr;    // the stepping force loop
+  void (Simulation::*recorder_)(Real) = nullptr;  // the same loop, recording per-contact forces
+
+  // Filled only by recorder_ (snapshots): per pair and per particle * 2D + wall.
+  std::vector<Real> pair_fn_, pair_ft_, wall_fn_, wall_ft_;
+};
+
+extern template class Simulation<2>;
+extern template class Simulation<3>;
+
+}  // namespace forcenet::dem

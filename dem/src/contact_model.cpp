@@ -1,0 +1,165 @@
+#include "forcenet/dem/contact_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+
+#include "forcenet/error.hpp"
+
+namespace forcenet::dem {
+
+std::string rule_name(ZeroForceRule rule) {
+  switch (rule) {
+    case ZeroForceRule::Attractive: return "attractive";
+    case ZeroForceRule::Literal: return "literal";
+    case ZeroForceRule::None: return "none";
+  }
+  return "?";
+}
+
+ZeroForceRule parse_rule(const std::string& name) {
+  if (name == "attractive") return ZeroForceRule::Attractive;
+  if (name == "literal") return ZeroForceRule::Literal;
+  if (name == "none") return ZeroForceRule::None;
+  throw InputError("unknown zero-force rule '" + name + "' (expected attractive, literal or none)");
+}
+
+namespace {
+void check_non_negative(Real v, const char* name) {
+  if (!std::isfinite(v) || v < 0)
+    throw InputError(std::string("contact model: ") + name + " must be finite and >= 0, got " + std::to_string(v));
+}
+}  // namespace
+
+void validate(const ContactModel& m) {
+  check_non_negative(m.k_n, "k_n");
+  if (!(m.k_n > 0)) throw InputError("contact model: k_n must be positive");
+  check_non_negative(m.gamma_n, "gamma_n");
+  check_non_negative(m.k_t, "k_t");
+  check_non_negative(m.gamma_t, "gamma_t");
+  check_non_negative(m.mu, "mu");
+  if (m.rule == ZeroForceRule::None)
+    throw InputError("contact model: the zero-force rule 'none' lets contacts attract; the DEM runs "
+                     "'attractive' or 'literal'");
+}
+
+Real elastic_duration(NormalLaw law, Real k_n, Real m, Real v) {
+  if (law == NormalLaw::Linear) return std::numbers::pi * std::sqrt(m / k_n);
+  const Real x_max = std::pow(1.25 * m * v * v / k_n, 0.4);
+  return zeta(0.5) * x_max / v;
+}
+
+namespace {
+// Empty when the bodies do not separate within 100 elastic durations
+// (overdamped: they come to rest in contact).
+std::optional<CollisionResult> try_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Real gamma_n, Real m,
+                                             Real v) {
+  const bool hertz = law == NormalLaw::Hertz;
+  // Overlap x and closing speed u = dx/dt; repulsive force f = k x^delta + gamma x^nu u.
+  auto accel = [&](Real x, Real u) {
+    const Real xp = x > 0 ? x : 0;
+    const Real root = hertz ? std::sqrt(xp) : 1.0;
+    const Real elastic = k_n * xp * (hertz ? root : 1.0);
+    const Real damping = gamma_n * root * u;
+    Real f = elastic + damping;
+    if (rule == ZeroForceRule::Attractive) f = f > 0 ? f : 0;
+    else if (rule == ZeroForceRule::Literal && elastic < std::abs(damping)) f = 0;
+    return -f / m;
+  };
+  const Real t_el = elastic_duration(law, k_n, m, v);
+  const Real h = t_el / 20000.0;
+  Real x = 0, u = v, t = 0;
+  CollisionResult r;
+  for (long step = 0; step < 2000000; ++step) {
+    const Real k1x = u, k1u = accel(x, u);
+    const Real k2x = u + 0.5 * h * k1u, k2u = accel(x + 0.5 * h * k1x, u + 0.5 * h * k1u);
+    const Real k3x = u + 0.5 * h * k2u, k3u = accel(x + 0.5 * h * k2x, u + 0.5 * h * k2u);
+    const Real k4x = u + h * k3u, k4u = accel(x + h * k3x, u + h * k3u);
+    const Real xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    const Real un = u + h / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    if (xn > r.max_overlap) r.max_overlap = xn;
+    if (step > 0 && xn <= 0) {
+      // Interpolate linearly to the crossing x = 0.
+      const Real frac = x / (x - xn);
+      r.duration = t + frac * h;
+      r.restitution = -(u + frac * (un - u)) / v;
+      return r;
+    }
+    x = xn;
+    u = un;
+    t += h;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+CollisionResult solve_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Real gamma_n, Real m, Real v) {
+  if (!(k_n > 0) || !(m > 0) || !(v > 0) || !(gamma_n >= 0))
+    throw InputError("solve_collision: k_n, reduced mass and impact speed must be positive, gamma_n >= 0");
+  if (auto r = try_collision(law, rule, k_n, gamma_n, m, v)) return *r;
+  throw Error("solve_collision: the bodies did not separate within 100 elastic collision times (overdamped)");
+}
+
+Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real m, Real v) {
+  if (!(e > 0) || !(e <= 1)) throw InputError("coefficient of restitution must lie in (0, 1], got " + std::to_string(e));
+  if (e == 1) return 0;
+  if (!(k_n > 0) || !(m > 0) || !(v > 0))
+    throw InputError("calibrate_gamma_n: k_n, reduced mass and impact speed must be positive");
+  auto rest = [&](Real g) {
+    const auto r = try_collision(law, rule, k_n, g, m, v);
+    return r ? r->restitution : 0.0;
+  };
+  // Natural damping scale: the rate that makes the damping force comparable
+  // to the elastic one over one elastic duration.
+  const Real t_el = elastic_duration(law, k_n, m, v);
+  const Real x_scale = law == NormalLaw::Hertz ? std::pow(1.25 * m * v * v / k_n, 0.4) : 1.0;
+  const Real g0 = m / (t_el * (law == NormalLaw::Hertz ? std::sqrt(x_scale) : 1.0));
+  // Scan upward on a geometric grid for the first gamma with e(gamma) <= e.
+  // Under the literal rule e(gamma) is not monotone: it has a minimum (about
+  // 0.69 for the linear law) and rises again, so stop once past it.
+  Real lo = 0, hi = g0 * 1e-3;
+  Real smallest = 1;
+  for (int scans = 0;; ++scans) {
+    const Real r = rest(hi);
+    if (r <= e) break;
+    smallest = std::min(smallest, r);
+    if (r > smallest + 0.02 || scans > 80) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "restitution %.4g is not reachable under the '%s' zero-force rule (the smallest is about %.3g)",
+                    e, rule_name(rule).c_str(), smallest);
+      throw InputError(buf);
+    }
+    lo = hi;
+    hi *= 1.5;
+  }
+  for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; ++it) {
+    const Real mid = 0.5 * (lo + hi);
+    if (rest(mid) > e) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+ContactModel make_contact_model(const ModelSpec& spec, const Units& units) {
+  if (!std::isfinite(spec.mu) || spec.mu < 0) throw InputError("friction coefficient mu must be >= 0");
+  if (!(spec.calibration_speed > 0) || !std::isfinite(spec.calibration_speed))
+    throw InputError("calibration speed must be positive");
+  if (!(spec.kt_over_kn >= 0) || !(spec.gammat_over_gamman >= 0))
+    throw InputError("k_t/k_n and gamma_t/gamma_n must be >= 0");
+  ContactModel m;
+  m.law = spec.law;
+  m.rule = spec.rule;
+  m.k_n = units.k_n;
+  m.gamma_n = calibrate_gamma_n(spec.law, spec.rule, units.k_n, spec.restitution, 0.5,
+                                spec.calibration_speed * units.v0);
+  m.k_t = spec.kt_over_kn * m.k_n;
+  m.gamma_t = spec.gammat_over_gamman * m.gamma_n;
+  m.mu = spec.mu;
+  validate(m);
+  return m;
+}
+
+}  // namespace forcenet::dem
