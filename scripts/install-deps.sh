@@ -15,7 +15,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libtbb-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-gudhi python3-numpy
+  python3 python3-gudhi python3-numpy python3-vtk9
   gnuplot-nox  # scripts/plot-distance-series.sh
   # the LAMMPS GRANULAR reference (examples/lammps, DEM comparisons)
   lammps

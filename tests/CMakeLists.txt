@@ -20,6 +20,7 @@ endfunction()
 
 add_subdirectory(topology)
 add_subdirectory(io)
+add_subdirectory(lammps)
 if(FORCENET_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -1,0 +1,147 @@
+// pd-tool on the output of a real LAMMPS run: `diagrams` on a dump equals
+// `diagrams` on the same network written as a plain contact file, `series` is
+// byte-identical serial and parallel, and `vtk` writes a file VTK's own reader
+// loads with the expected counts and values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "lammps_run.hpp"
+
+namespace forcenet::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kPdTool = PD_TOOL;
+const std::string kWall = " --lammps-wall y-=f_floor";
+
+std::string g17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The network of one dump, written in the plain format by the test's own
+// parser: force = |F_n n + F_t| = hypot(normal, p4); floor contacts as y-.
+void write_plain(const fs::path& local, const fs::path& atoms, const fs::path& out) {
+  const auto contacts = read_raw_dump(local).at(0);
+  const auto particles = read_raw_dump(atoms).at(0);
+  std::ofstream c(out.string() + ".contacts"), p(out.string() + ".positions");
+  c << "# dim 2\n";
+  const int i = contacts.col("c_cid[1]"), j = contacts.col("c_cid[2]"), n = contacts.col("c_cpf[1]"),
+            t = contacts.col("c_cpf[5]");
+  for (const auto& r : contacts.rows)
+    c << static_cast<long long>(r[static_cast<std::size_t>(i)]) << ' ' << static_cast<long long>(r[static_cast<std::size_t>(j)])
+      << ' ' << g17(std::hypot(r[static_cast<std::size_t>(n)], r[static_cast<std::size_t>(t)])) << '\n';
+  const int id = particles.col("id"), x = particles.col("x"), y = particles.col("y"), rad = particles.col("radius"),
+            flag = particles.col("f_floor[1]"), fx = particles.col("f_floor[2]"), fy = particles.col("f_floor[3]"),
+            fz = particles.col("f_floor[4]");
+  for (const auto& r : particles.rows) {
+    auto at = [&](int k) { return r[static_cast<std::size_t>(k)]; };
+    p << static_cast<long long>(at(id)) << ' ' << g17(at(x)) << ' ' << g17(at(y)) << ' ' << g17(at(rad)) << '\n';
+    if (at(flag) > 0)
+      c << static_cast<long long>(at(id)) << " y- " << g17(std::sqrt(at(fx) * at(fx) + at(fy) * at(fy) + at(fz) * at(fz))) << '\n';
+  }
+}
+
+const fs::path& run2d() {
+  static const fs::path dir = run_lammps("in.granular2d", "lammps-pd-tool");
+  return dir;
+}
+
+TEST(LammpsPdTool, DiagramsOfDumpEqualDiagramsOfPlainContactFile) {
+  const auto& dir = run2d();
+  if (::testing::Test::HasFailure()) return;
+  const auto local = dir / "steps" / "contacts.9000.local";
+  write_plain(local, dir / "steps" / "contacts.9000.atoms", dir / "plain");
+  for (const std::string options : {"", " --format csv", " --three-cycles keep --normalize none", " --rattlers keep"}) {
+    SCOPED_TRACE(options);
+    const auto from_dump = run_command(kPdTool + " diagrams " + shell_quote(local.string()) + kWall + options);
+    const auto from_plain = run_command(kPdTool + " diagrams " + shell_quote((dir / "plain.contacts").string()) + options);
+    ASSERT_EQ(from_dump.exit_code, 0) << from_dump.err;
+    ASSERT_EQ(from_plain.exit_code, 0) << from_plain.err;
+    EXPECT_GT(from_dump.out.size(), 1000u);
+    EXPECT_EQ(from_dump.out, from_plain.out);
+  }
+  // Without the wall option the floor contacts are missing, and rattler removal differs.
+  const auto no_walls = run_command(kPdTool + " summary " + shell_quote(local.string()));
+  const auto with_walls = run_command(kPdTool + " summary " + shell_quote(local.string()) + kWall);
+  EXPECT_NE(no_walls.out.find("\"wall_contacts\": 0"), std::string::npos) << no_walls.out;
+  EXPECT_EQ(with_walls.out.find("\"wall_contacts\": 0"), std::string::npos) << with_walls.out;
+}
+
+TEST(LammpsPdTool, SeriesIsByteIdenticalSerialAndParallel) {
+  const auto& dir = run2d();
+  if (::testing::Test::HasFailure()) return;
+  const std::string base = kPdTool + " series " + shell_quote((dir / "contacts.local").string()) + kWall +
+                           " --thresholds 0.5,1,2.5 -o ";
+  const auto serial = run_command(base + shell_quote((dir / "serial.csv").string()) + " -j 1");
+  const auto parallel = run_command(base + shell_quote((dir / "parallel.csv").string()) + " -j 3");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
+  EXPECT_NE(serial.err.find("pd-tool series: 3 snapshots"), std::string::npos) << serial.err;
+  const auto a = read_text(dir / "serial.csv"), b = read_text(dir / "parallel.csv");
+  EXPECT_EQ(a, b);
+  std::istringstream in(a);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].rfind("snapshot,label,step,time,rho,particles,rattlers_removed,contacts,wall_contacts,mean_force,Z,"
+                           "B0_at_0,B1_at_0,B0_at_0.5,B1_at_0.5,B0_at_1,B1_at_1,B0_at_2.5,B1_at_2.5,TP0,TP1,",
+                           0),
+            0u)
+      << lines[0];
+  const char* steps[] = {"8500", "9000", "9500"};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NE(lines[static_cast<std::size_t>(k + 1)].find(std::string(" step ") + steps[k] + "," + steps[k] + ","),
+              std::string::npos)
+        << lines[static_cast<std::size_t>(k + 1)];
+  }
+  // The per-timestep files as a directory: the same rows but for the label.
+  const auto dir_run = run_command(kPdTool + " series -q " + shell_quote((dir / "steps").string()) + kWall +
+                                   " --thresholds 0.5,1,2.5 -j 2");
+  ASSERT_EQ(dir_run.exit_code, 0) << dir_run.err;
+  auto strip_label = [](const std::string& csv) {
+    std::istringstream s(csv);
+    std::string out, l;
+    while (std::getline(s, l)) {
+      const auto a1 = l.find(','), a2 = l.find(',', a1 + 1);
+      out += l.substr(0, a1) + l.substr(a2) + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(strip_label(dir_run.out), strip_label(a));
+}
+
+TEST(LammpsPdTool, VtkFileLoadsInVtkReaderWithExpectedCountsAndValues) {
+  const auto& dir = run2d();
+  if (::testing::Test::HasFailure()) return;
+  const auto local = dir / "steps" / "contacts.9500.local";
+  const auto vtp = dir / "net.vtp";
+  const auto r = run_command(kPdTool + " vtk " + shell_quote(local.string()) + kWall + " -o " + shell_quote(vtp.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto contacts = read_raw_dump(local).at(0);
+  const auto atoms = read_raw_dump(dir / "steps" / "contacts.9500.atoms").at(0);
+  const auto& a0 = atoms.rows.at(0);
+  const auto& c0 = contacts.rows.at(0);
+  auto at = [](const std::vector<double>& row, int k) { return row[static_cast<std::size_t>(k)]; };
+  const std::string args = " " + std::to_string(atoms.rows.size()) + " " + std::to_string(contacts.rows.size()) + " " +
+                           std::to_string(static_cast<long long>(at(a0, atoms.col("id")))) + " " +
+                           g17(at(a0, atoms.col("radius"))) + " " + g17(at(a0, atoms.col("x"))) + " " +
+                           g17(at(a0, atoms.col("y"))) + " " + g17(at(a0, atoms.col("z"))) + " " +
+                           std::to_string(static_cast<long long>(at(c0, contacts.col("c_cid[1]")))) + " " +
+                           std::to_string(static_cast<long long>(at(c0, contacts.col("c_cid[2]")))) + " " +
+                           g17(std::hypot(at(c0, contacts.col("c_cpf[1]")), at(c0, contacts.col("c_cpf[5]"))));
+  const auto check = run_command(std::string(FORCENET_PYTHON3) + " " + FORCENET_VTK_CHECK + " " +
+                                 shell_quote(vtp.string()) + args);
+  EXPECT_EQ(check.exit_code, 0) << "VTK check failed (python3-vtk9 is installed by scripts/install-deps.sh):\n"
+                                << check.out << check.err;
+  EXPECT_NE(check.out.find("ok: "), std::string::npos) << check.out;
+}
+
+}  // namespace
+}  // namespace forcenet::testing
