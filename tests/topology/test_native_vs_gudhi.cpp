@@ -6,7 +6,7 @@
 // The CI run checks FORCENET_PROPERTY_CASES cases per random family (default
 // 300, four families, so 1200 networks, a few seconds). The full sweep:
 //   FORCENET_PROPERTY_CASES=20000 ./test_native_vs_gudhi
-// (about 2 minutes; see docs/performance.md).
+// (80 000 random networks, about a minute; see docs/performance.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
