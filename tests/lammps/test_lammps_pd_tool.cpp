@@ -143,5 +143,37 @@ TEST(LammpsPdTool, VtkFileLoadsInVtkReaderWithExpectedCountsAndValues) {
   EXPECT_NE(check.out.find("ok: "), std::string::npos) << check.out;
 }
 
+// No LAMMPS needed: series over a directory of contact files with metadata
+// comments, and bad input giving one line and exit code 2.
+TEST(PdToolSeries, DirectoryOfContactFilesAndBadInput) {
+  const auto dir = scratch_dir("pd-series-dir");
+  const auto run = dir / "run";
+  fs::create_directories(run);
+  std::ofstream(run / "s10.contacts") << "# rho 0.84\n# step 10\n1 2 2\n2 3 1\n3 1 3\n3 4 0.5\n4 1 1\n";
+  std::ofstream(run / "s9.contacts") << "# rho 0.80\n# step 9\n1 2 2\n2 3 1\n";
+  const auto r = run_command(kPdTool + " series -q " + shell_quote(run.string()) + " --rattlers keep --thresholds 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("pd-tool series"), std::string::npos) << "-q prints no progress: " << r.err;
+  EXPECT_EQ(r.out,
+            "snapshot,label,step,time,rho,particles,rattlers_removed,contacts,wall_contacts,mean_force,Z,B0_at_0,B1_at_0,"
+            "B0_at_1,B1_at_1,TP0,TP1,rough,weak,medium,strong\n"
+            "0,s9.contacts,9,,0.8,3,0,2,0,1.5,1.3333333333333333,1,0,1,0,1.3333333333333333,0,0,0,1,0\n"
+            "1,s10.contacts,10,,0.84,4,0,5,0,1.5,2.5,1,0,1,0,2,0,0,0,1,0\n");  // both 3-cycles are filled
+  std::ofstream(run / "s11.contacts") << "1 2 x\n";
+  const auto bad = run_command(kPdTool + " series -q " + shell_quote(run.string()) + " -o " +
+                               shell_quote((dir / "out.csv").string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  const std::string message = "pd-tool: " + (run / "s11.contacts").string() + ":1: field 3: force 'x' is not a number\n";
+  ASSERT_GE(bad.err.size(), message.size());
+  EXPECT_EQ(bad.err.substr(bad.err.size() - message.size()), message);
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));  // nothing half-written
+  // VTK output needs positions.
+  const auto vtk = run_command(kPdTool + " vtk " + shell_quote((run / "s9.contacts").string()) + " -o " +
+                               shell_quote((dir / "x.vtp").string()));
+  EXPECT_EQ(vtk.exit_code, 2);
+  EXPECT_NE(vtk.err.find("VTK output needs the particles' positions"), std::string::npos) << vtk.err;
+  EXPECT_FALSE(fs::exists(dir / "x.vtp"));
+}
+
 }  // namespace
 }  // namespace forcenet::testing
