@@ -40,6 +40,7 @@ struct Config {
   double rho_max = 0;              // 0: the preset's
   double mean_force_cap = 0;       // 0: none
   bool topology = true;
+  std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
 };
 
 // Everything that determines the trajectory, one "key = value" per line:
@@ -145,8 +146,15 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
   dem::StageResult r;
   TopologyLine topo;
   bool any = false;
+  std::size_t ran = 0;
   while (!proto.done()) {
+    if (cfg.stop_after != 0 && ran == cfg.stop_after) {
+      std::fprintf(stderr, "stopping after %zu stage%s as asked (--stop-after); continue with --resume\n", ran,
+                   ran == 1 ? "" : "s");
+      return 0;
+    }
     r = proto.run_stage();
+    ++ran;
     any = true;
     const std::string base = stage_name(r.stage);
     char provenance[256];
@@ -247,6 +255,7 @@ int main(int argc, char** argv) {
   app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
+  app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

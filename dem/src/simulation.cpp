@@ -143,7 +143,8 @@ std::uint32_t Simulation<D>::add_particle(const V& position, const V& velocity, 
   mass_.push_back(mass);
   inv_mass_.push_back(1.0 / mass);
   inv_inertia_.push_back(1.0 / inertia);
-  lever_.push_back(radius * radius / inertia);
+  // The same expression as load_state() uses, so a resumed run has the same bits.
+  lever_.push_back(radius * radius * inv_inertia_.back());
   x_.push_back(position);
   v_.push_back(velocity);
   f_.push_back(V::Zero());

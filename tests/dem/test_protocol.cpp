@@ -112,6 +112,9 @@ TEST(DemProtocol, ResumeGivesSameFinalSnapshot) {
   StageResult r;
   while (!resumed.done()) r = resumed.run_stage();
   EXPECT_EQ(text_of(r.network), uninterrupted);
+  // The dense stages after the checkpoint used the damping limit, whose
+  // per-particle constants must be restored bit for bit too.
+  EXPECT_GT(resumed.simulation().counters().damping_limited, 0u);
 }
 
 TEST(DemProtocol, CheckpointOfOtherRunRejected) {
