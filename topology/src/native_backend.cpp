@@ -49,9 +49,10 @@ std::vector<bool> zero_dimensional(const FilteredGraph& graph, Diagram& diagram)
   return joins;
 }
 
-// Reduces dimension K from `columns` (a callable that calls its argument
-// with every column in decreasing key order), then, if more dimensions are
-// wanted, assembles the uncleared (K+1)-simplices and recurses.
+// Reduces dimension K (K >= 2) from `columns`, its uncleared K-simplices in
+// decreasing key order; then, if more dimensions are wanted, assembles the
+// uncleared (K+1)-simplices and recurses. Dimension 1 is reduced in compute()
+// itself, where its columns are the edges and need no list.
 template <int K>
 void reduce_from(const native::FlagComplex& complex, const FilteredGraph& graph,
                  const std::vector<SimplexKey<K>>& columns, std::vector<Diagram>& diagrams);
