@@ -18,13 +18,16 @@ namespace forcenet::testing {
 
 // Runs a script in a fresh directory; returns the directory. Fails the test
 // (not skips it) when lmp is missing or fails.
-inline std::filesystem::path run_lammps(const std::string& script, const std::string& name) {
+// launcher (e.g. "mpirun -np 2") goes before lmp.
+inline std::filesystem::path run_lammps(const std::string& script, const std::string& name,
+                                        const std::string& launcher = "") {
   const auto dir = scratch_dir(name);
   const std::string lmp = FORCENET_LMP;
-  const auto r = run_command(shell_quote(lmp) + " -in " + shell_quote(std::string(FORCENET_LAMMPS_DIR) + "/" + script) +
+  const auto r = run_command(launcher + (launcher.empty() ? "" : " ") + shell_quote(lmp) + " -in " + shell_quote(std::string(FORCENET_LAMMPS_DIR) + "/" + script) +
                              " -var outdir " + shell_quote(dir.string()) + " -log none -screen none");
-  if (r.exit_code == 127 || r.err.find("not found") != std::string::npos)
-    ADD_FAILURE() << "LAMMPS is missing: '" << lmp << "' cannot be run. These tests need a real LAMMPS with the "
+  if (r.exit_code == 127)  // the shell could not find the program
+    ADD_FAILURE() << "LAMMPS is missing: '" << launcher << (launcher.empty() ? "" : " ") << lmp
+                  << "' cannot be run. These tests need a real LAMMPS with the "
                   << "GRANULAR package: run scripts/install-deps.sh (Debian package lammps).\n" << r.err;
   else if (r.exit_code != 0)
     ADD_FAILURE() << "lmp failed (exit " << r.exit_code << ") on " << script << ":\n" << r.out << r.err;

@@ -166,5 +166,14 @@ TEST(LammpsRun, Packing3DMatchesLammpsOwnNumbers) {
   check_directory_matches(k3D, dir);
 }
 
+// The path of docs/lammps.md for large systems: LAMMPS on two MPI ranks
+// (mpirun comes with Debian's lammps, via mpi-default-bin). The dumps are
+// gathered from both ranks, rows in another order; the checks are the same.
+TEST(LammpsRun, Packing2DUnderMpirunMatchesLammpsOwnNumbers) {
+  const auto dir = run_lammps(k2D.script, "lammps-2d-mpi", "mpirun --allow-run-as-root --oversubscribe -np 2");
+  if (::testing::Test::HasFailure()) return;
+  check_against_lammps(k2D, dir);
+}
+
 }  // namespace
 }  // namespace forcenet::testing
