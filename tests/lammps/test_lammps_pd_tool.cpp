@@ -26,24 +26,28 @@ std::string g17(double v) {
 
 // The network of one dump, written in the plain format by the test's own
 // parser: force = |F_n n + F_t| = hypot(normal, p4); floor contacts as y-.
-void write_plain(const fs::path& local, const fs::path& atoms, const fs::path& out) {
+void write_plain(const fs::path& local, const fs::path& atoms, const fs::path& out, int dim = 2) {
   const auto contacts = read_raw_dump(local).at(0);
   const auto particles = read_raw_dump(atoms).at(0);
   std::ofstream c(out.string() + ".contacts"), p(out.string() + ".positions");
-  c << "# dim 2\n";
+  c << "# dim " << dim << "\n";
+  const char* floor = dim == 2 ? " y- " : " z- ";
   const int i = contacts.col("c_cid[1]"), j = contacts.col("c_cid[2]"), n = contacts.col("c_cpf[1]"),
             t = contacts.col("c_cpf[5]");
   for (const auto& r : contacts.rows)
     c << static_cast<long long>(r[static_cast<std::size_t>(i)]) << ' ' << static_cast<long long>(r[static_cast<std::size_t>(j)])
       << ' ' << g17(std::hypot(r[static_cast<std::size_t>(n)], r[static_cast<std::size_t>(t)])) << '\n';
-  const int id = particles.col("id"), x = particles.col("x"), y = particles.col("y"), rad = particles.col("radius"),
+  const int id = particles.col("id"), x = particles.col("x"), y = particles.col("y"), z = particles.col("z"),
+            rad = particles.col("radius"),
             flag = particles.col("f_floor[1]"), fx = particles.col("f_floor[2]"), fy = particles.col("f_floor[3]"),
             fz = particles.col("f_floor[4]");
   for (const auto& r : particles.rows) {
     auto at = [&](int k) { return r[static_cast<std::size_t>(k)]; };
-    p << static_cast<long long>(at(id)) << ' ' << g17(at(x)) << ' ' << g17(at(y)) << ' ' << g17(at(rad)) << '\n';
+    p << static_cast<long long>(at(id)) << ' ' << g17(at(x)) << ' ' << g17(at(y)) << ' ';
+    if (dim == 3) p << g17(at(z)) << ' ';
+    p << g17(at(rad)) << '\n';
     if (at(flag) > 0)
-      c << static_cast<long long>(at(id)) << " y- " << g17(std::sqrt(at(fx) * at(fx) + at(fy) * at(fy) + at(fz) * at(fz))) << '\n';
+      c << static_cast<long long>(at(id)) << floor << g17(std::sqrt(at(fx) * at(fx) + at(fy) * at(fy) + at(fz) * at(fz))) << '\n';
   }
 }
 
@@ -71,6 +75,27 @@ TEST(LammpsPdTool, DiagramsOfDumpEqualDiagramsOfPlainContactFile) {
   const auto with_walls = run_command(kPdTool + " summary " + shell_quote(local.string()) + kWall);
   EXPECT_NE(no_walls.out.find("\"wall_contacts\": 0"), std::string::npos) << no_walls.out;
   EXPECT_EQ(with_walls.out.find("\"wall_contacts\": 0"), std::string::npos) << with_walls.out;
+}
+
+TEST(LammpsPdTool, DiagramsOfDumpEqualDiagramsOfPlainContactFile3D) {
+  const auto dir = run_lammps("in.granular3d", "lammps-pd-tool-3d");
+  if (::testing::Test::HasFailure()) return;
+  const auto local = dir / "steps" / "contacts.9500.local";
+  write_plain(local, dir / "steps" / "contacts.9500.atoms", dir / "plain", 3);
+  for (const std::string options : {"", " --max-hom 1", " --three-cycles keep --format gudhi"}) {
+    SCOPED_TRACE(options);
+    const auto from_dump = run_command(kPdTool + " diagrams " + shell_quote(local.string()) +
+                                       " --lammps-wall z-=f_floor" + options);
+    const auto from_plain = run_command(kPdTool + " diagrams " + shell_quote((dir / "plain.contacts").string()) + options);
+    ASSERT_EQ(from_dump.exit_code, 0) << from_dump.err;
+    ASSERT_EQ(from_plain.exit_code, 0) << from_plain.err;
+    EXPECT_GT(from_dump.out.size(), 1000u);
+    EXPECT_EQ(from_dump.out, from_plain.out);
+  }
+  // Without --dim, the dimension came from the atom dump: 3, so H0..H2.
+  const auto json = run_command(kPdTool + " diagrams " + shell_quote(local.string()) + " --lammps-wall z-=f_floor");
+  EXPECT_NE(json.out.find("\"dim\":3"), std::string::npos);
+  EXPECT_NE(json.out.find("{\"dim\":2,"), std::string::npos);
 }
 
 TEST(LammpsPdTool, SeriesIsByteIdenticalSerialAndParallel) {
