@@ -74,7 +74,7 @@ public:
     cochain_.clear();
     cochain_.push_back(column);
     for (;;) {
-      Cofacet pivot;
+      Cofacet pivot{};
       if (!pop_pivot(pivot)) {
         diagram.essential.push_back(complex_.value<K>(column));
         return;
@@ -111,7 +111,7 @@ public:
   bool is_pivot(const Cofacet& c) const {
     if (pivots_.find(c)) return true;
     if constexpr (K == 1) return apparent_apex_[c[0]] == c[1];
-    Cofacet earliest;
+    Cofacet earliest{};
     return complex_.earliest_cofacet<K>(FlagComplex::latest_facet<K>(c), earliest) && earliest == c;
   }
 
@@ -141,7 +141,7 @@ private:
     if (facet == column) return kNobody;
     // An apparent pair's facet was reduced before (it is later than column),
     // and it cannot be a cleared simplex: apparent pairs are persistence pairs.
-    Cofacet earliest;
+    Cofacet earliest{};
     if (complex_.earliest_cofacet<K>(facet, earliest) && earliest == c) return kApparent;
     return kNobody;
   }

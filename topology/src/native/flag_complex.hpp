@@ -33,9 +33,36 @@ using Vertex = std::uint32_t;
 using EdgeRank = std::uint32_t;
 inline constexpr EdgeRank kNoEdge = std::numeric_limits<EdgeRank>::max();
 
-// Key of a K-simplex, K >= 1: {latest edge rank, K - 1 other vertices descending}.
+// Key of a K-simplex, K >= 1: {latest edge rank, K - 1 other vertices descending},
+// compared lexicographically. Not a bare std::array: its == and < go through
+// memcmp and a three-way compare, which showed in profiles; these are inline,
+// and the two-word keys of triangles compare as one 64-bit integer.
 template <int K>
-using SimplexKey = std::array<std::uint32_t, static_cast<std::size_t>(K)>;
+struct SimplexKey {
+  std::array<std::uint32_t, static_cast<std::size_t>(K)> v;
+
+  constexpr std::uint32_t& operator[](std::size_t i) noexcept { return v[i]; }
+  constexpr const std::uint32_t& operator[](std::size_t i) const noexcept { return v[i]; }
+  constexpr auto begin() const noexcept { return v.begin(); }
+  constexpr auto end() const noexcept { return v.end(); }
+  static constexpr std::size_t size() noexcept { return static_cast<std::size_t>(K); }
+
+  friend constexpr bool operator==(const SimplexKey& a, const SimplexKey& b) noexcept {
+    for (std::size_t i = 0; i < a.v.size(); ++i)
+      if (a.v[i] != b.v[i]) return false;
+    return true;
+  }
+  friend constexpr bool operator<(const SimplexKey& a, const SimplexKey& b) noexcept {
+    if constexpr (K == 2) {
+      return ((std::uint64_t{a.v[0]} << 32) | a.v[1]) < ((std::uint64_t{b.v[0]} << 32) | b.v[1]);
+    } else {
+      for (std::size_t i = 0; i < a.v.size(); ++i)
+        if (a.v[i] != b.v[i]) return a.v[i] < b.v[i];
+      return false;
+    }
+  }
+  friend constexpr bool operator>(const SimplexKey& a, const SimplexKey& b) noexcept { return b < a; }
+};
 
 struct Neighbor {
   Vertex vertex;
