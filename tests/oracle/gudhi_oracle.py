@@ -8,7 +8,9 @@ by expansion), computes persistence over Z/2, and compares the result with
 `pd-tool diagrams FILE --normalize none --rattlers keep --format json` as
 multisets of points, |delta| <= 1e-9.
 
-Usage: gudhi_oracle.py PD_TOOL FILE [FILE ...]
+Every backend of pd-tool is checked (--backends, default gudhi,native).
+
+Usage: gudhi_oracle.py PD_TOOL [--backends a,b] FILE [FILE ...]
 Exit status 0 when every file agrees, 1 otherwise.
 """
 import json
@@ -83,12 +85,20 @@ def main():
         print(__doc__)
         return 2
     tool, files = sys.argv[1], sys.argv[2:]
+    backends = ["gudhi", "native"]
+    if files and files[0] == "--backends":
+        backends, files = files[1].split(","), files[2:]
     failed = []
-    for path in files:
-        dim, edges = read_contacts(path)
-        expected = gudhi_diagrams(dim, edges)
+    runs = [(path, backend) for path in files for backend in backends]
+    expected_of = {}
+    for path, backend in runs:
+        if path not in expected_of:
+            expected_of[path] = (read_contacts(path), None)
+            dim, edges = expected_of[path][0]
+            expected_of[path] = ((dim, edges), gudhi_diagrams(dim, edges))
+        (dim, edges), expected = expected_of[path]
         out = subprocess.run([tool, "diagrams", path, "--normalize", "none", "--rattlers", "keep",
-                              "--format", "json", "--no-positions", "--dim", str(dim)],
+                              "--format", "json", "--no-positions", "--dim", str(dim), "--backend", backend],
                              check=True, capture_output=True, text=True).stdout
         got = json.loads(out)
         points = 0
@@ -98,12 +108,12 @@ def main():
             essential = sorted(d["essential"])
             points += len(pairs) + len(essential)
             if not (same(pairs, expected[k][0]) and same(essential, expected[k][1])):
-                failed.append(path)
-                print(f"MISMATCH {path} H{k}: pd-tool {len(pairs)} finite + {len(essential)} essential, "
+                failed.append((path, backend))
+                print(f"MISMATCH {path} --backend {backend} H{k}: pd-tool {len(pairs)} finite + {len(essential)} essential, "
                       f"gudhi {len(expected[k][0])} + {len(expected[k][1])}")
-        if path not in failed:
-            print(f"{path}: {dim}D, {len(edges)} contacts, all {points} points agree with gudhi")
-    print(f"oracle: {len(files) - len(set(failed))} of {len(files)} files agree")
+        if (path, backend) not in failed:
+            print(f"{path} --backend {backend}: {dim}D, {len(edges)} contacts, all {points} points agree with python gudhi")
+    print(f"oracle: {len(runs) - len(set(failed))} of {len(runs)} file/backend runs agree")
     failures = len(failed)
     return 1 if failures else 0
 
