@@ -53,3 +53,12 @@ add_test(NAME install.find_package_consumer
                  -DGENERATOR=${CMAKE_GENERATOR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" TIMEOUT 600)
+
+# Diagram distances against python3-gudhi's Hera on random diagrams and on the
+# real networks found under tests/data/ and examples/ when the test runs.
+if(FORCENET_BUILD_APPS)
+  add_test(NAME oracle.distances_match_hera
+           COMMAND ${FORCENET_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/oracle/distance_oracle.py"
+                   $<TARGET_FILE:pd-tool> "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(oracle.distances_match_hera PROPERTIES LABELS "oracle" TIMEOUT 900)
+endif()

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <string>
 #include <utility>
 
@@ -64,60 +65,123 @@ std::pair<double, double> essential_cost(const Diagram& a, const Diagram& b, dou
   return {sum, largest};
 }
 
-// Minimum-cost perfect matching of an N x N assignment problem by shortest
-// augmenting paths with dual potentials (the Hungarian method in the form of
-// Jonker and Volgenant's augmentation, O(N^3) in the worst case). cost(i, j)
-// may be +infinity for a forbidden pair; a perfect matching of finite cost
+// A square assignment problem given by its finite entries, row by row (CSR).
+struct SparseCosts {
+  std::size_t size = 0;
+  std::vector<std::size_t> start;  // row i's entries are [start[i], start[i + 1])
+  std::vector<std::size_t> col;
+  std::vector<double> cost;
+};
+
+// Minimum-cost perfect matching by successive shortest augmenting paths with
+// dual potentials (the Hungarian method as Jonker and Volgenant organise it:
+// column reduction, reduction of the free rows, then one Dijkstra search per
+// row still free, over the finite entries only). Exact up to rounding of the
+// additions; O(N E log E) in the worst case. A perfect matching of finite cost
 // must exist. Returns row_of[j], the row matched to column j.
-template <typename Cost>
-std::vector<std::size_t> solve_assignment(std::size_t n, const Cost& cost) {
+std::vector<std::size_t> solve_assignment(const SparseCosts& c) {
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  // Index 0 of the column arrays is a virtual column that holds the row being
-  // inserted; real columns are 1..n.
-  std::vector<double> u(n + 1, 0), v(n + 1, 0), min_reduced(n + 1);
-  std::vector<std::size_t> row_of(n + 1, kNone), way(n + 1, 0);
-  std::vector<char> used(n + 1);
-  for (std::size_t row = 0; row < n; ++row) {
-    row_of[0] = row;
-    std::size_t col = 0;
-    std::fill(min_reduced.begin(), min_reduced.end(), kInf);
-    std::fill(used.begin(), used.end(), 0);
-    do {
-      used[col] = 1;
-      const std::size_t i = row_of[col];
-      double delta = kInf;
-      std::size_t next = 0;
-      for (std::size_t j = 1; j <= n; ++j) {
-        if (used[j]) continue;
-        const double reduced = cost(i, j - 1) - u[i + 1] - v[j];
-        if (reduced < min_reduced[j]) {
-          min_reduced[j] = reduced;
-          way[j] = col;
-        }
-        if (min_reduced[j] < delta) {
-          delta = min_reduced[j];
-          next = j;
-        }
+  const std::size_t n = c.size;
+  std::vector<double> u(n, 0), v(n, kInf);
+  std::vector<std::size_t> row_of(n, kNone), col_of(n, kNone);
+
+  // Column reduction: v_j = min_i c_ij with u = 0 is dual feasible; a row
+  // takes a column where its cost is that minimum (a tight edge) if both are free.
+  for (std::size_t e = 0; e < c.col.size(); ++e) v[c.col[e]] = std::min(v[c.col[e]], c.cost[e]);
+  for (std::size_t j = 0; j < n; ++j)
+    if (std::isinf(v[j])) throw Error("assignment problem without a finite perfect matching");
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t e = c.start[i]; e < c.start[i + 1] && col_of[i] == kNone; ++e)
+      if (c.cost[e] == v[c.col[e]] && row_of[c.col[e]] == kNone) {
+        row_of[c.col[e]] = i;
+        col_of[i] = c.col[e];
       }
-      if (next == 0) throw Error("assignment problem without a finite perfect matching");
-      for (std::size_t j = 0; j <= n; ++j) {
-        if (used[j]) {
-          u[row_of[j] + 1] += delta;
-          v[j] -= delta;
-        } else {
-          min_reduced[j] -= delta;
-        }
+  // Row reduction of the free rows: u_i = min_j (c_ij - v_j) keeps feasibility;
+  // the row takes its best column when that column is free.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (col_of[i] != kNone) continue;
+    double best = kInf;
+    std::size_t best_col = kNone;
+    for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
+      const double reduced = c.cost[e] - v[c.col[e]];
+      if (reduced < best || (reduced == best && row_of[c.col[e]] == kNone)) {
+        best = reduced;
+        best_col = c.col[e];
       }
-      col = next;
-    } while (row_of[col] != kNone);
-    // Flip the augmenting path back to the virtual column.
-    do {
-      const std::size_t prev = way[col];
-      row_of[col] = row_of[prev];
-      col = prev;
-    } while (col != 0);
+    }
+    if (best_col == kNone) throw Error("assignment problem without a finite perfect matching");
+    u[i] = best;
+    if (row_of[best_col] == kNone) {
+      row_of[best_col] = i;
+      col_of[i] = best_col;
+    }
   }
-  return {row_of.begin() + 1, row_of.end()};
+
+  // Shortest augmenting paths from each free row, in reduced costs (>= 0).
+  std::vector<double> dist(n, kInf);
+  std::vector<std::size_t> pred(n, kNone);  // the row from which a column was reached
+  std::vector<char> done(n, 0);
+  std::vector<std::size_t> touched, scanned;
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (col_of[root] != kNone) continue;
+    auto relax = [&](std::size_t i, double base) {
+      for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
+        const std::size_t j = c.col[e];
+        if (done[j]) continue;
+        const double d = base + std::max(0.0, c.cost[e] - u[i] - v[j]);
+        if (d < dist[j]) {
+          if (std::isinf(dist[j])) touched.push_back(j);
+          dist[j] = d;
+          pred[j] = i;
+          heap.emplace(d, j);
+        }
+      }
+    };
+    relax(root, 0.0);
+    std::size_t end = kNone;
+    double total = 0;
+    while (!heap.empty()) {
+      const auto [d, j] = heap.top();
+      heap.pop();
+      if (done[j] || d > dist[j]) continue;
+      if (row_of[j] == kNone) {
+        end = j;
+        total = d;
+        break;
+      }
+      done[j] = 1;
+      scanned.push_back(j);
+      relax(row_of[j], d);  // the matched edge into row_of[j] has reduced cost 0
+    }
+    if (end == kNone) throw Error("assignment problem without a finite perfect matching");
+    // Potentials: every scanned column and its row move by (total - dist), the
+    // root by total; reduced costs stay >= 0 and the path becomes tight.
+    for (std::size_t j : scanned) {
+      const double shift = total - dist[j];
+      v[j] -= shift;
+      u[row_of[j]] += shift;
+    }
+    u[root] += total;
+    // Augment: flip the path back from the free column to the root.
+    for (std::size_t j = end;;) {
+      const std::size_t i = pred[j];
+      const std::size_t previous = col_of[i];
+      row_of[j] = i;
+      col_of[i] = j;
+      if (i == root) break;
+      j = previous;
+    }
+    for (std::size_t j : touched) {
+      dist[j] = kInf;
+      done[j] = 0;
+    }
+    touched.clear();
+    scanned.clear();
+    heap = {};
+  }
+  return row_of;
 }
 
 }  // namespace
@@ -129,28 +193,48 @@ Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const 
   // Rows: the points of a, then one diagonal slot per point of b; columns: the
   // points of b, then one diagonal slot per point of a. Point a_i may go to the
   // diagonal only through its own slot m + i (and b_j through row n + j);
-  // diagonal slots match each other at no cost. Restricting each point to one
-  // slot changes no optimum (all slots are alike) but removes ties the solver
-  // would otherwise explore.
-  std::vector<double> ab(n * m);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < m; ++j) ab[i * m + j] = power(linf(a[i], b[j]), p);
+  // diagonal slots pair with each other at no cost. One slot per point changes
+  // no optimum (all slots are alike) and removes ties the solver would explore.
+  // A pair (a_i, b_j) costing at least both their diagonal costs is left out:
+  // sending both to the diagonal instead is never worse (and always possible:
+  // a_i's slot and b_j's slot are then held by diagonal slots, which swap).
   std::vector<double> a_diag(n), b_diag(m);
   for (std::size_t i = 0; i < n; ++i) a_diag[i] = power(to_diagonal(a[i]), p);
   for (std::size_t j = 0; j < m; ++j) b_diag[j] = power(to_diagonal(b[j]), p);
-  auto cost = [&](std::size_t i, std::size_t j) -> double {
-    if (i < n) {
-      if (j < m) return ab[i * m + j];
-      return j - m == i ? a_diag[i] : kInf;
+  SparseCosts c;
+  c.size = n + m;
+  c.start.reserve(n + m + 1);
+  c.start.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < m; ++j) {
+      const double d = power(linf(a[i], b[j]), p);
+      if (d < a_diag[i] + b_diag[j]) {
+        c.col.push_back(j);
+        c.cost.push_back(d);
+      }
     }
-    if (j < m) return i - n == j ? b_diag[j] : kInf;
-    return 0.0;
-  };
-  const auto row_of = solve_assignment(n + m, cost);
-  // The value is recomputed from the matching itself, not from the potentials,
-  // so it is the cost of an actual matching.
+    c.col.push_back(m + i);
+    c.cost.push_back(a_diag[i]);
+    c.start.push_back(c.col.size());
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    c.col.push_back(j);
+    c.cost.push_back(b_diag[j]);
+    for (std::size_t k = 0; k < n; ++k) {
+      c.col.push_back(m + k);
+      c.cost.push_back(0.0);
+    }
+    c.start.push_back(c.col.size());
+  }
+  const auto row_of = solve_assignment(c);
+  // The value is summed from the matching itself, not from the potentials, so
+  // it is the cost of an actual matching.
   double total = 0;
-  for (std::size_t j = 0; j < n + m; ++j) total += cost(row_of[j], j);
+  for (std::size_t j = 0; j < n + m; ++j) {
+    const std::size_t i = row_of[j];
+    if (i < n) total += j < m ? power(linf(a[i], b[j]), p) : a_diag[i];
+    else if (j < m) total += b_diag[j];
+  }
   return p == 1 ? total : std::pow(total, 1.0 / p);
 }
 
