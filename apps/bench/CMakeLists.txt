@@ -3,3 +3,10 @@
 add_executable(persistence_bench persistence_bench.cpp)
 target_link_libraries(persistence_bench PRIVATE forcenet::io forcenet::topology forcenet::gudhi CLI11::CLI11)
 forcenet_set_warnings(persistence_bench)
+
+# DEM benchmarks (docs/performance.md, section DEM; apps/bench/dem_vs_lammps.sh).
+if(TARGET forcenet_dem)
+  add_executable(dem_bench dem_bench.cpp)
+  target_link_libraries(dem_bench PRIVATE forcenet::dem CLI11::CLI11)
+  forcenet_set_warnings(dem_bench)
+endif()
