@@ -10,3 +10,9 @@ if(TARGET forcenet_dem)
   target_link_libraries(dem_bench PRIVATE forcenet::dem CLI11::CLI11)
   forcenet_set_warnings(dem_bench)
 endif()
+
+# Diagram distances against python3-gudhi (docs/performance.md, section "Diagram distances").
+add_executable(distance_bench distance_bench.cpp)
+target_link_libraries(distance_bench PRIVATE forcenet::io forcenet::topology CLI11::CLI11)
+target_compile_definitions(distance_bench PRIVATE FORCENET_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+forcenet_set_warnings(distance_bench)
