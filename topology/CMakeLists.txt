@@ -8,7 +8,8 @@ add_library(forcenet_topology
   src/network_stats.cpp
   src/native_backend.cpp
   src/persistence.cpp
-  src/representatives.cpp)
+  src/representatives.cpp
+  src/resources.cpp)
 add_library(forcenet::topology ALIAS forcenet_topology)
 set_target_properties(forcenet_topology PROPERTIES EXPORT_NAME topology OUTPUT_NAME forcenet_topology)
 target_include_directories(forcenet_topology PUBLIC

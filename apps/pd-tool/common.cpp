@@ -7,6 +7,7 @@
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/topology/persistence.hpp"
+#include "forcenet/topology/resources.hpp"
 
 namespace pdtool {
 
@@ -34,6 +35,10 @@ void add_network_options(CLI::App& cmd, NetworkOptions& o) {
   for (const auto& n : ft::backend_names()) known += (known.empty() ? "" : ", ") + n;
   o.backend = std::string(ft::default_backend_name());
   cmd.add_option("--backend", o.backend, "Persistence backend (" + known + ")")->capture_default_str();
+  cmd.add_option("--memory-budget", o.memory_budget,
+                 "Refuse a network whose persistence would need more memory than this (estimated before "
+                 "building: 8G, 512M, a number of bytes, or none)")
+      ->capture_default_str();
   cmd.add_flag("--timing", o.timing, "Print the time of each stage to stderr");
   const char* group = "External formats (docs/lammps.md)";
   cmd.add_option("--atoms", o.atoms, "LAMMPS atom dump (dump custom) of a dump local FILE; default: FILE.atoms")
@@ -61,6 +66,7 @@ ft::FiltrationOptions filtration_options(const NetworkOptions& o) {
   f.three_cycles = o.three_cycles == "keep" ? ft::ThreeCycles::Keep : ft::ThreeCycles::Fill;
   f.dim = o.dim;
   f.max_hom = o.max_hom;
+  f.memory_budget = ft::parse_memory_size(o.memory_budget);
   return f;
 }
 

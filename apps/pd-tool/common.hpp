@@ -28,6 +28,8 @@ struct NetworkOptions {
   int dim = 0;
   int max_hom = -1;
   std::string backend;
+  // Bytes persistence may need (docs/reliability.md): refused beyond it with the estimate.
+  std::string memory_budget = "8G";
   bool timing = false;
   // External formats (LAMMPS dumps, MercuryDPM .fstat; docs/lammps.md).
   std::string atoms;                         // LAMMPS atom dump; empty: FILE.atoms if it exists

@@ -1,6 +1,8 @@
 #include "forcenet/topology/filtration.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "forcenet/error.hpp"
@@ -46,6 +48,7 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   const bool fill = options.three_cycles == ThreeCycles::Fill;
   g.max_simplex_dim = (g.max_hom == 0 || !fill) ? 1 : g.max_hom + 1;
   g.normalization = options.normalize;
+  g.memory_budget = options.memory_budget;
   g.particles = network.particle_count();
 
   // Rattlers are decided once, on the input network, wall contacts counted.
@@ -73,11 +76,33 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   g.mean_force = kept.empty() ? 0 : sum / static_cast<Force>(kept.size());
   g.scale = (options.normalize == Normalization::Mean && g.mean_force > 0) ? g.mean_force : 1;
 
+  // The plain sum overflows when forces are near the top of the double range
+  // (1e308 + 1.5e308), and a mean below DBL_MIN is a denormal with only a few
+  // significant bits. Then every force is first divided by the largest one,
+  // which keeps the sum and the mean of the quotients in [1/n, 1]: f / <F> =
+  // (f / max) / mean(f / max). Ordinary inputs keep the plain division.
+  Force largest = 0;
+  Force relative_mean = 0;  // mean(f / largest); 0 means "divide by scale"
+  if (options.normalize == Normalization::Mean && !kept.empty() &&
+      (!std::isfinite(sum) || g.mean_force < std::numeric_limits<Force>::min())) {
+    for (std::size_t c : kept) largest = std::max(largest, network.force(c));
+    if (largest > 0) {
+      Force relative_sum = 0;
+      for (std::size_t c : kept) relative_sum += network.force(c) / largest;
+      relative_mean = relative_sum / static_cast<Force>(kept.size());
+      g.mean_force = largest * relative_mean;  // may round, but is finite and > 0
+      g.scale = g.mean_force;
+    }
+  }
+  auto normalised = [&](Force f) { return relative_mean > 0 ? (f / largest) / relative_mean : f / g.scale; };
+
   // Dense vertex ids in particle order, for particles with a positive-force contact.
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
+  // A positive force whose normalised value underflows to 0 (1e-300 next to a
+  // mean of 1e299) is treated like a zero-force contact: it never enters.
   for (std::size_t c : kept) {
-    if (network.force(c) > 0) {
+    if (normalised(network.force(c)) > 0) {
       vertex_of[network.contact_i(c)] = 0;
       vertex_of[network.contact_j(c)] = 0;
     }
@@ -91,12 +116,11 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
 
   g.edges.reserve(kept.size());
   for (std::size_t c : kept) {
-    const Force f = network.force(c);
-    if (!(f > 0)) continue;
+    const Force value = normalised(network.force(c));
+    if (!(value > 0)) continue;
     std::uint32_t u = vertex_of[network.contact_i(c)];
     std::uint32_t v = vertex_of[network.contact_j(c)];
     if (u > v) std::swap(u, v);
-    const Force value = f / g.scale;
     g.edges.push_back({u, v, value});
     g.vertex_value[u] = std::max(g.vertex_value[u], value);
     g.vertex_value[v] = std::max(g.vertex_value[v], value);

@@ -35,6 +35,10 @@ struct FiltrationOptions {
   int dim = 0;
   // Highest homology dimension computed; -1 means dim - 1.
   int max_hom = -1;
+  // Bytes the persistence computation may need (resources.hpp estimates it
+  // before anything is built and compute_persistence refuses beyond it with
+  // an InputError); 0 means no limit. pd-tool's default is 8 GiB.
+  std::size_t memory_budget = 0;
 };
 
 struct FilteredEdge {
@@ -65,6 +69,7 @@ struct FilteredGraph {
   Force mean_force = 0;              // mean raw force of those contacts (0 if none)
   Force scale = 1;                   // forces were divided by this (mean, or 1)
   Normalization normalization = Normalization::Mean;
+  std::size_t memory_budget = 0;     // FiltrationOptions::memory_budget
 
   std::size_t vertex_count() const noexcept { return vertex_value.size(); }
 };

@@ -1,0 +1,21 @@
+# Numerical stress tests (issue 6). test_stress and test_stress_limits run in
+# CI (seconds); test_stress_long holds the 10^6-sized cases, label `long`,
+# which the ci and asan test presets exclude:
+#   ctest --test-dir build/ci -L long
+forcenet_add_test(test_stress SOURCES test_stress_numeric.cpp LABELS stress)
+forcenet_add_test(test_stress_limits SOURCES test_stress_limits.cpp LABELS stress)
+# The limits test looks at the native backend's key type (an internal header).
+target_include_directories(test_stress_limits PRIVATE "${PROJECT_SOURCE_DIR}/topology/src")
+forcenet_add_test(test_stress_long SOURCES test_stress_long.cpp LABELS long)
+
+if(FORCENET_BUILD_APPS)
+  forcenet_add_test(test_kill_during_write SOURCES test_kill_during_write.cpp LABELS stress)
+  target_compile_definitions(test_kill_during_write PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
+  add_dependencies(test_kill_during_write pd-tool)
+endif()
+
+forcenet_add_test(test_resources SOURCES test_resources.cpp LABELS stress)
+if(FORCENET_BUILD_APPS)
+  target_compile_definitions(test_resources PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
+  add_dependencies(test_resources pd-tool)
+endif()
