@@ -39,6 +39,7 @@ struct Config {
   std::uint64_t relax_window = 0;  // 0: the preset's
   double rho_max = 0;              // 0: the preset's
   double mean_force_cap = 0;       // 0: none
+  double damping_limit = -1;       // < 0: the library default
   bool topology = true;
   std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
 };
@@ -253,6 +254,7 @@ int main(int argc, char** argv) {
   app.add_option("--mu", cfg.mu, "Friction coefficient (0: no friction, no rotation)")->capture_default_str();
   app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");
   app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
+  app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (0: off; docs/dem.md)");
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
@@ -280,6 +282,7 @@ int main(int argc, char** argv) {
     so.model = dem::make_contact_model(preset.model, units);
     so.integrator = preset.integrator;
     so.dt = preset.dt;
+    if (cfg.damping_limit >= 0) so.damping_limit = cfg.damping_limit;
     std::fprintf(stderr, "compress-demo %s (%s), seed %llu\n%s", preset.name.c_str(), preset.size.c_str(),
                  static_cast<unsigned long long>(cfg.seed), units.describe().c_str());
     std::fprintf(stderr,

@@ -316,7 +316,7 @@ void Simulation<D>::compute_forces(Real xi_dt) {
         if constexpr (Record) wall_fn_[static_cast<std::size_t>(i) * 2 * D + w] = wall_ft_[static_cast<std::size_t>(i) * 2 * D + w] = 0;
         continue;
       }
-      worst = std::max(worst, overlap / ri);
+      worst = std::max(worst, overlap / (2 * ri));  // of the diameter, as for pairs (r_i + r_j)
       V n = V::Zero();
       n[a] = upper ? -1.0 : 1.0;  // from the wall into the box; the wall moves along n
       const Real root = Law::root(overlap);

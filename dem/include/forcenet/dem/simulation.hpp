@@ -42,7 +42,7 @@ struct SimulationOptions {
   std::array<Real, 3> gravity = {0, 0, 0};  // acceleration, d_ave / tau_c^2
   unsigned walls = kAllWalls;  // which walls exist (masked to the dimension)
   // Blow-up detection: stop when an overlap exceeds this fraction of the
-  // contact distance (r_i + r_j, or r_i for a wall), ...
+  // contact distance r_i + r_j (a mean diameter; 2 r_i for a wall), ...
   Real max_overlap_fraction = 0.25;
   // ... or the kinetic energy per particle exceeds this (m_bar d_ave^2 / tau_c^2;
   // the paper's systems move at ~v0 ~ 1e-4, so 1 means velocities ~ d_ave / tau_c).
