@@ -10,6 +10,7 @@ option(FORCENET_BUILD_TESTS "Build the test suite" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
 option(FORCENET_WITH_DEM "Build the built-in DEM front-end (dem/, compress-demo)" ON)
+option(FORCENET_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; instruments everything)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -24,6 +25,12 @@ include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(ForcenetDependencies)
 
+if(FORCENET_BUILD_FUZZ)
+  # Coverage for libFuzzer and ASan + UBSan for every target, the libraries included.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(topology)
 add_subdirectory(io)
 if(FORCENET_WITH_DEM AND EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
@@ -32,6 +39,10 @@ endif()
 
 if(FORCENET_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+if(FORCENET_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(FORCENET_BUILD_TESTS)

@@ -137,6 +137,12 @@ topology::PersistenceResult read_diagram_json(std::istream& in, const std::strin
     if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw ParseError(name, 0, "empty file (no JSON)");
     throw ParseError(name, line, "invalid JSON: " + what);
+  } catch (const Json::exception& e) {
+    // A number beyond the double range (2e308) is out_of_range, not a
+    // parse_error, and carries no position (found by fuzz/fuzz_diagram_json).
+    std::string what = e.what();
+    if (const auto bracket = what.find("] "); bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw ParseError(name, 0, "invalid JSON: " + what);
   }
   return Validator(name).result(doc);
 }

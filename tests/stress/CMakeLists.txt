@@ -19,3 +19,6 @@ if(FORCENET_BUILD_APPS)
   target_compile_definitions(test_resources PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
   add_dependencies(test_resources pd-tool)
 endif()
+
+# Inputs the fuzzers found (fuzz/regressions/), each refused with a clean error.
+forcenet_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LABELS stress)

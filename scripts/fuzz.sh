@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (fuzz/, clang, ASan + UBSan) and runs each for
+# a fixed number of executions, one at a time, from a corpus seeded with the
+# test data and examples (docs/reliability.md records the figures).
+#
+#   scripts/fuzz.sh                 every harness, 1000000 runs each
+#   scripts/fuzz.sh contacts 20000  one harness, 20000 runs
+#
+# Corpora grow in build/fuzz/corpus/NAME; crashes land in build/fuzz/findings/
+# and the run stops with the harness's exit code.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+all=(contacts positions diagram_json lammps fstat persistence)
+names=("${all[@]}")
+runs=1000000
+if (($# >= 1)); then names=("$1"); fi
+if (($# >= 2)); then runs=$2; fi
+
+build=build/fuzz
+cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DFORCENET_BUILD_FUZZ=ON \
+      -DFORCENET_BUILD_TESTS=OFF -DFORCENET_BUILD_APPS=OFF -DFORCENET_WITH_DEM=OFF >/dev/null
+cmake --build "$build" -j2
+
+seed() {  # seed NAME FILES...: copies the seeds into the corpus once
+  local corpus=$build/corpus/$1; shift
+  mkdir -p "$corpus"
+  for f in "$@"; do [[ -f $f ]] && cp -n "$f" "$corpus/seed-$(basename "$f")"; done
+}
+seed contacts tests/data/*.contacts examples/*.contacts fuzz/seeds/contacts/*
+seed positions tests/data/*.positions examples/*.positions
+seed diagram_json fuzz/seeds/diagram_json/*
+seed lammps fuzz/seeds/lammps/*
+seed fstat fuzz/seeds/fstat/*
+seed persistence tests/data/*.contacts fuzz/seeds/contacts/*
+
+mkdir -p "$build/findings"
+for name in "${names[@]}"; do
+  echo "== fuzz_$name: $runs runs"
+  start=$(date +%s)
+  # -max_len 1024: the example packings (100 kB) are kept as seeds but cut;
+  # -rss_limit_mb guards against memory blow-ups, -timeout flags hangs.
+  log=$build/fuzz_$name.log
+  status=0
+  "$build/fuzz/fuzz_$name" "$build/corpus/$name" -runs="$runs" -max_len=1024 -timeout=10 \
+      -rss_limit_mb=2048 -artifact_prefix="$build/findings/$name-" -print_final_stats=1 >"$log" 2>&1 || status=$?
+  grep -E "^(#[0-9]+ +(INITED|DONE)|Done|stat::(number_of_executed_units|peak_rss_mb)|==[0-9]+==|fuzz finding|SUMMARY)" "$log" || true
+  echo "== fuzz_$name: exit $status, $(( $(date +%s) - start )) s, corpus $(ls "$build/corpus/$name" | wc -l) files"
+  ((status == 0)) || exit "$status"
+done
