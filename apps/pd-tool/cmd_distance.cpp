@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "forcenet/error.hpp"
-#include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/diagram_json.hpp"
 #include "forcenet/topology/distance.hpp"
 #include "forcenet/topology/persistence.hpp"
@@ -142,66 +141,17 @@ void run_matrix(const Options& o) {
   });
 }
 
-// Digit runs compare by value, so snap2 < snap10; other text by bytes.
-bool natural_less(const std::string& a, const std::string& b) {
-  std::size_t i = 0, j = 0;
-  auto digit = [](char c) { return c >= '0' && c <= '9'; };
-  while (i < a.size() && j < b.size()) {
-    if (digit(a[i]) && digit(b[j])) {
-      std::size_t ie = i, je = j;
-      while (ie < a.size() && digit(a[ie])) ++ie;
-      while (je < b.size() && digit(b[je])) ++je;
-      std::size_t is = i, js = j;  // skip leading zeros
-      while (is + 1 < ie && a[is] == '0') ++is;
-      while (js + 1 < je && b[js] == '0') ++js;
-      if (ie - is != je - js) return ie - is < je - js;
-      if (const int c = a.compare(is, ie - is, b, js, je - js); c != 0) return c < 0;
-      if (ie - i != je - j) return ie - i < je - j;  // "01" before "1" only as a tie-break
-      i = ie;
-      j = je;
-    } else {
-      if (a[i] != b[j]) return static_cast<unsigned char>(a[i]) < static_cast<unsigned char>(b[j]);
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
-
-// The snapshots of a run stored as a directory of contact files, in natural
-// order of their names (with each file's companion positions, if any).
-class DirectorySource final : public ft::SnapshotSource {
-public:
-  DirectorySource(const std::string& dir, bool positions) : positions_(positions) {
-    if (!fs::is_directory(dir)) throw forcenet::InputError(dir + ": not a directory");
-    for (const auto& entry : fs::directory_iterator(dir))
-      if (entry.is_regular_file() && entry.path().extension() == ".contacts") files_.push_back(entry.path());
-    if (files_.empty()) throw forcenet::InputError(dir + ": no *.contacts file in this directory");
-    std::sort(files_.begin(), files_.end(),
-              [](const fs::path& x, const fs::path& y) { return natural_less(x.filename().string(), y.filename().string()); });
-  }
-  std::optional<ft::Snapshot> next() override {
-    if (next_ >= files_.size()) return std::nullopt;
-    const auto& file = files_[next_++];
-    const auto positions = positions_ ? forcenet::io::companion_positions(file) : std::nullopt;
-    ft::Snapshot s;
-    s.network = forcenet::io::read_contact_file(file, positions);
-    s.label = file.filename().string();
-    return s;
-  }
-
-private:
-  bool positions_;
-  std::vector<fs::path> files_;
-  std::size_t next_ = 0;
-};
-
+// Any snapshot source pd-tool reads (docs/lammps.md): a directory of contact
+// files in natural order of their names, a directory of LAMMPS dump local
+// files, one multi-timestep dump, a MercuryDPM .fstat file.
 void run_series(const Options& o) {
-  DirectorySource source(o.series, !o.network.no_positions);
+  NetworkOptions run = o.network;
+  run.file = o.series;
+  const auto source = open_source(run);
   const auto backend = ft::make_backend(o.network.backend);
   auto filtration = filtration_options(o.network);
   if (o.hom_dim >= 0 && filtration.max_hom < 0) filtration.max_hom = o.hom_dim;
-  const auto rows = ft::distance_series(source, filtration, *backend, distance_options(o));
+  const auto rows = ft::distance_series(*source, filtration, *backend, distance_options(o));
   std::vector<int> dims;
   const std::size_t n = rows.front().to_first.size();
   for (std::size_t k = 0; k < n; ++k)
@@ -233,8 +183,8 @@ void add_distance_command(CLI::App& app) {
       "the distances along a run");
   cmd->add_option("INPUTS", o->inputs, "Contact files or diagram JSON files (pd-tool diagrams output)");
   cmd->add_option("--series", o->series,
-                  "A directory of contact files (natural order of names): distance of each to the previous and "
-                  "to the first, per dimension, as CSV");
+                  "A run: a directory of contact files (natural order of names) or LAMMPS dumps, a multi-timestep "
+                  "dump or .fstat file; distance of each snapshot to the previous and to the first, as CSV");
   cmd->add_flag("--matrix", o->matrix, "Pairwise matrix even for two inputs");
   cmd->add_option("--dim", o->hom_dim,
                   "Homology dimension to compare (default: every dimension; 0 for a matrix)")

@@ -183,7 +183,7 @@ TEST_F(PdToolDistance, BadInputIsOneLineAndExitTwo) {
   // Raw forces against mean-normalised ones.
   expect_one_line_error(tool("distance " + aj + " " + b), "compare like with like");
   expect_one_line_error(tool("distance --series " + shell_quote(dir_.string()) + " " + a), "not both");
-  expect_one_line_error(tool("distance --series " + shell_quote((dir_ / "nothing").string())), "not a directory");
+  expect_one_line_error(tool("distance --series " + shell_quote((dir_ / "nothing").string())), "cannot open");
 }
 
 TEST_F(PdToolDistance, LocateClustersAndLoopsByOriginalId) {
