@@ -37,29 +37,6 @@ std::vector<std::string> split(const std::string& text, char sep) {
   }
 }
 
-// "START:STOP:STEP" (an inclusive grid, as in `betti`) or "T1,T2,...".
-std::vector<double> parse_thresholds(const std::string& spec) {
-  const bool grid = spec.find(':') != std::string::npos;
-  std::vector<double> values;
-  for (const auto& part : split(spec, grid ? ':' : ',')) values.push_back(parse_number(part, "--thresholds"));
-  if (grid) {
-    if (values.size() != 3)
-      throw forcenet::InputError("--thresholds: a grid is START:STOP:STEP, got '" + spec + "'");
-    values = ft::threshold_grid(values[0], values[1], values[2]);
-  }
-  for (double t : values)
-    if (!(t >= 0)) throw forcenet::InputError("--thresholds: thresholds must be non-negative, got '" + spec + "'");
-  return values;
-}
-
-std::string number(double value) {
-  if (std::isnan(value)) return "nan";
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  (void)ec;
-  return std::string(buffer, end);
-}
-
 // The options that decide what a contact, a rattler and a force unit are;
 // the persistence-only ones (--three-cycles, --max-hom, --backend) do not apply.
 void add_statistics_network_options(CLI::App& cmd, NetworkOptions& o) {
@@ -116,12 +93,12 @@ void add_stats(CLI::App& app) {
              "percolating_clusters,percolating_axes,N_per,N_per_over_N,finite_clusters,S_over_N,S_plain_over_N,"
              "Sp,Sp_cluster_mean,Z,k2,phi_c\n";
       for (const auto& s : rows) {
-        out << number(s.threshold) << ',' << s.particles << ',' << s.clusters << ',' << s.particles_in_clusters << ','
+        out << format_number(s.threshold) << ',' << s.particles << ',' << s.clusters << ',' << s.particles_in_clusters << ','
             << s.contacts_in_clusters << ',' << s.largest_cluster << ',' << s.percolating_clusters << ','
             << ft::axes_name(s.percolating_axes) << ',' << s.percolating_particles << ','
-            << number(s.percolating_fraction()) << ',' << s.finite_clusters << ',' << number(s.mean_size_fraction())
-            << ',' << number(s.plain_mean_size_fraction()) << ',' << number(s.shape) << ','
-            << number(s.shape_cluster_mean) << ',' << number(z.z) << ',' << number(z.k2) << ',' << number(z.phi_c)
+            << format_number(s.percolating_fraction()) << ',' << s.finite_clusters << ',' << format_number(s.mean_size_fraction())
+            << ',' << format_number(s.plain_mean_size_fraction()) << ',' << format_number(s.shape) << ','
+            << format_number(s.shape_cluster_mean) << ',' << format_number(z.z) << ',' << format_number(z.k2) << ',' << format_number(z.phi_c)
             << '\n';
       }
     });
@@ -159,8 +136,8 @@ void add_pdf(CLI::App& app) {
     write_output(state->output, [&](std::ostream& out) {
       out << "bin_lo,bin_hi,count,density\n";
       for (std::size_t k = 0; k < h.counts.size(); ++k)
-        out << number(h.edges[k]) << ',' << number(h.edges[k + 1]) << ',' << h.counts[k] << ','
-            << number(h.density[k]) << '\n';
+        out << format_number(h.edges[k]) << ',' << format_number(h.edges[k + 1]) << ',' << h.counts[k] << ','
+            << format_number(h.density[k]) << '\n';
     });
   });
 }

@@ -1,11 +1,14 @@
 #include "common.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
+#include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
 #include "forcenet/topology/resources.hpp"
 
@@ -155,6 +158,40 @@ ft::PersistenceResult run_persistence(const NetworkOptions& o) {
   result.wall_contacts = network.wall_contact_count();
   timer.lap("persistence");
   return result;
+}
+
+std::vector<double> parse_thresholds(const std::string& spec) {
+  const bool grid = spec.find(':') != std::string::npos;
+  const char sep = grid ? ':' : ',';
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const auto end = spec.find(sep, start);
+    const std::string part = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    double value = 0;
+    auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || ec != std::errc() || ptr != part.data() + part.size())
+      throw forcenet::InputError("--thresholds: '" + part + "' is not a number");
+    values.push_back(value);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (grid) {
+    if (values.size() != 3)
+      throw forcenet::InputError("--thresholds: a grid is START:STOP:STEP, got '" + spec + "'");
+    values = ft::threshold_grid(values[0], values[1], values[2]);
+  }
+  for (double t : values)
+    if (!(t >= 0)) throw forcenet::InputError("--thresholds: thresholds must be non-negative, got " + format_number(t));
+  return values;
+}
+
+std::string format_number(double value) {
+  if (std::isnan(value)) return "nan";
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  (void)ec;
+  return std::string(buffer, end);
 }
 
 void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {

@@ -51,6 +51,13 @@ std::unique_ptr<forcenet::topology::SnapshotSource> open_source(const NetworkOpt
 // Loads, filters and computes persistence, printing stage times with --timing.
 forcenet::topology::PersistenceResult run_persistence(const NetworkOptions& options);
 
+// --thresholds: "START:STOP:STEP" (an inclusive grid, forcenet::topology::threshold_grid)
+// or a list "T1,T2,...". Throws InputError for anything else or a negative threshold.
+std::vector<double> parse_thresholds(const std::string& spec);
+
+// The shortest text that reads back as the same double ("nan" for NaN).
+std::string format_number(double value);
+
 // Writes to `path` through a temporary file and rename, or to stdout when path is empty or "-".
 void write_output(const std::string& path, const std::function<void(std::ostream&)>& write);
 
