@@ -35,6 +35,7 @@ import gudhi
 import gudhi.hera
 
 TOL = 1e-9
+MAX_POINTS = 1400
 
 
 def to_sublevel(pairs, essential, cap):
@@ -177,21 +178,31 @@ def main():
             jpath = out + ".jitter.json"
             write_diagram(jpath, jittered)
             by_dim.setdefault(len(diagrams), []).append((path, out, diagrams, jpath, jittered))
+        # Hera's Wasserstein at 1e-12 takes seconds on a thousand points: the
+        # real comparisons use three metrics and skip pairs above MAX_POINTS.
+        skipped = 0
         for count, entries in by_dim.items():
             for k in range(count):
-                for metric, p in CONFIGS:
+                for metric, p in CONFIGS[:3]:
                     for cap in (False, True):
+                        def size(d):
+                            return len(d[0]) + len(d[1])
                         # each real network against its jittered copy
                         for path, out, diagrams, jpath, jittered in entries:
+                            if size(diagrams[k]) + size(jittered[k]) > MAX_POINTS:
+                                skipped += 1
+                                continue
                             m = run_matrix(tool, [out, jpath], k, metric, p, cap)
                             checked += compare(f"real H{k}", [path, path + " (moved)"],
                                                [diagrams[k], jittered[k]], m, metric, p, cap, failures, overshoots)
-                        # the real networks against each other (at most 6 of them)
-                        if len(entries) > 1:
-                            chosen = entries[:6]
+                        # the real networks against each other (the small ones, at most 4)
+                        chosen = [e for e in entries if size(e[2][k]) <= MAX_POINTS // 2][:4]
+                        if len(chosen) > 1:
                             m = run_matrix(tool, [e[1] for e in chosen], k, metric, p, cap)
                             checked += compare(f"real H{k}", [e[0] for e in chosen], [e[2][k] for e in chosen],
                                                m, metric, p, cap, failures, overshoots)
+        if skipped:
+            print(f"distance oracle: {skipped} real comparisons above {MAX_POINTS} points skipped (time)")
         print(f"distance oracle: {len(real)} real networks, {checked} distances compared with hera")
         if overshoots:
             print(f"note: gudhi.bottleneck_distance (GUDHI {gudhi.__version__}, e=0) exceeded the exact value "
