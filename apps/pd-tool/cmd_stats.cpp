@@ -40,16 +40,7 @@ std::vector<std::string> split(const std::string& text, char sep) {
 // The options that decide what a contact, a rattler and a force unit are;
 // the persistence-only ones (--three-cycles, --max-hom, --backend) do not apply.
 void add_statistics_network_options(CLI::App& cmd, NetworkOptions& o) {
-  cmd.add_option("FILE", o.file, "Contact file (docs/formats.md)")->required();
-  cmd.add_option("--positions", o.positions,
-                 "Positions file (id x y [z] r); default: FILE with extension .positions, if it exists");
-  cmd.add_flag("--no-positions", o.no_positions, "Ignore any companion positions file");
-  cmd.add_option("--normalize", o.normalize, "Divide forces by the mean contact force, or not")
-      ->check(CLI::IsMember({"mean", "none"}))
-      ->capture_default_str();
-  cmd.add_option("--rattlers", o.rattlers, "Remove particles with fewer than 2 contacts, or keep them")
-      ->check(CLI::IsMember({"remove", "keep"}))
-      ->capture_default_str();
+  add_input_options(cmd, o);
   cmd.add_option("--dim", o.dim, "Dimension 2 or 3 (default: from the file or positions, else 2)")
       ->check(CLI::IsMember({2, 3}));
 }

@@ -16,7 +16,7 @@ namespace pdtool {
 
 namespace ft = forcenet::topology;
 
-void add_network_options(CLI::App& cmd, NetworkOptions& o) {
+void add_input_options(CLI::App& cmd, NetworkOptions& o) {
   cmd.add_option("FILE", o.file, "Contact file (docs/formats.md)")->required();
   cmd.add_option("--positions", o.positions,
                  "Positions file (id x y [z] r); default: FILE with extension .positions, if it exists");
@@ -27,6 +27,10 @@ void add_network_options(CLI::App& cmd, NetworkOptions& o) {
   cmd.add_option("--rattlers", o.rattlers, "Remove particles with fewer than 2 contacts, or keep them")
       ->check(CLI::IsMember({"remove", "keep"}))
       ->capture_default_str();
+}
+
+void add_network_options(CLI::App& cmd, NetworkOptions& o) {
+  add_input_options(cmd, o);
   cmd.add_option("--three-cycles", o.three_cycles, "Fill 3-cycles (and all cliques), or keep them as loops")
       ->check(CLI::IsMember({"fill", "keep"}))
       ->capture_default_str();

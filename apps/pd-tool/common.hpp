@@ -39,6 +39,10 @@ struct NetworkOptions {
   std::vector<std::string> fstat_walls;      // WALL=J, e.g. y-=-1
 };
 
+// Adds FILE, --positions, --no-positions, --normalize and --rattlers: what
+// decides which contacts and which force unit a subcommand works with.
+void add_input_options(CLI::App& cmd, NetworkOptions& options);
+
 // Adds FILE and every network/filtration option to a subcommand.
 void add_network_options(CLI::App& cmd, NetworkOptions& options);
 
