@@ -38,6 +38,10 @@ void add_network_options(CLI::App& cmd, NetworkOptions& o) {
       ->check(CLI::IsMember({2, 3}));
   cmd.add_option("--max-hom", o.max_hom, "Highest homology dimension (default: dim - 1)")
       ->check(CLI::Range(0, 3));
+  cmd.add_option("--max-simplex-dim", o.max_simplex_dim,
+                 "Stop the complex at this simplex dimension, e.g. 2 in 3D: triangles filled, tetrahedra "
+                 "hollow, so every 4-clique is a void (default 0: the full flag complex)")
+      ->check(CLI::Range(0, 4));
   std::string known;
   for (const auto& n : ft::backend_names()) known += (known.empty() ? "" : ", ") + n;
   o.backend = std::string(ft::default_backend_name());
@@ -73,6 +77,7 @@ ft::FiltrationOptions filtration_options(const NetworkOptions& o) {
   f.three_cycles = o.three_cycles == "keep" ? ft::ThreeCycles::Keep : ft::ThreeCycles::Fill;
   f.dim = o.dim;
   f.max_hom = o.max_hom;
+  f.max_simplex_dim = o.max_simplex_dim;
   f.memory_budget = ft::parse_memory_size(o.memory_budget);
   return f;
 }

@@ -27,6 +27,7 @@ struct NetworkOptions {
   std::string three_cycles = "fill";
   int dim = 0;
   int max_hom = -1;
+  int max_simplex_dim = 0;  // 0: the full flag complex
   std::string backend;
   // Bytes persistence may need (docs/reliability.md): refused beyond it with the estimate.
   std::string memory_budget = "8G";

@@ -47,6 +47,10 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   std::tie(g.dim, g.max_hom) = resolve_dimensions(network, options);
   const bool fill = options.three_cycles == ThreeCycles::Fill;
   g.max_simplex_dim = (g.max_hom == 0 || !fill) ? 1 : g.max_hom + 1;
+  if (options.max_simplex_dim < 0 || options.max_simplex_dim > 4)
+    throw InputError("--max-simplex-dim must be between 1 and 4 (0: as the homology needs), got " +
+                     std::to_string(options.max_simplex_dim));
+  if (options.max_simplex_dim > 0) g.max_simplex_dim = std::min(g.max_simplex_dim, options.max_simplex_dim);
   g.normalization = options.normalize;
   g.memory_budget = options.memory_budget;
   g.particles = network.particle_count();

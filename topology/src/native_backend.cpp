@@ -76,8 +76,14 @@ void reduce_next(const native::FlagComplex& complex, const FilteredGraph& graph,
 template <int K>
 void reduce_from(const native::FlagComplex& complex, const FilteredGraph& graph,
                  const std::vector<SimplexKey<K>>& columns, std::vector<Diagram>& diagrams) {
-  native::CoboundaryReduction<K> reduction(complex);
   Diagram& diagram = diagrams[K];
+  if (graph.max_simplex_dim <= K) {
+    // A truncated complex (FiltrationOptions::max_simplex_dim): no
+    // (K+1)-simplices, so every uncleared K-simplex is a class that never dies.
+    for (const auto& c : columns) diagram.essential.push_back(complex.value<K>(c));
+    return;
+  }
+  native::CoboundaryReduction<K> reduction(complex);
   for (const auto& c : columns) reduction.reduce(c, diagram);
   reduce_next<K>(complex, graph, reduction, diagrams);
 }

@@ -39,6 +39,12 @@ struct FiltrationOptions {
   // before anything is built and compute_persistence refuses beyond it with
   // an InputError); 0 means no limit. pd-tool's default is 8 GiB.
   std::size_t memory_budget = 0;
+  // Largest simplex dimension of the complex; 0 means every simplex the
+  // homology needs (max_hom + 1, the full flag complex). 2 in 3D gives the
+  // 2-skeleton: triangles filled, tetrahedra not, so every 4-clique leaves a
+  // void and H2 classes never die. Must be 0 or at least 1; with three_cycles
+  // Keep the complex stops at edges whatever this says.
+  int max_simplex_dim = 0;
 };
 
 struct FilteredEdge {
