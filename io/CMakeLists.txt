@@ -1,6 +1,7 @@
 add_library(forcenet_io
   src/atomic_file.cpp
   src/contact_file.cpp
+  src/csv_table.cpp
   src/diagram_file.cpp
   src/diagram_json.cpp
   src/lammps_dump.cpp

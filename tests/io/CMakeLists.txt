@@ -1,2 +1,2 @@
-forcenet_add_test(test_io SOURCES test_contact_file.cpp test_atomic_file.cpp test_diagram_file.cpp)
+forcenet_add_test(test_io SOURCES test_contact_file.cpp test_atomic_file.cpp test_diagram_file.cpp test_csv_table.cpp)
 forcenet_add_test(test_io_diagram_json SOURCES test_diagram_json.cpp)
