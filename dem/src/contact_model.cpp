@@ -27,15 +27,25 @@ ZeroForceRule parse_rule(const std::string& name) {
 }
 
 namespace {
+std::string number(Real v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 void check_non_negative(Real v, const char* name) {
   if (!std::isfinite(v) || v < 0)
-    throw InputError(std::string("contact model: ") + name + " must be finite and >= 0, got " + std::to_string(v));
+    throw InputError(std::string("contact model: ") + name + " = " + number(v) + " must be finite and >= 0");
 }
 }  // namespace
 
 void validate(const ContactModel& m) {
-  check_non_negative(m.k_n, "k_n");
-  if (!(m.k_n > 0)) throw InputError("contact model: k_n must be positive");
+  if (m.law != NormalLaw::Linear && m.law != NormalLaw::Hertz)
+    throw InputError("contact model: law = " + std::to_string(static_cast<int>(m.law)) + " is not linear or hertz");
+  if (m.rule != ZeroForceRule::Attractive && m.rule != ZeroForceRule::Literal && m.rule != ZeroForceRule::None)
+    throw InputError("contact model: zero-force rule = " + std::to_string(static_cast<int>(m.rule)) +
+                     " is not attractive, literal or none");
+  if (!std::isfinite(m.k_n) || !(m.k_n > 0))
+    throw InputError("contact model: k_n = " + number(m.k_n) + " must be finite and > 0");
   check_non_negative(m.gamma_n, "gamma_n");
   check_non_negative(m.k_t, "k_t");
   check_non_negative(m.gamma_t, "gamma_t");
@@ -103,7 +113,8 @@ CollisionResult solve_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Rea
 }
 
 Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real m, Real v) {
-  if (!(e > 0) || !(e <= 1)) throw InputError("coefficient of restitution must lie in (0, 1], got " + std::to_string(e));
+  if (!(e > 0) || !(e <= 1))
+    throw InputError("coefficient of restitution e = " + number(e) + " must lie in (0, 1]");
   if (e == 1) return 0;
   if (!(k_n > 0) || !(m > 0) || !(v > 0))
     throw InputError("calibrate_gamma_n: k_n, reduced mass and impact speed must be positive");
@@ -144,11 +155,23 @@ Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real
 }
 
 ContactModel make_contact_model(const ModelSpec& spec, const Units& units) {
-  if (!std::isfinite(spec.mu) || spec.mu < 0) throw InputError("friction coefficient mu must be >= 0");
+  if (spec.law != NormalLaw::Linear && spec.law != NormalLaw::Hertz)
+    throw InputError("model: law = " + std::to_string(static_cast<int>(spec.law)) + " is not linear or hertz");
+  if (spec.law != units.law)
+    throw InputError("model: law " + law_name(spec.law) + " does not match the units, made for " + law_name(units.law));
+  if (!std::isfinite(spec.mu) || spec.mu < 0)
+    throw InputError("friction coefficient mu = " + number(spec.mu) + " must be finite and >= 0");
+  if (!(spec.restitution > 0) || !(spec.restitution <= 1))
+    throw InputError("coefficient of restitution e = " + number(spec.restitution) + " must lie in (0, 1]");
   if (!(spec.calibration_speed > 0) || !std::isfinite(spec.calibration_speed))
-    throw InputError("calibration speed must be positive");
-  if (!(spec.kt_over_kn >= 0) || !(spec.gammat_over_gamman >= 0))
-    throw InputError("k_t/k_n and gamma_t/gamma_n must be >= 0");
+    throw InputError("calibration speed = " + number(spec.calibration_speed) + " (in v0) must be finite and > 0");
+  if (!(spec.kt_over_kn >= 0) || !std::isfinite(spec.kt_over_kn))
+    throw InputError("k_t/k_n = " + number(spec.kt_over_kn) + " must be finite and >= 0");
+  if (!(spec.gammat_over_gamman >= 0) || !std::isfinite(spec.gammat_over_gamman))
+    throw InputError("gamma_t/gamma_n = " + number(spec.gammat_over_gamman) + " must be finite and >= 0");
+  if (!std::isfinite(units.k_n) || !(units.k_n > 0) || !std::isfinite(units.v0) || !(units.v0 > 0))
+    throw InputError("model: the units have k_n = " + number(units.k_n) + " and v0 = " + number(units.v0) +
+                     "; both must be finite and > 0 (use make_units)");
   ContactModel m;
   m.law = spec.law;
   m.rule = spec.rule;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -9,15 +10,32 @@
 
 namespace forcenet::dem {
 
+namespace {
+std::string number(Real v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
 Packing make_grid_packing(const PackingSpec& s) {
-  if (s.dim != 2 && s.dim != 3) throw InputError("packing: dimension must be 2 or 3");
-  if (s.count == 0) throw InputError("packing: need at least one particle");
-  if (!(s.size_ratio >= 1) || !std::isfinite(s.size_ratio)) throw InputError("packing: size ratio must be >= 1");
+  if (s.dim != 2 && s.dim != 3) throw InputError("packing: dimension = " + std::to_string(s.dim) + " must be 2 or 3");
+  if (s.count == 0) throw InputError("packing: count = 0 particles; need at least one");
+  // Particle indices are 32-bit in the simulation; far below that, memory is the limit.
+  if (s.count > kMaxPackingCount)
+    throw InputError("packing: count = " + std::to_string(s.count) + " particles is above the limit of " +
+                     std::to_string(kMaxPackingCount));
+  if (!(s.size_ratio >= 1) || !std::isfinite(s.size_ratio))
+    throw InputError("packing: size ratio d_large/d_small = " + number(s.size_ratio) + " must be finite and >= 1");
   if (!(s.small_per_large >= 0) || !std::isfinite(s.small_per_large))
-    throw InputError("packing: small:large number ratio must be >= 0");
-  if (!(s.box_side >= 0) || !std::isfinite(s.box_side)) throw InputError("packing: box side must be >= 0");
-  if (!(s.grid_gap >= 0) || !(s.initial_speed >= 0) || !std::isfinite(s.initial_speed))
-    throw InputError("packing: grid gap and initial speed must be >= 0");
+    throw InputError("packing: small:large number ratio = " + number(s.small_per_large) + " must be finite and >= 0");
+  if (!(s.box_side >= 0) || !std::isfinite(s.box_side))
+    throw InputError("packing: box side = " + number(s.box_side) +
+                     " must be finite and >= 0 (0: the grid alone sets the box)");
+  if (!(s.grid_gap >= 0) || !std::isfinite(s.grid_gap))
+    throw InputError("packing: grid gap = " + number(s.grid_gap) + " must be finite and >= 0");
+  if (!(s.initial_speed >= 0) || !std::isfinite(s.initial_speed))
+    throw InputError("packing: initial speed = " + number(s.initial_speed) + " must be finite and >= 0");
   const std::size_t n = s.count;
   const int dim = s.dim;
   SplitMix64 rng(s.seed);

@@ -1,6 +1,7 @@
 #include "forcenet/dem/protocol.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <istream>
 #include <ostream>
@@ -9,6 +10,14 @@
 #include "forcenet/error.hpp"
 
 namespace forcenet::dem {
+
+namespace {
+std::string number(Real v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
 
 Preset make_preset(const std::string& name, const std::string& size, std::uint64_t seed) {
   Preset p;
@@ -59,17 +68,33 @@ template <int D>
 CompressionProtocol<D>::CompressionProtocol(const SimulationOptions& sim_options, const Packing& packing,
                                             const ProtocolOptions& options)
     : sim_(sim_options, packing.lo, packing.hi), options_(options) {
-  if (packing.dim != D) throw InputError("packing dimension does not match the simulation");
+  if (packing.dim != D)
+    throw InputError("packing: dimension " + std::to_string(packing.dim) + " does not match the simulation's " +
+                     std::to_string(D));
+  const std::size_t n = packing.size();
+  if (n == 0) throw InputError("packing: no particles");
+  if (packing.position.size() != n || packing.velocity.size() != n || packing.mass.size() != n ||
+      packing.inertia.size() != n)
+    throw InputError("packing: " + std::to_string(n) + " radii but " + std::to_string(packing.position.size()) +
+                     " positions, " + std::to_string(packing.velocity.size()) + " velocities, " +
+                     std::to_string(packing.mass.size()) + " masses and " + std::to_string(packing.inertia.size()) +
+                     " moments of inertia; all must be equal");
   const auto& o = options_;
-  if (!(o.delta_rho > 0) || !(o.delta_rho < 1)) throw InputError("delta_rho must lie in (0, 1)");
-  if (!(o.rho_max > 0) || !(o.rho_max < 1)) throw InputError("rho_max must lie in (0, 1)");
-  if (!(o.wall_speed > 0) || !std::isfinite(o.wall_speed)) throw InputError("wall speed must be positive");
-  if (o.relax_window == 0 || o.ke_sample_interval == 0 || o.ke_sample_interval > o.relax_window)
-    throw InputError("relaxation window must be >= 1 step and >= the kinetic-energy sample interval");
-  if (!(o.ke_fluctuation > 0)) throw InputError("kinetic-energy fluctuation threshold must be positive");
-  if (!(o.ke_floor >= 0)) throw InputError("kinetic-energy floor must be >= 0");
-  if (o.max_relax_windows == 0) throw InputError("max_relax_windows must be >= 1");
-  if (!(o.mean_force_cap > 0)) throw InputError("mean force cap must be positive");
+  if (!(o.delta_rho > 0) || !(o.delta_rho < 1))
+    throw InputError("delta_rho = " + number(o.delta_rho) + " must lie in (0, 1)");
+  if (!(o.rho_max > 0) || !(o.rho_max < 1)) throw InputError("rho_max = " + number(o.rho_max) + " must lie in (0, 1)");
+  if (!(o.wall_speed > 0) || !std::isfinite(o.wall_speed))
+    throw InputError("wall speed = " + number(o.wall_speed) + " d_ave/tau_c must be finite and > 0");
+  if (o.relax_window == 0) throw InputError("relax_window = 0 steps; must be >= 1");
+  if (o.ke_sample_interval == 0 || o.ke_sample_interval > o.relax_window)
+    throw InputError("ke_sample_interval = " + std::to_string(o.ke_sample_interval) +
+                     " steps must lie in [1, relax_window = " + std::to_string(o.relax_window) + "]");
+  if (!(o.ke_fluctuation > 0) || !std::isfinite(o.ke_fluctuation))
+    throw InputError("ke_fluctuation = " + number(o.ke_fluctuation) + " must be finite and > 0");
+  if (!(o.ke_floor >= 0) || !std::isfinite(o.ke_floor))
+    throw InputError("ke_floor = " + number(o.ke_floor) + " must be finite and >= 0");
+  if (o.max_relax_windows == 0) throw InputError("max_relax_windows = 0; must be >= 1");
+  if (!(o.mean_force_cap > 0)) throw InputError("mean_force_cap = " + number(o.mean_force_cap) + " must be > 0");
   for (std::size_t i = 0; i < packing.size(); ++i) {
     Vec<D> x, v;
     for (int a = 0; a < D; ++a) {
@@ -80,8 +105,11 @@ CompressionProtocol<D>::CompressionProtocol(const SimulationOptions& sim_options
   }
   const Real rho0 = sim_.packing_fraction();
   if (rho0 >= o.rho_max)
-    throw InputError("the initial packing fraction " + std::to_string(rho0) + " is already above rho_max " +
-                     std::to_string(o.rho_max));
+    throw InputError("rho_max = " + number(o.rho_max) + " is not above the initial packing fraction " + number(rho0) +
+                     " (the targets must increase)");
+  // Every check a run makes before its first step, now, before the caller
+  // writes anything (dt bound, overlaps, particles inside the walls).
+  sim_.validate_initial_state();
   first_index_ = static_cast<std::int64_t>(std::floor(rho0 / o.delta_rho + 1e-9)) + 1;
 }
 

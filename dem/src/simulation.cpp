@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <istream>
+#include <limits>
+#include <numeric>
 #include <numbers>
 #include <ostream>
 
@@ -65,6 +68,48 @@ void read_vector(std::istream& in, std::vector<T>& v, std::uint64_t max_size) {
 
 constexpr char kMagic[8] = {'F', 'N', 'D', 'E', 'M', 'S', 'T', '1'};
 
+std::string number(Real v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+const char* wall_name(int w) {
+  static const char* const names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  return names[w];
+}
+
+template <int D>
+std::string point(const Vec<D>& x) {
+  std::string s = "(";
+  for (int a = 0; a < D; ++a) s += (a ? ", " : "") + number(x[a]);
+  return s + ")";
+}
+
+// Every pair of particles closer than r_i + r_j, without a neighbour list:
+// a sweep along x over the particles sorted by x (ties by index). Calls
+// f(i, j, distance^2) with i < j.
+template <int D, class F>
+void for_touching_pairs(const std::vector<Vec<D>>& x, const std::vector<Real>& r, F&& f) {
+  const std::size_t n = r.size();
+  if (n < 2) return;
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return x[a][0] < x[b][0]; });
+  const Real r_max = *std::max_element(r.begin(), r.end());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    const Real reach = r[i] + r_max;
+    for (std::size_t l = k + 1; l < n; ++l) {
+      const std::uint32_t j = order[l];
+      if (x[j][0] - x[i][0] >= reach) break;
+      const Real dij = r[i] + r[j];
+      const Real d2 = (x[i] - x[j]).squaredNorm();
+      if (d2 < dij * dij) f(std::min(i, j), std::max(i, j), d2);
+    }
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -73,18 +118,29 @@ Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Rea
     : options_(options) {
   validate(options_.model);
   const auto& o = options_;
-  if (!std::isfinite(o.dt) || !(o.dt > 0)) throw InputError("time step dt must be positive, got " + std::to_string(o.dt));
-  if (!std::isfinite(o.skin) || !(o.skin > 0)) throw InputError("neighbour skin must be positive, got " + std::to_string(o.skin));
+  if (o.integrator != IntegratorKind::Gear && o.integrator != IntegratorKind::Verlet)
+    throw InputError("integrator = " + std::to_string(static_cast<int>(o.integrator)) + " is not gear or verlet");
+  if (!std::isfinite(o.dt) || !(o.dt > 0)) throw InputError("time step dt = " + number(o.dt) + " tau_c must be finite and > 0");
+  if (!std::isfinite(o.skin) || !(o.skin > 0))
+    throw InputError("neighbour skin = " + number(o.skin) + " d_ave must be finite and > 0");
   if (!(o.max_overlap_fraction > 0) || !(o.max_overlap_fraction < 1))
-    throw InputError("max_overlap_fraction must lie in (0, 1)");
-  if (!(o.max_kinetic_energy_per_particle > 0)) throw InputError("max_kinetic_energy_per_particle must be positive");
-  if (!std::isfinite(o.damping_limit) || o.damping_limit < 0) throw InputError("damping_limit must be >= 0");
-  if (o.check_interval == 0) throw InputError("check_interval must be at least 1");
-  for (Real g : o.gravity)
-    if (!std::isfinite(g)) throw InputError("gravity must be finite");
+    throw InputError("max_overlap_fraction = " + number(o.max_overlap_fraction) + " must lie in (0, 1)");
+  if (!(o.max_kinetic_energy_per_particle > 0))
+    throw InputError("max_kinetic_energy_per_particle = " + number(o.max_kinetic_energy_per_particle) + " must be > 0");
+  if (!std::isfinite(o.damping_limit) || o.damping_limit < 0)
+    throw InputError("damping_limit = " + number(o.damping_limit) + " must be finite and >= 0 (0: no cap)");
+  if (o.check_interval == 0) throw InputError("check_interval = 0 steps; must be at least 1");
+  if (!(o.initial_overlap_tolerance >= 0) || !(o.initial_overlap_tolerance <= o.max_overlap_fraction))
+    throw InputError("initial_overlap_tolerance = " + number(o.initial_overlap_tolerance) +
+                     " must lie in [0, max_overlap_fraction = " + number(o.max_overlap_fraction) + "]");
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(o.gravity[static_cast<std::size_t>(a)]))
+      throw InputError(std::string("gravity ") + "xyz"[a] + " = " + number(o.gravity[static_cast<std::size_t>(a)]) +
+                       " must be finite");
   for (int a = 0; a < D; ++a) {
     if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !(hi[a] > lo[a]))
-      throw InputError("box: upper bound must exceed lower bound on every axis");
+      throw InputError(std::string("box: axis ") + "xyz"[a] + " from " + number(lo[a]) + " to " + number(hi[a]) +
+                       "; the side must be finite and > 0");
     lo_[a] = lo[a];
     hi_[a] = hi[a];
   }
@@ -133,11 +189,16 @@ template <int D>
 std::uint32_t Simulation<D>::add_particle(const V& position, const V& velocity, Real radius, Real mass, Real inertia,
                                           const S& spin) {
   if (prepared_) throw Error("add_particle: particles can only be added before the first step");
-  if (!position.allFinite() || !velocity.allFinite() || !spin.allFinite())
-    throw InputError("add_particle: position, velocity and spin must be finite");
-  if (!(radius > 0) || !std::isfinite(radius)) throw InputError("add_particle: radius must be positive");
-  if (!(mass > 0) || !std::isfinite(mass)) throw InputError("add_particle: mass must be positive");
-  if (!(inertia > 0) || !std::isfinite(inertia)) throw InputError("add_particle: moment of inertia must be positive");
+  const std::string who = "particle " + std::to_string(radius_.size());
+  if (radius_.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw InputError(who + ": too many particles (indices are 32-bit)");
+  if (!position.allFinite()) throw InputError(who + ": position " + point<D>(position) + " must be finite");
+  if (!velocity.allFinite()) throw InputError(who + ": velocity " + point<D>(velocity) + " must be finite");
+  if (!spin.allFinite()) throw InputError(who + ": angular velocity must be finite");
+  if (!(radius > 0) || !std::isfinite(radius)) throw InputError(who + ": radius " + number(radius) + " must be finite and > 0");
+  if (!(mass > 0) || !std::isfinite(mass)) throw InputError(who + ": mass " + number(mass) + " must be finite and > 0");
+  if (!(inertia > 0) || !std::isfinite(inertia))
+    throw InputError(who + ": moment of inertia " + number(inertia) + " must be finite and > 0");
   const auto index = static_cast<std::uint32_t>(radius_.size());
   radius_.push_back(radius);
   mass_.push_back(mass);
@@ -487,24 +548,159 @@ void Simulation<D>::move_walls() {
 
 // --- stepping ----------------------------------------------------------------
 
+// --- start-up checks (docs/dem.md, "Input validation") --------------------------
+
 template <int D>
-void Simulation<D>::prepare() {
+TimeStepBound Simulation<D>::time_step_bound() const {
   if (radius_.empty()) throw InputError("the simulation has no particles");
-  radius_max_ = *std::max_element(radius_.begin(), radius_.end());
   const auto& m = options_.model;
   const auto& o = options_;
-  // The stiffest contact at the blow-up overlap: the time step must resolve it.
-  Real m_min = *std::min_element(mass_.begin(), mass_.end());
+  const bool hertz = m.law == NormalLaw::Hertz;
+  TimeStepBound b;
+  // The stiffest contact at the largest overlap the run tolerates (the
+  // blow-up limit), between the two lightest particles: a harmonic
+  // oscillator of frequency omega, which velocity Verlet integrates stably
+  // for omega dt < 2. We ask omega dt <= 1, a factor 2 for the several
+  // contacts a particle has in a packing (their stiffnesses add).
+  const Real m_min = *std::min_element(mass_.begin(), mass_.end());
   const Real r_min = *std::min_element(radius_.begin(), radius_.end());
   const Real reduced = radius_.size() > 1 ? 0.5 * m_min : m_min;
   const Real x_ref = o.max_overlap_fraction * 2 * r_min;
-  const Real root = m.law == NormalLaw::Hertz ? std::sqrt(x_ref) : 1.0;
-  const Real k_eff = (m.law == NormalLaw::Hertz ? 1.5 : 1.0) * m.k_n * root;
-  const Real omega = std::sqrt(k_eff / reduced);
-  if (omega * o.dt > 1.0)
-    throw InputError("time step dt = " + std::to_string(o.dt) + " tau_c is too large for the contact stiffness: " +
-                     "omega dt = " + std::to_string(omega * o.dt) + " > 1 at overlap " + std::to_string(x_ref) +
-                     "; use dt <= " + std::to_string(1.0 / omega));
+  const Real root = hertz ? std::sqrt(x_ref) : 1.0;
+  const Real k_eff = (hertz ? 1.5 : 1.0) * m.k_n * root;  // dF/dx of k_n x^delta
+  b.reference_overlap = x_ref;
+  b.omega = std::sqrt(k_eff / reduced);
+  b.elastic = 1.0 / b.omega;
+  b.damping = std::numeric_limits<Real>::infinity();
+  // Viscous damping: with damping_limit > 0 every contact's rate c / m_eff
+  // is capped at damping_limit / dt, so it cannot destabilise the step. With
+  // the cap off the rate at the reference overlap must satisfy rate dt <= 2,
+  // the bound of velocity Verlet for x' = -rate x (the half-step velocity
+  // is multiplied by 1 - rate dt per step); the tangential rate includes
+  // rotation (1/m + R^2/I per body).
+  if (o.damping_limit == 0) {
+    Real rate = m.gamma_n * root / reduced;
+    if (m.friction() && m.gamma_t > 0) {
+      Real worst = 0;
+      for (std::size_t p = 0; p < radius_.size(); ++p) worst = std::max(worst, inv_mass_[p] + lever_[p]);
+      rate = std::max(rate, m.gamma_t * root * (radius_.size() > 1 ? 2 * worst : worst));
+    }
+    b.damping_rate = rate;
+    if (rate > 0) b.damping = 2.0 / rate;
+  }
+  b.dt_max = std::min(b.elastic, b.damping);
+  char buf[512];
+  if (b.damping < b.elastic) {
+    std::snprintf(buf, sizeof buf,
+                  "damping_limit = 0 leaves the damping uncapped: rate gamma x^nu / m_eff = %.4g at overlap %.4g, "
+                  "rate dt <= 2 needs dt <= %.4g",
+                  b.damping_rate, x_ref, b.damping);
+  } else if (hertz) {
+    std::snprintf(buf, sizeof buf,
+                  "Hertz stiffness 1.5 k_n x^0.5 = %.4g at the reference overlap x = %.4g (max_overlap_fraction %.3g of "
+                  "the smallest diameter), reduced mass %.4g: omega dt <= 1 needs dt <= %.4g",
+                  k_eff, x_ref, o.max_overlap_fraction, reduced, b.elastic);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "linear stiffness k_n = %.4g, reduced mass %.4g of the lightest pair: omega dt <= 1 needs dt <= %.4g",
+                  k_eff, reduced, b.elastic);
+  }
+  b.reason = buf;
+  return b;
+}
+
+template <int D>
+void Simulation<D>::validate_initial_state() const {
+  if (radius_.empty()) throw InputError("the simulation has no particles");
+  const auto& o = options_;
+  const TimeStepBound b = time_step_bound();
+  if (b.omega * o.dt > 1.0 || b.damping_rate * o.dt > 2.0) {
+    char buf[768];
+    std::snprintf(buf, sizeof buf, "dt = %.4g tau_c is above the stability bound %.4g tau_c of this contact model (%s)",
+                  o.dt, b.dt_max, b.reason.c_str());
+    throw InputError(buf);
+  }
+  const Real tol = o.initial_overlap_tolerance;
+  const std::size_t n = radius_.size();
+  for (std::size_t p = 0; p < n; ++p)
+    for (int w = 0; w < 2 * D; ++w) {
+      if (!wall_enabled(w)) continue;
+      const int a = w / 2;
+      const bool upper = w & 1;
+      const Real dist = upper ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a];
+      const std::string who = "particle " + std::to_string(p) + " at " + point<D>(x_[p]);
+      if (!(dist > 0))
+        throw InputError(who + " is outside the box: its centre is beyond the wall " + wall_name(w) + " at " +
+                         number(upper ? hi_[a] : lo_[a]));
+      const Real overlap = radius_[p] - dist;
+      if (overlap > tol * 2 * radius_[p])
+        throw InputError(who + " crosses the wall " + wall_name(w) + ": overlap " + number(overlap) + " is " +
+                         number(overlap / (2 * radius_[p])) + " of its diameter, above initial_overlap_tolerance " +
+                         number(tol));
+    }
+  std::size_t bad = 0;
+  std::uint32_t bi = 0, bj = 0;
+  Real worst = -1;
+  for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    const Real dij = radius_[i] + radius_[j];
+    const Real fraction = (dij - std::sqrt(d2)) / dij;
+    if (!(fraction > tol)) return;
+    ++bad;
+    if (fraction > worst || (fraction == worst && (i < bi || (i == bi && j < bj)))) {
+      worst = fraction;
+      bi = i;
+      bj = j;
+    }
+  });
+  if (bad > 0) {
+    const Real dij = radius_[bi] + radius_[bj];
+    throw InputError("particles " + std::to_string(bi) + " and " + std::to_string(bj) + " overlap by " +
+                     number(worst * dij) + " = " + number(worst) + " of their contact distance " + number(dij) +
+                     ", above initial_overlap_tolerance " + number(tol) +
+                     (bad > 1 ? " (the worst of " + std::to_string(bad) + " such pairs)" : std::string()));
+  }
+}
+
+template <int D>
+Real Simulation<D>::potential_energy() const {
+  const auto& m = options_.model;
+  const bool hertz = m.law == NormalLaw::Hertz;
+  auto normal = [&](Real x) { return hertz ? 0.4 * m.k_n * x * x * std::sqrt(x) : 0.5 * m.k_n * x * x; };
+  Real e = 0;
+  for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    e += normal(radius_[i] + radius_[j] - std::sqrt(d2));
+  });
+  const std::size_t n = radius_.size();
+  for (std::size_t p = 0; p < n; ++p)
+    for (int w = 0; w < 2 * D; ++w) {
+      if (!wall_enabled(w)) continue;
+      const int a = w / 2;
+      const Real overlap = radius_[p] - ((w & 1) ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a]);
+      if (overlap <= 0) continue;
+      e += normal(overlap);
+      if (m.friction() && !wall_xi_.empty()) {
+        const V& xi = wall_xi_[p * 2 * D + static_cast<std::size_t>(w)];
+        e += 0.5 * m.k_t * (hertz ? std::sqrt(overlap) : 1.0) * xi.squaredNorm();
+      }
+    }
+  if (m.friction())
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+      const Real dij = radius_[i] + radius_[j];
+      const Real r2 = (x_[i] - x_[j]).squaredNorm();
+      if (r2 >= dij * dij) continue;
+      const Real overlap = dij - std::sqrt(r2);
+      e += 0.5 * m.k_t * (hertz ? std::sqrt(overlap) : 1.0) * xi_[k].squaredNorm();
+    }
+  return e;
+}
+
+template <int D>
+void Simulation<D>::prepare() {
+  validate_initial_state();
+  radius_max_ = *std::max_element(radius_.begin(), radius_.end());
+  const auto& m = options_.model;
+  const auto& o = options_;
   build_neighbours();
   (this->*forces_)(0.0);
   const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(o.gravity.data()).template head<D>();

@@ -2,6 +2,18 @@ forcenet_add_test(dem_tests
   SOURCES test_units.cpp test_collision.cpp test_contacts.cpp test_protocol.cpp
   LIBS forcenet::dem)
 
+# Input validation: randomized parameter sets (thousands, fixed seeds), the
+# messages, the preset time steps against the stability bound.
+forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forcenet::dem)
+
+# Trajectories recorded with commit b2ea051 (tests/data/dem-golden), byte for byte.
+forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
+
+# Energy without damping: a quick version (unit) and a long one (label long).
+forcenet_add_test(dem_energy_tests SOURCES test_dem_energy.cpp LIBS forcenet::dem)
+forcenet_add_test(dem_energy_long_tests SOURCES test_dem_energy.cpp LIBS forcenet::dem LABELS long)
+target_compile_definitions(dem_energy_long_tests PRIVATE FORCENET_DEM_ENERGY_LONG=1)
+
 # compress-demo: a run stopped after one stage and resumed ends with the same
 # final snapshot (contacts and positions, byte for byte) as an uninterrupted run.
 if(TARGET compress-demo)
@@ -9,4 +21,8 @@ if(TARGET compress-demo)
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:compress-demo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/resume
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.cmake)
   set_tests_properties(compress_demo_resume PROPERTIES LABELS unit TIMEOUT 120)
+  # Bad parameters through the command line: exit 2, one line on stderr, no files.
+  forcenet_add_test(compress_demo_cli_tests SOURCES test_compress_demo_cli.cpp)
+  target_compile_definitions(compress_demo_cli_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
+  add_dependencies(compress_demo_cli_tests compress-demo)
 endif()

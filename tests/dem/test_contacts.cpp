@@ -115,6 +115,7 @@ TEST(DemMany, MomentumConservedWithoutWalls) {
   const ContactModel m = make_contact_model(ms, hz);
   for (auto kind : {IntegratorKind::Verlet, IntegratorKind::Gear}) {
     auto o = options(m, 0.002, kind, 0);
+    o.initial_overlap_tolerance = 0.1;  // the squeezed start overlaps by up to 4 %
     Simulation<2> sim(o, p.lo, p.hi);
     Real scale = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -37,7 +37,13 @@ struct Packing {
   std::size_t size() const noexcept { return radius.size(); }
 };
 
-// Throws InputError for impossible specs (count 0, ratio < 1, ...).
+// The most particles make_grid_packing accepts (indices are 32-bit; memory
+// runs out long before).
+inline constexpr std::size_t kMaxPackingCount = std::size_t{1} << 28;
+
+// Throws InputError naming the field for impossible specs: dim not 2 or 3,
+// count 0 or above kMaxPackingCount, size ratio < 1, negative or non-finite
+// number ratio, box side, grid gap or initial speed.
 Packing make_grid_packing(const PackingSpec& spec);
 
 // A small seeded generator whose stream is the same on every platform

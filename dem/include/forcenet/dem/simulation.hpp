@@ -58,6 +58,22 @@ struct SimulationOptions {
   Real damping_limit = 0.2;
   // Steps between blow-up checks (every run() also checks at its end).
   std::uint32_t check_interval = 64;
+  // Start-up check (validate_initial_state): a pair may overlap by at most
+  // this fraction of its contact distance r_i + r_j, a particle a wall by this
+  // fraction of its diameter. Must lie in [0, max_overlap_fraction].
+  Real initial_overlap_tolerance = 0.01;
+};
+
+// The time-step bound of a simulation (docs/dem.md, "Input validation"):
+// the largest dt the start-up check accepts and what sets it.
+struct TimeStepBound {
+  Real dt_max = 0;          // tau_c
+  Real elastic = 0;         // 1 / omega at the reference overlap
+  Real damping = 0;         // 2 / (largest damping rate), +inf while damping_limit caps it
+  Real reference_overlap = 0;  // max_overlap_fraction * smallest diameter
+  Real omega = 0;           // sqrt(k_eff / reduced mass): rejected when omega dt > 1
+  Real damping_rate = 0;    // largest damping rate (0 while capped): rejected when rate dt > 2
+  std::string reason;       // one phrase: which limit and the numbers behind it
 };
 
 // Counters for reports and benchmarks.
@@ -86,6 +102,16 @@ public:
   std::uint32_t add_particle(const V& position, const V& velocity, Real radius, Real mass, Real inertia,
                              const S& spin = S::Zero());
 
+  // Checks everything a run needs before its first step and throws InputError
+  // with one line naming the offence: no particles, dt above time_step_bound(),
+  // a pair overlapping by more than initial_overlap_tolerance (naming the
+  // pair), a particle whose centre is outside an enabled wall or that crosses
+  // one by more than the tolerance. Does not change the state; run() calls it
+  // before the first step, CompressionProtocol when it is built.
+  void validate_initial_state() const;
+  // The time-step bound of the current particles and model (needs a particle).
+  TimeStepBound time_step_bound() const;
+
   // Advances `steps` time steps. Throws Error on blow-up (NaN, overlap beyond
   // max_overlap_fraction, kinetic-energy explosion) naming the step and a
   // smaller dt to try.
@@ -111,6 +137,12 @@ public:
   Real radius(std::size_t p) const { return radius_[p]; }
   Real mass(std::size_t p) const { return mass_[p]; }
   Real kinetic_energy() const;   // translational + rotational
+  // Elastic energy stored in the contacts now: normal springs of every
+  // touching pair and wall (k_n x^2 / 2 linear, 2 k_n x^(5/2) / 5 Hertz) and
+  // the Cundall-Strack springs (k_t x^beta |xi|^2 / 2; for Hertz k_t x^beta
+  // changes with the overlap, so this part is not a potential). Springs are
+  // known once the run has started. Does not change the state.
+  Real potential_energy() const;
   V momentum() const;
   const SimulationCounters& counters() const noexcept { return counters_; }
 
