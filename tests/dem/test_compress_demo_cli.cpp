@@ -1,0 +1,61 @@
+// compress-demo with bad parameters: exit code 2, exactly one line on stderr
+// naming the parameter, nothing on stdout and no file in the output directory.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "run_command.hpp"
+
+namespace forcenet::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadCase {
+  const char* args;
+  const char* names;  // a word the message must contain
+};
+
+class CompressDemoBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CompressDemoBadInput, ExitsTwoWithOneLineAndWritesNothing) {
+  const BadCase& c = GetParam();
+  const auto dir = scratch_dir("compress-demo-cli");
+  const auto out = dir / "out";
+  const auto r = run_command(std::string(COMPRESS_DEMO) + " --preset 2d-hertz --size small --no-topology --out-dir " +
+                             shell_quote(out.string()) + " " + c.args);
+  EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+  // Exactly one error line, the last one, naming the parameter. (compress-demo
+  // prints its unit banner before the simulation is built, so the errors found
+  // by the simulation and the protocol follow a few banner lines.)
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n');
+  const std::string body = r.err.substr(0, r.err.size() - 1);
+  const std::string last = body.substr(body.rfind('\n') == std::string::npos ? 0 : body.rfind('\n') + 1);
+  EXPECT_EQ(last.rfind("compress-demo: ", 0), 0u) << r.err;
+  EXPECT_NE(last.find(c.names), std::string::npos) << r.err;
+  std::size_t error_lines = 0;
+  for (std::size_t at = 0; (at = r.err.find("compress-demo: ", at)) != std::string::npos; ++at)
+    if (at == 0 || r.err[at - 1] == '\n') ++error_lines;
+  EXPECT_EQ(error_lines, 1u) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // No file anywhere under the output directory (an empty directory is tolerated).
+  std::size_t files = 0;
+  if (fs::exists(out))
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      if (!e.is_directory()) ++files;
+  EXPECT_EQ(files, 0u) << c.args;
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, CompressDemoBadInput,
+    ::testing::Values(BadCase{"--dt -0.01", "dt"}, BadCase{"--dt nan", "dt"}, BadCase{"--dt 0.5", "stability bound"},
+                      BadCase{"--mu -1", "mu"}, BadCase{"--mu nan", "mu"}, BadCase{"--restitution 2", "restitution"},
+                      BadCase{"--restitution -0.5", "restitution"}, BadCase{"--rho-max 0.1", "rho_max"},
+                      BadCase{"--rho-max 1.5", "rho_max"}, BadCase{"--mean-force-cap -1", "mean_force_cap"}));
+
+}  // namespace
+}  // namespace forcenet::testing
