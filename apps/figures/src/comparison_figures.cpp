@@ -4,6 +4,7 @@
 
 #include "ensemble.hpp"
 #include "forcenet/error.hpp"
+#include "gnuplot.hpp"
 
 namespace forcenet::figures {
 namespace fs = std::filesystem;
@@ -55,7 +56,7 @@ Script stage_comparison(const std::vector<System>& systems, bool shifted, const 
       elements.insert(elements.end(), el.begin(), el.end());
     }
   }
-  s.body("set multiplot layout 1,1 title " + quoted(what) + " noenhanced");
+  s.body("set multiplot layout 1,1 title " + quoted(what));
   x_axis(s, shifted);
   s.body("set ylabel " + quoted(ylabel));
   s.body("set key " + key);
@@ -97,7 +98,7 @@ Script pdf_comparison(const std::vector<System>& systems) {
     auto el = s.curve(c, true, floor);
     elements.insert(elements.end(), el.begin(), el.end());
   }
-  s.body("set multiplot layout 1,1 title 'force PDF at the largest ρ' noenhanced");
+  s.body("set multiplot layout 1,1 title 'force PDF at the largest ρ'");
   s.body("set logscale y");
   s.body("set format y '10^{%L}'");
   s.body("set yrange [" + num(floor) + ":*]");
@@ -115,6 +116,7 @@ Script pdf_comparison(const std::vector<System>& systems) {
 std::vector<fs::path> render_comparison_figures(const std::vector<std::pair<std::string, fs::path>>& systems,
                                                 const fs::path& out_dir) {
   if (systems.empty()) throw InputError("no system to compare");
+  (void)find_gnuplot();  // before anything is written
   std::vector<System> loaded;
   bool shifted = true;
   for (const auto& [label, dir] : systems) {
@@ -127,9 +129,9 @@ std::vector<fs::path> render_comparison_figures(const std::vector<std::pair<std:
   scripts.push_back(pdf_comparison(loaded));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-total-persistence", "total persistence",
                                      {{"TP0_N", ": TP_0/N"}, {"TP1_N", ": TP_1/N"}}, "TP/N", "top left"));
-  scripts.push_back(stage_comparison(loaded, shifted, "cmp-b1", "loops B_1/N at F_th = 0", {{"B1_N", ""}},
+  scripts.push_back(stage_comparison(loaded, shifted, "cmp-b1", "loops B_1/N at F_{th} = 0", {{"B1_N", ""}},
                                      "B_1/N", "top left"));
-  scripts.push_back(stage_comparison(loaded, shifted, "cmp-percolating", "percolating cluster N_per/N at F_th = 0",
+  scripts.push_back(stage_comparison(loaded, shifted, "cmp-percolating", "percolating cluster N_{per}/N at F_{th} = 0",
                                      {{"Nper_N", ""}}, "N_{per}/N", "bottom right"));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-z-rho", "contact number Z", {{"Z", ""}}, "Z",
                                      "top left"));

@@ -6,6 +6,7 @@
 
 #include "ensemble.hpp"
 #include "forcenet/error.hpp"
+#include "gnuplot.hpp"
 
 namespace forcenet::figures::detail {
 namespace fs = std::filesystem;
@@ -189,16 +190,26 @@ void common_setup(Script& s) {
 }
 
 std::string title_of(const Ensemble& e, const std::string& what) {
-  return quoted(e.title + " — " + what);
+  return quoted(enhanced_literal(e.title) + " — " + what);
 }
 
 void begin(Script& s, const Ensemble& e, const std::string& what, int rows = 1, int cols = 1) {
   s.body("set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + " title " +
-         title_of(e, what) + " noenhanced");
+         title_of(e, what));
+}
+
+// A tic step of 1, 2 or 5 times a power of ten giving 4 to 10 tics over range.
+double tic_step(double range) {
+  const double raw = range / 5;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
 }
 
 void x_rho(Script& s, const Ensemble& e) {
   const double pad = 0.01 * (e.rho_hi - e.rho_lo);
+  s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo)));
   s.body("set xrange [" + num(e.rho_lo - pad) + ":" + num(e.rho_hi + pad) + "]");
   s.body("set xlabel " + quoted(kRho));
   s.body(rho_j_marker(e.rho_j, e.rho_lo - pad, e.rho_hi + pad));
@@ -221,6 +232,8 @@ std::vector<std::string> threshold_family(Script& s, const Ensemble& e, const st
 }
 
 const std::vector<double> kFamily = {0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+// Families of curves keep their key outside the plot, where it never hides a curve.
+const std::string kFamilyKey = "outside right top vertical Left reverse";
 
 Script fig_z_rho(const Ensemble& e) {
   Script s("z-rho", "contact number Z against rho, the tanh fit and rho_J (tables/stages.csv Z, Z_se; "
@@ -384,16 +397,18 @@ Script fig_b0(const Ensemble& e) {
   begin(s, e, "clusters B_0/N", 1, e.dim == 3 ? 2 : 1);
   x_rho(s, e);
   s.body("set ylabel 'B_0/N'");
-  s.body("set key top left");
+  s.body("set key " + kFamilyKey);
   s.body(plot_command(elements));
   if (e.dim == 3) {
     // the paper's panel (d): the peak of B0/N near rho_J at the smallest thresholds
     std::vector<double> small;
     for (double f : values)
       if (f <= 0.3 + 1e-9 && small.size() < 4) small.push_back(f);
+    for (std::size_t k = small.size(); k < std::min<std::size_t>(2, values.size()); ++k) small.push_back(values[k]);
     auto zoom = threshold_family(s, e, small, "B0_N");
     double lo = e.rho_j ? std::max(e.rho_lo, *e.rho_j - 0.04) : e.rho_lo;
     s.body("set xrange [" + num(lo) + ":" + num(e.rho_hi) + "]");
+    s.body("set xtics " + num(tic_step(e.rho_hi - lo)));
     s.body(rho_j_marker(e.rho_j, lo, e.rho_hi));
     s.body("set title 'small F_{th} (zoom)'");
     s.body(plot_command(zoom));
@@ -538,18 +553,19 @@ using namespace detail;
 
 std::vector<fs::path> render_ensemble_figures(const fs::path& ensemble_dir, const FigureOptions& options) {
   const Ensemble e = load_ensemble(ensemble_dir, options);
+  (void)find_gnuplot();  // before anything is written
   std::vector<Script> scripts;
   scripts.push_back(fig_b0_surface(e, "B0_N", "fig02-b0-surface", "clusters B_0/N", "B_0/N", true));
   scripts.push_back(fig_pdf(e));
   scripts.push_back(fig_threshold_lines(e, "fig04-mean-cluster-size", "S_N", "mean cluster size ⟨S⟩/N",
-                                        "⟨S⟩/N", kFamily));
+                                        "⟨S⟩/N", kFamily, kFamilyKey));
   scripts.push_back(fig_threshold_lines(e, "fig05-percolating", "Nper_N", "percolating cluster N_{per}/N",
-                                        "N_{per}/N", kFamily, "bottom right"));
+                                        "N_{per}/N", kFamily, kFamilyKey));
   scripts.push_back(fig_b0(e));
-  scripts.push_back(fig_threshold_lines(e, "fig07-b1", "B1_N", "loops B_1/N", "B_1/N", kFamily, "top left"));
+  scripts.push_back(fig_threshold_lines(e, "fig07-b1", "B1_N", "loops B_1/N", "B_1/N", kFamily, kFamilyKey));
   scripts.push_back(fig_b0_surface(e, "Sp", "fig08-shape-map", "shape parameter S_p", "S_p", false));
   scripts.push_back(fig_threshold_lines(e, "fig09-shape", "Sp", "shape parameter S_p", "S_p",
-                                        {0.5, 1.0, 1.5, 2.0, 2.5}, "top right"));
+                                        {0.5, 1.0, 1.5, 2.0, 2.5}, kFamilyKey));
   scripts.push_back(fig_diagram(e));
   scripts.push_back(fig_bins(e));
   scripts.push_back(fig_total_persistence(e));

@@ -5,6 +5,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/figures/figures.hpp"
 #include "forcenet/io/contact_file.hpp"
+#include "gnuplot.hpp"
 #include "script.hpp"
 
 namespace forcenet::figures {
@@ -14,6 +15,7 @@ using namespace detail;
 std::vector<fs::path> render_network(const fs::path& contacts, const fs::path& positions, const fs::path& out_stem,
                                      const std::string& title) {
   const topology::ContactNetwork net = io::read_contact_file(contacts, positions);
+  (void)find_gnuplot();  // before anything is written
   if (!net.has_geometry()) throw InputError(contacts.string() + ": the network has no particle positions");
   if (net.contact_count() == 0) throw InputError(contacts.string() + ": no particle-particle contact to draw");
   const bool three_d = net.dim() == 3;

@@ -19,6 +19,15 @@ std::string num(double value) {
 
 std::string num(std::optional<double> value) { return value ? num(*value) : std::string("NaN"); }
 
+std::string enhanced_literal(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string quoted(const std::string& text) {
   std::string out = "'";
   for (char c : text) {

@@ -14,6 +14,8 @@ namespace forcenet::figures::detail {
 // A number for gnuplot: %.10g; NaN for an undefined value.
 std::string num(double value);
 std::string num(std::optional<double> value);
+// Text shown literally in an enhanced-mode label (escapes _ ^ { } @ & ~ \\).
+std::string enhanced_literal(const std::string& text);
 // A gnuplot single-quoted string literal.
 std::string quoted(const std::string& text);
 // Colour k of n along a dark-to-light sequential scale (viridis-like), "#rrggbb".
