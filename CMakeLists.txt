@@ -38,6 +38,9 @@ if(FORCENET_WITH_DEM AND EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
 endif()
 
 if(FORCENET_BUILD_APPS)
+  # compress-demo spreads ensemble realizations over MPI ranks when MPI is found.
+  find_package(MPI COMPONENTS CXX QUIET)
+  option(FORCENET_WITH_MPI "compress-demo: run ensembles under mpirun (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
   add_subdirectory(apps)
 endif()
 

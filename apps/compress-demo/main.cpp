@@ -1,6 +1,7 @@
 // compress-demo: the paper's compression-and-relaxation protocol with the
 // built-in DEM, a snapshot at every stage (plain contact + positions files),
-// a per-stage table, and the topology summary of every snapshot.
+// a per-stage table, and the topology summary of every snapshot. With
+// --realizations R or --analyze it runs an ensemble instead (ensemble_run.cpp).
 // Exit codes: 0 success, 2 bad input or usage, 1 any other failure.
 #include <CLI/CLI.hpp>
 
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "demo.hpp"
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
@@ -24,65 +26,13 @@ namespace fs = std::filesystem;
 namespace dem = forcenet::dem;
 namespace ft = forcenet::topology;
 
+using compress_demo::Config;
+using compress_demo::fingerprint;
+using compress_demo::format_seconds;
+using compress_demo::read_text;
+using compress_demo::stage_name;
+
 namespace {
-
-struct Config {
-  std::string preset = "2d-hertz";
-  std::string size = "small";
-  std::uint64_t seed = 1;
-  std::string out_dir = "compress-out";
-  bool resume = false;
-  std::string integrator;  // empty: the preset's
-  double dt = 0;           // 0: the preset's
-  double restitution = 0.5;
-  double mu = 0.5;
-  std::uint64_t relax_window = 0;  // 0: the preset's
-  double rho_max = 0;              // 0: the preset's
-  double mean_force_cap = 0;       // 0: none
-  double damping_limit = -1;       // < 0: the library default
-  bool topology = true;
-  std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
-};
-
-// Everything that determines the trajectory, one "key = value" per line:
-// a resumed run must match it exactly.
-std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "preset = %s\nsize = %s\nseed = %llu\nintegrator = %s\ndt = %.17g\nlaw = %s\nrule = %s\n"
-                "k_n = %.17g\ngamma_n = %.17g\nk_t = %.17g\ngamma_t = %.17g\nmu = %.17g\ndamping_limit = %.17g\n"
-                "count = %zu\nbox_side = %.17g\nrelax_window = %llu\nke_sample_interval = %u\nrho_max = %.17g\n"
-                "delta_rho = %.17g\nwall_speed = %.17g\nmean_force_cap = %.17g\n",
-                p.name.c_str(), p.size.c_str(), static_cast<unsigned long long>(p.packing.seed),
-                dem::integrator_name(so.integrator).c_str(), so.dt, dem::law_name(so.model.law).c_str(),
-                dem::rule_name(so.model.rule).c_str(), so.model.k_n, so.model.gamma_n, so.model.k_t,
-                so.model.gamma_t, so.model.mu, so.damping_limit, p.packing.count, p.packing.box_side,
-                static_cast<unsigned long long>(p.protocol.relax_window), p.protocol.ke_sample_interval,
-                p.protocol.rho_max, p.protocol.delta_rho, p.protocol.wall_speed, p.protocol.mean_force_cap);
-  return buf;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw forcenet::InputError(path.string() + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string stage_name(std::size_t stage) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stage-%03zu", stage);
-  return buf;
-}
-
-std::string format_seconds(double s) {
-  char buf[32];
-  if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
-  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  return buf;
-}
 
 struct TopologyLine {
   bool ok = false;
@@ -239,14 +189,19 @@ int main(int argc, char** argv) {
   CLI::App app{"compress-demo: the paper's compression protocol with forcenet's built-in DEM"};
   app.set_version_flag("--version", "compress-demo (forcenet) 0.1.0");
   Config cfg;
+  compress_demo::EnsembleConfig ens;
   app.add_option("--preset", cfg.preset, "System: 2d-hertz, 2d-linear or 3d-hertz")
       ->check(CLI::IsMember({"2d-hertz", "2d-linear", "3d-hertz"}))
       ->capture_default_str();
   app.add_option("--size", cfg.size, "small (25x25 / 10^3, 500 particles) or paper (50x50 / 20^3)")
       ->check(CLI::IsMember({"small", "paper"}))
       ->capture_default_str();
-  app.add_option("--seed", cfg.seed, "Seed of the initial sizes, sites and velocities")->capture_default_str();
-  app.add_option("--out-dir", cfg.out_dir, "Directory for snapshots, stages.csv and the checkpoint")->capture_default_str();
+  app.add_option("--seed", cfg.seed, "Seed of the initial sizes, sites and velocities (ensemble: of realization 1)")
+      ->capture_default_str();
+  auto* out_opt = app.add_option("--out-dir", cfg.out_dir,
+                                 "Directory for snapshots, stages.csv and the checkpoint (ensemble: "
+                                 "default ensemble-<preset>-<size>)")
+                      ->capture_default_str();
   app.add_flag("--resume", cfg.resume, "Continue the run in --out-dir from its last completed stage");
   app.add_option("--integrator", cfg.integrator, "verlet (default) or gear")->check(CLI::IsMember({"verlet", "gear"}));
   app.add_option("--dt", cfg.dt, "Time step in tau_c (default: the paper's, 0.02 in 2D, 0.005 in 3D)");
@@ -258,6 +213,19 @@ int main(int argc, char** argv) {
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
+  // Ensembles (docs/ensembles.md).
+  app.add_option("--realizations", ens.realizations, "Ensemble: run R realizations (seeds S0 .. S0+R-1) in OUT/run-rr")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{999}))
+      ->capture_default_str();
+  app.add_option("--jobs", ens.jobs, "Ensemble: realizations run in parallel (worker processes; threads for --analyze)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1024}))
+      ->capture_default_str();
+  app.add_flag("--analyze", ens.analyze, "Ensemble: then compute OUT/tables/*.csv and the figures");
+  app.add_option("--thresholds", ens.thresholds, "Ensemble: the F_th grid LO:HI:STEP of thresholds.csv")
+      ->capture_default_str();
+  app.add_option("--mean-force-max", ens.mean_force_max,
+                 "Ensemble: stages whose mean <F> exceeds this many newtons get in_range = 0");
+  app.add_flag("!--no-figures", ens.figures, "Ensemble: write the tables but draw no figures");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -268,23 +236,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "compress-demo: %s (see --help)\n", e.what());
     return 2;
   }
+  ens.active = ens.realizations > 1 || ens.analyze;
+  ens.out_dir_given = out_opt->count() > 0;
+  if (!ens.active) {
+    for (const char* opt : {"--jobs", "--thresholds", "--mean-force-max", "--no-figures"})
+      if (app.get_option(opt)->count() > 0) {
+        std::fprintf(stderr, "compress-demo: %s is an ensemble option: add --realizations R (R > 1) or --analyze\n", opt);
+        return 2;
+      }
+  }
   try {
-    dem::Preset preset = dem::make_preset(cfg.preset, cfg.size, cfg.seed);
-    if (!cfg.integrator.empty()) preset.integrator = dem::parse_integrator(cfg.integrator);
-    if (cfg.dt != 0) preset.dt = cfg.dt;
-    if (cfg.relax_window != 0) preset.protocol.relax_window = cfg.relax_window;
-    if (cfg.rho_max != 0) preset.protocol.rho_max = cfg.rho_max;
-    if (cfg.mean_force_cap != 0) preset.protocol.mean_force_cap = cfg.mean_force_cap;
-    preset.model.restitution = cfg.restitution;
-    preset.model.mu = cfg.mu;
-    const dem::Units units = dem::make_units(dem::MaterialParameters{}, preset.law);
-    dem::SimulationOptions so;
-    so.model = dem::make_contact_model(preset.model, units);
-    so.integrator = preset.integrator;
-    so.dt = preset.dt;
-    if (cfg.damping_limit >= 0) so.damping_limit = cfg.damping_limit;
+    if (ens.active) return compress_demo::run_ensemble(cfg, ens, argc, argv);
+    const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
+    const dem::Preset& preset = setup.preset;
+    const dem::SimulationOptions& so = setup.sim;
     std::fprintf(stderr, "compress-demo %s (%s), seed %llu\n%s", preset.name.c_str(), preset.size.c_str(),
-                 static_cast<unsigned long long>(cfg.seed), units.describe().c_str());
+                 static_cast<unsigned long long>(cfg.seed), setup.units.describe().c_str());
     std::fprintf(stderr,
                  "  e = %.3g (calibrated at impact speed v0, zero-force rule '%s'): gamma_n = %.6g, k_t = %.6g, "
                  "gamma_t = %.6g, mu = %.3g\n",

@@ -1,0 +1,653 @@
+// compress-demo's ensemble mode (docs/ensembles.md): R realizations in
+// OUT/run-rr, run by worker processes (the program itself, as a single run)
+// and spread over MPI ranks under mpirun; then the analysis of every stage
+// snapshot into OUT/tables/*.csv and the figures.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "demo.hpp"
+#include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
+#include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/csv_table.hpp"
+#include "forcenet/topology/ensemble.hpp"
+#include "forcenet/topology/measures.hpp"
+
+#ifdef FORCENET_HAVE_MPI
+#include <mpi.h>
+#endif
+#ifdef FORCENET_HAVE_FIGURES
+#include "forcenet/figures/figures.hpp"
+#endif
+
+extern char** environ;
+
+namespace compress_demo {
+
+namespace fs = std::filesystem;
+namespace ft = forcenet::topology;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// --- MPI -------------------------------------------------------------------
+
+// mpirun (OpenMPI, PMIx, or the PMI of other launchers) sets one of these.
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+// The ranks of this command: rank 0 of 1 without mpirun.
+class Ranks {
+public:
+  Ranks(int& argc, char**& argv) {
+    if (!launched_by_mpirun()) return;
+#ifdef FORCENET_HAVE_MPI
+    MPI_Init(&argc, &argv);
+    mpi_ = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+#else
+    (void)argc;
+    (void)argv;
+    throw forcenet::InputError(
+        "launched by mpirun, but this build has no MPI support (rebuild with libopenmpi-dev installed and "
+        "-DFORCENET_WITH_MPI=ON), or run without mpirun and use --jobs");
+#endif
+  }
+  ~Ranks() {
+#ifdef FORCENET_HAVE_MPI
+    if (mpi_) MPI_Finalize();
+#endif
+  }
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  // The largest status over ranks (every rank calls it).
+  int max(int status) const {
+#ifdef FORCENET_HAVE_MPI
+    if (mpi_) {
+      int out = 0;
+      MPI_Allreduce(&status, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      return out;
+    }
+#endif
+    return status;
+  }
+  // Rank 0's status, on every rank.
+  int from_root(int status) const {
+#ifdef FORCENET_HAVE_MPI
+    if (mpi_) MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+    return status;
+  }
+  std::string who() const { return size_ > 1 ? "compress-demo (rank " + std::to_string(rank_) + ")" : "compress-demo"; }
+
+private:
+  bool mpi_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+// --- parameters ------------------------------------------------------------
+
+std::vector<double> parse_thresholds(const std::string& text) {
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != s.size() || !std::isfinite(v))
+      throw forcenet::InputError("--thresholds: '" + s + "' is not a number (expected LO:HI:STEP or a,b,c)");
+    return v;
+  };
+  std::vector<double> out;
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+    if (parts.size() != 3) throw forcenet::InputError("--thresholds: expected LO:HI:STEP, got '" + text + "'");
+    const double lo = number(parts[0]), hi = number(parts[1]), step = number(parts[2]);
+    if (lo < 0 || hi < lo || !(step > 0))
+      throw forcenet::InputError("--thresholds: need 0 <= LO <= HI and STEP > 0, got '" + text + "'");
+    if ((hi - lo) / step > 10000) throw forcenet::InputError("--thresholds: more than 10000 thresholds");
+    out = ft::threshold_grid(lo, hi, step);
+  } else {
+    std::stringstream ss(text);
+    for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p));
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (out[k] < 0 || (k > 0 && out[k] <= out[k - 1]))
+        throw forcenet::InputError("--thresholds: a list must be non-negative and increasing, got '" + text + "'");
+  }
+  if (out.empty()) throw forcenet::InputError("--thresholds: no threshold");
+  return out;
+}
+
+std::string run_dir_name(std::size_t r, std::size_t realizations) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, realizations >= 100 ? "run-%03zu" : "run-%02zu", r);
+  return buf;
+}
+
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// ensemble.txt: every parameter of the ensemble; a rerun must give the same text.
+std::string ensemble_text(const Config& cfg, const EnsembleConfig& ens, const Setup& first) {
+  std::string print = fingerprint(first.preset, first.sim);
+  // The seed line belongs to realization 1; the ensemble has a base seed instead.
+  const auto at = print.find("seed = ");
+  if (at != std::string::npos) print.erase(at, print.find('\n', at) + 1 - at);
+  std::ostringstream o;
+  o << "# compress-demo ensemble (docs/ensembles.md): a rerun must match every line\n"
+    << "realizations = " << ens.realizations << "\n"
+    << "base_seed = " << cfg.seed << "\n"
+    << "thresholds = " << ens.thresholds << "\n"
+    << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n"
+    << "topology = " << (cfg.topology ? "on" : "off") << "\n"
+    << print;
+  return o.str();
+}
+
+std::string first_difference(const std::string& there, const std::string& here) {
+  std::istringstream a(there), b(here);
+  std::string x, y;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, x)), gb = static_cast<bool>(std::getline(b, y));
+    if (!ga && !gb) return "";
+    if (!ga) x = "(nothing)";
+    if (!gb) y = "(nothing)";
+    if (x != y) return "'" + x + "' there, '" + y + "' here";
+  }
+}
+
+// --- realizations ----------------------------------------------------------
+
+enum class State { Fresh, Resume, Complete };
+
+struct Realization {
+  std::size_t index = 0;  // 1-based
+  std::uint64_t seed = 0;
+  fs::path dir;
+  std::string print;  // expected run.txt
+  State state = State::Fresh;
+  std::size_t stages = 0;  // stages its checkpoint covers
+};
+
+template <int D>
+void classify(Realization& r, const Setup& s) {
+  r.state = State::Fresh;
+  r.stages = 0;
+  const fs::path run_file = r.dir / "run.txt", checkpoint = r.dir / "checkpoint.bin";
+  if (!fs::exists(run_file)) return;
+  if (read_text(run_file) != r.print)
+    throw forcenet::InputError(run_file.string() + ": this realization was made with other parameters (" +
+                               first_difference(read_text(run_file), r.print) + "); use another --out-dir");
+  if (!fs::exists(checkpoint)) return;  // it never finished a stage: start over
+  r.state = State::Resume;               // a checkpoint that does not load: the worker says why
+  try {
+    const dem::Packing packing = dem::make_grid_packing(s.preset.packing);
+    dem::CompressionProtocol<D> proto(s.sim, packing, s.preset.protocol);
+    std::ifstream in(checkpoint, std::ios::binary);
+    proto.load(in);
+    r.stages = proto.stage();
+    if (proto.done()) r.state = State::Complete;
+  } catch (const forcenet::Error&) {
+  }
+}
+
+void classify(Realization& r, const Setup& s) {
+  if (s.preset.dim == 2)
+    classify<2>(r, s);
+  else
+    classify<3>(r, s);
+}
+
+std::string last_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last.empty() ? "(its log is empty)" : last;
+}
+
+// The environment of a worker: ours without the launcher's variables, so a
+// worker never mistakes itself for an MPI rank.
+std::vector<std::string> worker_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string v(*e);
+    if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0) continue;
+    env.push_back(v);
+  }
+  return env;
+}
+
+struct Worker {
+  pid_t pid = -1;
+  Realization* r = nullptr;
+  Clock::time_point start;
+};
+
+pid_t spawn_worker(const std::string& exe, const std::vector<std::string>& args, const Realization& r) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string summary = (r.dir / "summary.txt").string(), log = (r.dir / "log.txt").string();
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, summary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  std::vector<std::string> all{exe};
+  all.insert(all.end(), args.begin(), args.end());
+  all.insert(all.end(), {"--seed", std::to_string(r.seed), "--out-dir", r.dir.string()});
+  if (r.state == State::Resume) all.push_back("--resume");
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  auto envs = worker_environment();
+  std::vector<char*> envp;
+  for (auto& e : envs) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw forcenet::Error("cannot start a worker (" + exe + "): " + std::strerror(rc));
+  return pid;
+}
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Runs the realizations that are not complete, `jobs` at a time. Returns the
+// number that failed; stopped counts those that ended early (--stop-after).
+std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, const EnsembleConfig& ens,
+                        const Setup& first, const Ranks& ranks, std::size_t& stopped) {
+  std::string exe;
+  std::error_code ec;
+  exe = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec || exe.empty()) throw forcenet::Error("cannot find the program's own executable (/proc/self/exe)");
+  const auto args = single_run_arguments(cfg);
+  const auto t0 = Clock::now();
+  std::vector<Worker> running;
+  std::size_t next = 0, finished = 0, failed = 0;
+  stopped = 0;
+  (void)first;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && running.size() < ens.jobs) {
+      Realization* r = todo[next++];
+      fs::create_directories(r->dir, ec);
+      if (ec) throw forcenet::Error(r->dir.string() + ": cannot create the directory: " + ec.message());
+      running.push_back({spawn_worker(exe, args, *r), r, Clock::now()});
+    }
+    bool reaped = false;
+    for (std::size_t k = 0; k < running.size();) {
+      int status = 0;
+      const pid_t p = ::waitpid(running[k].pid, &status, WNOHANG);
+      if (p == 0) {
+        ++k;
+        continue;
+      }
+      reaped = true;
+      Worker w = running[k];
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+      Realization& r = *w.r;
+      ++finished;
+      const double took = seconds_since(w.start), elapsed = seconds_since(t0);
+      const std::size_t left = todo.size() - finished;
+      const std::string eta = left == 0 ? "done" : format_seconds(elapsed / static_cast<double>(finished) * static_cast<double>(left));
+      const bool ok = p > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!ok) {
+        ++failed;
+        std::string how = p < 0                ? std::string("could not be waited for")
+                          : WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                                : "failed with exit code " + std::to_string(WEXITSTATUS(status));
+        std::fprintf(stderr, "%s: realization %zu (%s) %s after %s: %s\n", ranks.who().c_str(), r.index,
+                     r.dir.string().c_str(), how.c_str(), format_seconds(took).c_str(),
+                     last_line(r.dir / "log.txt").c_str());
+        continue;
+      }
+      classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed));
+      if (r.state != State::Complete) {
+        ++stopped;
+        std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) stopped after stage %zu of an unfinished run (%s)\n",
+                     ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
+                     static_cast<unsigned long long>(r.seed), r.stages, format_seconds(took).c_str());
+        continue;
+      }
+      std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) done in %s; elapsed %s, ETA %s\n", ranks.who().c_str(),
+                   finished, todo.size(), r.dir.filename().string().c_str(), static_cast<unsigned long long>(r.seed),
+                   format_seconds(took).c_str(), format_seconds(elapsed).c_str(), eta.c_str());
+    }
+    if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return failed;
+}
+
+// --- analysis --------------------------------------------------------------
+
+// A stage snapshot. Before the first contact, compress-demo writes a contact
+// file with comments only, which the reader refuses: such a network is its
+// particles alone.
+ft::ContactNetwork read_snapshot(const fs::path& contacts, const fs::path& positions) {
+  std::ifstream in(contacts);
+  if (!in) throw forcenet::InputError(contacts.string() + ": cannot open");
+  bool any = false;
+  for (std::string line; !any && std::getline(in, line);) {
+    const auto at = line.find_first_not_of(" \t\r");
+    any = at != std::string::npos && line[at] != '#';
+  }
+  if (any) return forcenet::io::read_contact_file(contacts, positions);
+  std::ifstream pos(positions);
+  if (!pos) throw forcenet::InputError(positions.string() + ": cannot open");
+  return forcenet::io::read_positions(pos, positions.string());
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct SnapshotTask {
+  std::size_t realization = 0;
+  fs::path contacts, positions;
+  int stage = 0;  // table stage: the snapshot's stage index + 1
+  double rho = 0, target_rho = 0, pressure = 0, dem_seconds = 0;
+};
+
+std::vector<SnapshotTask> snapshot_tasks(const std::vector<Realization>& all) {
+  std::vector<SnapshotTask> tasks;
+  for (const auto& r : all) {
+    const auto table = forcenet::io::read_csv_table(r.dir / "stages.csv");
+    if (table.row_count() < r.stages)
+      throw forcenet::InputError((r.dir / "stages.csv").string() + ": " + std::to_string(table.row_count()) +
+                                 " rows, but the checkpoint has " + std::to_string(r.stages) + " stages");
+    for (std::size_t row = 0; row < r.stages; ++row) {
+      SnapshotTask t;
+      t.realization = r.index;
+      const double stage = table.required(row, "stage");
+      if (stage != static_cast<double>(row))
+        throw forcenet::InputError((r.dir / "stages.csv").string() + ": row " + std::to_string(row + 1) +
+                                   " is not stage " + std::to_string(row));
+      t.stage = static_cast<int>(row) + 1;
+      t.rho = table.required(row, "rho");
+      t.target_rho = table.required(row, "target_rho");
+      t.pressure = table.required(row, "pressure");
+      t.dem_seconds = table.required(row, "wall_seconds");
+      t.contacts = r.dir / (stage_name(row) + ".contacts");
+      t.positions = r.dir / (stage_name(row) + ".positions");
+      tasks.push_back(std::move(t));
+    }
+  }
+  return tasks;
+}
+
+// Measures every snapshot, `jobs` threads; results in task order, whatever the thread count.
+std::vector<ft::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& tasks, const ft::MeasureOptions& mo,
+                                              double force_unit, std::size_t jobs) {
+  std::vector<ft::SnapshotMeasures> out(tasks.size());
+  std::vector<std::exception_ptr> errors(tasks.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < tasks.size();) {
+      try {
+        const double c0 = thread_cpu_seconds();
+        const SnapshotTask& t = tasks[k];
+        const auto net = read_snapshot(t.contacts, t.positions);
+        ft::SnapshotMeasures m = ft::measure_snapshot(net, mo);
+        m.realization = static_cast<int>(t.realization);
+        m.stage = t.stage;
+        m.rho = t.rho;
+        m.target_rho = t.target_rho;
+        m.pressure = t.pressure;
+        m.force_unit_si = force_unit;
+        m.seconds = t.dem_seconds + (thread_cpu_seconds() - c0);
+        out[k] = std::move(m);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t n = std::max<std::size_t>(1, std::min(jobs, tasks.size()));
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < n; ++k) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
+  if (!v) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, *v);
+  return buf;
+}
+
+int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, std::vector<Realization>& all,
+            const fs::path& out, Clock::time_point t0) {
+  const auto thresholds = parse_thresholds(ens.thresholds);
+  ft::MeasureOptions mo;
+  mo.thresholds = thresholds;
+  mo.filtration.dim = first.preset.dim;
+  const auto tasks = snapshot_tasks(all);
+  std::fprintf(stderr, "compress-demo: analysing %zu snapshots of %zu realizations (%zu thread%s)\n", tasks.size(),
+               all.size(), std::min(ens.jobs, std::max<std::size_t>(1, tasks.size())), ens.jobs == 1 ? "" : "s");
+  const auto measures = measure_all(tasks, mo, first.units.force, ens.jobs);
+  ft::EnsembleOptions eo;
+  eo.mean_force_cap_si = ens.mean_force_max;
+  eo.preset = cfg.preset;
+  eo.law = dem::law_name(first.preset.law);
+  eo.wall_seconds = seconds_since(t0);
+  const ft::EnsembleResult result = ft::aggregate_ensemble(measures, eo);
+  const auto tables = ft::ensemble_tables(result);
+  ft::write_ensemble_tables(tables, out / "tables");
+
+  const auto& x = result.transitions;
+  std::printf("%s: %s (%s), %zu realizations of %zu particles, %zu stages\n", out.string().c_str(), cfg.preset.c_str(),
+              cfg.size.c_str(), x.realizations, x.particles, x.stages);
+  if (x.jamming)
+    std::printf("  rho_J = %.4f (tanh fit of Z(rho): width %.4f, rms %.3g%s)\n", x.jamming->rho_j, x.jamming->width,
+                x.jamming->rms_residual, x.jamming->bracketed ? "" : ", NOT bracketed");
+  else
+    std::printf("  rho_J: n/a (%s)\n", x.jamming_note.c_str());
+  std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
+              opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());
+  std::printf("  at rho_J: Z = %s, phi_c = %s\n", opt(x.z_at_rho_j, "%.3f").c_str(),
+              opt(x.phi_c_at_rho_j, "%.3f").c_str());
+  std::printf("  rho_max = %s, max <F> = %s N%s\n", opt(x.rho_max).c_str(), opt(x.mean_force_max_si, "%.4g").c_str(),
+              x.mean_force_cap_si ? (", cap " + opt(x.mean_force_cap_si, "%.4g") + " N: shown up to rho = " +
+                                     opt(x.rho_shown_max))
+                                        .c_str()
+                                  : "");
+  std::printf("  time: %s CPU (DEM + analysis, summed over realizations), this command %s wall\n",
+              format_seconds(x.cpu_seconds).c_str(), format_seconds(seconds_since(t0)).c_str());
+  std::printf("  tables: %s\n", (out / "tables").string().c_str());
+  std::fflush(stdout);
+
+  if (!ens.figures) return 0;
+#ifdef FORCENET_HAVE_FIGURES
+  try {
+    forcenet::figures::FigureOptions fo;
+    fo.title = cfg.preset + " (" + cfg.size + "), " + std::to_string(x.realizations) + " realizations";
+    fo.preset = cfg.preset;
+    const auto figs = forcenet::figures::render_ensemble_figures(out, fo);
+    std::printf("  figures: %zu files in %s\n", figs.size(), (out / "figures").string().c_str());
+  } catch (const forcenet::Error& e) {
+    std::fprintf(stderr, "compress-demo: the tables are written, but the figures failed: %s\n", e.what());
+    return 1;
+  }
+#else
+  std::printf("  figures: not drawn (this build has no apps/figures)\n");
+#endif
+  return 0;
+}
+
+// --- the command -----------------------------------------------------------
+
+int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& ranks) {
+  const auto t0 = Clock::now();
+  Config cfg = cfg_in;
+  if (!ens.out_dir_given) cfg.out_dir = "ensemble-" + cfg.preset + "-" + cfg.size;
+  const fs::path out(cfg.out_dir);
+  // Everything is checked before anything is written.
+  parse_thresholds(ens.thresholds);
+  if (ens.mean_force_max && !(*ens.mean_force_max > 0 && std::isfinite(*ens.mean_force_max)))
+    throw forcenet::InputError("--mean-force-max must be a positive number of newtons");
+  if (cfg.seed > std::numeric_limits<std::uint64_t>::max() - ens.realizations)
+    throw forcenet::InputError("--seed is too large for this many realizations");
+  const Setup first = make_setup(cfg, cfg.seed);
+  std::vector<Realization> all(ens.realizations);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    Realization& r = all[k];
+    r.index = k + 1;
+    r.seed = cfg.seed + k;
+    r.dir = out / run_dir_name(r.index, ens.realizations);
+    const Setup s = k == 0 ? first : make_setup(cfg, r.seed);
+    r.print = fingerprint(s.preset, s.sim);
+  }
+
+  // ensemble.txt, by rank 0; every rank learns whether it matched.
+  int status = 0;
+  if (ranks.rank() == 0) {
+    try {
+      const std::string text = ensemble_text(cfg, ens, first);
+      const fs::path file = out / "ensemble.txt";
+      if (fs::exists(file)) {
+        const std::string there = read_text(file);
+        if (there != text)
+          throw forcenet::InputError(file.string() + ": this ensemble was made with other parameters (" +
+                                     first_difference(there, text) + "); use another --out-dir");
+      } else {
+        std::error_code ec;
+        fs::create_directories(out, ec);
+        if (ec) throw forcenet::InputError(out.string() + ": cannot create the directory: " + ec.message());
+        forcenet::io::write_file_atomically(file, [&](std::ostream& o) { o << text; });
+      }
+    } catch (const forcenet::InputError& e) {
+      std::fprintf(stderr, "compress-demo: %s\n", e.what());
+      status = 2;
+    }
+  }
+  status = ranks.from_root(status);
+  if (status != 0) return status;
+
+  // This rank's realizations: r with (r - 1) mod K == k.
+  std::size_t failed = 0, stopped = 0;
+  try {
+    std::vector<Realization*> mine, todo;
+    for (auto& r : all)
+      if ((r.index - 1) % static_cast<std::size_t>(ranks.size()) == static_cast<std::size_t>(ranks.rank()))
+        mine.push_back(&r);
+    std::size_t complete = 0, resume = 0;
+    for (auto* r : mine) {
+      classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed));
+      if (r->state == State::Complete)
+        ++complete;
+      else {
+        if (r->state == State::Resume) ++resume;
+        todo.push_back(r);
+      }
+    }
+    std::fprintf(stderr, "%s: %zu realization%s in %s: %zu complete (skipped), %zu to resume, %zu to start; %zu at a time\n",
+                 ranks.who().c_str(), mine.size(), mine.size() == 1 ? "" : "s", out.string().c_str(), complete,
+                 resume, todo.size() - resume, std::min(ens.jobs, std::max<std::size_t>(todo.size(), 1)));
+    if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped);
+    if (failed) {
+      std::fprintf(stderr, "%s: %zu of %zu realizations failed (their logs: OUT/run-rr/log.txt); the others are kept; "
+                           "rerun the same command to retry\n",
+                   ranks.who().c_str(), failed, mine.size());
+      status = 1;
+    }
+  } catch (const forcenet::InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", ranks.who().c_str(), e.what());
+    status = 2;
+  } catch (const forcenet::Error& e) {
+    std::fprintf(stderr, "%s: %s\n", ranks.who().c_str(), e.what());
+    status = 1;
+  }
+  const int worst = ranks.max(status);
+  if (worst != 0) {
+    if (status == 0) std::fprintf(stderr, "%s: stopping: another rank failed\n", ranks.who().c_str());
+    return worst;
+  }
+  const int stopped_any = ranks.max(stopped > 0 ? 1 : 0);
+  if (stopped_any) {
+    if (ranks.rank() == 0)
+      std::fprintf(stderr, "compress-demo: some realizations stopped early (--stop-after); rerun without it to finish "
+                           "them%s\n",
+                   ens.analyze ? " and analyse" : "");
+    return 0;
+  }
+  if (!ens.analyze) {
+    if (ranks.rank() == 0)
+      std::fprintf(stderr, "compress-demo: all %zu realizations complete in %s (%s); add --analyze for the tables\n",
+                   all.size(), out.string().c_str(), format_seconds(seconds_since(t0)).c_str());
+    return 0;
+  }
+
+  // Rank 0 analyses every realization.
+  status = 0;
+  if (ranks.rank() == 0) {
+    try {
+      for (auto& r : all) {
+        classify(r, r.index == 1 ? first : make_setup(cfg, r.seed));
+        if (r.state != State::Complete)
+          throw forcenet::InputError(r.dir.string() + ": realization " + std::to_string(r.index) +
+                                     " is not complete (on a filesystem every rank shares?)");
+      }
+      status = analyze(cfg, ens, first, all, out, t0);
+    } catch (const forcenet::InputError& e) {
+      std::fprintf(stderr, "compress-demo: %s\n", e.what());
+      status = 2;
+    } catch (const forcenet::Error& e) {
+      std::fprintf(stderr, "compress-demo: %s\n", e.what());
+      status = 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "compress-demo: internal error: %s\n", e.what());
+      status = 1;
+    }
+  }
+  status = ranks.from_root(status);
+  if (status != 0 && ranks.rank() != 0)
+    std::fprintf(stderr, "%s: stopping: the analysis on rank 0 failed\n", ranks.who().c_str());
+  return status;
+}
+
+}  // namespace
+
+int run_ensemble(const Config& cfg, const EnsembleConfig& ens, int argc, char** argv) {
+  Ranks ranks(argc, argv);
+  return ensemble_main(cfg, ens, ranks);
+}
+
+}  // namespace compress_demo

@@ -1,0 +1,218 @@
+// Ensembles of force networks: the measures of one snapshot at a threshold
+// grid, and their averages over realizations grouped by protocol stage, as
+// the tables of docs/ensembles.md.
+//
+// Two steps, both pure and deterministic:
+//   1. measure_snapshot(network, options) -> SnapshotMeasures: everything the
+//      tables need from one network (Z, k2, phi_c, Betti numbers from the
+//      diagrams at every F_th, the 2-skeleton's B2 in 3D, total persistence,
+//      bins, cluster statistics and percolation, the force PDF on fixed bins).
+//      The caller tags it with (realization, stage) and what the network file
+//      does not know (rho, target rho, wall pressure, force unit, seconds).
+//   2. aggregate_ensemble(measures, options) -> EnsembleResult: means and
+//      standard errors over realizations per stage, with the paper's rules
+//      (N_per/N only where >= half percolate, the S_p rule, the <F> cap), the
+//      jamming fit and the percolation onset. ensemble_tables() turns it into
+//      the CSV tables, write_ensemble_tables() writes them (atomically).
+//
+// Nothing here knows about the DEM: measures of R realizations of LAMMPS
+// snapshots aggregate the same way as compress-demo's.
+//
+// Link target: forcenet::ensemble (it needs forcenet::io for the tables).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "forcenet/io/csv_table.hpp"
+#include "forcenet/topology/contact_network.hpp"
+#include "forcenet/topology/diagram.hpp"
+#include "forcenet/topology/filtration.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/network_stats.hpp"
+
+namespace forcenet::topology {
+
+inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
+
+struct PdfBins {
+  std::size_t bins = 60;  // equal bins over [0, max] of F / <F>
+  double max = 6.0;
+  friend bool operator==(const PdfBins&, const PdfBins&) = default;
+};
+
+struct MeasureOptions {
+  // The paper's choices by default: forces / mean, rattlers removed, cliques
+  // filled, homology up to dim - 1.
+  FiltrationOptions filtration;
+  WallRule walls = WallRule::Threshold;
+  // The F_th grid of thresholds.csv (default 0:3:0.1).
+  std::vector<Force> thresholds = threshold_grid(0, 3, 0.1);
+  BinEdges bins;
+  PdfBins pdf;
+  // 3D: also the persistence of the 2-skeleton (tetrahedra hollow) for B2_skel, TP2_skel.
+  bool skeleton = true;
+  std::string backend;  // empty: default_backend_name()
+};
+
+// One threshold of one snapshot.
+struct ThresholdMeasures {
+  Force threshold = 0;
+  std::array<std::size_t, 3> betti{0, 0, 0};  // of K(F_th), from the diagrams (B2 = 0 in 2D)
+  std::size_t clusters = 0;                   // from the cluster sweep (equals betti[0])
+  double mean_size_N = 0;                     // <S>/N, sum s^2 / sum s over non-percolating clusters
+  double plain_mean_size_N = 0;               // plain mean size of non-percolating clusters / N
+  bool percolating = false;
+  double nper_N = 0;                          // N_per / N (0 if none percolates)
+  double shape = 0;                           // the snapshot's S_p bar: sum e / sum s over every cluster
+};
+
+struct SnapshotMeasures {
+  // --- tags the caller sets (measure_snapshot leaves them as they are) ---
+  int realization = 0;
+  int stage = 0;                     // rows of the tables are grouped by it
+  double rho = kUndefined;           // measured packing fraction
+  double target_rho = kUndefined;
+  double pressure = kUndefined;      // wall pressure, simulation units
+  double force_unit_si = kUndefined; // newtons per force unit of the network (mean_force_si = mean_force * this)
+  double seconds = 0;                // compute time that went into this snapshot (simulation + analysis)
+
+  // --- what measure_snapshot computes ---
+  int dim = 2;
+  std::size_t particles = 0;   // N, rattlers included
+  std::size_t rattlers = 0;    // removed as rattlers
+  std::size_t contacts = 0;    // particle-particle contacts of the input network
+  double mean_force = 0;       // <F>: mean raw particle-particle force, every contact (0 if none)
+  double z = 0, k2 = 0;        // moments of the degree of non-rattlers
+  double phi_c = kUndefined;   // NaN where <k2> = <k>
+  std::array<std::size_t, 3> betti0{0, 0, 0};  // Betti numbers at F_th = 0
+  std::array<double, 3> total_persistence{0, 0, 0};
+  std::optional<std::size_t> b2_skeleton;      // 3D with options.skeleton
+  std::optional<double> tp2_skeleton;
+  PersistenceBins bins;                        // H0 bins
+  ThresholdMeasures at_zero;                   // clusters and percolation at F_th = 0
+  std::vector<ThresholdMeasures> thresholds;   // one per options.thresholds, same order
+  // density of F/<F> on options.pdf (NaN everywhere when there is no contact)
+  std::vector<double> pdf_density;
+  double pdf_above_share = kUndefined;         // share of contact forces above pdf.max
+  PdfBins pdf;
+  Diagram h0;                                  // the H0 diagram (for diagram_example.csv)
+};
+
+// Throws InputError for a network without particles, or what the filtration rejects.
+SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOptions& options = {});
+
+// --- aggregation -------------------------------------------------------------
+
+// Mean and standard error (sample sd / sqrt(n)) over the defined (non-NaN)
+// values; mean empty when there is none, se empty when fewer than two.
+struct MeanSe {
+  std::optional<double> mean, se;
+  std::size_t n = 0;
+};
+MeanSe mean_se(std::span<const double> values);
+
+struct EnsembleOptions {
+  // Stages whose mean <F> in newtons exceeds this get in_range = 0
+  // (every measure needs force_unit_si then). Empty: no cap.
+  std::optional<double> mean_force_cap_si;
+  // Describes the system in transitions.csv.
+  std::string preset, law;
+  // Wall time of the whole command, for transitions.csv (empty: not known).
+  std::optional<double> wall_seconds;
+};
+
+struct StageRow {
+  int stage = 0;
+  std::size_t realizations = 0;
+  std::optional<double> target_rho;
+  MeanSe rho, z, k2, phi_c, mean_force, mean_force_si, pressure, rattler_fraction;
+  std::array<MeanSe, 3> betti_N, tp_N;  // at F_th = 0; [2] undefined in 2D
+  MeanSe b2_skel_N, tp2_skel_N;
+  std::array<MeanSe, 4> bins_N;         // rough, weak, medium, strong
+  double percolating_share = 0;
+  MeanSe nper_N;                        // over percolating realizations; empty when share < 0.5
+  MeanSe pdf_above_share;
+  bool in_range = true;
+};
+
+struct ThresholdRow {
+  int stage = 0;
+  std::optional<double> rho;
+  Force threshold = 0;
+  std::array<MeanSe, 3> betti_N;
+  MeanSe mean_size_N, plain_mean_size_N;
+  double percolating_share = 0;
+  MeanSe nper_N;              // over percolating realizations; empty when share < 0.5
+  double nper_all_N = 0;      // over every realization
+  double sp = 0;              // the paper's S_p rule
+  std::optional<double> sp_se;
+  std::size_t sp_nonzero = 0;
+  bool in_range = true;
+};
+
+struct PdfRow {
+  int stage = 0;
+  std::optional<double> rho;
+  double f_lo = 0, f_hi = 0;
+  MeanSe density;
+  bool in_range = true;
+};
+
+struct DiagramPoint {
+  Force birth = 0, death = 0;
+  std::string bin;  // rough, weak, medium, strong
+};
+
+struct Transitions {
+  std::string preset, law;
+  int dim = 2;
+  std::size_t particles = 0, realizations = 0, stages = 0;
+  std::optional<JammingFit> jamming;  // empty when the fit is impossible (jamming_note says why)
+  std::string jamming_note;
+  std::optional<double> rho_p_first, rho_p_stable;
+  std::optional<double> z_at_rho_j, phi_c_at_rho_j;
+  std::optional<double> rho_max;
+  std::optional<double> mean_force_max_si, mean_force_cap_si;
+  std::optional<double> rho_shown_max;
+  int example_realization = 0, example_stage = 0;
+  std::optional<double> example_rho;
+  double cpu_seconds = 0;
+  std::optional<double> wall_seconds;
+};
+
+struct EnsembleResult {
+  std::vector<StageRow> stages;          // by stage
+  std::vector<ThresholdRow> thresholds;  // by stage, then threshold
+  std::vector<PdfRow> pdf;               // by stage, then bin
+  Transitions transitions;
+  std::vector<DiagramPoint> diagram_example;
+};
+
+// measures in any order; every (realization, stage) at most once; all
+// measured with the same thresholds and PDF bins. A stage's rows average over
+// the realizations that reached it. Throws InputError otherwise or for an
+// empty list.
+EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, const EnsembleOptions& options = {});
+
+// --- tables --------------------------------------------------------------------
+
+struct EnsembleTables {
+  io::CsvTable stages, thresholds, pdf, transitions, diagram_example;
+};
+
+// The tables of docs/ensembles.md (numbers as io::csv_number, undefined as empty).
+EnsembleTables ensemble_tables(const EnsembleResult& result);
+
+// Writes dir/stages.csv, thresholds.csv, pdf.csv, transitions.csv and
+// diagram_example.csv (creating dir), each atomically. Returns the paths.
+std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& tables,
+                                                         const std::filesystem::path& dir);
+
+}  // namespace forcenet::topology
