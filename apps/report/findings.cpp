@@ -1,0 +1,1044 @@
+// The qualitative findings of the paper, each as a criterion on the tables.
+// Only stages under F_max (System::shown) enter, as the paper shows only those.
+#include "findings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "format.hpp"
+
+namespace forcenet::report {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+const System* find(const std::vector<System>& v, const std::string& name) {
+  for (const auto& s : v)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+double rho(const System& s, std::size_t row) { return s.stages.at(row, "rho"); }
+long stage_of(const System& s, std::size_t row) { return std::lround(s.stages.at(row, "stage")); }
+
+template <class Pred>
+std::vector<std::size_t> shown_where(const System& s, Pred pred) {
+  std::vector<std::size_t> out;
+  for (std::size_t r : s.shown)
+    if (pred(rho(s, r))) out.push_back(r);
+  return out;
+}
+
+double combine_se(double a, double b) {
+  if (!std::isfinite(a) && !std::isfinite(b)) return nan;
+  const double x = std::isfinite(a) ? a : 0;
+  const double y = std::isfinite(b) ? b : 0;
+  return std::sqrt(x * x + y * y);
+}
+
+std::string se_col(const std::string& column) { return column + "_se"; }
+
+double se_at(const Table& t, std::size_t row, const std::string& column) {
+  return t.has(se_col(column)) ? t.at(row, se_col(column)) : nan;
+}
+
+// Linear interpolation of a stage column at rho = x over the shown stages;
+// NaN outside their range.
+double interp(const System& s, const std::string& column, double x) {
+  if (s.shown.empty()) return nan;
+  for (std::size_t k = 0; k + 1 < s.shown.size(); ++k) {
+    const double x0 = rho(s, s.shown[k]), x1 = rho(s, s.shown[k + 1]);
+    if (x >= x0 && x <= x1) {
+      const double y0 = s.stages.at(s.shown[k], column), y1 = s.stages.at(s.shown[k + 1], column);
+      if (x1 == x0) return y0;
+      return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+    }
+  }
+  if (s.shown.size() == 1 && x == rho(s, s.shown[0])) return s.stages.at(s.shown[0], column);
+  return nan;
+}
+
+std::optional<std::size_t> threshold_index(const System& s, double f) {
+  for (std::size_t k = 0; k < s.f_th.size(); ++k)
+    if (std::abs(s.f_th[k] - f) < 1e-6) return k;
+  return std::nullopt;
+}
+
+std::optional<std::size_t> trow(const System& s, std::size_t stage_row, std::size_t k) {
+  auto it = s.threshold_row.find(stage_of(s, stage_row));
+  if (it == s.threshold_row.end()) return std::nullopt;
+  auto jt = it->second.find(k);
+  if (jt == it->second.end()) return std::nullopt;
+  return jt->second;
+}
+
+std::string missing_systems(const std::vector<System>& v, std::initializer_list<const char*> names) {
+  std::string out;
+  for (const char* n : names)
+    if (!find(v, n)) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
+Finding unmeasurable_for_missing(Finding f, const std::string& missing) {
+  f.verdict = Verdict::unmeasurable;
+  f.evidence = "The tables of " + missing + " were not given.";
+  f.reason = "system(s) missing from this report: " + missing + ".";
+  return f;
+}
+
+const char* yes_no(bool b) { return b ? "yes" : "no"; }
+
+// --- F1: B1/N = 0 below jamming, rising after ---------------------------------------
+
+Finding b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F1";
+  f.title = "B1/N = 0 below jamming, rising after";
+  f.paper = "Sec. V A, Fig. 7: \"for small ρ below jamming we do not observe any loops forming and only beyond "
+            "jamming, B1/N starts to rise and then plateaus\" — for all three systems.";
+  std::ostringstream cr;
+  cr << "For every system, at F_th = 0 (stages.csv `B1_N`): the largest B1/N over the stages with ρ < ρ_J − "
+     << fixed(c.below_gap, 2) << " is below " << general(c.b1_zero) << ", and B1/N at the largest shown ρ is at least "
+     << general(c.b1_rise) << " times that bound (≥ " << general(c.b1_rise * c.b1_zero) << ") and at least "
+     << general(c.b1_rise) << " times the largest value below jamming.";
+  f.criterion = cr.str();
+  std::ostringstream ev;
+  ev << "| system | ρ_J | stages below | max B1/N below (ρ) | B1/N at ρ_max (ρ) | zero below | rises |\n"
+        "|---|---|---|---|---|---|---|\n";
+  bool all = true, any = false, unmeas = false;
+  for (const auto& s : v) {
+    const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
+    if (s.shown.empty() || below.empty()) {
+      ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | 0 | — | — | — | — |\n";
+      unmeas = true;
+      continue;
+    }
+    any = true;
+    std::size_t arg = below[0];
+    for (std::size_t r : below)
+      if (s.stages.at(r, "B1_N") > s.stages.at(arg, "B1_N")) arg = r;
+    const double mb = s.stages.at(arg, "B1_N");
+    const std::size_t top = s.shown.back();
+    const double tb = s.stages.at(top, "B1_N");
+    const bool zero = mb < c.b1_zero;
+    const bool rises = tb >= c.b1_rise * c.b1_zero && tb >= c.b1_rise * mb;
+    all = all && zero && rises;
+    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << below.size() << " | "
+       << pm(mb, se_at(s.stages, arg, "B1_N"), 4) << " (" << fixed(rho(s, arg), 3) << ") | "
+       << pm(tb, se_at(s.stages, top, "B1_N"), 4) << " (" << fixed(rho(s, top), 3) << ") | " << yes_no(zero) << " | "
+       << yes_no(rises) << " |\n";
+  }
+  f.evidence = ev.str();
+  if (!any || unmeas) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system has no shown stage below ρ_J − " + fixed(c.below_gap, 2) + " (ρ_J at the edge of the data).";
+  } else if (all) {
+    f.verdict = Verdict::holds;
+  } else {
+    f.verdict = Verdict::fails;
+    f.reason = "loops below jamming come from transient contacts of a not fully relaxed dilute system or from a ρ_J "
+               "fitted above the first loops; a smaller system (see the particle counts above) jams over a wider ρ range.";
+  }
+  return f;
+}
+
+// --- F1b: B1/N larger in 3D --------------------------------------------------------------
+
+Finding b1_larger_3d(const std::vector<System>& v, const Criteria&) {
+  Finding f;
+  f.id = "F2";
+  f.title = "B1/N larger in 3D";
+  f.paper = "Sec. V A, Fig. 7: \"The only visible difference between 2D and 3D systems is the larger magnitude of "
+            "B1/N for the 3D case.\"";
+  f.criterion = "B1/N at F_th = 0 at the largest shown ρ of 3d-hertz exceeds that of each 2D system by more than twice "
+                "the combined standard error.";
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  const System& d3 = *find(v, "3d-hertz");
+  if (d3.shown.empty()) return unmeasurable_for_missing(f, "3d-hertz (no shown stage)");
+  const std::size_t t3 = d3.shown.back();
+  const double b3 = d3.stages.at(t3, "B1_N"), s3 = se_at(d3.stages, t3, "B1_N");
+  std::ostringstream ev;
+  ev << "| system | ρ_max shown | B1/N there | 3D larger by > 2 se |\n|---|---|---|---|\n";
+  ev << "| 3d-hertz | " << fixed(rho(d3, t3), 3) << " | " << pm(b3, s3, 4) << " | |\n";
+  bool all = true;
+  for (const char* n : {"2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    if (s.shown.empty()) return unmeasurable_for_missing(f, std::string(n) + " (no shown stage)");
+    const std::size_t t = s.shown.back();
+    const double b = s.stages.at(t, "B1_N"), se = se_at(s.stages, t, "B1_N");
+    const double tol = 2 * combine_se(s3, se);
+    const bool larger = b3 - b > (std::isfinite(tol) ? tol : 0);
+    all = all && larger;
+    ev << "| " << n << " | " << fixed(rho(s, t), 3) << " | " << pm(b, se, 4) << " | " << yes_no(larger) << " |\n";
+  }
+  f.evidence = ev.str();
+  f.verdict = all ? Verdict::holds : Verdict::fails;
+  if (!all) f.reason = "the 3D packing is compared at its own ρ_max; with fewer spheres per wall area the loops per particle differ.";
+  return f;
+}
+
+// --- F3: B0/N ridge near rho_J for the nonlinear systems, not the linear one ---------------
+
+struct Ridge {
+  std::size_t thresholds = 0, present = 0;
+  double mean_height = nan;
+  std::string rows;
+};
+
+Ridge ridge_of(const System& s, const Criteria& c) {
+  Ridge out;
+  std::ostringstream rows;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+    if (s.f_th[k] >= 0.5 - 1e-9) continue;
+    std::optional<std::size_t> best;
+    double best_v = -1;
+    std::size_t best_stage_row = 0;
+    for (std::size_t r : s.shown) {
+      auto t = trow(s, r, k);
+      if (!t) continue;
+      const double b = s.thresholds.at(*t, "B0_N");
+      if (std::isfinite(b) && b > best_v) {
+        best_v = b;
+        best = t;
+        best_stage_row = r;
+      }
+    }
+    if (!best || s.shown.empty()) continue;
+    auto last = trow(s, s.shown.back(), k);
+    if (!last) continue;
+    ++out.thresholds;
+    const double end = s.thresholds.at(*last, "B0_N");
+    const double height = best_v - end;
+    const double se = se_at(s.thresholds, *best, "B0_N");
+    const double r_peak = rho(s, best_stage_row);
+    const bool near = std::abs(r_peak - s.rho_j) <= c.near + 1e-12;
+    const bool interior = best_stage_row != s.shown.back();
+    const bool significant = height > 2 * (std::isfinite(se) ? se : 0) && height > 0;
+    const bool present = near && interior && significant;
+    if (present) ++out.present;
+    sum += height;
+    ++n;
+    rows << "| " << s.name << " | " << fixed(s.f_th[k], 2) << " | " << fixed(r_peak, 3) << " | " << pm(best_v, se, 4)
+         << " | " << fixed(end, 4) << " | " << fixed(height, 4) << " | " << yes_no(near) << " | "
+         << yes_no(present) << " |\n";
+  }
+  if (n > 0) out.mean_height = sum / static_cast<double>(n);
+  out.rows = rows.str();
+  return out;
+}
+
+Finding b0_ridge(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F3";
+  f.title = "B0/N ridge near ρ_J for the nonlinear systems, not for the linear one";
+  f.paper = "Sec. V A, Fig. 6: \"for small values of F_th < 0.5, the systems based on the non-linear force model develop "
+            "a pronounced peak near the respective jamming packing fractions\"; \"for the linear force model the peak in "
+            "B0/N is rather insignificant\".";
+  std::ostringstream cr;
+  cr << "For each F_th < 0.5 (thresholds.csv `B0_N`), take the maximum of B0/N over the shown stages. A ridge is present "
+        "at that F_th when the maximum lies within ±"
+     << fixed(c.near, 2)
+     << " of ρ_J, is not at the last shown stage, and its height over B0/N at the largest shown ρ exceeds twice its "
+        "standard error. Holds when each nonlinear system (2d-hertz, 3d-hertz) has a ridge at ≥ "
+     << fixed(100 * c.majority, 0) << " % of these thresholds, and the mean height of 2d-linear is below "
+     << fixed(100 * c.ridge_ratio, 0) << " % of that of 2d-hertz (\"insignificant\").";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | F_th | ρ at max | max B0/N | B0/N at ρ_max | height | within ±" << fixed(c.near, 2)
+     << " of ρ_J | ridge |\n|---|---|---|---|---|---|---|---|\n";
+  const Ridge h = ridge_of(*find(v, "2d-hertz"), c);
+  const Ridge l = ridge_of(*find(v, "2d-linear"), c);
+  const Ridge d = ridge_of(*find(v, "3d-hertz"), c);
+  ev << h.rows << l.rows << d.rows << "\n";
+  auto share = [](const Ridge& r) { return r.thresholds ? static_cast<double>(r.present) / static_cast<double>(r.thresholds) : 0.0; };
+  const bool h_ok = h.thresholds > 0 && share(h) >= c.majority - 1e-12;
+  const bool d_ok = d.thresholds > 0 && share(d) >= c.majority - 1e-12;
+  const bool l_small = std::isfinite(l.mean_height) && std::isfinite(h.mean_height) && h.mean_height > 0 &&
+                       l.mean_height < c.ridge_ratio * h.mean_height;
+  ev << "Ridge at " << h.present << "/" << h.thresholds << " thresholds (2d-hertz), " << d.present << "/"
+     << d.thresholds << " (3d-hertz), " << l.present << "/" << l.thresholds
+     << " (2d-linear). Mean height over F_th < 0.5: 2d-hertz " << fixed(h.mean_height, 4) << ", 2d-linear "
+     << fixed(l.mean_height, 4) << " (ratio " << fixed(h.mean_height > 0 ? l.mean_height / h.mean_height : nan, 2)
+     << "), 3d-hertz " << fixed(d.mean_height, 4) << ".\n";
+  f.evidence = ev.str();
+  if (h.thresholds == 0 || l.thresholds == 0 || d.thresholds == 0) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "no threshold below 0.5 in a table.";
+  } else {
+    f.verdict = h_ok && d_ok && l_small ? Verdict::holds : Verdict::fails;
+    if (f.verdict == Verdict::fails) {
+      std::string parts;
+      if (!h_ok) parts += "2d-hertz has no consistent ridge; ";
+      if (!d_ok) parts += "3d-hertz has no consistent ridge; ";
+      if (!l_small) parts += "the linear ridge is not small against the nonlinear one; ";
+      f.reason = parts +
+                 "the ridge counts a few small clusters per particle at jamming, which are few in absolute number in a "
+                 "small system and sensitive to how far each stage relaxed (docs/dem.md: the damping limit governs the "
+                 "relaxation of dense 2D states).";
+    }
+  }
+  return f;
+}
+
+// --- F4: S_p ~ 1 below jamming (2D) ---------------------------------------------------------
+
+Finding sp_below(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F4";
+  f.title = "S_p ≈ 1 below jamming (2D)";
+  f.paper = "Sec. V B, Figs. 8-9: \"we focus first on the 2D systems, and small packing fractions, ρ < ρ_J. We observe "
+            "that for both systems S_p ≈ 1.\"";
+  std::ostringstream cr;
+  cr << "For 2d-hertz and 2d-linear, over every (stage, F_th) with ρ < ρ_J − " << fixed(c.below_gap, 2)
+     << " where S_p ≠ 0 (thresholds.csv `Sp`; 0 means \"at least half the realizations have no cluster\"): the mean S_p "
+        "lies within 1 ± "
+     << fixed(c.sp_mean_band, 2) << " and at least " << fixed(100 * c.majority, 0) << " % of the values lie within 1 ± "
+     << fixed(c.sp_band, 2) << ".";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
+     << " |\n|---|---|---|---|---|---|\n";
+  bool all = true, measurable = true;
+  for (const char* n : {"2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::size_t count = 0, inside = 0;
+    for (std::size_t r : below)
+      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+        auto t = trow(s, r, k);
+        if (!t) continue;
+        const double sp = s.thresholds.at(*t, "Sp");
+        if (!std::isfinite(sp) || sp == 0) continue;
+        ++count;
+        sum += sp;
+        lo = std::min(lo, sp);
+        hi = std::max(hi, sp);
+        if (std::abs(sp - 1) <= c.sp_band) ++inside;
+      }
+    if (count == 0) {
+      measurable = false;
+      ev << "| " << n << " | 0 | — | — | — | — |\n";
+      continue;
+    }
+    const double mean = sum / static_cast<double>(count);
+    const double share = static_cast<double>(inside) / static_cast<double>(count);
+    all = all && std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
+    ev << "| " << n << " | " << count << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
+       << " | " << fixed(share, 2) << " |\n";
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "no cluster below jamming in at least half the realizations at any threshold (S_p = 0 throughout).";
+  } else {
+    f.verdict = all ? Verdict::holds : Verdict::fails;
+    if (!all)
+      f.reason = "below jamming the clusters that survive rattler removal (particles with ≥ 2 contacts, walls included) "
+                 "are few; their shape depends on the wall contacts of a small box.";
+  }
+  return f;
+}
+
+// --- F5 / F6: S_p linear against nonlinear at the same rho ----------------------------------
+
+struct SpPairs {
+  std::size_t pairs = 0, linear_larger = 0;
+  double mean_diff = nan, se_diff = nan;
+};
+
+// Pairs (same stage index = same target rho, same F_th in [lo, hi]) where both
+// systems are on the same side of their own rho_J and both S_p are non-zero.
+SpPairs sp_pairs(const System& lin, const System& hz, double lo, double hi, bool above, const Criteria& c) {
+  SpPairs out;
+  double sum = 0, var = 0;
+  for (std::size_t rl : lin.shown) {
+    const double tl = lin.stages.at(rl, "target_rho");
+    std::optional<std::size_t> rh;
+    for (std::size_t r : hz.shown)
+      if (std::abs(hz.stages.at(r, "target_rho") - tl) < 1e-6) rh = r;
+    if (!rh) continue;
+    auto side = [&](const System& s, std::size_t r) {
+      return above ? rho(s, r) > s.rho_j + c.below_gap : rho(s, r) < s.rho_j - c.below_gap;
+    };
+    if (!side(lin, rl) || !side(hz, *rh)) continue;
+    for (std::size_t kl = 0; kl < lin.f_th.size(); ++kl) {
+      const double fth = lin.f_th[kl];
+      if (fth < lo - 1e-9 || fth > hi + 1e-9) continue;
+      auto kh = threshold_index(hz, fth);
+      if (!kh) continue;
+      auto a = trow(lin, rl, kl);
+      auto b = trow(hz, *rh, *kh);
+      if (!a || !b) continue;
+      const double sl = lin.thresholds.at(*a, "Sp"), sh = hz.thresholds.at(*b, "Sp");
+      if (!std::isfinite(sl) || !std::isfinite(sh) || sl == 0 || sh == 0) continue;
+      ++out.pairs;
+      if (sl > sh) ++out.linear_larger;
+      sum += sl - sh;
+      const double e = combine_se(se_at(lin.thresholds, *a, "Sp"), se_at(hz.thresholds, *b, "Sp"));
+      if (std::isfinite(e)) var += e * e;
+    }
+  }
+  if (out.pairs > 0) {
+    out.mean_diff = sum / static_cast<double>(out.pairs);
+    out.se_diff = std::sqrt(var) / static_cast<double>(out.pairs);
+  }
+  return out;
+}
+
+Finding sp_linear_vs_nonlinear(const std::vector<System>& v, const Criteria& c, bool above) {
+  Finding f;
+  const double lo = above ? 0.5 : 0.0, hi = above ? 1.5 : 1.0;
+  f.id = above ? "F6" : "F5";
+  f.title = above ? "S_p larger for linear than nonlinear near average thresholds, beyond jamming (2D)"
+                  : "S_p larger for linear than nonlinear below jamming, small F_th (2D)";
+  f.paper = above ? "Sec. V B: \"for ρ > ρ_J ... The differences between linear and non-linear systems appear when "
+                    "smaller values of F_th are considered: here we find that the values of S_p are significantly larger "
+                    "for the linear compared to the non-linear system\"; \"for a significant range of force thresholds "
+                    "around the average force, the clusters are significantly more complex\" for linear."
+                  : "Sec. V B: below jamming \"S_p is consistently larger for the linear system compared to the "
+                    "non-linear one, in particular for smaller values of F_th\".";
+  std::ostringstream cr;
+  cr << "Pairs of (stage, F_th) at the same target ρ and the same F_th ∈ [" << fixed(lo, 1) << ", " << fixed(hi, 1)
+     << "], with both 2D systems " << (above ? "above ρ_J + " : "below ρ_J − ") << fixed(c.below_gap, 2)
+     << " of their own ρ_J and both S_p ≠ 0: linear > nonlinear in at least " << fixed(100 * c.majority, 0)
+     << " % of the pairs, and the mean difference exceeds twice its standard error (the pairs' standard errors "
+        "combined as if independent).";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  const SpPairs p = sp_pairs(*find(v, "2d-linear"), *find(v, "2d-hertz"), lo, hi, above, c);
+  std::ostringstream ev;
+  ev << "Pairs: " << p.pairs << "; linear larger in " << p.linear_larger << " ("
+     << fixed(p.pairs ? 100.0 * static_cast<double>(p.linear_larger) / static_cast<double>(p.pairs) : nan, 0)
+     << " %); mean S_p(linear) − S_p(2d-hertz) = " << pm(p.mean_diff, p.se_diff, 3) << ".\n";
+  f.evidence = ev.str();
+  if (p.pairs == 0) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "no stage where both systems are on that side of jamming with clusters in half the realizations.";
+    return f;
+  }
+  const bool ok = static_cast<double>(p.linear_larger) >= c.majority * static_cast<double>(p.pairs) - 1e-9 &&
+                  p.mean_diff > 2 * (std::isfinite(p.se_diff) ? p.se_diff : 0);
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok)
+    f.reason = above ? "both laws reach similar contact numbers at the same ρ in our DEM; the paper compares its own ρ "
+                       "ranges, and the difference it reports may need its larger systems."
+                     : "below jamming few clusters survive in a small system, so S_p rests on few clusters per stage.";
+  return f;
+}
+
+// --- F7 / F8: the percolating cluster in 3D --------------------------------------------------
+
+double nper_near_jamming(const System& s, const Criteria& c, std::size_t k, std::string* where) {
+  double sum = 0;
+  std::size_t n = 0;
+  std::ostringstream w;
+  for (std::size_t r : s.shown) {
+    if (std::abs(rho(s, r) - s.rho_j) > c.near + 1e-12) continue;
+    auto t = trow(s, r, k);
+    if (!t) continue;
+    const double x = s.thresholds.at(*t, "Nper_N");
+    if (!std::isfinite(x)) continue;
+    sum += x;
+    ++n;
+    w << (n > 1 ? ", " : "") << fixed(rho(s, r), 3) << ": " << fixed(x, 3);
+  }
+  if (where) *where = w.str();
+  return n ? sum / static_cast<double>(n) : nan;
+}
+
+Finding percolating_small_near_jamming(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F7";
+  f.title = "3D percolating cluster small near ρ_J (2D: almost all particles)";
+  f.paper = "Sec. IV C, Fig. 5: at F_th ≈ 0 \"the percolating cluster in the 2D systems contains almost all the "
+            "particles. However, in the 3D case, in particular for ρ ≈ ρ_J, the percolating cluster contains only a very "
+            "small number of particles\".";
+  std::ostringstream cr;
+  cr << "At F_th = 0 (thresholds.csv `Nper_N`, defined where ≥ half the realizations percolate), the mean N_per/N over "
+        "the shown stages within ±"
+     << fixed(c.near, 2) << " of ρ_J: below " << fixed(c.small_cluster, 2)
+     << " in 3d-hertz and below half of each 2D system's value; each 2D value at least " << fixed(c.small_cluster, 2)
+     << ".";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | mean N_per/N near ρ_J | stages (ρ: N_per/N) |\n|---|---|---|\n";
+  double val[3];
+  int i = 0;
+  bool measurable = true;
+  for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    auto k = threshold_index(s, 0.0);
+    std::string where;
+    val[i] = k ? nper_near_jamming(s, c, *k, &where) : nan;
+    if (!std::isfinite(val[i])) measurable = false;
+    ev << "| " << n << " | " << fixed(val[i], 3) << " | " << where << " |\n";
+    ++i;
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system does not percolate in half its realizations near its ρ_J.";
+    return f;
+  }
+  const bool ok = val[0] < c.small_cluster && val[0] < 0.5 * val[1] && val[0] < 0.5 * val[2] &&
+                  val[1] >= c.small_cluster && val[2] >= c.small_cluster;
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok)
+    f.reason = "in a small box a cluster touches two opposite walls with fewer particles in 2D too, and the stage spacing "
+               "Δρ = 0.02 leaves one or two stages near ρ_J.";
+  return f;
+}
+
+Finding percolating_small_large_threshold(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F8";
+  f.title = "3D percolating cluster small at F_th > 2";
+  f.paper = "Sec. IV C: \"In 3D, on the other hand, we can find a percolating cluster composed of a very small "
+            "percentage of particles, particularly when F_th > 2.0\"; in 2D \"whenever percolating cluster exists ... it "
+            "is composed of a significant number of particles\".";
+  std::ostringstream cr;
+  cr << "Over the shown stages and F_th > 2 where N_per/N is defined (≥ half the realizations percolate): the mean "
+        "N_per/N of 3d-hertz is below "
+     << fixed(c.small_cluster, 2)
+     << " and below half the mean of each 2D system that percolates there (a 2D system that does not percolate at F_th > "
+        "2 imposes nothing).";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | entries | mean N_per/N | min | max |\n|---|---|---|---|---|\n";
+  double mean[3];
+  std::size_t count[3];
+  int i = 0;
+  for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::size_t m = 0;
+    for (std::size_t r : s.shown)
+      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+        if (s.f_th[k] <= 2 + 1e-9) continue;
+        auto t = trow(s, r, k);
+        if (!t) continue;
+        const double x = s.thresholds.at(*t, "Nper_N");
+        if (!std::isfinite(x)) continue;
+        sum += x;
+        ++m;
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    mean[i] = m ? sum / static_cast<double>(m) : nan;
+    count[i] = m;
+    ev << "| " << n << " | " << m << " | " << fixed(mean[i], 3) << " | " << fixed(m ? lo : nan, 3) << " | "
+       << fixed(m ? hi : nan, 3) << " |\n";
+    ++i;
+  }
+  f.evidence = ev.str();
+  if (count[0] == 0) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "3d-hertz never percolates at F_th > 2 in half its realizations, so there is no cluster to size.";
+    return f;
+  }
+  bool ok = mean[0] < c.small_cluster;
+  for (int j = 1; j < 3; ++j)
+    if (count[j] > 0) ok = ok && mean[0] < 0.5 * mean[j];
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) f.reason = "few strong-force paths span a small box; the share of particles on them depends on the box size.";
+  return f;
+}
+
+// --- F9: PDF widths ------------------------------------------------------------------------------
+
+struct PdfStats {
+  double sd = nan, sd_se = nan, tail = nan, tail_se = nan, rho = nan;
+};
+
+PdfStats pdf_stats(const System& s) {
+  PdfStats out;
+  if (s.shown.empty()) return out;
+  const std::size_t row = s.shown.back();
+  const long stage = stage_of(s, row);
+  out.rho = rho(s, row);
+  const double above = s.stages.at(row, "pdf_above_share");
+  std::vector<double> fm, w, we;
+  double tail = 0, tail_var = 0;
+  for (std::size_t r = 0; r < s.pdf.rows(); ++r) {
+    if (std::lround(s.pdf.at(r, "stage")) != stage) continue;
+    const double width = s.pdf.at(r, "f_hi") - s.pdf.at(r, "f_lo");
+    const double d = s.pdf.at(r, "density");
+    const double se = s.pdf.has("density_se") ? s.pdf.at(r, "density_se") : nan;
+    if (!std::isfinite(d)) continue;
+    fm.push_back(s.pdf.at(r, "f_mid"));
+    w.push_back(d * width);
+    we.push_back(std::isfinite(se) ? se * width : 0);
+    if (s.pdf.at(r, "f_lo") >= 2 - 1e-9) {
+      tail += d * width;
+      tail_var += we.back() * we.back();
+    }
+  }
+  double m = 0, mu = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    m += w[i];
+    mu += fm[i] * w[i];
+  }
+  if (m <= 0) return out;
+  mu /= m;
+  double var = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) var += (fm[i] - mu) * (fm[i] - mu) * w[i];
+  var /= m;
+  out.sd = std::sqrt(var);
+  // Error propagation with independent bins: d var / d w_i = ((f_i - mu)^2 - var) / M.
+  double sv = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double g = ((fm[i] - mu) * (fm[i] - mu) - var) / m / (2 * out.sd);
+    sv += g * g * we[i] * we[i];
+  }
+  out.sd_se = std::sqrt(sv);
+  out.tail = tail + (std::isfinite(above) ? above : 0);
+  out.tail_se = std::sqrt(tail_var);
+  return out;
+}
+
+Finding pdf_width(const std::vector<System>& v, const Criteria&) {
+  Finding f;
+  f.id = "F9";
+  f.title = "Force PDFs wider for nonlinear, widest in 3D";
+  f.paper = "Sec. IV A, Fig. 3: at ρ ≈ ρ_max \"smaller width of PDF(F) in the linear system ... The systems based on the "
+            "non-linear force model have wider distribution and in the 3D system we observe the largest variation.\"";
+  f.criterion = "From pdf.csv at the largest shown ρ of each system: the standard deviation of F/⟨F⟩ over the PDF's range "
+                "[0, 6] (density × bin width as weights, renormalised) is ordered 2d-linear < 2d-hertz < 3d-hertz, each "
+                "step larger than twice the combined standard error (propagated from `density_se`, bins taken as "
+                "independent). The tail weight P(F > 2⟨F⟩) (bins above 2 plus `pdf_above_share`) is shown beside it.";
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  const PdfStats l = pdf_stats(*find(v, "2d-linear"));
+  const PdfStats h = pdf_stats(*find(v, "2d-hertz"));
+  const PdfStats d = pdf_stats(*find(v, "3d-hertz"));
+  std::ostringstream ev;
+  ev << "| system | ρ | sd of F/⟨F⟩ | P(F > 2⟨F⟩) |\n|---|---|---|---|\n";
+  ev << "| 2d-linear | " << fixed(l.rho, 3) << " | " << pm(l.sd, l.sd_se, 3) << " | " << pm(l.tail, l.tail_se, 3) << " |\n";
+  ev << "| 2d-hertz | " << fixed(h.rho, 3) << " | " << pm(h.sd, h.sd_se, 3) << " | " << pm(h.tail, h.tail_se, 3) << " |\n";
+  ev << "| 3d-hertz | " << fixed(d.rho, 3) << " | " << pm(d.sd, d.sd_se, 3) << " | " << pm(d.tail, d.tail_se, 3) << " |\n";
+  f.evidence = ev.str();
+  if (!std::isfinite(l.sd) || !std::isfinite(h.sd) || !std::isfinite(d.sd)) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a PDF at the largest shown ρ is empty.";
+    return f;
+  }
+  auto tol = [](const PdfStats& a, const PdfStats& b) {
+    const double e = combine_se(a.sd_se, b.sd_se);
+    return 2 * (std::isfinite(e) ? e : 0);
+  };
+  const bool nonlinear_wider = h.sd - l.sd > tol(h, l);
+  const bool widest_3d = d.sd - h.sd > tol(d, h);
+  ev.str("");
+  f.evidence += std::string("\nNonlinear wider than linear: ") + yes_no(nonlinear_wider) + "; 3D widest: " +
+                yes_no(widest_3d) + ".\n";
+  f.verdict = nonlinear_wider && widest_3d ? Verdict::holds : Verdict::fails;
+  if (f.verdict == Verdict::fails)
+    f.reason = "the PDFs are compared at each system's largest shown ρ, which the F_max rule sets differently from the "
+               "paper's runs (see F_max above).";
+  return f;
+}
+
+// --- F10 / F11: peaks of the persistence bins at jamming ------------------------------------------
+
+struct Peak {
+  bool measurable = false, has = false;
+  double value = nan, se = nan, at = nan, later = nan;
+  std::size_t later_n = 0;
+};
+
+Peak jamming_peak(const System& s, const std::string& column, const Criteria& c) {
+  Peak p;
+  std::optional<std::size_t> best;
+  for (std::size_t r : s.shown)
+    if (std::abs(rho(s, r) - s.rho_j) <= c.near + 1e-12) {
+      const double x = s.stages.at(r, column);
+      if (std::isfinite(x) && (!best || x > s.stages.at(*best, column))) best = r;
+    }
+  double sum = 0;
+  for (std::size_t r : s.shown)
+    if (rho(s, r) >= s.rho_j + c.beyond - 1e-12) {
+      const double x = s.stages.at(r, column);
+      if (std::isfinite(x)) {
+        sum += x;
+        ++p.later_n;
+      }
+    }
+  if (!best || p.later_n == 0) return p;
+  p.measurable = true;
+  p.value = s.stages.at(*best, column);
+  p.se = se_at(s.stages, *best, column);
+  p.at = rho(s, *best);
+  p.later = sum / static_cast<double>(p.later_n);
+  p.has = p.value > c.peak_ratio * p.later && p.value - p.later > 2 * (std::isfinite(p.se) ? p.se : 0);
+  return p;
+}
+
+Finding bin_peak(const std::vector<System>& v, const Criteria& c, bool strong) {
+  Finding f;
+  const std::string column = strong ? "strong_N" : "weak_N";
+  f.id = strong ? "F10" : "F11";
+  f.title = strong ? "Strong-bin peak at jamming for the linear system only"
+                   : "Weak-bin peak at jamming for the nonlinear systems only";
+  f.paper = strong ? "Sec. V C, Fig. 11(g-h): \"the 2D system based on the linear force model develops a peak of N0/N "
+                     "during jamming, while for the non-linear systems such a peak is lacking, since these systems show "
+                     "large values of N0/N beyond jamming as well.\""
+                   : "Sec. V C, Fig. 11(c-d): \"a pronounced peak in the weak force bin around jamming for the systems "
+                     "based on the non-linear interaction model, but not for the linear one.\"";
+  std::ostringstream cr;
+  cr << "Per system (stages.csv `" << column << "`): the largest value over the shown stages within ±" << fixed(c.near, 2)
+     << " of ρ_J is a peak when it exceeds " << general(c.peak_ratio)
+     << " times the mean over the shown stages with ρ ≥ ρ_J + " << fixed(c.beyond, 2)
+     << ", by more than twice its standard error. Holds when "
+     << (strong ? "2d-linear has a peak and neither 2d-hertz nor 3d-hertz has one."
+                : "2d-hertz and 3d-hertz have a peak and 2d-linear has none.");
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | ρ at peak | " << column << " there | mean for ρ ≥ ρ_J + " << fixed(c.beyond, 2)
+     << " (stages) | ratio | peak |\n|---|---|---|---|---|---|\n";
+  Peak p[3];
+  int i = 0;
+  bool measurable = true;
+  for (const char* n : {"2d-linear", "2d-hertz", "3d-hertz"}) {
+    p[i] = jamming_peak(*find(v, n), column, c);
+    if (!p[i].measurable) measurable = false;
+    ev << "| " << n << " | " << fixed(p[i].at, 3) << " | " << pm(p[i].value, p[i].se, 4) << " | "
+       << fixed(p[i].later, 4) << " (" << p[i].later_n << ") | "
+       << fixed(p[i].later > 0 ? p[i].value / p[i].later : nan, 2) << " | " << (p[i].measurable ? yes_no(p[i].has) : "—")
+       << " |\n";
+    ++i;
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system has no shown stage near ρ_J or none well beyond it.";
+    return f;
+  }
+  const bool ok = strong ? (p[0].has && !p[1].has && !p[2].has) : (!p[0].has && p[1].has && p[2].has);
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok)
+    f.reason = strong ? "the strong bin (births ≥ 2.5⟨F⟩) near jamming holds the few clusters made by strong collisions; "
+                        "how many survive relaxation depends on the damping, which docs/dem.md caps in dense 2D states."
+                      : "the weak bin near jamming counts small clusters of weak contacts, a few per system at our size; "
+                        "it follows the B0 ridge (F3).";
+  return f;
+}
+
+// --- F12: total persistence rises more sharply in 3D ----------------------------------------------
+
+Finding tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F12";
+  f.title = "TP0 and TP1 rise more sharply near ρ_J in 3D";
+  f.paper = "Sec. V C, Fig. 12: \"a significantly more prominent increase of these measures close to ρ_J for the 3D "
+            "system, compared to the 2D ones.\"";
+  std::ostringstream cr;
+  cr << "The secant slope of TP_k/N (stages.csv `TP0_N`, `TP1_N`, interpolated linearly in ρ) from ρ_J − "
+     << fixed(c.near, 2) << " to ρ_J + " << fixed(c.near, 2)
+     << ": for both k = 0 and k = 1 the slope of 3d-hertz exceeds that of each 2D system.";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | dTP0/N/dρ | dTP1/N/dρ |\n|---|---|---|\n";
+  double sl[3][2];
+  int i = 0;
+  bool measurable = true;
+  for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    for (int k = 0; k < 2; ++k) {
+      const std::string col = k == 0 ? "TP0_N" : "TP1_N";
+      const double a = interp(s, col, s.rho_j - c.near), b = interp(s, col, s.rho_j + c.near);
+      sl[i][k] = (b - a) / (2 * c.near);
+      if (!std::isfinite(sl[i][k])) measurable = false;
+    }
+    ev << "| " << n << " | " << fixed(sl[i][0], 2) << " | " << fixed(sl[i][1], 2) << " |\n";
+    ++i;
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "the shown stages do not cover ρ_J ± " + fixed(c.near, 2) + " in every system.";
+    return f;
+  }
+  bool ok = true;
+  for (int k = 0; k < 2; ++k) ok = ok && sl[0][k] > sl[1][k] && sl[0][k] > sl[2][k];
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) f.reason = "the 3D jamming transition of a 500-sphere box is spread over several stages (see the tanh width).";
+  return f;
+}
+
+// --- F13: rho_p = rho_J --------------------------------------------------------------------------
+
+Finding percolation_at_jamming(const std::vector<System>& v, const Criteria&) {
+  Finding f;
+  f.id = "F13";
+  f.title = "Percolation at jamming, ρ_p = ρ_J";
+  f.paper = "Sec. IV: \"We indeed observe the formation of a stable percolating cluster ... for any (and only when) ρ > "
+            "ρ_J, confirming that ρ_p = ρ_J.\"";
+  f.criterion = "For every system, the first ρ from which every later stage percolates in at least half the realizations "
+                "(transitions.csv `rho_p_stable`) lies within one compression step (Δρ = 0.02, the protocol's) of ρ_J.";
+  std::ostringstream ev;
+  ev << "| system | ρ_J | ρ_p first | ρ_p stable | |ρ_p − ρ_J| |\n|---|---|---|---|---|\n";
+  bool ok = true, measurable = !v.empty();
+  for (const auto& s : v) {
+    const double first = s.transitions.at_or_nan(0, "rho_p_first");
+    const double stable = s.transitions.at_or_nan(0, "rho_p_stable");
+    if (!std::isfinite(stable)) measurable = false;
+    const double d = std::abs(stable - s.rho_j);
+    ok = ok && std::isfinite(d) && d <= 0.02 + 1e-9;
+    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << fixed(first, 3) << " | " << fixed(stable, 3) << " | "
+       << fixed(d, 3) << " |\n";
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system never percolates stably.";
+  } else {
+    f.verdict = ok ? Verdict::holds : Verdict::fails;
+    if (!ok)
+      f.reason = "ρ_J is the inflection of a tanh fit and ρ_p a stage value; in a small box a cluster can span it before "
+                 "Z rises (or Z rises in clusters that do not yet span).";
+  }
+  return f;
+}
+
+// --- F14: <S>/N largest at a higher threshold in 3D ------------------------------------------------
+
+Finding cluster_size_threshold(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F14";
+  f.title = "⟨S⟩/N beyond jamming largest at a higher F_th in 3D";
+  f.paper = "Sec. IV B, Fig. 4: in 2D the largest ⟨S⟩/N are observed for F_th = 1.25 (linear, paper) and 1.5 (non-linear, "
+            "paper); \"In the 3D system, the largest values of ⟨S⟩/N are observed for F_th ≈ 2.0\" (paper).";
+  std::ostringstream cr;
+  cr << "F* = the F_th of the largest ⟨S⟩/N (thresholds.csv `S_N`) over the shown stages with ρ > ρ_J + "
+     << fixed(c.below_gap, 2) << ". Holds when F*(3d-hertz) > F*(2d-hertz) and F*(3d-hertz) > F*(2d-linear).";
+  f.criterion = cr.str();
+  const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
+  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  std::ostringstream ev;
+  ev << "| system | F* (ours) | ρ there | ⟨S⟩/N there | F* (paper) |\n|---|---|---|---|---|\n";
+  double fs[3];
+  int i = 0;
+  for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    double best = -1, bf = nan, br = nan;
+    for (std::size_t r : s.shown) {
+      if (rho(s, r) <= s.rho_j + c.below_gap) continue;
+      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+        auto t = trow(s, r, k);
+        if (!t) continue;
+        const double x = s.thresholds.at(*t, "S_N");
+        if (std::isfinite(x) && x > best) {
+          best = x;
+          bf = s.f_th[k];
+          br = rho(s, r);
+        }
+      }
+    }
+    fs[i] = bf;
+    const char* paper = i == 0 ? "≈ 2.0" : i == 1 ? "1.5" : "1.25";
+    ev << "| " << n << " | " << fixed(bf, 2) << " | " << fixed(br, 3) << " | " << fixed(best >= 0 ? best : nan, 4)
+       << " | " << paper << " |\n";
+    ++i;
+  }
+  f.evidence = ev.str();
+  if (!std::isfinite(fs[0]) || !std::isfinite(fs[1]) || !std::isfinite(fs[2])) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system has no shown stage beyond jamming.";
+    return f;
+  }
+  const bool ok = fs[0] > fs[1] && fs[0] > fs[2];
+  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) f.reason = "⟨S⟩/N of a small system is dominated by single large clusters near the percolation threshold.";
+  return f;
+}
+
+// --- F15: S_p ~ 1 at F_th > 2 beyond jamming ----------------------------------------------------------
+
+Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
+  Finding f;
+  f.id = "F15";
+  f.title = "S_p ≈ 1 at F_th > 2 beyond jamming (open paths), all systems";
+  f.paper = "Sec. V B: \"For large force thresholds (considering forces larger than twice the average force), the force "
+            "networks are typically composed of open paths for all systems considered\"; 3D: \"For F_th > 2.0, we find "
+            "S_p ≈ 1.0\".";
+  std::ostringstream cr;
+  cr << "Over the shown stages with ρ > ρ_J + " << fixed(c.below_gap, 2)
+     << " and F_th > 2 where S_p ≠ 0: the mean lies within 1 ± " << fixed(c.sp_mean_band, 2) << " and at least "
+     << fixed(100 * c.majority, 0) << " % of the values within 1 ± " << fixed(c.sp_band, 2) << ", in every system.";
+  f.criterion = cr.str();
+  std::ostringstream ev;
+  ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
+     << " |\n|---|---|---|---|---|---|\n";
+  bool ok = true, measurable = !v.empty();
+  for (const auto& s : v) {
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::size_t n = 0, inside = 0;
+    for (std::size_t r : s.shown) {
+      if (rho(s, r) <= s.rho_j + c.below_gap) continue;
+      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+        if (s.f_th[k] <= 2 + 1e-9) continue;
+        auto t = trow(s, r, k);
+        if (!t) continue;
+        const double sp = s.thresholds.at(*t, "Sp");
+        if (!std::isfinite(sp) || sp == 0) continue;
+        ++n;
+        sum += sp;
+        lo = std::min(lo, sp);
+        hi = std::max(hi, sp);
+        if (std::abs(sp - 1) <= c.sp_band) ++inside;
+      }
+    }
+    if (n == 0) {
+      measurable = false;
+      ev << "| " << s.name << " | 0 | — | — | — | — |\n";
+      continue;
+    }
+    const double mean = sum / static_cast<double>(n);
+    const double share = static_cast<double>(inside) / static_cast<double>(n);
+    ok = ok && std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
+    ev << "| " << s.name << " | " << n << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
+       << " | " << fixed(share, 2) << " |\n";
+  }
+  f.evidence = ev.str();
+  if (!measurable) {
+    f.verdict = Verdict::unmeasurable;
+    f.reason = "a system has no cluster above 2⟨F⟩ in half its realizations beyond jamming.";
+  } else {
+    f.verdict = ok ? Verdict::holds : Verdict::fails;
+    if (!ok) f.reason = "clusters of strong forces in a small packing are short chains (S_p below 1 for open paths of few particles).";
+  }
+  return f;
+}
+
+}  // namespace
+
+std::vector<Finding> evaluate_findings(const std::vector<System>& systems, const Criteria& c) {
+  std::vector<Finding> out;
+  out.push_back(b1_below_jamming(systems, c));
+  out.push_back(b1_larger_3d(systems, c));
+  out.push_back(b0_ridge(systems, c));
+  out.push_back(sp_below(systems, c));
+  out.push_back(sp_linear_vs_nonlinear(systems, c, false));
+  out.push_back(sp_linear_vs_nonlinear(systems, c, true));
+  out.push_back(percolating_small_near_jamming(systems, c));
+  out.push_back(percolating_small_large_threshold(systems, c));
+  out.push_back(pdf_width(systems, c));
+  out.push_back(bin_peak(systems, c, true));
+  out.push_back(bin_peak(systems, c, false));
+  out.push_back(tp_sharper_3d(systems, c));
+  out.push_back(percolation_at_jamming(systems, c));
+  out.push_back(cluster_size_threshold(systems, c));
+  out.push_back(sp_large_threshold(systems, c));
+  return out;
+}
+
+// --- B2: flag complex against 2-skeleton --------------------------------------------------------------
+
+namespace {
+
+struct Growth {
+  bool measurable = false, vanishes = false, monotone = false, grows = false;
+  double below_max = nan, first = nan, last = nan;
+  std::size_t below_n = 0, beyond_n = 0, drops = 0;
+};
+
+Growth growth_of(const System& s, const std::string& column, const Criteria& c) {
+  Growth g;
+  if (!s.stages.has(column)) return g;
+  double bm = 0;
+  for (std::size_t r : s.shown) {
+    if (rho(s, r) >= s.rho_j - c.below_gap) continue;
+    const double x = s.stages.at(r, column);
+    if (!std::isfinite(x)) continue;
+    bm = std::max(bm, x);
+    ++g.below_n;
+  }
+  std::vector<std::size_t> beyond;
+  for (std::size_t r : s.shown)
+    if (rho(s, r) > s.rho_j + c.below_gap && std::isfinite(s.stages.at(r, column))) beyond.push_back(r);
+  g.beyond_n = beyond.size();
+  if (g.below_n == 0 || beyond.size() < 2) return g;
+  g.measurable = true;
+  g.below_max = bm;
+  g.vanishes = bm < c.b2_zero;
+  g.first = s.stages.at(beyond.front(), column);
+  g.last = s.stages.at(beyond.back(), column);
+  for (std::size_t k = 0; k + 1 < beyond.size(); ++k) {
+    const double a = s.stages.at(beyond[k], column), b = s.stages.at(beyond[k + 1], column);
+    double tol = 2 * combine_se(se_at(s.stages, beyond[k], column), se_at(s.stages, beyond[k + 1], column));
+    if (!std::isfinite(tol)) tol = 0.05 * std::abs(g.last);  // no standard error in the table: 5 % of the final value
+    if (b < a - tol) ++g.drops;
+  }
+  g.monotone = g.drops == 0;
+  g.grows = g.last > g.first && g.last >= std::max(c.b2_zero, 10 * bm);
+  return g;
+}
+
+std::string growth_row(const std::string& label, const Growth& g) {
+  std::ostringstream o;
+  o << "| " << label << " | " << g.below_n << " | " << general(g.below_max) << " | " << g.beyond_n << " | "
+    << general(g.first) << " → " << general(g.last) << " | " << g.drops << " | " << yes_no(g.vanishes) << " | "
+    << yes_no(g.monotone && g.grows) << " | "
+    << (g.measurable ? (g.vanishes && g.monotone && g.grows ? "matches" : "does not match") : "not measurable")
+    << " |\n";
+  return o.str();
+}
+
+Verdict verdict_of(const Growth& g) {
+  if (!g.measurable) return Verdict::unmeasurable;
+  return g.vanishes && g.monotone && g.grows ? Verdict::holds : Verdict::fails;
+}
+
+}  // namespace
+
+B2Summary evaluate_b2(const std::vector<System>& systems, const Criteria& c) {
+  B2Summary out;
+  const System* s = find(systems, "3d-hertz");
+  if (!s || !s->stages.has("B2_N")) return out;
+  out.present = true;
+  const bool skel = s->stages.has("B2_skel_N");
+  std::ostringstream t;
+  t << "| stage | ρ | B2/N flag | B2/N 2-skeleton | TP2/N flag | TP2/N 2-skeleton |\n|---|---|---|---|---|---|\n";
+  for (std::size_t r : s->shown) {
+    t << "| " << stage_of(*s, r) << " | " << fixed(rho(*s, r), 3) << " | "
+      << pm(s->stages.at(r, "B2_N"), se_at(s->stages, r, "B2_N"), 4) << " | "
+      << (skel ? pm(s->stages.at(r, "B2_skel_N"), se_at(s->stages, r, "B2_skel_N"), 4) : std::string("—")) << " | "
+      << general(s->stages.at_or_nan(r, "TP2_N")) << " | " << general(s->stages.at_or_nan(r, "TP2_skel_N")) << " |\n";
+  }
+  out.table = t.str();
+  const Growth fb = growth_of(*s, "B2_N", c), sb = growth_of(*s, "B2_skel_N", c);
+  const Growth ft = growth_of(*s, "TP2_N", c), st = growth_of(*s, "TP2_skel_N", c);
+  std::ostringstream e;
+  e << "| measure | stages below | max below | stages beyond | first → last beyond | drops | vanishes below | grows "
+       "monotonously | the paper's statement |\n|---|---|---|---|---|---|---|---|---|\n";
+  e << growth_row("B2/N, flag complex", fb) << growth_row("B2/N, 2-skeleton", sb) << growth_row("TP2/N, flag complex", ft)
+    << growth_row("TP2/N, 2-skeleton", st);
+  out.evidence = e.str();
+  out.flag = verdict_of(fb);
+  out.skeleton = verdict_of(sb);
+  out.flag_tp = verdict_of(ft);
+  out.skeleton_tp = verdict_of(st);
+  return out;
+}
+
+}  // namespace forcenet::report

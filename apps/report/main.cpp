@@ -1,0 +1,74 @@
+// repro-report: writes docs/reproduction.md from the ensemble tables of the
+// three systems (docs/ensembles.md). Exit codes: 0 success, 2 bad input or
+// usage (one line naming the file and problem, no output written), 1 anything else.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
+#include "report.hpp"
+
+namespace fr = forcenet::report;
+
+int main(int argc, char** argv) {
+  CLI::App app{"repro-report: the reproduction report (docs/reproduction.md) from ensemble tables"};
+  std::vector<std::string> system_args;
+  std::string out;
+  std::string figures_dir;
+  std::vector<std::string> figures;
+  fr::Options options;
+  bool print_fmax = false;
+  app.add_option("--system", system_args, "NAME=DIR: an ensemble directory (NAME: 2d-hertz, 2d-linear, 3d-hertz)")
+      ->required();
+  app.add_option("--out", out, "the markdown file to write");
+  app.add_option("--figures-dir", figures_dir, "where the PNGs go (default: OUT's directory/figures/reproduction)");
+  app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
+                                      "z-rho, fig06-b0, fig11-bins, fig03-pdf)");
+  app.add_option("--command", options.commands, "a command that made the data, shown verbatim (repeatable)");
+  app.add_option("--bootstrap", options.bootstrap, "replicates of the rho_J bootstrap")->check(CLI::Range(2, 100000));
+  app.add_flag("--print-fmax", print_fmax, "print F_max (N) of the paper's rule and exit");
+  try {
+    app.parse(argc, argv);
+    if (!print_fmax && out.empty()) throw CLI::ValidationError("--out", "required (unless --print-fmax)");
+    for (const auto& arg : system_args) {
+      const auto eq = arg.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+        throw forcenet::InputError("--system " + arg + ": expected NAME=DIR");
+      const std::string name = arg.substr(0, eq);
+      for (const auto& s : options.systems)
+        if (s.name == name) throw forcenet::InputError("--system " + name + " given twice");
+      options.systems.push_back({name, arg.substr(eq + 1)});
+    }
+    std::vector<fr::System> systems;
+    for (const auto& in : options.systems) systems.push_back(fr::load_system(in));
+    const double fmax = fr::compute_fmax(systems);
+    if (print_fmax) {
+      std::printf("%.10g\n", fmax);
+      return 0;
+    }
+    fr::apply_fmax(systems, fmax);
+    options.out = out;
+    if (!figures_dir.empty()) options.figures_dir = figures_dir;
+    options.figures = figures.empty() ? fr::default_figures() : figures;
+    const std::string text = fr::build_report(systems, options, fmax);
+    forcenet::io::write_file_atomically(options.out, [&](std::ostream& o) { o << text; });
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "repro-report: %s (see --help)\n", e.what());
+    return 2;
+  } catch (const forcenet::InputError& e) {
+    std::fprintf(stderr, "repro-report: %s\n", e.what());
+    return 2;
+  } catch (const forcenet::Error& e) {
+    std::fprintf(stderr, "repro-report: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "repro-report: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

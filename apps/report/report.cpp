@@ -1,0 +1,531 @@
+// The markdown of docs/reproduction.md: numbers next to the paper's, the
+// findings, the B2 section, figures, the DEM's reading of the paper, cost and
+// commands. Everything printed is computed from the tables, or is a value of
+// the paper labelled "paper".
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "findings.hpp"
+#include "format.hpp"
+#include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
+#include "forcenet/topology/network_stats.hpp"
+#include "report.hpp"
+
+namespace forcenet::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// The paper's values (Kovalcinova, Taranto & Kondic), per system.
+struct PaperValues {
+  const char* rho_j;
+  const char* rho_max;
+  const char* k_at_jamming;
+  const char* phi_c;
+  double particles;  // "≈ 2000" in 2D, "≈ 4000" in 3D (Sec. II)
+};
+
+PaperValues paper_values(const std::string& name) {
+  if (name == "2d-hertz") return {"0.842", "0.906", "≈ 3", "≈ 0.5", 2000};
+  if (name == "2d-linear") return {"0.834", "0.890", "≈ 3", "≈ 0.5", 2000};
+  return {"0.57", "0.710", "≈ 6", "≈ 0.2", 4000};
+}
+constexpr int kPaperRealizations = 20;  // Sec. III
+
+const char* system_label(const std::string& name) {
+  if (name == "2d-hertz") return "2D nonlinear (Hertz)";
+  if (name == "2d-linear") return "2D linear";
+  return "3D nonlinear (Hertz)";
+}
+
+double rho(const System& s, std::size_t row) { return s.stages.at(row, "rho"); }
+
+// Linear interpolation of a stage column at rho = x over all stages (sorted).
+double interp_all(const System& s, const std::string& column, double x) {
+  if (!s.stages.has(column)) return nan;
+  for (std::size_t k = 0; k + 1 < s.order.size(); ++k) {
+    const double x0 = rho(s, s.order[k]), x1 = rho(s, s.order[k + 1]);
+    if (x >= x0 && x <= x1) {
+      const double y0 = s.stages.at(s.order[k], column), y1 = s.stages.at(s.order[k + 1], column);
+      return x1 == x0 ? y0 : y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+    }
+  }
+  return nan;
+}
+
+// Deterministic normal deviates (splitmix64 + Box-Muller), the same on every platform.
+class Normal {
+public:
+  explicit Normal(std::uint64_t seed) : state_(seed) {}
+  double next() {
+    if (have_) {
+      have_ = false;
+      return spare_;
+    }
+    const double u1 = (static_cast<double>(bits() >> 11) + 1) * 0x1.0p-53;  // (0, 1]
+    const double u2 = static_cast<double>(bits() >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2 * std::log(u1));
+    spare_ = r * std::sin(2 * M_PI * u2);
+    have_ = true;
+    return r * std::cos(2 * M_PI * u2);
+  }
+
+private:
+  std::uint64_t bits() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t state_;
+  double spare_ = 0;
+  bool have_ = false;
+};
+
+// Standard error of rho_J: parametric bootstrap of the tanh fit to the stage
+// means, each Z drawn from N(Z, Z_se). Counts the replicates that could be fitted.
+struct RhoJError {
+  double se = nan;
+  int replicates = 0;
+};
+
+RhoJError rho_j_error(const System& s, int replicates) {
+  RhoJError out;
+  std::vector<double> r, z, e;
+  for (std::size_t row : s.order) {
+    const double zz = s.stages.at(row, "Z"), ee = s.stages.at(row, "Z_se");
+    if (!std::isfinite(zz)) continue;
+    r.push_back(rho(s, row));
+    z.push_back(zz);
+    e.push_back(std::isfinite(ee) ? ee : 0);
+  }
+  if (replicates < 2 || r.size() < 5) return out;
+  Normal g(0x5eed0000ULL + static_cast<std::uint64_t>(s.name.size()) * 7919ULL + static_cast<std::uint64_t>(s.dim));
+  std::vector<double> fits;
+  std::vector<double> zb(z.size());
+  for (int b = 0; b < replicates; ++b) {
+    for (std::size_t i = 0; i < z.size(); ++i) zb[i] = z[i] + e[i] * g.next();
+    try {
+      fits.push_back(topology::fit_jamming(r, zb).rho_j);
+    } catch (const InputError&) {
+      // A replicate whose Z does not rise cannot be fitted; it is left out and counted.
+    }
+  }
+  out.replicates = static_cast<int>(fits.size());
+  if (fits.size() < 2) return out;
+  double m = 0;
+  for (double x : fits) m += x;
+  m /= static_cast<double>(fits.size());
+  double v = 0;
+  for (double x : fits) v += (x - m) * (x - m);
+  out.se = std::sqrt(v / static_cast<double>(fits.size() - 1));
+  return out;
+}
+
+std::string get(const std::map<std::string, std::string>& m, const std::string& key) {
+  auto it = m.find(key);
+  return it == m.end() ? std::string() : it->second;
+}
+
+double get_number(const std::map<std::string, std::string>& m, const std::string& key) {
+  const std::string v = get(m, key);
+  if (v.empty()) return nan;
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  return end && *end == '\0' ? x : nan;
+}
+
+std::string shell_word(const std::string& s) {
+  if (s.find_first_of(" \t'\"$\\") == std::string::npos && !s.empty()) return s;
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// The bidisperse grid start of docs/dem.md: diameters 1 : 1.4 (paper), small :
+// large = 2 : 1 (paper, round(N/3) large ones), mean diameter exactly 1; n =
+// ceil(N^(1/D)) sites per side, spacing max(L/n, 1.01 d_large), box n x spacing.
+struct GridStart {
+  double sites = 0, box = 0, rho0 = 0, rho_at_paper_box = 0;
+};
+
+GridStart grid_start(double particles, int dim, double nominal_side) {
+  GridStart g;
+  const double large = std::round(particles / 3), small = particles - large;
+  const double d_small = particles / (small + 1.4 * large), d_large = 1.4 * d_small;
+  g.sites = std::ceil(std::pow(particles, 1.0 / dim) - 1e-9);
+  const double spacing = std::max(nominal_side / g.sites, 1.01 * d_large);
+  g.box = g.sites * spacing;
+  const double vol_small = dim == 2 ? M_PI / 4 * d_small * d_small : M_PI / 6 * std::pow(d_small, 3);
+  const double vol_large = dim == 2 ? M_PI / 4 * d_large * d_large : M_PI / 6 * std::pow(d_large, 3);
+  const double solid = small * vol_small + large * vol_large;
+  g.rho0 = solid / std::pow(g.box, dim);
+  g.rho_at_paper_box = solid / std::pow(nominal_side, dim);
+  return g;
+}
+
+std::string hours(double seconds) {
+  if (!std::isfinite(seconds)) return "—";
+  if (seconds < 120) return fixed(seconds, 0) + " s";
+  if (seconds < 7200) return fixed(seconds / 60, 1) + " min";
+  return fixed(seconds / 3600, 1) + " h";
+}
+
+struct FigureInfo {
+  const char* name;
+  const char* caption;
+};
+
+std::string caption_of(const std::string& name) {
+  static const FigureInfo known[] = {
+      {"z-rho", "Z(ρ) with the tanh fit; the vertical line is ρ_J"},
+      {"fig01-network", "a snapshot, contacts coloured and sized by force (paper Fig. 1)"},
+      {"fig02-b0-surface", "B0/N over (ρ, F_th) (paper Fig. 2)"},
+      {"fig03-pdf", "PDF of F/⟨F⟩ for the shown ρ (paper Fig. 3)"},
+      {"fig04-mean-cluster-size", "⟨S⟩/N (paper Fig. 4)"},
+      {"fig05-percolating", "N_per/N (paper Fig. 5)"},
+      {"fig06-b0", "B0/N against ρ for several F_th (paper Fig. 6)"},
+      {"fig07-b1", "B1/N against ρ (paper Fig. 7)"},
+      {"fig08-shape-map", "S_p over (ρ, F_th) (paper Fig. 8)"},
+      {"fig09-shape", "S_p for selected F_th (paper Fig. 9)"},
+      {"fig10-diagram", "an H0 persistence diagram with its bins (paper Fig. 10)"},
+      {"fig11-bins", "persistence-bin counts N0/N: rough, weak, medium, strong (paper Fig. 11)"},
+      {"fig12-total-persistence", "TP0/N and TP1/N (paper Fig. 12)"},
+  };
+  for (const auto& k : known)
+    if (name == k.name) return k.caption;
+  return name;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error(p.string() + ": cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::string build_report(std::vector<System>& systems, const Options& options, double fmax) {
+  Criteria crit;
+  std::ostringstream md;
+  md << "# Reproducing the paper: our numbers next to Kovalcinova, Taranto & Kondic\n\n";
+  md << "<!-- Generated by repro-report (apps/report) from the ensemble tables; do not edit by hand. "
+        "Regenerate with scripts/reproduce.sh. -->\n\n";
+  md << "This page is **generated** by `repro-report` from the ensemble tables of `compress-demo --realizations R "
+        "--analyze` (layout and schema: [ensembles.md](ensembles.md)). Every number on it comes from those tables, "
+        "except the paper's values, which are marked *paper*. The paper is Kovalcinova, Taranto & Kondic, *Properties "
+        "of interaction networks in compressed two and three dimensional particulate systems* (Secs. III–V).\n\n";
+
+  // --- the data ---
+  md << "## The data\n\n";
+  md << "| system | preset | dim | law | particles (ours) | particles (paper) | realizations (ours) | realizations "
+        "(paper) | stages | ρ range |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : systems) {
+    const auto pv = paper_values(s.name);
+    md << "| " << system_label(s.name) << " | `" << s.name << "` | " << s.dim << " | " << s.law << " | "
+       << integer(s.particles) << " | ≈ " << integer(pv.particles) << " | " << integer(s.realizations) << " | "
+       << kPaperRealizations << " | " << s.order.size() << " | " << fixed(rho(s, s.order.front()), 3) << " – "
+       << fixed(rho(s, s.order.back()), 3) << " |\n";
+  }
+  md << "\n";
+  bool fewer = false;
+  for (const auto& s : systems) fewer = fewer || s.realizations < kPaperRealizations;
+  for (const auto& s : systems) {
+    const auto pv = paper_values(s.name);
+    fewer = fewer || s.particles < pv.particles;
+  }
+  if (fewer)
+    md << "**Smaller than the paper's ensemble.** Fewer particles and/or fewer realizations than the paper (20 "
+          "realizations of ≈ 2000 disks / ≈ 4000 spheres, *paper*); the full-size run is given under \"Cost and "
+          "commands\" below. Conclusions that need large systems are marked where they fail.\n\n";
+  for (const auto& s : systems) {
+    const double reached_min = [&] {
+      double m = std::numeric_limits<double>::infinity();
+      for (double x : s.stages.col("realizations"))
+        if (std::isfinite(x)) m = std::min(m, x);
+      return m;
+    }();
+    if (reached_min < s.realizations)
+      md << "- `" << s.name << "`: some stages were reached by only " << integer(reached_min) << " of "
+         << integer(s.realizations) << " realizations (stages.csv `realizations`).\n";
+  }
+
+  // --- F_max ---
+  md << "## F_max and the ρ range shown\n\n";
+  md << "The paper shows every measure only up to the ρ where the mean force ⟨F⟩ (averaged over realizations) reaches "
+        "F_max = min over systems of F'_max, F'_max = max over ρ of ⟨F⟩ (Sec. III), so that all systems cover the same "
+        "range of forces. Here ⟨F⟩ is in newtons (stages.csv `mean_force_si`), since the force unit differs between "
+        "the two laws ([dem.md](dem.md)).\n\n";
+  md << "F_max = **" << general(fmax, 5) << " N**.\n\n";
+  md << "| system | F'_max (N) | largest ρ with ⟨F⟩ ≤ F_max (ours) | stages shown | ρ_max (paper) | cap applied by "
+        "compress-demo (N) |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : systems) {
+    const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
+    md << "| " << s.name << " | " << general(s.fmax_own, 5) << " | "
+       << (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) << " | " << s.shown.size() << " of "
+       << s.order.size() << " | " << paper_values(s.name).rho_max << " | "
+       << (std::isfinite(cap) ? general(cap, 5) : std::string("none")) << " |\n";
+  }
+  md << "\nEverything below (findings, B2) uses only the stages shown under F_max. ";
+  {
+    bool mismatch = false;
+    for (const auto& s : systems) {
+      const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
+      if (!std::isfinite(cap) || std::abs(cap - fmax) > 1e-6 * fmax) mismatch = true;
+    }
+    if (mismatch)
+      md << "The tables' own `in_range` column (and so the figures) used a different cap or none; re-run the analysis "
+            "with `compress-demo ... --analyze --mean-force-max "
+         << general(fmax, 10) << "` (scripts/reproduce.sh does) to make them agree.";
+  }
+  md << "\n\n";
+
+  // --- numbers ---
+  md << "## Numbers next to the paper's\n\n";
+  md << "ρ_J is the inflection point of a tanh fit to Z(ρ) over every (realization, stage) point (transitions.csv, "
+        "[statistics.md](statistics.md)); its ± is a parametric bootstrap: the fit repeated "
+     << options.bootstrap
+     << " times on the stage means with each Z drawn from N(Z, Z_se). ⟨k⟩ = Z and φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) are the "
+        "stage means interpolated at ρ_J (± the interpolated standard error). The paper's φ_c estimate assumes "
+        "⟨k²⟩ ≈ ⟨k⟩², i.e. φ_c ≈ 1/(⟨k⟩ − 1); that column is computed from our ⟨k⟩.\n\n";
+  md << "| system | quantity | ours | paper |\n|---|---|---|---|\n";
+  for (const auto& s : systems) {
+    const auto pv = paper_values(s.name);
+    const RhoJError e = rho_j_error(s, options.bootstrap);
+    const double width = s.transitions.at_or_nan(0, "rho_J_width");
+    const double bracketed = s.transitions.at_or_nan(0, "rho_J_bracketed");
+    std::string rj = pm(s.rho_j, e.se, 3);
+    if (std::isfinite(width)) rj += " (tanh width " + fixed(width, 3) + ")";
+    if (std::isfinite(bracketed) && bracketed == 0) rj += ", not bracketed by data";
+    md << "| " << s.name << " | ρ_J | " << rj << " | " << pv.rho_j << " |\n";
+    md << "| " << s.name << " | largest ρ shown (F_max rule) | "
+       << (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) << " (last stage "
+       << fixed(s.transitions.at_or_nan(0, "rho_max"), 3) << ") | " << pv.rho_max << " |\n";
+    const double z = s.transitions.at_or_nan(0, "Z_at_rho_J");
+    const double phi = s.transitions.at_or_nan(0, "phi_c_at_rho_J");
+    md << "| " << s.name << " | ⟨k⟩ = Z at ρ_J | " << pm(z, interp_all(s, "Z_se", s.rho_j), 2) << " | "
+       << pv.k_at_jamming << " |\n";
+    md << "| " << s.name << " | φ_c at ρ_J | " << pm(phi, interp_all(s, "phi_c_se", s.rho_j), 3)
+       << "; 1/(⟨k⟩ − 1) = " << fixed(z > 1 ? 1 / (z - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
+    if (e.replicates < options.bootstrap)
+      md << "| " << s.name << " | bootstrap replicates fitted | " << e.replicates << " of " << options.bootstrap
+         << " | |\n";
+  }
+  md << "\n";
+
+  // --- findings ---
+  const auto findings = evaluate_findings(systems, crit);
+  md << "## The paper's qualitative findings, one by one\n\n";
+  md << "Each finding of Secs. III–V became a criterion that the tables either meet or not. Common definitions: "
+        "*below jamming* is ρ < ρ_J − "
+     << fixed(crit.below_gap, 2) << ", *near jamming* |ρ − ρ_J| ≤ " << fixed(crit.near, 2) << ", *well beyond* ρ ≥ ρ_J + "
+     << fixed(crit.beyond, 2)
+     << " (the protocol's step is Δρ = 0.02, *paper*); ρ_J is each system's own. \"se\" is the standard error over "
+        "realizations from the tables.\n\n";
+  std::size_t n_holds = 0, n_fails = 0, n_unmeas = 0;
+  for (const auto& f : findings) {
+    if (f.verdict == Verdict::holds) ++n_holds;
+    if (f.verdict == Verdict::fails) ++n_fails;
+    if (f.verdict == Verdict::unmeasurable) ++n_unmeas;
+  }
+  const B2Summary b2 = evaluate_b2(systems, crit);
+  md << "Summary: " << n_holds << " hold, " << n_fails << " do not hold, " << n_unmeas
+     << " are not measurable here (of " << findings.size() << "; B2 in its own section below).\n\n";
+  md << "| # | finding | verdict |\n|---|---|---|\n";
+  for (const auto& f : findings)
+    md << "| " << f.id << " | " << f.title << " | **" << verdict_text(f.verdict) << "** |\n";
+  if (b2.present)
+    md << "| B2 | B2 = 0 below ρ_J and growing beyond (3D) | flag complex: **" << verdict_text(b2.flag)
+       << "**; 2-skeleton: **" << verdict_text(b2.skeleton) << "** |\n";
+  md << "\n";
+  for (const auto& f : findings) {
+    md << "### " << f.id << ". " << f.title << " — " << verdict_text(f.verdict) << "\n\n";
+    md << "*Paper.* " << f.paper << "\n\n";
+    md << "*Criterion.* " << f.criterion << "\n\n";
+    md << "*Evidence.*\n\n" << f.evidence << "\n";
+    md << "*Verdict:* **" << verdict_text(f.verdict) << "**.";
+    if (!f.reason.empty()) md << " Likely reason: " << f.reason;
+    md << "\n\n";
+  }
+
+  // --- B2 ---
+  md << "## B2: flag complex or 2-skeleton\n\n";
+  md << "The paper (Sec. V A): \"in 3D, B2 vanishes for ρ < ρ_J and grows in a monotonous fashion as ρ increases beyond "
+        "ρ_J\", and (Sec. V C) \"TP2 ≈ 0 for ρ < ρ_J and increases monotonously for ρ > ρ_J\". forcenet's default complex "
+        "is the flag complex: every clique of contacts is filled, tetrahedra included. In a frictional sphere packing "
+        "almost every void bounded by contacts is a 4-clique, which the flag complex fills, so real packings have "
+        "(almost) no H2 there. The 2-skeleton keeps the triangles but leaves tetrahedra hollow, so every 4-clique of "
+        "contacts is a void (stages.csv `B2_skel_N`, `TP2_skel_N`; `pd-tool --max-simplex-dim 2`).\n\n";
+  if (!b2.present) {
+    md << "No 3D system with B2 columns in this report.\n\n";
+  } else {
+    std::ostringstream cr;
+    md << "*Criterion* (for each of B2/N and TP2/N, each complex, F_th = 0): *vanishes below* — the largest value over "
+          "the shown stages with ρ < ρ_J − "
+       << fixed(crit.below_gap, 2) << " is below " << general(crit.b2_zero)
+       << "; *grows monotonously beyond* — over the shown stages with ρ > ρ_J + " << fixed(crit.below_gap, 2)
+       << " no step falls by more than twice its combined standard error (5 % of the final value where the table has "
+          "no standard error), and the last value exceeds the first and is at least "
+       << general(crit.b2_zero) << " and ten times the largest value below.\n\n";
+    md << b2.evidence << "\n";
+    auto says = [](Verdict flag, Verdict skel) {
+      if (flag == Verdict::holds && skel != Verdict::holds) return "the flag complex matches the paper's statement";
+      if (skel == Verdict::holds && flag != Verdict::holds) return "the 2-skeleton matches the paper's statement, the flag complex does not";
+      if (skel == Verdict::holds && flag == Verdict::holds) return "both complexes match the paper's statement";
+      return "neither complex matches the paper's statement";
+    };
+    md << "**Which one matches:** for B2, " << says(b2.flag, b2.skeleton) << "; for TP2, "
+       << says(b2.flag_tp, b2.skeleton_tp)
+       << ". A B2 that grows with compression is what a complex with hollow tetrahedra gives, so the paper's B2 most "
+          "likely comes from a complex built up to triangles only (JavaPlex, which the paper used, builds what it is "
+          "asked for up to a chosen dimension).\n\n";
+    md << "<details><summary>B2/N and TP2/N per shown stage (3d-hertz)</summary>\n\n" << b2.table << "\n</details>\n\n";
+  }
+
+  // --- figures ---
+  md << "## Figures\n\n";
+  const fs::path out_dir = fs::absolute(options.out).parent_path();
+  const fs::path fig_dir =
+      fs::absolute(options.figures_dir ? *options.figures_dir : out_dir / "figures" / "reproduction");
+  std::vector<std::string> missing;
+  bool any_figure = false;
+  for (const auto& name : options.figures) {
+    std::ostringstream block;
+    bool any = false;
+    for (const auto& s : systems) {
+      const fs::path src = s.dir / "figures" / (name + ".png");
+      if (!fs::exists(src)) {
+        missing.push_back(src.string());
+        continue;
+      }
+      fs::create_directories(fig_dir);
+      const fs::path dst = fig_dir / (s.name + "-" + name + ".png");
+      const std::string bytes = read_bytes(src);
+      io::write_file_atomically(dst, [&](std::ostream& o) { o.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+      block << "![" << s.name << ": " << caption_of(name) << "](" << fs::relative(dst, out_dir).generic_string()
+            << ")\n";
+      any = true;
+    }
+    if (any) {
+      md << "### " << caption_of(name) << "\n\n" << block.str() << "\n";
+      any_figure = true;
+    }
+  }
+  if (!any_figure) md << "No figure was found.\n\n";
+  if (!missing.empty()) {
+    md << "Missing figures (not copied):";
+    for (const auto& m : missing) md << " `" << m << "`";
+    md << ".\n\n";
+  }
+  md << "Every figure of the paper (and the gnuplot script that drew it) is in each ensemble's `figures/` directory.\n\n";
+
+  // --- the DEM's reading ---
+  md << "## What a reader comparing numbers must know about our DEM\n\n";
+  md << "The full model, units and every reading of the paper are in [dem.md](dem.md). What matters here:\n\n";
+  {
+    const GridStart g2 = grid_start(paper_values("2d-hertz").particles, 2, 50);
+    md << "- **The 2D start.** The paper's ≈ 2000 disks (*paper*) do not fit on a grid in its 50 × 50 box (*paper*) "
+          "without overlaps, so our DEM keeps the particle count and lets the grid set the start box: "
+       << integer(g2.sites) << "² sites, a start box of " << fixed(g2.box, 1) << " d_ave (ρ0 = " << fixed(g2.rho0, 3)
+       << "), which passes through the paper's 50 × 50 at ρ = " << fixed(g2.rho_at_paper_box, 3)
+       << ", before any stage the paper analyses (computed here with the rule of dem.md).\n";
+    for (const auto& s : systems) {
+      const double count = get_number(s.run, "count");
+      const double side = get_number(s.run, "box_side");
+      if (!std::isfinite(count) || !std::isfinite(side)) continue;
+      const GridStart g = grid_start(count, s.dim, side);
+      md << "- `" << s.name << "` here: " << integer(count) << " particles, nominal side " << general(side)
+         << " d_ave, grid " << integer(g.sites) << (s.dim == 2 ? "²" : "³") << ", start box " << fixed(g.box, 2)
+         << " d_ave, ρ0 = " << fixed(g.rho0, 3) << " (run-01/run.txt).\n";
+    }
+    md << "- **Force units.** Simulation units are m̄ d_ave/τ_c², and τ_c differs between the laws, so ⟨F⟩ is compared "
+          "in newtons for F_max (above).\n";
+    md << "- **Zero-force rule.** The paper's rule \"F_n = 0 when the damping exceeds the elastic force\" is read as "
+          "clipping attractive forces (the literal reading cannot reach the intended restitution coefficient); γ_n is "
+          "calibrated to the restitution coefficient given in dem.md at impact speed v0 (the paper gives none).\n";
+    md << "- **Integrator and damping.** Velocity Verlet instead of the paper's predictor–corrector, which is unstable "
+          "at the paper's time step in dense packings; the damping of every contact is capped (damping limit). In dense "
+          "2D states the cap acts on nearly every contact, so the relaxation dynamics there is the cap's; the relaxed "
+          "end states are what the snapshots record.\n";
+    md << "- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); the small presets use "
+          "shorter windows (below).\n";
+    md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; compare "
+          "ρ_J above.\n\n";
+    md << "The DEM parameters of realization 1 of each system (`run-01/run.txt`):\n\n";
+    md << "| system | integrator | dt (τ_c) | zero-force rule | μ | damping limit | relaxation window (steps) | γ_n |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& s : systems) {
+      if (s.run.empty()) {
+        md << "| " << s.name << " | (no run-01/run.txt) | | | | | | |\n";
+        continue;
+      }
+      md << "| " << s.name << " | " << get(s.run, "integrator") << " | " << get(s.run, "dt") << " | "
+         << get(s.run, "rule") << " | " << get(s.run, "mu") << " | " << general(get_number(s.run, "damping_limit"))
+         << " | " << get(s.run, "relax_window") << " | " << general(get_number(s.run, "gamma_n"), 6) << " |\n";
+    }
+    md << "\n";
+  }
+
+  // --- cost and commands ---
+  md << "## Realizations, cost and commands\n\n";
+  md << "| system | realizations | seeds | particles | CPU time (DEM + analysis, all realizations) | per realization | "
+        "wall time of the last command |\n|---|---|---|---|---|---|---|\n";
+  double full_cost = 0;
+  bool cost_known = true;
+  for (const auto& s : systems) {
+    const double cpu = s.transitions.at_or_nan(0, "cpu_seconds");
+    const double wall = s.transitions.at_or_nan(0, "wall_seconds");
+    const double per = cpu / s.realizations;
+    double seed0 = get_number(s.ensemble, "seed");
+    if (!std::isfinite(seed0)) seed0 = get_number(s.ensemble, "base_seed");
+    if (!std::isfinite(seed0)) seed0 = 1;  // docs/ensembles.md: the default base seed
+    md << "| " << s.name << " | " << integer(s.realizations) << " | " << integer(seed0) << "–"
+       << integer(seed0 + s.realizations - 1) << " | " << integer(s.particles) << " | " << hours(cpu) << " | "
+       << hours(per) << " | " << hours(wall) << " |\n";
+    if (std::isfinite(per))
+      full_cost += per * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
+    else
+      cost_known = false;
+  }
+  md << "\n";
+  md << "The data on this page were made by:\n\n```sh\n";
+  if (!options.commands.empty()) {
+    for (const auto& c : options.commands) md << c << "\n";
+  } else {
+    for (const auto& s : systems) {
+      std::string size = get(s.ensemble, "size");
+      md << "compress-demo --preset " << s.name << " --size " << (size.empty() ? "small" : size) << " --realizations "
+         << integer(s.realizations) << " --analyze --mean-force-max " << general(fmax, 10) << " --out-dir "
+         << shell_word(s.dir.generic_string()) << "\n";
+    }
+    md << "# (reconstructed from the tables: repro-report was not given --command)\n";
+  }
+  md << "```\n\n";
+  md << "The paper's full ensemble (20 realizations of each system at the paper's size, *paper*) in one command:\n\n"
+        "```sh\nscripts/reproduce.sh --size paper --realizations 20 --jobs 2\n```\n\n";
+  if (cost_known)
+    md << "**Estimate** of its cost: the measured CPU time per realization above, scaled by the particle count "
+          "(≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, is about "
+       << hours(full_cost) << " of CPU time in total (" << hours(full_cost / 2)
+       << " of wall time on 2 cores). This is a lower bound rather than a forecast: the paper-size presets also relax "
+          "in longer windows and compress larger boxes (more steps per stage), which a per-particle scaling does not "
+          "count; docs/performance.md has a measured paper-size run.\n\n";
+  else
+    md << "The tables carry no CPU time, so no estimate of the full run's cost is given.\n\n";
+  md << "To regenerate this page from existing ensembles:\n\n```sh\nrepro-report";
+  for (const auto& s : systems) md << " --system " << s.name << "=" << shell_word(s.dir.generic_string());
+  md << " --out " << shell_word(options.out.generic_string()) << "\n```\n";
+  return md.str();
+}
+
+}  // namespace forcenet::report

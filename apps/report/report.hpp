@@ -1,0 +1,90 @@
+// repro-report: the reproduction report of the paper (docs/reproduction.md),
+// generated from the ensemble tables of docs/ensembles.md. Every number in the
+// report comes from those tables, except the paper's own values, which are
+// labelled "paper" wherever they appear.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "forcenet/io/csv_table.hpp"
+
+namespace forcenet::report {
+
+// One ensemble directory given as --system NAME=DIR. NAME is one of the
+// presets 2d-hertz, 2d-linear, 3d-hertz.
+struct SystemInput {
+  std::string name;
+  std::filesystem::path dir;
+};
+
+struct Options {
+  std::vector<SystemInput> systems;
+  std::filesystem::path out;                       // the markdown file
+  std::optional<std::filesystem::path> figures_dir;  // default: OUT_DIR/figures/reproduction
+  std::vector<std::string> commands;                // the commands that made the data, shown verbatim
+  std::vector<std::string> figures;                 // figure names (DIR/figures/NAME.png)
+  int bootstrap = 100;                              // replicates for the standard error of rho_J
+};
+
+// The figures copied by default, per system (docs/ensembles.md names them).
+std::vector<std::string> default_figures();
+
+// A table read once, with its columns parsed on first use.
+class Table {
+public:
+  Table() = default;
+  explicit Table(io::CsvTable table) : table_(std::move(table)) {}
+  const io::CsvTable& csv() const noexcept { return table_; }
+  std::size_t rows() const noexcept { return table_.row_count(); }
+  bool has(const std::string& column) const noexcept { return table_.has_column(column); }
+  // Every value of a column, NaN for empty fields; throws InputError naming the
+  // file when the column is missing.
+  const std::vector<double>& col(const std::string& column) const;
+  double at(std::size_t row, const std::string& column) const { return col(column)[row]; }
+  // NaN when the column is absent (for optional columns).
+  double at_or_nan(std::size_t row, const std::string& column) const;
+  const std::string& text(std::size_t row, const std::string& column) const { return table_.text(row, column); }
+
+private:
+  io::CsvTable table_;
+  mutable std::map<std::string, std::vector<double>> cache_;
+};
+
+struct System {
+  std::string name;
+  std::filesystem::path dir;
+  int dim = 2;
+  std::string law;
+  double particles = 0;
+  double realizations = 0;
+  Table stages, thresholds, pdf, transitions, diagram;
+  std::map<std::string, std::string> ensemble;  // DIR/ensemble.txt, if present
+  std::map<std::string, std::string> run;       // DIR/run-01/run.txt, if present
+  std::vector<std::size_t> order;               // stage rows sorted by rho
+  std::vector<std::size_t> shown;               // rows of `order` with <F> (SI) <= F_max
+  std::vector<double> f_th;                     // the distinct thresholds, ascending
+  std::map<long, std::map<std::size_t, std::size_t>> threshold_row;  // stage -> (threshold index -> row)
+  double rho_j = 0;
+  double fmax_own = 0;                          // max over stages of mean_force_si
+};
+
+// Reads DIR/tables/*.csv (every table of docs/ensembles.md is required) and
+// the optional text files. Throws InputError naming the file on bad input.
+System load_system(const SystemInput& input);
+
+// The paper's rule (Sec. III): F_max = min over systems of max over rho of <F>.
+double compute_fmax(const std::vector<System>& systems);
+
+// Marks the stages shown under F_max (System::shown).
+void apply_fmax(std::vector<System>& systems, double fmax);
+
+// The whole report; copies the figures into the figures directory as a side
+// effect (atomically, one file at a time).
+std::string build_report(std::vector<System>& systems, const Options& options, double fmax);
+
+}  // namespace forcenet::report

@@ -1,0 +1,159 @@
+// Reading an ensemble directory (docs/ensembles.md) for the report, and the
+// paper's F_max rule.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+
+#include "forcenet/error.hpp"
+#include "report.hpp"
+
+namespace forcenet::report {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> default_figures() {
+  return {"z-rho", "fig06-b0", "fig11-bins", "fig03-pdf"};
+}
+
+const std::vector<double>& Table::col(const std::string& column) const {
+  auto it = cache_.find(column);
+  if (it != cache_.end()) return it->second;
+  return cache_.emplace(column, table_.numbers(column)).first->second;
+}
+
+double Table::at_or_nan(std::size_t row, const std::string& column) const {
+  if (!has(column)) return std::numeric_limits<double>::quiet_NaN();
+  return at(row, column);
+}
+
+namespace {
+
+// "key = value" lines (run.txt, ensemble.txt); "key: value" and "key value"
+// are accepted too. '#' starts a comment line.
+std::map<std::string, std::string> read_key_values(const fs::path& path) {
+  std::map<std::string, std::string> out;
+  std::ifstream in(path);
+  if (!in) return out;
+  std::string line;
+  auto trim = [](std::string s) {
+    const auto a = s.find_first_not_of(" \t\r");
+    if (a == std::string::npos) return std::string();
+    const auto b = s.find_last_not_of(" \t\r");
+    return s.substr(a, b - a + 1);
+  };
+  while (std::getline(in, line)) {
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::size_t cut = line.find('=');
+    if (cut == std::string::npos) cut = line.find(':');
+    if (cut == std::string::npos) cut = line.find_first_of(" \t");
+    if (cut == std::string::npos) continue;
+    const std::string key = trim(line.substr(0, cut));
+    const std::string value = trim(line.substr(cut + 1));
+    if (!key.empty() && out.find(key) == out.end()) out.emplace(key, value);
+  }
+  return out;
+}
+
+Table read_required(const fs::path& dir, const std::string& name) {
+  const fs::path path = dir / "tables" / name;
+  if (!fs::exists(path)) throw InputError(path.string() + ": missing table (run compress-demo --analyze first)");
+  auto table = io::read_csv_table(path);
+  if (table.row_count() == 0) throw ParseError(path.string(), 0, "table has no rows");
+  return Table(std::move(table));
+}
+
+void require_columns(const Table& t, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (!t.has(n)) throw InputError(t.csv().source() + ": no column '" + n + "'");
+}
+
+}  // namespace
+
+System load_system(const SystemInput& input) {
+  if (input.name != "2d-hertz" && input.name != "2d-linear" && input.name != "3d-hertz")
+    throw InputError("--system " + input.name + ": unknown system (2d-hertz, 2d-linear or 3d-hertz)");
+  System s;
+  s.name = input.name;
+  s.dir = input.dir;
+  s.stages = read_required(input.dir, "stages.csv");
+  s.thresholds = read_required(input.dir, "thresholds.csv");
+  s.pdf = read_required(input.dir, "pdf.csv");
+  s.transitions = read_required(input.dir, "transitions.csv");
+  s.diagram = read_required(input.dir, "diagram_example.csv");
+  s.ensemble = read_key_values(input.dir / "ensemble.txt");
+  s.run = read_key_values(input.dir / "run-01" / "run.txt");
+
+  require_columns(s.stages, {"stage", "target_rho", "rho", "realizations", "Z", "Z_se", "phi_c", "phi_c_se",
+                             "mean_force_si", "B0_N", "B1_N", "TP0_N", "TP1_N", "weak_N", "strong_N",
+                             "pdf_above_share"});
+  require_columns(s.thresholds, {"stage", "rho", "F_th", "B0_N", "S_N", "Nper_N", "Sp"});
+  require_columns(s.pdf, {"stage", "f_lo", "f_hi", "f_mid", "density"});
+  require_columns(s.transitions, {"preset", "dim", "law", "particles", "realizations", "rho_J", "Z_at_rho_J",
+                                  "phi_c_at_rho_J", "rho_max"});
+  require_columns(s.diagram, {"birth", "death", "bin"});
+
+  const std::string& preset = s.transitions.text(0, "preset");
+  if (preset != s.name)
+    throw InputError(s.transitions.csv().source() + ": preset '" + preset + "', but --system names it '" + s.name + "'");
+  s.dim = static_cast<int>(s.transitions.csv().required(0, "dim"));
+  s.law = s.transitions.text(0, "law");
+  s.particles = s.transitions.csv().required(0, "particles");
+  s.realizations = s.transitions.csv().required(0, "realizations");
+  s.rho_j = s.transitions.csv().required(0, "rho_J");
+
+  const auto& rho = s.stages.col("rho");
+  const auto& force = s.stages.col("mean_force_si");
+  s.order.resize(s.stages.rows());
+  std::iota(s.order.begin(), s.order.end(), std::size_t{0});
+  for (std::size_t r = 0; r < s.stages.rows(); ++r)
+    if (!std::isfinite(rho[r]))
+      throw ParseError(s.stages.csv().source(), r + 2, "column 'rho' is empty or not finite");
+  std::stable_sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) { return rho[a] < rho[b]; });
+  s.fmax_own = -std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < s.stages.rows(); ++r)
+    if (std::isfinite(force[r])) s.fmax_own = std::max(s.fmax_own, force[r]);
+  if (!std::isfinite(s.fmax_own))
+    throw InputError(s.stages.csv().source() + ": column 'mean_force_si' has no finite value");
+
+  // Thresholds: the distinct values, and the row of every (stage, threshold).
+  const auto& fth = s.thresholds.col("F_th");
+  const auto& tstage = s.thresholds.col("stage");
+  for (double f : fth)
+    if (std::isfinite(f)) s.f_th.push_back(f);
+  std::sort(s.f_th.begin(), s.f_th.end());
+  s.f_th.erase(std::unique(s.f_th.begin(), s.f_th.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+               s.f_th.end());
+  for (std::size_t r = 0; r < s.thresholds.rows(); ++r) {
+    if (!std::isfinite(fth[r]) || !std::isfinite(tstage[r]))
+      throw ParseError(s.thresholds.csv().source(), r + 2, "empty stage or F_th");
+    const auto k = static_cast<std::size_t>(
+        std::lower_bound(s.f_th.begin(), s.f_th.end(), fth[r] - 1e-9) - s.f_th.begin());
+    s.threshold_row[std::lround(tstage[r])][k] = r;
+  }
+  return s;
+}
+
+double compute_fmax(const std::vector<System>& systems) {
+  double f = std::numeric_limits<double>::infinity();
+  for (const auto& s : systems) f = std::min(f, s.fmax_own);
+  return f;
+}
+
+void apply_fmax(std::vector<System>& systems, double fmax) {
+  for (auto& s : systems) {
+    s.shown.clear();
+    const auto& force = s.stages.col("mean_force_si");
+    // Up to the first stage whose <F> exceeds F_max (a stage without contacts
+    // has no <F> and is shown); the relative tolerance keeps the system that
+    // defines F_max at its own maximum.
+    for (std::size_t r : s.order) {
+      if (std::isfinite(force[r]) && force[r] > fmax * (1 + 1e-12)) break;
+      s.shown.push_back(r);
+    }
+  }
+}
+
+}  // namespace forcenet::report

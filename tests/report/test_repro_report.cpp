@@ -1,0 +1,384 @@
+// repro-report on synthetic ensemble tables (docs/ensembles.md) built here
+// with known answers: a set where every criterion holds, sets where one
+// fails, the F_max rule, a missing table, determinism, figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "forcenet/io/atomic_file.hpp"
+#include "forcenet/io/csv_table.hpp"
+#include "report.hpp"
+#include "run_command.hpp"
+
+namespace fs = std::filesystem;
+using forcenet::io::CsvTable;
+using forcenet::io::csv_number;
+using forcenet::testing::read_text;
+using forcenet::testing::run_command;
+using forcenet::testing::scratch_dir;
+using forcenet::testing::shell_quote;
+
+namespace {
+
+// The knobs of one synthetic system. The defaults of make_*() below give a set
+// where every criterion of the report holds.
+struct Synth {
+  std::string name, law;
+  int dim = 2;
+  double rho_start = 0.70, rho_j = 0.80;
+  int stages = 11;
+  double force_max_si = 1.0;     // mean_force_si at the last stage
+  double z_low = 1.0, z_high = 4.0;
+  double b1_below = 0, b1_top = 0.3;
+  double ridge = 0.05;           // B0/N ridge height at F_th < 0.5
+  bool weak_peak = false, strong_peak = false;
+  double pdf_sd = 0.3;
+  double sp_below = 1.0, sp_mid = 1.2;
+  double nper_near = 0.9, nper_high = 0.6;
+  double tp_scale = 1.0;
+  double s_peak_fth = 1.5;
+  bool flag_b2_grows = false;
+};
+
+Synth make_hertz2d() {
+  Synth s;
+  s.name = "2d-hertz";
+  s.law = "hertz";
+  s.weak_peak = true;
+  s.pdf_sd = 0.45;
+  return s;
+}
+
+Synth make_linear2d() {
+  Synth s;
+  s.name = "2d-linear";
+  s.law = "linear";
+  s.force_max_si = 1.5;
+  s.ridge = 0.01;
+  s.strong_peak = true;
+  s.pdf_sd = 0.3;
+  s.sp_below = 1.05;
+  s.sp_mid = 1.4;
+  s.s_peak_fth = 1.2;
+  return s;
+}
+
+Synth make_hertz3d() {
+  Synth s;
+  s.name = "3d-hertz";
+  s.law = "hertz";
+  s.dim = 3;
+  s.rho_start = 0.45;
+  s.rho_j = 0.55;
+  s.force_max_si = 1.2;
+  s.z_high = 7;
+  s.b1_top = 0.5;
+  s.ridge = 0.02;
+  s.weak_peak = true;
+  s.pdf_sd = 0.6;
+  s.nper_near = 0.2;
+  s.nper_high = 0.05;
+  s.tp_scale = 3.0;
+  s.s_peak_fth = 2.0;
+  return s;
+}
+
+std::string num(double x) { return csv_number(x); }
+
+void write_table(const fs::path& path, const CsvTable& t) {
+  forcenet::io::write_file_atomically(path, [&](std::ostream& o) { t.write(o); });
+}
+
+double step(double x) { return 0.5 * (1 + std::tanh(x / 0.01)); }
+double bump(double x) { return std::exp(-(x / 0.015) * (x / 0.015)); }
+
+// Writes DIR/tables/*.csv, DIR/ensemble.txt and DIR/run-01/run.txt.
+void write_system(const fs::path& dir, const Synth& s) {
+  fs::create_directories(dir / "tables");
+  fs::create_directories(dir / "run-01");
+  const bool d3 = s.dim == 3;
+  std::vector<double> rho(s.stages);
+  for (int k = 0; k < s.stages; ++k) rho[k] = s.rho_start + 0.02 * k;
+  const double span = rho.back() - rho.front();
+
+  CsvTable stages({"stage", "target_rho", "rho", "rho_se", "realizations", "Z", "Z_se", "k2", "k2_se", "phi_c",
+                   "phi_c_se", "mean_force", "mean_force_se", "mean_force_si", "pressure", "pressure_se",
+                   "rattler_fraction", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "B2_skel_N",
+                   "B2_skel_N_se", "TP0_N", "TP0_N_se", "TP1_N", "TP1_N_se", "TP2_N", "TP2_N_se", "TP2_skel_N",
+                   "rough_N", "rough_N_se", "weak_N", "weak_N_se", "medium_N", "medium_N_se", "strong_N", "strong_N_se",
+                   "percolating_share", "Nper_N", "Nper_N_se", "pdf_above_share", "in_range"});
+  CsvTable thr({"stage", "rho", "F_th", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "S_N", "S_N_se",
+                "S_plain_N", "S_plain_N_se", "percolating_share", "Nper_N", "Nper_N_se", "Nper_all_N", "Sp", "Sp_se",
+                "Sp_nonzero", "in_range"});
+  CsvTable pdf({"stage", "rho", "f_lo", "f_hi", "f_mid", "density", "density_se", "in_range"});
+  for (int k = 0; k < s.stages; ++k) {
+    const double x = rho[k] - s.rho_j;
+    const double z = s.z_low + (s.z_high - s.z_low) * step(x);
+    const double k2 = z * z + 0.5;
+    const double f_si = s.force_max_si * ((rho[k] - rho.front()) / span) * ((rho[k] - rho.front()) / span);
+    const double b0 = 0.01 + s.ridge * bump(x);
+    const double b1 = x < 0 ? s.b1_below : s.b1_top * (1 - std::exp(-x / 0.03));
+    const double skel = x < 0 ? 0 : 0.1 * x;
+    const double flag = s.flag_b2_grows && x > 0 ? 0.05 * x : 0;
+    const double tp = s.tp_scale * step(x);
+    const double weak = s.weak_peak ? 0.01 + 0.1 * bump(x) : 0.1 * step(x);
+    const double strong = s.strong_peak ? 0.01 + 0.1 * bump(x) : 0.1 * step(x);
+    const bool perc = x > -0.005;
+    const std::string st = std::to_string(k + 1);
+    stages.add_row({st, num(rho[k]), num(rho[k]), "0.0001", "4", num(z), "0.05", num(k2), "0.1",
+                    num(z / (k2 - z)), "0.01", num(f_si * 100), "0.1", num(f_si), "1", "0.1", "0.05", num(b0),
+                    "0.002", num(b1), "0.001", d3 ? num(flag) : "", d3 ? "0.0001" : "", d3 ? num(skel) : "",
+                    d3 ? "0.0001" : "", num(tp), "0.01", num(tp), "0.01", d3 ? num(flag) : "", d3 ? "0.0001" : "",
+                    d3 ? num(skel) : "", "0.02", "0.001", num(weak), "0.001", "0.05", "0.001", num(strong), "0.001",
+                    perc ? "1" : "0", perc ? num(s.nper_near) : "", perc ? "0.01" : "", "0", "1"});
+    for (int j = 0; j <= 30; ++j) {
+      const double f = 0.1 * j;
+      const double b0f = f < 0.5 - 1e-9 ? b0 : 0.05;
+      const double sn = x > 0 ? 0.05 * std::exp(-(f - s.s_peak_fth) * (f - s.s_peak_fth) / 0.02) : 0.001;
+      const bool percf = perc && (f <= 2 + 1e-9 || s.nper_high > 0);
+      const double nper = f <= 2 + 1e-9 ? s.nper_near : s.nper_high;
+      double sp = 1.1;
+      if (x < 0)
+        sp = s.sp_below;
+      else if (f >= 0.5 - 1e-9 && f <= 1.5 + 1e-9)
+        sp = s.sp_mid;
+      else if (f > 2 + 1e-9)
+        sp = 1.0;
+      thr.add_row({st, num(rho[k]), num(f), num(b0f), "0.002", num(b1), "0.001", d3 ? num(flag) : "",
+                   d3 ? "0.0001" : "", num(sn), "0.001", num(sn / 2), "0.001", percf ? "1" : "0",
+                   percf ? num(nper) : "", percf ? "0.01" : "", percf ? num(nper) : "0", num(sp), "0.01", "4", "1"});
+    }
+    double norm = 0;
+    std::vector<double> dens(60);
+    for (int b = 0; b < 60; ++b) {
+      const double m = 0.1 * b + 0.05;
+      dens[b] = std::exp(-(m - 1) * (m - 1) / (2 * s.pdf_sd * s.pdf_sd));
+      norm += dens[b] * 0.1;
+    }
+    for (int b = 0; b < 60; ++b)
+      pdf.add_row({st, num(rho[k]), num(0.1 * b), num(0.1 * b + 0.1), num(0.1 * b + 0.05), num(dens[b] / norm),
+                   "0.001", "1"});
+  }
+  CsvTable tr({"preset", "dim", "law", "particles", "realizations", "stages", "rho_J", "rho_J_width", "rho_J_base",
+               "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed", "rho_p_first", "rho_p_stable", "Z_at_rho_J",
+               "phi_c_at_rho_J", "rho_max", "mean_force_max_si", "mean_force_cap_si", "rho_shown_max",
+               "example_realization", "example_stage", "example_rho", "cpu_seconds", "wall_seconds"});
+  const double zj = 0.5 * (s.z_low + s.z_high);
+  tr.add_row({s.name, std::to_string(s.dim), s.law, "500", "4", std::to_string(s.stages), num(s.rho_j), "0.01",
+              num(0.5 * (s.z_low + s.z_high)), num(0.5 * (s.z_high - s.z_low)), "0.01", "1", num(s.rho_j),
+              num(s.rho_j), num(zj), num(zj / (zj * zj + 0.5 - zj)), num(rho.back()), num(s.force_max_si), "",
+              num(rho.back()), "1", "6", num(s.rho_j), "400", "120"});
+  CsvTable diag({"birth", "death", "lifespan", "bin"});
+  diag.add_row({"3", "1", "2", "strong"});
+  diag.add_row({"0.5", "0", "0.5", "weak"});
+  write_table(dir / "tables" / "stages.csv", stages);
+  write_table(dir / "tables" / "thresholds.csv", thr);
+  write_table(dir / "tables" / "pdf.csv", pdf);
+  write_table(dir / "tables" / "transitions.csv", tr);
+  write_table(dir / "tables" / "diagram_example.csv", diag);
+  std::ofstream(dir / "ensemble.txt") << "preset = " << s.name << "\nsize = small\nrealizations = 4\nseed = 1\n";
+  std::ofstream(dir / "run-01" / "run.txt") << "preset = " << s.name << "\nintegrator = verlet\ndt = 0.02\nrule = "
+                                               "attractive\nmu = 0.5\ndamping_limit = 0.2\ncount = 500\nbox_side = "
+                                            << (s.dim == 2 ? 25 : 10) << "\nrelax_window = 20000\ngamma_n = 139\n";
+}
+
+struct Set {
+  fs::path root;
+  std::string args;
+};
+
+Set write_set(const std::string& tag, const Synth& h, const Synth& l, const Synth& d) {
+  Set set;
+  set.root = scratch_dir("repro-report-" + tag);
+  write_system(set.root / "h", h);
+  write_system(set.root / "l", l);
+  write_system(set.root / "d", d);
+  set.args = " --bootstrap 20 --system 2d-hertz=" + shell_quote((set.root / "h").string()) +
+             " --system 2d-linear=" + shell_quote((set.root / "l").string()) +
+             " --system 3d-hertz=" + shell_quote((set.root / "d").string());
+  return set;
+}
+
+std::string run_report(const Set& set, std::string* err = nullptr, int* code = nullptr) {
+  const fs::path out = set.root / "docs" / "reproduction.md";
+  fs::create_directories(out.parent_path());
+  const auto r = run_command(std::string(REPRO_REPORT) + set.args + " --out " + shell_quote(out.string()));
+  if (err) *err = r.err;
+  if (code) *code = r.exit_code;
+  if (r.exit_code != 0) return {};
+  return read_text(out);
+}
+
+// The verdict line of finding ID ("### ID. title — verdict").
+std::string verdict_of(const std::string& report, const std::string& id) {
+  const auto at = report.find("### " + id + ". ");
+  if (at == std::string::npos) return "<no " + id + ">";
+  const auto end = report.find('\n', at);
+  const std::string line = report.substr(at, end - at);
+  const auto dash = line.rfind("— ");
+  return line.substr(dash + std::string("— ").size());
+}
+
+const std::vector<std::string> kAll = {"F1", "F2", "F3",  "F4",  "F5",  "F6",  "F7", "F8",
+                                       "F9", "F10", "F11", "F12", "F13", "F14", "F15"};
+
+}  // namespace
+
+TEST(ReproReport, EveryCriterionHoldsOnTheDesignedSet) {
+  const Set set = write_set("holds", make_hertz2d(), make_linear2d(), make_hertz3d());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  for (const auto& id : kAll) EXPECT_EQ(verdict_of(md, id), "holds") << id;
+  EXPECT_NE(md.find("the 2-skeleton matches the paper's statement, the flag complex does not"), std::string::npos);
+  EXPECT_NE(md.find("Summary: 15 hold, 0 do not hold, 0 are not measurable"), std::string::npos);
+  // Paper values appear labelled.
+  EXPECT_NE(md.find("| 2d-hertz | ρ_J | 0.800"), std::string::npos);
+  EXPECT_NE(md.find("| 0.842 |"), std::string::npos);
+  EXPECT_EQ(md.find("nan"), std::string::npos);
+}
+
+TEST(ReproReport, LoopsBelowJammingFailF1) {
+  Synth l = make_linear2d();
+  l.b1_below = 0.02;
+  const Set set = write_set("b1", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F1"), "does not hold");
+  EXPECT_EQ(verdict_of(md, "F3"), "holds");
+}
+
+TEST(ReproReport, LinearRidgeAsLargeAsNonlinearFailsF3) {
+  Synth l = make_linear2d();
+  l.ridge = 0.05;
+  const Set set = write_set("ridge", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F3"), "does not hold");
+  EXPECT_NE(md.find("the linear ridge is not small"), std::string::npos);
+}
+
+TEST(ReproReport, StrongPeakInNonlinearFailsF10AndNoWeakPeakFailsF11) {
+  Synth h = make_hertz2d();
+  h.strong_peak = true;
+  h.weak_peak = false;
+  const Set set = write_set("bins", h, make_linear2d(), make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F10"), "does not hold");
+  EXPECT_EQ(verdict_of(md, "F11"), "does not hold");
+  EXPECT_EQ(verdict_of(md, "F1"), "holds");
+}
+
+TEST(ReproReport, WiderLinearPdfFailsF9) {
+  Synth l = make_linear2d();
+  l.pdf_sd = 0.5;
+  const Set set = write_set("pdf", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F9"), "does not hold");
+}
+
+TEST(ReproReport, SpAndPercolationCriteriaFail) {
+  Synth l = make_linear2d();
+  l.sp_mid = 1.1;  // below the nonlinear 1.2
+  Synth d = make_hertz3d();
+  d.nper_near = 0.9;
+  d.nper_high = 0;  // never percolates above 2<F>
+  const Set set = write_set("sp", make_hertz2d(), l, d);
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
+  EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
+  EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
+}
+
+TEST(ReproReport, GrowingFlagB2MatchesToo) {
+  Synth d = make_hertz3d();
+  d.flag_b2_grows = true;
+  const Set set = write_set("b2", make_hertz2d(), make_linear2d(), d);
+  const std::string md = run_report(set);
+  EXPECT_NE(md.find("for B2, both complexes match the paper's statement"), std::string::npos);
+}
+
+TEST(ReproReport, FmaxIsTheSmallestMaximumAndCutsTheOthers) {
+  const Set set = write_set("fmax", make_hertz2d(), make_linear2d(), make_hertz3d());
+  const auto r = run_command(std::string(REPRO_REPORT) + set.args + " --print-fmax");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "1\n");  // 2d-hertz's maximum, the smallest of 1, 1.5, 1.2
+  const std::string md = run_report(set);
+  // 2d-linear: 1.5 (rho - 0.70)^2 / 0.2^2 <= 1 up to rho = 0.863, so the last shown stage is 0.860;
+  // 3d-hertz: 1.2 (rho - 0.45)^2 / 0.2^2 <= 1 up to 0.633, so 0.630.
+  EXPECT_NE(md.find("| 2d-linear | 1.5 | 0.860 | 9 of 11 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 3d-hertz | 1.2 | 0.630 | 10 of 11 |"), std::string::npos);
+  EXPECT_NE(md.find("| 2d-hertz | 1 | 0.900 | 11 of 11 |"), std::string::npos);
+  EXPECT_NE(md.find("--mean-force-max 1`"), std::string::npos);  // no cap in the tables: says how to apply it
+}
+
+TEST(ReproReport, FmaxRuleInTheLibrary) {
+  const Set set = write_set("fmaxlib", make_hertz2d(), make_linear2d(), make_hertz3d());
+  std::vector<forcenet::report::System> systems;
+  systems.push_back(forcenet::report::load_system({"2d-hertz", set.root / "h"}));
+  systems.push_back(forcenet::report::load_system({"2d-linear", set.root / "l"}));
+  const double f = forcenet::report::compute_fmax(systems);
+  EXPECT_DOUBLE_EQ(f, 1.0);
+  forcenet::report::apply_fmax(systems, 0.25);  // (rho - 0.7)/0.2 <= 0.5 (hertz), <= 0.408 (linear)
+  EXPECT_EQ(systems[0].shown.size(), 6u);
+  EXPECT_EQ(systems[1].shown.size(), 5u);
+}
+
+TEST(ReproReport, MissingTableIsAOneLineErrorAndWritesNothing) {
+  const Set set = write_set("missing", make_hertz2d(), make_linear2d(), make_hertz3d());
+  fs::remove(set.root / "d" / "tables" / "pdf.csv");
+  std::string err;
+  int code = -1;
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find((set.root / "d" / "tables" / "pdf.csv").string()), std::string::npos) << err;
+  EXPECT_EQ(err.rfind("repro-report: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(set.root / "docs" / "reproduction.md"));
+}
+
+TEST(ReproReport, WrongPresetOrNameIsRejected) {
+  const Set set = write_set("names", make_hertz2d(), make_linear2d(), make_hertz3d());
+  auto r = run_command(std::string(REPRO_REPORT) + " --system 2d-linear=" + shell_quote((set.root / "h").string()) +
+                       " --print-fmax");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("preset '2d-hertz'"), std::string::npos) << r.err;
+  r = run_command(std::string(REPRO_REPORT) + " --system 4d-hertz=" + shell_quote((set.root / "h").string()) +
+                  " --print-fmax");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_command(std::string(REPRO_REPORT) + " --system 2d-hertz --print-fmax");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(ReproReport, MissingSystemMakesItsComparisonsUnmeasurable) {
+  const Set set = write_set("two", make_hertz2d(), make_linear2d(), make_hertz3d());
+  const fs::path out = set.root / "two.md";
+  const auto r = run_command(std::string(REPRO_REPORT) + " --bootstrap 20 --system 2d-hertz=" +
+                             shell_quote((set.root / "h").string()) + " --system 2d-linear=" +
+                             shell_quote((set.root / "l").string()) + " --out " + shell_quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = read_text(out);
+  EXPECT_EQ(verdict_of(md, "F1"), "holds");
+  EXPECT_EQ(verdict_of(md, "F6"), "holds");
+  EXPECT_EQ(verdict_of(md, "F2"), "not measurable here");
+  EXPECT_NE(md.find("No 3D system"), std::string::npos);
+}
+
+TEST(ReproReport, SameTablesSameBytesAndFiguresCopied) {
+  const Set set = write_set("det", make_hertz2d(), make_linear2d(), make_hertz3d());
+  fs::create_directories(set.root / "h" / "figures");
+  std::ofstream(set.root / "h" / "figures" / "z-rho.png", std::ios::binary) << "not really a PNG";
+  const std::string a = run_report(set);
+  const std::string b = run_report(set);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  const fs::path copied = set.root / "docs" / "figures" / "reproduction" / "2d-hertz-z-rho.png";
+  ASSERT_TRUE(fs::exists(copied));
+  EXPECT_EQ(read_text(copied), "not really a PNG");
+  EXPECT_NE(a.find("](figures/reproduction/2d-hertz-z-rho.png)"), std::string::npos);
+  EXPECT_NE(a.find("Missing figures"), std::string::npos);
+  EXPECT_NE(a.find((set.root / "l" / "figures" / "z-rho.png").string()), std::string::npos);
+}
