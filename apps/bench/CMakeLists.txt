@@ -16,3 +16,8 @@ add_executable(distance_bench distance_bench.cpp)
 target_link_libraries(distance_bench PRIVATE forcenet::io forcenet::topology CLI11::CLI11)
 target_compile_definitions(distance_bench PRIVATE FORCENET_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 forcenet_set_warnings(distance_bench)
+
+# Large synthetic contact networks for pd-tool's resource limits
+# (docs/reliability.md, "A 10^7-contact network"): gen_contact_network 10000000 > big.contacts
+add_executable(gen_contact_network gen_contact_network.cpp)
+forcenet_set_warnings(gen_contact_network)
