@@ -128,17 +128,18 @@ TEST(Figures, EveryFigureOfA2DEnsemble) {
 }
 
 TEST(Figures, SecondRenderIsByteIdentical) {
-  const fs::path a = copy_fixture("2d", "repeat-a");
-  const fs::path b = copy_fixture("2d", "repeat-b");
+  const fs::path a = copy_fixture("2d", "repeat");
   render_ensemble_figures(a, FigureOptions{});
-  render_ensemble_figures(b, FigureOptions{});
+  std::vector<std::string> first;
+  for (const auto& name : kFigures)
+    for (const char* ext : {".svg", ".gp"}) first.push_back(slurp(a / "figures" / (name + ext)));
   render_ensemble_figures(a, FigureOptions{});  // over its own previous output
+  std::size_t k = 0;
   for (const auto& name : kFigures) {
     for (const char* ext : {".svg", ".gp"}) {
-      const std::string fa = slurp(a / "figures" / (name + ext));
-      const std::string fb = slurp(b / "figures" / (name + ext));
-      EXPECT_FALSE(fa.empty());
-      EXPECT_EQ(fa, fb) << name << ext;
+      const std::string again = slurp(a / "figures" / (name + ext));
+      EXPECT_FALSE(again.empty());
+      EXPECT_EQ(first[k++], again) << name << ext;
     }
   }
 }
@@ -333,8 +334,9 @@ TEST(Figures, CommandLineExitsTwoOnBadInput) {
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   EXPECT_EQ(run("compare nolabel --out-dir '" + (dir / "o").string() + "'"), 2);
   EXPECT_EQ(run("frobnicate"), 2);
-  EXPECT_EQ(run("ensemble '" + dir.string() + "' --title 'CLI run'"), 0);
-  EXPECT_TRUE(fs::exists(dir / "figures" / "fig03-pdf.svg"));
+  fs::remove(dir / "tables" / "transitions.csv");
+  EXPECT_EQ(run("ensemble '" + dir.string() + "' --title 'CLI run'"), 2);
+  EXPECT_NE(slurp(err).find("transitions.csv"), std::string::npos);
   EXPECT_EQ(run("network '" + (dir / "run-01" / "stage-004.contacts").string() + "' --out '" +
                 (dir / "cli-net").string() + "'"),
             0);
