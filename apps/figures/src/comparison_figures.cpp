@@ -12,6 +12,7 @@ using namespace detail;
 
 namespace {
 
+const std::string kKey = "outside right top vertical Left reverse";
 const std::vector<std::string> kColours = {"#1f4e9c", "#d35400", "#27ae60", "#8e44ad", "#c0392b", "#16a085"};
 
 struct System {
@@ -46,7 +47,7 @@ Script stage_comparison(const std::vector<System>& systems, bool shifted, const 
   for (std::size_t k = 0; k < systems.size(); ++k) {
     for (std::size_t j = 0; j < columns.size(); ++j) {
       Curve c;
-      c.title = systems[k].label + columns[j].second;
+      c.title = enhanced_literal(systems[k].label) + columns[j].second;
       c.colour = kColours[k % kColours.size()];
       c.dash = static_cast<int>(j) + 1;
       c.style = "linespoints";
@@ -92,7 +93,7 @@ Script pdf_comparison(const std::vector<System>& systems) {
   std::vector<std::string> elements;
   for (std::size_t k = 0; k < systems.size(); ++k) {
     Curve c;
-    c.title = systems[k].label + ", ρ = " + num(std::round(rhos[k] * 1e4) / 1e4);
+    c.title = enhanced_literal(systems[k].label) + ", ρ = " + num(std::round(rhos[k] * 1e4) / 1e4);
     c.colour = kColours[k % kColours.size()];
     c.points = curves[k];
     auto el = s.curve(c, true, floor);
@@ -128,13 +129,12 @@ std::vector<fs::path> render_comparison_figures(const std::vector<std::pair<std:
   std::vector<Script> scripts;
   scripts.push_back(pdf_comparison(loaded));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-total-persistence", "total persistence",
-                                     {{"TP0_N", ": TP_0/N"}, {"TP1_N", ": TP_1/N"}}, "TP/N", "top left"));
+                                     {{"TP0_N", ": TP_0/N"}, {"TP1_N", ": TP_1/N"}}, "TP/N", kKey));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-b1", "loops B_1/N at F_{th} = 0", {{"B1_N", ""}},
-                                     "B_1/N", "top left"));
+                                     "B_1/N", kKey));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-percolating", "percolating cluster N_{per}/N at F_{th} = 0",
-                                     {{"Nper_N", ""}}, "N_{per}/N", "bottom right"));
-  scripts.push_back(stage_comparison(loaded, shifted, "cmp-z-rho", "contact number Z", {{"Z", ""}}, "Z",
-                                     "top left"));
+                                     {{"Nper_N", ""}}, "N_{per}/N", kKey));
+  scripts.push_back(stage_comparison(loaded, shifted, "cmp-z-rho", "contact number Z", {{"Z", ""}}, "Z", kKey));
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw Error("cannot create " + out_dir.string() + ": " + ec.message());

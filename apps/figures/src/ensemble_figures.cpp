@@ -311,7 +311,6 @@ Script fig_b0_surface(const Ensemble& e, const std::string& column, const std::s
   s.body("set view map");
   s.body("unset zlabel");
   s.body("set pm3d noborder");
-  s.body("set pm3d corners2color c1");
   if (e.rho_j && *e.rho_j >= e.rho_lo && *e.rho_j <= e.rho_hi)
     s.body("set arrow 1 from " + num(*e.rho_j) + ", graph 0, graph 1 to " + num(*e.rho_j) +
            ", graph 1, graph 1 nohead dt 2 lw 2 lc rgb '#ffffff' front; set label 1 " + quoted("ρ_J") + " at " +
