@@ -27,9 +27,9 @@ fs::path find_gnuplot() {
   while (start <= dirs.size()) {
     std::size_t end = dirs.find(':', start);
     if (end == std::string::npos) end = dirs.size();
-    std::string dir = dirs.substr(start, end - start);
-    if (dir.empty()) dir = ".";
-    fs::path candidate = fs::path(dir) / "gnuplot";
+    // an empty PATH entry means the current directory
+    const fs::path dir = end == start ? fs::path(".") : fs::path(dirs.substr(start, end - start));
+    fs::path candidate = dir / "gnuplot";
     struct stat st {};
     if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
       return candidate;
@@ -78,7 +78,7 @@ void run_gnuplot(const fs::path& script, const std::vector<fs::path>& outputs) {
   std::string assignments;
   for (std::size_t k = 0; k < outputs.size() && k < 4; ++k) {
     // a dot-name in the same directory, so the rename cannot cross file systems
-    temps.push_back(outputs[k].parent_path() / ("." + outputs[k].filename().string() + tag));
+    temps.push_back(outputs[k].parent_path() / (std::string(".").append(outputs[k].filename().string()).append(tag)));
     if (!assignments.empty()) assignments += ";";
     assignments += std::string(kVariables[k]) + "=" + quote_single(fs::absolute(temps.back()).string());
   }
