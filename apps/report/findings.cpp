@@ -84,7 +84,7 @@ std::string missing_systems(const std::vector<System>& v, std::initializer_list<
 
 Finding unmeasurable_for_missing(Finding f, const std::string& missing) {
   f.verdict = Verdict::unmeasurable;
-  f.evidence = "The tables of " + missing + " were not given.";
+  f.evidence = "The tables of " + missing + " were not given.\n";
   f.reason = "system(s) missing from this report: " + missing + ".";
   return f;
 }
@@ -787,35 +787,52 @@ Finding tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
 
 // --- F13: rho_p = rho_J --------------------------------------------------------------------------
 
-Finding percolation_at_jamming(const std::vector<System>& v, const Criteria&) {
+Finding percolation_at_jamming(const std::vector<System>& v, const Criteria& c) {
   Finding f;
   f.id = "F13";
   f.title = "Percolation at jamming, ρ_p = ρ_J";
   f.paper = "Sec. IV: \"We indeed observe the formation of a stable percolating cluster ... for any (and only when) ρ > "
             "ρ_J, confirming that ρ_p = ρ_J.\"";
-  f.criterion = "For every system, the first ρ from which every later stage percolates in at least half the realizations "
-                "(transitions.csv `rho_p_stable`) lies within one compression step (Δρ = 0.02, the protocol's) of ρ_J.";
+  std::ostringstream cr;
+  cr << "For every system (stages.csv `percolating_share` at F_th = 0): every shown stage with ρ > ρ_J + "
+     << fixed(c.below_gap, 2) << " percolates in at least half the realizations, and no stage with ρ < ρ_J − "
+     << fixed(c.below_gap, 2)
+     << " does (the stages within ± that margin of ρ_J, half the protocol's step, are left out: ρ_J falls between "
+        "stages). transitions.csv `rho_p_first` and `rho_p_stable` are shown beside.";
+  f.criterion = cr.str();
   std::ostringstream ev;
-  ev << "| system | ρ_J | ρ_p first | ρ_p stable | |ρ_p − ρ_J| |\n|---|---|---|---|---|\n";
+  ev << "| system | ρ_J | ρ_p first | ρ_p stable | percolating below (ρ) | not percolating above (ρ) |\n"
+        "|---|---|---|---|---|---|\n";
   bool ok = true, measurable = !v.empty();
   for (const auto& s : v) {
-    const double first = s.transitions.at_or_nan(0, "rho_p_first");
-    const double stable = s.transitions.at_or_nan(0, "rho_p_stable");
-    if (!std::isfinite(stable)) measurable = false;
-    const double d = std::abs(stable - s.rho_j);
-    ok = ok && std::isfinite(d) && d <= 0.02 + 1e-9;
-    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << fixed(first, 3) << " | " << fixed(stable, 3) << " | "
-       << fixed(d, 3) << " |\n";
+    std::string below, above;
+    std::size_t n_below = 0, n_above = 0;
+    for (std::size_t r : s.shown) {
+      const double x = rho(s, r), share = s.stages.at(r, "percolating_share");
+      const bool perc = std::isfinite(share) && share >= 0.5;
+      if (x < s.rho_j - c.below_gap) {
+        ++n_below;
+        if (perc) below += (below.empty() ? "" : ", ") + fixed(x, 3);
+      } else if (x > s.rho_j + c.below_gap) {
+        ++n_above;
+        if (!perc) above += (above.empty() ? "" : ", ") + fixed(x, 3);
+      }
+    }
+    if (n_below == 0 || n_above == 0) measurable = false;
+    ok = ok && below.empty() && above.empty();
+    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << fixed(s.transitions.at_or_nan(0, "rho_p_first"), 3)
+       << " | " << fixed(s.transitions.at_or_nan(0, "rho_p_stable"), 3) << " | " << (below.empty() ? "none" : below)
+       << " | " << (above.empty() ? "none" : above) << " |\n";
   }
   f.evidence = ev.str();
   if (!measurable) {
     f.verdict = Verdict::unmeasurable;
-    f.reason = "a system never percolates stably.";
+    f.reason = "a system has no shown stage on one side of ρ_J.";
   } else {
     f.verdict = ok ? Verdict::holds : Verdict::fails;
     if (!ok)
-      f.reason = "ρ_J is the inflection of a tanh fit and ρ_p a stage value; in a small box a cluster can span it before "
-                 "Z rises (or Z rises in clusters that do not yet span).";
+      f.reason = "ρ_J is the inflection of a tanh fit, which the dilute stages (almost every particle a rattler) pull "
+                 "away from the steep rise of Z; in a small box a cluster can also span before Z rises.";
   }
   return f;
 }

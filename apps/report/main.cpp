@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "forcenet/error.hpp"
@@ -26,9 +27,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "the markdown file to write");
   app.add_option("--figures-dir", figures_dir, "where the PNGs go (default: OUT's directory/figures/reproduction)");
   app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
-                                      "z-rho, fig06-b0, fig11-bins, fig03-pdf)");
+                                      "z-rho, fig06-b0, fig11-bins, fig12-total-persistence)");
   app.add_option("--command", options.commands, "a command that made the data, shown verbatim (repeatable)");
   app.add_option("--bootstrap", options.bootstrap, "replicates of the rho_J bootstrap")->check(CLI::Range(2, 100000));
+  app.add_option("--max-figure-kb", options.max_figure_kb, "do not copy PNGs larger than this (kB)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--print-fmax", print_fmax, "print F_max (N) of the paper's rule and exit");
   try {
     app.parse(argc, argv);
@@ -54,6 +57,11 @@ int main(int argc, char** argv) {
     if (!figures_dir.empty()) options.figures_dir = figures_dir;
     options.figures = figures.empty() ? fr::default_figures() : figures;
     const std::string text = fr::build_report(systems, options, fmax);
+    if (options.out.has_parent_path()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options.out.parent_path(), ec);
+      if (ec) throw forcenet::InputError(options.out.parent_path().string() + ": cannot create the directory: " + ec.message());
+    }
     forcenet::io::write_file_atomically(options.out, [&](std::ostream& o) { o << text; });
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

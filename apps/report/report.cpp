@@ -317,6 +317,23 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
        << pv.k_at_jamming << " |\n";
     md << "| " << s.name << " | φ_c at ρ_J | " << pm(phi, interp_all(s, "phi_c_se", s.rho_j), 3)
        << "; 1/(⟨k⟩ − 1) = " << fixed(z > 1 ? 1 / (z - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
+    {
+      // Cross-check: the steepest rise of the stage-mean Z between consecutive stages.
+      double best = -std::numeric_limits<double>::infinity(), at = nan, zmid = nan;
+      for (std::size_t k = 0; k + 1 < s.order.size(); ++k) {
+        const double r0 = rho(s, s.order[k]), r1 = rho(s, s.order[k + 1]);
+        const double z0 = s.stages.at(s.order[k], "Z"), z1 = s.stages.at(s.order[k + 1], "Z");
+        if (!(r1 > r0) || !std::isfinite(z0) || !std::isfinite(z1)) continue;
+        const double slope = (z1 - z0) / (r1 - r0);
+        if (slope > best) {
+          best = slope;
+          at = 0.5 * (r0 + r1);
+          zmid = 0.5 * (z0 + z1);
+        }
+      }
+      md << "| " << s.name << " | cross-check: midpoint of the steepest Z step between stages (Z there) | " << fixed(at, 3)
+         << " (" << fixed(zmid, 2) << ") | |\n";
+    }
     if (e.replicates < options.bootstrap)
       md << "| " << s.name << " | bootstrap replicates fitted | " << e.replicates << " of " << options.bootstrap
          << " | |\n";
@@ -397,7 +414,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   const fs::path out_dir = fs::absolute(options.out).parent_path();
   const fs::path fig_dir =
       fs::absolute(options.figures_dir ? *options.figures_dir : out_dir / "figures" / "reproduction");
-  std::vector<std::string> missing;
+  std::vector<std::string> missing, too_large;
   bool any_figure = false;
   for (const auto& name : options.figures) {
     std::ostringstream block;
@@ -406,6 +423,16 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
       const fs::path src = s.dir / "figures" / (name + ".png");
       if (!fs::exists(src)) {
         missing.push_back(src.string());
+        continue;
+      }
+      const double kb = static_cast<double>(fs::file_size(src)) / 1024;
+      if (kb > options.max_figure_kb) {
+        std::string item(1, '`');
+        item += src.string();
+        item += "` (";
+        item += fixed(kb, 0);
+        item += " kB)";
+        too_large.push_back(item);
         continue;
       }
       fs::create_directories(fig_dir);
@@ -425,6 +452,11 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   if (!missing.empty()) {
     md << "Missing figures (not copied):";
     for (const auto& m : missing) md << " `" << m << "`";
+    md << ".\n\n";
+  }
+  if (!too_large.empty()) {
+    md << "Figures larger than " << fixed(options.max_figure_kb, 0) << " kB (not copied):";
+    for (std::size_t k = 0; k < too_large.size(); ++k) md << (k ? ", " : " ") << too_large[k];
     md << ".\n\n";
   }
   md << "Every figure of the paper (and the gnuplot script that drew it) is in each ensemble's `figures/` directory.\n\n";

@@ -29,6 +29,7 @@ struct Options {
   std::vector<std::string> commands;                // the commands that made the data, shown verbatim
   std::vector<std::string> figures;                 // figure names (DIR/figures/NAME.png)
   int bootstrap = 100;                              // replicates for the standard error of rho_J
+  double max_figure_kb = 150;                       // larger PNGs are not copied (the report says so)
 };
 
 // The figures copied by default, per system (docs/ensembles.md names them).

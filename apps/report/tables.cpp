@@ -14,7 +14,7 @@ namespace forcenet::report {
 namespace fs = std::filesystem;
 
 std::vector<std::string> default_figures() {
-  return {"z-rho", "fig06-b0", "fig11-bins", "fig03-pdf"};
+  return {"z-rho", "fig06-b0", "fig11-bins", "fig12-total-persistence"};
 }
 
 const std::vector<double>& Table::col(const std::string& column) const {

@@ -368,9 +368,11 @@ TEST(ReproReport, MissingSystemMakesItsComparisonsUnmeasurable) {
 }
 
 TEST(ReproReport, SameTablesSameBytesAndFiguresCopied) {
-  const Set set = write_set("det", make_hertz2d(), make_linear2d(), make_hertz3d());
+  Set set = write_set("det", make_hertz2d(), make_linear2d(), make_hertz3d());
+  set.args += " --max-figure-kb 2";
   fs::create_directories(set.root / "h" / "figures");
   std::ofstream(set.root / "h" / "figures" / "z-rho.png", std::ios::binary) << "not really a PNG";
+  std::ofstream(set.root / "h" / "figures" / "fig06-b0.png", std::ios::binary) << std::string(3000, 'x');
   const std::string a = run_report(set);
   const std::string b = run_report(set);
   ASSERT_FALSE(a.empty());
@@ -381,4 +383,8 @@ TEST(ReproReport, SameTablesSameBytesAndFiguresCopied) {
   EXPECT_NE(a.find("](figures/reproduction/2d-hertz-z-rho.png)"), std::string::npos);
   EXPECT_NE(a.find("Missing figures"), std::string::npos);
   EXPECT_NE(a.find((set.root / "l" / "figures" / "z-rho.png").string()), std::string::npos);
+  EXPECT_FALSE(fs::exists(set.root / "docs" / "figures" / "reproduction" / "2d-hertz-fig06-b0.png"));
+  EXPECT_NE(a.find("Figures larger than 2 kB (not copied): `" + (set.root / "h" / "figures" / "fig06-b0.png").string() +
+                   "` (3 kB)"),
+            std::string::npos);
 }
