@@ -226,6 +226,15 @@ void classify(Realization& r, const Setup& s) {
   }
 }
 
+// Builds the protocol once, so what the DEM rejects (a bad time step, ...)
+// is reported before anything is written.
+template <int D>
+void check_protocol(const Setup& s) {
+  const dem::Packing packing = dem::make_grid_packing(s.preset.packing);
+  dem::CompressionProtocol<D> proto(s.sim, packing, s.preset.protocol);
+  (void)proto;
+}
+
 void classify(Realization& r, const Setup& s) {
   if (s.preset.dim == 2)
     classify<2>(r, s);
@@ -526,6 +535,10 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
   if (cfg.seed > std::numeric_limits<std::uint64_t>::max() - ens.realizations)
     throw forcenet::InputError("--seed is too large for this many realizations");
   const Setup first = make_setup(cfg, cfg.seed);
+  if (first.preset.dim == 2)
+    check_protocol<2>(first);
+  else
+    check_protocol<3>(first);
   std::vector<Realization> all(ens.realizations);
   for (std::size_t k = 0; k < all.size(); ++k) {
     Realization& r = all[k];

@@ -1,0 +1,422 @@
+// forcenet::ensemble: the aggregation rules on hand-made measures, and the
+// per-snapshot measures against independent computations on real packings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "forcenet/error.hpp"
+#include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/csv_table.hpp"
+#include "forcenet/topology/ensemble.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/network_stats.hpp"
+#include "forcenet/topology/persistence.hpp"
+#include "random_networks.hpp"
+#include "run_command.hpp"
+
+namespace ft = forcenet::topology;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A hand-made measure of a 100-particle 2D snapshot with thresholds {0, 1}
+// and a 2-bin PDF over [0, 2].
+ft::SnapshotMeasures make(int realization, int stage, double rho) {
+  ft::SnapshotMeasures m;
+  m.realization = realization;
+  m.stage = stage;
+  m.rho = rho;
+  m.target_rho = 0.5 + 0.02 * (stage - 1);
+  m.dim = 2;
+  m.particles = 100;
+  m.z = 4;
+  m.k2 = 20;
+  m.phi_c = 0.25;
+  m.pdf = {2, 2.0};
+  m.pdf_density = {0.3, 0.2};
+  m.pdf_above_share = 0;
+  for (double t : {0.0, 1.0}) {
+    ft::ThresholdMeasures x;
+    x.threshold = t;
+    m.thresholds.push_back(x);
+  }
+  m.h0.pairs = {{2.0, 0.5}, {0.5, 0.45}};
+  m.h0.essential = {3.0};
+  return m;
+}
+
+const ft::StageRow& stage_row(const ft::EnsembleResult& r, int stage) {
+  for (const auto& s : r.stages)
+    if (s.stage == stage) return s;
+  throw std::runtime_error("no stage " + std::to_string(stage));
+}
+
+const ft::ThresholdRow& threshold_row(const ft::EnsembleResult& r, int stage, double t) {
+  for (const auto& s : r.thresholds)
+    if (s.stage == stage && s.threshold == t) return s;
+  throw std::runtime_error("no row");
+}
+
+}  // namespace
+
+TEST(MeanSe, SampleStandardErrorSkippingUndefinedValues) {
+  const std::vector<double> v{1, 2, std::nan(""), 3, 4};
+  const auto m = ft::mean_se(v);
+  EXPECT_EQ(m.n, 4u);
+  EXPECT_DOUBLE_EQ(*m.mean, 2.5);
+  // sd (n - 1) = sqrt(5/3), se = sd / 2
+  EXPECT_NEAR(*m.se, std::sqrt(5.0 / 3.0) / 2.0, 1e-15);
+  const std::vector<double> one{7};
+  EXPECT_DOUBLE_EQ(*ft::mean_se(one).mean, 7);
+  EXPECT_FALSE(ft::mean_se(one).se);
+  const std::vector<double> none{std::nan("")};
+  EXPECT_FALSE(ft::mean_se(none).mean);
+}
+
+TEST(Aggregate, MeansAndStandardErrorsPerStage) {
+  std::vector<ft::SnapshotMeasures> ms;
+  const double z[] = {3.0, 4.0, 6.0};
+  for (int r = 1; r <= 3; ++r) {
+    auto m = make(r, 1, 0.80 + 0.001 * r);
+    m.z = z[r - 1];
+    m.betti0 = {static_cast<std::size_t>(10 * r), 5, 0};
+    m.total_persistence = {50, 20, 0};
+    ms.push_back(m);
+  }
+  const auto res = ft::aggregate_ensemble(ms);
+  ASSERT_EQ(res.stages.size(), 1u);
+  const auto& s = res.stages[0];
+  EXPECT_EQ(s.realizations, 3u);
+  EXPECT_NEAR(*s.rho.mean, 0.802, 1e-12);
+  EXPECT_NEAR(*s.z.mean, 13.0 / 3.0, 1e-12);
+  // sd = sqrt(((3-13/3)^2 + (4-13/3)^2 + (6-13/3)^2) / 2) = sqrt(7/3)
+  EXPECT_NEAR(*s.z.se, std::sqrt(7.0 / 3.0) / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(*s.betti_N[0].mean, 0.2, 1e-12);  // (10 + 20 + 30) / 3 / 100
+  EXPECT_NEAR(*s.tp_N[0].mean, 0.5, 1e-12);
+  EXPECT_FALSE(s.betti_N[2].mean);  // no B2 in 2D
+  EXPECT_FALSE(s.tp_N[2].mean);
+  EXPECT_FALSE(s.b2_skel_N.mean);
+  EXPECT_TRUE(s.in_range);  // no cap
+}
+
+TEST(Aggregate, NperOnlyWhereAtLeastHalfPercolate) {
+  std::vector<ft::SnapshotMeasures> ms;
+  // stage 1: 1 of 3 percolates; stage 2: 2 of 4 do.
+  for (int r = 1; r <= 4; ++r) {
+    auto a = make(r, 1, 0.8);
+    auto b = make(r, 2, 0.82);
+    if (r == 1) {
+      a.at_zero.percolating = true;
+      a.at_zero.nper_N = 0.9;
+      a.thresholds[0] = a.at_zero;
+    }
+    if (r <= 2) {
+      b.at_zero.percolating = true;
+      b.at_zero.nper_N = r == 1 ? 0.6 : 0.8;
+      b.thresholds[0] = b.at_zero;
+    }
+    if (r < 4) ms.push_back(a);
+    ms.push_back(b);
+  }
+  const auto res = ft::aggregate_ensemble(ms);
+  const auto& s1 = stage_row(res, 1);
+  EXPECT_NEAR(s1.percolating_share, 1.0 / 3.0, 1e-15);
+  EXPECT_FALSE(s1.nper_N.mean);
+  const auto& s2 = stage_row(res, 2);
+  EXPECT_DOUBLE_EQ(s2.percolating_share, 0.5);
+  EXPECT_NEAR(*s2.nper_N.mean, 0.7, 1e-15);  // over the two that percolate
+  EXPECT_NEAR(*s2.nper_N.se, 0.1, 1e-15);
+  const auto& t1 = threshold_row(res, 1, 0.0);
+  EXPECT_FALSE(t1.nper_N.mean);
+  EXPECT_NEAR(t1.nper_all_N, 0.3, 1e-15);  // 0.9 / 3
+  EXPECT_NEAR(threshold_row(res, 2, 0.0).nper_all_N, 0.35, 1e-15);
+  // rho_p: stage 2 is the first (and from then on) with >= half percolating.
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_p_first, 0.82);
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_p_stable, 0.82);
+}
+
+TEST(Aggregate, PercolationOnsetFirstAndStable) {
+  std::vector<ft::SnapshotMeasures> ms;
+  const bool perc[] = {false, true, false, true, true};
+  for (int k = 0; k < 5; ++k) {
+    auto m = make(1, k + 1, 0.80 + 0.02 * k);
+    m.at_zero.percolating = perc[k];
+    ms.push_back(m);
+  }
+  const auto res = ft::aggregate_ensemble(ms);
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_p_first, 0.82);
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_p_stable, 0.86);
+}
+
+TEST(Aggregate, ShapeParameterRule) {
+  std::vector<ft::SnapshotMeasures> ms;
+  const double half_zero[] = {0, 1.2, 0, 1.4};   // stage 1: 0
+  const double one_zero[] = {0, 1.2, 1.4, -1};   // stage 2 (3 realizations): 1.3
+  for (int r = 1; r <= 4; ++r) {
+    auto a = make(r, 1, 0.8);
+    a.thresholds[1].shape = half_zero[r - 1];
+    ms.push_back(a);
+    if (one_zero[r - 1] >= 0) {
+      auto b = make(r, 2, 0.82);
+      b.thresholds[1].shape = one_zero[r - 1];
+      ms.push_back(b);
+    }
+  }
+  const auto res = ft::aggregate_ensemble(ms);
+  const auto& a = threshold_row(res, 1, 1.0);
+  EXPECT_EQ(a.sp, 0.0);
+  EXPECT_EQ(a.sp_nonzero, 2u);
+  EXPECT_FALSE(a.sp_se);
+  const auto& b = threshold_row(res, 2, 1.0);
+  EXPECT_NEAR(b.sp, 1.3, 1e-15);
+  EXPECT_EQ(b.sp_nonzero, 2u);
+  EXPECT_NEAR(*b.sp_se, 0.1, 1e-15);  // sd of {1.2, 1.4} / sqrt 2
+}
+
+TEST(Aggregate, MeanForceCapSetsInRange) {
+  std::vector<ft::SnapshotMeasures> ms;
+  for (int r = 1; r <= 2; ++r)
+    for (int k = 1; k <= 3; ++k) {
+      auto m = make(r, k, 0.8 + 0.02 * k);
+      m.mean_force = static_cast<double>(k);  // simulation units
+      m.force_unit_si = 2.0;                  // so 2, 4, 6 N
+      ms.push_back(m);
+    }
+  ft::EnsembleOptions o;
+  o.mean_force_cap_si = 4.0;
+  const auto res = ft::aggregate_ensemble(ms, o);
+  EXPECT_TRUE(stage_row(res, 1).in_range);
+  EXPECT_TRUE(stage_row(res, 2).in_range);  // <= cap
+  EXPECT_FALSE(stage_row(res, 3).in_range);
+  EXPECT_FALSE(threshold_row(res, 3, 1.0).in_range);
+  EXPECT_DOUBLE_EQ(*stage_row(res, 3).mean_force_si.mean, 6.0);
+  EXPECT_DOUBLE_EQ(*res.transitions.mean_force_max_si, 6.0);
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_shown_max, 0.84);
+  EXPECT_DOUBLE_EQ(*res.transitions.mean_force_cap_si, 4.0);
+  for (const auto& p : res.pdf) EXPECT_EQ(p.in_range, p.stage != 3);
+  // A cap in newtons needs the force unit.
+  ms[0].force_unit_si = ft::kUndefined;
+  EXPECT_THROW(ft::aggregate_ensemble(ms, o), forcenet::InputError);
+}
+
+TEST(Aggregate, RealizationsWithFewerStages) {
+  std::vector<ft::SnapshotMeasures> ms;
+  for (int k = 1; k <= 3; ++k) ms.push_back(make(1, k, 0.80 + 0.02 * k));
+  for (int k = 1; k <= 2; ++k) {
+    auto m = make(2, k, 0.80 + 0.02 * k + 0.002);
+    m.z = 6;
+    ms.push_back(m);
+  }
+  std::swap(ms[0], ms[4]);  // any order
+  const auto res = ft::aggregate_ensemble(ms);
+  ASSERT_EQ(res.stages.size(), 3u);
+  EXPECT_EQ(stage_row(res, 1).realizations, 2u);
+  EXPECT_DOUBLE_EQ(*stage_row(res, 1).z.mean, 5.0);
+  EXPECT_EQ(stage_row(res, 3).realizations, 1u);
+  EXPECT_DOUBLE_EQ(*stage_row(res, 3).z.mean, 4.0);
+  EXPECT_FALSE(stage_row(res, 3).z.se);
+  EXPECT_DOUBLE_EQ(*res.transitions.rho_max, 0.86);
+  EXPECT_EQ(res.transitions.realizations, 2u);
+  EXPECT_EQ(res.transitions.stages, 3u);
+  // The example diagram: realization 1; no jamming fit on these few points -> its last stage.
+  EXPECT_EQ(res.transitions.example_realization, 1);
+  EXPECT_EQ(res.transitions.example_stage, 3);
+  ASSERT_EQ(res.diagram_example.size(), 3u);
+  EXPECT_EQ(res.diagram_example[0].bin, "medium");  // b = 2, life 1.5
+  EXPECT_EQ(res.diagram_example[1].bin, "rough");   // life 0.05
+  EXPECT_EQ(res.diagram_example[2].bin, "strong");  // essential, b = 3
+  EXPECT_EQ(res.diagram_example[2].death, 0.0);
+}
+
+TEST(Aggregate, RejectsBadInput) {
+  EXPECT_THROW(ft::aggregate_ensemble(std::vector<ft::SnapshotMeasures>{}), forcenet::InputError);
+  std::vector<ft::SnapshotMeasures> twice{make(1, 1, 0.8), make(1, 1, 0.8)};
+  EXPECT_THROW(ft::aggregate_ensemble(twice), forcenet::InputError);
+  std::vector<ft::SnapshotMeasures> grids{make(1, 1, 0.8), make(2, 1, 0.8)};
+  grids[1].thresholds.pop_back();
+  EXPECT_THROW(ft::aggregate_ensemble(grids), forcenet::InputError);
+}
+
+TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
+  // Z(rho) = 3 + 1.5 tanh((rho - 0.84) / 0.01) sampled at 11 stages, two realizations.
+  std::vector<ft::SnapshotMeasures> ms;
+  for (int r = 1; r <= 2; ++r)
+    for (int k = 0; k < 11; ++k) {
+      const double rho = 0.74 + 0.02 * k;
+      auto m = make(r, k + 1, rho);
+      m.z = 3 + 1.5 * std::tanh((rho - 0.84) / 0.01);
+      m.phi_c = 0.1 * k;
+      ms.push_back(m);
+    }
+  const auto res = ft::aggregate_ensemble(ms);
+  ASSERT_TRUE(res.transitions.jamming);
+  EXPECT_NEAR(res.transitions.jamming->rho_j, 0.84, 1e-3);
+  // stage means interpolated linearly at rho_J (stage 6 is at 0.84 exactly)
+  EXPECT_NEAR(*res.transitions.z_at_rho_j, 3.0, 0.1);
+  EXPECT_NEAR(*res.transitions.phi_c_at_rho_j, 0.5, 0.01);
+  EXPECT_EQ(res.transitions.example_realization, 1);
+  EXPECT_GE(*res.transitions.example_rho, res.transitions.jamming->rho_j);
+  EXPECT_LT(*res.transitions.example_rho, res.transitions.jamming->rho_j + 0.02 + 1e-9);
+}
+
+// Every column docs/ensembles.md names is in the tables, with no duplicate.
+TEST(Tables, HaveEveryDocumentedColumn) {
+  std::vector<ft::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.8)};
+  const auto t = ft::ensemble_tables(ft::aggregate_ensemble(ms));
+  const std::vector<std::pair<const forcenet::io::CsvTable*, std::vector<std::string>>> want{
+      {&t.stages,
+       {"stage", "target_rho", "rho", "rho_se", "realizations", "Z", "Z_se", "k2", "k2_se", "phi_c", "phi_c_se",
+        "mean_force", "mean_force_se", "mean_force_si", "pressure", "pressure_se", "rattler_fraction", "B0_N",
+        "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "B2_skel_N", "B2_skel_N_se", "TP0_N", "TP0_N_se", "TP1_N",
+        "TP1_N_se", "TP2_N", "TP2_N_se", "TP2_skel_N", "rough_N", "rough_N_se", "weak_N", "weak_N_se", "medium_N",
+        "medium_N_se", "strong_N", "strong_N_se", "percolating_share", "Nper_N", "Nper_N_se", "pdf_above_share",
+        "in_range"}},
+      {&t.thresholds,
+       {"stage", "rho", "F_th", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "S_N", "S_N_se",
+        "S_plain_N", "S_plain_N_se", "percolating_share", "Nper_N", "Nper_N_se", "Nper_all_N", "Sp", "Sp_se",
+        "Sp_nonzero", "in_range"}},
+      {&t.pdf, {"stage", "rho", "f_lo", "f_hi", "f_mid", "density", "density_se", "in_range"}},
+      {&t.transitions,
+       {"preset", "dim", "law", "particles", "realizations", "stages", "rho_J", "rho_J_width", "rho_J_base",
+        "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed", "rho_p_first", "rho_p_stable", "Z_at_rho_J",
+        "phi_c_at_rho_J", "rho_max", "mean_force_max_si", "mean_force_cap_si", "rho_shown_max", "example_realization",
+        "example_stage", "example_rho", "cpu_seconds", "wall_seconds"}},
+      {&t.diagram_example, {"birth", "death", "lifespan", "bin"}}};
+  for (const auto& [table, cols] : want) {
+    for (const auto& c : cols) EXPECT_TRUE(table->has_column(c)) << c;
+    const std::set<std::string> unique(table->columns().begin(), table->columns().end());
+    EXPECT_EQ(unique.size(), table->columns().size());
+  }
+  EXPECT_EQ(t.stages.row_count(), 1u);
+  EXPECT_EQ(t.thresholds.row_count(), 2u);
+  EXPECT_EQ(t.pdf.row_count(), 2u);
+  EXPECT_EQ(t.stages.text(0, "B2_N"), "");  // 2D
+  EXPECT_EQ(t.stages.text(0, "Z"), "4");
+  EXPECT_EQ(t.stages.text(0, "Z_se"), "0");
+  EXPECT_EQ(t.pdf.text(1, "f_mid"), "1.5");
+}
+
+TEST(Tables, WrittenAtomicallyAndReadBack) {
+  std::vector<ft::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.81)};
+  const auto t = ft::ensemble_tables(ft::aggregate_ensemble(ms));
+  const auto dir = forcenet::testing::scratch_dir("ensemble-tables") / "tables";
+  const auto files = ft::write_ensemble_tables(t, dir);
+  ASSERT_EQ(files.size(), 5u);
+  for (const auto& f : files) {
+    const auto back = forcenet::io::read_csv_table(f);
+    EXPECT_GT(back.columns().size(), 0u) << f;
+  }
+  const auto stages = forcenet::io::read_csv_table(dir / "stages.csv");
+  EXPECT_DOUBLE_EQ(stages.required(0, "rho"), 0.805);
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 5u);  // no temporary file left
+  fs::remove_all(dir.parent_path());
+}
+
+// --- per-snapshot measures against independent computations --------------------
+
+namespace {
+
+ft::ContactNetwork example_network(const std::string& name) {
+  const fs::path base = fs::path(FORCENET_SOURCE_DIR) / "examples" / name;
+  return forcenet::io::read_contact_file(base.string() + ".contacts", base.string() + ".positions");
+}
+
+void check_against_library(const ft::ContactNetwork& net) {
+  ft::MeasureOptions mo;
+  mo.thresholds = ft::threshold_grid(0, 3, 0.25);
+  const auto m = ft::measure_snapshot(net, mo);
+  EXPECT_EQ(m.particles, net.particle_count());
+
+  // B0 at every F_th from the diagrams equals the number of clusters of the sweep.
+  ASSERT_EQ(m.thresholds.size(), mo.thresholds.size());
+  for (const auto& t : m.thresholds) EXPECT_EQ(t.betti[0], t.clusters) << "F_th " << t.threshold;
+
+  // Betti numbers and total persistence from a separate persistence run (the gudhi reference backend).
+  const auto gudhi = ft::make_backend("gudhi");
+  const auto pr = ft::compute_persistence(net, ft::FiltrationOptions{}, *gudhi);
+  for (std::size_t k = 0; k < pr.diagrams.size(); ++k) {
+    EXPECT_EQ(m.betti0[k], ft::betti_number(pr.diagrams[k], 0.0));
+    EXPECT_NEAR(m.total_persistence[k], ft::total_persistence(pr.diagrams[k]), 1e-9 * (1 + m.total_persistence[k]));
+    for (const auto& t : m.thresholds) EXPECT_EQ(t.betti[k], ft::betti_number(pr.diagrams[k], t.threshold));
+  }
+  EXPECT_EQ(m.rattlers, pr.rattlers_removed);
+
+  // Z by hand: twice the contacts among kept particles over the kept particles.
+  EXPECT_NEAR(m.z, 2.0 * static_cast<double>(pr.contacts) / static_cast<double>(net.particle_count() - pr.rattlers_removed),
+              1e-12);
+  // <F> by hand: every particle-particle contact.
+  double sum = 0;
+  for (double f : net.forces()) sum += f;
+  EXPECT_NEAR(m.mean_force, sum / static_cast<double>(net.contact_count()), 1e-12 * m.mean_force);
+
+  // The PDF integrates to the share of forces in [0, 6].
+  double integral = 0;
+  for (double d : m.pdf_density) integral += d * 0.1;
+  EXPECT_NEAR(integral + m.pdf_above_share, 1.0, 1e-12);
+
+  // N_per / N at 0 is the percolating share of the cluster summary.
+  const auto g = ft::build_stats_graph(net);
+  const std::vector<double> zero{0.0};
+  const auto s = ft::cluster_summaries(g, zero);
+  EXPECT_EQ(m.at_zero.percolating, s[0].percolating_clusters > 0);
+  EXPECT_DOUBLE_EQ(m.at_zero.nper_N, s[0].percolating_fraction());
+  EXPECT_EQ(m.bins.total(), m.h0.size());
+}
+
+}  // namespace
+
+TEST(MeasureSnapshot, AgreesWithIndependentComputations2D) {
+  const auto net = example_network("packing2d-rho085");
+  check_against_library(net);
+  const auto m = ft::measure_snapshot(net);
+  EXPECT_TRUE(m.at_zero.percolating);  // a jammed LAMMPS packing between walls
+  EXPECT_FALSE(m.b2_skeleton);
+}
+
+TEST(MeasureSnapshot, AgreesWithIndependentComputations3DWithSkeleton) {
+  const auto net = example_network("packing3d-rho064");
+  check_against_library(net);
+  const auto m = ft::measure_snapshot(net);
+  ASSERT_TRUE(m.b2_skeleton);
+  // The 2-skeleton leaves every 4-clique hollow: at least as many voids as the flag complex.
+  EXPECT_GE(*m.b2_skeleton, m.betti0[2]);
+  ft::FiltrationOptions sk;
+  sk.max_hom = 2;
+  sk.max_simplex_dim = 2;
+  const auto ps = ft::compute_persistence(net, sk, *ft::make_backend("gudhi"));
+  EXPECT_EQ(*m.b2_skeleton, ft::betti_number(ps.diagram(2), 0.0));
+}
+
+TEST(MeasureSnapshot, RandomNetworksB0MatchesClusters) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    forcenet::testing::RandomNetworkSpec spec;
+    spec.dim = seed % 2 ? 2 : 3;
+    spec.particles = 80;
+    spec.pieces = 1 + seed % 3;
+    spec.isolated = seed % 4;
+    const auto net = forcenet::testing::random_contact_network(spec, seed);
+    ft::MeasureOptions mo;
+    mo.thresholds = ft::threshold_grid(0, 2, 0.1);
+    const auto m = ft::measure_snapshot(net, mo);
+    for (const auto& t : m.thresholds) ASSERT_EQ(t.betti[0], t.clusters) << "seed " << seed << " F_th " << t.threshold;
+  }
+}
+
+TEST(MeasureSnapshot, NetworkWithoutContacts) {
+  ft::ContactNetwork net(2);
+  for (int k = 0; k < 5; ++k) net.add_particle(k);
+  const auto m = ft::measure_snapshot(net);
+  EXPECT_EQ(m.z, 0.0);
+  EXPECT_EQ(m.betti0[0], 0u);
+  EXPECT_TRUE(std::isnan(m.pdf_above_share));
+  EXPECT_TRUE(std::isnan(m.pdf_density[0]));
+  EXPECT_THROW(ft::measure_snapshot(ft::ContactNetwork(2)), forcenet::InputError);
+}

@@ -1,0 +1,220 @@
+// compress-demo's ensemble mode end to end on tiny ensembles: serial, --jobs
+// and mpirun give the same tables; reruns skip complete realizations and
+// resume interrupted ones; other parameters are refused; a failing
+// realization is reported by name.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "forcenet/io/csv_table.hpp"
+#include "run_command.hpp"
+
+namespace fs = std::filesystem;
+using forcenet::testing::read_text;
+using forcenet::testing::run_command;
+using forcenet::testing::scratch_dir;
+using forcenet::testing::shell_quote;
+
+namespace {
+
+const std::string kDemo = COMPRESS_DEMO;
+const std::string kMpirun = FORCENET_MPIRUN;
+
+// Up to rho = 0.80: contacts, a percolating network at the last stage, a few seconds per realization.
+const std::string kSmall = " --preset 2d-hertz --size small --rho-max 0.80 --relax-window 2000";
+// Up to rho = 0.60: about a second per realization, for the bookkeeping tests.
+const std::string kTiny = " --preset 2d-hertz --size small --rho-max 0.60 --relax-window 2000";
+
+// An ensemble command (figures left out: tests/figures covers them).
+std::string demo(const std::string& args, const fs::path& out) {
+  return shell_quote(kDemo) + args + " --no-figures --out-dir " + shell_quote(out.string());
+}
+
+// A single run.
+std::string single_run(const std::string& args, const fs::path& out) {
+  return shell_quote(kDemo) + args + " --out-dir " + shell_quote(out.string());
+}
+
+const char* kTables[] = {"stages.csv", "thresholds.csv", "pdf.csv", "diagram_example.csv", "transitions.csv"};
+
+// A table's text without the columns that measure time (transitions.csv's
+// cpu_seconds and wall_seconds), which no two runs share.
+std::string table_without_times(const fs::path& file) {
+  const auto t = forcenet::io::read_csv_table(file);
+  std::ostringstream o;
+  for (std::size_t c = 0; c < t.columns().size(); ++c) {
+    const auto& name = t.columns()[c];
+    if (name == "cpu_seconds" || name == "wall_seconds") continue;
+    o << name << "=";
+    for (std::size_t r = 0; r < t.row_count(); ++r) o << t.text(r, c) << ";";
+    o << "\n";
+  }
+  return o.str();
+}
+
+void expect_same_tables(const fs::path& a, const fs::path& b) {
+  for (const char* name : kTables) {
+    ASSERT_TRUE(fs::exists(a / "tables" / name)) << a / "tables" / name;
+    ASSERT_TRUE(fs::exists(b / "tables" / name)) << b / "tables" / name;
+    if (std::string(name) == "transitions.csv")
+      EXPECT_EQ(table_without_times(a / "tables" / name), table_without_times(b / "tables" / name));
+    else
+      EXPECT_EQ(read_text(a / "tables" / name), read_text(b / "tables" / name)) << name << " differs";
+  }
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+// Serial, --jobs 2 and mpirun -np 2 share the serial run's DEM cost in one test.
+TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
+  const auto dir = scratch_dir("ensemble-identity");
+  const auto serial = run_command(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  EXPECT_NE(serial.out.find("rho_J"), std::string::npos) << serial.out;
+  EXPECT_EQ(count(serial.err, "done in"), 3u) << serial.err;
+  const auto stages = forcenet::io::read_csv_table(dir / "serial" / "tables" / "stages.csv");
+  EXPECT_EQ(stages.row_count(), 16u);
+  EXPECT_GT(stages.required(15, "Z"), 2.0);  // the last stage has a real contact network
+
+  const auto jobs = run_command(demo(kSmall + " --realizations 3 --analyze --jobs 2", dir / "jobs"));
+  ASSERT_EQ(jobs.exit_code, 0) << jobs.err;
+  expect_same_tables(dir / "serial", dir / "jobs");
+
+  if (!kMpirun.empty()) {
+    const auto mpi = run_command("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + shell_quote(kMpirun) +
+                                 " --oversubscribe -np 2 " + demo(kSmall + " --realizations 3 --analyze", dir / "mpi"));
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    // Rank 0 runs realizations 1 and 3, rank 1 realization 2; only rank 0 analyses.
+    EXPECT_NE(mpi.err.find("(rank 0): 2 realizations"), std::string::npos) << mpi.err;
+    EXPECT_NE(mpi.err.find("(rank 1): 1 realization "), std::string::npos) << mpi.err;
+    EXPECT_NE(mpi.err.find("(rank 1): [1/1] run-02"), std::string::npos) << mpi.err;
+    EXPECT_EQ(count(mpi.out, "rho_max"), 1u) << mpi.out;
+    expect_same_tables(dir / "serial", dir / "mpi");
+  } else {
+    std::fprintf(stderr, "mpirun identity not checked: this build has no MPI\n");
+  }
+
+  // A rerun skips every realization and writes the same tables again.
+  fs::remove_all(dir / "serial" / "tables");
+  const auto again = run_command(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("3 complete (skipped), 0 to resume, 0 to start"), std::string::npos) << again.err;
+  EXPECT_EQ(count(again.err, "done in"), 0u);
+  expect_same_tables(dir / "serial", dir / "jobs");
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, InterruptedRealizationsAreResumed) {
+  const auto dir = scratch_dir("ensemble-resume");
+  const auto whole = run_command(demo(kTiny + " --realizations 2 --analyze --jobs 2", dir / "whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto part = run_command(demo(kTiny + " --realizations 2 --analyze --stop-after 2", dir / "part"));
+  ASSERT_EQ(part.exit_code, 0) << part.err;
+  EXPECT_NE(part.err.find("stopped early"), std::string::npos) << part.err;
+  EXPECT_FALSE(fs::exists(dir / "part" / "tables"));
+  EXPECT_FALSE(fs::exists(dir / "part" / "run-01" / "stage-003.contacts"));
+  const auto resumed = run_command(demo(kTiny + " --realizations 2 --analyze", dir / "part"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("0 complete (skipped), 2 to resume, 0 to start"), std::string::npos) << resumed.err;
+  EXPECT_NE(read_text(dir / "part" / "run-01" / "log.txt").find("resuming"), std::string::npos);
+  expect_same_tables(dir / "whole", dir / "part");
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
+  const auto dir = scratch_dir("ensemble-adopt");
+  const auto single = run_command(single_run(kTiny + " --seed 2", dir / "single"));
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto ens = run_command(demo(kTiny + " --realizations 2", dir / "e"));
+  ASSERT_EQ(ens.exit_code, 0) << ens.err;
+  for (const char* f : {"run.txt", "stages.csv", "stage-005.contacts", "stage-005.positions", "checkpoint.bin"}) {
+    if (std::string(f) == "stages.csv") continue;  // its wall_seconds column is a measured time
+    EXPECT_EQ(read_text(dir / "single" / f), read_text(dir / "e" / "run-02" / f)) << f;
+  }
+  // A run made by hand in the layout (with extra files) is adopted as complete.
+  fs::create_directories(dir / "adopt");
+  fs::copy(dir / "single", dir / "adopt" / "run-02", fs::copy_options::recursive);
+  { std::ofstream(dir / "adopt" / "run-02" / "done"); }
+  const auto adopt = run_command(demo(kTiny + " --realizations 2 --analyze", dir / "adopt"));
+  ASSERT_EQ(adopt.exit_code, 0) << adopt.err;
+  EXPECT_NE(adopt.err.find("1 complete (skipped), 0 to resume, 1 to start"), std::string::npos) << adopt.err;
+  EXPECT_EQ(count(adopt.err, "done in"), 1u) << adopt.err;
+  EXPECT_TRUE(fs::exists(dir / "adopt" / "tables" / "stages.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, OtherParametersAreRefused) {
+  const auto dir = scratch_dir("ensemble-refuse");
+  const auto first = run_command(demo(kTiny + " --realizations 2", dir / "e"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto ens = read_text(dir / "e" / "ensemble.txt");
+  for (const std::string& other : {std::string(" --realizations 3"), std::string(" --realizations 2 --seed 5"),
+                                   std::string(" --realizations 2 --thresholds 0:2:0.5"),
+                                   std::string(" --realizations 2 --mu 0.3")}) {
+    const auto r = run_command(demo(kTiny + other + " --analyze", dir / "e"));
+    EXPECT_EQ(r.exit_code, 2) << other;
+    EXPECT_NE(r.err.find("ensemble.txt: this ensemble was made with other parameters"), std::string::npos) << r.err;
+    EXPECT_EQ(count(r.err, "\n"), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "e" / "tables"));
+  }
+  EXPECT_EQ(read_text(dir / "e" / "ensemble.txt"), ens);
+
+  // A realization directory made with other parameters is refused too.
+  const auto single = run_command(single_run(kTiny + " --seed 9", dir / "f" / "run-01"));
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto r = run_command(demo(kTiny + " --realizations 2", dir / "f"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("run-01/run.txt: this realization was made with other parameters ('seed = 9' there, 'seed = 1' here)"),
+            std::string::npos)
+      << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, FailingRealizationIsReportedAndOthersKept) {
+  const auto dir = scratch_dir("ensemble-fail");
+  const auto first = run_command(demo(kTiny + " --realizations 3 --jobs 2", dir / "e"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  // Damage realization 2's checkpoint: it no longer counts as complete, and resuming it fails.
+  { std::ofstream(dir / "e" / "run-02" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << "garbage"; }
+  const auto r = run_command(demo(kTiny + " --realizations 3 --analyze --jobs 2", dir / "e"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("realization 2 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("failed with exit code"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 complete (skipped), 1 to resume"), std::string::npos) << r.err;
+  // The message quotes the last line of the realization's log.
+  std::string last, line;
+  std::ifstream log(dir / "e" / "run-02" / "log.txt");
+  while (std::getline(log, line))
+    if (!line.empty()) last = line;
+  EXPECT_NE(last.find("compress-demo:"), std::string::npos) << last;
+  EXPECT_NE(r.err.find(last), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "e" / "tables"));
+  EXPECT_TRUE(fs::exists(dir / "e" / "run-01" / "stage-005.contacts"));
+  EXPECT_TRUE(fs::exists(dir / "e" / "run-03" / "stage-005.contacts"));
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, BadEnsembleOptionsExitTwoAndWriteNothing) {
+  const auto dir = scratch_dir("ensemble-bad");
+  for (const std::string& bad : {std::string(" --realizations 2 --thresholds 3:1:0.1"),
+                                 std::string(" --realizations 2 --thresholds 0:x:1"),
+                                 std::string(" --realizations 2 --mean-force-max -1"),
+                                 std::string(" --realizations 0"), std::string(" --jobs 2"),
+                                 std::string(" --analyze --dt -1")}) {
+    const auto r = run_command(demo(kTiny + bad, dir / "e"));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(count(r.err, "\n"), 1u) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "e")) << bad;
+  }
+  fs::remove_all(dir);
+}
