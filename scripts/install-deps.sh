@@ -21,6 +21,8 @@ packages=(
   clang libclang-rt-14-dev
   # the LAMMPS GRANULAR reference (examples/lammps, DEM comparisons)
   lammps
+  # MPI: compress-demo ensembles under mpirun (FORCENET_WITH_MPI, docs/ensembles.md)
+  libopenmpi-dev openmpi-bin
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1; then
