@@ -39,6 +39,10 @@ PaperValues paper_values(const std::string& name) {
   return {"0.57", "0.710", "≈ 6", "≈ 0.2", 4000};
 }
 constexpr int kPaperRealizations = 20;  // Sec. III
+// A stage's measured rho may exceed its target by round-off; a quarter of the
+// protocol's step keeps the last stage in the paper's range and nothing beyond.
+constexpr double kRangeSlack = 0.005;
+
 
 const char* system_label(const std::string& name) {
   if (name == "2d-hertz") return "2D nonlinear (Hertz)";
@@ -267,16 +271,36 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         "range of forces. Here ⟨F⟩ is in newtons (stages.csv `mean_force_si`), since the force unit differs between "
         "the two laws ([dem.md](dem.md)).\n\n";
   md << "F_max = **" << general(fmax, 5) << " N**.\n\n";
-  md << "| system | F'_max (N) | largest ρ with ⟨F⟩ ≤ F_max (ours) | stages shown | ρ_max (paper) | cap applied by "
-        "compress-demo (N) |\n|---|---|---|---|---|---|\n";
+  // The same rule with <F> in simulation units (m̄ d_ave/τ_c², a different unit per law), for comparison.
+  double fmax_sim = std::numeric_limits<double>::infinity();
+  for (const auto& s : systems) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (double x : s.stages.col("mean_force"))
+      if (std::isfinite(x)) m = std::max(m, x);
+    fmax_sim = std::min(fmax_sim, m);
+  }
+  auto cut_rho = [&](const System& s, const std::string& column, double cap) {
+    double last = nan;
+    for (std::size_t r : s.order) {
+      const double x = s.stages.at(r, column);
+      if (std::isfinite(x) && x > cap * (1 + 1e-12)) break;
+      last = rho(s, r);
+    }
+    return last;
+  };
+  md << "| system | F'_max (N) | largest ρ with ⟨F⟩ ≤ F_max (ours) | stages shown | ρ_max (paper) | the same rule in "
+        "simulation units | cap applied by compress-demo (N) |\n|---|---|---|---|---|---|---|\n";
   for (const auto& s : systems) {
     const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
     md << "| " << s.name << " | " << general(s.fmax_own, 5) << " | "
        << (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) << " | " << s.shown.size() << " of "
        << s.order.size() << " | " << paper_values(s.name).rho_max << " | "
+       << (s.stages.has("mean_force") ? fixed(cut_rho(s, "mean_force", fmax_sim), 3) : std::string("—")) << " | "
        << (std::isfinite(cap) ? general(cap, 5) : std::string("none")) << " |\n";
   }
-  md << "\nEverything below (findings, B2) uses only the stages shown under F_max. ";
+  md << "\nOur runs end at the paper's largest ρ of each system (the presets' last stage), so the ρ range the paper "
+        "shows is our whole run; a rule that cuts a system earlier than the paper's ρ_max shows that the systems' mean "
+        "forces compare differently in our DEM than in the paper's. ";
   {
     bool mismatch = false;
     for (const auto& s : systems) {
@@ -340,8 +364,16 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   md << "\n";
 
-  // --- findings ---
-  const auto findings = evaluate_findings(systems, crit);
+  // --- findings: over the paper's rho range (primary) and under F_max ---
+  std::vector<System> paper_range = systems;
+  for (auto& s : paper_range) {
+    s.shown.clear();
+    const double top = std::stod(paper_values(s.name).rho_max);
+    for (std::size_t r : s.order)
+      if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
+  }
+  const auto findings = evaluate_findings(paper_range, crit);
+  const auto findings_fmax = evaluate_findings(systems, crit);
   md << "## The paper's qualitative findings, one by one\n\n";
   md << "Each finding of Secs. III–V became a criterion that the tables either meet or not. Common definitions: "
         "*below jamming* is ρ < ρ_J − "
@@ -349,21 +381,28 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
      << fixed(crit.beyond, 2)
      << " (the protocol's step is Δρ = 0.02, *paper*); ρ_J is each system's own. \"se\" is the standard error over "
         "realizations from the tables.\n\n";
+  md << "**Which stages.** The verdicts and evidence below use the stages up to the paper's largest ρ of each system "
+        "(0.906, 0.890, 0.710, *paper*), i.e. the ρ range the paper shows. The paper obtained that range from its F_max "
+        "rule; with our DEM the same rule cuts the systems elsewhere (table above), so the verdicts under F_max are "
+        "given in a second column for comparison.\n\n";
   std::size_t n_holds = 0, n_fails = 0, n_unmeas = 0;
   for (const auto& f : findings) {
     if (f.verdict == Verdict::holds) ++n_holds;
     if (f.verdict == Verdict::fails) ++n_fails;
     if (f.verdict == Verdict::unmeasurable) ++n_unmeas;
   }
-  const B2Summary b2 = evaluate_b2(systems, crit);
-  md << "Summary: " << n_holds << " hold, " << n_fails << " do not hold, " << n_unmeas
+  const B2Summary b2 = evaluate_b2(paper_range, crit);
+  const B2Summary b2_fmax = evaluate_b2(systems, crit);
+  md << "Summary (the paper's ρ range): " << n_holds << " hold, " << n_fails << " do not hold, " << n_unmeas
      << " are not measurable here (of " << findings.size() << "; B2 in its own section below).\n\n";
-  md << "| # | finding | verdict |\n|---|---|---|\n";
-  for (const auto& f : findings)
-    md << "| " << f.id << " | " << f.title << " | **" << verdict_text(f.verdict) << "** |\n";
+  md << "| # | finding | verdict (the paper's ρ range) | verdict under F_max |\n|---|---|---|---|\n";
+  for (std::size_t k = 0; k < findings.size(); ++k)
+    md << "| " << findings[k].id << " | " << findings[k].title << " | **"
+       << verdict_text(findings[k].verdict) << "** | " << verdict_text(findings_fmax[k].verdict) << " |\n";
   if (b2.present)
-    md << "| B2 | B2 = 0 below ρ_J and growing beyond (3D) | flag complex: **" << verdict_text(b2.flag)
-       << "**; 2-skeleton: **" << verdict_text(b2.skeleton) << "** |\n";
+    md << "| B2 | B2 = 0 below ρ_J and growing beyond (3D) | flag complex: **"
+       << verdict_text(b2.flag) << "**; 2-skeleton: **" << verdict_text(b2.skeleton) << "** | flag complex: "
+       << verdict_text(b2_fmax.flag) << "; 2-skeleton: " << verdict_text(b2_fmax.skeleton) << " |\n";
   md << "\n";
   for (const auto& f : findings) {
     md << "### " << f.id << ". " << f.title << " — " << verdict_text(f.verdict) << "\n\n";

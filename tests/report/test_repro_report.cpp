@@ -236,7 +236,7 @@ TEST(ReproReport, EveryCriterionHoldsOnTheDesignedSet) {
   ASSERT_EQ(code, 0) << err;
   for (const auto& id : kAll) EXPECT_EQ(verdict_of(md, id), "holds") << id;
   EXPECT_NE(md.find("the 2-skeleton matches the paper's statement, the flag complex does not"), std::string::npos);
-  EXPECT_NE(md.find("Summary: 15 hold, 0 do not hold, 0 are not measurable"), std::string::npos);
+  EXPECT_NE(md.find("Summary (the paper's ρ range): 15 hold, 0 do not hold, 0 are not measurable"), std::string::npos);
   // Paper values appear labelled.
   EXPECT_NE(md.find("| 2d-hertz | ρ_J | 0.800"), std::string::npos);
   EXPECT_NE(md.find("| 0.842 |"), std::string::npos);
@@ -313,6 +313,18 @@ TEST(ReproReport, FmaxIsTheSmallestMaximumAndCutsTheOthers) {
   EXPECT_NE(md.find("| 3d-hertz | 1.2 | 0.630 | 10 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("| 2d-hertz | 1 | 0.900 | 11 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("--mean-force-max 1`"), std::string::npos);  // no cap in the tables: says how to apply it
+}
+
+TEST(ReproReport, VerdictsUnderFmaxAreShownBesideThePapersRange) {
+  Synth l = make_linear2d();
+  l.force_max_si = 100;  // F_max = 1 (2d-hertz) then cuts 2d-linear at rho <= 0.72, before its jamming
+  const Set set = write_set("ranges", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F6"), "holds");
+  EXPECT_NE(md.find("S_p larger for linear than nonlinear near average thresholds, beyond jamming (2D) | **holds** | "
+                    "not measurable here |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| 2d-linear | 100 | 0.720 | 2 of 11 |"), std::string::npos);
 }
 
 TEST(ReproReport, FmaxRuleInTheLibrary) {
