@@ -321,27 +321,49 @@ Script fig_b0_surface(const Ensemble& e, const std::string& column, const std::s
 }
 
 Script fig_pdf(const Ensemble& e) {
-  Script s("fig03-pdf", "PDF of F/<F> for every shown rho, coloured by rho (tables/pdf.csv f_mid, density, "
+  Script s("fig03-pdf", "PDF of F/<F> at every shown rho >= rho_J, coloured by rho (tables/pdf.csv f_mid, density, "
                         "density_se)");
   common_setup(s);
   std::map<long, std::vector<std::size_t>> rows_of_stage;
-  double floor = 0;
-  for (std::size_t r = 0; r < e.pdf.row_count(); ++r) {
-    if (!shown(e.pdf, r)) continue;
-    rows_of_stage[static_cast<long>(e.pdf.required(r, "stage"))].push_back(r);
-    auto d = e.pdf.number(r, "density");
-    if (d && *d > 0 && (floor == 0 || *d < floor)) floor = *d;
+  for (std::size_t r = 0; r < e.pdf.row_count(); ++r)
+    if (shown(e.pdf, r)) rows_of_stage[static_cast<long>(e.pdf.required(r, "stage"))].push_back(r);
+  // Below jamming a stage has few contacts and a PDF of a handful of spikes;
+  // the paper's Fig. 3 shows compressed states. Keep the stages from rho_J on
+  // (all of them when fewer than two are there).
+  std::size_t jammed = 0;
+  if (e.rho_j)
+    for (const auto& [stage, rows] : rows_of_stage)
+      if (e.pdf.required(rows.front(), "rho") >= *e.rho_j) ++jammed;
+  const bool from_rho_j = jammed >= 2;
+  double floor = 0, rho_lo = 0, rho_hi = 0;
+  bool first = true;
+  for (auto it = rows_of_stage.begin(); it != rows_of_stage.end();) {
+    const double rho = e.pdf.required(it->second.front(), "rho");
+    if (from_rho_j && rho < *e.rho_j) {
+      it = rows_of_stage.erase(it);
+      continue;
+    }
+    if (first) rho_lo = rho_hi = rho;
+    rho_lo = std::min(rho_lo, rho);
+    rho_hi = std::max(rho_hi, rho);
+    first = false;
+    for (std::size_t r : it->second) {
+      auto d = e.pdf.number(r, "density");
+      if (d && *d > 0 && (floor == 0 || *d < floor)) floor = *d;
+    }
+    ++it;
   }
+  if (rho_hi <= rho_lo) rho_hi = rho_lo + 0.01;
   floor = floor > 0 ? floor * 0.5 : 1e-4;
   std::vector<std::string> bands, lines;
   for (const auto& [stage, rows] : rows_of_stage) {
     double rho = e.pdf.required(rows.front(), "rho");
     Curve c;
-    c.colour = "";
     for (std::size_t r : rows) c.points.push_back({e.pdf.required(r, "f_mid"), e.pdf.number(r, "density"),
                                                    e.pdf.number(r, "density_se")});
     std::stable_sort(c.points.begin(), c.points.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
     c.colour = "#000000";
+    c.band_alpha = 0.12;
     auto el = s.curve(c, true, floor);
     // recolour by rho on the palette, so the colour bar reads off rho
     for (auto& x : el) {
@@ -352,14 +374,14 @@ Script fig_pdf(const Ensemble& e) {
   }
   std::vector<std::string> elements = bands;
   elements.insert(elements.end(), lines.begin(), lines.end());
-  begin(s, e, "force PDF");
+  begin(s, e, from_rho_j ? "force PDF, ρ ≥ ρ_J" : "force PDF");
   s.body("set logscale y");
   s.body("set format y '10^{%L}'");
   s.body("set yrange [" + num(floor) + ":*]");
   s.body("set xrange [0:*]");
   s.body("set xlabel 'F/⟨F⟩'");
   s.body("set ylabel 'PDF'");
-  s.body("set cbrange [" + num(e.rho_lo) + ":" + num(e.rho_hi) + "]");
+  s.body("set cbrange [" + num(rho_lo) + ":" + num(rho_hi) + "]");
   s.body("set cblabel " + quoted(kRho));
   s.body("set colorbox");
   s.body(plot_command(elements));
@@ -367,13 +389,27 @@ Script fig_pdf(const Ensemble& e) {
   return s;
 }
 
+// The F_th at which some shown row has a value of column.
+std::vector<double> thresholds_with_data(const Ensemble& e, const std::string& column) {
+  std::vector<double> values;
+  for (double f : threshold_values(e))
+    for (const Point& p : threshold_series(e, f, column))
+      if (p.y) {
+        values.push_back(f);
+        break;
+      }
+  return values;
+}
+
+// wanted empty: up to seven F_th evenly spread over those with data.
 Script fig_threshold_lines(const Ensemble& e, const std::string& name, const std::string& column,
                            const std::string& what, const std::string& ylabel, const std::vector<double>& wanted,
                            const std::string& key = "top right") {
   Script s(name, what + " against rho at several F_th (tables/thresholds.csv rho, F_th, " + column + ", " +
                      column + "_se)");
   common_setup(s);
-  auto f_ths = choose_thresholds(threshold_values(e), wanted);
+  auto f_ths = wanted.empty() ? choose_thresholds(thresholds_with_data(e, column), {}, 7)
+                              : choose_thresholds(threshold_values(e), wanted);
   auto elements = threshold_family(s, e, f_ths, column);
   begin(s, e, what);
   x_rho(s, e);
@@ -408,6 +444,7 @@ Script fig_b0(const Ensemble& e) {
     double lo = e.rho_j ? std::max(e.rho_lo, *e.rho_j - 0.04) : e.rho_lo;
     s.body("set xrange [" + num(lo) + ":" + num(e.rho_hi) + "]");
     s.body("set xtics " + num(tic_step(e.rho_hi - lo)));
+    s.body("set yrange [0:*]");
     s.body(rho_j_marker(e.rho_j, lo, e.rho_hi));
     s.body("set title 'small F_{th} (zoom)'");
     s.body(plot_command(zoom));
@@ -559,7 +596,7 @@ std::vector<fs::path> render_ensemble_figures(const fs::path& ensemble_dir, cons
   scripts.push_back(fig_threshold_lines(e, "fig04-mean-cluster-size", "S_N", "mean cluster size ⟨S⟩/N",
                                         "⟨S⟩/N", kFamily, kFamilyKey));
   scripts.push_back(fig_threshold_lines(e, "fig05-percolating", "Nper_N", "percolating cluster N_{per}/N",
-                                        "N_{per}/N", kFamily, kFamilyKey));
+                                        "N_{per}/N", {}, kFamilyKey));
   scripts.push_back(fig_b0(e));
   scripts.push_back(fig_threshold_lines(e, "fig07-b1", "B1_N", "loops B_1/N", "B_1/N", kFamily, kFamilyKey));
   scripts.push_back(fig_b0_surface(e, "Sp", "fig08-shape-map", "shape parameter S_p", "S_p", false));

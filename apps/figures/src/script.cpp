@@ -96,7 +96,7 @@ std::vector<std::string> Script::curve(const Curve& c, bool log_y, double y_floo
   std::vector<std::string> elements;
   if (any_band) {
     datablock(band_name, band_data);
-    elements.push_back("$" + band_name + " using 1:2:3 with filledcurves fillstyle transparent solid 0.22 noborder lc rgb '" +
+    elements.push_back("$" + band_name + " using 1:2:3 with filledcurves fillstyle transparent solid " + num(c.band_alpha) + " noborder lc rgb '" +
                        c.colour + "' notitle");
   }
   if (any_line) {

@@ -34,6 +34,7 @@ struct Curve {
   std::string style = "lines";  // "lines", "linespoints" or "points"
   int point_type = 7;
   int dash = 1;
+  double band_alpha = 0.22;  // opacity of the standard-error band
 };
 
 class Script {
