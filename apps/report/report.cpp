@@ -38,7 +38,8 @@ PaperValues paper_values(const std::string& name) {
   if (name == "2d-linear") return {"0.834", "0.890", "≈ 3", "≈ 0.5", 2000};
   return {"0.57", "0.710", "≈ 6", "≈ 0.2", 4000};
 }
-constexpr int kPaperRealizations = 20;  // Sec. III
+constexpr int kPaperRealizations = 20;        // Sec. III
+constexpr double kPaperRelaxWindow = 1.5e5;    // Sec. III: steps over which the kinetic energy is averaged
 // A stage's measured rho may exceed its target by round-off; a quarter of the
 // protocol's step keeps the last stage in the paper's range and nothing beyond.
 constexpr double kRangeSlack = 0.005;
@@ -418,13 +419,23 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "## B2: flag complex or 2-skeleton\n\n";
   md << "The paper (Sec. V A): \"in 3D, B2 vanishes for ρ < ρ_J and grows in a monotonous fashion as ρ increases beyond "
         "ρ_J\", and (Sec. V C) \"TP2 ≈ 0 for ρ < ρ_J and increases monotonously for ρ > ρ_J\". forcenet's default complex "
-        "is the flag complex: every clique of contacts is filled, tetrahedra included. In a frictional sphere packing "
-        "almost every void bounded by contacts is a 4-clique, which the flag complex fills, so real packings have "
-        "(almost) no H2 there. The 2-skeleton keeps the triangles but leaves tetrahedra hollow, so every 4-clique of "
+        "is the flag complex: every clique of contacts is filled, tetrahedra included, so the smallest cavities of a "
+        "sphere packing — four mutually touching spheres — are never voids. The 2-skeleton keeps the triangles but leaves tetrahedra hollow, so every 4-clique of "
         "contacts is a void (stages.csv `B2_skel_N`, `TP2_skel_N`; `pd-tool --max-simplex-dim 2`).\n\n";
   if (!b2.present) {
     md << "No 3D system with B2 columns in this report.\n\n";
   } else {
+    for (const auto& s : paper_range) {
+      if (s.name != "3d-hertz") continue;
+      double flag = 0, skel = 0;
+      for (std::size_t r : s.shown) {
+        const double a = s.stages.at(r, "B2_N"), b = s.stages.at_or_nan(r, "B2_skel_N");
+        if (std::isfinite(a)) flag = std::max(flag, a);
+        if (std::isfinite(b)) skel = std::max(skel, b);
+      }
+      md << "In our 3D data the largest B2/N over ρ is " << general(flag) << " in the flag complex and "
+         << general(skel) << " in the 2-skeleton.\n\n";
+    }
     std::ostringstream cr;
     md << "*Criterion* (for each of B2/N and TP2/N, each complex, F_th = 0): *vanishes below* — the largest value over "
           "the shown stages with ρ < ρ_J − "
@@ -442,9 +453,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     };
     md << "**Which one matches:** for B2, " << says(b2.flag, b2.skeleton) << "; for TP2, "
        << says(b2.flag_tp, b2.skeleton_tp)
-       << ". A B2 that grows with compression is what a complex with hollow tetrahedra gives, so the paper's B2 most "
-          "likely comes from a complex built up to triangles only (JavaPlex, which the paper used, builds what it is "
-          "asked for up to a chosen dimension).\n\n";
+       << ". The paper does not say which complex its B2 was computed on (it used JavaPlex); where only the "
+          "2-skeleton matches, its B2 most likely counts hollow tetrahedra, i.e. comes from a complex built up to "
+          "triangles only.\n\n";
     md << "<details><summary>B2/N and TP2/N per shown stage (3d-hertz)</summary>\n\n" << b2.table << "\n</details>\n\n";
   }
 
@@ -540,7 +551,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         md << "| " << s.name << " | (no run-01/run.txt) | | | | | | |\n";
         continue;
       }
-      md << "| " << s.name << " | " << get(s.run, "integrator") << " | " << get(s.run, "dt") << " | "
+      md << "| " << s.name << " | " << get(s.run, "integrator") << " | " << general(get_number(s.run, "dt")) << " | "
          << get(s.run, "rule") << " | " << get(s.run, "mu") << " | " << general(get_number(s.run, "damping_limit"))
          << " | " << get(s.run, "relax_window") << " | " << general(get_number(s.run, "gamma_n"), 6) << " |\n";
     }
@@ -551,8 +562,8 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "## Realizations, cost and commands\n\n";
   md << "| system | realizations | seeds | particles | CPU time (DEM + analysis, all realizations) | per realization | "
         "wall time of the last command |\n|---|---|---|---|---|---|---|\n";
-  double full_cost = 0;
-  bool cost_known = true;
+  double full_cost = 0, full_cost_window = 0;
+  bool cost_known = true, window_known = true;
   for (const auto& s : systems) {
     const double cpu = s.transitions.at_or_nan(0, "cpu_seconds");
     const double wall = s.transitions.at_or_nan(0, "wall_seconds");
@@ -563,10 +574,17 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     md << "| " << s.name << " | " << integer(s.realizations) << " | " << integer(seed0) << "–"
        << integer(seed0 + s.realizations - 1) << " | " << integer(s.particles) << " | " << hours(cpu) << " | "
        << hours(per) << " | " << hours(wall) << " |\n";
-    if (std::isfinite(per))
-      full_cost += per * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
-    else
+    const double window = get_number(s.run, "relax_window");
+    if (std::isfinite(per)) {
+      const double by_particles = per * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
+      full_cost += by_particles;
+      if (std::isfinite(window) && window > 0)
+        full_cost_window += by_particles * (kPaperRelaxWindow / window);
+      else
+        window_known = false;
+    } else {
       cost_known = false;
+    }
   }
   md << "\n";
   md << "The data on this page were made by:\n\n```sh\n";
@@ -575,8 +593,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   } else {
     for (const auto& s : systems) {
       std::string size = get(s.ensemble, "size");
+      const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
       md << "compress-demo --preset " << s.name << " --size " << (size.empty() ? "small" : size) << " --realizations "
-         << integer(s.realizations) << " --analyze --mean-force-max " << general(fmax, 10) << " --out-dir "
+         << integer(s.realizations) << " --analyze"
+         << (std::isfinite(cap) ? " --mean-force-max " + general(cap, 10) : std::string()) << " --out-dir "
          << shell_word(s.dir.generic_string()) << "\n";
     }
     md << "# (reconstructed from the tables: repro-report was not given --command)\n";
@@ -584,13 +604,17 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "```\n\n";
   md << "The paper's full ensemble (20 realizations of each system at the paper's size, *paper*) in one command:\n\n"
         "```sh\nscripts/reproduce.sh --size paper --realizations 20 --jobs 2\n```\n\n";
-  if (cost_known)
-    md << "**Estimate** of its cost: the measured CPU time per realization above, scaled by the particle count "
-          "(≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, is about "
-       << hours(full_cost) << " of CPU time in total (" << hours(full_cost / 2)
-       << " of wall time on 2 cores). This is a lower bound rather than a forecast: the paper-size presets also relax "
-          "in longer windows and compress larger boxes (more steps per stage), which a per-particle scaling does not "
-          "count; docs/performance.md has a measured paper-size run.\n\n";
+  if (cost_known) {
+    md << "**Estimate** of its cost (an estimate, not a measurement): the measured CPU time per realization above, "
+          "scaled by the particle count (≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, gives "
+       << hours(full_cost) << " of CPU time in total; this counts the cost per step only and is a lower bound.";
+    if (window_known)
+      md << " Most steps are relaxation, and the paper-size presets relax in the paper's windows of 1.5 × 10^5 steps "
+            "(*paper*) instead of ours (run.txt `relax_window`); scaling by that ratio as well gives about **"
+         << hours(full_cost_window) << "** of CPU time, about " << hours(full_cost_window / 2)
+         << " of wall time with `--jobs 2` on a 2-core machine.";
+    md << " docs/performance.md has a measured paper-size run to compare with.\n\n";
+  }
   else
     md << "The tables carry no CPU time, so no estimate of the full run's cost is given.\n\n";
   md << "To regenerate this page from existing ensembles:\n\n```sh\nrepro-report";
