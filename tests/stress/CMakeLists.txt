@@ -14,6 +14,24 @@ if(FORCENET_BUILD_APPS)
   add_dependencies(test_kill_during_write pd-tool)
 endif()
 
+# The same for the other writers: pd-tool diagrams (JSON, CSV) and vtk, and
+# compress-demo's snapshots, stages.csv and checkpoint (when the DEM is built).
+if(FORCENET_BUILD_APPS)
+  forcenet_add_test(test_kill_during_write_outputs SOURCES test_kill_during_write_outputs.cpp LABELS stress)
+  target_compile_definitions(test_kill_during_write_outputs PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
+  add_dependencies(test_kill_during_write_outputs pd-tool)
+  if(TARGET compress-demo)
+    target_compile_definitions(test_kill_during_write_outputs PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
+    add_dependencies(test_kill_during_write_outputs compress-demo)
+    # The LD_PRELOAD shim that kills compress-demo at an exact point of a write.
+    enable_language(C)
+    add_library(kill_on_write MODULE kill_on_write.c)
+    target_link_libraries(kill_on_write PRIVATE ${CMAKE_DL_LIBS})
+    target_compile_definitions(test_kill_during_write_outputs PRIVATE KILL_SHIM="$<TARGET_FILE:kill_on_write>")
+    add_dependencies(test_kill_during_write_outputs kill_on_write)
+  endif()
+endif()
+
 forcenet_add_test(test_resources SOURCES test_resources.cpp LABELS stress)
 if(FORCENET_BUILD_APPS)
   target_compile_definitions(test_resources PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
