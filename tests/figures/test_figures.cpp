@@ -125,6 +125,10 @@ TEST(Figures, EveryFigureOfA2DEnsemble) {
   EXPECT_NE(z.find("fixture 2D"), std::string::npos);
   EXPECT_NE(z.find("tanh((x - rho_J) / rho_J_width)"), std::string::npos);
   EXPECT_NE(z.find("set arrow 1 from first 0.83,"), std::string::npos) << "rho_J marked";
+  // Fig. 1 draws the last shown stage (6 -> stage-005), not stage-006 (in_range = 0)
+  const std::string net = slurp(dir / "figures" / "fig01-network.gp");
+  EXPECT_EQ(net.rfind("# fig01-network:", 0), 0u);
+  EXPECT_NE(net.substr(0, net.find('\n')).find("stage-005.contacts"), std::string::npos) << net.substr(0, 200);
 }
 
 TEST(Figures, SecondRenderIsByteIdentical) {
@@ -292,7 +296,7 @@ TEST(Figures, FailingGnuplotLeavesNoHalfFiles) {
 
 TEST(Figures, NetworkOfAnyContactFile) {
   const fs::path dir = copy_fixture("2d", "network");
-  const auto files = render_network(dir / "run-01" / "stage-004.contacts", dir / "run-01" / "stage-004.positions",
+  const auto files = render_network(dir / "run-01" / "stage-005.contacts", dir / "run-01" / "stage-005.positions",
                                     dir / "pictures" / "net", "a tiny network");
   ASSERT_EQ(files.size(), 3u);
   expect_png(dir / "pictures" / "net.png");
@@ -300,7 +304,7 @@ TEST(Figures, NetworkOfAnyContactFile) {
   const std::string gp = slurp(dir / "pictures" / "net.gp");
   EXPECT_NE(gp.find("with circles"), std::string::npos);
   EXPECT_NE(gp.find("with vectors"), std::string::npos);
-  EXPECT_THROW(render_network(dir / "run-01" / "nothing.contacts", dir / "run-01" / "stage-004.positions",
+  EXPECT_THROW(render_network(dir / "run-01" / "nothing.contacts", dir / "run-01" / "stage-005.positions",
                               dir / "pictures" / "bad", "x"),
                forcenet::InputError);
   EXPECT_FALSE(fs::exists(dir / "pictures" / "bad.png"));
@@ -337,7 +341,7 @@ TEST(Figures, CommandLineExitsTwoOnBadInput) {
   fs::remove(dir / "tables" / "transitions.csv");
   EXPECT_EQ(run("ensemble '" + dir.string() + "' --title 'CLI run'"), 2);
   EXPECT_NE(slurp(err).find("transitions.csv"), std::string::npos);
-  EXPECT_EQ(run("network '" + (dir / "run-01" / "stage-004.contacts").string() + "' --out '" +
+  EXPECT_EQ(run("network '" + (dir / "run-01" / "stage-005.contacts").string() + "' --out '" +
                 (dir / "cli-net").string() + "'"),
             0);
   EXPECT_TRUE(fs::exists(dir / "cli-net.png"));

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <regex>
@@ -546,6 +547,17 @@ Script fig_total_persistence(const Ensemble& e) {
     auto el = s.curve(c);
     elements.insert(elements.end(), el.begin(), el.end());
   }
+  if (e.dim == 3 && e.stages.has_column("TP2_skel_N")) {
+    Curve c;
+    c.title = "TP_2/N, 2-skeleton";
+    c.colour = colours[2];
+    c.dash = 2;
+    c.style = "linespoints";
+    c.point_type = 11;
+    c.points = stage_series(e, "TP2_skel_N");
+    auto el = s.curve(c);
+    elements.insert(elements.end(), el.begin(), el.end());
+  }
   begin(s, e, "total persistence");
   x_rho(s, e);
   s.body("set ylabel 'TP/N'");
@@ -555,10 +567,28 @@ Script fig_total_persistence(const Ensemble& e) {
   return s;
 }
 
-// The last stage snapshot of run-01 (highest stage number with a contacts file).
-std::optional<std::pair<fs::path, fs::path>> last_snapshot(const fs::path& run) {
+// The snapshot of run-01 for Fig. 1: that of the last stage with in_range = 1
+// (stage k of the tables is run-01/stage-(k-1), the run numbering from 0),
+// else the highest-numbered one.
+std::optional<std::pair<fs::path, fs::path>> last_snapshot(const Ensemble& e) {
+  const fs::path run = e.dir / "run-01";
   std::error_code ec;
   if (!fs::is_directory(run, ec)) return std::nullopt;
+  auto with_positions = [&](const fs::path& contacts) -> std::optional<std::pair<fs::path, fs::path>> {
+    fs::path positions = contacts;
+    positions.replace_extension(".positions");
+    if (!fs::exists(contacts, ec) || !fs::exists(positions, ec)) return std::nullopt;
+    return std::make_pair(contacts, positions);
+  };
+  long last_shown = -1;
+  for (std::size_t r = 0; r < e.stages.row_count(); ++r)
+    if (shown(e.stages, r))
+      if (auto k = e.stages.number(r, "stage")) last_shown = std::max(last_shown, static_cast<long>(*k));
+  if (last_shown >= 1) {
+    char name[32];
+    std::snprintf(name, sizeof name, "stage-%03ld.contacts", last_shown - 1);
+    if (auto found = with_positions(run / name)) return found;
+  }
   static const std::regex pattern("stage-([0-9]+)\\.contacts");
   long best = -1;
   fs::path best_path;
@@ -573,10 +603,7 @@ std::optional<std::pair<fs::path, fs::path>> last_snapshot(const fs::path& run) 
     }
   }
   if (best < 0) return std::nullopt;
-  fs::path positions = best_path;
-  positions.replace_extension(".positions");
-  if (!fs::exists(positions, ec)) return std::nullopt;
-  return std::make_pair(best_path, positions);
+  return with_positions(best_path);
 }
 
 }  // namespace
@@ -612,7 +639,7 @@ std::vector<fs::path> render_ensemble_figures(const fs::path& ensemble_dir, cons
   fs::create_directories(out, ec);
   if (ec) throw Error("cannot create " + out.string() + ": " + ec.message());
   std::vector<fs::path> written;
-  if (auto snapshot = last_snapshot(ensemble_dir / "run-01")) {
+  if (auto snapshot = last_snapshot(e)) {
     auto files = render_network(snapshot->first, snapshot->second, out / "fig01-network",
                                 e.title + " — " + snapshot->first.stem().string() + " of run-01");
     written.insert(written.end(), files.begin(), files.end());

@@ -125,17 +125,23 @@ for ix in range(side):
             z = iz * 0.82
             r = 0.5 if (ix + iy + iz) % 3 else 0.45
             pos[n] = (x, y, z, r); n += 1
-with open(os.path.join(run, "stage-004.positions"), "w") as f:
-    f.write("# forcenet positions: ensemble fixture stage 4\n")
-    f.write("# columns: id x y r\n" if dim == 2 else "# columns: id x y z r\n")
-    for i in range(n):
-        x, y, z, r = pos[i]
-        f.write(("%d %.6f %.6f %.6f\n" % (i, x, y, r)) if dim == 2 else ("%d %.6f %.6f %.6f %.6f\n" % (i, x, y, z, r)))
-with open(os.path.join(run, "stage-004.contacts"), "w") as f:
-    f.write("# forcenet contacts: ensemble fixture stage 4\n# dim %d\n# columns: i j force\n" % dim)
-    for i in range(n):
-        for j in range(i + 1, n):
-            a, b = pos[i], pos[j]
-            dist = math.sqrt(sum((a[c] - b[c]) ** 2 for c in range(3)))
-            if dist < a[3] + b[3] + 0.08:
-                f.write("%d %d %.6g\n" % (i, j, rnd.expovariate(1.0) * 1e-3))
+# stage 6 of the tables (the last one shown) is stage-005 of the run; stage-006
+# (stage 7, in_range = 0) is there too and must not be the one drawn.
+contacts = []
+for i in range(n):
+    for j in range(i + 1, n):
+        a, b = pos[i], pos[j]
+        dist = math.sqrt(sum((a[c] - b[c]) ** 2 for c in range(3)))
+        if dist < a[3] + b[3] + 0.08:
+            contacts.append((i, j, rnd.expovariate(1.0) * 1e-3))
+for stage in (5, 6):
+    with open(os.path.join(run, "stage-%03d.positions" % stage), "w") as f:
+        f.write("# forcenet positions: ensemble fixture stage %d\n" % stage)
+        f.write("# columns: id x y r\n" if dim == 2 else "# columns: id x y z r\n")
+        for i in range(n):
+            x, y, z, r = pos[i]
+            f.write(("%d %.6f %.6f %.6f\n" % (i, x, y, r)) if dim == 2 else ("%d %.6f %.6f %.6f %.6f\n" % (i, x, y, z, r)))
+    with open(os.path.join(run, "stage-%03d.contacts" % stage), "w") as f:
+        f.write("# forcenet contacts: ensemble fixture stage %d\n# dim %d\n# columns: i j force\n" % (stage, dim))
+        for i, j, force in contacts:
+            f.write("%d %d %.6g\n" % (i, j, force * (1 + 0.5 * (stage - 5))))
