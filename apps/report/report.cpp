@@ -560,7 +560,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
 
   // --- cost and commands ---
   md << "## Realizations, cost and commands\n\n";
-  md << "| system | realizations | seeds | particles | CPU time (DEM + analysis, all realizations) | per realization | "
+  md << "Compute time is transitions.csv `cpu_seconds`: each DEM run's own time per stage (stages.csv `wall_seconds` of "
+        "the single-threaded run, so on a busy machine it includes waiting for a core), summed over stages and "
+        "realizations, plus the analysis's CPU time.\n\n";
+  md << "| system | realizations | seeds | particles | compute time (all realizations) | per realization | "
         "wall time of the last command |\n|---|---|---|---|---|---|---|\n";
   double full_cost = 0, full_cost_window = 0;
   bool cost_known = true, window_known = true;
@@ -605,7 +608,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "The paper's full ensemble (20 realizations of each system at the paper's size, *paper*) in one command:\n\n"
         "```sh\nscripts/reproduce.sh --size paper --realizations 20 --jobs 2\n```\n\n";
   if (cost_known) {
-    md << "**Estimate** of its cost (an estimate, not a measurement): the measured CPU time per realization above, "
+    md << "**Estimate** of its cost (an estimate, not a measurement): the measured time per realization above, "
           "scaled by the particle count (≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, gives "
        << hours(full_cost) << " of CPU time in total; this counts the cost per step only and is a lower bound.";
     if (window_known)
