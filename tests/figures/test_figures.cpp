@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -191,6 +192,35 @@ TEST(Figures, ThreeDimensionalEnsembleHasZoomAndTP2) {
   EXPECT_NE(slurp(dir / "figures" / "fig12-total-persistence.gp").find("TP_2/N"), std::string::npos);
   EXPECT_NE(slurp(dir / "figures" / "fig01-network.gp").find("splot"), std::string::npos);
   EXPECT_NE(slurp(dir / "figures" / "fig01-network.gp").find("3D Hertz"), std::string::npos);
+}
+
+// Keeps the header and the rows `keep` accepts.
+void filter_table(const fs::path& table, const std::function<bool(const std::string&)>& keep) {
+  std::ifstream in(table);
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line))
+    if (keep(line)) out += line + "\n";
+  in.close();
+  spit(table, out);
+}
+
+TEST(Figures, DegenerateEnsembleStillDrawsEveryFigure) {
+  // one stage, one threshold, an empty diagram: nothing to autoscale on in
+  // several plots, a single pm3d scan; gnuplot must still draw every figure
+  const fs::path dir = copy_fixture("2d", "degenerate");
+  const fs::path t = dir / "tables";
+  filter_table(t / "stages.csv", [](const std::string& l) { return l.rfind("2,", 0) == 0; });
+  filter_table(t / "pdf.csv", [](const std::string& l) { return l.rfind("2,", 0) == 0; });
+  filter_table(t / "thresholds.csv", [](const std::string& l) {
+    return l.rfind("2,", 0) == 0 && l.find(",0,", 2) == l.find(',', 2);
+  });
+  filter_table(t / "diagram_example.csv", [](const std::string&) { return false; });
+  const auto written = render_ensemble_figures(dir, FigureOptions{});
+  EXPECT_EQ(written.size(), 3 * kFigures.size());
+  for (const auto& name : kFigures) expect_svg(dir / "figures" / (name + ".svg"));
+  EXPECT_NE(slurp(dir / "figures" / "fig05-percolating.gp").find("'no data'"), std::string::npos);
 }
 
 TEST(Figures, MissingTableNamesTheFile) {

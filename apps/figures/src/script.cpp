@@ -154,13 +154,20 @@ std::vector<std::filesystem::path> Script::render(const std::filesystem::path& d
 }
 
 std::string plot_command(const std::vector<std::string>& elements, const std::string& verb) {
-  if (elements.empty()) return verb + " NaN notitle";
   std::string s = verb + " ";
+  bool data = false;
   for (std::size_t k = 0; k < elements.size(); ++k) {
     if (k) s += ", \\\n    ";
     s += elements[k];
+    // a datablock, or a function of x (drawn over a fixed x range), gives points; "NaN ..." does not
+    if (elements[k].rfind("NaN", 0) != 0) data = true;
   }
-  return s;
+  if (elements.empty()) s += "NaN notitle";
+  if (data) return s;
+  // Nothing to draw (e.g. no stage has a value): an empty frame saying so,
+  // since autoscaling an axis without a point is an error in gnuplot.
+  return "set yrange [0:1]; set label 9 'no data' at graph 0.5, 0.5 center front; " + s +
+         "; unset label 9; set autoscale y";
 }
 
 std::string rho_j_marker(std::optional<double> rho_j, double lo, double hi, const std::string& label) {
