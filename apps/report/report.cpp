@@ -365,6 +365,20 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   md << "\n";
 
+  {
+    md << "ρ_J, ours minus the paper's:";
+    bool first = true;
+    for (const auto& s : systems) {
+      md << (first ? " " : ", ") << s.name << " " << (s.rho_j >= std::stod(paper_values(s.name).rho_j) ? "+" : "")
+         << fixed(s.rho_j - std::stod(paper_values(s.name).rho_j), 3);
+      first = false;
+    }
+    md << ". The paper notes that its values \"may be influenced by the system size\"; ours come from the particle "
+          "counts in the table at the top, in a walled box whose walls hold a larger share of the particles the "
+          "smaller the system. A wide tanh (its width above) means Z rises over several stages, and the fit's "
+          "inflection point then sits below the steepest step, where ⟨k⟩ is still low.\n\n";
+  }
+
   // --- findings: over the paper's rho range (primary) and under F_max ---
   std::vector<System> paper_range = systems;
   for (auto& s : paper_range) {
