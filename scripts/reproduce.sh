@@ -5,17 +5,19 @@
 # and write docs/reproduction.md (with its figures) from the tables.
 #
 #   scripts/reproduce.sh [--size small|paper] [--realizations R] [--jobs N] [--out-root DIR]
-#                        [--report FILE] [--figures-dir DIR] [--no-build]
+#                        [--report FILE] [--figures-dir DIR] [--no-build] [--extra-command TEXT]...
 #
 # Defaults: --size small, --realizations 20, --jobs 2, --out-root ./reproduction-runs,
 # --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
+# --extra-command adds a line to the report's list of commands (e.g. how
+# realizations made elsewhere came into --out-root).
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. The paper's full
 # ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
 set -euo pipefail
 
 usage() {
-  sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -25,6 +27,7 @@ out_root=./reproduction-runs
 report=
 figures_dir=
 build=1
+extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=${2:?--size needs a value}; shift 2 ;;
@@ -40,6 +43,7 @@ while [ $# -gt 0 ]; do
     --figures-dir) figures_dir=${2:?--figures-dir needs a value}; shift 2 ;;
     --figures-dir=*) figures_dir=${1#*=}; shift ;;
     --no-build) build=0; shift ;;
+    --extra-command) extra+=("${2:?--extra-command needs a value}"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -79,7 +83,7 @@ for exe in "$demo" "$repro"; do
 done
 
 presets=(2d-hertz 2d-linear 3d-hertz)
-commands=()
+commands=(${extra[@]+"${extra[@]}"})
 ensemble_dir() { printf '%s/ens-%s-%s' "$out_root_abs" "$1" "$size"; }
 shown_dir() { printf '%s/ens-%s-%s' "${out_root%/}" "$1" "$size"; }
 
