@@ -107,8 +107,9 @@ private:
 }  // namespace
 
 TEST(Figures, EveryFigureOfA2DEnsemble) {
-  const fs::path dir = copy_fixture("2d", "all2d");
-  const auto written = render_ensemble_figures(dir, FigureOptions{"fixture 2D", "2d-hertz"});
+  // a directory name and a title with characters special to gnuplot's strings and enhanced text
+  const fs::path dir = copy_fixture("2d", "all 2d 'q'");
+  const auto written = render_ensemble_figures(dir, FigureOptions{"fixture 2D_{x} 'q' & ~^@\\", "2d-hertz"});
   EXPECT_EQ(written.size(), 3 * kFigures.size());
   for (const auto& name : kFigures) {
     const fs::path base = dir / "figures" / name;
@@ -123,7 +124,7 @@ TEST(Figures, EveryFigureOfA2DEnsemble) {
   // no temporary file is left in the figures directory
   for (const auto& f : leftovers(dir / "figures")) EXPECT_NE(f.front(), '.') << f;
   const std::string z = slurp(dir / "figures" / "z-rho.gp");
-  EXPECT_NE(z.find("fixture 2D"), std::string::npos);
+  EXPECT_NE(z.find("'fixture 2D\\_\\{x\\} ''q'' \\& \\~\\^\\@\\\\ — "), std::string::npos);
   EXPECT_NE(z.find("tanh((x - rho_J) / rho_J_width)"), std::string::npos);
   EXPECT_NE(z.find("set arrow 1 from first 0.83,"), std::string::npos) << "rho_J marked";
   // Fig. 1 draws the last shown stage (6 -> stage-005), not stage-006 (in_range = 0)

@@ -199,9 +199,9 @@ void begin(Script& s, const Ensemble& e, const std::string& what, int rows = 1, 
          title_of(e, what));
 }
 
-// A tic step of 1, 2 or 5 times a power of ten giving 4 to 10 tics over range.
+// A tic step of 1, 2 or 5 times a power of ten giving about 4 to 8 tics over range.
 double tic_step(double range) {
-  const double raw = range / 5;
+  const double raw = range / 8;
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
   for (double m : {1.0, 2.0, 5.0, 10.0})
     if (m * p >= raw) return m * p;
