@@ -138,7 +138,14 @@ StageResult CompressionProtocol<D>::run_stage() {
       for (int a = 0; a < D; ++a) vol *= std::max<Real>(0, sim_.box_hi()[a] - sim_.box_lo()[a] - 2 * v * dt * static_cast<Real>(k));
       return vol;
     };
-    while (volume_after(hi) > target_volume) hi *= 2;
+    while (volume_after(hi) > target_volume) {
+      // Only a wall speed times dt below ~1e-18 of the box gets here; without
+      // the check hi would wrap to 0 and the loop never end.
+      if (hi > (std::uint64_t{1} << 62))
+        throw InputError("wall speed " + number(v) + " x dt " + number(dt) +
+                         " is too small to reach the target packing fraction in 2^62 steps");
+      hi *= 2;
+    }
     while (hi - lo > 1) {
       const std::uint64_t mid = lo + (hi - lo) / 2;
       (volume_after(mid) > target_volume ? lo : hi) = mid;

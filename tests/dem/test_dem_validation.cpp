@@ -330,6 +330,7 @@ TEST(DemValidationRandom, PackingSpecs) {
   }
   EXPECT_GT(t.valid, 400);
   EXPECT_GT(t.invalid, 1000);
+  std::printf("packing specs: %d valid, %d invalid refused\n", t.valid, t.invalid);
 }
 
 // --- make_contact_model ------------------------------------------------------------------
@@ -391,6 +392,7 @@ TEST(DemValidationRandom, ModelSpecs) {
   }
   EXPECT_GT(t.valid, 30);
   EXPECT_GT(t.invalid, 250);
+  std::printf("model specs: %d valid, %d invalid refused\n", t.valid, t.invalid);
 }
 
 // --- CompressionProtocol ------------------------------------------------------------------
@@ -495,6 +497,7 @@ TEST(DemValidationRandom, ProtocolOptions) {
   }
   EXPECT_GT(t.valid, 50);
   EXPECT_GT(t.invalid, 1200);
+  std::printf("protocol options: %d valid ran, %d invalid refused\n", t.valid, t.invalid);
 }
 
 // --- messages of the brief's examples, and the preset time steps ---------------------------
@@ -538,13 +541,31 @@ TEST(DemValidation, PresetTimeStepsPassWithMargin) {
       so.integrator = p.integrator;
       so.dt = p.dt;
       const Packing packing = make_grid_packing(p.packing);
+      TimeStepBound b;
+      if (p.dim == 2) b = CompressionProtocol<2>(so, packing, p.protocol).simulation().time_step_bound();
+      else b = CompressionProtocol<3>(so, packing, p.protocol).simulation().time_step_bound();
+      EXPECT_LT(p.dt, 0.8 * b.dt_max) << name << " " << size;
+      std::printf("%s %s: dt = %g, bound %.4g (%.0f %%); %s\n", name, size, p.dt, b.dt_max, 100 * p.dt / b.dt_max,
+                  b.reason.c_str());
+      // With the damping cap off, the damping bound of the Hertz presets is below the paper's dt.
+      SimulationOptions uncapped = so;
+      uncapped.damping_limit = 0;
+      TimeStepBound u;
       if (p.dim == 2) {
-        CompressionProtocol<2> proto(so, packing, p.protocol);
-        EXPECT_LT(p.dt, 0.8 * proto.simulation().time_step_bound().dt_max) << name << " " << size;
+        Simulation<2> sim(uncapped, packing.lo, packing.hi);
+        for (std::size_t i = 0; i < packing.size(); ++i)
+          sim.add_particle(Vec<2>(packing.position[i][0], packing.position[i][1]), Vec<2>::Zero(), packing.radius[i],
+                           packing.mass[i], packing.inertia[i]);
+        u = sim.time_step_bound();
       } else {
-        CompressionProtocol<3> proto(so, packing, p.protocol);
-        EXPECT_LT(p.dt, 0.8 * proto.simulation().time_step_bound().dt_max) << name << " " << size;
+        Simulation<3> sim(uncapped, packing.lo, packing.hi);
+        for (std::size_t i = 0; i < packing.size(); ++i)
+          sim.add_particle(Vec<3>(packing.position[i][0], packing.position[i][1], packing.position[i][2]),
+                           Vec<3>::Zero(), packing.radius[i], packing.mass[i], packing.inertia[i]);
+        u = sim.time_step_bound();
       }
+      std::printf("    damping_limit = 0: bound %.4g\n", u.dt_max);
+      EXPECT_LE(u.dt_max, b.dt_max);
     }
 }
 
