@@ -308,13 +308,20 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
   std::vector<Worker> running;
   std::size_t next = 0, finished = 0, failed = 0;
   stopped = 0;
-  (void)first;
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < ens.jobs) {
       Realization* r = todo[next++];
-      fs::create_directories(r->dir, ec);
-      if (ec) throw forcenet::Error(r->dir.string() + ": cannot create the directory: " + ec.message());
-      running.push_back({spawn_worker(exe, args, *r), r, Clock::now()});
+      try {
+        fs::create_directories(r->dir, ec);
+        if (ec) throw forcenet::Error(r->dir.string() + ": cannot create the directory: " + ec.message());
+        running.push_back({spawn_worker(exe, args, *r), r, Clock::now()});
+      } catch (const forcenet::Error& e) {
+        // The workers already running finish; this one counts as failed.
+        ++finished;
+        ++failed;
+        std::fprintf(stderr, "%s: realization %zu (%s) could not be started: %s\n", ranks.who().c_str(), r->index,
+                     r->dir.string().c_str(), e.what());
+      }
     }
     bool reaped = false;
     for (std::size_t k = 0; k < running.size();) {
@@ -572,7 +579,10 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     }
   }
   status = ranks.from_root(status);
-  if (status != 0) return status;
+  if (status != 0) {
+    if (ranks.rank() != 0) std::fprintf(stderr, "%s: stopping: rank 0 refused the ensemble\n", ranks.who().c_str());
+    return status;
+  }
 
   // This rank's realizations: r with (r - 1) mod K == k.
   std::size_t failed = 0, stopped = 0;
@@ -597,7 +607,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped);
     if (failed) {
       std::fprintf(stderr, "%s: %zu of %zu realizations failed (their logs: OUT/run-rr/log.txt); the others are kept; "
-                           "rerun the same command to retry\n",
+                           "rerun the same command to retry (remove a realization's directory to start it afresh)\n",
                    ranks.who().c_str(), failed, mine.size());
       status = 1;
     }
