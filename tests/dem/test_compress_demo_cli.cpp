@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "run_command.hpp"
@@ -17,6 +19,9 @@ struct BadCase {
   const char* args;
   const char* names;  // a word the message must contain
 };
+
+// How gtest (and so ctest) shows a case.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.args; }
 
 class CompressDemoBadInput : public ::testing::TestWithParam<BadCase> {};
 

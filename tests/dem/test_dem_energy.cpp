@@ -28,10 +28,13 @@ using namespace forcenet::dem;
 
 namespace {
 
+// Distinct suite names: both executables register their tests with ctest.
 #ifdef FORCENET_DEM_ENERGY_LONG
 constexpr bool kLong = true;
+#define ENERGY_SUITE DemEnergyLong
 #else
 constexpr bool kLong = false;
+#define ENERGY_SUITE DemEnergy
 #endif
 
 struct Drift {
@@ -124,7 +127,7 @@ const std::uint64_t kSteps3D = kLong ? 30000 : 2000;
 // The bands below are about three times the drifts measured in Release on
 // this machine (docs/reliability.md has the figures).
 
-TEST(DemEnergy, FrictionlessHertzVerletConserves2D) {
+TEST(ENERGY_SUITE, FrictionlessHertzVerletConserves2D) {
   auto sim = dense_undamped<2>("2d-hertz", 300, 0.84, IntegratorKind::Verlet, 0, 0.05);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-hertz mu=0 verlet dt=0.02", d);
@@ -132,7 +135,7 @@ TEST(DemEnergy, FrictionlessHertzVerletConserves2D) {
   EXPECT_LT(d.max_rel, 5e-3);
 }
 
-TEST(DemEnergy, FrictionlessLinearVerletConserves2D) {
+TEST(ENERGY_SUITE, FrictionlessLinearVerletConserves2D) {
   auto sim = dense_undamped<2>("2d-linear", 300, 0.84, IntegratorKind::Verlet, 0, 0.005);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-linear mu=0 verlet dt=0.02", d);
@@ -140,7 +143,7 @@ TEST(DemEnergy, FrictionlessLinearVerletConserves2D) {
   EXPECT_LT(d.max_rel, 2e-3);
 }
 
-TEST(DemEnergy, FrictionlessHertzVerletConserves3D) {
+TEST(ENERGY_SUITE, FrictionlessHertzVerletConserves3D) {
   auto sim = dense_undamped<3>("3d-hertz", 250, 0.60, IntegratorKind::Verlet, 0, 0.05);
   const Drift d = measure(*sim, kSteps3D, 100);
   report("3d-hertz mu=0 verlet dt=0.005", d);
@@ -156,28 +159,28 @@ TEST(DemEnergy, FrictionlessHertzVerletConserves3D) {
 // it blows up (the overlap limit stops it after ~1.5e4 steps). At a quarter
 // of that dt, and for the linear law (omega dt ~ 0.1) at the default dt, it
 // drifts slowly and steadily upwards: the band is a drift per step.
-TEST(DemEnergy, FrictionlessHertzGearGrowsAtDefaultDt2D) {
+TEST(ENERGY_SUITE, FrictionlessHertzGearGrowsAtDefaultDt2D) {
   auto sim = dense_undamped<2>("2d-hertz", 300, 0.84, IntegratorKind::Gear, 0, 0.05);
   const Drift d = measure(*sim, 5000, 100);
   report("2d-hertz mu=0 gear dt=0.02", d);
   EXPECT_GT(d.max_rise, 0.1);
 }
 
-TEST(DemEnergy, FrictionlessHertzGearConservesAtQuarterDt2D) {
+TEST(ENERGY_SUITE, FrictionlessHertzGearConservesAtQuarterDt2D) {
   auto sim = dense_undamped<2>("2d-hertz", 300, 0.84, IntegratorKind::Gear, 0, 0.05, 0.25);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-hertz mu=0 gear dt=0.005", d);
   EXPECT_LT(d.max_rel, 5e-8 * static_cast<Real>(d.steps));
 }
 
-TEST(DemEnergy, FrictionlessLinearGearConserves2D) {
+TEST(ENERGY_SUITE, FrictionlessLinearGearConserves2D) {
   auto sim = dense_undamped<2>("2d-linear", 300, 0.84, IntegratorKind::Gear, 0, 0.005);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-linear mu=0 gear dt=0.02", d);
   EXPECT_LT(d.max_rel, 2.5e-7 * static_cast<Real>(d.steps));
 }
 
-TEST(DemEnergy, FrictionalHertzVerletDoesNotGainEnergy2D) {
+TEST(ENERGY_SUITE, FrictionalHertzVerletDoesNotGainEnergy2D) {
   auto sim = dense_undamped<2>("2d-hertz", 300, 0.84, IntegratorKind::Verlet, 0.5, 0.05);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-hertz mu=0.5 verlet dt=0.02", d);
@@ -186,7 +189,7 @@ TEST(DemEnergy, FrictionalHertzVerletDoesNotGainEnergy2D) {
   EXPECT_GT(d.final_rel, -1.0);
 }
 
-TEST(DemEnergy, FrictionalLinearVerletDoesNotGainEnergy2D) {
+TEST(ENERGY_SUITE, FrictionalLinearVerletDoesNotGainEnergy2D) {
   auto sim = dense_undamped<2>("2d-linear", 300, 0.84, IntegratorKind::Verlet, 0.5, 0.005);
   const Drift d = measure(*sim, kSteps2D, 100);
   report("2d-linear mu=0.5 verlet dt=0.02", d);

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cstdio>
 #include <fstream>
+#include <ostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -210,6 +211,9 @@ struct ShimCase {
   const char* at;    // "write" or "rename"
   int skip;          // writes of that name to let pass
 };
+
+// How gtest (and so ctest) shows a case.
+void PrintTo(const ShimCase& c, std::ostream* os) { *os << c.name << " at " << c.at; }
 
 class CompressDemoShimKill : public CompressDemoKill, public ::testing::WithParamInterface<ShimCase> {};
 
