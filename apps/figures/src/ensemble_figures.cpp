@@ -1,8 +1,11 @@
+// The paper's figures of one ensemble directory: each is built as a gnuplot
+// script from the tables (all of them before anything is drawn, so a broken
+// table fails before any output), then drawn to PNG and SVG.
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <cmath>
 #include <map>
-#include <regex>
 #include <set>
 
 #include "ensemble.hpp"
@@ -81,6 +84,10 @@ Ensemble load_ensemble(const fs::path& dir, const FigureOptions& options) {
   for (std::size_t r = 0; r < e.diagram.row_count(); ++r) {
     (void)e.diagram.required(r, "birth");
     (void)e.diagram.required(r, "death");
+    const std::string& bin = e.diagram.text(r, "bin");
+    if (bin != "rough" && bin != "weak" && bin != "medium" && bin != "strong")
+      throw InputError(e.diagram.source() + ": row " + std::to_string(r + 1) + ": unknown bin '" + bin +
+                       "' (rough, weak, medium or strong)");
   }
 
   auto dim = e.transitions.number(0, "dim");
@@ -296,6 +303,7 @@ Script fig_b0_surface(const Ensemble& e, const std::string& column, const std::s
   s.datablock("grid", grid);
   begin(s, e, what, 1, with_surface ? 2 : 1);
   s.body("set xrange [" + num(e.rho_lo) + ":" + num(e.rho_hi) + "]");
+  s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo) * (with_surface ? 2 : 1)));
   s.body("set yrange [" + num(f_lo) + ":" + num(f_hi > f_lo ? f_hi : f_lo + 1) + "]");
   s.body("set xlabel " + quoted(kRho));
   s.body("set ylabel 'F_{th}'");
@@ -310,6 +318,7 @@ Script fig_b0_surface(const Ensemble& e, const std::string& column, const std::s
     s.body("set colorbox");
   }
   s.body("set view map");
+  s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo)));
   s.body("unset zlabel");
   s.body("set pm3d noborder");
   if (e.rho_j && *e.rho_j >= e.rho_lo && *e.rho_j <= e.rho_hi)
@@ -585,18 +594,22 @@ std::optional<std::pair<fs::path, fs::path>> last_snapshot(const Ensemble& e) {
     if (shown(e.stages, r))
       if (auto k = e.stages.number(r, "stage")) last_shown = std::max(last_shown, static_cast<long>(*k));
   if (last_shown >= 1) {
-    char name[32];
+    char name[48];
     std::snprintf(name, sizeof name, "stage-%03ld.contacts", last_shown - 1);
     if (auto found = with_positions(run / name)) return found;
   }
-  static const std::regex pattern("stage-([0-9]+)\\.contacts");
   long best = -1;
   fs::path best_path;
   for (const auto& entry : fs::directory_iterator(run, ec)) {
-    std::smatch m;
+    // stage-DIGITS.contacts
     const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, m, pattern)) continue;
-    long k = std::stol(m[1].str());
+    const std::string head = "stage-", tail = ".contacts";
+    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    long k = std::stol(digits);
     if (k > best) {
       best = k;
       best_path = entry.path();

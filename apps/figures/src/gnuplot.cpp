@@ -1,3 +1,4 @@
+// Finding gnuplot on PATH and running it on one script, outputs under temporary names renamed on success.
 #include "gnuplot.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// The text of a figure's gnuplot script: number formatting, datablocks, curves with bands, terminals.
 #include "script.hpp"
 
 #include <array>
