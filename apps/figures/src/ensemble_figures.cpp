@@ -303,7 +303,7 @@ Script fig_b0_surface(const Ensemble& e, const std::string& column, const std::s
   s.datablock("grid", grid);
   begin(s, e, what, 1, with_surface ? 2 : 1);
   s.body("set xrange [" + num(e.rho_lo) + ":" + num(e.rho_hi) + "]");
-  s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo) * (with_surface ? 2 : 1)));
+  s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo)));
   s.body("set yrange [" + num(f_lo) + ":" + num(f_hi > f_lo ? f_hi : f_lo + 1) + "]");
   s.body("set xlabel " + quoted(kRho));
   s.body("set ylabel 'F_{th}'");
