@@ -347,8 +347,8 @@ TEST(Figures, ComparisonOfSystems) {
   const fs::path out = a.parent_path() / "cmp-out";
   fs::remove_all(out);
   const auto files = render_comparison_figures({{"2D", a}, {"3D", b}}, out);
-  EXPECT_EQ(files.size(), 15u);
-  for (const char* name : {"cmp-pdf-rhomax", "cmp-total-persistence", "cmp-b1", "cmp-percolating", "cmp-z-rho"}) {
+  EXPECT_EQ(files.size(), 18u);
+  for (const char* name : {"cmp-pdf-rhomax", "cmp-total-persistence", "cmp-b1", "cmp-percolating", "cmp-bins", "cmp-z-rho"}) {
     expect_png(out / (std::string(name) + ".png"));
     expect_svg(out / (std::string(name) + ".svg"));
   }

@@ -29,7 +29,25 @@ void setup(Script& s) {
   s.setup("set datafile missing 'NaN'");
 }
 
-void x_axis(Script& s, bool shifted) {
+// The x range over every system's shown stages (shifted by rho_J).
+std::pair<double, double> x_range(const std::vector<System>& systems) {
+  double lo = 0, hi = 0;
+  bool first = true;
+  for (const auto& sys : systems) {
+    const double a = sys.e.rho_lo - sys.shift, b = sys.e.rho_hi - sys.shift;
+    lo = first ? a : std::min(lo, a);
+    hi = first ? b : std::max(hi, b);
+    first = false;
+  }
+  if (hi <= lo) hi = lo + 0.01;
+  return {lo, hi};
+}
+
+void x_axis(Script& s, bool shifted, const std::vector<System>& systems) {
+  const auto [lo, hi] = x_range(systems);
+  const double pad = 0.01 * (hi - lo);
+  s.body("set xrange [" + num(lo - pad) + ":" + num(hi + pad) + "]");
+  s.body("set xtics " + num(tic_step(hi - lo)));
   s.body(std::string("set xlabel ") + quoted(shifted ? "ρ − ρ_J" : "ρ"));
   if (shifted)
     s.body("set arrow 1 from first 0, graph 0 to first 0, graph 1 nohead dt 2 lw 1.5 lc rgb '#555555' front; "
@@ -58,10 +76,42 @@ Script stage_comparison(const std::vector<System>& systems, bool shifted, const 
     }
   }
   s.body("set multiplot layout 1,1 title " + quoted(what));
-  x_axis(s, shifted);
+  x_axis(s, shifted, systems);
   s.body("set ylabel " + quoted(ylabel));
   s.body("set key " + key);
   s.body(plot_command(elements));
+  s.body("unset multiplot");
+  return s;
+}
+
+// The paper's Fig. 11 across systems: one panel per persistence bin.
+Script bins_comparison(const std::vector<System>& systems, bool shifted) {
+  Script s("cmp-bins", "persistence-bin counts N0/N of several systems, one panel per bin (tables/stages.csv "
+                       "rough_N, weak_N, medium_N, strong_N and their _se)");
+  setup(s);
+  const std::vector<std::string> bins = {"rough", "weak", "medium", "strong"};
+  std::vector<std::vector<std::string>> panels;
+  for (const auto& bin : bins) {
+    std::vector<std::string> elements;
+    for (std::size_t k = 0; k < systems.size(); ++k) {
+      Curve c;
+      c.title = enhanced_literal(systems[k].label);
+      c.colour = kColours[k % kColours.size()];
+      c.style = "linespoints";
+      c.points = stage_series(systems[k].e, bin + "_N", systems[k].shift);
+      auto el = s.curve(c);
+      elements.insert(elements.end(), el.begin(), el.end());
+    }
+    panels.push_back(elements);
+  }
+  s.body("set multiplot layout 2,2 title 'persistence bins N_0/N'");
+  x_axis(s, shifted, systems);
+  s.body("set ylabel 'N_0/N'");
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    s.body("set title " + quoted(bins[k]));
+    s.body(k == 0 ? "set key top left" : "unset key");
+    s.body(plot_command(panels[k]));
+  }
   s.body("unset multiplot");
   return s;
 }
@@ -134,6 +184,7 @@ std::vector<fs::path> render_comparison_figures(const std::vector<std::pair<std:
                                      "B_1/N", kKey));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-percolating", "percolating cluster N_{per}/N at F_{th} = 0",
                                      {{"Nper_N", ""}}, "N_{per}/N", kKey));
+  scripts.push_back(bins_comparison(loaded, shifted));
   scripts.push_back(stage_comparison(loaded, shifted, "cmp-z-rho", "contact number Z", {{"Z", ""}}, "Z", kKey));
   std::error_code ec;
   fs::create_directories(out_dir, ec);

@@ -206,15 +206,6 @@ void begin(Script& s, const Ensemble& e, const std::string& what, int rows = 1, 
          title_of(e, what));
 }
 
-// A tic step of 1, 2 or 5 times a power of ten giving about 4 to 8 tics over range.
-double tic_step(double range) {
-  const double raw = range / 8;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
 void x_rho(Script& s, const Ensemble& e) {
   const double pad = 0.01 * (e.rho_hi - e.rho_lo);
   s.body("set xtics " + num(tic_step(e.rho_hi - e.rho_lo)));

@@ -171,6 +171,15 @@ std::string plot_command(const std::vector<std::string>& elements, const std::st
          "; unset label 9; set autoscale y";
 }
 
+// A tic step of 1, 2 or 5 times a power of ten giving about 4 to 8 tics over range.
+double tic_step(double range) {
+  const double raw = range / 8;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
 std::string rho_j_marker(std::optional<double> rho_j, double lo, double hi, const std::string& label) {
   if (!rho_j || !std::isfinite(*rho_j) || *rho_j < lo || *rho_j > hi) return "unset arrow 1; unset label 1";
   const std::string x = num(*rho_j);

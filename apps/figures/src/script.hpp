@@ -67,6 +67,9 @@ private:
 // "plot A, \\\n B, ..." over elements (one per line for readability).
 std::string plot_command(const std::vector<std::string>& elements, const std::string& verb = "plot");
 
+// A tic step of 1, 2 or 5 times a power of ten giving about 4 to 8 tics over range.
+double tic_step(double range);
+
 // The dashed vertical line (and its label) at rho_J, if rho_J lies within [lo, hi].
 std::string rho_j_marker(std::optional<double> rho_j, double lo, double hi, const std::string& label = "ρ_J");
 

@@ -42,7 +42,7 @@ std::vector<std::filesystem::path> render_network(const std::filesystem::path& c
 
 // Several systems on one plot (label, ensemble directory): cmp-pdf-rhomax (the
 // force PDF at each system's largest shown rho), cmp-total-persistence,
-// cmp-b1, cmp-percolating (F_th = 0) and cmp-z-rho, against rho - rho_J so
+// cmp-b1, cmp-percolating (F_th = 0), cmp-bins and cmp-z-rho, against rho - rho_J so
 // that 2D and 3D systems share an axis. Writes into out_dir (created if needed).
 std::vector<std::filesystem::path> render_comparison_figures(
     const std::vector<std::pair<std::string, std::filesystem::path>>& systems,
