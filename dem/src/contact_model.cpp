@@ -105,9 +105,20 @@ std::optional<CollisionResult> try_collision(NormalLaw law, ZeroForceRule rule, 
 }
 }  // namespace
 
+namespace {
+void check_collision(const char* who, Real k_n, Real m, Real v) {
+  const Real values[3] = {k_n, m, v};
+  const char* names[3] = {"k_n", "reduced mass", "impact speed"};
+  for (int k = 0; k < 3; ++k)
+    if (!(values[k] > 0) || !std::isfinite(values[k]))
+      throw InputError(std::string(who) + ": " + names[k] + " = " + number(values[k]) + " must be finite and > 0");
+}
+}  // namespace
+
 CollisionResult solve_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Real gamma_n, Real m, Real v) {
-  if (!(k_n > 0) || !(m > 0) || !(v > 0) || !(gamma_n >= 0))
-    throw InputError("solve_collision: k_n, reduced mass and impact speed must be positive, gamma_n >= 0");
+  check_collision("solve_collision", k_n, m, v);
+  if (!(gamma_n >= 0) || !std::isfinite(gamma_n))
+    throw InputError("solve_collision: gamma_n = " + number(gamma_n) + " must be finite and >= 0");
   if (auto r = try_collision(law, rule, k_n, gamma_n, m, v)) return *r;
   throw Error("solve_collision: the bodies did not separate within 100 elastic collision times (overdamped)");
 }
@@ -116,8 +127,7 @@ Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real
   if (!(e > 0) || !(e <= 1))
     throw InputError("coefficient of restitution e = " + number(e) + " must lie in (0, 1]");
   if (e == 1) return 0;
-  if (!(k_n > 0) || !(m > 0) || !(v > 0))
-    throw InputError("calibrate_gamma_n: k_n, reduced mass and impact speed must be positive");
+  check_collision("calibrate_gamma_n", k_n, m, v);
   auto rest = [&](Real g) {
     const auto r = try_collision(law, rule, k_n, g, m, v);
     return r ? r->restitution : 0.0;

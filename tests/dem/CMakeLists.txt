@@ -21,6 +21,11 @@ if(TARGET compress-demo)
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:compress-demo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/resume
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.cmake)
   set_tests_properties(compress_demo_resume PROPERTIES LABELS unit TIMEOUT 120)
+  # The binary reproduces the first golden trajectory byte for byte.
+  add_test(NAME compress_demo_golden
+           COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:compress-demo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden
+                   -DGOLDEN=${PROJECT_SOURCE_DIR}/tests/data/dem-golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_cli_test.cmake)
+  set_tests_properties(compress_demo_golden PROPERTIES LABELS unit TIMEOUT 300)
   # Bad parameters through the command line: exit 2, one line on stderr, no files.
   forcenet_add_test(compress_demo_cli_tests SOURCES test_compress_demo_cli.cpp)
   target_compile_definitions(compress_demo_cli_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
