@@ -286,8 +286,12 @@ TEST(ReproReport, SpAndPercolationCriteriaFail) {
   Synth d = make_hertz3d();
   d.nper_near = 0.9;
   d.nper_high = 0;  // never percolates above 2<F>
-  const Set set = write_set("sp", make_hertz2d(), l, d);
+  Synth h = make_hertz2d();
+  h.sp_below = 0.6;  // short open paths below jamming
+  const Set set = write_set("sp", h, l, d);
   const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F4"), "does not hold");
+  EXPECT_NE(md.find("short paths of two or three particles"), std::string::npos);
   EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
