@@ -308,7 +308,7 @@ Finding sp_below(const std::vector<System>& v, const Criteria& c) {
   std::ostringstream ev;
   ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
      << " |\n|---|---|---|---|---|---|\n";
-  bool all = true, measurable = true, short_paths = true;
+  bool all = true, measurable = true, any_short = false, any_complex = false;
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
     const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
@@ -333,8 +333,9 @@ Finding sp_below(const std::vector<System>& v, const Criteria& c) {
     }
     const double mean = sum / static_cast<double>(count);
     const double share = static_cast<double>(inside) / static_cast<double>(count);
-    all = all && std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
-    short_paths = short_paths && mean < 1;
+    const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
+    all = all && fine;
+    if (!fine) (mean < 1 ? any_short : any_complex) = true;
     ev << "| " << n << " | " << count << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
        << " | " << fixed(share, 2) << " |\n";
   }
@@ -344,11 +345,11 @@ Finding sp_below(const std::vector<System>& v, const Criteria& c) {
     f.reason = "no cluster below jamming in at least half the realizations at any threshold (S_p = 0 throughout).";
   } else {
     f.verdict = all ? Verdict::holds : Verdict::fails;
-    if (!all && !short_paths)
-      f.reason = "below jamming our clusters are more complex than open paths (S_p ≥ 1 on average): the wall layers of a "
-                 "small box hold clusters with loops before the bulk jams.";
-    else if (!all)
-      f.reason = "S_p in [0.5, 1) is the range of open paths (a two-particle cluster has 0.5, a path of N_L particles "
+    if (any_complex)
+      f.reason = "below jamming some clusters are more complex than open paths (mean S_p ≥ 1): the wall layers of a "
+                 "small box hold clusters with loops before the bulk jams. ";
+    if (any_short)
+      f.reason += "S_p in [0.5, 1) is the range of open paths (a two-particle cluster has 0.5, a path of N_L particles "
                  "(N_L − 1)/N_L); values near its lower end mean that the clusters below jamming are short paths of two "
                  "or three particles — which the paper's description (open paths) allows but its \"S_p ≈ 1\" does "
                  "not. In a small box few particles outside the wall layers carry two or more contacts before jamming.";
@@ -912,7 +913,7 @@ Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
   std::ostringstream ev;
   ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
      << " |\n|---|---|---|---|---|---|\n";
-  bool ok = true, measurable = !v.empty(), short_paths = true;
+  bool ok = true, measurable = !v.empty(), any_short = false, any_complex = false;
   for (const auto& s : v) {
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t n = 0, inside = 0;
@@ -938,8 +939,9 @@ Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
     }
     const double mean = sum / static_cast<double>(n);
     const double share = static_cast<double>(inside) / static_cast<double>(n);
-    ok = ok && std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
-    short_paths = short_paths && mean < 1;
+    const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
+    ok = ok && fine;
+    if (!fine) (mean < 1 ? any_short : any_complex) = true;
     ev << "| " << s.name << " | " << n << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
        << " | " << fixed(share, 2) << " |\n";
   }
@@ -949,10 +951,9 @@ Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
     f.reason = "a system has no cluster above 2⟨F⟩ in half its realizations beyond jamming.";
   } else {
     f.verdict = ok ? Verdict::holds : Verdict::fails;
-    if (!ok && !short_paths)
-      f.reason = "the clusters above 2⟨F⟩ are more complex than open paths in some system (mean S_p ≥ 1).";
-    else if (!ok)
-      f.reason = "S_p in [0.5, 1) is still the range of open paths, as the paper concludes; values near 0.5 mean short "
+    if (any_complex) f.reason = "the clusters above 2⟨F⟩ are more complex than open paths in some system (mean S_p ≥ 1). ";
+    if (any_short)
+      f.reason += "S_p in [0.5, 1) is still the range of open paths, as the paper concludes; values near 0.5 mean short "
                  "paths of two or three particles above 2⟨F⟩ rather than long chains — what \"S_p ≈ 1\" suggests.";
   }
   return f;
