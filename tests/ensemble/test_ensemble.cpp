@@ -420,3 +420,25 @@ TEST(MeasureSnapshot, NetworkWithoutContacts) {
   EXPECT_TRUE(std::isnan(m.pdf_density[0]));
   EXPECT_THROW(ft::measure_snapshot(ft::ContactNetwork(2)), forcenet::InputError);
 }
+
+TEST(MeasureSource, StagesInOrderWithTheSnapshotsRho) {
+  std::vector<ft::Snapshot> snaps;
+  for (int k = 0; k < 3; ++k) {
+    forcenet::testing::RandomNetworkSpec spec;
+    spec.particles = 40;
+    ft::Snapshot s;
+    s.network = forcenet::testing::random_contact_network(spec, 100 + static_cast<std::uint64_t>(k));
+    s.packing_fraction = 0.8 + 0.01 * k;
+    if (k == 2) s.realization = 9;
+    snaps.push_back(std::move(s));
+  }
+  ft::VectorSnapshotSource source(snaps);
+  const auto ms = ft::measure_source(source, 4);
+  ASSERT_EQ(ms.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(ms[k].stage, k + 1);
+    EXPECT_DOUBLE_EQ(ms[k].rho, 0.8 + 0.01 * k);
+    EXPECT_EQ(ms[k].realization, k == 2 ? 9 : 4);
+    EXPECT_EQ(ms[k].z, ft::measure_snapshot(snaps[k].network).z);
+  }
+}

@@ -110,6 +110,18 @@ SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOp
   return m;
 }
 
+std::vector<SnapshotMeasures> measure_source(SnapshotSource& source, int realization, const MeasureOptions& options) {
+  std::vector<SnapshotMeasures> out;
+  while (auto snapshot = source.next()) {
+    SnapshotMeasures m = measure_snapshot(snapshot->network, options);
+    m.realization = snapshot->realization.value_or(realization);
+    m.stage = static_cast<int>(out.size()) + 1;
+    m.rho = snapshot->packing_fraction.value_or(kUndefined);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 MeanSe mean_se(std::span<const double> values) {
   MeanSe r;
   double sum = 0;

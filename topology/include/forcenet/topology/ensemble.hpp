@@ -36,6 +36,7 @@
 #include "forcenet/topology/filtration.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/network_stats.hpp"
+#include "forcenet/topology/snapshot.hpp"
 
 namespace forcenet::topology {
 
@@ -107,6 +108,13 @@ struct SnapshotMeasures {
 
 // Throws InputError for a network without particles, or what the filtration rejects.
 SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOptions& options = {});
+
+// One realization from a source (a LAMMPS dump, a directory of contact
+// files, ...): the k-th snapshot it yields becomes stage k (1-based), its
+// packing fraction rho; realization is the snapshot's own if it has one, else
+// the argument. The other tags stay to be set by the caller.
+std::vector<SnapshotMeasures> measure_source(SnapshotSource& source, int realization,
+                                             const MeasureOptions& options = {});
 
 // --- aggregation -------------------------------------------------------------
 
