@@ -103,37 +103,31 @@ for p in "${presets[@]}"; do systems+=(--system "$p=$(ensemble_dir "$p")"); done
 fmax=$("$repro" "${systems[@]}" --print-fmax)
 say "F_max = $fmax N (the smallest of the three systems' largest mean force)"
 
-# 3. The analysis again with that cap (the DEM runs are complete and skipped).
-#    compress-demo refuses to change the parameters recorded in an ensemble's
-#    ensemble.txt; if it refuses the cap, the capped analysis goes to a sibling
-#    directory whose run-rr entries link to the same realizations.
-systems=()
+# 3. The analysis again with that cap (the DEM runs are complete and skipped),
+#    into a sibling directory whose run-rr entries link to the same
+#    realizations: the first analysis keeps the whole runs (the paper's rho
+#    range) for the report's figures, the capped one has the tables and figures
+#    under the paper's F_max rule. (compress-demo records --mean-force-max in
+#    ensemble.txt and refuses to change it in place.)
+capped_args=()
 for p in "${presets[@]}"; do
   dir=$(ensemble_dir "$p")
-  say "$p: analysis with --mean-force-max $fmax"
-  log=$(mktemp)
-  if "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
-       --mean-force-max "$fmax" --out-dir "$dir" 2>"$log"; then
-    cat "$log" >&2
-    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")")
-  elif grep -q "made with other parameters" "$log"; then
-    capped="$dir-fmax-$fmax"
-    say "$p: $dir keeps its uncapped tables; capped analysis in $capped"
-    mkdir -p "$capped"
-    for run in "$dir"/run-*; do
-      [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
-    done
-    "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
-      --mean-force-max "$fmax" --out-dir "$capped"
-    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax-$fmax   # run-rr linked to $(shown_dir "$p")/run-rr")
-    dir=$capped
-  else
-    cat "$log" >&2
-    rm -f "$log"
-    exit 1
+  capped="$dir-fmax"
+  say "$p: analysis with --mean-force-max $fmax in $capped"
+  mkdir -p "$capped"
+  # A capped directory from an earlier run with another F_max (more realizations since) is refused by
+  # compress-demo; its ensemble.txt is the only file that records the cap, so start it afresh.
+  if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$size" --realizations "$realizations" \
+       --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
+    rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
   fi
-  rm -f "$log"
-  systems+=(--system "$p=$dir")
+  for run in "$dir"/run-*; do
+    [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
+  done
+  "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
+    --mean-force-max "$fmax" --out-dir "$capped"
+  commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
+  capped_args+=(--capped "$p=$capped")
 done
 
 # 4. The report.
@@ -141,5 +135,5 @@ cmd_args=()
 for c in "${commands[@]}"; do cmd_args+=(--command "$c"); done
 cmd_args+=(--command "repro-report ... --out docs/reproduction.md   # this page (scripts/reproduce.sh --size $size --realizations $realizations --jobs $jobs)")
 say "writing $report (figures in $figures_dir)"
-"$repro" "${systems[@]}" --out "$report" --figures-dir "$figures_dir" "${cmd_args[@]}"
+"$repro" "${systems[@]}" "${capped_args[@]}" --out "$report" --figures-dir "$figures_dir" "${cmd_args[@]}"
 say "done: $report"

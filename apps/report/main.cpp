@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   bool print_fmax = false;
   app.add_option("--system", system_args, "NAME=DIR: an ensemble directory (NAME: 2d-hertz, 2d-linear, 3d-hertz)")
       ->required();
+  std::vector<std::string> capped_args;
+  app.add_option("--capped", capped_args, "NAME=DIR: the same ensemble analysed with --mean-force-max F_max (optional)");
   app.add_option("--out", out, "the markdown file to write");
   app.add_option("--figures-dir", figures_dir, "where the PNGs go (default: OUT's directory/figures/reproduction)");
   app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
@@ -44,6 +46,19 @@ int main(int argc, char** argv) {
       for (const auto& s : options.systems)
         if (s.name == name) throw forcenet::InputError("--system " + name + " given twice");
       options.systems.push_back({name, arg.substr(eq + 1)});
+    }
+    for (const auto& arg : capped_args) {
+      const auto eq = arg.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+        throw forcenet::InputError("--capped " + arg + ": expected NAME=DIR");
+      options.capped[arg.substr(0, eq)] = arg.substr(eq + 1);
+    }
+    for (const auto& [name, dir] : options.capped) {
+      bool known = false;
+      for (const auto& s : options.systems) known = known || s.name == name;
+      if (!known) throw forcenet::InputError("--capped " + name + ": no --system of that name");
+      if (!std::filesystem::exists(dir / "tables" / "transitions.csv"))
+        throw forcenet::InputError((dir / "tables" / "transitions.csv").string() + ": missing table");
     }
     std::vector<fr::System> systems;
     for (const auto& in : options.systems) systems.push_back(fr::load_system(in));

@@ -210,6 +210,8 @@ std::string caption_of(const std::string& name) {
   return name;
 }
 
+bool it_capped(const Options& o, const std::string& name) { return o.capped.find(name) != o.capped.end(); }
+
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw Error(p.string() + ": cannot read");
@@ -290,14 +292,25 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     return last;
   };
   md << "| system | F'_max (N) | largest ρ with ⟨F⟩ ≤ F_max (ours) | stages shown | ρ_max (paper) | the same rule in "
-        "simulation units | cap applied by compress-demo (N) |\n|---|---|---|---|---|---|---|\n";
+        "simulation units | cap in the tables (N) |\n|---|---|---|---|---|---|---|\n";
+  // The cap an analysis applied: the capped analysis directory's (--capped), else the tables' own.
+  std::map<std::string, double> caps;
   for (const auto& s : systems) {
-    const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
+    double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
+    auto it = options.capped.find(s.name);
+    if (it != options.capped.end()) {
+      const auto t = io::read_csv_table(it->second / "tables" / "transitions.csv");
+      if (t.row_count() == 0 || !t.has_column("mean_force_cap_si"))
+        throw InputError((it->second / "tables" / "transitions.csv").string() + ": no row or no column 'mean_force_cap_si'");
+      cap = t.number(0, "mean_force_cap_si").value_or(nan);
+    }
+    caps[s.name] = cap;
     md << "| " << s.name << " | " << general(s.fmax_own, 5) << " | "
        << (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) << " | " << s.shown.size() << " of "
        << s.order.size() << " | " << paper_values(s.name).rho_max << " | "
        << (s.stages.has("mean_force") ? fixed(cut_rho(s, "mean_force", fmax_sim), 3) : std::string("—")) << " | "
-       << (std::isfinite(cap) ? general(cap, 5) : std::string("none")) << " |\n";
+       << (std::isfinite(cap) ? general(cap, 5) : std::string("none"))
+       << (it_capped(options, s.name) ? " (capped analysis)" : "") << " |\n";
   }
   md << "\nOur runs end at the paper's largest ρ of each system (the presets' last stage), so the ρ range the paper "
         "shows is our whole run; a rule that cuts a system earlier than the paper's ρ_max shows that the systems' mean "
@@ -305,13 +318,16 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   {
     bool mismatch = false;
     for (const auto& s : systems) {
-      const double cap = s.transitions.at_or_nan(0, "mean_force_cap_si");
+      const double cap = caps[s.name];
       if (!std::isfinite(cap) || std::abs(cap - fmax) > 1e-6 * fmax) mismatch = true;
     }
     if (mismatch)
-      md << "The tables' own `in_range` column (and so the figures) used a different cap or none; re-run the analysis "
-            "with `compress-demo ... --analyze --mean-force-max "
-         << general(fmax, 10) << "` (scripts/reproduce.sh does) to make them agree.";
+      md << "No analysis with this cap was given (its tables' `in_range` column and figures follow the cap); run "
+            "`compress-demo ... --analyze --mean-force-max "
+         << general(fmax, 10) << "` (scripts/reproduce.sh does) and pass it with `--capped NAME=DIR`.";
+    else if (!options.capped.empty())
+      md << "The capped analyses (`--mean-force-max` = F_max, tables and figures restricted to the stages above) are in "
+            "the directories listed under \"Cost and commands\"; the figures on this page show whole runs.";
   }
   md << "\n\n";
 

@@ -28,6 +28,7 @@ struct Options {
   std::optional<std::filesystem::path> figures_dir;  // default: OUT_DIR/figures/reproduction
   std::vector<std::string> commands;                // the commands that made the data, shown verbatim
   std::vector<std::string> figures;                 // figure names (DIR/figures/NAME.png)
+  std::map<std::string, std::filesystem::path> capped;  // NAME -> the analysis under --mean-force-max F_max
   int bootstrap = 100;                              // replicates for the standard error of rho_J
   double max_figure_kb = 150;                       // larger PNGs are not copied (the report says so)
 };

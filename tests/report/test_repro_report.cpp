@@ -317,6 +317,25 @@ TEST(ReproReport, FmaxIsTheSmallestMaximumAndCutsTheOthers) {
   EXPECT_NE(md.find("| 3d-hertz | 1.2 | 0.630 | 10 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("| 2d-hertz | 1 | 0.900 | 11 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("--mean-force-max 1`"), std::string::npos);  // no cap in the tables: says how to apply it
+
+  // A capped analysis of 2d-hertz with the same cap: the table says so. 3d-hertz's is missing: an error.
+  fs::create_directories(set.root / "hc" / "tables");
+  CsvTable t = forcenet::io::read_csv_table(set.root / "h" / "tables" / "transitions.csv");
+  CsvTable capped(t.columns());
+  std::vector<std::string> row;
+  for (std::size_t k = 0; k < t.columns().size(); ++k)
+    row.push_back(t.columns()[k] == "mean_force_cap_si" ? "1" : t.text(0, k));
+  capped.add_row(row);
+  write_table(set.root / "hc" / "tables" / "transitions.csv", capped);
+  const fs::path out = set.root / "docs" / "capped.md";
+  auto r2 = run_command(std::string(REPRO_REPORT) + set.args + " --capped 2d-hertz=" +
+                        shell_quote((set.root / "hc").string()) + " --out " + shell_quote(out.string()));
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_NE(read_text(out).find("| 1 (capped analysis) |"), std::string::npos);
+  r2 = run_command(std::string(REPRO_REPORT) + set.args + " --capped 3d-hertz=" +
+                   shell_quote((set.root / "nowhere").string()) + " --out " + shell_quote(out.string()));
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_NE(r2.err.find("nowhere/tables/transitions.csv"), std::string::npos) << r2.err;
 }
 
 TEST(ReproReport, VerdictsUnderFmaxAreShownBesideThePapersRange) {
