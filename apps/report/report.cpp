@@ -594,7 +594,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         "the single-threaded run, so on a busy machine it includes waiting for a core), summed over stages and "
         "realizations, plus the analysis's CPU time.\n\n";
   md << "| system | realizations | seeds | particles | compute time (all realizations) | per realization | "
-        "wall time of the last command |\n|---|---|---|---|---|---|---|\n";
+        "wall time of the command that wrote the tables |\n|---|---|---|---|---|---|---|\n";
   double full_cost = 0, full_cost_window = 0;
   bool cost_known = true, window_known = true;
   for (const auto& s : systems) {
@@ -650,8 +650,17 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   else
     md << "The tables carry no CPU time, so no estimate of the full run's cost is given.\n\n";
+  {
+    bool smaller = false;
+    for (const auto& s : systems) smaller = smaller || s.particles < paper_values(s.name).particles;
+    if (smaller)
+      md << "**This page comes from the small systems** (particle counts at the top); the paper-size ensemble was not "
+            "run for it, the command above does it.\n\n";
+  }
   md << "To regenerate this page from existing ensembles:\n\n```sh\nrepro-report";
   for (const auto& s : systems) md << " --system " << s.name << "=" << shell_word(s.dir.generic_string());
+  for (const auto& [name, dir] : options.capped) md << " --capped " << name << "=" << shell_word(dir.generic_string());
+  if (options.figures_dir) md << " --figures-dir " << shell_word(options.figures_dir->generic_string());
   md << " --out " << shell_word(options.out.generic_string()) << "\n```\n";
   return md.str();
 }
