@@ -26,7 +26,6 @@ void setup(Script& s) {
   s.setup("set border lw 1.2");
   s.setup("set tics out nomirror");
   s.setup("set key spacing 1.15 samplen 2.5");
-  s.setup("set datafile missing 'NaN'");
 }
 
 // The x range over every system's shown stages (shifted by rho_J).

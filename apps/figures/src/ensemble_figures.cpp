@@ -194,7 +194,6 @@ void common_setup(Script& s) {
   s.setup("set tics out nomirror");
   s.setup("set key spacing 1.15 samplen 2.5");
   s.setup("set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')");
-  s.setup("set datafile missing 'NaN'");
 }
 
 std::string title_of(const Ensemble& e, const std::string& what) {

@@ -85,7 +85,6 @@ std::vector<fs::path> render_network(const fs::path& contacts, const fs::path& p
   }
   const double cb_hi = std::max(1.0, std::min(4.0, std::ceil(f_max * 2) / 2));
   s.setup("set palette defined (0 '#2c3e91', 0.35 '#3a9bd9', 0.6 '#f2c94c', 0.8 '#e8743b', 1 '#b0172a')");
-  s.setup("set datafile missing 'NaN'");
   s.body("set multiplot layout 1,1 title " + quoted(title) + " noenhanced");
   s.body("set cbrange [0:" + num(cb_hi) + "]");
   s.body("set cblabel 'F/⟨F⟩'");

@@ -126,7 +126,6 @@ std::string Script::text() const {
   t += "if (!exists(\"out_svg\")) out_svg = '" + name_ + ".svg'\n";
   t += "set encoding utf8\n";
   t += data_;
-  t += "set datafile missing 'NaN'\n";
   t += setup_;
   t += "do for [term_k = 1:2] {\n";
   t += "  if (term_k == 1) {\n";
