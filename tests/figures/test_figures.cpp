@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -152,7 +153,36 @@ TEST(Figures, SecondRenderIsByteIdentical) {
 
 TEST(Figures, RowsOutOfRangeAndUndefinedPercolationAreNotDrawn) {
   const fs::path dir = copy_fixture("2d", "rows");
+  // an empty S_p (undefined) in the middle of the (rho, F_th) grid
+  {
+    std::string t = slurp(dir / "tables" / "thresholds.csv");
+    std::istringstream in(t);
+    std::string header, line, out;
+    std::getline(in, header);
+    out = header + "\n";
+    std::vector<std::string> names;
+    std::stringstream hs(header);
+    for (std::string x; std::getline(hs, x, ',');) names.push_back(x);
+    const auto sp = static_cast<std::size_t>(std::find(names.begin(), names.end(), "Sp") - names.begin());
+    ASSERT_LT(sp, names.size());
+    for (int row = 0; std::getline(in, line); ++row) {
+      if (row == 10) {  // stage 2, F_th = 1.5
+        std::vector<std::string> f;
+        std::stringstream ls(line);
+        for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+        if (line.back() == ',') f.push_back("");
+        f[sp] = "";
+        line.clear();
+        for (std::size_t k = 0; k < f.size(); ++k) line += (k ? "," : "") + f[k];
+      }
+      out += line + "\n";
+    }
+    spit(dir / "tables" / "thresholds.csv", out);
+  }
   render_ensemble_figures(dir, FigureOptions{});
+  const auto grid = datablock(slurp(dir / "figures" / "fig08-shape-map.gp"), "grid");
+  EXPECT_EQ(std::count_if(grid.begin(), grid.end(), [](const std::string& l) { return l.find("NaN") != std::string::npos; }), 1);
+  EXPECT_EQ(grid.size(), 6u * 7u);  // the shown stages times the thresholds: the grid stays whole
   // stage 7 of the fixture has in_range = 0 (rho 0.9021): in no figure
   for (const auto& name : kFigures) {
     if (name == "fig01-network" || name == "fig10-diagram") continue;
