@@ -68,7 +68,7 @@ Script stage_comparison(const std::vector<System>& systems, bool shifted, const 
       c.colour = kColours[k % kColours.size()];
       c.dash = static_cast<int>(j) + 1;
       c.style = "linespoints";
-      c.point_type = 5 + 2 * static_cast<int>(j);
+      c.point_type = 5 + 2 * static_cast<int>(k % 4);  // systems differ by marker as well as colour
       c.points = stage_series(systems[k].e, columns[j].first, systems[k].shift);
       auto el = s.curve(c);
       elements.insert(elements.end(), el.begin(), el.end());
