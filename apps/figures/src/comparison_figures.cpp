@@ -97,6 +97,7 @@ Script bins_comparison(const std::vector<System>& systems, bool shifted) {
       c.title = enhanced_literal(systems[k].label);
       c.colour = kColours[k % kColours.size()];
       c.style = "linespoints";
+      c.point_type = 5 + 2 * static_cast<int>(k % 4);
       c.points = stage_series(systems[k].e, bin + "_N", systems[k].shift);
       auto el = s.curve(c);
       elements.insert(elements.end(), el.begin(), el.end());
