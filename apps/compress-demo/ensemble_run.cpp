@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -293,6 +294,33 @@ pid_t spawn_worker(const std::string& exe, const std::vector<std::string>& args,
   return pid;
 }
 
+// A signal that asks the ensemble to stop (SIGINT, SIGTERM, SIGHUP, and
+// SIGPIPE when whatever read our progress lines went away): the
+// parent passes it on to its workers and waits for them, so no worker is
+// left running on its own; their checkpoints make a rerun resume.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+class StopSignals {
+public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (std::size_t k = 0; k < kCount; ++k) sigaction(kSignals[k], &sa, &old_[k]);
+  }
+  ~StopSignals() {
+    for (std::size_t k = 0; k < kCount; ++k) sigaction(kSignals[k], &old_[k], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+  static constexpr std::size_t kCount = 4;
+  static constexpr int kSignals[kCount] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+  struct sigaction old_[kCount] {};
+};
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Runs the realizations that are not complete, `jobs` at a time. Returns the
@@ -308,7 +336,20 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
   std::vector<Worker> running;
   std::size_t next = 0, finished = 0, failed = 0;
   stopped = 0;
+  const StopSignals signals;
+  g_stop_signal = 0;
   while (next < todo.size() || !running.empty()) {
+    if (g_stop_signal != 0) {
+      const int sig = g_stop_signal;
+      for (const auto& w : running) ::kill(w.pid, SIGTERM);
+      for (const auto& w : running) {
+        int status = 0;
+        ::waitpid(w.pid, &status, 0);
+      }
+      throw forcenet::Error("interrupted by signal " + std::to_string(sig) + " (" + strsignal(sig) + "); " +
+                            std::to_string(running.size()) +
+                            " realizations were stopped and keep their checkpoints: rerun the same command to resume");
+    }
     while (next < todo.size() && running.size() < ens.jobs) {
       Realization* r = todo[next++];
       try {

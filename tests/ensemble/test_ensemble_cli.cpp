@@ -4,10 +4,12 @@
 // realization is reported by name.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "forcenet/io/csv_table.hpp"
@@ -201,6 +203,27 @@ TEST(EnsembleCli, FailingRealizationIsReportedAndOthersKept) {
   EXPECT_FALSE(fs::exists(dir / "e" / "tables"));
   EXPECT_TRUE(fs::exists(dir / "e" / "run-01" / "stage-005.contacts"));
   EXPECT_TRUE(fs::exists(dir / "e" / "run-03" / "stage-005.contacts"));
+  fs::remove_all(dir);
+}
+
+// SIGTERM to the parent stops its workers too (it waits for them), and a
+// rerun resumes what they had done.
+TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
+  const auto dir = scratch_dir("ensemble-term");
+  const auto r = run_command("{ " + demo(kSmall + " --realizations 2 --jobs 2", dir / "e") +
+                             " & p=$!; sleep 1; kill -TERM $p; wait $p; }");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("interrupted by signal 15"), std::string::npos) << r.err;
+  // The workers are gone: their logs do not grow any more.
+  const auto size = [&] { return fs::file_size(dir / "e" / "run-01" / "log.txt") + fs::file_size(dir / "e" / "run-02" / "log.txt"); };
+  const auto before = size();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(size(), before);
+  const auto again = run_command(demo(kSmall + " --realizations 2 --jobs 2", dir / "e"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("0 complete (skipped)"), std::string::npos) << again.err;
+  EXPECT_EQ(count(again.err, "done in"), 2u) << again.err;
+  EXPECT_TRUE(fs::exists(dir / "e" / "run-01" / "stage-015.contacts"));
   fs::remove_all(dir);
 }
 
