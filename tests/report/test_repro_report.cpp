@@ -191,9 +191,23 @@ struct Set {
   std::string args;
 };
 
+// The scratch directories of this process, removed at exit when every test passed
+// (kept for a look otherwise).
+std::vector<fs::path> g_scratch;
+class ScratchCleaner : public ::testing::Environment {
+public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->failed_test_count() > 0) return;
+    std::error_code ec;
+    for (const auto& d : g_scratch) fs::remove_all(d, ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const g_cleaner = ::testing::AddGlobalTestEnvironment(new ScratchCleaner);
+
 Set write_set(const std::string& tag, const Synth& h, const Synth& l, const Synth& d) {
   Set set;
   set.root = scratch_dir("repro-report-" + tag);
+  g_scratch.push_back(set.root);
   write_system(set.root / "h", h);
   write_system(set.root / "l", l);
   write_system(set.root / "d", d);
