@@ -6,7 +6,7 @@ set(FORCENET_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/forcenet")
 install(DIRECTORY topology/include/ io/include/
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
         FILES_MATCHING PATTERN "*.hpp")
-set(_forcenet_export_targets forcenet_topology forcenet_io)
+set(_forcenet_export_targets forcenet_topology forcenet_io forcenet_ensemble)
 if(TARGET forcenet_dem)
   install(DIRECTORY dem/include/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
           FILES_MATCHING PATTERN "*.hpp")

@@ -1,6 +1,10 @@
-// Builds a 4-cycle through the installed headers and libraries and prints its Betti numbers.
+// Builds a 4-cycle through the installed headers and libraries, prints its
+// Betti numbers, and aggregates it as a one-snapshot ensemble
+// (forcenet::ensemble), all through find_package(forcenet).
 #include <iostream>
+#include <vector>
 
+#include "forcenet/topology/ensemble.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
 
@@ -11,6 +15,15 @@ int main() {
   for (unsigned k = 0; k < 4; ++k) net.add_contact(k, (k + 1) % 4, 1.0 + k);
   const auto backend = ft::make_backend(ft::default_backend_name());
   const auto r = ft::compute_persistence(net, {}, *backend);
-  std::cout << "B0=" << ft::betti_number(r.diagram(0), 0.0) << " B1=" << ft::betti_number(r.diagram(1), 0.0) << "\n";
-  return (ft::betti_number(r.diagram(0), 0.0) == 1 && ft::betti_number(r.diagram(1), 0.0) == 1) ? 0 : 1;
+  const std::size_t b0 = ft::betti_number(r.diagram(0), 0.0), b1 = ft::betti_number(r.diagram(1), 0.0);
+  std::cout << "B0=" << b0 << " B1=" << b1 << "\n";
+
+  std::vector<ft::SnapshotMeasures> measures{ft::measure_snapshot(net)};
+  measures[0].realization = 1;
+  measures[0].stage = 1;
+  measures[0].rho = 0.5;
+  const auto tables = ft::ensemble_tables(ft::aggregate_ensemble(measures));
+  (void)tables;
+  std::cout << "ensemble: Z=" << measures[0].z << " B1(F_th=0)=" << measures[0].betti0[1] << "\n";
+  return (b0 == 1 && b1 == 1 && measures[0].betti0[1] == 1 && measures[0].z == 2.0) ? 0 : 1;
 }
