@@ -336,7 +336,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "ρ_J is the inflection point of a tanh fit to Z(ρ) over every (realization, stage) point (transitions.csv, "
         "[statistics.md](statistics.md)); its ± is a parametric bootstrap: the fit repeated "
      << options.bootstrap
-     << " times on the stage means with each Z drawn from N(Z, Z_se). ⟨k⟩ = Z and φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) are the "
+     << " times on the stage means with each Z drawn from N(Z, Z_se) (stages drawn independently, so the correlation "
+        "of a realization's stages is ignored and the ± is a lower bound on the realization-to-realization spread). "
+        "⟨k⟩ = Z and φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) are the "
         "stage means interpolated at ρ_J (± the interpolated standard error). The paper's φ_c estimate assumes "
         "⟨k²⟩ ≈ ⟨k⟩², i.e. φ_c ≈ 1/(⟨k⟩ − 1); that column is computed from our ⟨k⟩.\n\n";
   md << "| system | quantity | ours | paper |\n|---|---|---|---|\n";
