@@ -107,16 +107,16 @@ say "F_max = $fmax N (the smallest of the three systems' largest mean force)"
 #    into a sibling directory whose run-rr entries link to the same
 #    realizations: the first analysis keeps the whole runs (the paper's rho
 #    range) for the report's figures, the capped one has the tables and figures
-#    under the paper's F_max rule. (compress-demo records --mean-force-max in
-#    ensemble.txt and refuses to change it in place.)
+#    under the paper's F_max rule. Both analyses read the same runs, so
+#    no DEM step is repeated.
 capped_args=()
 for p in "${presets[@]}"; do
   dir=$(ensemble_dir "$p")
   capped="$dir-fmax"
   say "$p: analysis with --mean-force-max $fmax in $capped"
   mkdir -p "$capped"
-  # A capped directory from an earlier run with another F_max (more realizations since) is refused by
-  # compress-demo; its ensemble.txt is the only file that records the cap, so start it afresh.
+  # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
+  # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
   if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$size" --realizations "$realizations" \
        --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
     rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"

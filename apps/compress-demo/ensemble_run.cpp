@@ -163,7 +163,10 @@ std::string exact(double v) {
   return buf;
 }
 
-// ensemble.txt: every parameter of the ensemble; a rerun must give the same text.
+// ensemble.txt: every parameter that decides the runs; a rerun must give the
+// same text. The analysis options (thresholds, the <F> cap) are not in it: the
+// same runs may be analysed again with others, and tables/analysis.txt
+// records the ones the tables were made with.
 std::string ensemble_text(const Config& cfg, const EnsembleConfig& ens, const Setup& first) {
   std::string print = fingerprint(first.preset, first.sim);
   // The seed line belongs to realization 1; the ensemble has a base seed instead.
@@ -173,8 +176,6 @@ std::string ensemble_text(const Config& cfg, const EnsembleConfig& ens, const Se
   o << "# compress-demo ensemble (docs/ensembles.md): a rerun must match every line\n"
     << "realizations = " << ens.realizations << "\n"
     << "base_seed = " << cfg.seed << "\n"
-    << "thresholds = " << ens.thresholds << "\n"
-    << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n"
     << "topology = " << (cfg.topology ? "on" : "off") << "\n"
     << print;
   return o.str();
@@ -528,6 +529,12 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   const ft::EnsembleResult result = ft::aggregate_ensemble(measures, eo);
   const auto tables = ft::ensemble_tables(result);
   ft::write_ensemble_tables(tables, out / "tables");
+  forcenet::io::write_file_atomically(out / "tables" / "analysis.txt", [&](std::ostream& o) {
+    o << "# the analysis options these tables were made with (docs/ensembles.md)\n"
+      << "realizations = " << ens.realizations << "\n"
+      << "thresholds = " << ens.thresholds << "\n"
+      << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n";
+  });
 
   const auto& x = result.transitions;
   std::printf("%s: %s (%s), %zu realizations of %zu particles, %zu stages\n", out.string().c_str(), cfg.preset.c_str(),

@@ -8,7 +8,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
+#include <cstring>
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -55,21 +60,43 @@ TopologyLine topology_of(const ft::ContactNetwork& net, const ft::PersistenceBac
   return t;
 }
 
+// A single run stopped by a signal says so in one line (a run that vanished
+// without a word once cost a paper-size run its diagnosis), then dies of the
+// signal as it would have. Only async-signal-safe calls in the handler.
+extern "C" void on_fatal_signal(int sig) {
+  const char* name = sig == SIGHUP ? "SIGHUP" : sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "a signal";
+  const char head[] = "\ncompress-demo: stopped by ";
+  const char tail[] = "; the stages written so far are complete, continue with --resume\n";
+  (void)!write(2, head, sizeof head - 1);
+  (void)!write(2, name, std::strlen(name));
+  (void)!write(2, tail, sizeof tail - 1);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void report_fatal_signals() {
+  for (int sig : {SIGHUP, SIGTERM, SIGINT}) std::signal(sig, on_fatal_signal);
+}
+
 const char* kCsvHeader =
     "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
     "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,B0,B1,B2,TP0,TP1,TP2\n";
 
 template <int D>
-int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so) {
+int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so,
+        const std::function<void()>& banner) {
+  // The DEM checks every parameter when the protocol is built: do that
+  // before anything is printed or created, so bad input leaves nothing behind.
+  const dem::Packing packing = dem::make_grid_packing(preset.packing);
+  dem::CompressionProtocol<D> proto(so, packing, preset.protocol);
+  banner();
+
   const fs::path out(cfg.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw forcenet::InputError(out.string() + ": cannot create the output directory: " + ec.message());
   const std::string print = fingerprint(preset, so);
   const fs::path run_file = out / "run.txt", checkpoint = out / "checkpoint.bin", table = out / "stages.csv";
-
-  const dem::Packing packing = dem::make_grid_packing(preset.packing);
-  dem::CompressionProtocol<D> proto(so, packing, preset.protocol);
   std::fprintf(stderr, "%zu particles, box %.4g d_ave, rho0 = %.4f -> rho_max = %.4g in steps of %.3g; dt = %.4g tau_c (%s)\n",
                packing.size(), packing.hi[0], proto.simulation().packing_fraction(), preset.protocol.rho_max,
                preset.protocol.delta_rho, so.dt, dem::integrator_name(so.integrator).c_str());
@@ -209,7 +236,13 @@ int main(int argc, char** argv) {
   app.add_option("--mu", cfg.mu, "Friction coefficient (0: no friction, no rotation)")->capture_default_str();
   app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");
   app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
-  app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (0: off; docs/dem.md)");
+  app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (0: off; docs/dem.md)")
+      ->check(CLI::Validator([](std::string& v) {
+                               char* end = nullptr;
+                               const double x = std::strtod(v.c_str(), &end);
+                               return (end != v.c_str() && *end == '\0' && x >= 0) ? std::string() : std::string("must be a number >= 0");
+                             },
+                             "NUMBER >= 0"));
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
@@ -247,17 +280,20 @@ int main(int argc, char** argv) {
   }
   try {
     if (ens.active) return compress_demo::run_ensemble(cfg, ens, argc, argv);
+    report_fatal_signals();
     const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
     const dem::Preset& preset = setup.preset;
     const dem::SimulationOptions& so = setup.sim;
-    std::fprintf(stderr, "compress-demo %s (%s), seed %llu\n%s", preset.name.c_str(), preset.size.c_str(),
-                 static_cast<unsigned long long>(cfg.seed), setup.units.describe().c_str());
-    std::fprintf(stderr,
-                 "  e = %.3g (calibrated at impact speed v0, zero-force rule '%s'): gamma_n = %.6g, k_t = %.6g, "
-                 "gamma_t = %.6g, mu = %.3g\n",
-                 preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
-                 so.model.gamma_t, so.model.mu);
-    return preset.dim == 2 ? run<2>(cfg, preset, so) : run<3>(cfg, preset, so);
+    const auto banner = [&] {
+      std::fprintf(stderr, "compress-demo %s (%s), seed %llu\n%s", preset.name.c_str(), preset.size.c_str(),
+                   static_cast<unsigned long long>(cfg.seed), setup.units.describe().c_str());
+      std::fprintf(stderr,
+                   "  e = %.3g (calibrated at impact speed v0, zero-force rule '%s'): gamma_n = %.6g, k_t = %.6g, "
+                   "gamma_t = %.6g, mu = %.3g\n",
+                   preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
+                   so.model.gamma_t, so.model.mu);
+    };
+    return preset.dim == 2 ? run<2>(cfg, preset, so, banner) : run<3>(cfg, preset, so, banner);
   } catch (const forcenet::InputError& e) {
     std::fprintf(stderr, "compress-demo: %s\n", e.what());
     return 2;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -161,7 +162,6 @@ TEST(EnsembleCli, OtherParametersAreRefused) {
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const auto ens = read_text(dir / "e" / "ensemble.txt");
   for (const std::string& other : {std::string(" --realizations 3"), std::string(" --realizations 2 --seed 5"),
-                                   std::string(" --realizations 2 --thresholds 0:2:0.5"),
                                    std::string(" --realizations 2 --mu 0.3")}) {
     const auto r = run_command(demo(kTiny + other + " --analyze", dir / "e"));
     EXPECT_EQ(r.exit_code, 2) << other;
@@ -170,6 +170,23 @@ TEST(EnsembleCli, OtherParametersAreRefused) {
     EXPECT_FALSE(fs::exists(dir / "e" / "tables"));
   }
   EXPECT_EQ(read_text(dir / "e" / "ensemble.txt"), ens);
+
+  // The analysis options are not the runs' parameters: the same runs are
+  // analysed again with other thresholds and a cap, and analysis.txt says so.
+  const auto again = run_command(demo(kTiny + " --realizations 2 --analyze --no-figures --thresholds 0:2:0.5 --mean-force-max 1e-9", dir / "e"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(count(again.err, "done in"), 0u) << again.err;  // no DEM run repeated
+  EXPECT_EQ(read_text(dir / "e" / "ensemble.txt"), ens);
+  const auto analysis = read_text(dir / "e" / "tables" / "analysis.txt");
+  EXPECT_NE(analysis.find("thresholds = 0:2:0.5\n"), std::string::npos) << analysis;
+  EXPECT_NE(analysis.find("mean_force_max = 1.0000000000000001e-09\n"), std::string::npos) << analysis;
+  const auto th = forcenet::io::read_csv_table(dir / "e" / "tables" / "thresholds.csv");
+  std::set<double> grid;
+  for (std::size_t r = 0; r < th.row_count(); ++r) grid.insert(th.required(r, "F_th"));
+  EXPECT_EQ(grid, (std::set<double>{0, 0.5, 1, 1.5, 2}));
+  const auto st = forcenet::io::read_csv_table(dir / "e" / "tables" / "stages.csv");
+  for (std::size_t r = 0; r < st.row_count(); ++r)
+    if (st.required(r, "mean_force") > 0) EXPECT_EQ(st.required(r, "in_range"), 0.0) << "row " << r;
 
   // A realization directory made with other parameters is refused too.
   const auto single = run_command(single_run(kTiny + " --seed 9", dir / "f" / "run-01"));
