@@ -6,18 +6,21 @@
 #
 #   scripts/reproduce.sh [--size small|paper] [--realizations R] [--jobs N] [--out-root DIR]
 #                        [--report FILE] [--figures-dir DIR] [--no-build] [--extra-command TEXT]...
+#                        [--size-check NAME=DIR]...
 #
 # Defaults: --size small, --realizations 20, --jobs 2, --out-root ./reproduction-runs,
 # --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
 # --extra-command adds a line to the report's list of commands (e.g. how
-# realizations made elsewhere came into --out-root).
+# realizations made elsewhere came into --out-root). --size-check NAME=DIR
+# sets the ensemble in DIR (the same preset at another size, analysed with
+# compress-demo --analyze) beside the main one in the report.
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. The paper's full
 # ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
 set -euo pipefail
 
 usage() {
-  sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -28,6 +31,7 @@ report=
 figures_dir=
 build=1
 extra=()
+size_checks=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=${2:?--size needs a value}; shift 2 ;;
@@ -44,6 +48,7 @@ while [ $# -gt 0 ]; do
     --figures-dir=*) figures_dir=${1#*=}; shift ;;
     --no-build) build=0; shift ;;
     --extra-command) extra+=("${2:?--extra-command needs a value}"); shift 2 ;;
+    --size-check) size_checks+=(--size-check "${2:?--size-check needs NAME=DIR}"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -135,5 +140,5 @@ cmd_args=()
 for c in "${commands[@]}"; do cmd_args+=(--command "$c"); done
 cmd_args+=(--command "repro-report ... --out docs/reproduction.md   # this page (scripts/reproduce.sh --size $size --realizations $realizations --jobs $jobs)")
 say "writing $report (figures in $figures_dir)"
-"$repro" "${systems[@]}" "${capped_args[@]}" --out "$report" --figures-dir "$figures_dir" "${cmd_args[@]}"
+"$repro" "${systems[@]}" "${capped_args[@]}" ${size_checks[@]+"${size_checks[@]}"} --out "$report" --figures-dir "$figures_dir" "${cmd_args[@]}"
 say "done: $report"

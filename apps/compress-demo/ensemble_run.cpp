@@ -540,14 +540,15 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   std::printf("%s: %s (%s), %zu realizations of %zu particles, %zu stages\n", out.string().c_str(), cfg.preset.c_str(),
               cfg.size.c_str(), x.realizations, x.particles, x.stages);
   if (x.jamming)
-    std::printf("  rho_J = %.4f (tanh fit of Z(rho): width %.4f, rms %.3g%s)\n", x.jamming->rho_j, x.jamming->width,
+    std::printf("  rho_J = %.4f (tanh fit of Z_all(rho) = 2C/N: width %.4f, rms %.3g%s)\n", x.jamming->rho_j, x.jamming->width,
                 x.jamming->rms_residual, x.jamming->bracketed ? "" : ", NOT bracketed");
   else
     std::printf("  rho_J: n/a (%s)\n", x.jamming_note.c_str());
   std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
               opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());
-  std::printf("  at rho_J: Z = %s, phi_c = %s\n", opt(x.z_at_rho_j, "%.3f").c_str(),
-              opt(x.phi_c_at_rho_j, "%.3f").c_str());
+  std::printf("  at rho_J: Z = %s, phi_c = %s; first jammed stage (rho = %s): Z = %s, phi_c = %s\n",
+              opt(x.z_at_rho_j, "%.3f").c_str(), opt(x.phi_c_at_rho_j, "%.3f").c_str(), opt(x.rho_jammed).c_str(),
+              opt(x.z_jammed, "%.3f").c_str(), opt(x.phi_c_jammed, "%.3f").c_str());
   std::printf("  rho_max = %s, max <F> = %s N%s\n", opt(x.rho_max).c_str(), opt(x.mean_force_max_si, "%.4g").c_str(),
               x.mean_force_cap_si ? (", cap " + opt(x.mean_force_cap_si, "%.4g") + " N: shown up to rho = " +
                                      opt(x.rho_shown_max))

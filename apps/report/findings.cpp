@@ -838,8 +838,8 @@ Finding percolation_at_jamming(const std::vector<System>& v, const Criteria& c) 
   } else {
     f.verdict = ok ? Verdict::holds : Verdict::fails;
     if (!ok)
-      f.reason = "ρ_J is the inflection of a tanh fit, which the dilute stages (almost every particle a rattler) pull "
-                 "away from the steep rise of Z; in a small box a cluster can also span before Z rises.";
+      f.reason = "ρ_J is the inflection of a tanh fit between stages Δρ = 0.02 apart, and in a small box a "
+                 "cluster can span the walls before the contact number has risen.";
   }
   return f;
 }

@@ -25,7 +25,11 @@ int main(int argc, char** argv) {
   app.add_option("--system", system_args, "NAME=DIR: an ensemble directory (NAME: 2d-hertz, 2d-linear, 3d-hertz)")
       ->required();
   std::vector<std::string> capped_args;
+  std::vector<std::string> size_args;
   app.add_option("--capped", capped_args, "NAME=DIR: the same ensemble analysed with --mean-force-max F_max (optional)");
+  app.add_option("--size-check", size_args,
+                 "NAME=DIR: the same preset run at another size (e.g. --size paper, fewer realizations); its rho_J "
+                 "and contact numbers are shown beside the main ensemble's (optional, repeatable)");
   app.add_option("--out", out, "the markdown file to write");
   app.add_option("--figures-dir", figures_dir, "where the PNGs go (default: OUT's directory/figures/reproduction)");
   app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
@@ -52,6 +56,12 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
         throw forcenet::InputError("--capped " + arg + ": expected NAME=DIR");
       options.capped[arg.substr(0, eq)] = arg.substr(eq + 1);
+    }
+    for (const auto& arg : size_args) {
+      const auto eq = arg.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+        throw forcenet::InputError("--size-check " + arg + ": expected NAME=DIR");
+      options.size_checks.push_back({arg.substr(0, eq), arg.substr(eq + 1)});
     }
     for (const auto& [name, dir] : options.capped) {
       bool known = false;

@@ -106,7 +106,9 @@ RhoJError rho_j_error(const System& s, int replicates) {
   RhoJError out;
   std::vector<double> r, z, e;
   for (std::size_t row : s.order) {
-    const double zz = s.stages.at(row, "Z"), ee = s.stages.at(row, "Z_se");
+    // The quantity compress-demo fits (Z_all, every particle) when the tables have it.
+    const std::string q = s.stages.has("Z_all") ? "Z_all" : "Z";
+    const double zz = s.stages.at(row, q), ee = s.stages.at(row, q + "_se");
     if (!std::isfinite(zz)) continue;
     r.push_back(rho(s, row));
     z.push_back(zz);
@@ -333,13 +335,20 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
 
   // --- numbers ---
   md << "## Numbers next to the paper's\n\n";
-  md << "ρ_J is the inflection point of a tanh fit to Z(ρ) over every (realization, stage) point (transitions.csv, "
+  const bool fit_all = !systems.empty() && systems.front().stages.has("Z_all");
+  md << "ρ_J is the inflection point of a tanh fit to "
+     << (fit_all ? "the contact number of every particle, Z_all = 2C/N (rattlers included: unlike the non-rattler "
+                   "Z it is defined and smooth at the dilute stages, where nearly every particle is a rattler), "
+                 : "Z(ρ) ")
+     << "over every (realization, stage) point (transitions.csv, "
         "[statistics.md](statistics.md)); its ± is a parametric bootstrap: the fit repeated "
      << options.bootstrap
      << " times on the stage means with each Z drawn from N(Z, Z_se) (stages drawn independently, so the correlation "
         "of a realization's stages is ignored and the ± is a lower bound on the realization-to-realization spread). "
-        "⟨k⟩ = Z and φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) are the "
-        "stage means interpolated at ρ_J (± the interpolated standard error). The paper's φ_c estimate assumes "
+        "⟨k⟩ = Z (non-rattlers) and φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) are the "
+        "stage means interpolated at ρ_J (± the interpolated standard error), and, where the tables have it, their "
+        "values at the first stage with ρ ≥ ρ_J, the first jammed packing (the paper quotes ⟨k⟩ \"close to "
+        "jamming\"). The paper's φ_c estimate assumes "
         "⟨k²⟩ ≈ ⟨k⟩², i.e. φ_c ≈ 1/(⟨k⟩ − 1); that column is computed from our ⟨k⟩.\n\n";
   md << "| system | quantity | ours | paper |\n|---|---|---|---|\n";
   for (const auto& s : systems) {
@@ -360,12 +369,21 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
        << pv.k_at_jamming << " |\n";
     md << "| " << s.name << " | φ_c at ρ_J | " << pm(phi, interp_all(s, "phi_c_se", s.rho_j), 3)
        << "; 1/(⟨k⟩ − 1) = " << fixed(z > 1 ? 1 / (z - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
+    if (s.transitions.has("Z_jammed")) {
+      const double rj = s.transitions.at_or_nan(0, "rho_jammed");
+      const double zj = s.transitions.at_or_nan(0, "Z_jammed"), pj = s.transitions.at_or_nan(0, "phi_c_jammed");
+      md << "| " << s.name << " | ⟨k⟩ = Z at the first jammed stage (ρ = " << fixed(rj, 3) << ") | " << fixed(zj, 2)
+         << " | " << pv.k_at_jamming << " |\n";
+      md << "| " << s.name << " | φ_c at the first jammed stage | " << fixed(pj, 3) << "; 1/(⟨k⟩ − 1) = "
+         << fixed(zj > 1 ? 1 / (zj - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
+    }
     {
       // Cross-check: the steepest rise of the stage-mean Z between consecutive stages.
       double best = -std::numeric_limits<double>::infinity(), at = nan, zmid = nan;
       for (std::size_t k = 0; k + 1 < s.order.size(); ++k) {
         const double r0 = rho(s, s.order[k]), r1 = rho(s, s.order[k + 1]);
-        const double z0 = s.stages.at(s.order[k], "Z"), z1 = s.stages.at(s.order[k + 1], "Z");
+        const std::string q = s.stages.has("Z_all") ? "Z_all" : "Z";
+        const double z0 = s.stages.at(s.order[k], q), z1 = s.stages.at(s.order[k + 1], q);
         if (!(r1 > r0) || !std::isfinite(z0) || !std::isfinite(z1)) continue;
         const double slope = (z1 - z0) / (r1 - r0);
         if (slope > best) {
@@ -374,7 +392,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           zmid = 0.5 * (z0 + z1);
         }
       }
-      md << "| " << s.name << " | cross-check: midpoint of the steepest Z step between stages (Z there) | " << fixed(at, 3)
+      md << "| " << s.name << " | cross-check: midpoint of the steepest step of the fitted quantity between stages (its value there) | " << fixed(at, 3)
          << " (" << fixed(zmid, 2) << ") | |\n";
     }
     if (e.replicates < options.bootstrap)
@@ -393,8 +411,30 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     }
     md << ". The paper notes that its values \"may be influenced by the system size\"; ours come from the particle "
           "counts in the table at the top, in a walled box whose walls hold a larger share of the particles the "
-          "smaller the system. A wide tanh (its width above) means Z rises over several stages, and the fit's "
-          "inflection point then sits below the steepest step, where ⟨k⟩ is still low.\n\n";
+          "smaller the system. A wide tanh (its width above) means the contact number rises over several stages, and "
+          "the fit's inflection point then sits below the steepest step.\n\n";
+  }
+
+  // --- the same presets at another size ---
+  if (!options.size_checks.empty()) {
+    md << "### System size\n\n"
+          "The same presets run at another size (fewer realizations; the paper's own size where the particle count "
+          "says so). ρ_J by the same fit; ⟨k⟩ and φ_c at the first stage with ρ ≥ ρ_J.\n\n";
+    md << "| system | particles | realizations | ρ_J | ρ of the first jammed stage | ⟨k⟩ there | φ_c there | ρ_J (paper) |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    auto row = [&](const System& s) {
+      md << "| " << s.name << " | " << fixed(s.particles, 0) << " | " << fixed(s.realizations, 0) << " | "
+         << fixed(s.rho_j, 3) << " | " << fixed(s.transitions.at_or_nan(0, "rho_jammed"), 3) << " | "
+         << fixed(s.transitions.at_or_nan(0, "Z_jammed"), 2) << " | "
+         << fixed(s.transitions.at_or_nan(0, "phi_c_jammed"), 3) << " | " << paper_values(s.name).rho_j << " |\n";
+    };
+    for (const auto& in : options.size_checks) {
+      const System other = load_system(in);
+      for (const auto& s : systems)
+        if (s.name == other.name) row(s);
+      row(other);
+    }
+    md << "\n";
   }
 
   // --- findings: over the paper's rho range (primary) and under F_max ---

@@ -29,6 +29,9 @@ struct Options {
   std::vector<std::string> commands;                // the commands that made the data, shown verbatim
   std::vector<std::string> figures;                 // figure names (DIR/figures/NAME.png)
   std::map<std::string, std::filesystem::path> capped;  // NAME -> the analysis under --mean-force-max F_max
+  // The same presets run at another size (e.g. --size paper with fewer
+  // realizations): their rho_J and contact numbers are set beside the main ones.
+  std::vector<SystemInput> size_checks;
   int bootstrap = 100;                              // replicates for the standard error of rho_J
   double max_figure_kb = 150;                       // larger PNGs are not copied (the report says so)
 };

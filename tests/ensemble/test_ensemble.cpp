@@ -244,13 +244,17 @@ TEST(Aggregate, RejectsBadInput) {
 }
 
 TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
-  // Z(rho) = 3 + 1.5 tanh((rho - 0.84) / 0.01) sampled at 11 stages, two realizations.
+  // The fit is to Z_all (2 contacts / N, every particle), here
+  // 3 + 1.5 tanh((rho - 0.84) / 0.01) at 11 stages, two realizations; the
+  // non-rattler Z is a noisy staircase below jamming, as in dilute packings,
+  // and must not move rho_J.
   std::vector<ft::SnapshotMeasures> ms;
   for (int r = 1; r <= 2; ++r)
     for (int k = 0; k < 11; ++k) {
       const double rho = 0.74 + 0.02 * k;
       auto m = make(r, k + 1, rho);
-      m.z = 3 + 1.5 * std::tanh((rho - 0.84) / 0.01);
+      m.z_all = 3 + 1.5 * std::tanh((rho - 0.84) / 0.01);
+      m.z = rho < 0.84 ? 1.0 + 0.5 * ((k + r) % 3) : m.z_all + 0.5;
       m.phi_c = 0.1 * k;
       ms.push_back(m);
     }
@@ -258,8 +262,13 @@ TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
   ASSERT_TRUE(res.transitions.jamming);
   EXPECT_NEAR(res.transitions.jamming->rho_j, 0.84, 1e-3);
   // stage means interpolated linearly at rho_J (stage 6 is at 0.84 exactly)
-  EXPECT_NEAR(*res.transitions.z_at_rho_j, 3.0, 0.1);
+  EXPECT_NEAR(*res.transitions.z_all_at_rho_j, 3.0, 0.1);
+  EXPECT_NEAR(*res.transitions.z_at_rho_j, 3.5, 0.1);
   EXPECT_NEAR(*res.transitions.phi_c_at_rho_j, 0.5, 0.01);
+  // the first jammed stage: rho 0.84 (>= rho_J within the fit's 1e-3) or 0.86
+  ASSERT_TRUE(res.transitions.rho_jammed);
+  EXPECT_GE(*res.transitions.rho_jammed, res.transitions.jamming->rho_j);
+  EXPECT_NEAR(*res.transitions.z_jammed, 3 + 1.5 * std::tanh((*res.transitions.rho_jammed - 0.84) / 0.01) + 0.5, 1e-9);
   EXPECT_EQ(res.transitions.example_realization, 1);
   EXPECT_GE(*res.transitions.example_rho, res.transitions.jamming->rho_j);
   EXPECT_LT(*res.transitions.example_rho, res.transitions.jamming->rho_j + 0.02 + 1e-9);
@@ -271,7 +280,7 @@ TEST(Tables, HaveEveryDocumentedColumn) {
   const auto t = ft::ensemble_tables(ft::aggregate_ensemble(ms));
   const std::vector<std::pair<const forcenet::io::CsvTable*, std::vector<std::string>>> want{
       {&t.stages,
-       {"stage", "target_rho", "rho", "rho_se", "realizations", "Z", "Z_se", "k2", "k2_se", "phi_c", "phi_c_se",
+       {"stage", "target_rho", "rho", "rho_se", "realizations", "Z", "Z_se", "Z_all", "Z_all_se", "k2", "k2_se", "phi_c", "phi_c_se",
         "mean_force", "mean_force_se", "mean_force_si", "pressure", "pressure_se", "rattler_fraction", "B0_N",
         "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "B2_skel_N", "B2_skel_N_se", "TP0_N", "TP0_N_se", "TP1_N",
         "TP1_N_se", "TP2_N", "TP2_N_se", "TP2_skel_N", "rough_N", "rough_N_se", "weak_N", "weak_N_se", "medium_N",
@@ -284,6 +293,7 @@ TEST(Tables, HaveEveryDocumentedColumn) {
       {&t.pdf, {"stage", "rho", "f_lo", "f_hi", "f_mid", "density", "density_se", "in_range"}},
       {&t.transitions,
        {"preset", "dim", "law", "particles", "realizations", "stages", "rho_J", "rho_J_width", "rho_J_base",
+        "Z_all_at_rho_J", "rho_jammed", "Z_jammed", "phi_c_jammed",
         "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed", "rho_p_first", "rho_p_stable", "Z_at_rho_J",
         "phi_c_at_rho_J", "rho_max", "mean_force_max_si", "mean_force_cap_si", "rho_shown_max", "example_realization",
         "example_stage", "example_rho", "cpu_seconds", "wall_seconds"}},

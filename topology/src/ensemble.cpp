@@ -48,6 +48,7 @@ SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOp
   m.dim = dim;
   m.particles = network.particle_count();
   m.contacts = network.contact_count();
+  m.z_all = 2.0 * static_cast<double>(m.contacts) / static_cast<double>(m.particles);
   m.pdf = options.pdf;
   if (m.contacts > 0) {
     const auto f = network.forces();
@@ -221,6 +222,7 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
     r.target_rho = target.mean;
     r.rho = over(g, [](const auto& m) { return m.rho; });
     r.z = over(g, [](const auto& m) { return m.z; });
+    r.z_all = over(g, [](const auto& m) { return m.z_all; });
     r.k2 = over(g, [](const auto& m) { return m.k2; });
     r.phi_c = over(g, [](const auto& m) { return m.phi_c; });
     r.mean_force = over(g, [](const auto& m) { return m.mean_force; });
@@ -303,7 +305,7 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
     for (const auto& m : measures)
       if (!std::isnan(m.rho)) {
         rho.push_back(m.rho);
-        z.push_back(m.z);
+        z.push_back(m.z_all);
       }
     try {
       tr.jamming = fit_jamming(rho, z);
@@ -312,10 +314,11 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
     }
   }
   std::vector<double> stage_rho;
-  std::vector<std::optional<double>> stage_z, stage_phi;
+  std::vector<std::optional<double>> stage_z, stage_z_all, stage_phi;
   for (const auto& r : out.stages) {
     stage_rho.push_back(r.rho.mean.value_or(kUndefined));
     stage_z.push_back(r.z.mean);
+    stage_z_all.push_back(r.z_all.mean);
     stage_phi.push_back(r.phi_c.mean);
   }
   for (std::size_t k = 0; k < out.stages.size(); ++k) {
@@ -328,6 +331,14 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
   if (tr.jamming) {
     tr.z_at_rho_j = interpolate(stage_rho, stage_z, tr.jamming->rho_j);
     tr.phi_c_at_rho_j = interpolate(stage_rho, stage_phi, tr.jamming->rho_j);
+    tr.z_all_at_rho_j = interpolate(stage_rho, stage_z_all, tr.jamming->rho_j);
+    for (const auto& r : out.stages)
+      if (r.rho.mean && *r.rho.mean >= tr.jamming->rho_j) {
+        tr.rho_jammed = r.rho.mean;
+        tr.z_jammed = r.z.mean;
+        tr.phi_c_jammed = r.phi_c.mean;
+        break;
+      }
   }
   tr.rho_max = out.stages.back().rho.mean;
   for (const auto& r : out.stages) {
@@ -386,6 +397,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
     add(c, "rho");
     c.push_back("realizations");
     add(c, "Z");
+    add(c, "Z_all");
     add(c, "k2");
     add(c, "phi_c");
     add(c, "mean_force");
@@ -404,7 +416,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
       std::vector<std::string> row{integer(r.stage), csv_number(r.target_rho)};
       put(row, r.rho);
       row.push_back(integer(static_cast<long long>(r.realizations)));
-      for (const MeanSe* m : {&r.z, &r.k2, &r.phi_c, &r.mean_force, &r.mean_force_si, &r.pressure, &r.rattler_fraction,
+      for (const MeanSe* m : {&r.z, &r.z_all, &r.k2, &r.phi_c, &r.mean_force, &r.mean_force_si, &r.pressure, &r.rattler_fraction,
                               &r.betti_N[0], &r.betti_N[1], &r.betti_N[2], &r.b2_skel_N, &r.tp_N[0], &r.tp_N[1],
                               &r.tp_N[2], &r.tp2_skel_N, &r.bins_N[0], &r.bins_N[1], &r.bins_N[2], &r.bins_N[3]})
         put(row, *m);
@@ -453,7 +465,8 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
     const Transitions& x = result.transitions;
     t.transitions = io::CsvTable({"preset", "dim", "law", "particles", "realizations", "stages", "rho_J",
                                   "rho_J_width", "rho_J_base", "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed",
-                                  "rho_p_first", "rho_p_stable", "Z_at_rho_J", "phi_c_at_rho_J", "rho_max",
+                                  "rho_p_first", "rho_p_stable", "Z_at_rho_J", "phi_c_at_rho_J", "Z_all_at_rho_J",
+                                  "rho_jammed", "Z_jammed", "phi_c_jammed", "rho_max",
                                   "mean_force_max_si", "mean_force_cap_si", "rho_shown_max", "example_realization",
                                   "example_stage", "example_rho", "cpu_seconds", "wall_seconds"});
     const auto& j = x.jamming;
@@ -464,6 +477,8 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
                            fit(&JammingFit::amplitude), fit(&JammingFit::rms_residual),
                            j ? (j->bracketed ? "1" : "0") : "", csv_number(x.rho_p_first),
                            csv_number(x.rho_p_stable), csv_number(x.z_at_rho_j), csv_number(x.phi_c_at_rho_j),
+                           csv_number(x.z_all_at_rho_j), csv_number(x.rho_jammed), csv_number(x.z_jammed),
+                           csv_number(x.phi_c_jammed),
                            csv_number(x.rho_max), csv_number(x.mean_force_max_si), csv_number(x.mean_force_cap_si),
                            csv_number(x.rho_shown_max), integer(x.example_realization), integer(x.example_stage),
                            csv_number(x.example_rho), csv_number(x.cpu_seconds), csv_number(x.wall_seconds)});

@@ -234,19 +234,34 @@ const std::vector<double> kFamily = {0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
 const std::string kFamilyKey = "outside right top vertical Left reverse";
 
 Script fig_z_rho(const Ensemble& e) {
-  Script s("z-rho", "contact number Z against rho, the tanh fit and rho_J (tables/stages.csv Z, Z_se; "
-                    "tables/transitions.csv rho_J, rho_J_width, rho_J_base, rho_J_amplitude)");
+  // Tables with Z_all (2 contacts / N over every particle) fit rho_J to it
+  // and show the non-rattler Z beside it; older tables fit Z itself.
+  const bool all = e.stages.has_column("Z_all");
+  Script s("z-rho", std::string("contact number against rho, the tanh fit and rho_J (tables/stages.csv ") +
+                        (all ? "Z_all, Z_all_se, Z, Z_se" : "Z, Z_se") +
+                        "; tables/transitions.csv rho_J, rho_J_width, rho_J_base, rho_J_amplitude)");
   common_setup(s);
   begin(s, e, "contact number");
   x_rho(s, e);
-  s.body("set ylabel 'Z'");
+  s.body(all ? "set ylabel 'contact number'" : "set ylabel 'Z'");
   s.body("set key top left");
   Curve c;
-  c.title = "Z (mean ± s.e.)";
+  c.title = all ? "Z_{all} = 2C/N, every particle (fitted)" : "Z (mean ± s.e.)";
   c.colour = "#1f4e9c";
   c.style = "linespoints";
-  c.points = stage_series(e, "Z");
+  c.points = stage_series(e, all ? "Z_all" : "Z");
   auto elements = s.curve(c);
+  if (all) {
+    Curve z;
+    z.title = "Z, non-rattlers (mean ± s.e.)";
+    z.colour = "#2e8b57";
+    z.style = "linespoints";
+    z.point_type = 5;
+    z.dash = 2;
+    z.points = stage_series(e, "Z");
+    const auto more = s.curve(z);
+    elements.insert(elements.end(), more.begin(), more.end());
+  }
   if (e.rho_j && e.rho_j_width && e.rho_j_base && e.rho_j_amplitude && *e.rho_j_width > 0) {
     s.setup("rho_J = " + num(*e.rho_j) + "; rho_J_width = " + num(*e.rho_j_width) + "; rho_J_base = " +
             num(*e.rho_j_base) + "; rho_J_amplitude = " + num(*e.rho_j_amplitude));

@@ -91,6 +91,9 @@ struct SnapshotMeasures {
   std::size_t contacts = 0;    // particle-particle contacts of the input network
   double mean_force = 0;       // <F>: mean raw particle-particle force, every contact (0 if none)
   double z = 0, k2 = 0;        // moments of the degree of non-rattlers
+  // 2 contacts / N over every particle (rattlers included, zero-force contacts
+  // counted): defined at every stage, so rho_J is fitted to it (docs/ensembles.md).
+  double z_all = 0;
   double phi_c = kUndefined;   // NaN where <k2> = <k>
   std::array<std::size_t, 3> betti0{0, 0, 0};  // Betti numbers at F_th = 0
   std::array<double, 3> total_persistence{0, 0, 0};
@@ -140,7 +143,7 @@ struct StageRow {
   int stage = 0;
   std::size_t realizations = 0;
   std::optional<double> target_rho;
-  MeanSe rho, z, k2, phi_c, mean_force, mean_force_si, pressure, rattler_fraction;
+  MeanSe rho, z, z_all, k2, phi_c, mean_force, mean_force_si, pressure, rattler_fraction;
   std::array<MeanSe, 3> betti_N, tp_N;  // at F_th = 0; [2] undefined in 2D
   MeanSe b2_skel_N, tp2_skel_N;
   std::array<MeanSe, 4> bins_N;         // rough, weak, medium, strong
@@ -186,6 +189,9 @@ struct Transitions {
   std::string jamming_note;
   std::optional<double> rho_p_first, rho_p_stable;
   std::optional<double> z_at_rho_j, phi_c_at_rho_j;
+  std::optional<double> z_all_at_rho_j;  // the fitted curve's own quantity at rho_J
+  // The first stage with rho >= rho_J (the first jammed one): its rho, Z and phi_c.
+  std::optional<double> rho_jammed, z_jammed, phi_c_jammed;
   std::optional<double> rho_max;
   std::optional<double> mean_force_max_si, mean_force_cap_si;
   std::optional<double> rho_shown_max;
