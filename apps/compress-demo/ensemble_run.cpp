@@ -539,11 +539,13 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   const auto& x = result.transitions;
   std::printf("%s: %s (%s), %zu realizations of %zu particles, %zu stages\n", out.string().c_str(), cfg.preset.c_str(),
               cfg.size.c_str(), x.realizations, x.particles, x.stages);
-  if (x.jamming)
-    std::printf("  rho_J = %.4f (tanh fit of Z_all(rho) = 2C/N: width %.4f, rms %.3g%s)\n", x.jamming->rho_j, x.jamming->width,
-                x.jamming->rms_residual, x.jamming->bracketed ? "" : ", NOT bracketed");
+  if (x.rho_j)
+    std::printf("  rho_J = %.4f (steepest rise of Z_all = 2C/N between stage means)\n", *x.rho_j);
   else
     std::printf("  rho_J: n/a (%s)\n", x.jamming_note.c_str());
+  if (x.jamming)
+    std::printf("  tanh fit of Z_all: centre %.4f, width %.4f, rms %.3g%s\n", x.jamming->rho_j, x.jamming->width,
+                x.jamming->rms_residual, x.jamming->bracketed ? "" : ", NOT bracketed");
   std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
               opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());
   std::printf("  at rho_J: Z = %s, phi_c = %s; first jammed stage (rho = %s): Z = %s, phi_c = %s\n",

@@ -121,7 +121,7 @@ RhoJError rho_j_error(const System& s, int replicates) {
   for (int b = 0; b < replicates; ++b) {
     for (std::size_t i = 0; i < z.size(); ++i) zb[i] = z[i] + e[i] * g.next();
     try {
-      fits.push_back(topology::fit_jamming(r, zb).rho_j);
+      fits.push_back(s.transitions.has("rho_J_tanh") ? topology::steepest_rise(r, zb) : topology::fit_jamming(r, zb).rho_j);
     } catch (const InputError&) {
       // A replicate whose Z does not rise cannot be fitted; it is left out and counted.
     }
@@ -336,12 +336,17 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   // --- numbers ---
   md << "## Numbers next to the paper's\n\n";
   const bool fit_all = !systems.empty() && systems.front().stages.has("Z_all");
-  md << "ρ_J is the inflection point of a tanh fit to "
+  const bool steepest = !systems.empty() && systems.front().transitions.has("rho_J_tanh");
+  md << "ρ_J is the inflection point of "
      << (fit_all ? "the contact number of every particle, Z_all = 2C/N (rattlers included: unlike the non-rattler "
-                   "Z it is defined and smooth at the dilute stages, where nearly every particle is a rattler), "
-                 : "Z(ρ) ")
-     << "over every (realization, stage) point (transitions.csv, "
-        "[statistics.md](statistics.md)); its ± is a parametric bootstrap: the fit repeated "
+                   "Z it is defined and smooth at the dilute stages, where nearly every particle is a rattler)"
+                 : "Z(ρ)")
+     << (steepest ? ": the steepest rise of its stage means, refined by a parabola through the neighbouring slopes "
+                    "(transitions.csv `rho_J`; a tanh fit over every (realization, stage) point is shown beside it, "
+                    "`rho_J_tanh`: Z keeps rising after the jump, which pulls a symmetric tanh's centre above the "
+                    "jump)"
+                  : ", by a tanh fit over every (realization, stage) point (transitions.csv)")
+     << " ([statistics.md](statistics.md), [ensembles.md](ensembles.md)); its ± is a parametric bootstrap: the estimate repeated "
      << options.bootstrap
      << " times on the stage means with each Z drawn from N(Z, Z_se) (stages drawn independently, so the correlation "
         "of a realization's stages is ignored and the ± is a lower bound on the realization-to-realization spread). "
@@ -357,7 +362,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     const double width = s.transitions.at_or_nan(0, "rho_J_width");
     const double bracketed = s.transitions.at_or_nan(0, "rho_J_bracketed");
     std::string rj = pm(s.rho_j, e.se, 3);
-    if (std::isfinite(width)) rj += " (tanh width " + fixed(width, 3) + ")";
+    const double centre = s.transitions.at_or_nan(0, "rho_J_tanh");
+    if (std::isfinite(centre)) rj += " (tanh fit: centre " + fixed(centre, 3) + ", width " + fixed(width, 3) + ")";
+    else if (std::isfinite(width)) rj += " (tanh width " + fixed(width, 3) + ")";
     if (std::isfinite(bracketed) && bracketed == 0) rj += ", not bracketed by data";
     md << "| " << s.name << " | ρ_J | " << rj << " | " << pv.rho_j << " |\n";
     md << "| " << s.name << " | largest ρ shown (F_max rule) | "

@@ -452,3 +452,38 @@ TEST(MeasureSource, StagesInOrderWithTheSnapshotsRho) {
     EXPECT_EQ(ms[k].z, ft::measure_snapshot(snaps[k].network).z);
   }
 }
+
+// steepest_rise: the model-free inflection point rho_J is read from.
+TEST(SteepestRise, FindsTheInflectionOfSampledCurves) {
+  // A tanh centred between samples: the refined vertex lands near the centre.
+  std::vector<double> rho, z;
+  for (int k = 0; k <= 20; ++k) {
+    rho.push_back(0.70 + 0.01 * k);
+    z.push_back(2 + 2 * std::tanh((rho.back() - 0.803) / 0.02));
+  }
+  EXPECT_NEAR(ft::steepest_rise(rho, z), 0.803, 0.002);
+  // A jump with a square-root rise after it (Z - Z_c ~ sqrt(rho - rho_J)):
+  // the inflection is at the jump, where a symmetric tanh fit would be pulled above it.
+  std::vector<double> r2, z2;
+  for (int k = 0; k <= 20; ++k) {
+    const double x = 0.50 + 0.01 * k;
+    r2.push_back(x);
+    z2.push_back(x < 0.555 ? 0.05 : 3 + 10 * std::sqrt(x - 0.555));
+  }
+  const double at = ft::steepest_rise(r2, z2);
+  EXPECT_GT(at, 0.55 - 1e-12);
+  EXPECT_LT(at, 0.56 + 1e-12);
+  const auto fit = ft::fit_jamming(r2, z2);
+  EXPECT_GT(fit.rho_j, at);  // the bias the model-free estimate avoids
+}
+
+TEST(SteepestRise, RejectsWhatHasNoInflection) {
+  const std::vector<double> rho{0.5, 0.6, 0.7}, flat{1, 1, 1}, two{0.5, 0.6};
+  EXPECT_THROW(ft::steepest_rise(rho, flat), forcenet::InputError);
+  EXPECT_THROW(ft::steepest_rise(two, two), forcenet::InputError);
+  const std::vector<double> unsorted{0.5, 0.7, 0.6}, up{0, 1, 2};
+  EXPECT_THROW(ft::steepest_rise(unsorted, up), forcenet::InputError);
+  // At the ends there is no parabola: the midpoint of the steepest secant.
+  const std::vector<double> edge{0, 0.1, 0.2, 0.3}, first_steep{0, 5, 6, 7};
+  EXPECT_DOUBLE_EQ(ft::steepest_rise(edge, first_steep), 0.05);
+}

@@ -126,7 +126,7 @@ TEST(Figures, EveryFigureOfA2DEnsemble) {
   for (const auto& f : leftovers(dir / "figures")) EXPECT_NE(f.front(), '.') << f;
   const std::string z = slurp(dir / "figures" / "z-rho.gp");
   EXPECT_NE(z.find("'fixture 2D\\_\\{x\\} ''q'' \\& \\~\\^\\@\\\\ — "), std::string::npos);
-  EXPECT_NE(z.find("tanh((x - rho_J) / rho_J_width)"), std::string::npos);
+  EXPECT_NE(z.find("tanh((x - rho_J_tanh) / rho_J_width)"), std::string::npos);
   EXPECT_NE(z.find("set arrow 1 from first 0.83,"), std::string::npos) << "rho_J marked";
   // Fig. 1 draws the last shown stage (6 -> stage-005), not stage-006 (in_range = 0)
   const std::string net = slurp(dir / "figures" / "fig01-network.gp");

@@ -328,12 +328,28 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
     if (out.stages[k].percolating_share < 0.5) break;
     tr.rho_p_stable = out.stages[k].rho.mean;
   }
-  if (tr.jamming) {
-    tr.z_at_rho_j = interpolate(stage_rho, stage_z, tr.jamming->rho_j);
-    tr.phi_c_at_rho_j = interpolate(stage_rho, stage_phi, tr.jamming->rho_j);
-    tr.z_all_at_rho_j = interpolate(stage_rho, stage_z_all, tr.jamming->rho_j);
+  {
+    // rho_J from the stage means (stages are in increasing rho).
+    std::vector<double> x, y;
+    for (std::size_t k = 0; k < out.stages.size(); ++k)
+      if (!std::isnan(stage_rho[k]) && stage_z_all[k] && (x.empty() || stage_rho[k] > x.back())) {
+        x.push_back(stage_rho[k]);
+        y.push_back(*stage_z_all[k]);
+      }
+    try {
+      tr.rho_j = steepest_rise(x, y);
+    } catch (const InputError& e) {
+      if (tr.jamming) tr.rho_j = tr.jamming->rho_j;
+      if (tr.jamming_note.empty()) tr.jamming_note = e.what();
+    }
+  }
+  if (tr.rho_j) {
+    const double rho_j = *tr.rho_j;
+    tr.z_at_rho_j = interpolate(stage_rho, stage_z, rho_j);
+    tr.phi_c_at_rho_j = interpolate(stage_rho, stage_phi, rho_j);
+    tr.z_all_at_rho_j = interpolate(stage_rho, stage_z_all, rho_j);
     for (const auto& r : out.stages)
-      if (r.rho.mean && *r.rho.mean >= tr.jamming->rho_j) {
+      if (r.rho.mean && *r.rho.mean >= rho_j) {
         tr.rho_jammed = r.rho.mean;
         tr.z_jammed = r.z.mean;
         tr.phi_c_jammed = r.phi_c.mean;
@@ -359,8 +375,8 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
     for (const auto* m : g)
       if (m->realization == tr.example_realization) own.push_back(m);
   const SnapshotMeasures* example = own.back();
-  if (tr.jamming) {
-    const auto it = std::find_if(own.begin(), own.end(), [&](const auto* m) { return m->rho >= tr.jamming->rho_j; });
+  if (tr.rho_j) {
+    const auto it = std::find_if(own.begin(), own.end(), [&](const auto* m) { return m->rho >= *tr.rho_j; });
     if (it != own.end()) example = *it;
   }
   tr.example_stage = example->stage;
@@ -464,7 +480,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
   {
     const Transitions& x = result.transitions;
     t.transitions = io::CsvTable({"preset", "dim", "law", "particles", "realizations", "stages", "rho_J",
-                                  "rho_J_width", "rho_J_base", "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed",
+                                  "rho_J_tanh", "rho_J_width", "rho_J_base", "rho_J_amplitude", "rho_J_rms", "rho_J_bracketed",
                                   "rho_p_first", "rho_p_stable", "Z_at_rho_J", "phi_c_at_rho_J", "Z_all_at_rho_J",
                                   "rho_jammed", "Z_jammed", "phi_c_jammed", "rho_max",
                                   "mean_force_max_si", "mean_force_cap_si", "rho_shown_max", "example_realization",
@@ -473,7 +489,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
     auto fit = [&](double JammingFit::*field) { return j ? csv_number((*j).*field) : std::string(); };
     t.transitions.add_row({x.preset, integer(x.dim), x.law, integer(static_cast<long long>(x.particles)),
                            integer(static_cast<long long>(x.realizations)), integer(static_cast<long long>(x.stages)),
-                           fit(&JammingFit::rho_j), fit(&JammingFit::width), fit(&JammingFit::base),
+                           csv_number(x.rho_j), fit(&JammingFit::rho_j), fit(&JammingFit::width), fit(&JammingFit::base),
                            fit(&JammingFit::amplitude), fit(&JammingFit::rms_residual),
                            j ? (j->bracketed ? "1" : "0") : "", csv_number(x.rho_p_first),
                            csv_number(x.rho_p_stable), csv_number(x.z_at_rho_j), csv_number(x.phi_c_at_rho_j),

@@ -422,6 +422,30 @@ JammingFit fit_jamming(std::span<const double> rho, std::span<const double> z) {
   return fit;
 }
 
+double steepest_rise(std::span<const double> rho, std::span<const double> value) {
+  if (rho.size() != value.size()) throw InputError("rho and value series have different lengths");
+  if (rho.size() < 3) throw InputError("the steepest rise needs at least 3 points");
+  check_finite(rho, "packing fractions");
+  check_finite(value, "values");
+  std::vector<double> mid, slope;
+  for (std::size_t k = 0; k + 1 < rho.size(); ++k) {
+    if (!(rho[k + 1] > rho[k])) throw InputError("the steepest rise needs strictly increasing packing fractions");
+    mid.push_back(0.5 * (rho[k] + rho[k + 1]));
+    slope.push_back((value[k + 1] - value[k]) / (rho[k + 1] - rho[k]));
+  }
+  const std::size_t k = static_cast<std::size_t>(std::max_element(slope.begin(), slope.end()) - slope.begin());
+  if (!(slope[k] > 0)) throw InputError("the series does not rise: no inflection point");
+  if (k == 0 || k + 1 == slope.size()) return mid[k];
+  // Vertex of the parabola through (mid[k-1], slope[k-1]), (mid[k], slope[k]), (mid[k+1], slope[k+1]).
+  const double x0 = mid[k - 1], x1 = mid[k], x2 = mid[k + 1];
+  const double y0 = slope[k - 1], y1 = slope[k], y2 = slope[k + 1];
+  const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
+  const double curvature = (d12 - d01) / (x2 - x0);
+  if (!(curvature < 0)) return x1;
+  const double vertex = 0.5 * (x0 + x1) - d01 / (2 * curvature);
+  return std::clamp(vertex, x0, x2);
+}
+
 PercolationOnset percolation_onset(std::span<const double> rho, std::span<const double> percolating_fraction) {
   if (rho.size() != percolating_fraction.size())
     throw InputError("rho and N_per/N series have different lengths");

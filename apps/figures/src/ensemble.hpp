@@ -18,7 +18,7 @@ struct Ensemble {
   io::CsvTable stages, thresholds, pdf, transitions, diagram;
   int dim = 2;
   std::string preset, title;
-  std::optional<double> rho_j, rho_j_width, rho_j_base, rho_j_amplitude;
+  std::optional<double> rho_j, rho_j_tanh, rho_j_width, rho_j_base, rho_j_amplitude;
   double rho_lo = 0, rho_hi = 1;  // range of the shown (in_range) stages
 };
 

@@ -94,6 +94,9 @@ Ensemble load_ensemble(const fs::path& dir, const FigureOptions& options) {
   e.dim = dim && *dim == 3 ? 3 : 2;
   e.preset = options.preset.empty() ? e.transitions.text(0, "preset") : options.preset;
   e.rho_j = transition_value(e.transitions, "rho_J");
+  // The tanh curve has its own centre (rho_J_tanh) in tables where rho_J is
+  // the model-free inflection point; older tables have one rho_J for both.
+  e.rho_j_tanh = e.transitions.has_column("rho_J_tanh") ? transition_value(e.transitions, "rho_J_tanh") : e.rho_j;
   e.rho_j_width = transition_value(e.transitions, "rho_J_width");
   e.rho_j_base = transition_value(e.transitions, "rho_J_base");
   e.rho_j_amplitude = transition_value(e.transitions, "rho_J_amplitude");
@@ -262,13 +265,14 @@ Script fig_z_rho(const Ensemble& e) {
     const auto more = s.curve(z);
     elements.insert(elements.end(), more.begin(), more.end());
   }
-  if (e.rho_j && e.rho_j_width && e.rho_j_base && e.rho_j_amplitude && *e.rho_j_width > 0) {
-    s.setup("rho_J = " + num(*e.rho_j) + "; rho_J_width = " + num(*e.rho_j_width) + "; rho_J_base = " +
+  if (e.rho_j_tanh && e.rho_j_width && e.rho_j_base && e.rho_j_amplitude && *e.rho_j_width > 0) {
+    s.setup("rho_J_tanh = " + num(*e.rho_j_tanh) + "; rho_J_width = " + num(*e.rho_j_width) + "; rho_J_base = " +
             num(*e.rho_j_base) + "; rho_J_amplitude = " + num(*e.rho_j_amplitude));
-    s.setup("z_fit(x) = rho_J_base + rho_J_amplitude * tanh((x - rho_J) / rho_J_width)");
+    s.setup("z_fit(x) = rho_J_base + rho_J_amplitude * tanh((x - rho_J_tanh) / rho_J_width)");
     s.body("set samples 400");
-    elements.push_back("z_fit(x) with lines lw 2 dt 3 lc rgb '#c0392b' title sprintf('tanh fit, ρ_J = %.4f', rho_J)");
+    elements.push_back("z_fit(x) with lines lw 2 dt 3 lc rgb '#c0392b' title sprintf('tanh fit, centre %.4f', rho_J_tanh)");
   }
+  if (e.rho_j) s.body("set label 99 sprintf('ρ_J = %.4f', " + num(*e.rho_j) + ") at graph 0.62, graph 0.08");
   s.body(plot_command(elements));
   s.body("unset multiplot");
   return s;

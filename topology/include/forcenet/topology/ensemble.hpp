@@ -185,7 +185,10 @@ struct Transitions {
   std::string preset, law;
   int dim = 2;
   std::size_t particles = 0, realizations = 0, stages = 0;
-  std::optional<JammingFit> jamming;  // empty when the fit is impossible (jamming_note says why)
+  // rho_J: the inflection point of the stage-mean Z_all(rho), by
+  // steepest_rise() (network_stats.hpp); the tanh fit when that is impossible.
+  std::optional<double> rho_j;
+  std::optional<JammingFit> jamming;  // the tanh fit of Z_all over every point; empty when impossible (jamming_note says why)
   std::string jamming_note;
   std::optional<double> rho_p_first, rho_p_stable;
   std::optional<double> z_at_rho_j, phi_c_at_rho_j;

@@ -186,6 +186,17 @@ struct JammingFit {
 // too few points, non-finite values, or a Z(rho) that does not rise.
 JammingFit fit_jamming(std::span<const double> rho, std::span<const double> z);
 
+// The inflection point of a rising curve sampled at increasing rho (e.g. the
+// stage means of a contact number): the midpoint of the steepest secant
+// between consecutive samples, refined by the vertex of the parabola through
+// that secant slope and its two neighbours (when both exist and the parabola
+// has a maximum), kept within the neighbours' midpoints. Model-free, so it is
+// not pulled by a curve that keeps rising after the jump (as Z does, roughly
+// as a square root of rho - rho_J), which biases a symmetric tanh fit upward.
+// rho must increase strictly; throws InputError for fewer than 3 points,
+// different lengths, non-finite values or no rise at all.
+double steepest_rise(std::span<const double> rho, std::span<const double> value);
+
 struct PercolationOnset {
   std::optional<double> first;   // rho_p: the smallest rho with a percolating cluster
   std::optional<double> stable;  // the smallest rho from which every larger rho percolates
