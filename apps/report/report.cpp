@@ -193,7 +193,7 @@ struct FigureInfo {
 
 std::string caption_of(const std::string& name) {
   static const FigureInfo known[] = {
-      {"z-rho", "Z(ρ) with the tanh fit; the vertical line is ρ_J"},
+      {"z-rho", "contact numbers Z_all = 2C/N (fitted) and Z (non-rattlers) against ρ, the tanh fit; the vertical line is ρ_J"},
       {"fig01-network", "a snapshot, contacts coloured and sized by force (paper Fig. 1)"},
       {"fig02-b0-surface", "B0/N over (ρ, F_th) (paper Fig. 2)"},
       {"fig03-pdf", "PDF of F/⟨F⟩ for the shown ρ (paper Fig. 3)"},
@@ -418,8 +418,8 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     }
     md << ". The paper notes that its values \"may be influenced by the system size\"; ours come from the particle "
           "counts in the table at the top, in a walled box whose walls hold a larger share of the particles the "
-          "smaller the system. A wide tanh (its width above) means the contact number rises over several stages, and "
-          "the fit's inflection point then sits below the steepest step.\n\n";
+          "smaller the system. A wide tanh (its width above) means the contact number rises over several stages; "
+          "where it keeps rising after the jump, the tanh's centre lies above the steepest rise.\n\n";
   }
 
   // --- the same presets at another size ---

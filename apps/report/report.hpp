@@ -33,7 +33,7 @@ struct Options {
   // realizations): their rho_J and contact numbers are set beside the main ones.
   std::vector<SystemInput> size_checks;
   int bootstrap = 100;                              // replicates for the standard error of rho_J
-  double max_figure_kb = 150;                       // larger PNGs are not copied (the report says so)
+  double max_figure_kb = 210;                       // larger PNGs are not copied (the report says so)
 };
 
 // The figures copied by default, per system (docs/ensembles.md names them).

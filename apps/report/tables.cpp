@@ -14,7 +14,8 @@ namespace forcenet::report {
 namespace fs = std::filesystem;
 
 std::vector<std::string> default_figures() {
-  return {"z-rho", "fig06-b0", "fig11-bins", "fig12-total-persistence"};
+  return {"z-rho",     "fig02-b0-surface", "fig03-pdf",  "fig04-mean-cluster-size", "fig05-percolating", "fig06-b0",
+          "fig07-b1",  "fig09-shape",      "fig10-diagram", "fig11-bins",            "fig12-total-persistence"};
 }
 
 const std::vector<double>& Table::col(const std::string& column) const {
