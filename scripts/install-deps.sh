@@ -16,7 +16,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-gudhi python3-numpy python3-vtk9
-  gnuplot-nox  # scripts/plot-distance-series.sh
+  gnuplot-nox  # the ensemble figures (apps/figures, forcenet-plot) and scripts/plot-distance-series.sh
   # fuzzing (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
   # the LAMMPS GRANULAR reference (examples/lammps, DEM comparisons)
