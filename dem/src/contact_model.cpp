@@ -1,5 +1,7 @@
 #include "forcenet/dem/contact_model.hpp"
 
+#include "message_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,11 +29,7 @@ ZeroForceRule parse_rule(const std::string& name) {
 }
 
 namespace {
-std::string number(Real v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::number;
 void check_non_negative(Real v, const char* name) {
   if (!std::isfinite(v) || v < 0)
     throw InputError(std::string("contact model: ") + name + " = " + number(v) + " must be finite and >= 0");

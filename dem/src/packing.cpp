@@ -1,5 +1,7 @@
 #include "forcenet/dem/packing.hpp"
 
+#include "message_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,11 +13,7 @@
 namespace forcenet::dem {
 
 namespace {
-std::string number(Real v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::number;
 }  // namespace
 
 Packing make_grid_packing(const PackingSpec& s) {

@@ -1,5 +1,7 @@
 #include "forcenet/dem/protocol.hpp"
 
+#include "message_format.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,11 +14,7 @@
 namespace forcenet::dem {
 
 namespace {
-std::string number(Real v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::number;
 }  // namespace
 
 Preset make_preset(const std::string& name, const std::string& size, std::uint64_t seed) {

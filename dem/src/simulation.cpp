@@ -2,6 +2,8 @@
 // combination is one instantiation of run_impl; the constructor picks it once.
 #include "forcenet/dem/simulation.hpp"
 
+#include "message_format.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -68,11 +70,7 @@ void read_vector(std::istream& in, std::vector<T>& v, std::uint64_t max_size) {
 
 constexpr char kMagic[8] = {'F', 'N', 'D', 'E', 'M', 'S', 'T', '1'};
 
-std::string number(Real v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::number;
 
 const char* wall_name(int w) {
   static const char* const names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
