@@ -426,7 +426,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   if (!options.size_checks.empty()) {
     md << "### System size\n\n"
           "The same presets run at another size (fewer realizations; the paper's own size where the particle count "
-          "says so). ρ_J by the same fit; ⟨k⟩ and φ_c at the first stage with ρ ≥ ρ_J.\n\n";
+          "says so). ρ_J by the same estimator; ⟨k⟩ and φ_c at the first stage with ρ ≥ ρ_J.\n\n";
     md << "| system | particles | realizations | ρ_J | ρ of the first jammed stage | ⟨k⟩ there | φ_c there | ρ_J (paper) |\n"
           "|---|---|---|---|---|---|---|---|\n";
     auto row = [&](const System& s) {

@@ -437,3 +437,29 @@ TEST(ReproReport, SameTablesSameBytesAndFiguresCopied) {
                    "` (3 kB)"),
             std::string::npos);
 }
+
+TEST(ReproReport, SizeCheckSetsAnotherSizeBesideTheMainEnsemble) {
+  Set set = write_set("size", make_hertz2d(), make_linear2d(), make_hertz3d());
+  write_system(set.root / "h-big", make_hertz2d());
+  Set with = set;
+  with.args += " --size-check 2d-hertz=" + shell_quote((set.root / "h-big").string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(with, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("### System size");
+  ASSERT_NE(at, std::string::npos);
+  // Two 2d-hertz rows (the main ensemble and the size check), and the paper's rho_J beside them.
+  const std::string section = md.substr(at, md.find("## ", at + 4) - at);
+  std::size_t rows = 0;
+  for (std::size_t p = section.find("| 2d-hertz |"); p != std::string::npos; p = section.find("| 2d-hertz |", p + 1)) ++rows;
+  EXPECT_EQ(rows, 2u) << section;
+  EXPECT_NE(section.find("| 0.842 |"), std::string::npos) << section;
+  // Without the option there is no such section; a malformed one is a one-line error.
+  EXPECT_EQ(run_report(set).find("### System size"), std::string::npos);
+  Set bad = set;
+  bad.args += " --size-check 2d-hertz";
+  run_report(bad, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("--size-check 2d-hertz: expected NAME=DIR"), std::string::npos) << err;
+}
