@@ -211,8 +211,24 @@ TEST(Figures, RowsOutOfRangeAndUndefinedPercolationAreNotDrawn) {
   EXPECT_EQ(datablock(z, "band0").size(), 5u);  // stage 1 has one realization
 }
 
+// Appends columns to every line of a table: the header gets `names`, each row `values`.
+void append_columns(const fs::path& table, const std::string& names, const std::string& values) {
+  std::ifstream in(table);
+  std::string line, out;
+  bool header = true;
+  while (std::getline(in, line)) {
+    out += line + "," + (header ? names : values) + "\n";
+    header = false;
+  }
+  in.close();
+  spit(table, out);
+}
+
 TEST(Figures, ThreeDimensionalEnsembleHasZoomAndTP2) {
   const fs::path dir = copy_fixture("3d", "all3d");
+  // Tables as compress-demo writes them now: Z_all beside Z, and the tanh's own centre.
+  append_columns(dir / "tables" / "stages.csv", "Z_all,Z_all_se", "1.5,0.1");
+  append_columns(dir / "tables" / "transitions.csv", "rho_J_tanh", "0.581");
   const auto written = render_ensemble_figures(dir, FigureOptions{});
   EXPECT_EQ(written.size(), 3 * kFigures.size());
   for (const auto& name : kFigures) {
@@ -223,6 +239,11 @@ TEST(Figures, ThreeDimensionalEnsembleHasZoomAndTP2) {
   EXPECT_NE(slurp(dir / "figures" / "fig12-total-persistence.gp").find("TP_2/N"), std::string::npos);
   EXPECT_NE(slurp(dir / "figures" / "fig01-network.gp").find("splot"), std::string::npos);
   EXPECT_NE(slurp(dir / "figures" / "fig01-network.gp").find("3D Hertz"), std::string::npos);
+  // z-rho: both contact numbers, the tanh about its own centre, rho_J from rho_J.
+  const std::string z = slurp(dir / "figures" / "z-rho.gp");
+  EXPECT_NE(z.find("Z_{all}"), std::string::npos);
+  EXPECT_NE(z.find("Z, non-rattlers"), std::string::npos);
+  EXPECT_NE(z.find("rho_J_tanh = 0.581"), std::string::npos) << z.substr(0, 2000);
 }
 
 // Keeps the header and the rows `keep` accepts.
