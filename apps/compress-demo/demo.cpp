@@ -65,13 +65,11 @@ std::string format_seconds(double s) {
   return buf;
 }
 
-namespace {
 std::string exact(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-}  // namespace
 
 std::vector<std::string> single_run_arguments(const Config& cfg) {
   std::vector<std::string> a{"--preset", cfg.preset, "--size", cfg.size};

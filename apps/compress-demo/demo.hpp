@@ -50,6 +50,8 @@ std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so);
 std::string read_text(const std::filesystem::path& path);
 std::string stage_name(std::size_t stage);  // "stage-007"
 std::string format_seconds(double s);
+// A double that reads back exactly (%.17g): arguments and parameter files.
+std::string exact(double v);
 
 // The options of `cfg` that a single run needs, as command-line arguments
 // (everything except --seed, --out-dir, --resume).

@@ -157,12 +157,6 @@ std::string run_dir_name(std::size_t r, std::size_t realizations) {
   return buf;
 }
 
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // ensemble.txt: every parameter that decides the runs; a rerun must give the
 // same text. The analysis options (thresholds, the <F> cap) are not in it: the
 // same runs may be analysed again with others, and tables/analysis.txt

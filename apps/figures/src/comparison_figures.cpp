@@ -150,12 +150,7 @@ Script pdf_comparison(const std::vector<System>& systems) {
     elements.insert(elements.end(), el.begin(), el.end());
   }
   s.body("set multiplot layout 1,1 title 'force PDF at the largest ρ'");
-  s.body("set logscale y");
-  s.body("set format y '10^{%L}'");
-  s.body("set yrange [" + num(floor) + ":*]");
-  s.body("set xrange [0:*]");
-  s.body("set xlabel 'F/⟨F⟩'");
-  s.body("set ylabel 'PDF'");
+  pdf_axes(s, floor);
   s.body("set key top right");
   s.body(plot_command(elements));
   s.body("unset multiplot");

@@ -394,12 +394,7 @@ Script fig_pdf(const Ensemble& e) {
   std::vector<std::string> elements = bands;
   elements.insert(elements.end(), lines.begin(), lines.end());
   begin(s, e, from_rho_j ? "force PDF, ρ ≥ ρ_J" : "force PDF");
-  s.body("set logscale y");
-  s.body("set format y '10^{%L}'");
-  s.body("set yrange [" + num(floor) + ":*]");
-  s.body("set xrange [0:*]");
-  s.body("set xlabel 'F/⟨F⟩'");
-  s.body("set ylabel 'PDF'");
+  pdf_axes(s, floor);
   s.body("set cbrange [" + num(rho_lo) + ":" + num(rho_hi) + "]");
   s.body("set cblabel " + quoted(kRho));
   s.body("set colorbox");

@@ -187,4 +187,13 @@ std::string rho_j_marker(std::optional<double> rho_j, double lo, double hi, cons
          ", graph 0.95 offset character 0.4,0 left textcolor rgb '#555555' front";
 }
 
+void pdf_axes(Script& s, double floor) {
+  s.body("set logscale y");
+  s.body("set format y '10^{%L}'");
+  s.body("set yrange [" + num(floor) + ":*]");
+  s.body("set xrange [0:*]");
+  s.body("set xlabel 'F/⟨F⟩'");
+  s.body("set ylabel 'PDF'");
+}
+
 }  // namespace forcenet::figures::detail

@@ -66,6 +66,8 @@ private:
 
 // "plot A, \\\n B, ..." over elements (one per line for readability).
 std::string plot_command(const std::vector<std::string>& elements, const std::string& verb = "plot");
+// The axes of a force-PDF plot: log density from `floor` up, F/<F> from 0.
+void pdf_axes(Script& s, double floor);
 
 // A tic step of 1, 2 or 5 times a power of ten giving about 4 to 8 tics over range.
 double tic_step(double range);
