@@ -279,7 +279,11 @@ int main(int argc, char** argv) {
       }
   }
   try {
-    if (ens.active) return compress_demo::run_ensemble(cfg, ens, argc, argv);
+    if (ens.active) {
+      const int rc = compress_demo::run_ensemble(cfg, ens, argc, argv);
+      if (rc == 0) forcenet::io::check_standard_output();
+      return rc;
+    }
     report_fatal_signals();
     const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
     const dem::Preset& preset = setup.preset;
@@ -293,7 +297,9 @@ int main(int argc, char** argv) {
                    preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
                    so.model.gamma_t, so.model.mu);
     };
-    return preset.dim == 2 ? run<2>(cfg, preset, so, banner) : run<3>(cfg, preset, so, banner);
+    const int rc = preset.dim == 2 ? run<2>(cfg, preset, so, banner) : run<3>(cfg, preset, so, banner);
+    if (rc == 0) forcenet::io::check_standard_output();
+    return rc;
   } catch (const forcenet::InputError& e) {
     std::fprintf(stderr, "compress-demo: %s\n", e.what());
     return 2;

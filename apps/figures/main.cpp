@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
 #include "forcenet/figures/figures.hpp"
 #include "forcenet/io/contact_file.hpp"
 
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
       written = forcenet::figures::render_comparison_figures(list, out_dir);
     }
     for (const auto& f : written) std::printf("%s\n", f.string().c_str());
+    forcenet::io::check_standard_output();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -205,9 +205,7 @@ std::string format_number(double value) {
 
 void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
   if (path.empty() || path == "-") {
-    write(std::cout);
-    std::cout.flush();
-    if (!std::cout) throw forcenet::Error("cannot write to standard output");
+    forcenet::io::write_standard_output(write);
     return;
   }
   forcenet::io::write_file_atomically(path, write);

@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"pd-tool: persistent homology of granular force networks (forcenet)"};
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   pdtool::add_locate_command(app);
   try {
     app.parse(argc, argv);
+    forcenet::io::check_standard_output();  // `> /dev/full` is an error, not silent loss
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

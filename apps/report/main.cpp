@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
     const double fmax = fr::compute_fmax(systems);
     if (print_fmax) {
       std::printf("%.10g\n", fmax);
+      forcenet::io::check_standard_output();
       return 0;
     }
     fr::apply_fmax(systems, fmax);
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
       if (ec) throw forcenet::InputError(options.out.parent_path().string() + ": cannot create the directory: " + ec.message());
     }
     forcenet::io::write_file_atomically(options.out, [&](std::ostream& o) { o << text; });
+    forcenet::io::check_standard_output();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

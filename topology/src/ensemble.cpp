@@ -518,9 +518,11 @@ std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& t
                                                                {"pdf.csv", &tables.pdf},
                                                                {"transitions.csv", &tables.transitions},
                                                                {"diagram_example.csv", &tables.diagram_example}};
-  for (const auto& [name, table] : files) {
-    const auto path = dir / name;
-    io::write_file_atomically(path, [&](std::ostream& o) { table->write(o); });
+  for (const auto& entry : files) {
+    // not a structured binding: clang 14 refuses to capture one in a lambda
+    const io::CsvTable* table = entry.second;
+    const auto path = dir / entry.first;
+    io::write_file_atomically(path, [table](std::ostream& o) { table->write(o); });
     written.push_back(path);
   }
   return written;

@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
 
 extern char** environ;
 
@@ -134,11 +135,12 @@ void run_gnuplot(const fs::path& script, const std::vector<fs::path>& outputs) {
     }
   }
   for (std::size_t k = 0; k < temps.size(); ++k) {
-    std::error_code ec;
-    fs::rename(temps[k], outputs[k], ec);
-    if (ec) {
+    try {
+      // by the project's output rules: a device or FIFO is written in place, a link's target replaced
+      io::install_file(temps[k], outputs[k]);
+    } catch (...) {
       remove_temps();
-      throw Error("cannot rename " + temps[k].string() + " to " + outputs[k].string() + ": " + ec.message());
+      throw;
     }
   }
 }
