@@ -2,6 +2,12 @@ add_library(forcenet_dem
   src/units.cpp
   src/contact_model.cpp
   src/simulation.cpp
+  src/dispatch.cpp
+  src/neighbour_list.cpp
+  src/walls.cpp
+  src/startup_checks.cpp
+  src/snapshot.cpp
+  src/checkpoint.cpp
   src/packing.cpp
   src/protocol.cpp)
 add_library(forcenet::dem ALIAS forcenet_dem)

@@ -161,8 +161,11 @@ public:
   void load_state(std::istream& in);
 
 private:
+  // The loops (dem/src: force_loop.hpp, wall_contacts.hpp, integrators.hpp).
   template <class Law, bool Friction, ZeroForceRule Rule, bool Record>
   void compute_forces(Real xi_dt);
+  template <class Law, bool Friction, bool Record, class Contact>
+  void wall_contacts(Contact& law, Real& worst);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
@@ -170,6 +173,7 @@ private:
   void select_dispatch();
   void prepare();
   void build_neighbours();
+  void build_wall_list();
   bool needs_rebuild() const;
   void move_walls();
   void check_health(const char* where) const;

@@ -1,0 +1,84 @@
+// The contact law of one compiled loop (internal to dem/src): the paper's
+// Eq. (1) along the normal with the zero-force rule, Cundall-Strack friction
+// with the Coulomb cap, and the damping limit. Shared by the pair loop
+// (force_loop.hpp) and the wall contacts (wall_contacts.hpp), so a wall is a
+// contact like any other, with an infinitely heavy partner.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "forcenet/dem/contact_model.hpp"
+#include "forcenet/dem/types.hpp"
+
+namespace forcenet::dem::detail {
+
+// x^nu (= x^beta) of the two laws; the elastic factor x^delta is x times it.
+// The linear law never calls pow() or sqrt().
+struct LinearLaw {
+  static Real root(Real) noexcept { return 1.0; }
+};
+struct HertzLaw {
+  static Real root(Real x) noexcept { return std::sqrt(x); }
+};
+
+// omega x n (2D: omega about z) and n x f, the two cross products a contact needs.
+inline Vec<2> spin_cross(const Spin<2>& w, const Vec<2>& n) { return Vec<2>(-w[0] * n[1], w[0] * n[0]); }
+inline Vec<3> spin_cross(const Spin<3>& w, const Vec<3>& n) { return w.cross(n); }
+inline Spin<2> torque_of(const Vec<2>& n, const Vec<2>& f) { return Spin<2>(n[0] * f[1] - n[1] * f[0]); }
+inline Spin<3> torque_of(const Vec<3>& n, const Vec<3>& f) { return n.cross(f); }
+
+template <int D, ZeroForceRule Rule>
+struct ContactLaw {
+  using V = Vec<D>;
+
+  Real k_n, gamma_n, k_t, gamma_t, mu;
+  // Damping coefficients are capped at kappa / (dt * inverse effective mass)
+  // (SimulationOptions::damping_limit): beyond that the explicit step would
+  // overshoot the decay of the relative velocity it damps. 0: no cap.
+  Real kappa_dt;
+  Real xi_dt;                 // the time over which the springs integrate the slip this call
+  std::uint64_t limited = 0;  // evaluations where the cap acted
+
+  ContactLaw(const ContactModel& m, Real damping_limit, Real dt, Real spring_dt)
+      : k_n(m.k_n), gamma_n(m.gamma_n), k_t(m.k_t), gamma_t(m.gamma_t), mu(m.mu),
+        kappa_dt(damping_limit > 0 ? damping_limit / dt : 0.0), xi_dt(spring_dt) {}
+
+  Real damping_coefficient(Real coefficient, Real inv_mass) {
+    if (kappa_dt > 0 && coefficient * inv_mass > kappa_dt) {
+      ++limited;
+      return kappa_dt / inv_mass;
+    }
+    return coefficient;
+  }
+
+  // Along n (pointing to the particle the force acts on); vn > 0 means separating.
+  Real normal(Real overlap, Real root, Real vn, Real inv_mass) {
+    const Real elastic = k_n * overlap * root;
+    const Real damping = -damping_coefficient(gamma_n * root, inv_mass) * vn;
+    if constexpr (Rule == ZeroForceRule::Literal) {
+      return elastic >= std::abs(damping) ? elastic + damping : 0.0;
+    } else {
+      const Real f = elastic + damping;
+      return f > 0 ? f : 0.0;
+    }
+  }
+
+  // Cundall-Strack: integrate, project, test force, Coulomb cap with the
+  // spring rescaled by the same factor.
+  V tangential(V& xi, const V& n, const V& vt, Real root, Real fn, Real inv_mass) {
+    xi += vt * xi_dt;
+    xi -= n * n.dot(xi);
+    V ft = -(k_t * root) * xi - damping_coefficient(gamma_t * root, inv_mass) * vt;
+    const Real cap = mu * fn;
+    const Real ft2 = ft.squaredNorm();
+    if (ft2 > cap * cap) {
+      const Real s = cap / std::sqrt(ft2);
+      ft *= s;
+      xi *= s;
+    }
+    return ft;
+  }
+};
+
+}  // namespace forcenet::dem::detail

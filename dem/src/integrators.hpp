@@ -1,0 +1,88 @@
+// The stepping loop with its two integrators (internal to dem/src; included
+// by dispatch.cpp): Gear's 5-value predictor-corrector and velocity Verlet,
+// on positions and, with friction, on the rotation. Each step: move the
+// walls, predict, rebuild the neighbour list if the skin is used up, compute
+// the forces (force_loop.hpp), correct.
+#pragma once
+
+#include "forcenet/dem/simulation.hpp"
+
+namespace forcenet::dem {
+
+template <int D>
+template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
+void Simulation<D>::run_impl(std::uint64_t steps) {
+  const std::size_t n = radius_.size();
+  const Real dt = options_.dt, inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
+  const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(options_.gravity.data()).template head<D>();
+  const bool gravity = !g.isZero(0.0);
+  const std::uint32_t interval = options_.check_interval;
+  for (std::uint64_t s = 0; s < steps; ++s) {
+    move_walls();
+    if constexpr (Kind == IntegratorKind::Gear) {
+      // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
+      for (std::size_t p = 0; p < n; ++p) {
+        x_[p] += d1_[p] + d2_[p] + d3_[p] + d4_[p];
+        d1_[p] += 2 * d2_[p] + 3 * d3_[p] + 4 * d4_[p];
+        d2_[p] += 3 * d3_[p] + 6 * d4_[p];
+        d3_[p] += 4 * d4_[p];
+        v_[p] = d1_[p] * inv_dt;
+      }
+      if constexpr (Friction)
+        for (std::size_t p = 0; p < n; ++p) {
+          s1_[p] += 2 * s2_[p] + 3 * s3_[p] + 4 * s4_[p];
+          s2_[p] += 3 * s3_[p] + 6 * s4_[p];
+          s3_[p] += 4 * s4_[p];
+          w_[p] = s1_[p] * inv_dt;
+        }
+    } else {
+      for (std::size_t p = 0; p < n; ++p) {
+        x_[p] += v_[p] * dt + acc_[p] * h2;
+        v_[p] += acc_[p] * (0.5 * dt);
+      }
+      if constexpr (Friction)
+        for (std::size_t p = 0; p < n; ++p) w_[p] += wacc_[p] * (0.5 * dt);
+    }
+    if (needs_rebuild()) build_neighbours();
+    compute_forces<Law, Friction, Rule, false>(dt);
+    if constexpr (Kind == IntegratorKind::Gear) {
+      constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
+      for (std::size_t p = 0; p < n; ++p) {
+        V a = f_[p] * inv_mass_[p];
+        if (gravity) a += g;
+        const V corr = a * h2 - d2_[p];
+        x_[p] += c0 * corr;
+        d1_[p] += c1 * corr;
+        d2_[p] += corr;
+        d3_[p] += c3 * corr;
+        d4_[p] += c4 * corr;
+        v_[p] = d1_[p] * inv_dt;
+      }
+      if constexpr (Friction)
+        for (std::size_t p = 0; p < n; ++p) {
+          const S corr = torque_[p] * (inv_inertia_[p] * h2) - s2_[p];
+          s1_[p] += c1 * corr;
+          s2_[p] += corr;
+          s3_[p] += c3 * corr;
+          s4_[p] += c4 * corr;
+          w_[p] = s1_[p] * inv_dt;
+        }
+    } else {
+      for (std::size_t p = 0; p < n; ++p) {
+        acc_[p] = f_[p] * inv_mass_[p];
+        if (gravity) acc_[p] += g;
+        v_[p] += acc_[p] * (0.5 * dt);
+      }
+      if constexpr (Friction)
+        for (std::size_t p = 0; p < n; ++p) {
+          wacc_[p] = torque_[p] * inv_inertia_[p];
+          w_[p] += wacc_[p] * (0.5 * dt);
+        }
+    }
+    ++step_;
+    ++counters_.steps;
+    if (step_ % interval == 0) check_health("step");
+  }
+}
+
+}  // namespace forcenet::dem

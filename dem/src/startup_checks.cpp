@@ -1,0 +1,135 @@
+// Start-up checks (docs/dem.md, "Input validation"): the time-step bound of
+// the contact model and the initial state a run may start from.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "forcenet/dem/simulation.hpp"
+#include "forcenet/error.hpp"
+#include "message_format.hpp"
+#include "pair_sweep.hpp"
+
+namespace forcenet::dem {
+
+using detail::number;
+using detail::point;
+using detail::wall_name;
+
+template <int D>
+TimeStepBound Simulation<D>::time_step_bound() const {
+  if (radius_.empty()) throw InputError("the simulation has no particles");
+  const auto& m = options_.model;
+  const auto& o = options_;
+  const bool hertz = m.law == NormalLaw::Hertz;
+  TimeStepBound b;
+  // The stiffest contact at the largest overlap the run tolerates (the
+  // blow-up limit), between the two lightest particles: a harmonic
+  // oscillator of frequency omega, which velocity Verlet integrates stably
+  // for omega dt < 2. We ask omega dt <= 1, a factor 2 for the several
+  // contacts a particle has in a packing (their stiffnesses add).
+  const Real m_min = *std::min_element(mass_.begin(), mass_.end());
+  const Real r_min = *std::min_element(radius_.begin(), radius_.end());
+  const Real reduced = radius_.size() > 1 ? 0.5 * m_min : m_min;
+  const Real x_ref = o.max_overlap_fraction * 2 * r_min;
+  const Real root = hertz ? std::sqrt(x_ref) : 1.0;
+  const Real k_eff = (hertz ? 1.5 : 1.0) * m.k_n * root;  // dF/dx of k_n x^delta
+  b.reference_overlap = x_ref;
+  b.omega = std::sqrt(k_eff / reduced);
+  b.elastic = 1.0 / b.omega;
+  b.damping = std::numeric_limits<Real>::infinity();
+  // Viscous damping: with damping_limit > 0 every contact's rate c / m_eff
+  // is capped at damping_limit / dt, so it cannot destabilise the step. With
+  // the cap off the rate at the reference overlap must satisfy rate dt <= 2,
+  // the bound of velocity Verlet for x' = -rate x (the half-step velocity
+  // is multiplied by 1 - rate dt per step); the tangential rate includes
+  // rotation (1/m + R^2/I per body).
+  if (o.damping_limit == 0) {
+    Real rate = m.gamma_n * root / reduced;
+    if (m.friction() && m.gamma_t > 0) {
+      Real worst = 0;
+      for (std::size_t p = 0; p < radius_.size(); ++p) worst = std::max(worst, inv_mass_[p] + lever_[p]);
+      rate = std::max(rate, m.gamma_t * root * (radius_.size() > 1 ? 2 * worst : worst));
+    }
+    b.damping_rate = rate;
+    if (rate > 0) b.damping = 2.0 / rate;
+  }
+  b.dt_max = std::min(b.elastic, b.damping);
+  char buf[512];
+  if (b.damping < b.elastic) {
+    std::snprintf(buf, sizeof buf,
+                  "damping_limit = 0 leaves the damping uncapped: rate gamma x^nu / m_eff = %.4g at overlap %.4g, "
+                  "rate dt <= 2 needs dt <= %.4g",
+                  b.damping_rate, x_ref, b.damping);
+  } else if (hertz) {
+    std::snprintf(buf, sizeof buf,
+                  "Hertz stiffness 1.5 k_n x^0.5 = %.4g at the reference overlap x = %.4g (max_overlap_fraction %.3g of "
+                  "the smallest diameter), reduced mass %.4g: omega dt <= 1 needs dt <= %.4g",
+                  k_eff, x_ref, o.max_overlap_fraction, reduced, b.elastic);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "linear stiffness k_n = %.4g, reduced mass %.4g of the lightest pair: omega dt <= 1 needs dt <= %.4g",
+                  k_eff, reduced, b.elastic);
+  }
+  b.reason = buf;
+  return b;
+}
+
+template <int D>
+void Simulation<D>::validate_initial_state() const {
+  if (radius_.empty()) throw InputError("the simulation has no particles");
+  const auto& o = options_;
+  const TimeStepBound b = time_step_bound();
+  if (b.omega * o.dt > 1.0 || b.damping_rate * o.dt > 2.0) {
+    char buf[768];
+    std::snprintf(buf, sizeof buf, "dt = %.4g tau_c is above the stability bound %.4g tau_c of this contact model (%s)",
+                  o.dt, b.dt_max, b.reason.c_str());
+    throw InputError(buf);
+  }
+  const Real tol = o.initial_overlap_tolerance;
+  const std::size_t n = radius_.size();
+  for (std::size_t p = 0; p < n; ++p)
+    for (int w = 0; w < 2 * D; ++w) {
+      if (!wall_enabled(w)) continue;
+      const int a = w / 2;
+      const bool upper = w & 1;
+      const Real dist = upper ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a];
+      const std::string who = "particle " + std::to_string(p) + " at " + point<D>(x_[p]);
+      if (!(dist > 0))
+        throw InputError(who + " is outside the box: its centre is beyond the wall " + wall_name(w) + " at " +
+                         number(upper ? hi_[a] : lo_[a]));
+      const Real overlap = radius_[p] - dist;
+      if (overlap > tol * 2 * radius_[p])
+        throw InputError(who + " crosses the wall " + wall_name(w) + ": overlap " + number(overlap) + " is " +
+                         number(overlap / (2 * radius_[p])) + " of its diameter, above initial_overlap_tolerance " +
+                         number(tol));
+    }
+  std::size_t bad = 0;
+  std::uint32_t bi = 0, bj = 0;
+  Real worst = -1;
+  detail::for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    const Real dij = radius_[i] + radius_[j];
+    const Real fraction = (dij - std::sqrt(d2)) / dij;
+    if (!(fraction > tol)) return;
+    ++bad;
+    if (fraction > worst || (fraction == worst && (i < bi || (i == bi && j < bj)))) {
+      worst = fraction;
+      bi = i;
+      bj = j;
+    }
+  });
+  if (bad > 0) {
+    const Real dij = radius_[bi] + radius_[bj];
+    throw InputError("particles " + std::to_string(bi) + " and " + std::to_string(bj) + " overlap by " +
+                     number(worst * dij) + " = " + number(worst) + " of their contact distance " + number(dij) +
+                     ", above initial_overlap_tolerance " + number(tol) +
+                     (bad > 1 ? " (the worst of " + std::to_string(bad) + " such pairs)" : std::string()));
+  }
+}
+
+template TimeStepBound Simulation<2>::time_step_bound() const;
+template TimeStepBound Simulation<3>::time_step_bound() const;
+template void Simulation<2>::validate_initial_state() const;
+template void Simulation<3>::validate_initial_state() const;
+
+}  // namespace forcenet::dem
