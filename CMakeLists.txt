@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(topology)
 add_subdirectory(io)
+add_subdirectory(ensemble)
 if(FORCENET_WITH_DEM AND EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
   add_subdirectory(dem)
 endif()

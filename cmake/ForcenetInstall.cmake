@@ -3,7 +3,7 @@ include(CMakePackageConfigHelpers)
 
 set(FORCENET_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/forcenet")
 
-install(DIRECTORY topology/include/ io/include/
+install(DIRECTORY topology/include/ io/include/ ensemble/include/
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
         FILES_MATCHING PATTERN "*.hpp")
 set(_forcenet_export_targets forcenet_topology forcenet_io forcenet_ensemble)

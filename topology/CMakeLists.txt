@@ -23,11 +23,6 @@ target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> TB
 include(ForcenetWarnings)
 forcenet_set_warnings(forcenet_topology)
 
-# Ensemble measures and tables (ensemble.hpp). A target of its own: its
-# tables are io::CsvTable and it writes them atomically, so it needs
-# forcenet::io, which itself depends on forcenet::topology.
-add_library(forcenet_ensemble src/ensemble.cpp)
-add_library(forcenet::ensemble ALIAS forcenet_ensemble)
-set_target_properties(forcenet_ensemble PROPERTIES EXPORT_NAME ensemble OUTPUT_NAME forcenet_ensemble)
-target_link_libraries(forcenet_ensemble PUBLIC forcenet_topology forcenet_io)
-forcenet_set_warnings(forcenet_ensemble)
+# topology/ includes nothing from io/ or dem/ and links neither: the ensemble
+# tables, which need io, are a library of their own (ensemble/). The ctest
+# topology_layering (tests/ensemble) checks both.

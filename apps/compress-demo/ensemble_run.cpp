@@ -28,11 +28,11 @@
 #include <vector>
 
 #include "demo.hpp"
+#include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
-#include "forcenet/topology/ensemble.hpp"
 #include "forcenet/topology/measures.hpp"
 
 #ifdef FORCENET_HAVE_MPI
@@ -48,6 +48,7 @@ namespace compress_demo {
 
 namespace fs = std::filesystem;
 namespace ft = forcenet::topology;
+namespace fe = forcenet::ensemble;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -463,9 +464,9 @@ std::vector<SnapshotTask> snapshot_tasks(const std::vector<Realization>& all) {
 }
 
 // Measures every snapshot, `jobs` threads; results in task order, whatever the thread count.
-std::vector<ft::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& tasks, const ft::MeasureOptions& mo,
+std::vector<fe::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& tasks, const fe::MeasureOptions& mo,
                                               double force_unit, std::size_t jobs) {
-  std::vector<ft::SnapshotMeasures> out(tasks.size());
+  std::vector<fe::SnapshotMeasures> out(tasks.size());
   std::vector<std::exception_ptr> errors(tasks.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
@@ -474,7 +475,7 @@ std::vector<ft::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& t
         const double c0 = thread_cpu_seconds();
         const SnapshotTask& t = tasks[k];
         const auto net = read_snapshot(t.contacts, t.positions);
-        ft::SnapshotMeasures m = ft::measure_snapshot(net, mo);
+        fe::SnapshotMeasures m = fe::measure_snapshot(net, mo);
         m.realization = static_cast<int>(t.realization);
         m.stage = t.stage;
         m.rho = t.rho;
@@ -508,21 +509,21 @@ std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
 int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, std::vector<Realization>& all,
             const fs::path& out, Clock::time_point t0) {
   const auto thresholds = parse_thresholds(ens.thresholds);
-  ft::MeasureOptions mo;
+  fe::MeasureOptions mo;
   mo.thresholds = thresholds;
   mo.filtration.dim = first.preset.dim;
   const auto tasks = snapshot_tasks(all);
   std::fprintf(stderr, "compress-demo: analysing %zu snapshots of %zu realizations (%zu thread%s)\n", tasks.size(),
                all.size(), std::min(ens.jobs, std::max<std::size_t>(1, tasks.size())), ens.jobs == 1 ? "" : "s");
   const auto measures = measure_all(tasks, mo, first.units.force, ens.jobs);
-  ft::EnsembleOptions eo;
+  fe::EnsembleOptions eo;
   eo.mean_force_cap_si = ens.mean_force_max;
   eo.preset = cfg.preset;
   eo.law = dem::law_name(first.preset.law);
   eo.wall_seconds = seconds_since(t0);
-  const ft::EnsembleResult result = ft::aggregate_ensemble(measures, eo);
-  const auto tables = ft::ensemble_tables(result);
-  ft::write_ensemble_tables(tables, out / "tables");
+  const fe::EnsembleResult result = fe::aggregate_ensemble(measures, eo);
+  const auto tables = fe::ensemble_tables(result);
+  fe::write_ensemble_tables(tables, out / "tables");
   forcenet::io::write_file_atomically(out / "tables" / "analysis.txt", [&](std::ostream& o) {
     o << "# the analysis options these tables were made with (docs/ensembles.md)\n"
       << "realizations = " << ens.realizations << "\n"

@@ -15,3 +15,22 @@ if(TARGET compress-demo)
     FORCENET_MPIRUN="${_mpirun}")
   add_dependencies(ensemble_cli_tests compress-demo)
 endif()
+
+# Layering: nothing under topology/ includes forcenet/io/ or forcenet/dem/
+# (checked on the sources when the test runs, so a new include fails it), and
+# the check itself fails on a fixture tree that does.
+add_test(NAME topology_layering
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+add_test(NAME topology_layering_detects_violation
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering-violation
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(topology_layering topology_layering_detects_violation PROPERTIES LABELS unit)
+set_tests_properties(topology_layering_detects_violation PROPERTIES
+                     PASS_REGULAR_EXPRESSION "topology/src/violation.cpp:2: topology includes forcenet/io/")
+# ... and forcenet::topology links neither library.
+foreach(_prop LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+  get_target_property(_libs forcenet_topology ${_prop})
+  if(_libs AND _libs MATCHES "forcenet(_|::)(io|dem|ensemble)")
+    message(FATAL_ERROR "forcenet_topology ${_prop} names ${CMAKE_MATCH_0}: topology must not link io or dem")
+  endif()
+endforeach()

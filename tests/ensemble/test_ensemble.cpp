@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
-#include "forcenet/topology/ensemble.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/network_stats.hpp"
 #include "forcenet/topology/persistence.hpp"
@@ -21,14 +21,15 @@
 #include "run_command.hpp"
 
 namespace ft = forcenet::topology;
+namespace fe = forcenet::ensemble;
 namespace fs = std::filesystem;
 
 namespace {
 
 // A hand-made measure of a 100-particle 2D snapshot with thresholds {0, 1}
 // and a 2-bin PDF over [0, 2].
-ft::SnapshotMeasures make(int realization, int stage, double rho) {
-  ft::SnapshotMeasures m;
+fe::SnapshotMeasures make(int realization, int stage, double rho) {
+  fe::SnapshotMeasures m;
   m.realization = realization;
   m.stage = stage;
   m.rho = rho;
@@ -42,7 +43,7 @@ ft::SnapshotMeasures make(int realization, int stage, double rho) {
   m.pdf_density = {0.3, 0.2};
   m.pdf_above_share = 0;
   for (double t : {0.0, 1.0}) {
-    ft::ThresholdMeasures x;
+    fe::ThresholdMeasures x;
     x.threshold = t;
     m.thresholds.push_back(x);
   }
@@ -51,13 +52,13 @@ ft::SnapshotMeasures make(int realization, int stage, double rho) {
   return m;
 }
 
-const ft::StageRow& stage_row(const ft::EnsembleResult& r, int stage) {
+const fe::StageRow& stage_row(const fe::EnsembleResult& r, int stage) {
   for (const auto& s : r.stages)
     if (s.stage == stage) return s;
   throw std::runtime_error("no stage " + std::to_string(stage));
 }
 
-const ft::ThresholdRow& threshold_row(const ft::EnsembleResult& r, int stage, double t) {
+const fe::ThresholdRow& threshold_row(const fe::EnsembleResult& r, int stage, double t) {
   for (const auto& s : r.thresholds)
     if (s.stage == stage && s.threshold == t) return s;
   throw std::runtime_error("no row");
@@ -67,20 +68,20 @@ const ft::ThresholdRow& threshold_row(const ft::EnsembleResult& r, int stage, do
 
 TEST(MeanSe, SampleStandardErrorSkippingUndefinedValues) {
   const std::vector<double> v{1, 2, std::nan(""), 3, 4};
-  const auto m = ft::mean_se(v);
+  const auto m = fe::mean_se(v);
   EXPECT_EQ(m.n, 4u);
   EXPECT_DOUBLE_EQ(*m.mean, 2.5);
   // sd (n - 1) = sqrt(5/3), se = sd / 2
   EXPECT_NEAR(*m.se, std::sqrt(5.0 / 3.0) / 2.0, 1e-15);
   const std::vector<double> one{7};
-  EXPECT_DOUBLE_EQ(*ft::mean_se(one).mean, 7);
-  EXPECT_FALSE(ft::mean_se(one).se);
+  EXPECT_DOUBLE_EQ(*fe::mean_se(one).mean, 7);
+  EXPECT_FALSE(fe::mean_se(one).se);
   const std::vector<double> none{std::nan("")};
-  EXPECT_FALSE(ft::mean_se(none).mean);
+  EXPECT_FALSE(fe::mean_se(none).mean);
 }
 
 TEST(Aggregate, MeansAndStandardErrorsPerStage) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   const double z[] = {3.0, 4.0, 6.0};
   for (int r = 1; r <= 3; ++r) {
     auto m = make(r, 1, 0.80 + 0.001 * r);
@@ -89,7 +90,7 @@ TEST(Aggregate, MeansAndStandardErrorsPerStage) {
     m.total_persistence = {50, 20, 0};
     ms.push_back(m);
   }
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   ASSERT_EQ(res.stages.size(), 1u);
   const auto& s = res.stages[0];
   EXPECT_EQ(s.realizations, 3u);
@@ -106,7 +107,7 @@ TEST(Aggregate, MeansAndStandardErrorsPerStage) {
 }
 
 TEST(Aggregate, NperOnlyWhereAtLeastHalfPercolate) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   // stage 1: 1 of 3 percolates; stage 2: 2 of 4 do.
   for (int r = 1; r <= 4; ++r) {
     auto a = make(r, 1, 0.8);
@@ -124,7 +125,7 @@ TEST(Aggregate, NperOnlyWhereAtLeastHalfPercolate) {
     if (r < 4) ms.push_back(a);
     ms.push_back(b);
   }
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   const auto& s1 = stage_row(res, 1);
   EXPECT_NEAR(s1.percolating_share, 1.0 / 3.0, 1e-15);
   EXPECT_FALSE(s1.nper_N.mean);
@@ -142,20 +143,20 @@ TEST(Aggregate, NperOnlyWhereAtLeastHalfPercolate) {
 }
 
 TEST(Aggregate, PercolationOnsetFirstAndStable) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   const bool perc[] = {false, true, false, true, true};
   for (int k = 0; k < 5; ++k) {
     auto m = make(1, k + 1, 0.80 + 0.02 * k);
     m.at_zero.percolating = perc[k];
     ms.push_back(m);
   }
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   EXPECT_DOUBLE_EQ(*res.transitions.rho_p_first, 0.82);
   EXPECT_DOUBLE_EQ(*res.transitions.rho_p_stable, 0.86);
 }
 
 TEST(Aggregate, ShapeParameterRule) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   const double half_zero[] = {0, 1.2, 0, 1.4};   // stage 1: 0
   const double one_zero[] = {0, 1.2, 1.4, -1};   // stage 2 (3 realizations): 1.3
   for (int r = 1; r <= 4; ++r) {
@@ -168,7 +169,7 @@ TEST(Aggregate, ShapeParameterRule) {
       ms.push_back(b);
     }
   }
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   const auto& a = threshold_row(res, 1, 1.0);
   EXPECT_EQ(a.sp, 0.0);
   EXPECT_EQ(a.sp_nonzero, 2u);
@@ -180,7 +181,7 @@ TEST(Aggregate, ShapeParameterRule) {
 }
 
 TEST(Aggregate, MeanForceCapSetsInRange) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   for (int r = 1; r <= 2; ++r)
     for (int k = 1; k <= 3; ++k) {
       auto m = make(r, k, 0.8 + 0.02 * k);
@@ -188,9 +189,9 @@ TEST(Aggregate, MeanForceCapSetsInRange) {
       m.force_unit_si = 2.0;                  // so 2, 4, 6 N
       ms.push_back(m);
     }
-  ft::EnsembleOptions o;
+  fe::EnsembleOptions o;
   o.mean_force_cap_si = 4.0;
-  const auto res = ft::aggregate_ensemble(ms, o);
+  const auto res = fe::aggregate_ensemble(ms, o);
   EXPECT_TRUE(stage_row(res, 1).in_range);
   EXPECT_TRUE(stage_row(res, 2).in_range);  // <= cap
   EXPECT_FALSE(stage_row(res, 3).in_range);
@@ -201,12 +202,12 @@ TEST(Aggregate, MeanForceCapSetsInRange) {
   EXPECT_DOUBLE_EQ(*res.transitions.mean_force_cap_si, 4.0);
   for (const auto& p : res.pdf) EXPECT_EQ(p.in_range, p.stage != 3);
   // A cap in newtons needs the force unit.
-  ms[0].force_unit_si = ft::kUndefined;
-  EXPECT_THROW(ft::aggregate_ensemble(ms, o), forcenet::InputError);
+  ms[0].force_unit_si = fe::kUndefined;
+  EXPECT_THROW(fe::aggregate_ensemble(ms, o), forcenet::InputError);
 }
 
 TEST(Aggregate, RealizationsWithFewerStages) {
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   for (int k = 1; k <= 3; ++k) ms.push_back(make(1, k, 0.80 + 0.02 * k));
   for (int k = 1; k <= 2; ++k) {
     auto m = make(2, k, 0.80 + 0.02 * k + 0.002);
@@ -214,7 +215,7 @@ TEST(Aggregate, RealizationsWithFewerStages) {
     ms.push_back(m);
   }
   std::swap(ms[0], ms[4]);  // any order
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   ASSERT_EQ(res.stages.size(), 3u);
   EXPECT_EQ(stage_row(res, 1).realizations, 2u);
   EXPECT_DOUBLE_EQ(*stage_row(res, 1).z.mean, 5.0);
@@ -235,12 +236,12 @@ TEST(Aggregate, RealizationsWithFewerStages) {
 }
 
 TEST(Aggregate, RejectsBadInput) {
-  EXPECT_THROW(ft::aggregate_ensemble(std::vector<ft::SnapshotMeasures>{}), forcenet::InputError);
-  std::vector<ft::SnapshotMeasures> twice{make(1, 1, 0.8), make(1, 1, 0.8)};
-  EXPECT_THROW(ft::aggregate_ensemble(twice), forcenet::InputError);
-  std::vector<ft::SnapshotMeasures> grids{make(1, 1, 0.8), make(2, 1, 0.8)};
+  EXPECT_THROW(fe::aggregate_ensemble(std::vector<fe::SnapshotMeasures>{}), forcenet::InputError);
+  std::vector<fe::SnapshotMeasures> twice{make(1, 1, 0.8), make(1, 1, 0.8)};
+  EXPECT_THROW(fe::aggregate_ensemble(twice), forcenet::InputError);
+  std::vector<fe::SnapshotMeasures> grids{make(1, 1, 0.8), make(2, 1, 0.8)};
   grids[1].thresholds.pop_back();
-  EXPECT_THROW(ft::aggregate_ensemble(grids), forcenet::InputError);
+  EXPECT_THROW(fe::aggregate_ensemble(grids), forcenet::InputError);
 }
 
 TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
@@ -248,7 +249,7 @@ TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
   // 3 + 1.5 tanh((rho - 0.84) / 0.01) at 11 stages, two realizations; the
   // non-rattler Z is a noisy staircase below jamming, as in dilute packings,
   // and must not move rho_J.
-  std::vector<ft::SnapshotMeasures> ms;
+  std::vector<fe::SnapshotMeasures> ms;
   for (int r = 1; r <= 2; ++r)
     for (int k = 0; k < 11; ++k) {
       const double rho = 0.74 + 0.02 * k;
@@ -258,7 +259,7 @@ TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
       m.phi_c = 0.1 * k;
       ms.push_back(m);
     }
-  const auto res = ft::aggregate_ensemble(ms);
+  const auto res = fe::aggregate_ensemble(ms);
   ASSERT_TRUE(res.transitions.jamming);
   EXPECT_NEAR(res.transitions.jamming->rho_j, 0.84, 1e-3);
   // stage means interpolated linearly at rho_J (stage 6 is at 0.84 exactly)
@@ -276,8 +277,8 @@ TEST(Aggregate, JammingFitAndInterpolationAtRhoJ) {
 
 // Every column docs/ensembles.md names is in the tables, with no duplicate.
 TEST(Tables, HaveEveryDocumentedColumn) {
-  std::vector<ft::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.8)};
-  const auto t = ft::ensemble_tables(ft::aggregate_ensemble(ms));
+  std::vector<fe::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.8)};
+  const auto t = fe::ensemble_tables(fe::aggregate_ensemble(ms));
   const std::vector<std::pair<const forcenet::io::CsvTable*, std::vector<std::string>>> want{
       {&t.stages,
        {"stage", "target_rho", "rho", "rho_se", "realizations", "Z", "Z_se", "Z_all", "Z_all_se", "k2", "k2_se", "phi_c", "phi_c_se",
@@ -313,10 +314,10 @@ TEST(Tables, HaveEveryDocumentedColumn) {
 }
 
 TEST(Tables, WrittenAtomicallyAndReadBack) {
-  std::vector<ft::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.81)};
-  const auto t = ft::ensemble_tables(ft::aggregate_ensemble(ms));
+  std::vector<fe::SnapshotMeasures> ms{make(1, 1, 0.8), make(2, 1, 0.81)};
+  const auto t = fe::ensemble_tables(fe::aggregate_ensemble(ms));
   const auto dir = forcenet::testing::scratch_dir("ensemble-tables") / "tables";
-  const auto files = ft::write_ensemble_tables(t, dir);
+  const auto files = fe::write_ensemble_tables(t, dir);
   ASSERT_EQ(files.size(), 5u);
   for (const auto& f : files) {
     const auto back = forcenet::io::read_csv_table(f);
@@ -340,9 +341,9 @@ ft::ContactNetwork example_network(const std::string& name) {
 }
 
 void check_against_library(const ft::ContactNetwork& net) {
-  ft::MeasureOptions mo;
+  fe::MeasureOptions mo;
   mo.thresholds = ft::threshold_grid(0, 3, 0.25);
-  const auto m = ft::measure_snapshot(net, mo);
+  const auto m = fe::measure_snapshot(net, mo);
   EXPECT_EQ(m.particles, net.particle_count());
 
   // B0 at every F_th from the diagrams equals the number of clusters of the sweep.
@@ -386,7 +387,7 @@ void check_against_library(const ft::ContactNetwork& net) {
 TEST(MeasureSnapshot, AgreesWithIndependentComputations2D) {
   const auto net = example_network("packing2d-rho085");
   check_against_library(net);
-  const auto m = ft::measure_snapshot(net);
+  const auto m = fe::measure_snapshot(net);
   EXPECT_TRUE(m.at_zero.percolating);  // a jammed LAMMPS packing between walls
   EXPECT_FALSE(m.b2_skeleton);
 }
@@ -394,7 +395,7 @@ TEST(MeasureSnapshot, AgreesWithIndependentComputations2D) {
 TEST(MeasureSnapshot, AgreesWithIndependentComputations3DWithSkeleton) {
   const auto net = example_network("packing3d-rho064");
   check_against_library(net);
-  const auto m = ft::measure_snapshot(net);
+  const auto m = fe::measure_snapshot(net);
   ASSERT_TRUE(m.b2_skeleton);
   // The 2-skeleton leaves every 4-clique hollow: at least as many voids as the flag complex.
   EXPECT_GE(*m.b2_skeleton, m.betti0[2]);
@@ -413,9 +414,9 @@ TEST(MeasureSnapshot, RandomNetworksB0MatchesClusters) {
     spec.pieces = 1 + seed % 3;
     spec.isolated = seed % 4;
     const auto net = forcenet::testing::random_contact_network(spec, seed);
-    ft::MeasureOptions mo;
+    fe::MeasureOptions mo;
     mo.thresholds = ft::threshold_grid(0, 2, 0.1);
-    const auto m = ft::measure_snapshot(net, mo);
+    const auto m = fe::measure_snapshot(net, mo);
     for (const auto& t : m.thresholds) ASSERT_EQ(t.betti[0], t.clusters) << "seed " << seed << " F_th " << t.threshold;
   }
 }
@@ -423,12 +424,12 @@ TEST(MeasureSnapshot, RandomNetworksB0MatchesClusters) {
 TEST(MeasureSnapshot, NetworkWithoutContacts) {
   ft::ContactNetwork net(2);
   for (int k = 0; k < 5; ++k) net.add_particle(k);
-  const auto m = ft::measure_snapshot(net);
+  const auto m = fe::measure_snapshot(net);
   EXPECT_EQ(m.z, 0.0);
   EXPECT_EQ(m.betti0[0], 0u);
   EXPECT_TRUE(std::isnan(m.pdf_above_share));
   EXPECT_TRUE(std::isnan(m.pdf_density[0]));
-  EXPECT_THROW(ft::measure_snapshot(ft::ContactNetwork(2)), forcenet::InputError);
+  EXPECT_THROW(fe::measure_snapshot(ft::ContactNetwork(2)), forcenet::InputError);
 }
 
 TEST(MeasureSource, StagesInOrderWithTheSnapshotsRho) {
@@ -443,13 +444,13 @@ TEST(MeasureSource, StagesInOrderWithTheSnapshotsRho) {
     snaps.push_back(std::move(s));
   }
   ft::VectorSnapshotSource source(snaps);
-  const auto ms = ft::measure_source(source, 4);
+  const auto ms = fe::measure_source(source, 4);
   ASSERT_EQ(ms.size(), 3u);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(ms[k].stage, k + 1);
     EXPECT_DOUBLE_EQ(ms[k].rho, 0.8 + 0.01 * k);
     EXPECT_EQ(ms[k].realization, k == 2 ? 9 : 4);
-    EXPECT_EQ(ms[k].z, ft::measure_snapshot(snaps[k].network).z);
+    EXPECT_EQ(ms[k].z, fe::measure_snapshot(snaps[k].network).z);
   }
 }
 

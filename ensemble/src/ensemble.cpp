@@ -1,4 +1,4 @@
-#include "forcenet/topology/ensemble.hpp"
+#include "forcenet/ensemble/ensemble.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,10 @@
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/topology/persistence.hpp"
 
-namespace forcenet::topology {
+namespace forcenet::ensemble {
+
+// The measures are topology's; this file only combines them.
+using namespace forcenet::topology;
 
 namespace {
 
@@ -528,4 +531,4 @@ std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& t
   return written;
 }
 
-}  // namespace forcenet::topology
+}  // namespace forcenet::ensemble

@@ -18,7 +18,9 @@
 // Nothing here knows about the DEM: measures of R realizations of LAMMPS
 // snapshots aggregate the same way as compress-demo's.
 //
-// Link target: forcenet::ensemble (it needs forcenet::io for the tables).
+// Link target: forcenet::ensemble, a library above forcenet::topology (the
+// measures) and forcenet::io (the tables are io::CsvTable, written through
+// io's atomic writer), so that topology itself knows no file format.
 #pragma once
 
 #include <array>
@@ -38,7 +40,7 @@
 #include "forcenet/topology/network_stats.hpp"
 #include "forcenet/topology/snapshot.hpp"
 
-namespace forcenet::topology {
+namespace forcenet::ensemble {
 
 inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
@@ -51,11 +53,11 @@ struct PdfBins {
 struct MeasureOptions {
   // The paper's choices by default: forces / mean, rattlers removed, cliques
   // filled, homology up to dim - 1.
-  FiltrationOptions filtration;
-  WallRule walls = WallRule::Threshold;
+  topology::FiltrationOptions filtration;
+  topology::WallRule walls = topology::WallRule::Threshold;
   // The F_th grid of thresholds.csv (default 0:3:0.1).
-  std::vector<Force> thresholds = threshold_grid(0, 3, 0.1);
-  BinEdges bins;
+  std::vector<Force> thresholds = topology::threshold_grid(0, 3, 0.1);
+  topology::BinEdges bins;
   PdfBins pdf;
   // 3D: also the persistence of the 2-skeleton (tetrahedra hollow) for B2_skel, TP2_skel.
   bool skeleton = true;
@@ -99,24 +101,24 @@ struct SnapshotMeasures {
   std::array<double, 3> total_persistence{0, 0, 0};
   std::optional<std::size_t> b2_skeleton;      // 3D with options.skeleton
   std::optional<double> tp2_skeleton;
-  PersistenceBins bins;                        // H0 bins
+  topology::PersistenceBins bins;              // H0 bins
   ThresholdMeasures at_zero;                   // clusters and percolation at F_th = 0
   std::vector<ThresholdMeasures> thresholds;   // one per options.thresholds, same order
   // density of F/<F> on options.pdf (NaN everywhere when there is no contact)
   std::vector<double> pdf_density;
   double pdf_above_share = kUndefined;         // share of contact forces above pdf.max
   PdfBins pdf;
-  Diagram h0;                                  // the H0 diagram (for diagram_example.csv)
+  topology::Diagram h0;                        // the H0 diagram (for diagram_example.csv)
 };
 
 // Throws InputError for a network without particles, or what the filtration rejects.
-SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOptions& options = {});
+SnapshotMeasures measure_snapshot(const topology::ContactNetwork& network, const MeasureOptions& options = {});
 
 // One realization from a source (a LAMMPS dump, a directory of contact
 // files, ...): the k-th snapshot it yields becomes stage k (1-based), its
 // packing fraction rho; realization is the snapshot's own if it has one, else
 // the argument. The other tags stay to be set by the caller.
-std::vector<SnapshotMeasures> measure_source(SnapshotSource& source, int realization,
+std::vector<SnapshotMeasures> measure_source(topology::SnapshotSource& source, int realization,
                                              const MeasureOptions& options = {});
 
 // --- aggregation -------------------------------------------------------------
@@ -188,7 +190,7 @@ struct Transitions {
   // rho_J: the inflection point of the stage-mean Z_all(rho), by
   // steepest_rise() (network_stats.hpp); the tanh fit when that is impossible.
   std::optional<double> rho_j;
-  std::optional<JammingFit> jamming;  // the tanh fit of Z_all over every point; empty when impossible (jamming_note says why)
+  std::optional<topology::JammingFit> jamming;  // the tanh fit of Z_all over every point; empty when impossible (jamming_note says why)
   std::string jamming_note;
   std::optional<double> rho_p_first, rho_p_stable;
   std::optional<double> z_at_rho_j, phi_c_at_rho_j;
@@ -232,4 +234,4 @@ EnsembleTables ensemble_tables(const EnsembleResult& result);
 std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& tables,
                                                          const std::filesystem::path& dir);
 
-}  // namespace forcenet::topology
+}  // namespace forcenet::ensemble

@@ -1,0 +1,2 @@
+// Not compiled: the fixture that proves topology_layering can fail.
+#include "forcenet/io/csv_table.hpp"
