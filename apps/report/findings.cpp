@@ -1,5 +1,8 @@
-// The qualitative findings of the paper, each as a criterion on the tables.
-// Only stages under F_max (System::shown) enter, as the paper shows only those.
+// The qualitative findings of the paper as one table (kRules below): each
+// row is the finding's id, title and the paper's words, a function that
+// states the criterion, and one that judges it on the tables, returning its
+// evidence rows and verdict. Only stages under F_max (System::shown) enter,
+// as the paper shows only those.
 #include "findings.hpp"
 
 #include <algorithm>
@@ -82,37 +85,36 @@ std::string missing_systems(const std::vector<System>& v, std::initializer_list<
   return out;
 }
 
-Finding unmeasurable_for_missing(Finding f, const std::string& missing) {
-  f.verdict = Verdict::unmeasurable;
-  f.evidence = "The tables of " + missing + " were not given.\n";
-  f.reason = "system(s) missing from this report: " + missing + ".";
-  return f;
+Judgement missing_tables(const std::string& missing) {
+  Judgement j;
+  j.verdict = Verdict::unmeasurable;
+  j.evidence.note = "The tables of " + missing + " were not given.\n";
+  j.reason = "system(s) missing from this report: " + missing + ".";
+  return j;
 }
 
 const char* yes_no(bool b) { return b ? "yes" : "no"; }
 
 // --- F1: B1/N = 0 below jamming, rising after ---------------------------------------
 
-Finding b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F1";
-  f.title = "B1/N = 0 below jamming, rising after";
-  f.paper = "Sec. V A, Fig. 7: \"for small ρ below jamming we do not observe any loops forming and only beyond "
-            "jamming, B1/N starts to rise and then plateaus\" — for all three systems.";
+std::string b1_below_jamming_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "For every system, at F_th = 0 (stages.csv `B1_N`): the largest B1/N over the stages with ρ < ρ_J − "
      << fixed(c.below_gap, 2) << " is below " << general(c.b1_zero) << ", and B1/N at the largest shown ρ is at least "
      << general(c.b1_rise) << " times that bound (≥ " << general(c.b1_rise * c.b1_zero) << ") and at least "
      << general(c.b1_rise) << " times the largest value below jamming.";
-  f.criterion = cr.str();
-  std::ostringstream ev;
-  ev << "| system | ρ_J | stages below | max B1/N below (ρ) | B1/N at ρ_max (ρ) | zero below | rises |\n"
-        "|---|---|---|---|---|---|---|\n";
+  return cr.str();
+}
+
+Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "ρ_J", "stages below", "max B1/N below (ρ)", "B1/N at ρ_max (ρ)", "zero below", "rises"};
   bool all = true, any = false, unmeas = false;
   for (const auto& s : v) {
     const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
     if (s.shown.empty() || below.empty()) {
-      ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | 0 | — | — | — | — |\n";
+      ev.rows.push_back({s.name, fixed(s.rho_j, 3), "0", "—", "—", "—", "—"});
       unmeas = true;
       continue;
     }
@@ -126,59 +128,56 @@ Finding b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     const bool zero = mb < c.b1_zero;
     const bool rises = tb >= c.b1_rise * c.b1_zero && tb >= c.b1_rise * mb;
     all = all && zero && rises;
-    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << below.size() << " | "
-       << pm(mb, se_at(s.stages, arg, "B1_N"), 4) << " (" << fixed(rho(s, arg), 3) << ") | "
-       << pm(tb, se_at(s.stages, top, "B1_N"), 4) << " (" << fixed(rho(s, top), 3) << ") | " << yes_no(zero) << " | "
-       << yes_no(rises) << " |\n";
+    ev.rows.push_back({s.name, fixed(s.rho_j, 3), std::to_string(below.size()),
+                       pm(mb, se_at(s.stages, arg, "B1_N"), 4) + " (" + fixed(rho(s, arg), 3) + ")",
+                       pm(tb, se_at(s.stages, top, "B1_N"), 4) + " (" + fixed(rho(s, top), 3) + ")", yes_no(zero),
+                       yes_no(rises)});
   }
-  f.evidence = ev.str();
   if (!any || unmeas) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system has no shown stage below ρ_J − " + fixed(c.below_gap, 2) + " (ρ_J at the edge of the data).";
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system has no shown stage below ρ_J − " + fixed(c.below_gap, 2) + " (ρ_J at the edge of the data).";
   } else if (all) {
-    f.verdict = Verdict::holds;
+    j.verdict = Verdict::holds;
   } else {
-    f.verdict = Verdict::fails;
-    f.reason = "loops below jamming come from transient contacts of a not fully relaxed dilute system or from a ρ_J "
+    j.verdict = Verdict::fails;
+    j.reason = "loops below jamming come from transient contacts of a not fully relaxed dilute system or from a ρ_J "
                "fitted above the first loops; a smaller system (see the particle counts above) jams over a wider ρ range.";
   }
-  return f;
+  return j;
 }
 
 // --- F1b: B1/N larger in 3D --------------------------------------------------------------
 
-Finding b1_larger_3d(const std::vector<System>& v, const Criteria&) {
-  Finding f;
-  f.id = "F2";
-  f.title = "B1/N larger in 3D";
-  f.paper = "Sec. V A, Fig. 7: \"The only visible difference between 2D and 3D systems is the larger magnitude of "
-            "B1/N for the 3D case.\"";
-  f.criterion = "B1/N at F_th = 0 at the largest shown ρ of 3d-hertz exceeds that of each 2D system by more than twice "
-                "the combined standard error.";
+std::string b1_larger_3d_criterion(const Criteria&) {
+  return "B1/N at F_th = 0 at the largest shown ρ of 3d-hertz exceeds that of each 2D system by more than twice "
+         "the combined standard error.";
+}
+
+Judgement b1_larger_3d(const std::vector<System>& v, const Criteria&) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  if (!missing.empty()) return missing_tables(missing);
   const System& d3 = *find(v, "3d-hertz");
-  if (d3.shown.empty()) return unmeasurable_for_missing(f, "3d-hertz (no shown stage)");
+  if (d3.shown.empty()) return missing_tables("3d-hertz (no shown stage)");
   const std::size_t t3 = d3.shown.back();
   const double b3 = d3.stages.at(t3, "B1_N"), s3 = se_at(d3.stages, t3, "B1_N");
-  std::ostringstream ev;
-  ev << "| system | ρ_max shown | B1/N there | 3D larger by > 2 se |\n|---|---|---|---|\n";
-  ev << "| 3d-hertz | " << fixed(rho(d3, t3), 3) << " | " << pm(b3, s3, 4) << " | |\n";
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "ρ_max shown", "B1/N there", "3D larger by > 2 se"};
+  ev.rows.push_back({"3d-hertz", fixed(rho(d3, t3), 3), pm(b3, s3, 4), ""});
   bool all = true;
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
-    if (s.shown.empty()) return unmeasurable_for_missing(f, std::string(n) + " (no shown stage)");
+    if (s.shown.empty()) return missing_tables(std::string(n) + " (no shown stage)");
     const std::size_t t = s.shown.back();
     const double b = s.stages.at(t, "B1_N"), se = se_at(s.stages, t, "B1_N");
     const double tol = 2 * combine_se(s3, se);
     const bool larger = b3 - b > (std::isfinite(tol) ? tol : 0);
     all = all && larger;
-    ev << "| " << n << " | " << fixed(rho(s, t), 3) << " | " << pm(b, se, 4) << " | " << yes_no(larger) << " |\n";
+    ev.rows.push_back({n, fixed(rho(s, t), 3), pm(b, se, 4), yes_no(larger)});
   }
-  f.evidence = ev.str();
-  f.verdict = all ? Verdict::holds : Verdict::fails;
-  if (!all) f.reason = "the 3D packing is compared at its own ρ_max; with fewer spheres per wall area the loops per particle differ.";
-  return f;
+  j.verdict = all ? Verdict::holds : Verdict::fails;
+  if (!all) j.reason = "the 3D packing is compared at its own ρ_max; with fewer spheres per wall area the loops per particle differ.";
+  return j;
 }
 
 // --- F3: B0/N ridge near rho_J for the nonlinear systems, not the linear one ---------------
@@ -186,12 +185,11 @@ Finding b1_larger_3d(const std::vector<System>& v, const Criteria&) {
 struct Ridge {
   std::size_t thresholds = 0, present = 0;
   double mean_height = nan;
-  std::string rows;
+  std::vector<std::vector<std::string>> rows;
 };
 
 Ridge ridge_of(const System& s, const Criteria& c) {
   Ridge out;
-  std::ostringstream rows;
   double sum = 0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < s.f_th.size(); ++k) {
@@ -224,22 +222,14 @@ Ridge ridge_of(const System& s, const Criteria& c) {
     if (present) ++out.present;
     sum += height;
     ++n;
-    rows << "| " << s.name << " | " << fixed(s.f_th[k], 2) << " | " << fixed(r_peak, 3) << " | " << pm(best_v, se, 4)
-         << " | " << fixed(end, 4) << " | " << fixed(height, 4) << " | " << yes_no(near) << " | "
-         << yes_no(present) << " |\n";
+    out.rows.push_back({s.name, fixed(s.f_th[k], 2), fixed(r_peak, 3), pm(best_v, se, 4), fixed(end, 4),
+                        fixed(height, 4), yes_no(near), yes_no(present)});
   }
   if (n > 0) out.mean_height = sum / static_cast<double>(n);
-  out.rows = rows.str();
   return out;
 }
 
-Finding b0_ridge(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F3";
-  f.title = "B0/N ridge near ρ_J for the nonlinear systems, not for the linear one";
-  f.paper = "Sec. V A, Fig. 6: \"for small values of F_th < 0.5, the systems based on the non-linear force model develop "
-            "a pronounced peak near the respective jamming packing fractions\"; \"for the linear force model the peak in "
-            "B0/N is rather insignificant\".";
+std::string b0_ridge_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "For each F_th < 0.5 (thresholds.csv `B0_N`), take the maximum of B0/N over the shown stages. A ridge is present "
         "at that F_th when the maximum lies within ±"
@@ -248,66 +238,68 @@ Finding b0_ridge(const std::vector<System>& v, const Criteria& c) {
         "standard error. Holds when each nonlinear system (2d-hertz, 3d-hertz) has a ridge at ≥ "
      << fixed(100 * c.majority, 0) << " % of these thresholds, and the mean height of 2d-linear is below "
      << fixed(100 * c.ridge_ratio, 0) << " % of that of 2d-hertz (\"insignificant\").";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement b0_ridge(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | F_th | ρ at max | max B0/N | B0/N at ρ_max | height | within ±" << fixed(c.near, 2)
-     << " of ρ_J | ridge |\n|---|---|---|---|---|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  j.evidence.columns = {"system", "F_th", "ρ at max", "max B0/N", "B0/N at ρ_max", "height",
+                        "within ±" + fixed(c.near, 2) + " of ρ_J", "ridge"};
   const Ridge h = ridge_of(*find(v, "2d-hertz"), c);
   const Ridge l = ridge_of(*find(v, "2d-linear"), c);
   const Ridge d = ridge_of(*find(v, "3d-hertz"), c);
-  ev << h.rows << l.rows << d.rows << "\n";
+  for (const Ridge* x : {&h, &l, &d}) j.evidence.rows.insert(j.evidence.rows.end(), x->rows.begin(), x->rows.end());
   auto share = [](const Ridge& r) { return r.thresholds ? static_cast<double>(r.present) / static_cast<double>(r.thresholds) : 0.0; };
   const bool h_ok = h.thresholds > 0 && share(h) >= c.majority - 1e-12;
   const bool d_ok = d.thresholds > 0 && share(d) >= c.majority - 1e-12;
   const bool l_small = std::isfinite(l.mean_height) && std::isfinite(h.mean_height) && h.mean_height > 0 &&
                        l.mean_height < c.ridge_ratio * h.mean_height;
+  std::ostringstream ev;
   ev << "Ridge at " << h.present << "/" << h.thresholds << " thresholds (2d-hertz), " << d.present << "/"
      << d.thresholds << " (3d-hertz), " << l.present << "/" << l.thresholds
      << " (2d-linear). Mean height over F_th < 0.5: 2d-hertz " << fixed(h.mean_height, 4) << ", 2d-linear "
      << fixed(l.mean_height, 4) << " (ratio " << fixed(h.mean_height > 0 ? l.mean_height / h.mean_height : nan, 2)
      << "), 3d-hertz " << fixed(d.mean_height, 4) << ".\n";
-  f.evidence = ev.str();
+  j.evidence.note = ev.str();
   if (h.thresholds == 0 || l.thresholds == 0 || d.thresholds == 0) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "no threshold below 0.5 in a table.";
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "no threshold below 0.5 in a table.";
   } else {
-    f.verdict = h_ok && d_ok && l_small ? Verdict::holds : Verdict::fails;
-    if (f.verdict == Verdict::fails) {
+    j.verdict = h_ok && d_ok && l_small ? Verdict::holds : Verdict::fails;
+    if (j.verdict == Verdict::fails) {
       std::string parts;
       if (!h_ok) parts += "2d-hertz has no consistent ridge; ";
       if (!d_ok) parts += "3d-hertz has no consistent ridge; ";
       if (!l_small) parts += "the linear ridge is not small against the nonlinear one; ";
-      f.reason = parts +
+      j.reason = parts +
                  "the ridge counts a few small clusters per particle at jamming, which are few in absolute number in a "
                  "small system and sensitive to how far each stage relaxed (docs/dem.md: the damping limit governs the "
                  "relaxation of dense 2D states).";
     }
   }
-  return f;
+  return j;
 }
 
 // --- F4: S_p ~ 1 below jamming (2D) ---------------------------------------------------------
 
-Finding sp_below(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F4";
-  f.title = "S_p ≈ 1 below jamming (2D)";
-  f.paper = "Sec. V B, Figs. 8-9: \"we focus first on the 2D systems, and small packing fractions, ρ < ρ_J. We observe "
-            "that for both systems S_p ≈ 1.\"";
+std::string sp_below_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "For 2d-hertz and 2d-linear, over every (stage, F_th) with ρ < ρ_J − " << fixed(c.below_gap, 2)
      << " where S_p ≠ 0 (thresholds.csv `Sp`; 0 means \"at least half the realizations have no cluster\"): the mean S_p "
         "lies within 1 ± "
      << fixed(c.sp_mean_band, 2) << " and at least " << fixed(100 * c.majority, 0) << " % of the values lie within 1 ± "
      << fixed(c.sp_band, 2) << ".";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
-     << " |\n|---|---|---|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2)};
   bool all = true, measurable = true, any_short = false, any_complex = false;
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
@@ -328,7 +320,7 @@ Finding sp_below(const std::vector<System>& v, const Criteria& c) {
       }
     if (count == 0) {
       measurable = false;
-      ev << "| " << n << " | 0 | — | — | — | — |\n";
+      ev.rows.push_back({n, "0", "—", "—", "—", "—"});
       continue;
     }
     const double mean = sum / static_cast<double>(count);
@@ -336,25 +328,23 @@ Finding sp_below(const std::vector<System>& v, const Criteria& c) {
     const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
     all = all && fine;
     if (!fine) (mean < 1 ? any_short : any_complex) = true;
-    ev << "| " << n << " | " << count << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
-       << " | " << fixed(share, 2) << " |\n";
+    ev.rows.push_back({n, std::to_string(count), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "no cluster below jamming in at least half the realizations at any threshold (S_p = 0 throughout).";
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "no cluster below jamming in at least half the realizations at any threshold (S_p = 0 throughout).";
   } else {
-    f.verdict = all ? Verdict::holds : Verdict::fails;
+    j.verdict = all ? Verdict::holds : Verdict::fails;
     if (any_complex)
-      f.reason = "below jamming some clusters are more complex than open paths (mean S_p ≥ 1): the wall layers of a "
+      j.reason = "below jamming some clusters are more complex than open paths (mean S_p ≥ 1): the wall layers of a "
                  "small box hold clusters with loops before the bulk jams. ";
     if (any_short)
-      f.reason += "S_p in [0.5, 1) is the range of open paths (a two-particle cluster has 0.5, a path of N_L particles "
+      j.reason += "S_p in [0.5, 1) is the range of open paths (a two-particle cluster has 0.5, a path of N_L particles "
                  "(N_L − 1)/N_L); values near its lower end mean that the clusters below jamming are short paths of two "
                  "or three particles — which the paper's description (open paths) allows but its \"S_p ≈ 1\" does "
                  "not. In a small box few particles outside the wall layers carry two or more contacts before jamming.";
   }
-  return f;
+  return j;
 }
 
 // --- F5 / F6: S_p linear against nonlinear at the same rho ----------------------------------
@@ -403,46 +393,41 @@ SpPairs sp_pairs(const System& lin, const System& hz, double lo, double hi, bool
   return out;
 }
 
-Finding sp_linear_vs_nonlinear(const std::vector<System>& v, const Criteria& c, bool above) {
-  Finding f;
+std::string sp_linear_vs_nonlinear_criterion(const Criteria& c, bool above) {
   const double lo = above ? 0.5 : 0.0, hi = above ? 1.5 : 1.0;
-  f.id = above ? "F6" : "F5";
-  f.title = above ? "S_p larger for linear than nonlinear near average thresholds, beyond jamming (2D)"
-                  : "S_p larger for linear than nonlinear below jamming, small F_th (2D)";
-  f.paper = above ? "Sec. V B: \"for ρ > ρ_J ... The differences between linear and non-linear systems appear when "
-                    "smaller values of F_th are considered: here we find that the values of S_p are significantly larger "
-                    "for the linear compared to the non-linear system\"; \"for a significant range of force thresholds "
-                    "around the average force, the clusters are significantly more complex\" for linear."
-                  : "Sec. V B: below jamming \"S_p is consistently larger for the linear system compared to the "
-                    "non-linear one, in particular for smaller values of F_th\".";
   std::ostringstream cr;
   cr << "Pairs of (stage, F_th) at the same target ρ and the same F_th ∈ [" << fixed(lo, 1) << ", " << fixed(hi, 1)
      << "], with both 2D systems " << (above ? "above ρ_J + " : "below ρ_J − ") << fixed(c.below_gap, 2)
      << " of their own ρ_J and both S_p ≠ 0: linear > nonlinear in at least " << fixed(100 * c.majority, 0)
      << " % of the pairs, and the mean difference exceeds twice its standard error (the pairs' standard errors "
         "combined as if independent).";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement sp_linear_vs_nonlinear(const std::vector<System>& v, const Criteria& c, bool above) {
+  Judgement j;
+  const double lo = above ? 0.5 : 0.0, hi = above ? 1.5 : 1.0;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  if (!missing.empty()) return missing_tables(missing);
   const SpPairs p = sp_pairs(*find(v, "2d-linear"), *find(v, "2d-hertz"), lo, hi, above, c);
   std::ostringstream ev;
   ev << "Pairs: " << p.pairs << "; linear larger in " << p.linear_larger << " ("
      << fixed(p.pairs ? 100.0 * static_cast<double>(p.linear_larger) / static_cast<double>(p.pairs) : nan, 0)
      << " %); mean S_p(linear) − S_p(2d-hertz) = " << pm(p.mean_diff, p.se_diff, 3) << ".\n";
-  f.evidence = ev.str();
+  j.evidence.note = ev.str();
   if (p.pairs == 0) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "no stage where both systems are on that side of jamming with clusters in half the realizations.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "no stage where both systems are on that side of jamming with clusters in half the realizations.";
+    return j;
   }
   const bool ok = static_cast<double>(p.linear_larger) >= c.majority * static_cast<double>(p.pairs) - 1e-9 &&
                   p.mean_diff > 2 * (std::isfinite(p.se_diff) ? p.se_diff : 0);
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
   if (!ok)
-    f.reason = above ? "both laws reach similar contact numbers at the same ρ in our DEM; the paper compares its own ρ "
+    j.reason = above ? "both laws reach similar contact numbers at the same ρ in our DEM; the paper compares its own ρ "
                        "ranges, and the difference it reports may need its larger systems."
                      : "below jamming few clusters survive in a small system, so S_p rests on few clusters per stage.";
-  return f;
+  return j;
 }
 
 // --- F7 / F8: the percolating cluster in 3D --------------------------------------------------
@@ -465,24 +450,22 @@ double nper_near_jamming(const System& s, const Criteria& c, std::size_t k, std:
   return n ? sum / static_cast<double>(n) : nan;
 }
 
-Finding percolating_small_near_jamming(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F7";
-  f.title = "3D percolating cluster small near ρ_J (2D: almost all particles)";
-  f.paper = "Sec. IV C, Fig. 5: at F_th ≈ 0 \"the percolating cluster in the 2D systems contains almost all the "
-            "particles. However, in the 3D case, in particular for ρ ≈ ρ_J, the percolating cluster contains only a very "
-            "small number of particles\".";
+std::string percolating_small_near_jamming_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "At F_th = 0 (thresholds.csv `Nper_N`, defined where ≥ half the realizations percolate), the mean N_per/N over "
         "the shown stages within ±"
      << fixed(c.near, 2) << " of ρ_J: below " << fixed(c.small_cluster, 2)
      << " in 3d-hertz and below half of each 2D system's value; each 2D value at least " << fixed(c.small_cluster, 2)
      << ".";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement percolating_small_near_jamming(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | mean N_per/N near ρ_J | stages (ρ: N_per/N) |\n|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "mean N_per/N near ρ_J", "stages (ρ: N_per/N)"};
   double val[3];
   int i = 0;
   bool measurable = true;
@@ -492,42 +475,39 @@ Finding percolating_small_near_jamming(const std::vector<System>& v, const Crite
     std::string where;
     val[i] = k ? nper_near_jamming(s, c, *k, &where) : nan;
     if (!std::isfinite(val[i])) measurable = false;
-    ev << "| " << n << " | " << fixed(val[i], 3) << " | " << where << " |\n";
+    ev.rows.push_back({n, fixed(val[i], 3), where});
     ++i;
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system does not percolate in half its realizations near its ρ_J.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system does not percolate in half its realizations near its ρ_J.";
+    return j;
   }
   const bool ok = val[0] < c.small_cluster && val[0] < 0.5 * val[1] && val[0] < 0.5 * val[2] &&
                   val[1] >= c.small_cluster && val[2] >= c.small_cluster;
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
   if (!ok)
-    f.reason = "in a small box a cluster touches two opposite walls with fewer particles in 2D too, and the stage spacing "
+    j.reason = "in a small box a cluster touches two opposite walls with fewer particles in 2D too, and the stage spacing "
                "Δρ = 0.02 leaves one or two stages near ρ_J.";
-  return f;
+  return j;
 }
 
-Finding percolating_small_large_threshold(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F8";
-  f.title = "3D percolating cluster small at F_th > 2";
-  f.paper = "Sec. IV C: \"In 3D, on the other hand, we can find a percolating cluster composed of a very small "
-            "percentage of particles, particularly when F_th > 2.0\"; in 2D \"whenever percolating cluster exists ... it "
-            "is composed of a significant number of particles\".";
+std::string percolating_small_large_threshold_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "Over the shown stages and F_th > 2 where N_per/N is defined (≥ half the realizations percolate): the mean "
         "N_per/N of 3d-hertz is below "
      << fixed(c.small_cluster, 2)
      << " and below half the mean of each 2D system that percolates there (a 2D system that does not percolate at F_th > "
         "2 imposes nothing).";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement percolating_small_large_threshold(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | entries | mean N_per/N | min | max |\n|---|---|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "entries", "mean N_per/N", "min", "max"};
   double mean[3];
   std::size_t count[3];
   int i = 0;
@@ -549,22 +529,20 @@ Finding percolating_small_large_threshold(const std::vector<System>& v, const Cr
       }
     mean[i] = m ? sum / static_cast<double>(m) : nan;
     count[i] = m;
-    ev << "| " << n << " | " << m << " | " << fixed(mean[i], 3) << " | " << fixed(m ? lo : nan, 3) << " | "
-       << fixed(m ? hi : nan, 3) << " |\n";
+    ev.rows.push_back({n, std::to_string(m), fixed(mean[i], 3), fixed(m ? lo : nan, 3), fixed(m ? hi : nan, 3)});
     ++i;
   }
-  f.evidence = ev.str();
   if (count[0] == 0) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "3d-hertz never percolates at F_th > 2 in half its realizations, so there is no cluster to size.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "3d-hertz never percolates at F_th > 2 in half its realizations, so there is no cluster to size.";
+    return j;
   }
   bool ok = mean[0] < c.small_cluster;
-  for (int j = 1; j < 3; ++j)
-    if (count[j] > 0) ok = ok && mean[0] < 0.5 * mean[j];
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) f.reason = "few strong-force paths span a small box; the share of particles on them depends on the box size.";
-  return f;
+  for (int q = 1; q < 3; ++q)
+    if (count[q] > 0) ok = ok && mean[0] < 0.5 * mean[q];
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) j.reason = "few strong-force paths span a small box; the share of particles on them depends on the box size.";
+  return j;
 }
 
 // --- F9: PDF widths ------------------------------------------------------------------------------
@@ -619,31 +597,28 @@ PdfStats pdf_stats(const System& s) {
   return out;
 }
 
-Finding pdf_width(const std::vector<System>& v, const Criteria&) {
-  Finding f;
-  f.id = "F9";
-  f.title = "Force PDFs wider for nonlinear, widest in 3D";
-  f.paper = "Sec. IV A, Fig. 3: at ρ ≈ ρ_max \"smaller width of PDF(F) in the linear system ... The systems based on the "
-            "non-linear force model have wider distribution and in the 3D system we observe the largest variation.\"";
-  f.criterion = "From pdf.csv at the largest shown ρ of each system: the standard deviation of F/⟨F⟩ over the PDF's range "
-                "[0, 6] (density × bin width as weights, renormalised) is ordered 2d-linear < 2d-hertz < 3d-hertz, each "
-                "step larger than twice the combined standard error (propagated from `density_se`, bins taken as "
-                "independent). The tail weight P(F > 2⟨F⟩) (bins above 2 plus `pdf_above_share`) is shown beside it.";
+std::string pdf_width_criterion(const Criteria&) {
+  return "From pdf.csv at the largest shown ρ of each system: the standard deviation of F/⟨F⟩ over the PDF's range "
+         "[0, 6] (density × bin width as weights, renormalised) is ordered 2d-linear < 2d-hertz < 3d-hertz, each "
+         "step larger than twice the combined standard error (propagated from `density_se`, bins taken as "
+         "independent). The tail weight P(F > 2⟨F⟩) (bins above 2 plus `pdf_above_share`) is shown beside it.";
+}
+
+Judgement pdf_width(const std::vector<System>& v, const Criteria&) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
+  if (!missing.empty()) return missing_tables(missing);
   const PdfStats l = pdf_stats(*find(v, "2d-linear"));
   const PdfStats h = pdf_stats(*find(v, "2d-hertz"));
   const PdfStats d = pdf_stats(*find(v, "3d-hertz"));
-  std::ostringstream ev;
-  ev << "| system | ρ | sd of F/⟨F⟩ | P(F > 2⟨F⟩) |\n|---|---|---|---|\n";
-  ev << "| 2d-linear | " << fixed(l.rho, 3) << " | " << pm(l.sd, l.sd_se, 3) << " | " << pm(l.tail, l.tail_se, 3) << " |\n";
-  ev << "| 2d-hertz | " << fixed(h.rho, 3) << " | " << pm(h.sd, h.sd_se, 3) << " | " << pm(h.tail, h.tail_se, 3) << " |\n";
-  ev << "| 3d-hertz | " << fixed(d.rho, 3) << " | " << pm(d.sd, d.sd_se, 3) << " | " << pm(d.tail, d.tail_se, 3) << " |\n";
-  f.evidence = ev.str();
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "ρ", "sd of F/⟨F⟩", "P(F > 2⟨F⟩)"};
+  for (const auto& [name, x] : {std::pair{"2d-linear", &l}, std::pair{"2d-hertz", &h}, std::pair{"3d-hertz", &d}})
+    ev.rows.push_back({name, fixed(x->rho, 3), pm(x->sd, x->sd_se, 3), pm(x->tail, x->tail_se, 3)});
   if (!std::isfinite(l.sd) || !std::isfinite(h.sd) || !std::isfinite(d.sd)) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a PDF at the largest shown ρ is empty.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a PDF at the largest shown ρ is empty.";
+    return j;
   }
   auto tol = [](const PdfStats& a, const PdfStats& b) {
     const double e = combine_se(a.sd_se, b.sd_se);
@@ -651,14 +626,13 @@ Finding pdf_width(const std::vector<System>& v, const Criteria&) {
   };
   const bool nonlinear_wider = h.sd - l.sd > tol(h, l);
   const bool widest_3d = d.sd - h.sd > tol(d, h);
-  ev.str("");
-  f.evidence += std::string("\nNonlinear wider than linear: ") + yes_no(nonlinear_wider) + "; 3D widest: " +
+  ev.note = std::string("Nonlinear wider than linear: ") + yes_no(nonlinear_wider) + "; 3D widest: " +
                 yes_no(widest_3d) + ".\n";
-  f.verdict = nonlinear_wider && widest_3d ? Verdict::holds : Verdict::fails;
-  if (f.verdict == Verdict::fails)
-    f.reason = "the PDFs are compared at each system's largest shown ρ, which the F_max rule sets differently from the "
+  j.verdict = nonlinear_wider && widest_3d ? Verdict::holds : Verdict::fails;
+  if (j.verdict == Verdict::fails)
+    j.reason = "the PDFs are compared at each system's largest shown ρ, which the F_max rule sets differently from the "
                "paper's runs (see F_max above).";
-  return f;
+  return j;
 }
 
 // --- F10 / F11: peaks of the persistence bins at jamming ------------------------------------------
@@ -696,17 +670,8 @@ Peak jamming_peak(const System& s, const std::string& column, const Criteria& c)
   return p;
 }
 
-Finding bin_peak(const std::vector<System>& v, const Criteria& c, bool strong) {
-  Finding f;
+std::string bin_peak_criterion(const Criteria& c, bool strong) {
   const std::string column = strong ? "strong_N" : "weak_N";
-  f.id = strong ? "F10" : "F11";
-  f.title = strong ? "Strong-bin peak at jamming for the linear system only"
-                   : "Weak-bin peak at jamming for the nonlinear systems only";
-  f.paper = strong ? "Sec. V C, Fig. 11(g-h): \"the 2D system based on the linear force model develops a peak of N0/N "
-                     "during jamming, while for the non-linear systems such a peak is lacking, since these systems show "
-                     "large values of N0/N beyond jamming as well.\""
-                   : "Sec. V C, Fig. 11(c-d): \"a pronounced peak in the weak force bin around jamming for the systems "
-                     "based on the non-linear interaction model, but not for the linear one.\"";
   std::ostringstream cr;
   cr << "Per system (stages.csv `" << column << "`): the largest value over the shown stages within ±" << fixed(c.near, 2)
      << " of ρ_J is a peak when it exceeds " << general(c.peak_ratio)
@@ -714,57 +679,60 @@ Finding bin_peak(const std::vector<System>& v, const Criteria& c, bool strong) {
      << ", by more than twice its standard error. Holds when "
      << (strong ? "2d-linear has a peak and neither 2d-hertz nor 3d-hertz has one."
                 : "2d-hertz and 3d-hertz have a peak and 2d-linear has none.");
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement bin_peak(const std::vector<System>& v, const Criteria& c, bool strong) {
+  Judgement j;
+  const std::string column = strong ? "strong_N" : "weak_N";
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | ρ at peak | " << column << " there | mean for ρ ≥ ρ_J + " << fixed(c.beyond, 2)
-     << " (stages) | ratio | peak |\n|---|---|---|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "ρ at peak", column + " there", "mean for ρ ≥ ρ_J + " + fixed(c.beyond, 2) + " (stages)",
+                "ratio", "peak"};
   Peak p[3];
   int i = 0;
   bool measurable = true;
   for (const char* n : {"2d-linear", "2d-hertz", "3d-hertz"}) {
     p[i] = jamming_peak(*find(v, n), column, c);
     if (!p[i].measurable) measurable = false;
-    ev << "| " << n << " | " << fixed(p[i].at, 3) << " | " << pm(p[i].value, p[i].se, 4) << " | "
-       << fixed(p[i].later, 4) << " (" << p[i].later_n << ") | "
-       << fixed(p[i].later > 0 ? p[i].value / p[i].later : nan, 2) << " | " << (p[i].measurable ? yes_no(p[i].has) : "—")
-       << " |\n";
+    ev.rows.push_back({n, fixed(p[i].at, 3), pm(p[i].value, p[i].se, 4),
+                       fixed(p[i].later, 4) + " (" + std::to_string(p[i].later_n) + ")",
+                       fixed(p[i].later > 0 ? p[i].value / p[i].later : nan, 2),
+                       p[i].measurable ? yes_no(p[i].has) : "—"});
     ++i;
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system has no shown stage near ρ_J or none well beyond it.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system has no shown stage near ρ_J or none well beyond it.";
+    return j;
   }
   const bool ok = strong ? (p[0].has && !p[1].has && !p[2].has) : (!p[0].has && p[1].has && p[2].has);
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
   if (!ok)
-    f.reason = strong ? "the strong bin (births ≥ 2.5⟨F⟩) near jamming holds the few clusters made by strong collisions; "
+    j.reason = strong ? "the strong bin (births ≥ 2.5⟨F⟩) near jamming holds the few clusters made by strong collisions; "
                         "how many survive relaxation depends on the damping, which docs/dem.md caps in dense 2D states."
                       : "the weak bin near jamming counts small clusters of weak contacts, a few per system at our size; "
                         "it follows the B0 ridge (F3).";
-  return f;
+  return j;
 }
 
 // --- F12: total persistence rises more sharply in 3D ----------------------------------------------
 
-Finding tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F12";
-  f.title = "TP0 and TP1 rise more sharply near ρ_J in 3D";
-  f.paper = "Sec. V C, Fig. 12: \"a significantly more prominent increase of these measures close to ρ_J for the 3D "
-            "system, compared to the 2D ones.\"";
+std::string tp_sharper_3d_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "The secant slope of TP_k/N (stages.csv `TP0_N`, `TP1_N`, interpolated linearly in ρ) from ρ_J − "
      << fixed(c.near, 2) << " to ρ_J + " << fixed(c.near, 2)
      << ": for both k = 0 and k = 1 the slope of 3d-hertz exceeds that of each 2D system.";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | dTP0/N/dρ | dTP1/N/dρ |\n|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "dTP0/N/dρ", "dTP1/N/dρ"};
   double sl[3][2];
   int i = 0;
   bool measurable = true;
@@ -776,40 +744,37 @@ Finding tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
       sl[i][k] = (b - a) / (2 * c.near);
       if (!std::isfinite(sl[i][k])) measurable = false;
     }
-    ev << "| " << n << " | " << fixed(sl[i][0], 2) << " | " << fixed(sl[i][1], 2) << " |\n";
+    ev.rows.push_back({n, fixed(sl[i][0], 2), fixed(sl[i][1], 2)});
     ++i;
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "the shown stages do not cover ρ_J ± " + fixed(c.near, 2) + " in every system.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "the shown stages do not cover ρ_J ± " + fixed(c.near, 2) + " in every system.";
+    return j;
   }
   bool ok = true;
   for (int k = 0; k < 2; ++k) ok = ok && sl[0][k] > sl[1][k] && sl[0][k] > sl[2][k];
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) f.reason = "the 3D jamming transition of a 500-sphere box is spread over several stages (see the tanh width).";
-  return f;
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) j.reason = "the 3D jamming transition of a 500-sphere box is spread over several stages (see the tanh width).";
+  return j;
 }
 
 // --- F13: rho_p = rho_J --------------------------------------------------------------------------
 
-Finding percolation_at_jamming(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F13";
-  f.title = "Percolation at jamming, ρ_p = ρ_J";
-  f.paper = "Sec. IV: \"We indeed observe the formation of a stable percolating cluster ... for any (and only when) ρ > "
-            "ρ_J, confirming that ρ_p = ρ_J.\"";
+std::string percolation_at_jamming_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "For every system (stages.csv `percolating_share` at F_th = 0): every shown stage with ρ > ρ_J + "
      << fixed(c.below_gap, 2) << " percolates in at least half the realizations, and no stage with ρ < ρ_J − "
      << fixed(c.below_gap, 2)
      << " does (the stages within ± that margin of ρ_J, half the protocol's step, are left out: ρ_J falls between "
         "stages). transitions.csv `rho_p_first` and `rho_p_stable` are shown beside.";
-  f.criterion = cr.str();
-  std::ostringstream ev;
-  ev << "| system | ρ_J | ρ_p first | ρ_p stable | percolating below (ρ) | not percolating above (ρ) |\n"
-        "|---|---|---|---|---|---|\n";
+  return cr.str();
+}
+
+Judgement percolation_at_jamming(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "ρ_J", "ρ_p first", "ρ_p stable", "percolating below (ρ)", "not percolating above (ρ)"};
   bool ok = true, measurable = !v.empty();
   for (const auto& s : v) {
     std::string below, above;
@@ -827,39 +792,37 @@ Finding percolation_at_jamming(const std::vector<System>& v, const Criteria& c) 
     }
     if (n_below == 0 || n_above == 0) measurable = false;
     ok = ok && below.empty() && above.empty();
-    ev << "| " << s.name << " | " << fixed(s.rho_j, 3) << " | " << fixed(s.transitions.at_or_nan(0, "rho_p_first"), 3)
-       << " | " << fixed(s.transitions.at_or_nan(0, "rho_p_stable"), 3) << " | " << (below.empty() ? "none" : below)
-       << " | " << (above.empty() ? "none" : above) << " |\n";
+    ev.rows.push_back({s.name, fixed(s.rho_j, 3), fixed(s.transitions.at_or_nan(0, "rho_p_first"), 3),
+                       fixed(s.transitions.at_or_nan(0, "rho_p_stable"), 3), below.empty() ? "none" : below,
+                       above.empty() ? "none" : above});
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system has no shown stage on one side of ρ_J.";
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system has no shown stage on one side of ρ_J.";
   } else {
-    f.verdict = ok ? Verdict::holds : Verdict::fails;
+    j.verdict = ok ? Verdict::holds : Verdict::fails;
     if (!ok)
-      f.reason = "ρ_J is the inflection of a tanh fit between stages Δρ = 0.02 apart, and in a small box a "
+      j.reason = "ρ_J is the inflection of a tanh fit between stages Δρ = 0.02 apart, and in a small box a "
                  "cluster can span the walls before the contact number has risen.";
   }
-  return f;
+  return j;
 }
 
 // --- F14: <S>/N largest at a higher threshold in 3D ------------------------------------------------
 
-Finding cluster_size_threshold(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F14";
-  f.title = "⟨S⟩/N beyond jamming largest at a higher F_th in 3D";
-  f.paper = "Sec. IV B, Fig. 4: in 2D the largest ⟨S⟩/N are observed for F_th = 1.25 (linear, paper) and 1.5 (non-linear, "
-            "paper); \"In the 3D system, the largest values of ⟨S⟩/N are observed for F_th ≈ 2.0\" (paper).";
+std::string cluster_size_threshold_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "F* = the F_th of the largest ⟨S⟩/N (thresholds.csv `S_N`) over the shown stages with ρ > ρ_J + "
      << fixed(c.below_gap, 2) << ". Holds when F*(3d-hertz) > F*(2d-hertz) and F*(3d-hertz) > F*(2d-linear).";
-  f.criterion = cr.str();
+  return cr.str();
+}
+
+Judgement cluster_size_threshold(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear", "3d-hertz"});
-  if (!missing.empty()) return unmeasurable_for_missing(f, missing);
-  std::ostringstream ev;
-  ev << "| system | F* (ours) | ρ there | ⟨S⟩/N there | F* (paper) |\n|---|---|---|---|---|\n";
+  if (!missing.empty()) return missing_tables(missing);
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "F* (ours)", "ρ there", "⟨S⟩/N there", "F* (paper)"};
   double fs[3];
   int i = 0;
   for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
@@ -880,39 +843,34 @@ Finding cluster_size_threshold(const std::vector<System>& v, const Criteria& c) 
     }
     fs[i] = bf;
     const char* paper = i == 0 ? "≈ 2.0" : i == 1 ? "1.5" : "1.25";
-    ev << "| " << n << " | " << fixed(bf, 2) << " | " << fixed(br, 3) << " | " << fixed(best >= 0 ? best : nan, 4)
-       << " | " << paper << " |\n";
+    ev.rows.push_back({n, fixed(bf, 2), fixed(br, 3), fixed(best >= 0 ? best : nan, 4), paper});
     ++i;
   }
-  f.evidence = ev.str();
   if (!std::isfinite(fs[0]) || !std::isfinite(fs[1]) || !std::isfinite(fs[2])) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system has no shown stage beyond jamming.";
-    return f;
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system has no shown stage beyond jamming.";
+    return j;
   }
   const bool ok = fs[0] > fs[1] && fs[0] > fs[2];
-  f.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) f.reason = "⟨S⟩/N of a small system is dominated by single large clusters near the percolation threshold.";
-  return f;
+  j.verdict = ok ? Verdict::holds : Verdict::fails;
+  if (!ok) j.reason = "⟨S⟩/N of a small system is dominated by single large clusters near the percolation threshold.";
+  return j;
 }
 
 // --- F15: S_p ~ 1 at F_th > 2 beyond jamming ----------------------------------------------------------
 
-Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
-  Finding f;
-  f.id = "F15";
-  f.title = "S_p ≈ 1 at F_th > 2 beyond jamming (open paths), all systems";
-  f.paper = "Sec. V B: \"For large force thresholds (considering forces larger than twice the average force), the force "
-            "networks are typically composed of open paths for all systems considered\"; 3D: \"For F_th > 2.0, we find "
-            "S_p ≈ 1.0\".";
+std::string sp_large_threshold_criterion(const Criteria& c) {
   std::ostringstream cr;
   cr << "Over the shown stages with ρ > ρ_J + " << fixed(c.below_gap, 2)
      << " and F_th > 2 where S_p ≠ 0: the mean lies within 1 ± " << fixed(c.sp_mean_band, 2) << " and at least "
      << fixed(100 * c.majority, 0) << " % of the values within 1 ± " << fixed(c.sp_band, 2) << ", in every system.";
-  f.criterion = cr.str();
-  std::ostringstream ev;
-  ev << "| system | values | mean S_p | min | max | share within 1 ± " << fixed(c.sp_band, 2)
-     << " |\n|---|---|---|---|---|---|\n";
+  return cr.str();
+}
+
+Judgement sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
+  Judgement j;
+  Evidence& ev = j.evidence;
+  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2)};
   bool ok = true, measurable = !v.empty(), any_short = false, any_complex = false;
   for (const auto& s : v) {
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -934,7 +892,7 @@ Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
     }
     if (n == 0) {
       measurable = false;
-      ev << "| " << s.name << " | 0 | — | — | — | — |\n";
+      ev.rows.push_back({s.name, "0", "—", "—", "—", "—"});
       continue;
     }
     const double mean = sum / static_cast<double>(n);
@@ -942,42 +900,151 @@ Finding sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
     const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
     ok = ok && fine;
     if (!fine) (mean < 1 ? any_short : any_complex) = true;
-    ev << "| " << s.name << " | " << n << " | " << fixed(mean, 3) << " | " << fixed(lo, 3) << " | " << fixed(hi, 3)
-       << " | " << fixed(share, 2) << " |\n";
+    ev.rows.push_back({s.name, std::to_string(n), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
   }
-  f.evidence = ev.str();
   if (!measurable) {
-    f.verdict = Verdict::unmeasurable;
-    f.reason = "a system has no cluster above 2⟨F⟩ in half its realizations beyond jamming.";
+    j.verdict = Verdict::unmeasurable;
+    j.reason = "a system has no cluster above 2⟨F⟩ in half its realizations beyond jamming.";
   } else {
-    f.verdict = ok ? Verdict::holds : Verdict::fails;
-    if (any_complex) f.reason = "the clusters above 2⟨F⟩ are more complex than open paths in some system (mean S_p ≥ 1). ";
+    j.verdict = ok ? Verdict::holds : Verdict::fails;
+    if (any_complex) j.reason = "the clusters above 2⟨F⟩ are more complex than open paths in some system (mean S_p ≥ 1). ";
     if (any_short)
-      f.reason += "S_p in [0.5, 1) is still the range of open paths, as the paper concludes; values near 0.5 mean short "
+      j.reason += "S_p in [0.5, 1) is still the range of open paths, as the paper concludes; values near 0.5 mean short "
                  "paths of two or three particles above 2⟨F⟩ rather than long chains — what \"S_p ≈ 1\" suggests.";
   }
-  return f;
+  return j;
 }
+
+// The fifteen findings, in the order of the report.
+const FindingRule kRules[] = {
+    {"F1",
+     "B1/N = 0 below jamming, rising after",
+     "Sec. V A, Fig. 7: \"for small ρ below jamming we do not observe any loops forming and only beyond "
+     "jamming, B1/N starts to rise and then plateaus\" — for all three systems.",
+     b1_below_jamming_criterion,
+     b1_below_jamming},
+    {"F2",
+     "B1/N larger in 3D",
+     "Sec. V A, Fig. 7: \"The only visible difference between 2D and 3D systems is the larger magnitude of "
+     "B1/N for the 3D case.\"",
+     b1_larger_3d_criterion,
+     b1_larger_3d},
+    {"F3",
+     "B0/N ridge near ρ_J for the nonlinear systems, not for the linear one",
+     "Sec. V A, Fig. 6: \"for small values of F_th < 0.5, the systems based on the non-linear force model develop "
+     "a pronounced peak near the respective jamming packing fractions\"; \"for the linear force model the peak in "
+     "B0/N is rather insignificant\".",
+     b0_ridge_criterion,
+     b0_ridge},
+    {"F4",
+     "S_p ≈ 1 below jamming (2D)",
+     "Sec. V B, Figs. 8-9: \"we focus first on the 2D systems, and small packing fractions, ρ < ρ_J. We observe "
+     "that for both systems S_p ≈ 1.\"",
+     sp_below_criterion,
+     sp_below},
+    {"F5",
+     "S_p larger for linear than nonlinear below jamming, small F_th (2D)",
+     "Sec. V B: below jamming \"S_p is consistently larger for the linear system compared to the "
+     "non-linear one, in particular for smaller values of F_th\".",
+     [](const Criteria& c) { return sp_linear_vs_nonlinear_criterion(c, false); },
+     [](const std::vector<System>& v, const Criteria& c) { return sp_linear_vs_nonlinear(v, c, false); }},
+    {"F6",
+     "S_p larger for linear than nonlinear near average thresholds, beyond jamming (2D)",
+     "Sec. V B: \"for ρ > ρ_J ... The differences between linear and non-linear systems appear when "
+     "smaller values of F_th are considered: here we find that the values of S_p are significantly larger "
+     "for the linear compared to the non-linear system\"; \"for a significant range of force thresholds "
+     "around the average force, the clusters are significantly more complex\" for linear.",
+     [](const Criteria& c) { return sp_linear_vs_nonlinear_criterion(c, true); },
+     [](const std::vector<System>& v, const Criteria& c) { return sp_linear_vs_nonlinear(v, c, true); }},
+    {"F7",
+     "3D percolating cluster small near ρ_J (2D: almost all particles)",
+     "Sec. IV C, Fig. 5: at F_th ≈ 0 \"the percolating cluster in the 2D systems contains almost all the "
+     "particles. However, in the 3D case, in particular for ρ ≈ ρ_J, the percolating cluster contains only a very "
+     "small number of particles\".",
+     percolating_small_near_jamming_criterion,
+     percolating_small_near_jamming},
+    {"F8",
+     "3D percolating cluster small at F_th > 2",
+     "Sec. IV C: \"In 3D, on the other hand, we can find a percolating cluster composed of a very small "
+     "percentage of particles, particularly when F_th > 2.0\"; in 2D \"whenever percolating cluster exists ... it "
+     "is composed of a significant number of particles\".",
+     percolating_small_large_threshold_criterion,
+     percolating_small_large_threshold},
+    {"F9",
+     "Force PDFs wider for nonlinear, widest in 3D",
+     "Sec. IV A, Fig. 3: at ρ ≈ ρ_max \"smaller width of PDF(F) in the linear system ... The systems based on the "
+     "non-linear force model have wider distribution and in the 3D system we observe the largest variation.\"",
+     pdf_width_criterion,
+     pdf_width},
+    {"F10",
+     "Strong-bin peak at jamming for the linear system only",
+     "Sec. V C, Fig. 11(g-h): \"the 2D system based on the linear force model develops a peak of N0/N "
+     "during jamming, while for the non-linear systems such a peak is lacking, since these systems show "
+     "large values of N0/N beyond jamming as well.\"",
+     [](const Criteria& c) { return bin_peak_criterion(c, true); },
+     [](const std::vector<System>& v, const Criteria& c) { return bin_peak(v, c, true); }},
+    {"F11",
+     "Weak-bin peak at jamming for the nonlinear systems only",
+     "Sec. V C, Fig. 11(c-d): \"a pronounced peak in the weak force bin around jamming for the systems "
+     "based on the non-linear interaction model, but not for the linear one.\"",
+     [](const Criteria& c) { return bin_peak_criterion(c, false); },
+     [](const std::vector<System>& v, const Criteria& c) { return bin_peak(v, c, false); }},
+    {"F12",
+     "TP0 and TP1 rise more sharply near ρ_J in 3D",
+     "Sec. V C, Fig. 12: \"a significantly more prominent increase of these measures close to ρ_J for the 3D "
+     "system, compared to the 2D ones.\"",
+     tp_sharper_3d_criterion,
+     tp_sharper_3d},
+    {"F13",
+     "Percolation at jamming, ρ_p = ρ_J",
+     "Sec. IV: \"We indeed observe the formation of a stable percolating cluster ... for any (and only when) ρ > "
+     "ρ_J, confirming that ρ_p = ρ_J.\"",
+     percolation_at_jamming_criterion,
+     percolation_at_jamming},
+    {"F14",
+     "⟨S⟩/N beyond jamming largest at a higher F_th in 3D",
+     "Sec. IV B, Fig. 4: in 2D the largest ⟨S⟩/N are observed for F_th = 1.25 (linear, paper) and 1.5 (non-linear, "
+     "paper); \"In the 3D system, the largest values of ⟨S⟩/N are observed for F_th ≈ 2.0\" (paper).",
+     cluster_size_threshold_criterion,
+     cluster_size_threshold},
+    {"F15",
+     "S_p ≈ 1 at F_th > 2 beyond jamming (open paths), all systems",
+     "Sec. V B: \"For large force thresholds (considering forces larger than twice the average force), the force "
+     "networks are typically composed of open paths for all systems considered\"; 3D: \"For F_th > 2.0, we find "
+     "S_p ≈ 1.0\".",
+     sp_large_threshold_criterion,
+     sp_large_threshold},
+};
 
 }  // namespace
 
+std::string Evidence::markdown() const {
+  auto line = [](const std::vector<std::string>& cells) {
+    std::string out;
+    for (const auto& cell : cells) out += "| " + cell + (cell.empty() ? "" : " ");
+    return out + "|\n";
+  };
+  std::string out;
+  if (!columns.empty()) {
+    out += line(columns);
+    out += "|";
+    for (std::size_t k = 0; k < columns.size(); ++k) out += "---|";
+    out += "\n";
+    for (const auto& row : rows) out += line(row);
+    if (!note.empty()) out += "\n";
+  }
+  return out + note;
+}
+
+std::span<const FindingRule> finding_rules() { return kRules; }
+
 std::vector<Finding> evaluate_findings(const std::vector<System>& systems, const Criteria& c) {
   std::vector<Finding> out;
-  out.push_back(b1_below_jamming(systems, c));
-  out.push_back(b1_larger_3d(systems, c));
-  out.push_back(b0_ridge(systems, c));
-  out.push_back(sp_below(systems, c));
-  out.push_back(sp_linear_vs_nonlinear(systems, c, false));
-  out.push_back(sp_linear_vs_nonlinear(systems, c, true));
-  out.push_back(percolating_small_near_jamming(systems, c));
-  out.push_back(percolating_small_large_threshold(systems, c));
-  out.push_back(pdf_width(systems, c));
-  out.push_back(bin_peak(systems, c, true));
-  out.push_back(bin_peak(systems, c, false));
-  out.push_back(tp_sharper_3d(systems, c));
-  out.push_back(percolation_at_jamming(systems, c));
-  out.push_back(cluster_size_threshold(systems, c));
-  out.push_back(sp_large_threshold(systems, c));
+  for (const FindingRule& rule : finding_rules()) {
+    Judgement j = rule.judge(systems, c);
+    out.push_back({rule.id, rule.title, rule.paper, rule.criterion(c), j.evidence.markdown(), j.verdict,
+                   std::move(j.reason)});
+  }
   return out;
 }
 

@@ -1,8 +1,9 @@
 // The paper's qualitative findings (Secs. III-V) as computable criteria on
-// the ensemble tables. Each finding states its criterion, the numbers that
-// decided it and a verdict.
+// the ensemble tables, kept as one table of rules (finding_rules()). Each
+// finding states its criterion, the numbers that decided it and a verdict.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,32 @@ struct Finding {
   std::string reason;     // when it does not hold or cannot be measured: the likely reason
 };
 
+// What a criterion found: a table (one row per system, threshold, ...) and a
+// note after it, or only the note.
+struct Evidence {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::string note;  // markdown
+  std::string markdown() const;
+};
+
+struct Criteria;
+
+struct Judgement {
+  Evidence evidence;
+  Verdict verdict = Verdict::unmeasurable;
+  std::string reason;  // when it does not hold or cannot be measured: the likely reason
+};
+
+// One finding as data: what the paper claims, and how the tables decide it.
+struct FindingRule {
+  const char* id;
+  const char* title;
+  const char* paper;                            // the paper's words, and where
+  std::string (*criterion)(const Criteria& c);  // the criterion, with its parameters filled in
+  Judgement (*judge)(const std::vector<System>& systems, const Criteria& c);
+};
+
 // The criteria's fixed parameters (stated in the report next to every verdict).
 struct Criteria {
   double below_gap = 0.01;      // "below jamming": rho < rho_J - below_gap
@@ -47,6 +74,10 @@ struct Criteria {
   double small_cluster = 0.5;   // N_per/N "small"
 };
 
+// F1 .. F15, in the order of the report.
+std::span<const FindingRule> finding_rules();
+
+// Every rule judged: its text and evidence as markdown.
 std::vector<Finding> evaluate_findings(const std::vector<System>& systems, const Criteria& c);
 
 // The B2 section: flag complex against 2-skeleton for the 3D system.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "forcenet/io/atomic_file.hpp"
+#include "findings.hpp"
 #include "forcenet/io/csv_table.hpp"
 #include "report.hpp"
 #include "run_command.hpp"
@@ -462,4 +463,36 @@ TEST(ReproReport, SizeCheckSetsAnotherSizeBesideTheMainEnsemble) {
   run_report(bad, &err, &code);
   EXPECT_EQ(code, 2);
   EXPECT_NE(err.find("--size-check 2d-hertz: expected NAME=DIR"), std::string::npos) << err;
+}
+
+// The findings are one table: fifteen rules F1 .. F15 in order, each with its
+// texts and both functions; with no system at all every one is unmeasurable.
+TEST(ReproReport, FindingsAreOneTableOfRules) {
+  namespace fr = forcenet::report;
+  const auto rules = fr::finding_rules();
+  ASSERT_EQ(rules.size(), 15u);
+  const fr::Criteria c;
+  for (std::size_t k = 0; k < rules.size(); ++k) {
+    EXPECT_EQ(std::string(rules[k].id), "F" + std::to_string(k + 1));
+    EXPECT_FALSE(std::string(rules[k].title).empty());
+    EXPECT_NE(std::string(rules[k].paper).find("Sec. "), std::string::npos) << rules[k].id;
+    EXPECT_FALSE(rules[k].criterion(c).empty()) << rules[k].id;
+    EXPECT_EQ(rules[k].judge({}, c).verdict, fr::Verdict::unmeasurable) << rules[k].id;
+  }
+  const auto findings = fr::evaluate_findings({}, c);
+  ASSERT_EQ(findings.size(), rules.size());
+  EXPECT_EQ(findings[0].criterion, rules[0].criterion(c));
+}
+
+// Evidence renders as a markdown table, an empty cell as "| |", and a note after a blank line.
+TEST(ReproReport, EvidenceRendersAsMarkdown) {
+  forcenet::report::Evidence e;
+  EXPECT_EQ(e.markdown(), "");
+  e.note = "only a note.\n";
+  EXPECT_EQ(e.markdown(), "only a note.\n");
+  e.columns = {"system", "x", "y"};
+  e.rows = {{"2d-hertz", "1", ""}, {"3d-hertz", "—", "2"}};
+  EXPECT_EQ(e.markdown(), "| system | x | y |\n|---|---|---|\n| 2d-hertz | 1 | |\n| 3d-hertz | — | 2 |\n\nonly a note.\n");
+  e.note.clear();
+  EXPECT_EQ(e.markdown(), "| system | x | y |\n|---|---|---|\n| 2d-hertz | 1 | |\n| 3d-hertz | — | 2 |\n");
 }
