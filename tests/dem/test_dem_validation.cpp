@@ -54,6 +54,29 @@ struct Tally {
   int valid = 0, invalid = 0;
 };
 
+// One trial: attempt() must succeed exactly when want is valid, and otherwise
+// throw InputError with one line naming one of want's keys.
+template <class F>
+void judge(const Expectation& want, Tally& t, F&& attempt) {
+  try {
+    attempt();
+    EXPECT_TRUE(want.valid()) << "accepted an invalid set; expected an error naming '" << want.keys.front() << "'";
+    ++t.valid;
+  } catch (const forcenet::InputError& e) {
+    EXPECT_FALSE(want.valid()) << "refused a valid set: " << e.what();
+    if (!want.valid()) EXPECT_TRUE(names_one_of(e.what(), want));
+    if (std::getenv("FORCENET_DEM_VALIDATION_VERBOSE")) std::printf("%s\n", e.what());
+    ++t.invalid;
+  }
+}
+
+// Enough trials of both kinds ran, and how many (on stdout).
+void expect_both_kinds(const Tally& t, int min_valid, int min_invalid, const char* what) {
+  EXPECT_GT(t.valid, min_valid);
+  EXPECT_GT(t.invalid, min_invalid);
+  std::printf("%s: %d valid sets ran, %d invalid sets refused\n", what, t.valid, t.invalid);
+}
+
 // --- Simulation<D>: model, options, box, particles -------------------------------
 
 template <int D>
@@ -237,16 +260,9 @@ Tally simulation_trials(std::uint64_t seed, int trials) {
     const int corruptions = rng.below(3) == 0 ? 0 : 1 + static_cast<int>(rng.below(3) == 0);
     for (int c = 0; c < corruptions; ++c) corrupt(s, rng, want, bound);
     SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial));
-    try {
+    judge(want, t, [&] {
       build_and_run(s, 1 + rng.below(8));
-      EXPECT_TRUE(want.valid()) << "accepted an invalid set; expected an error naming '" << want.keys.front() << "'";
-      ++t.valid;
-    } catch (const forcenet::InputError& e) {
-      EXPECT_FALSE(want.valid()) << "refused a valid set: " << e.what();
-      if (!want.valid()) EXPECT_TRUE(names_one_of(e.what(), want));
-      if (std::getenv("FORCENET_DEM_VALIDATION_VERBOSE")) std::printf("%s\n", e.what());
-      ++t.invalid;
-    }
+    });
     if (::testing::Test::HasFailure()) break;  // one report, not thousands
   }
   return t;
@@ -254,16 +270,12 @@ Tally simulation_trials(std::uint64_t seed, int trials) {
 
 TEST(DemValidationRandom, Simulation2D) {
   const Tally t = simulation_trials<2>(20261212, 3000);
-  EXPECT_GT(t.valid, 500);
-  EXPECT_GT(t.invalid, 1500);
-  std::printf("2D: %d valid sets ran, %d invalid sets refused\n", t.valid, t.invalid);
+  expect_both_kinds(t, 500, 1500, "2D");
 }
 
 TEST(DemValidationRandom, Simulation3D) {
   const Tally t = simulation_trials<3>(777, 1500);
-  EXPECT_GT(t.valid, 250);
-  EXPECT_GT(t.invalid, 750);
-  std::printf("3D: %d valid sets ran, %d invalid sets refused\n", t.valid, t.invalid);
+  expect_both_kinds(t, 250, 750, "3D");
 }
 
 // --- make_grid_packing ----------------------------------------------------------------
@@ -312,25 +324,17 @@ TEST(DemValidationRandom, PackingSpecs) {
       }
     }
     SCOPED_TRACE("trial " + std::to_string(trial));
-    try {
+    judge(want, t, [&] {
       const Packing p = make_grid_packing(s);
-      EXPECT_TRUE(want.valid()) << "accepted; expected an error naming '" << want.keys.front() << "'";
       ASSERT_EQ(p.size(), s.count);
       for (std::size_t i = 0; i < p.size(); ++i) {
         EXPECT_GT(p.radius[i], 0);
         EXPECT_TRUE(std::isfinite(p.mass[i]) && p.mass[i] > 0);
       }
-      ++t.valid;
-    } catch (const forcenet::InputError& e) {
-      EXPECT_FALSE(want.valid()) << e.what();
-      if (!want.valid()) EXPECT_TRUE(names_one_of(e.what(), want));
-      ++t.invalid;
-    }
+    });
     if (HasFailure()) break;
   }
-  EXPECT_GT(t.valid, 400);
-  EXPECT_GT(t.invalid, 1000);
-  std::printf("packing specs: %d valid, %d invalid refused\n", t.valid, t.invalid);
+  expect_both_kinds(t, 400, 1000, "packing specs");
 }
 
 // --- make_contact_model ------------------------------------------------------------------
@@ -378,21 +382,13 @@ TEST(DemValidationRandom, ModelSpecs) {
         break;
     }
     SCOPED_TRACE("trial " + std::to_string(trial));
-    try {
+    judge(want, t, [&] {
       const ContactModel m = make_contact_model(s, units[law]);
-      EXPECT_TRUE(want.valid()) << "accepted; expected an error naming '" << want.keys.front() << "'";
       EXPECT_TRUE(std::isfinite(m.gamma_n) && m.gamma_n >= 0);
-      ++t.valid;
-    } catch (const forcenet::InputError& e) {
-      EXPECT_FALSE(want.valid()) << e.what();
-      if (!want.valid()) EXPECT_TRUE(names_one_of(e.what(), want));
-      ++t.invalid;
-    }
+    });
     if (HasFailure()) break;
   }
-  EXPECT_GT(t.valid, 30);
-  EXPECT_GT(t.invalid, 250);
-  std::printf("model specs: %d valid, %d invalid refused\n", t.valid, t.invalid);
+  expect_both_kinds(t, 30, 250, "model specs");
 }
 
 // --- CompressionProtocol ------------------------------------------------------------------
@@ -482,22 +478,16 @@ TEST(DemValidationRandom, ProtocolOptions) {
         break;
     }
     SCOPED_TRACE("trial " + std::to_string(trial));
-    try {
+    judge(want, t, [&] {
       CompressionProtocol<2> proto(sim, p, o);
-      EXPECT_TRUE(want.valid()) << "accepted; expected an error naming '" << want.keys.front() << "'";
+      // Refusals come from the constructor's checks, not from the steps.
+      ASSERT_TRUE(want.valid()) << "accepted; expected an error naming '" << want.keys.front() << "'";
       proto.simulation().run(3);
       EXPECT_TRUE(std::isfinite(proto.simulation().kinetic_energy()));
-      ++t.valid;
-    } catch (const forcenet::InputError& e) {
-      EXPECT_FALSE(want.valid()) << e.what();
-      if (!want.valid()) EXPECT_TRUE(names_one_of(e.what(), want));
-      ++t.invalid;
-    }
+    });
     if (HasFailure()) break;
   }
-  EXPECT_GT(t.valid, 50);
-  EXPECT_GT(t.invalid, 1200);
-  std::printf("protocol options: %d valid ran, %d invalid refused\n", t.valid, t.invalid);
+  expect_both_kinds(t, 50, 1200, "protocol options");
 }
 
 // --- messages of the brief's examples, and the preset time steps ---------------------------

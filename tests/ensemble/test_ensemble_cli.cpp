@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <set>
 #include <string>
 #include <thread>
@@ -31,6 +32,15 @@ const std::string kMpirun = FORCENET_MPIRUN;
 const std::string kSmall = " --preset 2d-hertz --size small --rho-max 0.80 --relax-window 2000";
 // Up to rho = 0.60: about a second per realization, for the bookkeeping tests.
 const std::string kTiny = " --preset 2d-hertz --size small --rho-max 0.60 --relax-window 2000";
+
+// Runs a command that must succeed; otherwise the test stops here, and
+// GoogleTest reports the exception: the exit code, the command and its stderr.
+forcenet::testing::CommandResult ran(const std::string& command) {
+  auto r = run_command(command);
+  if (r.exit_code != 0)
+    throw std::runtime_error("exit code " + std::to_string(r.exit_code) + " from " + command + "\n" + r.err);
+  return r;
+}
 
 // An ensemble command (figures left out: tests/figures covers them).
 std::string demo(const std::string& args, const fs::path& out) {
@@ -81,22 +91,19 @@ std::size_t count(const std::string& text, const std::string& what) {
 // Serial, --jobs 2 and mpirun -np 2 share the serial run's DEM cost in one test.
 TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
   const auto dir = scratch_dir("ensemble-identity");
-  const auto serial = run_command(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
-  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  const auto serial = ran(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
   EXPECT_NE(serial.out.find("rho_J"), std::string::npos) << serial.out;
   EXPECT_EQ(count(serial.err, "done in"), 3u) << serial.err;
   const auto stages = forcenet::io::read_csv_table(dir / "serial" / "tables" / "stages.csv");
   EXPECT_EQ(stages.row_count(), 16u);
   EXPECT_GT(stages.required(15, "Z"), 2.0);  // the last stage has a real contact network
 
-  const auto jobs = run_command(demo(kSmall + " --realizations 3 --analyze --jobs 2", dir / "jobs"));
-  ASSERT_EQ(jobs.exit_code, 0) << jobs.err;
+  const auto jobs = ran(demo(kSmall + " --realizations 3 --analyze --jobs 2", dir / "jobs"));
   expect_same_tables(dir / "serial", dir / "jobs");
 
   if (!kMpirun.empty()) {
-    const auto mpi = run_command("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + shell_quote(kMpirun) +
-                                 " --oversubscribe -np 2 " + demo(kSmall + " --realizations 3 --analyze", dir / "mpi"));
-    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    const auto mpi = ran("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + shell_quote(kMpirun) +
+                         " --oversubscribe -np 2 " + demo(kSmall + " --realizations 3 --analyze", dir / "mpi"));
     // Rank 0 runs realizations 1 and 3, rank 1 realization 2; only rank 0 analyses.
     EXPECT_NE(mpi.err.find("(rank 0): 2 realizations"), std::string::npos) << mpi.err;
     EXPECT_NE(mpi.err.find("(rank 1): 1 realization "), std::string::npos) << mpi.err;
@@ -109,8 +116,7 @@ TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
 
   // A rerun skips every realization and writes the same tables again.
   fs::remove_all(dir / "serial" / "tables");
-  const auto again = run_command(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
-  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto again = ran(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
   EXPECT_NE(again.err.find("3 complete (skipped), 0 to resume, 0 to start"), std::string::npos) << again.err;
   EXPECT_EQ(count(again.err, "done in"), 0u);
   expect_same_tables(dir / "serial", dir / "jobs");
@@ -119,15 +125,12 @@ TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
 
 TEST(EnsembleCli, InterruptedRealizationsAreResumed) {
   const auto dir = scratch_dir("ensemble-resume");
-  const auto whole = run_command(demo(kTiny + " --realizations 2 --analyze --jobs 2", dir / "whole"));
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const auto part = run_command(demo(kTiny + " --realizations 2 --analyze --stop-after 2", dir / "part"));
-  ASSERT_EQ(part.exit_code, 0) << part.err;
+  const auto whole = ran(demo(kTiny + " --realizations 2 --analyze --jobs 2", dir / "whole"));
+  const auto part = ran(demo(kTiny + " --realizations 2 --analyze --stop-after 2", dir / "part"));
   EXPECT_NE(part.err.find("stopped early"), std::string::npos) << part.err;
   EXPECT_FALSE(fs::exists(dir / "part" / "tables"));
   EXPECT_FALSE(fs::exists(dir / "part" / "run-01" / "stage-003.contacts"));
-  const auto resumed = run_command(demo(kTiny + " --realizations 2 --analyze", dir / "part"));
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto resumed = ran(demo(kTiny + " --realizations 2 --analyze", dir / "part"));
   EXPECT_NE(resumed.err.find("0 complete (skipped), 2 to resume, 0 to start"), std::string::npos) << resumed.err;
   EXPECT_NE(read_text(dir / "part" / "run-01" / "log.txt").find("resuming"), std::string::npos);
   expect_same_tables(dir / "whole", dir / "part");
@@ -136,10 +139,8 @@ TEST(EnsembleCli, InterruptedRealizationsAreResumed) {
 
 TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
   const auto dir = scratch_dir("ensemble-adopt");
-  const auto single = run_command(single_run(kTiny + " --seed 2", dir / "single"));
-  ASSERT_EQ(single.exit_code, 0) << single.err;
-  const auto ens = run_command(demo(kTiny + " --realizations 2", dir / "e"));
-  ASSERT_EQ(ens.exit_code, 0) << ens.err;
+  const auto single = ran(single_run(kTiny + " --seed 2", dir / "single"));
+  const auto ens = ran(demo(kTiny + " --realizations 2", dir / "e"));
   for (const char* f : {"run.txt", "stages.csv", "stage-005.contacts", "stage-005.positions", "checkpoint.bin"}) {
     if (std::string(f) == "stages.csv") continue;  // its wall_seconds column is a measured time
     EXPECT_EQ(read_text(dir / "single" / f), read_text(dir / "e" / "run-02" / f)) << f;
@@ -148,8 +149,7 @@ TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
   fs::create_directories(dir / "adopt");
   fs::copy(dir / "single", dir / "adopt" / "run-02", fs::copy_options::recursive);
   { std::ofstream(dir / "adopt" / "run-02" / "done"); }
-  const auto adopt = run_command(demo(kTiny + " --realizations 2 --analyze", dir / "adopt"));
-  ASSERT_EQ(adopt.exit_code, 0) << adopt.err;
+  const auto adopt = ran(demo(kTiny + " --realizations 2 --analyze", dir / "adopt"));
   EXPECT_NE(adopt.err.find("1 complete (skipped), 0 to resume, 1 to start"), std::string::npos) << adopt.err;
   EXPECT_EQ(count(adopt.err, "done in"), 1u) << adopt.err;
   EXPECT_TRUE(fs::exists(dir / "adopt" / "tables" / "stages.csv"));
@@ -158,8 +158,7 @@ TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
 
 TEST(EnsembleCli, OtherParametersAreRefused) {
   const auto dir = scratch_dir("ensemble-refuse");
-  const auto first = run_command(demo(kTiny + " --realizations 2", dir / "e"));
-  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto first = ran(demo(kTiny + " --realizations 2", dir / "e"));
   const auto ens = read_text(dir / "e" / "ensemble.txt");
   for (const std::string& other : {std::string(" --realizations 3"), std::string(" --realizations 2 --seed 5"),
                                    std::string(" --realizations 2 --mu 0.3")}) {
@@ -173,8 +172,8 @@ TEST(EnsembleCli, OtherParametersAreRefused) {
 
   // The analysis options are not the runs' parameters: the same runs are
   // analysed again with other thresholds and a cap, and analysis.txt says so.
-  const auto again = run_command(demo(kTiny + " --realizations 2 --analyze --no-figures --thresholds 0:2:0.5 --mean-force-max 1e-9", dir / "e"));
-  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto again =
+      ran(demo(kTiny + " --realizations 2 --analyze --no-figures --thresholds 0:2:0.5 --mean-force-max 1e-9", dir / "e"));
   EXPECT_EQ(count(again.err, "done in"), 0u) << again.err;  // no DEM run repeated
   EXPECT_EQ(read_text(dir / "e" / "ensemble.txt"), ens);
   const auto analysis = read_text(dir / "e" / "tables" / "analysis.txt");
@@ -189,8 +188,7 @@ TEST(EnsembleCli, OtherParametersAreRefused) {
     if (st.required(r, "mean_force") > 0) EXPECT_EQ(st.required(r, "in_range"), 0.0) << "row " << r;
 
   // A realization directory made with other parameters is refused too.
-  const auto single = run_command(single_run(kTiny + " --seed 9", dir / "f" / "run-01"));
-  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto single = ran(single_run(kTiny + " --seed 9", dir / "f" / "run-01"));
   const auto r = run_command(demo(kTiny + " --realizations 2", dir / "f"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("run-01/run.txt: this realization was made with other parameters ('seed = 9' there, 'seed = 1' here)"),
@@ -201,8 +199,7 @@ TEST(EnsembleCli, OtherParametersAreRefused) {
 
 TEST(EnsembleCli, FailingRealizationIsReportedAndOthersKept) {
   const auto dir = scratch_dir("ensemble-fail");
-  const auto first = run_command(demo(kTiny + " --realizations 3 --jobs 2", dir / "e"));
-  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto first = ran(demo(kTiny + " --realizations 3 --jobs 2", dir / "e"));
   // Damage realization 2's checkpoint: it no longer counts as complete, and resuming it fails.
   { std::ofstream(dir / "e" / "run-02" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << "garbage"; }
   const auto r = run_command(demo(kTiny + " --realizations 3 --analyze --jobs 2", dir / "e"));
@@ -236,8 +233,7 @@ TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
   const auto before = size();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_EQ(size(), before);
-  const auto again = run_command(demo(kSmall + " --realizations 2 --jobs 2", dir / "e"));
-  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto again = ran(demo(kSmall + " --realizations 2 --jobs 2", dir / "e"));
   EXPECT_NE(again.err.find("0 complete (skipped)"), std::string::npos) << again.err;
   EXPECT_EQ(count(again.err, "done in"), 2u) << again.err;
   EXPECT_TRUE(fs::exists(dir / "e" / "run-01" / "stage-015.contacts"));
