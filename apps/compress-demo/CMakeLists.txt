@@ -1,4 +1,4 @@
-add_executable(compress-demo main.cpp demo.cpp ensemble_run.cpp)
+add_executable(compress-demo main.cpp demo.cpp ensemble_run.cpp eta.cpp run_log.cpp)
 target_link_libraries(compress-demo PRIVATE forcenet::dem forcenet::io forcenet::topology forcenet::ensemble CLI11::CLI11)
 forcenet_set_warnings(compress-demo)
 # Ensembles under mpirun (docs/ensembles.md); without MPI a run under mpirun says so.

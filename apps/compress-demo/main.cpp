@@ -20,12 +20,14 @@
 #include <vector>
 
 #include "demo.hpp"
+#include "eta.hpp"
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
+#include "run_log.hpp"
 
 namespace fs = std::filesystem;
 namespace dem = forcenet::dem;
@@ -36,6 +38,13 @@ using compress_demo::fingerprint;
 using compress_demo::format_seconds;
 using compress_demo::read_text;
 using compress_demo::stage_name;
+using compress_demo::ProtocolShape;
+using compress_demo::RunLog;
+using compress_demo::RunStatus;
+using compress_demo::TimeLeft;
+using compress_demo::die_of;
+using compress_demo::pending_stop_signal;
+using compress_demo::signal_name;
 
 namespace {
 
@@ -60,23 +69,11 @@ TopologyLine topology_of(const ft::ContactNetwork& net, const ft::PersistenceBac
   return t;
 }
 
-// A single run stopped by a signal says so in one line (a run that vanished
-// without a word once cost a paper-size run its diagnosis), then dies of the
-// signal as it would have. Only async-signal-safe calls in the handler.
-extern "C" void on_fatal_signal(int sig) {
-  const char* name = sig == SIGHUP ? "SIGHUP" : sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "a signal";
-  const char head[] = "\ncompress-demo: stopped by ";
-  const char tail[] = "; the stages written so far are complete, continue with --resume\n";
-  (void)!write(2, head, sizeof head - 1);
-  (void)!write(2, name, std::strlen(name));
-  (void)!write(2, tail, sizeof tail - 1);
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
-}
-
-void report_fatal_signals() {
-  for (int sig : {SIGHUP, SIGTERM, SIGINT}) std::signal(sig, on_fatal_signal);
-}
+// Thrown from the progress report when a stop signal is pending: it unwinds
+// the stage (nothing of it is written) so the run can record why it ended.
+struct Stopped {
+  int signal;
+};
 
 const char* kCsvHeader =
     "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
@@ -84,7 +81,7 @@ const char* kCsvHeader =
 
 template <int D>
 int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so,
-        const std::function<void()>& banner) {
+        const std::function<void()>& banner, double progress_seconds) {
   // The DEM checks every parameter when the protocol is built: do that
   // before anything is printed or created, so bad input leaves nothing behind.
   const dem::Packing packing = dem::make_grid_packing(preset.packing);
@@ -97,9 +94,19 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
   if (ec) throw forcenet::InputError(out.string() + ": cannot create the output directory: " + ec.message());
   const std::string print = fingerprint(preset, so);
   const fs::path run_file = out / "run.txt", checkpoint = out / "checkpoint.bin", table = out / "stages.csv";
-  std::fprintf(stderr, "%zu particles, box %.4g d_ave, rho0 = %.4f -> rho_max = %.4g in steps of %.3g; dt = %.4g tau_c (%s)\n",
-               packing.size(), packing.hi[0], proto.simulation().packing_fraction(), preset.protocol.rho_max,
-               preset.protocol.delta_rho, so.dt, dem::integrator_name(so.integrator).c_str());
+  // The size's nominal box is a lower bound: the initial grid of the largest
+  // particles may need more (docs/dem.md, "Presets").
+  std::size_t side = 1;
+  while (static_cast<std::size_t>(std::pow(static_cast<double>(side), D) + 0.5) < packing.size()) ++side;
+  const std::string grid = D == 2 ? std::to_string(side) + " x " + std::to_string(side)
+                                  : std::to_string(side) + " x " + std::to_string(side) + " x " + std::to_string(side);
+  std::fprintf(stderr,
+               "%zu particles on a %s grid, start box %.4g d_ave (nominal %.4g)%s, rho0 = %.4f -> rho_max = %.4g in "
+               "steps of %.3g; dt = %.4g tau_c (%s)\n",
+               packing.size(), grid.c_str(), packing.hi[0], preset.packing.box_side,
+               packing.hi[0] > preset.packing.box_side * (1 + 1e-9) ? ", widened to fit the grid" : "",
+               proto.simulation().packing_fraction(), preset.protocol.rho_max, preset.protocol.delta_rho, so.dt,
+               dem::integrator_name(so.integrator).c_str());
   std::vector<std::string> rows;
   if (cfg.resume) {
     if (!fs::exists(checkpoint)) throw forcenet::InputError(checkpoint.string() + ": no checkpoint to resume from");
@@ -119,21 +126,64 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     fs::remove(checkpoint, ec);
   }
   auto backend = ft::make_backend(ft::default_backend_name());
-  const auto t0 = std::chrono::steady_clock::now();
-  const double rho_start = proto.simulation().packing_fraction();
+  auto& sim = proto.simulation();
+  RunLog log(out / "progress.txt", progress_seconds);
+  ProtocolShape shape;
+  shape.dim = D;
+  shape.particle_volume = sim.particle_volume();
+  shape.wall_speed = preset.protocol.wall_speed;
+  shape.dt = so.dt;
+  shape.delta_rho = preset.protocol.delta_rho;
+  shape.rho_max = preset.protocol.rho_max;
+  shape.relax_window = preset.protocol.relax_window;
+  TimeLeft time_left(shape, sim.step_count());
+  RunStatus status;
+  auto box_side = [&] { return sim.box_hi()[0] - sim.box_lo()[0]; };
+  auto rate = [&](std::uint64_t step0) -> std::optional<double> {
+    const double t = log.elapsed();
+    if (t <= 0 || sim.step_count() <= step0) return std::nullopt;
+    return static_cast<double>(sim.step_count() - step0) / t;
+  };
+  const std::uint64_t first_step = sim.step_count();
+  proto.set_progress(
+      [&](const dem::ProtocolProgress& p) {
+        if (const int sig = pending_stop_signal()) throw Stopped{sig};
+        status.stage = p.stage;
+        status.target_rho = p.target_rho;
+        status.phase = p.relaxing ? "relaxing, window " + std::to_string(p.window) : std::string("compressing");
+        status.step = p.step;
+        status.rho = sim.packing_fraction();
+        status.steps_per_second = rate(first_step);
+        status.seconds_left = time_left.seconds(box_side(), p.target_rho, p.relaxing ? p.window : 0, p.step, log.elapsed());
+        log.update(status);
+      },
+      1000);
   dem::StageResult r;
   TopologyLine topo;
   bool any = false;
   std::size_t ran = 0;
+  try {
   while (!proto.done()) {
     if (cfg.stop_after != 0 && ran == cfg.stop_after) {
       std::fprintf(stderr, "stopping after %zu stage%s as asked (--stop-after); continue with --resume\n", ran,
                    ran == 1 ? "" : "s");
+      log.end(status, "stopped after " + std::to_string(ran) + " stage" + (ran == 1 ? "" : "s") +
+                          " as asked (--stop-after)");
       return 0;
     }
     r = proto.run_stage();
     ++ran;
     any = true;
+    time_left.stage_done(r.relax_windows, r.total_steps, log.elapsed());
+    status.stage = r.stage;
+    status.target_rho = r.target_rho;
+    status.phase = "snapshot and topology";
+    status.step = r.total_steps;
+    status.rho = r.rho;
+    status.steps_per_second = rate(first_step);
+    status.seconds_left = r.last ? std::optional<double>(0.0)
+                                 : time_left.seconds(box_side(), r.target_rho, r.relax_windows, r.total_steps, log.elapsed());
+    log.update(status, true);
     const std::string base = stage_name(r.stage);
     char provenance[256];
     std::snprintf(provenance, sizeof provenance, "compress-demo %s %s seed %llu stage %zu rho %.6f step %llu",
@@ -163,10 +213,10 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
       for (const auto& line : rows) o << line;
     });
     forcenet::io::write_file_atomically(checkpoint, [&](std::ostream& o) { proto.save(o); });
+    status.phase = "stage " + std::to_string(r.stage) + " written";
 
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double done_rho = r.rho - rho_start, left_rho = preset.protocol.rho_max - r.rho;
-    const std::string eta = r.last ? "done" : done_rho > 0 ? format_seconds(elapsed / done_rho * left_rho) : "?";
+    const double elapsed = log.elapsed();
+    const std::string eta = r.last ? "done" : status.seconds_left ? format_seconds(*status.seconds_left) : "?";
     std::fprintf(stderr,
                  "[stage %2zu] rho %.4f  Z %.3f  <F> %.4g  KE %.3g  steps %llu (+%llu relax, %u window%s%s)  "
                  "elapsed %s  ETA %s\n",
@@ -174,16 +224,30 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
                  static_cast<unsigned long long>(r.total_steps), static_cast<unsigned long long>(r.relaxation_steps),
                  r.relax_windows, r.relax_windows == 1 ? "" : "s", r.relaxed ? "" : ", NOT relaxed",
                  format_seconds(elapsed).c_str(), eta.c_str());
-    if (topo.ok)
-      std::fprintf(stderr, "           topology: B0 %zu  B1 %zu%s  TP0 %.4g  TP1 %.4g\n", betti[0], betti[1],
-                   D == 3 ? ("  B2 " + std::to_string(betti[2])).c_str() : "", tp[0], tp[1]);
-    else if (cfg.topology)
+    if (topo.ok) {
+      char tp2[64] = "";
+      if (D == 3) std::snprintf(tp2, sizeof tp2, "  TP2 %.4g", tp[2]);
+      std::fprintf(stderr, "           topology: B0 %zu  B1 %zu%s  TP0 %.4g  TP1 %.4g%s\n", betti[0], betti[1],
+                   D == 3 ? ("  B2 " + std::to_string(betti[2])).c_str() : "", tp[0], tp[1], tp2);
+    } else if (cfg.topology) {
       std::fprintf(stderr, "           topology: n/a (%s)\n", topo.error.c_str());
+    }
+    if (const int sig = pending_stop_signal()) throw Stopped{sig};
+  }
+  } catch (const Stopped& s) {
+    log.end(status, std::string("stopped by ") + signal_name(s.signal) + " (signal " + std::to_string(s.signal) +
+                        ") during: " + status.phase);
+    die_of(s.signal);
+  } catch (const std::exception& e) {
+    log.end(status, std::string("failed: ") + e.what());
+    throw;
   }
   if (!any) {
     std::fprintf(stderr, "the checkpoint in %s is already complete; nothing to do\n", cfg.out_dir.c_str());
+    log.end(status, "finished (the checkpoint was already complete)");
     return 0;
   }
+  log.end(status, "finished");
   // The summary of the last snapshot, on stdout.
   std::printf("%s: %dD, %zu particles, rho = %.4f, Z = %.3f, <F> = %.6g (m_bar d_ave / tau_c^2), wall pressure %.6g\n",
               (out / (stage_name(r.stage) + ".contacts")).string().c_str(), D, r.network.particle_count(), r.rho,
@@ -220,7 +284,9 @@ int main(int argc, char** argv) {
   app.add_option("--preset", cfg.preset, "System: 2d-hertz, 2d-linear or 3d-hertz")
       ->check(CLI::IsMember({"2d-hertz", "2d-linear", "3d-hertz"}))
       ->capture_default_str();
-  app.add_option("--size", cfg.size, "small (25x25 / 10^3, 500 particles) or paper (50x50 / 20^3)")
+  app.add_option("--size", cfg.size,
+                 "small (500 particles, nominal box 25x25 / 10^3 d_ave) or paper (2000 / 4000, 50x50 / 20^3); "
+                 "the start box may be wider to fit the initial grid")
       ->check(CLI::IsMember({"small", "paper"}))
       ->capture_default_str();
   app.add_option("--seed", cfg.seed, "Seed of the initial sizes, sites and velocities (ensemble: of realization 1)")
@@ -244,8 +310,15 @@ int main(int argc, char** argv) {
                              },
                              "NUMBER >= 0"));
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
-  app.add_flag("!--no-topology", cfg.topology, "Skip the persistence summary of the snapshots");
+  bool no_topology = false, no_figures = false;
+  double progress_seconds = 10;
+  // Plain flags: the negated form ("!--no-topology") shows as --no-topology{false} in the help.
+  app.add_flag("--no-topology", no_topology, "Skip the persistence summary of the snapshots");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
+  app.add_option("--progress-every", progress_seconds,
+                 "Seconds between rewrites of OUT/progress.txt, where the run is and why it ended (docs/dem.md)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
   // Ensembles (docs/ensembles.md).
   app.add_option("--realizations", ens.realizations, "Ensemble: run R realizations (seeds S0 .. S0+R-1) in OUT/run-rr")
       ->check(CLI::Range(std::size_t{1}, std::size_t{999}))
@@ -258,7 +331,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--mean-force-max", ens.mean_force_max,
                  "Ensemble: stages whose mean <F> exceeds this many newtons get in_range = 0");
-  app.add_flag("!--no-figures", ens.figures, "Ensemble: write the tables but draw no figures");
+  app.add_flag("--no-figures", no_figures, "Ensemble: write the tables but draw no figures");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -269,6 +342,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "compress-demo: %s (see --help)\n", e.what());
     return 2;
   }
+  cfg.topology = !no_topology;
+  ens.figures = !no_figures;
   ens.active = ens.realizations > 1 || ens.analyze;
   ens.out_dir_given = out_opt->count() > 0;
   if (!ens.active) {
@@ -284,7 +359,7 @@ int main(int argc, char** argv) {
       if (rc == 0) forcenet::io::check_standard_output();
       return rc;
     }
-    report_fatal_signals();
+    compress_demo::catch_stop_signals();
     const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
     const dem::Preset& preset = setup.preset;
     const dem::SimulationOptions& so = setup.sim;
@@ -297,7 +372,8 @@ int main(int argc, char** argv) {
                    preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
                    so.model.gamma_t, so.model.mu);
     };
-    const int rc = preset.dim == 2 ? run<2>(cfg, preset, so, banner) : run<3>(cfg, preset, so, banner);
+    const int rc = preset.dim == 2 ? run<2>(cfg, preset, so, banner, progress_seconds)
+                                   : run<3>(cfg, preset, so, banner, progress_seconds);
     if (rc == 0) forcenet::io::check_standard_output();
     return rc;
   } catch (const forcenet::InputError& e) {

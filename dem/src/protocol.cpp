@@ -148,8 +148,24 @@ StageResult CompressionProtocol<D>::run_stage() {
       const std::uint64_t mid = lo + (hi - lo) / 2;
       (volume_after(mid) > target_volume ? lo : hi) = mid;
     }
+    ProtocolProgress at;
+    at.stage = stage_;
+    at.target_rho = r.target_rho;
+    auto report = [&] {
+      if (!progress_) return;
+      at.step = sim_.step_count();
+      at.stage_steps = at.step - step0;
+      progress_(at);
+    };
+    report();
     sim_.set_wall_speed(v);
-    if (lo > 0) sim_.run(lo);
+    // In pieces when someone watches (the same trajectory either way).
+    for (std::uint64_t left = lo; left > 0;) {
+      const std::uint64_t chunk = progress_ ? std::min(left, progress_every_) : left;
+      sim_.run(chunk);
+      left -= chunk;
+      if (left > 0) report();
+    }
     while (sim_.packing_fraction() < r.target_rho) sim_.run(1);
     sim_.set_wall_speed(0);
     r.compression_steps = sim_.step_count() - step0;
@@ -159,14 +175,22 @@ StageResult CompressionProtocol<D>::run_stage() {
     const std::uint32_t every = options_.ke_sample_interval;
     const auto n = static_cast<Real>(sim_.size());
     std::vector<Real> samples;
+    at.relaxing = true;
     for (r.relax_windows = 0; r.relax_windows < options_.max_relax_windows;) {
       samples.clear();
-      std::uint64_t left = window;
+      at.window = r.relax_windows + 1;
+      report();
+      std::uint64_t left = window, since_report = 0;
       while (left > 0) {
         const std::uint64_t chunk = std::min<std::uint64_t>(every, left);
         sim_.run(chunk);
         left -= chunk;
         samples.push_back(sim_.kinetic_energy());
+        since_report += chunk;
+        if (progress_ && since_report >= progress_every_ && left > 0) {
+          report();
+          since_report = 0;
+        }
       }
       ++r.relax_windows;
       Real mean = 0;
@@ -219,6 +243,14 @@ StageResult CompressionProtocol<D>::run_stage() {
 
 namespace {
 constexpr char kProtocolMagic[8] = {'F', 'N', 'D', 'E', 'M', 'P', 'R', '1'};
+}
+
+template <int D>
+void CompressionProtocol<D>::set_progress(std::function<void(const ProtocolProgress&)> report,
+                                          std::uint64_t every_steps) {
+  if (report && every_steps == 0) throw InputError("progress reports every 0 steps; must be at least 1");
+  progress_ = std::move(report);
+  progress_every_ = every_steps;
 }
 
 template <int D>

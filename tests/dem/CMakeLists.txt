@@ -30,4 +30,8 @@ if(TARGET compress-demo)
   forcenet_add_test(compress_demo_cli_tests SOURCES test_compress_demo_cli.cpp)
   target_compile_definitions(compress_demo_cli_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
   add_dependencies(compress_demo_cli_tests compress-demo)
+  # OUT/progress.txt: why a run ended (finished, a signal, killed without warning).
+  forcenet_add_test(compress_demo_progress_tests SOURCES test_compress_demo_progress.cpp)
+  target_compile_definitions(compress_demo_progress_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
+  add_dependencies(compress_demo_progress_tests compress-demo)
 endif()

@@ -71,6 +71,16 @@ struct Preset {
 };
 Preset make_preset(const std::string& name, const std::string& size, std::uint64_t seed);
 
+// Where a running stage is, for progress reports and heartbeats.
+struct ProtocolProgress {
+  std::size_t stage = 0;
+  Real target_rho = 0;
+  bool relaxing = false;           // false: the walls are moving in
+  std::uint32_t window = 0;        // while relaxing: the window under way (1-based)
+  std::uint64_t step = 0;          // total steps so far
+  std::uint64_t stage_steps = 0;   // steps of this stage so far
+};
+
 template <int D>
 class CompressionProtocol {
 public:
@@ -87,6 +97,12 @@ public:
   // the simulation come back naming the stage.
   StageResult run_stage();
 
+  // Calls `report` at least every `every_steps` steps of a stage (and at
+  // each relaxation window's start). It only watches: the trajectory is the
+  // same bits with or without it (the runs are cut into pieces, which the
+  // simulation does not notice). It may throw to stop the run.
+  void set_progress(std::function<void(const ProtocolProgress&)> report, std::uint64_t every_steps);
+
   // Protocol position plus the whole simulation state.
   void save(std::ostream& out) const;
   void load(std::istream& in);
@@ -97,6 +113,8 @@ private:
   std::int64_t first_index_ = 0;  // target of stage k is (first_index_ + k) * delta_rho, capped at rho_max
   std::size_t stage_ = 0;
   bool done_ = false;
+  std::function<void(const ProtocolProgress&)> progress_;
+  std::uint64_t progress_every_ = 0;
 };
 
 extern template class CompressionProtocol<2>;
