@@ -10,6 +10,7 @@ option(FORCENET_BUILD_TESTS "Build the test suite" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
 option(FORCENET_WITH_DEM "Build the built-in DEM front-end (dem/, compress-demo)" ON)
+option(FORCENET_BUILD_PYTHON "Build the forcenet Python package (python/; needs Python 3 with NumPy and pybind11)" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; instruments everything)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -51,6 +52,11 @@ endif()
 if(FORCENET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python package (docs/python.md): built whenever its dependencies are found.
+if(FORCENET_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(ForcenetInstall)

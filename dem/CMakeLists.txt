@@ -3,7 +3,8 @@ add_library(forcenet_dem
   src/contact_model.cpp
   src/simulation.cpp
   src/packing.cpp
-  src/protocol.cpp)
+  src/protocol.cpp
+  src/run_setup.cpp)
 add_library(forcenet::dem ALIAS forcenet_dem)
 set_target_properties(forcenet_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME forcenet_dem)
 target_include_directories(forcenet_dem PUBLIC

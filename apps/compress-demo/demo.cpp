@@ -8,41 +8,6 @@
 
 namespace compress_demo {
 
-Setup make_setup(const Config& cfg, std::uint64_t seed) {
-  Setup s;
-  dem::Preset& preset = s.preset;
-  preset = dem::make_preset(cfg.preset, cfg.size, seed);
-  if (!cfg.integrator.empty()) preset.integrator = dem::parse_integrator(cfg.integrator);
-  if (cfg.dt != 0) preset.dt = cfg.dt;
-  if (cfg.relax_window != 0) preset.protocol.relax_window = cfg.relax_window;
-  if (cfg.rho_max != 0) preset.protocol.rho_max = cfg.rho_max;
-  if (cfg.mean_force_cap != 0) preset.protocol.mean_force_cap = cfg.mean_force_cap;
-  preset.model.restitution = cfg.restitution;
-  preset.model.mu = cfg.mu;
-  s.units = dem::make_units(dem::MaterialParameters{}, preset.law);
-  s.sim.model = dem::make_contact_model(preset.model, s.units);
-  s.sim.integrator = preset.integrator;
-  s.sim.dt = preset.dt;
-  if (cfg.damping_limit >= 0) s.sim.damping_limit = cfg.damping_limit;
-  return s;
-}
-
-std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "preset = %s\nsize = %s\nseed = %llu\nintegrator = %s\ndt = %.17g\nlaw = %s\nrule = %s\n"
-                "k_n = %.17g\ngamma_n = %.17g\nk_t = %.17g\ngamma_t = %.17g\nmu = %.17g\ndamping_limit = %.17g\n"
-                "count = %zu\nbox_side = %.17g\nrelax_window = %llu\nke_sample_interval = %u\nrho_max = %.17g\n"
-                "delta_rho = %.17g\nwall_speed = %.17g\nmean_force_cap = %.17g\n",
-                p.name.c_str(), p.size.c_str(), static_cast<unsigned long long>(p.packing.seed),
-                dem::integrator_name(so.integrator).c_str(), so.dt, dem::law_name(so.model.law).c_str(),
-                dem::rule_name(so.model.rule).c_str(), so.model.k_n, so.model.gamma_n, so.model.k_t,
-                so.model.gamma_t, so.model.mu, so.damping_limit, p.packing.count, p.packing.box_side,
-                static_cast<unsigned long long>(p.protocol.relax_window), p.protocol.ke_sample_interval,
-                p.protocol.rho_max, p.protocol.delta_rho, p.protocol.wall_speed, p.protocol.mean_force_cap);
-  return buf;
-}
-
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw forcenet::InputError(path.string() + ": cannot open");

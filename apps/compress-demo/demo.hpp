@@ -10,42 +10,31 @@
 #include <vector>
 
 #include "forcenet/dem/protocol.hpp"
+#include "forcenet/dem/run_setup.hpp"
 
 namespace compress_demo {
 
 namespace dem = forcenet::dem;
 
-struct Config {
-  std::string preset = "2d-hertz";
-  std::string size = "small";
+// The trajectory-deciding options live in the dem library (run_setup.hpp),
+// shared with the Python package; these are the ones only the program has.
+struct Config : dem::RunOptions {
   std::uint64_t seed = 1;
   std::string out_dir = "compress-out";
   bool resume = false;
-  std::string integrator;  // empty: the preset's
-  double dt = 0;           // 0: the preset's
-  double restitution = 0.5;
-  double mu = 0.5;
-  std::uint64_t relax_window = 0;  // 0: the preset's
-  double rho_max = 0;              // 0: the preset's
-  double mean_force_cap = 0;       // 0: none
-  double damping_limit = -1;       // < 0: the library default
   bool topology = true;
   std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
 };
 
-// What the options resolve to for one seed.
-struct Setup {
-  dem::Preset preset;
-  dem::Units units;
-  dem::SimulationOptions sim;
-};
+using Setup = dem::RunSetup;
 
 // Throws InputError for impossible values (before anything is written).
-Setup make_setup(const Config& cfg, std::uint64_t seed);
+inline Setup make_setup(const Config& cfg, std::uint64_t seed) { return dem::make_run_setup(cfg, seed); }
 
-// Everything that determines the trajectory, one "key = value" per line:
-// a resumed run must match it exactly (run.txt).
-std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so);
+// Everything that determines the trajectory (run.txt): dem::run_fingerprint.
+inline std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so) {
+  return dem::run_fingerprint(p, so);
+}
 
 std::string read_text(const std::filesystem::path& path);
 std::string stage_name(std::size_t stage);  // "stage-007"

@@ -1,0 +1,46 @@
+// From a preset name and a handful of overrides to everything a compression
+// run needs, and the fingerprint that names its trajectory. compress-demo and
+// the Python package both start runs through this, so the same arguments give
+// the same trajectory whichever front-end asked for it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "forcenet/dem/protocol.hpp"
+#include "forcenet/dem/simulation.hpp"
+#include "forcenet/dem/units.hpp"
+
+namespace forcenet::dem {
+
+// Overrides of a preset; a zero (or, for damping_limit, a negative) value
+// keeps the preset's or the library's own choice.
+struct RunOptions {
+  std::string preset = "2d-hertz";
+  std::string size = "small";
+  std::string integrator;  // empty: the preset's
+  double dt = 0;           // 0: the preset's
+  double restitution = 0.5;
+  double mu = 0.5;
+  std::uint64_t relax_window = 0;  // 0: the preset's
+  double rho_max = 0;              // 0: the preset's
+  double mean_force_cap = 0;       // 0: none
+  double damping_limit = -1;       // < 0: the library default
+};
+
+// What the options resolve to for one seed.
+struct RunSetup {
+  Preset preset;
+  Units units;
+  SimulationOptions sim;
+};
+
+// Throws InputError for an unknown preset, size or integrator. Values the
+// simulation cannot run with are refused later, when the protocol is built.
+RunSetup make_run_setup(const RunOptions& options, std::uint64_t seed);
+
+// Everything that determines the trajectory, one "key = value" per line
+// (compress-demo's run.txt: a resumed run must match it exactly).
+std::string run_fingerprint(const Preset& preset, const SimulationOptions& sim);
+
+}  // namespace forcenet::dem

@@ -1,0 +1,62 @@
+"""The built-in DEM from Python: compress-demo's protocol one stage at a time."""
+
+from . import _core
+
+
+class Stage:
+    """One relaxed stage of the compression protocol.
+
+    Attributes: stage, target_rho, rho, Z, mean_force, pressure, kinetic_energy,
+    ke_mean, ke_std, contacts, wall_contacts, compression_steps, relaxation_steps,
+    total_steps, relax_windows, relaxed, wall_seconds, last; betti and
+    total_persistence (per dimension at threshold 0, as compress-demo's table, or
+    None with topology=False); provenance (the header line of its files); network
+    (a ContactNetwork with positions and radii, in simulation units).
+    """
+
+    def __init__(self, values):
+        self.__dict__.update(values)
+
+    def contacts_text(self):
+        """The bytes compress-demo writes to stage-NNN.contacts."""
+        return _core._contacts_text(self.network, self.provenance)
+
+    def positions_text(self):
+        """The bytes compress-demo writes to stage-NNN.positions."""
+        return _core._positions_text(self.network, self.provenance)
+
+    def __repr__(self):
+        return "<forcenet.dem.Stage {}: rho {:.4f}, Z {:.3f}, <F> {:.4g}>".format(
+            self.stage, self.rho, self.Z, self.mean_force)
+
+
+def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=None, topology=True, **overrides):
+    """Iterates the stages of compress-demo's protocol with the same arguments:
+    ``compress(preset, size, seed, rho_max=0.84, relax_window=2000)`` follows the
+    trajectory of ``compress-demo --preset ... --size ... --seed ... --rho-max 0.84
+    --relax-window 2000`` byte for byte.
+
+    overrides (compress-demo's options): integrator, dt, restitution, mu,
+    relax_window, rho_max, mean_force_cap, damping_limit.
+    out_dir: also write compress-demo's files there (run.txt, stage-NNN.contacts
+    and .positions, stages.csv, checkpoint.bin), each whole or not at all.
+    topology: compute B_k and TP_k at 0 of every stage, as compress-demo does
+    unless --no-topology.
+    progress: called with each Stage before it is yielded.
+
+    Each stage runs in C++ without the GIL. Ctrl-C raises KeyboardInterrupt when
+    the running stage ends, after its files are complete (a stage of the small
+    presets takes seconds; nothing is ever half-written).
+    """
+    # Built here, not in the generator, so that bad arguments fail at the call.
+    run = _core._Compression(preset, size, int(seed), overrides, bool(topology),
+                             None if out_dir is None else str(out_dir))
+
+    def stages():
+        while not run.done():
+            stage = Stage(run.next())
+            if progress is not None:
+                progress(stage)
+            yield stage
+
+    return stages()

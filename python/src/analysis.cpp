@@ -1,0 +1,647 @@
+// Persistence, its measures, network statistics, distances and
+// representatives, and reading any input pd-tool reads. The GIL is released
+// around every library call that may take long, so Python threads run them
+// on several cores at once.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "bindings.hpp"
+#include "forcenet/error.hpp"
+#include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/csv_table.hpp"
+#include "forcenet/io/diagram_file.hpp"
+#include "forcenet/io/snapshot_sources.hpp"
+#include "forcenet/topology/distance.hpp"
+#include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/persistence.hpp"
+#include "forcenet/topology/representatives.hpp"
+#include "forcenet/topology/resources.hpp"
+
+namespace forcenet::python {
+
+namespace {
+
+std::string one_of(const std::string& option, const std::string& value, std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (value == a) return value;
+    list += (list.empty() ? "" : ", ") + std::string(a);
+  }
+  throw InputError(option + ": '" + value + "' is not one of " + list);
+}
+
+}  // namespace
+
+ft::FiltrationOptions filtration_options(const std::string& normalize, const std::string& rattlers,
+                                         const std::string& three_cycles, int dim, const std::optional<int>& max_hom,
+                                         const std::optional<int>& max_simplex_dim, const std::string& memory_budget) {
+  ft::FiltrationOptions f;
+  f.normalize = one_of("normalize", normalize, {"mean", "none"}) == "none" ? ft::Normalization::None
+                                                                           : ft::Normalization::Mean;
+  f.rattlers = one_of("rattlers", rattlers, {"remove", "keep"}) == "keep" ? ft::RattlerPolicy::Keep
+                                                                          : ft::RattlerPolicy::Remove;
+  f.three_cycles = one_of("three_cycles", three_cycles, {"fill", "keep"}) == "keep" ? ft::ThreeCycles::Keep
+                                                                                   : ft::ThreeCycles::Fill;
+  if (dim != 0 && dim != 2 && dim != 3) throw InputError("dim must be 2 or 3, got " + std::to_string(dim));
+  f.dim = dim;
+  if (max_hom && (*max_hom < 0 || *max_hom > 3))
+    throw InputError("max_hom must be between 0 and 3, got " + std::to_string(*max_hom));
+  f.max_hom = max_hom ? *max_hom : -1;
+  if (max_simplex_dim && (*max_simplex_dim < 0 || *max_simplex_dim > 4))
+    throw InputError("max_simplex_dim must be between 0 and 4, got " + std::to_string(*max_simplex_dim));
+  f.max_simplex_dim = max_simplex_dim ? *max_simplex_dim : 0;
+  f.memory_budget = ft::parse_memory_size(memory_budget);
+  return f;
+}
+
+namespace {
+
+using Result = ft::PersistenceResult;
+using ResultPtr = std::shared_ptr<Result>;
+using NetworkPtr = std::shared_ptr<ft::ContactNetwork>;
+
+std::unique_ptr<ft::PersistenceBackend> backend_of(const std::string& name) {
+  try {
+    return ft::make_backend(name);
+  } catch (const InputError& e) {
+    throw InputError(std::string("backend: ") + e.what());
+  }
+}
+
+ResultPtr persistence(const NetworkPtr& network, const std::string& normalize, const std::string& rattlers,
+                      const std::string& three_cycles, const std::optional<int>& max_hom,
+                      const std::optional<int>& max_simplex_dim, const std::string& backend_name, int dim,
+                      const std::string& memory_budget) {
+  const auto options = filtration_options(normalize, rattlers, three_cycles, dim, max_hom, max_simplex_dim,
+                                          memory_budget);
+  const auto backend = backend_of(backend_name);
+  auto result = std::make_shared<Result>();
+  py::gil_scoped_release unlocked;
+  const auto graph = ft::build_filtration(*network, options);
+  *result = ft::compute_persistence(graph, *backend);
+  result->wall_contacts = network->wall_contact_count();
+  return result;
+}
+
+// The in-process C++ time of persistence() without Python around it: best of
+// `repeats` runs of the same calls (apps/bench/python_bench.py compares).
+double time_persistence(const NetworkPtr& network, const std::string& backend_name, int repeats) {
+  const auto backend = backend_of(backend_name);
+  const ft::FiltrationOptions options;
+  py::gil_scoped_release unlocked;
+  double best = INFINITY;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto graph = ft::build_filtration(*network, options);
+    auto result = ft::compute_persistence(graph, *backend);
+    result.wall_contacts = network->wall_contact_count();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+py::array_t<double> pairs_array(const ft::Diagram& d, double sign) {
+  py::array_t<double> a({static_cast<py::ssize_t>(d.pairs.size()), py::ssize_t{2}});
+  auto out = a.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < d.pairs.size(); ++k) {
+    out(static_cast<py::ssize_t>(k), 0) = sign * d.pairs[k].birth;
+    out(static_cast<py::ssize_t>(k), 1) = sign * d.pairs[k].death;
+  }
+  return a;
+}
+
+// ripser.py's layout: one (n, 2) array per dimension, essential classes last.
+py::list dgms(const Result& r, bool negate, const std::string& essential) {
+  one_of("essential", essential, {"inf", "zero", "drop"});
+  const double sign = negate ? -1.0 : 1.0;
+  py::list out;
+  for (const auto& d : r.diagrams) {
+    const std::size_t extra = essential == "drop" ? 0 : d.essential.size();
+    py::array_t<double> a({static_cast<py::ssize_t>(d.pairs.size() + extra), py::ssize_t{2}});
+    auto o = a.mutable_unchecked<2>();
+    std::size_t row = 0;
+    for (const auto& p : d.pairs) {
+      o(static_cast<py::ssize_t>(row), 0) = sign * p.birth;
+      o(static_cast<py::ssize_t>(row++), 1) = sign * p.death;
+    }
+    // An essential class never dies: +inf in the negated (sublevel) picture,
+    // or the t = 0 of every measure (docs/conventions.md).
+    for (std::size_t k = 0; k < extra; ++k) {
+      o(static_cast<py::ssize_t>(row), 0) = sign * d.essential[k];
+      o(static_cast<py::ssize_t>(row++), 1) =
+          essential == "zero" ? 0.0 : (negate ? INFINITY : -INFINITY);
+    }
+    out.append(std::move(a));
+  }
+  return out;
+}
+
+std::string to_json(const Result& r) {
+  std::ostringstream out;
+  io::write_diagrams(out, r, io::DiagramFormat::Json);
+  return out.str();
+}
+
+std::vector<double> thresholds_of(const py::object& spec) {
+  std::vector<double> t;
+  if (py::isinstance<py::str>(spec)) {
+    const auto text = spec.cast<std::string>();
+    std::vector<double> v;
+    std::stringstream in(text);
+    std::string part;
+    const char sep = text.find(':') != std::string::npos ? ':' : ',';
+    while (std::getline(in, part, sep)) {
+      std::size_t used = 0;
+      double x = 0;
+      try {
+        x = std::stod(part, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (part.empty() || used != part.size()) throw InputError("thresholds: '" + part + "' is not a number");
+      v.push_back(x);
+    }
+    if (sep == ':') {
+      if (v.size() != 3) throw InputError("thresholds: a grid is START:STOP:STEP, got '" + text + "'");
+      t = ft::threshold_grid(v[0], v[1], v[2]);
+    } else {
+      t = v;
+    }
+  } else {
+    const auto a = py::array_t<double, py::array::forcecast>::ensure(spec);
+    if (!a || a.ndim() > 1) throw InputError("thresholds: expected numbers or 'START:STOP:STEP'");
+    const auto n = a.ndim() == 0 ? 1 : a.shape(0);
+    for (py::ssize_t k = 0; k < n; ++k) t.push_back(a.data()[k]);
+  }
+  for (double x : t)
+    if (!(x >= 0)) throw InputError("thresholds must be non-negative, got " + std::to_string(x));
+  return t;
+}
+
+py::array_t<std::int64_t> betti(const Result& r, const py::object& thresholds) {
+  const auto t = thresholds_of(thresholds);
+  const auto k = static_cast<py::ssize_t>(r.diagrams.size());
+  py::array_t<std::int64_t> a({static_cast<py::ssize_t>(t.size()), k});
+  auto out = a.mutable_unchecked<2>();
+  for (py::ssize_t d = 0; d < k; ++d) {
+    const auto b = ft::betti_numbers(r.diagrams[static_cast<std::size_t>(d)], t);
+    for (std::size_t row = 0; row < t.size(); ++row) out(static_cast<py::ssize_t>(row), d) = static_cast<std::int64_t>(b[row]);
+  }
+  return a;
+}
+
+const ft::Diagram& diagram_of(const Result& r, int k, const std::string& name) {
+  if (k < 0 || k >= static_cast<int>(r.diagrams.size()))
+    throw InputError(name + ": has no H" + std::to_string(k) + " diagram (it goes up to H" +
+                     std::to_string(static_cast<int>(r.diagrams.size()) - 1) + ")");
+  return r.diagram(k);
+}
+
+py::dict bins(const Result& r, int hom_dim, double rough_max_lifespan, double medium_min_birth,
+              double strong_min_birth) {
+  ft::BinEdges e{rough_max_lifespan, medium_min_birth, strong_min_birth};
+  const auto b = ft::persistence_bins(diagram_of(r, hom_dim, "bins"), e);
+  py::dict d;
+  d["rough"] = b.rough;
+  d["weak"] = b.weak;
+  d["medium"] = b.medium;
+  d["strong"] = b.strong;
+  return d;
+}
+
+ft::StatsGraph stats_graph(const NetworkPtr& network, const std::string& walls, const std::string& normalize,
+                           const std::string& rattlers, int dim) {
+  ft::StatsOptions o;
+  o.filtration = filtration_options(normalize, rattlers, "fill", dim, std::nullopt, std::nullopt, "0");
+  o.walls = one_of("walls", walls, {"threshold", "any"}) == "any" ? ft::WallRule::Any : ft::WallRule::Threshold;
+  py::gil_scoped_release unlocked;
+  return ft::build_stats_graph(*network, o);
+}
+
+// Columns named as pd-tool stats names them.
+py::dict stats(const NetworkPtr& network, const py::object& thresholds, const std::string& walls,
+               const std::string& normalize, const std::string& rattlers, int dim) {
+  const auto t = thresholds_of(thresholds);
+  const auto g = stats_graph(network, walls, normalize, rattlers, dim);
+  ft::ContactNumber z;
+  std::vector<ft::ClusterSummary> rows;
+  {
+    py::gil_scoped_release unlocked;
+    z = ft::contact_number(g);
+    rows = ft::cluster_summaries(g, t);
+  }
+  const auto n = rows.size();
+  auto col = [&](auto get) {
+    using T = decltype(get(rows[0]));
+    py::array_t<T> a(static_cast<py::ssize_t>(n));
+    for (std::size_t k = 0; k < n; ++k) a.mutable_data()[k] = get(rows[k]);
+    return a;
+  };
+  using S = ft::ClusterSummary;
+  auto count = [](std::size_t v) { return static_cast<std::int64_t>(v); };
+  py::dict d;
+  d["threshold"] = col([](const S& s) { return s.threshold; });
+  d["N"] = col([&](const S& s) { return count(s.particles); });
+  d["clusters"] = col([&](const S& s) { return count(s.clusters); });
+  d["particles_in_clusters"] = col([&](const S& s) { return count(s.particles_in_clusters); });
+  d["contacts_in_clusters"] = col([&](const S& s) { return count(s.contacts_in_clusters); });
+  d["largest_cluster"] = col([&](const S& s) { return count(s.largest_cluster); });
+  d["percolating_clusters"] = col([&](const S& s) { return count(s.percolating_clusters); });
+  py::list axes;
+  for (const auto& s : rows) axes.append(ft::axes_name(s.percolating_axes));
+  d["percolating_axes"] = py::module_::import("numpy").attr("array")(axes);
+  d["N_per"] = col([&](const S& s) { return count(s.percolating_particles); });
+  d["N_per_over_N"] = col([](const S& s) { return s.percolating_fraction(); });
+  d["finite_clusters"] = col([&](const S& s) { return count(s.finite_clusters); });
+  d["S_over_N"] = col([](const S& s) { return s.mean_size_fraction(); });
+  d["S_plain_over_N"] = col([](const S& s) { return s.plain_mean_size_fraction(); });
+  d["Sp"] = col([](const S& s) { return s.shape; });
+  d["Sp_cluster_mean"] = col([](const S& s) { return s.shape_cluster_mean; });
+  d["Z"] = col([&](const S&) { return z.z; });
+  d["k2"] = col([&](const S&) { return z.k2; });
+  d["phi_c"] = col([&](const S&) { return z.phi_c; });
+  return d;
+}
+
+py::dict pdf(const NetworkPtr& network, std::size_t bins, const std::optional<std::pair<double, double>>& range,
+             const std::string& normalize, const std::string& rattlers, int dim) {
+  ft::HistogramOptions o;
+  o.bins = bins;
+  if (range) {
+    if (!(range->first < range->second)) throw InputError("range: LO must be below HI");
+    o.lo = range->first;
+    o.hi = range->second;
+  }
+  const auto g = stats_graph(network, "threshold", normalize, rattlers, dim);
+  const auto h = ft::force_pdf(g, o);
+  py::dict d;
+  const std::span<const double> edges(h.edges);
+  d["bin_lo"] = to_numpy(edges.first(h.counts.size()));
+  d["bin_hi"] = to_numpy(edges.subspan(1));
+  std::vector<std::int64_t> counts(h.counts.begin(), h.counts.end());
+  d["count"] = to_numpy(counts);
+  d["density"] = to_numpy(h.density);
+  return d;
+}
+
+py::object distance(const Result& a, const Result& b, const std::string& metric, double p,
+                    const std::optional<int>& hom_dim, const std::string& essential) {
+  if (a.normalization != b.normalization)
+    throw InputError("the first has " + std::string(a.normalization == ft::Normalization::Mean ? "mean-normalised" : "raw") +
+                     " forces but the second does not: compare like with like (normalize)");
+  ft::DistanceOptions o;
+  o.metric = one_of("metric", metric, {"bottleneck", "wasserstein"}) == "wasserstein" ? ft::Metric::Wasserstein
+                                                                                     : ft::Metric::Bottleneck;
+  o.p = p;
+  o.essential = one_of("essential", essential, {"match", "cap"}) == "cap" ? ft::EssentialPolicy::Cap
+                                                                         : ft::EssentialPolicy::Match;
+  if (o.metric == ft::Metric::Wasserstein && !(p >= 1 && std::isfinite(p)))
+    throw InputError("p must be a finite number >= 1, got " + std::to_string(p));
+  if (hom_dim) {
+    const auto& da = diagram_of(a, *hom_dim, "the first");
+    const auto& db = diagram_of(b, *hom_dim, "the second");
+    double v = 0;
+    {
+      py::gil_scoped_release unlocked;
+      v = ft::diagram_distance(da, db, o);
+    }
+    return py::float_(v);
+  }
+  std::vector<double> values(std::min(a.diagrams.size(), b.diagrams.size()));
+  {
+    py::gil_scoped_release unlocked;
+    for (std::size_t k = 0; k < values.size(); ++k) values[k] = ft::diagram_distance(a.diagrams[k], b.diagrams[k], o);
+  }
+  return to_numpy(values);
+}
+
+py::dict locate(const NetworkPtr& network, int hom_dim, const std::optional<std::vector<std::size_t>>& points,
+                std::size_t top, const std::string& normalize, const std::string& rattlers,
+                const std::string& three_cycles, int dim) {
+  if (hom_dim != 0 && hom_dim != 1) throw InputError("hom_dim must be 0 (clusters) or 1 (loops), got " + std::to_string(hom_dim));
+  if (points && top > 0) throw InputError("give point or top, not both");
+  if ((!points || points->empty()) && top == 0) throw InputError("give point=I or top=N");
+  const auto options = filtration_options(normalize, rattlers, three_cycles, dim, hom_dim, std::nullopt, "0");
+  struct Point {
+    std::size_t index;
+    ft::DiagramPoint point;
+    std::vector<ParticleId> a, b;
+  };
+  std::vector<Point> found;
+  ft::FilteredGraph graph;
+  std::size_t size = 0;
+  {
+    py::gil_scoped_release unlocked;
+    graph = ft::build_filtration(*network, options);
+    const ft::Representatives reps(graph);
+    size = reps.size(hom_dim);
+    const auto indices = top > 0 ? reps.top(hom_dim, top) : *points;
+    for (std::size_t index : indices) {
+    Point p{index, reps.point(hom_dim, index), {}, {}};
+    if (hom_dim == 0) {
+      const auto r = reps.cluster(index);
+      p.a = original_ids(*network, r.at_birth);
+      p.b = original_ids(*network, r.before_death);
+      std::sort(p.a.begin(), p.a.end());
+      std::sort(p.b.begin(), p.b.end());
+    } else {
+      p.a = original_ids(*network, reps.cycle(index).cycle);
+    }
+    found.push_back(std::move(p));
+    }
+  }
+  py::dict j;
+  j["dim"] = hom_dim;
+  j["normalization"] = graph.normalization == ft::Normalization::Mean ? "mean" : "none";
+  j["mean_force"] = graph.mean_force;
+  j["diagram_size"] = size;
+  py::list list;
+  for (const auto& p : found) {
+    py::dict pj;
+    pj["index"] = p.index;
+    pj["birth"] = p.point.birth;
+    pj["death"] = p.point.death;
+    pj["essential"] = p.point.essential;
+    pj["persistence"] = p.point.persistence();
+    if (hom_dim == 0) {
+      pj["cluster_at_birth"] = to_numpy(p.a);
+      pj["cluster_before_death"] = to_numpy(p.b);
+    } else {
+      pj["cycle"] = to_numpy(p.a);
+    }
+    list.append(std::move(pj));
+  }
+  j["points"] = list;
+  return j;
+}
+
+// --- reading (the only place the package calls io's readers) -----------------------
+
+struct ReadOptions {
+  io::SourceOptions source;
+  std::string file;
+};
+
+std::vector<std::string> strings(const py::handle& v, const std::string& name) {
+  if (py::isinstance<py::str>(v)) {
+    std::vector<std::string> out;
+    std::stringstream in(v.cast<std::string>());
+    std::string part;
+    while (std::getline(in, part, ',')) out.push_back(part);
+    return out;
+  }
+  try {
+    return v.cast<std::vector<std::string>>();
+  } catch (const py::cast_error&) {
+    throw InputError(name + ": expected a string or a list of strings");
+  }
+}
+
+ft::Wall wall_named(const std::string& name, const std::string& option) {
+  if (auto w = ft::parse_wall(name)) return *w;
+  throw InputError(option + ": unknown wall name '" + name + "' (walls are x- x+ y- y+ z- z+)");
+}
+
+// lammps_wall / fstat_wall: {"y-": "f_floor"} or ["y-=f_floor", ...].
+std::vector<std::pair<std::string, std::string>> assignments(const py::handle& v, const std::string& option) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (py::isinstance<py::dict>(v)) {
+    for (auto [k, x] : v.cast<py::dict>()) out.emplace_back(py::str(k).cast<std::string>(), py::str(x).cast<std::string>());
+    return out;
+  }
+  for (const auto& text : strings(v, option)) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+      throw InputError(option + ": expected WALL=VALUE, got '" + text + "'");
+    out.emplace_back(text.substr(0, eq), text.substr(eq + 1));
+  }
+  return out;
+}
+
+ReadOptions read_options(const std::string& path, const py::dict& kw) {
+  ReadOptions r;
+  r.file = path;
+  auto& s = r.source;
+  int dim = 0;
+  for (auto [key_h, v] : kw) {
+    const auto key = py::str(key_h).cast<std::string>();
+    if (v.is_none()) continue;
+    if (key == "positions") s.positions = py::str(v).cast<std::string>();
+    else if (key == "no_positions") s.no_positions = v.cast<bool>();
+    else if (key == "atoms") s.atoms = py::str(v).cast<std::string>();
+    else if (key == "dim") dim = v.cast<int>();
+    else if (key == "lammps_id1") s.lammps.local.id1 = v.cast<std::string>();
+    else if (key == "lammps_id2") s.lammps.local.id2 = v.cast<std::string>();
+    else if (key == "lammps_force") s.lammps.local.force = v.cast<std::string>();
+    else if (key == "lammps_normal") s.lammps.local.normal = v.cast<std::string>();
+    else if (key == "lammps_tangential") s.lammps.local.tangential = strings(v, key);
+    else if (key == "lammps_wall") {
+      for (const auto& [wall, fix] : assignments(v, key)) s.lammps.atoms.walls.push_back({wall_named(wall, key), fix});
+    } else if (key == "fstat_wall") {
+      for (const auto& [wall, j] : assignments(v, key)) {
+        std::size_t used = 0;
+        long long value = 0;
+        try {
+          value = std::stoll(j, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != j.size() || value >= 0)
+          throw InputError(key + ": J must be a negative integer (the partner index of the wall), got '" + j + "'");
+        s.fstat.walls.emplace_back(value, wall_named(wall, key));
+      }
+    } else {
+      throw InputError("unknown option '" + key + "'");
+    }
+  }
+  if (dim != 0 && dim != 2 && dim != 3) throw InputError("dim must be 2 or 3, got " + std::to_string(dim));
+  s.lammps.dim = dim;
+  s.fstat.dim = dim;
+  return r;
+}
+
+py::dict meta_of(const ft::Snapshot& s) {
+  py::dict m;
+  m["label"] = s.label;
+  m["step"] = s.step ? py::object(py::int_(*s.step)) : py::object(py::none());
+  m["time"] = s.time ? py::object(py::float_(*s.time)) : py::object(py::none());
+  m["packing_fraction"] = s.packing_fraction ? py::object(py::float_(*s.packing_fraction)) : py::object(py::none());
+  m["realization"] = s.realization ? py::object(py::int_(*s.realization)) : py::object(py::none());
+  if (s.box) {
+    m["box"] = py::make_tuple(std::vector<double>(s.box->lo.begin(), s.box->lo.end()),
+                              std::vector<double>(s.box->hi.begin(), s.box->hi.end()));
+  } else {
+    m["box"] = py::none();
+  }
+  return m;
+}
+
+py::object wrap(ft::Snapshot&& s) {
+  py::dict meta = meta_of(s);
+  py::object net = py::cast(std::make_shared<ft::ContactNetwork>(std::move(s.network)));
+  net.attr("meta") = meta;
+  return net;
+}
+
+// pd-tool's rule for one network: a contact file keeps the contact reader's
+// own messages; a LAMMPS dump or .fstat must hold exactly one snapshot.
+py::object read(const std::string& path, const py::dict& kw) {
+  const auto o = read_options(path, kw);
+  ft::Snapshot snap;
+  {
+    py::gil_scoped_release unlocked;
+    std::error_code ec;
+    const bool external = std::filesystem::is_regular_file(path, ec) &&
+                          io::detect_source_kind(path) != io::SourceKind::ContactFile;
+    if (!external) {
+      std::optional<std::filesystem::path> positions = o.source.positions;
+      if (!positions && !o.source.no_positions) positions = io::companion_positions(path);
+      snap = io::read_contact_snapshot(path, positions);
+    } else {
+      auto source = io::open_snapshot_source(path, o.source);
+      auto first = source->next();
+      if (!first) throw ParseError(path, 0, "holds no snapshot");
+      if (auto second = source->next())
+        throw ParseError(path, 0, "holds more than one snapshot (" + first->label + ", " + second->label +
+                                      ", ...); forcenet.snapshots walks them all");
+      snap = std::move(*first);
+    }
+  }
+  return wrap(std::move(snap));
+}
+
+class Snapshots {
+public:
+  Snapshots(const std::string& path, const py::dict& kw) {
+    const auto o = read_options(path, kw);
+    py::gil_scoped_release unlocked;
+    source_ = io::open_snapshot_source(path, o.source);
+  }
+  py::tuple next() {
+    std::optional<ft::Snapshot> s;
+    {
+      py::gil_scoped_release unlocked;
+      s = source_->next();
+    }
+    if (!s) throw py::stop_iteration();
+    py::object key = s->step ? py::object(py::int_(*s->step))
+                   : s->time ? py::object(py::float_(*s->time))
+                             : py::object(py::int_(index_));
+    ++index_;
+    return py::make_tuple(key, wrap(std::move(*s)));
+  }
+
+private:
+  std::unique_ptr<ft::SnapshotSource> source_;
+  std::size_t index_ = 0;
+};
+
+// A numeric table (compress-demo's and the ensemble's CSV files): numeric
+// columns as float64 with NaN for empty fields, the others as strings.
+py::dict read_table(const std::string& path) {
+  io::CsvTable t;
+  {
+    py::gil_scoped_release unlocked;
+    t = io::read_csv_table(path);
+  }
+  py::dict d;
+  const auto np = py::module_::import("numpy");
+  for (std::size_t c = 0; c < t.columns().size(); ++c) {
+    const auto& name = t.columns()[c];
+    try {
+      d[py::str(name)] = to_numpy(t.numbers(name));
+    } catch (const ParseError&) {
+      py::list text;
+      for (std::size_t r = 0; r < t.row_count(); ++r) text.append(t.text(r, c));
+      d[py::str(name)] = np.attr("array")(text, py::arg("dtype") = "str");
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+void bind_analysis(py::module_& m) {
+  py::class_<ft::Diagram>(m, "Diagram", "One persistence diagram: (birth, death) pairs, birth > death, and essential births")
+      .def_readonly("dim", &ft::Diagram::dim)
+      .def_property_readonly("pairs", [](const ft::Diagram& d) { return pairs_array(d, 1.0); })
+      .def_property_readonly("essential", [](const ft::Diagram& d) { return to_numpy(d.essential); })
+      .def("__len__", &ft::Diagram::size)
+      .def("__repr__", [](const ft::Diagram& d) {
+        return "<forcenet.Diagram H" + std::to_string(d.dim) + ": " + std::to_string(d.pairs.size()) + " pairs, " +
+               std::to_string(d.essential.size()) + " essential>";
+      });
+
+  py::class_<Result, ResultPtr>(m, "PersistenceResult", "What forcenet.persistence returns (docs/python.md)")
+      .def_property_readonly("diagrams",
+                             [](py::object self) {
+                               auto& r = self.cast<Result&>();
+                               py::list out;
+                               for (auto& d : r.diagrams)
+                                 out.append(py::cast(&d, py::return_value_policy::reference_internal, self));
+                               return out;
+                             })
+      .def("dgms", &dgms, py::arg("negate") = true, py::arg("essential") = "inf",
+           "ripser.py/persim layout: one (n, 2) array per dimension. negate=True gives (-birth, -death), so "
+           "birth < death as in a sublevel filtration; essential='inf' puts never-dying classes at death +inf "
+           "('zero': at the t = 0 of the measures, 'drop': left out).")
+      .def("to_json", &to_json, "The bytes `pd-tool diagrams --format json` writes with the same options")
+      .def_readonly("dim", &Result::dim)
+      .def_readonly("max_hom", &Result::max_hom)
+      .def_readonly("backend", &Result::backend)
+      .def_property_readonly("normalization",
+                             [](const Result& r) { return r.normalization == ft::Normalization::Mean ? "mean" : "none"; })
+      .def_readonly("mean_force", &Result::mean_force)
+      .def_readonly("scale", &Result::scale)
+      .def_readonly("particles", &Result::particles)
+      .def_readonly("contacts", &Result::contacts)
+      .def_readonly("wall_contacts", &Result::wall_contacts)
+      .def_readonly("rattlers_removed", &Result::rattlers_removed)
+      .def_readonly("vertices", &Result::vertices)
+      .def_readonly("edges", &Result::edges)
+      .def_readonly("simplices", &Result::simplices)
+      .def("__repr__", [](const Result& r) {
+        std::string s = "<forcenet.PersistenceResult " + std::to_string(r.dim) + "D, " + r.backend + ":";
+        for (const auto& d : r.diagrams)
+          s += " H" + std::to_string(d.dim) + " " + std::to_string(d.pairs.size()) + "+" + std::to_string(d.essential.size());
+        return s + ">";
+      });
+
+  m.def("_persistence", &persistence, py::arg("network"), py::arg("normalize"), py::arg("rattlers"),
+        py::arg("three_cycles"), py::arg("max_hom"), py::arg("max_simplex_dim"), py::arg("backend"), py::arg("dim"),
+        py::arg("memory_budget"));
+  m.def("_time_persistence", &time_persistence, py::arg("network"), py::arg("backend"), py::arg("repeats"));
+  m.def("_betti", &betti);
+  m.def("_total_persistence", [](const Result& r) {
+    std::vector<double> v;
+    for (const auto& d : r.diagrams) v.push_back(ft::total_persistence(d));
+    return to_numpy(v);
+  });
+  m.def("_bins", &bins);
+  m.def("_stats", &stats);
+  m.def("_pdf", &pdf);
+  m.def("_distance", &distance);
+  m.def("_locate", &locate);
+  m.def("_read", &read);
+  m.def("_contacts_text", [](const ft::ContactNetwork& n, const std::string& provenance) {
+    std::ostringstream o;
+    io::write_contacts(o, n, provenance);
+    return py::bytes(o.str());
+  });
+  m.def("_positions_text", [](const ft::ContactNetwork& n, const std::string& provenance) {
+    if (!n.has_geometry()) throw InputError("the network has no positions and radii");
+    std::ostringstream o;
+    io::write_positions(o, n, provenance);
+    return py::bytes(o.str());
+  });
+  m.def("_read_table", &read_table);
+  m.def("backends", &ft::backend_names, "Names of the persistence backends");
+  py::class_<Snapshots>(m, "_Snapshots")
+      .def(py::init<const std::string&, const py::dict&>())
+      .def("__iter__", [](py::object self) { return self; })
+      .def("__next__", &Snapshots::next);
+}
+
+}  // namespace forcenet::python

@@ -1,0 +1,138 @@
+"""The package gives what pd-tool gives: the same diagram JSON byte for byte,
+and the same numbers for every measure, on the networks shipped in the
+repository."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+import forcenet
+from conftest import EXAMPLES, cli
+
+OPTION_SETS = [
+    {},
+    {"normalize": "none"},
+    {"rattlers": "keep", "three_cycles": "keep"},
+    {"max_hom": 0},
+    {"backend": "gudhi"},
+]
+
+
+def cli_args(options):
+    args = []
+    for key, value in options.items():
+        args += ["--" + key.replace("_", "-"), value]
+    return args
+
+
+def rebuilt(net):
+    """The same network given as arrays, as a user holding them would."""
+    kw = {}
+    if net.has_geometry:
+        kw.update(ids=net.ids, positions=net.positions, radii=net.radii)
+    else:
+        kw.update(ids=net.ids)
+    if net.n_wall_contacts:
+        kw.update(wall_particle=net.wall_particle, wall=net.wall, wall_force=net.wall_force)
+    return forcenet.ContactNetwork(net.i, net.j, net.force, dim=net.dim or 2, **kw)
+
+
+@pytest.mark.parametrize("options", OPTION_SETS, ids=lambda o: ",".join("{}={}".format(*kv) for kv in o.items()) or "default")
+def test_json_is_byte_identical(example, options):
+    want = cli("pd-tool", "diagrams", example, *cli_args(options)).stdout
+    net = forcenet.read(example)
+    assert forcenet.persistence(net, **options).to_json().encode() == want
+    # The same from arrays (ids, positions, walls as the file gave them).
+    assert forcenet.persistence(rebuilt(net), **options).to_json().encode() == want
+
+
+def test_read_has_the_file_contents(example):
+    net = forcenet.read(example)
+    text = example.read_text().splitlines()
+    rows = [line.split() for line in text if line.strip() and not line.startswith("#")]
+    assert net.n_contacts + net.n_wall_contacts == len(rows)
+    assert net.meta["label"]
+    assert net.positions.shape == (net.n_particles, net.dim)
+    assert net.radii.shape == (net.n_particles,)
+
+
+def test_summary_matches(example):
+    want = json.loads(cli("pd-tool", "summary", example).stdout)
+    got = forcenet.summary(forcenet.read(example))
+    want.pop("file")
+    got.pop("file")
+    assert got == want
+
+
+def parse_csv(data):
+    return list(csv.DictReader(io.StringIO(data.decode())))
+
+
+def same_number(a, b):
+    a, b = float(a), float(b)
+    return (np.isnan(a) and np.isnan(b)) or a == b
+
+
+def test_betti_matches(example):
+    rows = parse_csv(cli("pd-tool", "betti", example, "--thresholds", "0:3:0.1").stdout)
+    r = forcenet.persistence(forcenet.read(example))
+    b = forcenet.betti(r, "0:3:0.1")
+    assert b.shape == (len(rows), len(r.diagrams))
+    for row, got in zip(rows, b):
+        assert [int(row["B{}".format(k)]) for k in range(len(r.diagrams))] == list(got)
+
+
+def test_stats_matches(example):
+    rows = parse_csv(cli("pd-tool", "stats", example, "--thresholds", "0,0.5,1,2").stdout)
+    t = forcenet.stats(forcenet.read(example), [0, 0.5, 1, 2])
+    assert list(t.keys()) == list(rows[0].keys())
+    for k, row in enumerate(rows):
+        for name, value in row.items():
+            got = t[name][k]
+            if name == "percolating_axes":
+                assert got == value
+            else:
+                assert same_number(got, value), (name, got, value)
+
+
+def test_pdf_matches(example):
+    rows = parse_csv(cli("pd-tool", "pdf", example, "--bins", "20", "--range", "0:4").stdout)
+    t = forcenet.pdf(forcenet.read(example), 20, range=(0, 4))
+    assert len(t) == len(rows) == 20
+    for k, row in enumerate(rows):
+        for name, value in row.items():
+            assert same_number(t[name][k], value), (name, t[name][k], value)
+
+
+def test_locate_matches():
+    path = EXAMPLES[0]
+    for hom_dim in (0, 1):
+        want = json.loads(cli("pd-tool", "locate", path, "--dim", hom_dim, "--top", 5).stdout)
+        got = forcenet.locate(forcenet.read(path), hom_dim, top=5)
+        assert got["diagram_size"] == want["diagram_size"]
+        assert got["mean_force"] == want["mean_force"]
+        assert len(got["points"]) == len(want["points"]) == 5
+        for g, w in zip(got["points"], want["points"]):
+            for key, value in w.items():
+                if isinstance(value, list):
+                    assert list(g[key]) == value
+                else:
+                    assert g[key] == value, key
+    one = forcenet.locate(forcenet.read(path), 1, point=[0, 2])
+    assert [p["index"] for p in one["points"]] == [0, 2]
+
+
+@pytest.mark.parametrize("metric,extra", [("bottleneck", []), ("wasserstein", ["--p", "1"])])
+def test_distance_matches(metric, extra):
+    a, b = EXAMPLES[0], EXAMPLES[1]
+    rows = parse_csv(cli("pd-tool", "distance", a, b, "--metric", metric, *extra, "--essential", "cap").stdout)
+    p = 1 if extra else 2
+    got = forcenet.distance(forcenet.read(a), forcenet.read(b), metric=metric, p=p, essential="cap")
+    assert [float(r["distance"]) for r in rows] == list(got)
+    one = forcenet.distance(forcenet.read(a), forcenet.read(b), metric=metric, p=p, hom_dim=1, essential="cap")
+    assert one == float(rows[1]["distance"])
+    ra, rb = forcenet.persistence(forcenet.read(a)), forcenet.persistence(forcenet.read(b))
+    assert list(forcenet.distance(ra, rb, metric=metric, p=p, essential="cap")) == list(got)

@@ -1,0 +1,110 @@
+"""forcenet.dem.compress follows compress-demo's trajectory byte for byte, and
+forcenet.ensemble.load reads the ensemble tables."""
+
+import math
+
+import numpy as np
+import pytest
+
+import forcenet
+from conftest import SOURCE, cli
+
+if not forcenet._core.with_dem:
+    pytest.skip("built without the DEM (FORCENET_WITH_DEM=OFF)", allow_module_level=True)
+
+# The first golden case of tests/data/dem-golden (stage 17 is the last).
+ARGS = dict(preset="2d-hertz", size="small", seed=3, rho_max=0.84, relax_window=2000)
+CLI_ARGS = ["--preset", "2d-hertz", "--size", "small", "--seed", 3, "--rho-max", 0.84, "--relax-window", 2000]
+
+
+@pytest.fixture(scope="module")
+def demo_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli")
+    cli("compress-demo", *CLI_ARGS, "--out-dir", out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def python_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("py")
+    seen = []
+    stages = list(forcenet.dem.compress(**ARGS, out_dir=out, progress=seen.append))
+    assert [s.stage for s in seen] == [s.stage for s in stages]
+    return out, stages
+
+
+def test_stages_equal_compress_demo_files(demo_dir, python_run):
+    out, stages = python_run
+    assert len(stages) == 18 and stages[-1].last
+    for s in stages:
+        name = "stage-{:03d}".format(s.stage)
+        assert s.contacts_text() == (demo_dir / (name + ".contacts")).read_bytes()
+        assert s.positions_text() == (demo_dir / (name + ".positions")).read_bytes()
+        assert (out / (name + ".contacts")).read_bytes() == (demo_dir / (name + ".contacts")).read_bytes()
+        assert (out / (name + ".positions")).read_bytes() == (demo_dir / (name + ".positions")).read_bytes()
+    golden = SOURCE / "tests" / "data" / "dem-golden"
+    assert stages[-1].contacts_text() == (golden / "2d-hertz-verlet.contacts").read_bytes()
+    for name in ("run.txt", "checkpoint.bin"):
+        assert (out / name).read_bytes() == (demo_dir / name).read_bytes(), name
+
+
+def test_stage_table_equals_compress_demo(demo_dir, python_run):
+    out, stages = python_run
+    ours = forcenet.ensemble.read_table(out / "stages.csv")
+    theirs = forcenet.ensemble.read_table(demo_dir / "stages.csv")
+    assert ours.columns == theirs.columns
+    for name in ours.columns:
+        if name != "wall_seconds":  # the one column that is a clock
+            assert np.array_equal(ours[name], theirs[name], equal_nan=True), name
+    assert list(ours["B0"]) == [s.betti[0] for s in stages]
+    assert list(ours["Z"]) == pytest.approx([s.Z for s in stages], abs=1e-6)
+
+
+def test_stage_contents(python_run):
+    _, stages = python_run
+    s = stages[-1]
+    assert s.network.has_geometry and s.network.n_particles == 500
+    assert s.network.positions.shape == (500, 2)
+    assert s.rho == pytest.approx(0.84, abs=0.005)
+    assert s.total_steps == s.compression_steps + s.relaxation_steps + stages[-2].total_steps
+    assert s.Z == pytest.approx(2 * s.contacts / 500)
+    assert s.kinetic_energy >= 0 and s.mean_force > 0
+    assert "rho" in repr(s)
+    assert math.isclose(forcenet.persistence(s.network).diagrams[0].pairs.size >= 0, True)
+
+
+def test_resume_from_a_python_run(python_run, tmp_path):
+    # compress-demo continues a run the package started: same run.txt and checkpoint format.
+    out, stages = python_run
+    p = cli("compress-demo", *CLI_ARGS, "--out-dir", out, "--resume", check=False)
+    assert p.returncode == 0 and "already complete" in p.stderr.decode()
+
+
+def test_bad_arguments_fail_at_the_call(tmp_path):
+    with pytest.raises(ValueError, match="preset"):
+        forcenet.dem.compress(preset="4d-hertz")
+    with pytest.raises(ValueError, match=r"unknown option 'speed'"):
+        forcenet.dem.compress(speed=3)
+    with pytest.raises(ValueError, match=r"integrator: 'euler' is not one of verlet, gear"):
+        forcenet.dem.compress(integrator="euler")
+    with pytest.raises(ValueError):
+        forcenet.dem.compress(dt=-1.0)
+    out = tmp_path / "nothing"
+    with pytest.raises(ValueError):
+        forcenet.dem.compress(mu=-1, out_dir=out)
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_ensemble_load():
+    for d in ("2d", "3d"):
+        tables = forcenet.ensemble.load(SOURCE / "tests" / "data" / "ensemble-fixture" / d)
+        assert {"stages", "pdf", "diagram_example"} <= set(tables)
+        st = tables["stages"]
+        assert st.columns[:3] == ["stage", "target_rho", "rho"]
+        assert st["rho"].dtype == np.float64 and len(st["rho"]) > 0
+        assert np.isnan(st["rho_se"][0])  # an empty field: one realization
+        if "transitions" in tables:
+            assert tables["transitions"]["preset"][0].startswith(d)
+        assert tables["diagram_example"]["bin"].dtype.kind == "U"
+    with pytest.raises(ValueError, match="no tables folder"):
+        forcenet.ensemble.load(SOURCE / "docs")

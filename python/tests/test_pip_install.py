@@ -1,0 +1,33 @@
+"""pip install . into a fresh venv (--system-site-packages for Debian's NumPy),
+offline, then import forcenet from the venv. It builds the library again, so it
+is labelled long in ctest."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+from conftest import SOURCE
+
+SKIP = {"build", ".git", "__pycache__"}
+
+
+def test_pip_install_into_a_venv(tmp_path):
+    # A copy of the sources, so that pip's in-tree build leaves the checkout clean.
+    src = tmp_path / "src"
+    shutil.copytree(SOURCE, src, ignore=lambda d, names: [n for n in names if n in SKIP or n.startswith("build")])
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    python = venv / "bin" / "python3"
+    env = dict(os.environ)
+    env.pop("PYTHONPATH", None)
+    subprocess.run([str(python), "-m", "pip", "install", "--no-build-isolation", "--no-index", "-q", str(src)],
+                   check=True, env=env, cwd=str(tmp_path))
+    code = ("import forcenet; n = forcenet.read({!r}); r = forcenet.persistence(n);"
+            "print(forcenet.__file__); print(r.to_json()[:26])").format(
+        str(SOURCE / "examples" / "packing2d-rho080.contacts"))
+    out = subprocess.run([str(python), "-c", code], env=env, cwd=str(tmp_path), check=True,
+                         stdout=subprocess.PIPE, universal_newlines=True).stdout.split()
+    assert pathlib.Path(out[0]).resolve().is_relative_to(venv.resolve())
+    assert out[1] == '{"format":"forcenet-diagra'

@@ -1,0 +1,97 @@
+"""The GIL is released while the library computes, so two Python threads run
+persistence on two cores."""
+
+import os
+import threading
+import time
+
+import pytest
+
+import forcenet
+
+
+def big(seed):
+    i, j, f = forcenet.testing.triangular_lattice(275, seed=seed)  # 75 625 particles, Z close to 4
+    return forcenet.ContactNetwork(i, j, f)
+
+
+def test_other_threads_run_during_a_call():
+    net = big(1)
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.0005)
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.01)
+    t0 = time.perf_counter()
+    for _ in range(3):
+        forcenet.persistence(net)
+    t1 = time.perf_counter()
+    stop.set()
+    t.join()
+    during = [x for x in ticks if t0 < x < t1]
+    # Holding the GIL would freeze the counter for the whole call (tens of ms);
+    # released, it ticks every millisecond or so.
+    assert len(during) >= 5, (len(during), t1 - t0)
+
+
+def test_two_calls_overlap():
+    # Each thread notes when its call starts and ends. Holding the GIL, the
+    # second call could not start before the first had returned; released,
+    # both run at once, whatever the load of the machine.
+    nets = [big(1), big(2)]
+    spans = [None, None]
+
+    def run(k):
+        t0 = time.perf_counter()
+        forcenet.persistence(nets[k])
+        spans[k] = (t0, time.perf_counter())
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    (a0, a1), (b0, b1) = spans
+    overlap = min(a1, b1) - max(a0, b0)
+    assert overlap > 0.5 * min(a1 - a0, b1 - b0), spans
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
+def test_two_threads_speed_up():
+    nets = [big(1), big(2)]
+    for n in nets:
+        forcenet.persistence(n)  # warm up the allocator
+
+    def serial():
+        t0 = time.perf_counter()
+        for n in nets:
+            forcenet.persistence(n)
+        return time.perf_counter() - t0
+
+    def parallel():
+        threads = [threading.Thread(target=forcenet.persistence, args=(n,)) for n in nets]
+        t0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return time.perf_counter() - t0
+
+    # Best of five of each: other programs share these cores.
+    s = min(serial() for _ in range(5))
+    p = min(parallel() for _ in range(5))
+    report = "two networks of 75k particles: serial {:.1f} ms, two threads {:.1f} ms, speed-up {:.2f}x".format(
+        1e3 * s, 1e3 * p, s / p)
+    print(report)
+    load = os.getloadavg()[0]
+    if load > (os.cpu_count() or 1) - 1:
+        # A busy machine has no free second core to give; the overlap test
+        # above still proves that the calls run at once.
+        pytest.skip("machine busy (load {:.1f}): {}".format(load, report))
+    assert s / p > 1.2, report

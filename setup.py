@@ -1,0 +1,62 @@
+"""pip install . (docs/python.md): builds the forcenet package with CMake.
+
+Offline, against Debian's setuptools and the libraries the build needs
+(scripts/install-deps.sh):
+
+    python3 -m pip install --no-build-isolation .
+
+The extension is the CMake target forcenet_python, configured for the Python
+that runs this file (so a venv's python gets a module for itself) with the
+tests and programs switched off.
+"""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
+
+ROOT = pathlib.Path(__file__).resolve().parent
+
+
+class CMakeExtension(Extension):
+    def __init__(self, name):
+        super().__init__(name, sources=[])
+
+
+class CMakeBuild(build_ext):
+    def build_extension(self, ext):
+        target = pathlib.Path(self.get_ext_fullpath(ext.name)).resolve()
+        build = pathlib.Path(self.build_temp).resolve() / "cmake"
+        configure = ["cmake", "-S", str(ROOT), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
+                     "-DFORCENET_BUILD_TESTS=OFF", "-DFORCENET_BUILD_APPS=OFF", "-DFORCENET_BUILD_PYTHON=ON",
+                     "-DPython3_EXECUTABLE=" + sys.executable]
+        if shutil.which("ninja"):
+            configure += ["-G", "Ninja"]
+        if shutil.which("ccache"):
+            configure += ["-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"]
+        subprocess.check_call(configure)
+        jobs = os.environ.get("FORCENET_BUILD_JOBS", "2")
+        subprocess.check_call(["cmake", "--build", str(build), "--target", "forcenet_python", "-j", jobs])
+        built = list((build / "python" / "forcenet").glob("_core*" + os.path.splitext(target.name)[1]))
+        if len(built) != 1:
+            raise RuntimeError("forcenet: the CMake build made no single _core module in " + str(build))
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(built[0], target)
+
+
+setup(
+    name="forcenet",
+    version="0.1.0",
+    description="Persistent homology of granular force networks",
+    packages=["forcenet"],
+    package_dir={"forcenet": "python/forcenet"},
+    ext_modules=[CMakeExtension("forcenet._core")],
+    cmdclass={"build_ext": CMakeBuild},
+    python_requires=">=3.8",
+    install_requires=["numpy"],
+    zip_safe=False,
+)
