@@ -7,6 +7,13 @@
 # without NumPy first on PATH, and CMake's FindPython would take it and then
 # fail (or build against a Python that cannot run the package).
 
+# A sanitizer build's module could only be loaded with the sanitizer runtime
+# preloaded into Python; the package is tested in the plain builds.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR FORCENET_BUILD_FUZZ)
+  message(STATUS "forcenet: Python package skipped: sanitizer build (CMAKE_CXX_FLAGS has -fsanitize)")
+  return()
+endif()
+
 if(NOT Python3_EXECUTABLE)
   set(_forcenet_path "$ENV{PATH}")
   string(REPLACE ":" ";" _forcenet_path "${_forcenet_path}")

@@ -44,6 +44,16 @@ def best(f, reps):
     return min(times)
 
 
+def interleaved(net, reps):
+    py, cpp = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        forcenet.persistence(net)
+        py.append(time.perf_counter() - t0)
+        cpp.append(forcenet._core._time_persistence(net, "native", 1))
+    return min(py), min(cpp)
+
+
 def gudhi_pipeline(i, j, f):
     import gudhi
 
@@ -88,9 +98,10 @@ def main():
         t_read = best(lambda: forcenet.read(path), args.reps)
 
     t_py = best(lambda: forcenet.persistence(net, **opts), args.reps)
-    t_py_default = best(lambda: forcenet.persistence(net), args.reps)
-    # In-process C++ time of the same calls (the default options: rattlers removed).
-    t_cpp = forcenet._core._time_persistence(net, "native", args.reps)
+    # The Python call and the in-process C++ time of the same library calls
+    # (default options: rattlers removed), interleaved so that a change in the
+    # machine's load hits both alike.
+    t_py_default, t_cpp = interleaved(net, args.reps)
     r = forcenet.persistence(net, **opts)
 
     t_gudhi = None
@@ -114,8 +125,7 @@ def main():
 
     paper = forcenet.read(args.paper)
     reps_small = max(50, 20 * args.reps)
-    t_small_py = best(lambda: forcenet.persistence(paper), reps_small)
-    t_small_cpp = forcenet._core._time_persistence(paper, "native", reps_small)
+    t_small_py, t_small_cpp = interleaved(paper, reps_small)
 
     ms = lambda s: 1e3 * s
     print()

@@ -221,18 +221,25 @@ ft::ContactNetwork make_network(const py::object& i_obj, const py::object& j_obj
     });
     keys.push_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
   }
-  // Duplicates, found as the reader finds them: the later row of the first pair.
-  std::vector<std::uint32_t> order(keys.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-  std::sort(order.begin(), order.end(), [&](auto x, auto y) { return keys[x] != keys[y] ? keys[x] < keys[y] : x < y; });
+  // Duplicates, reported as the reader reports them: the later row of the
+  // earliest repeated pair. Sorting the bare keys finds out whether there is
+  // one; only then are the rows looked up.
+  std::vector<std::uint64_t> sorted = keys;
+  std::sort(sorted.begin(), sorted.end());
   std::size_t worst = keys.size(), first = 0;
-  for (std::size_t k = 1; k < order.size(); ++k)
-    if (keys[order[k]] == keys[order[k - 1]] && order[k] < worst) {
-      worst = order[k];
-      std::size_t s = k - 1;
-      while (s > 0 && keys[order[s - 1]] == keys[order[k]]) --s;
-      first = order[s];
-    }
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    std::vector<std::uint32_t> order(keys.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::sort(order.begin(), order.end(),
+              [&](auto x, auto y) { return keys[x] != keys[y] ? keys[x] < keys[y] : x < y; });
+    for (std::size_t k = 1; k < order.size(); ++k)
+      if (keys[order[k]] == keys[order[k - 1]] && order[k] < worst) {
+        worst = order[k];
+        std::size_t s = k - 1;
+        while (s > 0 && keys[order[s - 1]] == keys[order[k]]) --s;
+        first = order[s];
+      }
+  }
   if (worst < keys.size())
     throw InputError("contact " + std::to_string(worst) + ": the contact of particles " + std::to_string(i[worst]) +
                      " and " + std::to_string(j[worst]) + " appears twice (first as contact " + std::to_string(first) + ")");

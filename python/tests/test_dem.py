@@ -56,7 +56,7 @@ def test_stage_table_equals_compress_demo(demo_dir, python_run):
     for name in ours.columns:
         if name != "wall_seconds":  # the one column that is a clock
             assert np.array_equal(ours[name], theirs[name], equal_nan=True), name
-    assert list(ours["B0"]) == [s.betti[0] for s in stages]
+    assert list(ours["B0"]) == [s.betti[0] if s.betti else 0 for s in stages]  # 0: no contacts yet
     assert list(ours["Z"]) == pytest.approx([s.Z for s in stages], abs=1e-6)
 
 
@@ -108,3 +108,34 @@ def test_ensemble_load():
         assert tables["diagram_example"]["bin"].dtype.kind == "U"
     with pytest.raises(ValueError, match="no tables folder"):
         forcenet.ensemble.load(SOURCE / "docs")
+
+
+def test_ctrl_c_leaves_complete_files(demo_dir, tmp_path):
+    # A run interrupted by SIGINT: KeyboardInterrupt, and every file written so
+    # far is whole (equal to compress-demo's), with no temporary left behind.
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "run"
+    code = ("import forcenet\n"
+            "for s in forcenet.dem.compress(preset='2d-hertz', size='small', seed=3, rho_max=0.84, "
+            "relax_window=2000, out_dir={!r}, progress=lambda s: print('stage', s.stage, flush=True)):\n"
+            "    pass\n").format(str(out))
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         universal_newlines=True, env=dict(os.environ))
+    for line in p.stdout:
+        if line.startswith("stage 3"):
+            p.send_signal(signal.SIGINT)
+            break
+    _, err = p.communicate(timeout=300)
+    assert p.returncode != 0 and "KeyboardInterrupt" in err, err
+    names = sorted(x.name for x in out.iterdir())
+    stages = [n for n in names if n.startswith("stage-")]
+    assert set(names) == set(stages) | {"run.txt", "stages.csv", "checkpoint.bin"}, names
+    assert len(stages) >= 8 and len(stages) < 36
+    for n in stages:
+        assert (out / n).read_bytes() == (demo_dir / n).read_bytes(), n
+    rows = (out / "stages.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(stages) // 2
