@@ -127,6 +127,10 @@ def main():
     reps_small = max(50, 20 * args.reps)
     t_small_py, t_small_cpp = interleaved(paper, reps_small)
 
+    # The fixed cost of a call: a 3-contact network, where the library's own work is a few microseconds.
+    tiny = forcenet.ContactNetwork([0, 1, 2], [1, 2, 0], [1.0, 2.0, 3.0])
+    t_tiny_py, t_tiny_cpp = interleaved(tiny, 2000)
+
     ms = lambda s: 1e3 * s
     print()
     print("75k network (times in ms, best of {}):".format(args.reps))
@@ -143,6 +147,8 @@ def main():
                                                               reps_small))
     print("  persistence from Python {:.4f} ms, C++ in-process {:.4f} ms: call overhead {:.4f} ms (goal <= 0.2 ms)"
           .format(ms(t_small_py), ms(t_small_cpp), ms(t_small_py - t_small_cpp)))
+    print("a 3-contact network, best of 2000: from Python {:.4f} ms, C++ in-process {:.4f} ms: call overhead {:.4f} ms"
+          .format(ms(t_tiny_py), ms(t_tiny_cpp), ms(t_tiny_py - t_tiny_cpp)))
 
 
 if __name__ == "__main__":
