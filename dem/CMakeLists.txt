@@ -9,7 +9,8 @@ add_library(forcenet_dem
   src/snapshot.cpp
   src/checkpoint.cpp
   src/packing.cpp
-  src/protocol.cpp)
+  src/protocol.cpp
+  src/run_setup.cpp)
 add_library(forcenet::dem ALIAS forcenet_dem)
 set_target_properties(forcenet_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME forcenet_dem)
 target_include_directories(forcenet_dem PUBLIC
