@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 
 #include "bindings.hpp"
@@ -523,6 +524,8 @@ public:
     std::optional<ft::Snapshot> s;
     {
       py::gil_scoped_release unlocked;
+      // Without the GIL two threads could share one iterator: one reads at a time.
+      const std::lock_guard<std::mutex> lock(mutex_);
       s = source_->next();
     }
     if (!s) throw py::stop_iteration();
@@ -535,6 +538,7 @@ public:
 
 private:
   std::unique_ptr<ft::SnapshotSource> source_;
+  std::mutex mutex_;
   std::size_t index_ = 0;
 };
 
