@@ -48,6 +48,10 @@ class CMakeBuild(build_ext):
         shutil.copyfile(built[0], target)
 
 
+# setuptools' metadata folder goes under build/ (ignored by git), not beside
+# setup.py where it would litter the clone.
+(ROOT / "build").mkdir(exist_ok=True)
+
 setup(
     name="forcenet",
     version="0.1.0",
@@ -59,4 +63,5 @@ setup(
     python_requires=">=3.8",
     install_requires=["numpy"],
     zip_safe=False,
+    options={"egg_info": {"egg_base": "build"}},
 )

@@ -48,6 +48,8 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
     the running stage ends, after its files are complete (a stage of the small
     presets takes seconds; nothing is ever half-written).
     """
+    if not _core.with_dem:
+        raise RuntimeError("forcenet was built without the DEM (FORCENET_WITH_DEM=OFF)")
     # Built here, not in the generator, so that bad arguments fail at the call.
     run = _core._Compression(preset, size, int(seed), overrides, bool(topology),
                              None if out_dir is None else str(out_dir))

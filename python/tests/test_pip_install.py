@@ -24,6 +24,8 @@ def test_pip_install_into_a_venv(tmp_path):
     env.pop("PYTHONPATH", None)
     subprocess.run([str(python), "-m", "pip", "install", "--no-build-isolation", "--no-index", "-q", str(src)],
                    check=True, env=env, cwd=str(tmp_path))
+    # Everything pip's in-tree build writes stays under build/ (which git ignores).
+    assert not list(src.glob("*.egg-info")) and not list((src / "python").glob("*.egg-info"))
     code = ("import forcenet; n = forcenet.read({!r}); r = forcenet.persistence(n);"
             "print(forcenet.__file__); print(r.to_json()[:26])").format(
         str(SOURCE / "examples" / "packing2d-rho080.contacts"))
