@@ -1,9 +1,12 @@
+# zlib reads gzip-compressed inputs (Debian: zlib1g-dev).
+find_package(ZLIB REQUIRED)
 add_library(forcenet_io
   src/atomic_file.cpp
   src/contact_file.cpp
   src/csv_table.cpp
   src/diagram_file.cpp
   src/diagram_json.cpp
+  src/input_file.cpp
   src/lammps_dump.cpp
   src/lammps_dump_reader.cpp
   src/mercury_fstat.cpp
@@ -15,5 +18,5 @@ target_include_directories(forcenet_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(forcenet_io PUBLIC forcenet::topology
-                                  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+                                  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB)
 forcenet_set_warnings(forcenet_io)

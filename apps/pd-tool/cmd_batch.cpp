@@ -22,6 +22,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/diagram_file.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "forcenet/topology/persistence.hpp"
 
 namespace pdtool {
@@ -31,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Files given directly are taken as they are; a directory contributes its
-// *.contacts files (not recursively), sorted so the order never depends on
+// *.contacts and *.contacts.gz files (not recursively), sorted so the order never depends on
 // the file system.
 std::vector<fs::path> expand_inputs(const std::vector<std::string>& args) {
   std::vector<fs::path> files;
@@ -40,8 +41,9 @@ std::vector<fs::path> expand_inputs(const std::vector<std::string>& args) {
     if (fs::is_directory(p)) {
       std::vector<fs::path> found;
       for (const auto& entry : fs::directory_iterator(p))
-        if (entry.is_regular_file() && entry.path().extension() == ".contacts") found.push_back(entry.path());
-      if (found.empty()) throw forcenet::InputError(arg + ": no *.contacts file in this directory");
+        if (entry.is_regular_file() && forcenet::io::without_gz(entry.path()).extension() == ".contacts")
+          found.push_back(entry.path());
+      if (found.empty()) throw forcenet::InputError(arg + ": no *.contacts (or *.contacts.gz) file in this directory");
       std::sort(found.begin(), found.end());
       files.insert(files.end(), found.begin(), found.end());
     } else {
@@ -60,30 +62,6 @@ const char* extension(forcenet::io::DiagramFormat format) {
   return ".json";
 }
 
-// One progress line, rewritten in place, at most every 100 ms and at the end.
-class Progress {
-public:
-  explicit Progress(std::size_t total) : total_(total) {}
-
-  void done(bool failed) {
-    const std::size_t n = ++done_;
-    if (failed) ++failed_;
-    std::lock_guard lock(mutex_);
-    const auto now = std::chrono::steady_clock::now();
-    if (n != total_ && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    std::fprintf(stderr, "\rpd-tool batch: %zu/%zu files, %zu failed", n, total_, failed_.load());
-    if (n == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
-private:
-  std::size_t total_;
-  std::atomic<std::size_t> done_{0}, failed_{0};
-  std::mutex mutex_;
-  std::chrono::steady_clock::time_point last_{};
-};
-
 }  // namespace
 
 void add_batch_command(CLI::App& app) {
@@ -96,16 +74,17 @@ void add_batch_command(CLI::App& app) {
   };
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("batch", "Persistence diagrams of many contact files, in parallel");
-  // The options of `diagrams`, minus the single FILE, the single positions
-  // file and per-stage timing (lines of many threads would interleave).
+  // The options of `diagrams`, minus the single FILE and the single positions
+  // file (each input finds its own companion); --timing sums the stages.
   add_network_options(*cmd, state->network);
-  for (const char* name : {"FILE", "--positions", "--timing"}) cmd->remove_option(cmd->get_option(name));
+  for (const char* name : {"FILE", "--positions"}) cmd->remove_option(cmd->get_option(name));
   cmd->add_option("FILES", state->inputs, "Contact files, or directories of *.contacts files")->required();
-  cmd->add_option("--out-dir", state->out_dir, "Directory for the outputs (created if missing)")->required();
+  cmd->add_option("-o,--out-dir", state->out_dir, "Directory for the outputs, one file per input (created if missing)")
+      ->required();
   cmd->add_option("--format", state->format, "Output format")
       ->check(CLI::IsMember({"json", "csv", "gudhi"}))
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", state->jobs, "Threads (default: one per core)")->check(CLI::NonNegativeNumber);
+  add_jobs_option(*cmd, state->jobs, "Threads");
   cmd->callback([state] {
     const auto format = forcenet::io::parse_diagram_format(state->format);
     (void)forcenet::topology::make_backend(state->network.backend);  // an unknown name fails before any work
@@ -115,7 +94,7 @@ void add_batch_command(CLI::App& app) {
     std::map<std::string, fs::path> by_output;
     std::vector<fs::path> outputs;
     for (const auto& f : files) {
-      const std::string name = f.stem().string() + extension(format);
+      const std::string name = forcenet::io::without_gz(f).stem().string() + extension(format);
       const auto [it, fresh] = by_output.emplace(name, f);
       if (!fresh)
         throw forcenet::InputError(f.string() + " and " + it->second.string() + " would both write " + name);
@@ -128,13 +107,21 @@ void add_batch_command(CLI::App& app) {
     // Per-file outcome, kept by index so the report is in input order.
     std::vector<std::string> errors(files.size());
     std::vector<char> input_error(files.size(), 0);
-    Progress progress(files.size());
+    Progress progress(true);
+    StageTotals totals;
+    std::atomic<std::size_t> done{0}, failed_so_far{0};
+    std::vector<char> skipped(files.size(), 0);
+    InterruptScope interrupt;
     auto process = [&](std::size_t i) {
+      if (InterruptScope::requested()) {
+        skipped[i] = 1;
+        return;
+      }
       NetworkOptions options = state->network;
       options.file = files[i].string();
-      options.timing = false;
       try {
-        const auto result = run_persistence(options);
+        const auto result = run_persistence(options, &totals);
+        totals.count_input();
         forcenet::io::write_file_atomically(
             outputs[i], [&](std::ostream& out) { forcenet::io::write_diagrams(out, result, format); });
       } catch (const forcenet::ParseError& e) {
@@ -146,9 +133,11 @@ void add_batch_command(CLI::App& app) {
       } catch (const std::exception& e) {
         errors[i] = options.file + ": " + e.what();
       }
-      progress.done(!errors[i].empty());
+      if (!errors[i].empty()) ++failed_so_far;
+      progress.update("pd-tool batch: " + std::to_string(++done) + "/" + std::to_string(files.size()) + " files, " +
+                      std::to_string(failed_so_far.load()) + " failed");
     };
-    const int threads = state->jobs > 0 ? state->jobs : tbb::this_task_arena::max_concurrency();
+    const int threads = thread_count(state->jobs);
     tbb::task_arena arena(threads);
     arena.execute([&] {
       // grain 1: files differ in size by orders of magnitude.
@@ -157,6 +146,15 @@ void add_batch_command(CLI::App& app) {
       });
     });
 
+    progress.finish();
+    if (state->network.timing) totals.print("batch");
+    if (InterruptScope::requested()) {
+      std::size_t written = 0;
+      for (std::size_t i = 0; i < files.size(); ++i) written += !skipped[i] && errors[i].empty();
+      throw Interrupted(InterruptScope::signal(),
+                        "batch: interrupted by " + signal_name(InterruptScope::signal()) + ": " + std::to_string(written) + " of " + std::to_string(files.size()) +
+                            " outputs written, each complete; the others were not started");
+    }
     std::size_t failed = 0;
     bool only_input_errors = true;
     for (std::size_t i = 0; i < files.size(); ++i) {

@@ -16,9 +16,9 @@ void add_betti_command(CLI::App& app) {
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("betti", "Betti numbers at force thresholds, as CSV threshold,B0,B1[,B2]");
   add_network_options(*cmd, state->network);
-  cmd->add_option("-t,--thresholds", state->thresholds, "START:STOP:STEP (inclusive) or a list T1,T2,...")
+  cmd->add_option("-t,--thresholds", state->thresholds, "LO:HI:STEP (inclusive) or a list T1,T2,...")
       ->capture_default_str();
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     const auto thresholds = parse_thresholds(state->thresholds);
     const auto result = run_persistence(state->network);

@@ -17,7 +17,7 @@ void add_diagrams_command(CLI::App& app) {
   cmd->add_option("--format", state->format, "Output format")
       ->check(CLI::IsMember({"json", "csv", "gudhi"}))
       ->capture_default_str();
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     const auto format = forcenet::io::parse_diagram_format(state->format);
     const auto result = run_persistence(state->network);

@@ -6,6 +6,8 @@
 // the distances along a run, to the previous snapshot and to the first.
 #include "common.hpp"
 
+#include <oneapi/tbb/task_arena.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -15,6 +17,7 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/diagram_json.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "forcenet/topology/distance.hpp"
 #include "forcenet/topology/persistence.hpp"
 
@@ -33,11 +36,11 @@ struct Options {
   std::string metric = "bottleneck";
   double p = 2;
   std::string essential = "match";
-  bool serial = false;
+  int jobs = 0;
   std::string output;
-  // Network options for contact-file inputs (as in the other subcommands,
-  // except that --dim here is the homology dimension).
+  // Network options for contact-file inputs, as in the other subcommands.
   NetworkOptions network;
+  StageTotals totals;
 };
 
 std::string number(double value) {
@@ -61,7 +64,15 @@ struct Loaded {
   ft::PersistenceResult result;
 };
 
-Loaded load(const std::string& file, const Options& o) {
+// A contact file has diagrams up to H_{dim-1}: --hom-dim beyond that is
+// named as the user typed it (not as the --max-hom it becomes).
+void check_hom_dim(int hom_dim, int dim, const std::string& name) {
+  if (hom_dim > dim - 1)
+    throw forcenet::InputError("--hom-dim " + std::to_string(hom_dim) + ": " + name + " is " + std::to_string(dim) +
+                               "D, so its diagrams go up to H" + std::to_string(dim - 1));
+}
+
+Loaded load(const std::string& file, Options& o) {
   Loaded l;
   l.name = file;
   if (forcenet::io::is_json_file(file)) {
@@ -69,8 +80,21 @@ Loaded load(const std::string& file, const Options& o) {
   } else {
     NetworkOptions n = o.network;
     n.file = file;
-    if (o.hom_dim >= 0 && n.max_hom < 0) n.max_hom = o.hom_dim;  // build only what is compared
-    l.result = run_persistence(n);
+    StageTimer timer(n.timing, &o.totals);
+    const auto backend = ft::make_backend(n.backend);
+    const auto network = load_network(n);
+    timer.lap("read");
+    auto options = filtration_options(n);
+    if (o.hom_dim >= 0) {
+      check_hom_dim(o.hom_dim, ft::resolve_dimensions(network, options).first, forcenet::io::input_name(file));
+      options.max_hom = o.hom_dim;  // build only what is compared
+    }
+    const auto graph = ft::build_filtration(network, options);
+    timer.lap("filtration");
+    l.result = ft::compute_persistence(graph, *backend);
+    l.result.wall_contacts = network.wall_contact_count();
+    timer.lap("persistence");
+    o.totals.count_input();
   }
   return l;
 }
@@ -101,7 +125,7 @@ const ft::Diagram& diagram_of(const Loaded& l, int k) {
   return l.result.diagram(k);
 }
 
-void run_pair(const Options& o) {
+void run_pair(Options& o) {
   const std::vector<Loaded> all{load(o.inputs[0], o), load(o.inputs[1], o)};
   check_comparable(all);
   const auto options = distance_options(o);
@@ -120,14 +144,16 @@ void run_pair(const Options& o) {
   });
 }
 
-void run_matrix(const Options& o) {
+void run_matrix(Options& o) {
   std::vector<Loaded> all;
   for (const auto& f : o.inputs) all.push_back(load(f, o));
   check_comparable(all);
   const int k = o.hom_dim >= 0 ? o.hom_dim : 0;
   std::vector<ft::Diagram> diagrams;
   for (const auto& l : all) diagrams.push_back(diagram_of(l, k));
-  const auto matrix = ft::distance_matrix(diagrams, distance_options(o), !o.serial);
+  std::vector<ft::Distance> matrix;
+  tbb::task_arena arena(thread_count(o.jobs));
+  arena.execute([&] { matrix = ft::distance_matrix(diagrams, distance_options(o), o.jobs != 1); });
   const std::size_t n = all.size();
   write_output(o.output, [&](std::ostream& out) {
     out << "file";
@@ -144,13 +170,13 @@ void run_matrix(const Options& o) {
 // Any snapshot source pd-tool reads (docs/lammps.md): a directory of contact
 // files in natural order of their names, a directory of LAMMPS dump local
 // files, one multi-timestep dump, a MercuryDPM .fstat file.
-void run_series(const Options& o) {
+void run_series(Options& o) {
   NetworkOptions run = o.network;
   run.file = o.series;
   const auto source = open_source(run);
   const auto backend = ft::make_backend(o.network.backend);
   auto filtration = filtration_options(o.network);
-  if (o.hom_dim >= 0 && filtration.max_hom < 0) filtration.max_hom = o.hom_dim;
+  if (o.hom_dim >= 0) filtration.max_hom = o.hom_dim;
   const auto rows = ft::distance_series(*source, filtration, *backend, distance_options(o));
   std::vector<int> dims;
   const std::size_t n = rows.front().to_first.size();
@@ -186,9 +212,9 @@ void add_distance_command(CLI::App& app) {
                   "A run: a directory of contact files (natural order of names) or LAMMPS dumps, a multi-timestep "
                   "dump or .fstat file; distance of each snapshot to the previous and to the first, as CSV");
   cmd->add_flag("--matrix", o->matrix, "Pairwise matrix even for two inputs");
-  cmd->add_option("--dim", o->hom_dim,
+  cmd->add_option("--hom-dim", o->hom_dim,
                   "Homology dimension to compare (default: every dimension; 0 for a matrix)")
-      ->check(CLI::Range(0, 3));
+      ->check(CLI::Range(0, 2));
   cmd->add_option("--metric", o->metric, "Distance")
       ->check(CLI::IsMember({"bottleneck", "wasserstein"}))
       ->capture_default_str();
@@ -198,26 +224,22 @@ void add_distance_command(CLI::App& app) {
                   "differ) or taken as points (b, 0) (cap)")
       ->check(CLI::IsMember({"match", "cap"}))
       ->capture_default_str();
-  cmd->add_flag("--serial", o->serial, "Compute a matrix on one thread (the result is identical)");
-  cmd->add_option("-o,--output", o->output, "Output file (default: standard output)");
+  add_jobs_option(*cmd, o->jobs, "Threads of a matrix");
+  add_output_option(*cmd, o->output);
 
+  // For contact-file inputs, the options of every subcommand (each input
+  // finds its own companion positions; --hom-dim stands for --max-hom).
   auto& n = o->network;
-  cmd->add_option("--normalize", n.normalize, "For contact files: divide forces by the mean contact force, or not")
-      ->check(CLI::IsMember({"mean", "none"}))
-      ->capture_default_str();
-  cmd->add_option("--rattlers", n.rattlers, "For contact files: remove particles with fewer than 2 contacts, or keep them")
-      ->check(CLI::IsMember({"remove", "keep"}))
-      ->capture_default_str();
-  cmd->add_option("--three-cycles", n.three_cycles, "For contact files: fill 3-cycles, or keep them as loops")
-      ->check(CLI::IsMember({"fill", "keep"}))
-      ->capture_default_str();
-  cmd->add_option("--space-dim", n.dim, "For contact files: spatial dimension 2 or 3 (default: from the file)")
-      ->check(CLI::IsMember({2, 3}));
-  n.backend = std::string(ft::default_backend_name());
-  cmd->add_option("--backend", n.backend, "For contact files: persistence backend")->capture_default_str();
-  cmd->add_flag("--no-positions", n.no_positions, "For contact files: ignore companion positions files");
+  add_network_options(*cmd, n);
+  for (const char* name : {"FILE", "--positions", "--max-hom"}) cmd->remove_option(cmd->get_option(name));
 
   cmd->callback([o] {
+    struct PrintTimes {
+      Options& o;
+      ~PrintTimes() {
+        if (o.network.timing) o.totals.print("distance");
+      }
+    } print_times{*o};
     if (!o->series.empty()) {
       if (!o->inputs.empty()) throw forcenet::InputError("give either --series DIR or input files, not both");
       run_series(*o);

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "forcenet/topology/representatives.hpp"
 
 namespace pdtool {
@@ -40,8 +41,11 @@ void add_locate_command(CLI::App& app) {
       "locate",
       "Particles (original ids) of diagram points as JSON: H0 clusters at birth and before death, H1 loops");
   auto& n = state->network;
-  cmd->add_option("FILE", n.file, "Contact file (docs/formats.md)")->required();
-  cmd->add_option("--dim", state->hom_dim, "Homology dimension: 0 (clusters) or 1 (loops)")
+  // Representatives come from the filtration itself: no backend, no --max-hom.
+  add_input_options(*cmd, n);
+  add_three_cycles_option(*cmd, n);
+  add_timing_option(*cmd, n);
+  cmd->add_option("--hom-dim", state->hom_dim, "Homology dimension: 0 (clusters) or 1 (loops)")
       ->check(CLI::IsMember({0, 1}))
       ->capture_default_str();
   auto* point = cmd->add_option("--point", state->points,
@@ -49,33 +53,25 @@ void add_locate_command(CLI::App& app) {
                                 "first, then essential classes, from 0 (repeatable)");
   auto* top = cmd->add_option("--top", state->top, "The N points of largest persistence (essential: birth)");
   point->excludes(top);
-  cmd->add_option("--positions", n.positions, "Positions file; default: FILE with extension .positions, if it exists");
-  cmd->add_flag("--no-positions", n.no_positions, "Ignore any companion positions file");
-  cmd->add_option("--normalize", n.normalize, "Divide forces by the mean contact force, or not")
-      ->check(CLI::IsMember({"mean", "none"}))
-      ->capture_default_str();
-  cmd->add_option("--rattlers", n.rattlers, "Remove particles with fewer than 2 contacts, or keep them")
-      ->check(CLI::IsMember({"remove", "keep"}))
-      ->capture_default_str();
-  cmd->add_option("--three-cycles", n.three_cycles, "Fill 3-cycles, or keep them as loops")
-      ->check(CLI::IsMember({"fill", "keep"}))
-      ->capture_default_str();
-  cmd->add_option("--space-dim", n.dim, "Spatial dimension 2 or 3 (default: from the file)")->check(CLI::IsMember({2, 3}));
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     if (state->points.empty() && state->top == 0) throw forcenet::InputError("give --point I or --top N");
+    StageTimer timer(state->network.timing);
     auto options = filtration_options(state->network);
     options.max_hom = state->hom_dim;  // build only what the query needs
     const auto network = load_network(state->network);
+    timer.lap("read");
     const auto graph = ft::build_filtration(network, options);
+    timer.lap("filtration");
     const ft::Representatives reps(graph);
+    timer.lap("representatives");
     const int k = state->hom_dim;
     const auto indices = state->top > 0 ? reps.top(k, state->top) : state->points;
 
     nlohmann::ordered_json j;
     j["format"] = "forcenet-representatives";
-    j["version"] = 1;
-    j["file"] = state->network.file;
+    j["version"] = 2;  // 2: an essential class has death and persistence null (docs/formats.md)
+    j["file"] = forcenet::io::input_name(state->network.file);
     j["dim"] = k;
     j["normalization"] = graph.normalization == ft::Normalization::Mean ? "mean" : "none";
     j["mean_force"] = graph.mean_force;
@@ -86,9 +82,10 @@ void add_locate_command(CLI::App& app) {
       const auto& p = reps.point(k, index);
       pj["index"] = index;
       pj["birth"] = p.birth;
-      pj["death"] = p.death;
+      // JSON has no infinity: an essential class never dies, so null.
+      pj["death"] = p.essential ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(p.death);
       pj["essential"] = p.essential;
-      pj["persistence"] = p.persistence();
+      pj["persistence"] = p.essential ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(p.persistence());
       if (k == 0) {
         const auto r = reps.cluster(index);
         pj["cluster_at_birth"] = ids_of(network, r.at_birth, true);

@@ -10,6 +10,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -53,13 +54,21 @@ std::string header(int top, const std::vector<double>& thresholds) {
 }
 
 // Every row has the columns of H0..H_top, top fixed by the first snapshot.
-std::string row(std::size_t index, const ft::Snapshot& s, const NetworkOptions& o, int top,
-                const std::vector<double>& thresholds) {
+std::string row(std::size_t index, ft::Snapshot& s, const NetworkOptions& o, int top,
+                const std::vector<double>& thresholds, StageTotals& totals) {
+  StageTimer timer(o.timing, &totals);
   auto options = filtration_options(o);
   if (options.max_hom < 0) options.max_hom = top;
-  if (options.dim == 0 && s.network.dim() == 0) options.dim = top >= 2 ? 3 : 2;
+  // A file without a dimension follows the run's first snapshot when that was 3D.
+  if (options.dim == 0 && s.network.dim() == 0 && top >= 2) options.dim = 3;
+  else settle_dimension(s.network, o, s.label);
   const auto backend = ft::make_backend(o.backend);
-  const auto r = ft::compute_persistence(s.network, options, *backend);
+  timer.lap("read");  // ~0: the input stage reads the snapshot and adds its own time
+  const auto graph = ft::build_filtration(s.network, options);
+  timer.lap("filtration");
+  const auto r = ft::compute_persistence(graph, *backend);
+  timer.lap("persistence");
+  totals.count_input();
   // Appended piece by piece (GCC 12 warns falsely about chains of + on strings).
   std::string line;
   auto field = [&line](const std::string& text) {
@@ -72,7 +81,8 @@ std::string row(std::size_t index, const ft::Snapshot& s, const NetworkOptions& 
   field(s.time ? number(*s.time) : std::string());
   field(s.packing_fraction ? number(*s.packing_fraction) : std::string());
   const auto kept = r.particles - r.rattlers_removed;
-  const double z = kept ? 2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept) : 0.0;
+  // No particle left: Z has no denominator, so NaN (docs/formats.md).
+  const double z = kept ? 2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept) : std::nan("");
   field(std::to_string(r.particles));
   field(std::to_string(r.rattlers_removed));
   field(std::to_string(r.contacts));
@@ -89,23 +99,6 @@ std::string row(std::size_t index, const ft::Snapshot& s, const NetworkOptions& 
   return line;
 }
 
-class Progress {
-public:
-  explicit Progress(bool enabled) : enabled_(enabled) {}
-  void done(std::size_t n, bool last) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!last && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    std::fprintf(stderr, "\rpd-tool series: %zu snapshots%s", n, last ? "\n" : "");
-    std::fflush(stderr);
-  }
-
-private:
-  bool enabled_;
-  std::chrono::steady_clock::time_point last_{};
-};
-
 struct Item {
   std::size_t index = 0;
   ft::Snapshot snapshot;
@@ -118,7 +111,7 @@ struct Item {
 void add_series_command(CLI::App& app) {
   struct State {
     NetworkOptions network;
-    std::vector<double> thresholds;
+    std::string thresholds;
     std::string output;
     int jobs = 0;
     bool quiet = false;
@@ -126,42 +119,48 @@ void add_series_command(CLI::App& app) {
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("series", "One CSV row of measures per snapshot of a run (LAMMPS dump, directory, .fstat)");
   add_network_options(*cmd, state->network);
-  cmd->remove_option(cmd->get_option("--timing"));
   cmd->get_option("FILE")->description(
       "A LAMMPS dump local file, a MercuryDPM .fstat file, a directory of contact files or of per-timestep "
       "LAMMPS dumps, or one contact file");
-  cmd->add_option("--thresholds", state->thresholds, "Betti numbers also at these thresholds (comma separated)")
-      ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("-o,--output", state->output, "Output CSV file (default: stdout)");
-  cmd->add_option("-j,--jobs", state->jobs, "Threads (default: one per core; 1 = serial)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("-t,--thresholds", state->thresholds,
+                  "Betti numbers also at these thresholds: LO:HI:STEP (inclusive) or a list T1,T2,... (default: none)");
+  add_output_option(*cmd, state->output);
+  add_jobs_option(*cmd, state->jobs, "Threads");
   cmd->add_flag("-q,--quiet", state->quiet, "No progress line on stderr");
   cmd->callback([state] {
     const auto& o = state->network;
+    // Threshold 0 has its columns already (B<k>_at_0): a grid from 0 does not repeat them.
+    auto thresholds = state->thresholds.empty() ? std::vector<double>{} : parse_thresholds(state->thresholds);
+    std::erase(thresholds, 0.0);
     (void)ft::make_backend(o.backend);  // an unknown name fails before any reading
     auto source = open_source(o);
     // The first snapshot fixes the columns (H0..H_{dim-1} unless --max-hom says otherwise).
     std::optional<ft::Snapshot> first = source->next();
+    if (first) settle_dimension(first->network, o, first->label);
     int top = o.max_hom;
     if (top < 0) {
       if (first) top = ft::resolve_dimensions(first->network, filtration_options(o)).second;
       else top = (o.dim == 3 ? 3 : 2) - 1;
     }
-    const int threads = state->jobs > 0 ? state->jobs : tbb::this_task_arena::max_concurrency();
+    const int threads = thread_count(state->jobs);
     Progress progress(!state->quiet);
+    StageTotals totals;
+    InterruptScope interrupt;
     write_output(state->output, [&](std::ostream& out) {
-      out << header(top, state->thresholds);
+      out << header(top, thresholds);
       std::size_t read = 0, written = 0;
       bool exhausted = false;
       auto input = [&](tbb::flow_control& fc) -> Item* {
-        if (exhausted) {
+        if (exhausted || InterruptScope::requested()) {
           fc.stop();
           return nullptr;
         }
         auto item = std::make_unique<Item>();
         item->index = read;
         try {
+          const auto start = std::chrono::steady_clock::now();
           auto s = first ? std::move(first) : source->next();
+          totals.add(0, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
           first.reset();
           if (!s) {
             fc.stop();
@@ -179,7 +178,7 @@ void add_series_command(CLI::App& app) {
       auto compute = [&](Item* item) -> Item* {
         if (!item->error) {
           try {
-            item->text = row(item->index, item->snapshot, o, top, state->thresholds);
+            item->text = row(item->index, item->snapshot, o, top, thresholds, totals);
           } catch (...) {
             item->error = std::current_exception();
           }
@@ -198,7 +197,7 @@ void add_series_command(CLI::App& app) {
           return;
         }
         out << item->text;
-        progress.done(++written, false);
+        progress.update("pd-tool series: " + std::to_string(++written) + " snapshots");
       };
       tbb::task_arena arena(threads);
       arena.execute([&] {
@@ -208,8 +207,17 @@ void add_series_command(CLI::App& app) {
                 tbb::make_filter<Item*, Item*>(tbb::filter_mode::parallel, compute) &
                 tbb::make_filter<Item*, void>(tbb::filter_mode::serial_in_order, output));
       });
-      progress.done(written, true);
+      progress.finish();
+      if (o.timing) totals.print("series");
       if (first_error) std::rethrow_exception(first_error);
+      // Thrown inside the writer: a file output is discarded with its temporary
+      // (the old file, if any, stays); rows already on standard output stay.
+      if (InterruptScope::requested())
+        throw Interrupted(InterruptScope::signal(), "series: interrupted by " + signal_name(InterruptScope::signal()) +
+                                                        " after " + std::to_string(written) + " snapshots; " +
+                                                        (state->output.empty() || state->output == "-"
+                                                             ? "the rows written so far are complete"
+                                                             : state->output + " was not written"));
     });
   });
 }

@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 #include "forcenet/error.hpp"
@@ -41,19 +42,22 @@ std::vector<std::string> split(const std::string& text, char sep) {
 // the persistence-only ones (--three-cycles, --max-hom, --backend) do not apply.
 void add_statistics_network_options(CLI::App& cmd, NetworkOptions& o) {
   add_input_options(cmd, o);
-  cmd.add_option("--dim", o.dim, "Dimension 2 or 3 (default: from the file or positions, else 2)")
-      ->check(CLI::IsMember({2, 3}));
+  add_timing_option(cmd, o);
 }
 
 ft::StatsGraph load_stats_graph(const NetworkOptions& o, ft::WallRule walls, bool warn_without_walls) {
+  StageTimer timer(o.timing);
   const auto network = load_network(o);
+  timer.lap("read");
   // Without walls nothing percolates, and the giant cluster silently joins <S>.
   if (warn_without_walls && network.wall_contact_count() == 0)
     std::fprintf(stderr, "pd-tool: note: %s has no wall contacts, so no cluster can percolate\n", o.file.c_str());
   ft::StatsOptions options;
   options.filtration = filtration_options(o);
   options.walls = walls;
-  return ft::build_stats_graph(network, options);
+  auto graph = ft::build_stats_graph(network, options);
+  timer.lap("graph");
+  return graph;
 }
 
 void add_stats(CLI::App& app) {
@@ -66,13 +70,13 @@ void add_stats(CLI::App& app) {
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("stats", "Clusters, percolation, <S>/N, S_p, Z and phi_c at force thresholds (CSV)");
   add_statistics_network_options(*cmd, state->network);
-  cmd->add_option("-t,--thresholds", state->thresholds, "START:STOP:STEP (inclusive) or a list T1,T2,...")
+  cmd->add_option("-t,--thresholds", state->thresholds, "LO:HI:STEP (inclusive) or a list T1,T2,...")
       ->capture_default_str();
   cmd->add_option("--walls", state->walls,
                   "threshold: a wall contact joins a cluster to its wall only if its force > F_th; any: always")
       ->check(CLI::IsMember({"threshold", "any"}))
       ->capture_default_str();
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     const auto thresholds = parse_thresholds(state->thresholds);
     const auto g = load_stats_graph(state->network, state->walls == "any" ? ft::WallRule::Any : ft::WallRule::Threshold,
@@ -110,7 +114,7 @@ void add_pdf(CLI::App& app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{10'000'000}))
       ->capture_default_str();
   cmd->add_option("--range", state->range, "LO:HI, the range cut into bins (default: 0 to the largest force)");
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     ft::HistogramOptions options;
     options.bins = state->bins;
@@ -123,7 +127,11 @@ void add_pdf(CLI::App& app) {
         throw forcenet::InputError("--range: LO must be below HI, got '" + state->range + "'");
     }
     const auto g = load_stats_graph(state->network, ft::WallRule::Threshold, /*warn_without_walls=*/false);
-    const auto h = ft::force_pdf(g, options);
+    auto h = ft::force_pdf(g, options);
+    // No force at all: a density has no denominator, so NaN rather than 0.
+    std::size_t total = 0;
+    for (auto c : h.counts) total += c;
+    if (total == 0) std::fill(h.density.begin(), h.density.end(), std::nan(""));
     write_output(state->output, [&](std::ostream& out) {
       out << "bin_lo,bin_hi,count,density\n";
       for (std::size_t k = 0; k < h.counts.size(); ++k)

@@ -1,9 +1,11 @@
 // pd-tool summary: the network and its topological measures in one JSON object.
 #include "common.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "forcenet/io/input_file.hpp"
 #include "forcenet/topology/measures.hpp"
 
 namespace pdtool {
@@ -26,7 +28,8 @@ nlohmann::ordered_json summarize(const std::string& file, const ft::PersistenceR
   j["wall_contacts"] = r.wall_contacts;
   j["mean_force"] = r.mean_force;
   const auto kept = r.particles - r.rattlers_removed;
-  j["mean_contact_number"] = kept ? 2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept) : 0.0;
+  // No particle left: no denominator; NaN, which JSON writes as null.
+  j["mean_contact_number"] = kept ? 2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept) : std::nan("");
   auto per_dim = [&](auto f) {
     auto a = nlohmann::ordered_json::array();
     for (const auto& d : r.diagrams) a.push_back(f(d));
@@ -98,10 +101,10 @@ void add_summary_command(CLI::App& app) {
   cmd->add_option("--format", state->format, "json (machine-readable) or text (for reading)")
       ->check(CLI::IsMember({"json", "text"}))
       ->capture_default_str();
-  cmd->add_option("-o,--output", state->output, "Output file (default: standard output)");
+  add_output_option(*cmd, state->output);
   cmd->callback([state] {
     const auto result = run_persistence(state->network);
-    const auto j = summarize(state->network.file, result);
+    const auto j = summarize(forcenet::io::input_name(state->network.file), result);
     write_output(state->output, [&](std::ostream& out) {
       if (state->format == "text") write_text(out, j);
       else out << j.dump(2) << '\n';

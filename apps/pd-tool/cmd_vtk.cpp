@@ -20,16 +20,17 @@ void add_vtk_command(CLI::App& app) {
   };
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("vtk", "Write a network as VTK XML PolyData (.vtp) for ParaView");
-  add_network_options(*cmd, state->network);
-  cmd->remove_option(cmd->get_option("--backend"));
-  cmd->remove_option(cmd->get_option("--max-hom"));
-  cmd->remove_option(cmd->get_option("--timing"));
-  cmd->add_option("-o,--output", state->output, "Output .vtp file")->required();
+  // Cluster births need H0 only: no backend, no homology beyond 0.
+  add_input_options(*cmd, state->network);
+  add_three_cycles_option(*cmd, state->network);
+  add_timing_option(*cmd, state->network);
+  cmd->add_option("-o,--output", state->output, "Output .vtp file (- for standard output)")->required();
   cmd->add_option("--snapshot", state->snapshot,
                   "Which snapshot of a run (0 = first; default: the file must hold exactly one)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1000000000));
   cmd->callback([state] {
     const auto& o = state->network;
+    StageTimer timer(o.timing);
     auto source = open_source(o);
     std::optional<ft::Snapshot> chosen;
     if (state->snapshot < 0) {
@@ -46,9 +47,12 @@ void add_vtk_command(CLI::App& app) {
                                                     std::to_string(state->snapshot));
       }
     }
+    settle_dimension(chosen->network, o, chosen->label);
+    timer.lap("read");
     auto options = filtration_options(o);
     options.max_hom = 0;  // cluster births need H0 only
-    forcenet::io::write_vtk_file(state->output, *chosen, options);
+    write_output(state->output, [&](std::ostream& out) { forcenet::io::write_vtk_polydata(out, *chosen, options); });
+    timer.lap("write");
   });
 }
 

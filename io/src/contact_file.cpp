@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -16,15 +17,6 @@ using topology::ContactNetwork;
 using topology::Wall;
 
 namespace {
-
-std::ifstream open_input(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ParseError(path.string(), 0, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
-  return in;
-}
 
 // Recognises "# dim 3", "# dim: 3", "# dim = 3" and "# columns: name name ...".
 struct Directive {
@@ -52,6 +44,12 @@ Directive parse_directive(std::string_view line, const std::string& name, std::s
     for (std::size_t k = 1; k < words.size(); ++k) d.columns.emplace_back(words[k]);
   }
   return d;
+}
+
+bool is_forcenet_header(std::string_view line) {
+  const auto hash = line.find('#');
+  const auto word = line.find_first_not_of(" \t", hash + 1);
+  return word != std::string_view::npos && line.substr(word, 8) == "forcenet";
 }
 
 bool starts_with_hash(std::string_view line) {
@@ -175,11 +173,13 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
   std::size_t normal_column = 3, tangential_column = 4;  // 0-based; changed by "# columns:"
   std::vector<std::string_view> fields;
   std::vector<Seen> contacts_seen, walls_seen;
+  bool header = false;  // a "# forcenet" line or a directive: the file is a network, even without contacts
 
   while (std::getline(in, line)) {
     ++line_no;
     if (starts_with_hash(line)) {
       const Directive d = parse_directive(line, name, line_no);
+      if (d.dim != 0 || !d.columns.empty() || is_forcenet_header(line)) header = true;
       if (d.dim != 0) {
         if (network.dim() != 0 && network.dim() != d.dim)
           throw ParseError(name, line_no, "dim " + std::to_string(d.dim) + " disagrees with the " +
@@ -243,7 +243,12 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
     }
   }
   if (in.bad()) throw ParseError(name, line_no, "read error");
-  if (records == 0) throw ParseError(name, 0, "no contacts (the file is empty or only comments)");
+  // A dilute packing has no contacts: that is a network, if the file says it
+  // is one (a header) or its particles are known (a positions file).
+  if (records == 0 && !header && !ids_fixed)
+    throw ParseError(name, 0,
+                     "no contacts and no '# forcenet contacts' header (the file is empty or only comments); "
+                     "a network without contacts needs the header or a positions file");
 
   check_unique(contacts_seen, name, [&](std::uint64_t key) {
     return "contact between particles " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 32))) +
@@ -257,22 +262,18 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
 }
 
 std::optional<std::filesystem::path> companion_positions(const std::filesystem::path& contacts) {
-  auto candidate = contacts;
-  candidate.replace_extension(".positions");
-  std::error_code ec;
-  if (candidate != contacts && std::filesystem::is_regular_file(candidate, ec)) return candidate;
-  return std::nullopt;
+  return companion_file(contacts, ".positions");
 }
 
 ContactNetwork read_contact_file(const std::filesystem::path& contacts,
                                  const std::optional<std::filesystem::path>& positions) {
   ContactNetwork network;
   if (positions) {
-    auto in = open_input(*positions);
-    network = read_positions(in, positions->string());
+    const auto in = open_input_file(*positions);
+    network = read_positions(*in, input_name(*positions));
   }
-  auto in = open_input(contacts);
-  return read_contacts(in, contacts.string(), std::move(network));
+  const auto in = open_input_file(contacts);
+  return read_contacts(*in, input_name(contacts), std::move(network));
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -92,9 +93,9 @@ void CsvTable::write(std::ostream& out) const {
 }
 
 CsvTable read_csv_table(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(name, 0, "cannot open");
+  const std::string name = input_name(path);
+  const auto stream = open_input_file(path);
+  std::istream& in = *stream;
   CsvTable table;
   table.source_ = name;
   std::string line;

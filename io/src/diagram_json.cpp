@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 
 namespace forcenet::io {
 
@@ -148,16 +149,14 @@ topology::PersistenceResult read_diagram_json(std::istream& in, const std::strin
 }
 
 topology::PersistenceResult read_diagram_json(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
-  return read_diagram_json(in, path.string());
+  const auto in = open_input_file(path);
+  return read_diagram_json(*in, input_name(path));
 }
 
 bool is_json_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
+  const auto stream = open_input_file(path);
   char c = 0;
-  while (in.get(c))
+  while (stream->get(c))
     if (c != ' ' && c != '\t' && c != '\r' && c != '\n') return c == '{';
   return false;
 }

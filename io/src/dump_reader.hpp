@@ -7,7 +7,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -61,7 +62,7 @@ private:
   bool getline();
   void next_row(const DumpBlockHeader& header, std::size_t k, std::vector<std::string_view>& fields);
 
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   std::string name_;
   std::string line_;
   std::size_t line_no_ = 0;

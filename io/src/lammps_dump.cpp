@@ -9,6 +9,7 @@
 
 #include "dump_reader.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -410,11 +411,7 @@ LammpsDumpSource::~LammpsDumpSource() = default;
 std::optional<Snapshot> LammpsDumpSource::next() { return state_->next(); }
 
 std::optional<std::filesystem::path> companion_atoms(const std::filesystem::path& local) {
-  auto candidate = local;
-  candidate.replace_extension(".atoms");
-  std::error_code ec;
-  if (candidate != local && std::filesystem::is_regular_file(candidate, ec)) return candidate;
-  return std::nullopt;
+  return companion_file(local, ".atoms");
 }
 
 std::vector<Snapshot> read_lammps_dump(const std::filesystem::path& local,
@@ -427,7 +424,17 @@ std::vector<Snapshot> read_lammps_dump(const std::filesystem::path& local,
 }
 
 LammpsDumpKind sniff_lammps_dump(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  // What cannot be opened or decompressed is not a dump here: the reader that
+  // opens it next reports the problem.
+  try {
+    const auto stream = open_input_file(path);
+    return sniff_lammps_dump(*stream);
+  } catch (const ParseError&) {
+    return LammpsDumpKind::NotADump;
+  }
+}
+
+LammpsDumpKind sniff_lammps_dump(std::istream& in) {
   std::string line;
   // The first non-blank line must be ITEM: TIMESTEP; the ITEM: ENTRIES/ATOMS
   // line follows within a dozen lines.

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io::detail {
@@ -27,18 +28,13 @@ int DumpBlockHeader::column(std::string_view name) const {
   return -1;
 }
 
-DumpReader::DumpReader(const std::filesystem::path& path) : name_(path.string()) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ParseError(name_, 0, "is a directory, not a file");
-  in_.open(path, std::ios::binary);
-  if (!in_) throw ParseError(name_, 0, std::string("cannot open: ") + std::strerror(errno));
-}
+DumpReader::DumpReader(const std::filesystem::path& path) : in_(open_input_file(path)), name_(input_name(path)) {}
 
 void DumpReader::fail(const std::string& problem) const { throw ParseError(name_, line_no_, problem); }
 void DumpReader::fail(std::size_t line, const std::string& problem) const { throw ParseError(name_, line, problem); }
 
 bool DumpReader::getline() {
-  if (!std::getline(in_, line_)) return false;
+  if (!std::getline(*in_, line_)) return false;
   ++line_no_;
   return true;
 }

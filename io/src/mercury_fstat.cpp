@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -41,7 +42,7 @@ bool same_force(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(
 
 struct FstatSource::State {
   std::string name;
-  std::ifstream in;
+  std::unique_ptr<std::istream> stream;
   FstatOptions options;
   std::size_t line_no = 0;
   std::string line;
@@ -90,7 +91,7 @@ struct FstatSource::State {
     }
     std::vector<Row> rows;
     std::vector<std::string_view> f;
-    while (std::getline(in, line)) {
+    while (std::getline(*stream, line)) {
       ++line_no;
       if (is_header(line)) {
         if (!rows.empty()) {
@@ -225,14 +226,11 @@ struct FstatSource::State {
 };
 
 FstatSource::FstatSource(const std::filesystem::path& path, FstatOptions options) : state_(std::make_unique<State>()) {
-  state_->name = path.string();
+  state_->name = input_name(path);
   state_->options = std::move(options);
   if (state_->options.dim != 0 && state_->options.dim != 2 && state_->options.dim != 3)
     throw InputError("dimension must be 2 or 3, got " + std::to_string(state_->options.dim));
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ParseError(state_->name, 0, "is a directory, not a file");
-  state_->in.open(path, std::ios::binary);
-  if (!state_->in) throw ParseError(state_->name, 0, std::string("cannot open: ") + std::strerror(errno));
+  state_->stream = open_input_file(path);
 }
 
 FstatSource::~FstatSource() = default;

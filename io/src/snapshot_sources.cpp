@@ -6,6 +6,7 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/input_file.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -52,19 +53,19 @@ std::vector<fs::path> sorted_files(const fs::path& dir, bool (*keep)(const fs::p
   return files;
 }
 
-bool is_contact_file(const fs::path& p) { return p.extension() == ".contacts"; }
+bool is_contact_file(const fs::path& p) { return without_gz(p).extension() == ".contacts"; }
 bool is_lammps_local(const fs::path& p) {
-  return p.extension() != ".atoms" && sniff_lammps_dump(p) == LammpsDumpKind::Local;
+  return without_gz(p).extension() != ".atoms" && sniff_lammps_dump(p) == LammpsDumpKind::Local;
 }
 
 // `# step N`, `# time T`, `# rho R` (also `key: value`, `key = value`) in the
 // comment lines before the first contact.
 void read_metadata(const fs::path& path, Snapshot& s) {
-  std::ifstream in(path, std::ios::binary);
+  const auto stream = open_input_file(path);
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::string_view> words;
-  while (std::getline(in, line)) {
+  while (std::getline(*stream, line)) {
     ++line_no;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos) continue;
@@ -73,17 +74,28 @@ void read_metadata(const fs::path& path, Snapshot& s) {
     std::replace(cleaned.begin(), cleaned.end(), ':', ' ');
     std::replace(cleaned.begin(), cleaned.end(), '=', ' ');
     detail::split_fields(cleaned, words);
+    // compress-demo's header line, "# forcenet contacts: ... stage 3 rho 0.56 step 175494":
+    // its trailing key-value pairs, where they parse, say the same.
+    if (words.size() > 2 && words[0] == "forcenet") {
+      for (std::size_t k = 2; k + 1 < words.size(); ++k) {
+        std::int64_t v = 0;
+        if (words[k] == "step" && detail::parse_non_negative(words[k + 1], v) == detail::IntStatus::Ok) s.step = v;
+        const auto d = detail::parse_double(words[k + 1]);
+        if ((words[k] == "rho" || words[k] == "time") && d && std::isfinite(*d)) (words[k] == "rho" ? s.packing_fraction : s.time) = *d;
+      }
+      continue;
+    }
     if (words.size() != 2) continue;
     const auto key = words[0];
     if (key == "step") {
       std::int64_t v = 0;
       if (detail::parse_non_negative(words[1], v) != detail::IntStatus::Ok)
-        throw ParseError(path.string(), line_no, "step " + detail::quote(words[1]) + " is not a non-negative integer");
+        throw ParseError(input_name(path), line_no, "step " + detail::quote(words[1]) + " is not a non-negative integer");
       s.step = v;
     } else if (key == "time" || key == "rho" || key == "packing_fraction") {
       const auto v = detail::parse_double(words[1]);
       if (!v || !std::isfinite(*v))
-        throw ParseError(path.string(), line_no, std::string(key) + " " + detail::quote(words[1]) + " is not a finite number");
+        throw ParseError(input_name(path), line_no, std::string(key) + " " + detail::quote(words[1]) + " is not a finite number");
       (key == "time" ? s.time : s.packing_fraction) = *v;
     }
   }
@@ -92,7 +104,8 @@ void read_metadata(const fs::path& path, Snapshot& s) {
 }  // namespace
 
 Snapshot read_contact_snapshot(const fs::path& contacts, const std::optional<fs::path>& positions) {
-  Snapshot s{read_contact_file(contacts, positions), contacts.filename().string(), {}, {}, {}, {}, {}, {}};
+  const std::string label = is_standard_input(contacts) ? input_name(contacts) : contacts.filename().string();
+  Snapshot s{read_contact_file(contacts, positions), label, {}, {}, {}, {}, {}, {}};
   read_metadata(contacts, s);
   return s;
 }
@@ -109,6 +122,16 @@ std::optional<Snapshot> ContactDirectorySource::next() {
 }
 
 SourceKind detect_source_kind(const fs::path& path) {
+  if (is_standard_input(path)) {
+    const auto stream = open_input_file(path);
+    switch (sniff_lammps_dump(*stream)) {
+      case LammpsDumpKind::Local: return SourceKind::LammpsDump;
+      case LammpsDumpKind::Atoms:
+        throw ParseError(input_name(path), 0, "is a LAMMPS atom dump (ITEM: ATOMS); give the dump local file of the contacts");
+      case LammpsDumpKind::NotADump: break;
+    }
+    return SourceKind::ContactFile;
+  }
   std::error_code ec;
   const auto status = fs::status(path, ec);
   if (!fs::exists(status)) throw ParseError(path.string(), 0, "cannot open: No such file or directory");
@@ -117,7 +140,7 @@ SourceKind detect_source_kind(const fs::path& path) {
     if (!sorted_files(path, is_lammps_local).empty()) return SourceKind::LammpsDirectory;
     throw ParseError(path.string(), 0, "no *.contacts file and no LAMMPS dump local file in this directory");
   }
-  if (path.extension() == ".fstat") return SourceKind::Fstat;
+  if (without_gz(path).extension() == ".fstat") return SourceKind::Fstat;
   switch (sniff_lammps_dump(path)) {
     case LammpsDumpKind::Local: return SourceKind::LammpsDump;
     case LammpsDumpKind::Atoms:

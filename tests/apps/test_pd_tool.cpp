@@ -5,27 +5,14 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "run_command.hpp"
+#include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
 namespace {
 
-const std::string kTool = PD_TOOL;
+const std::string kTool = pd_tool_path();
 
-class PdTool : public ::testing::Test {
-protected:
-  void SetUp() override { dir_ = scratch_dir("pd-tool-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())); }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  CommandResult tool(const std::string& args) { return run_command(shell_quote(kTool) + " " + args); }
-
-  std::filesystem::path dir_;
-};
+using PdTool = PdToolTest;
 
 const char* kSquare =
     "# dim 2\n"
@@ -123,7 +110,7 @@ TEST_F(PdTool, EveryBadInputGivesOneLineExitTwoAndNoOutput) {
       {"self-contact", "1 2 1\n4 4 1\n", ":2: particle 4 is in contact with itself"},
       {"duplicate", "1 2 1\n2 1 3\n", ":2: contact between particles 1 and 2 appears twice (first on line 1)"},
       {"too-few-columns", "1 2\n", ":1: expected at least 3 fields (i j force), got 2"},
-      {"empty", "", ": no contacts (the file is empty or only comments)"},
+      {"empty", "", ": no contacts and no '# forcenet contacts' header (the file is empty or only comments); a network without contacts needs the header or a positions file"},
       {"unknown-wall", "1 2 1\n1 q+ 1\n", ":2: field 2: unknown wall name 'q+' (walls are x- x+ y- y+ z- z+)"},
   };
   for (const auto& c : cases) {

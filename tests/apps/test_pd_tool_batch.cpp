@@ -4,7 +4,6 @@
 // stopping the others.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,41 +13,18 @@
 #include <vector>
 
 #include "forcenet/io/contact_file.hpp"
+#include "pd_tool_fixture.hpp"
 #include "random_networks.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using forcenet::testing::shell_quote;
 
-struct Run {
-  int status = -1;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run pd_tool(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + PD_TOOL + "' " + args + " 2> '" + err.string() + "'";
-  const int raw = std::system(cmd.c_str());
-  Run r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.err = slurp(err);
-  return r;
-}
-
-class PdToolBatch : public ::testing::Test {
+class PdToolBatch : public forcenet::testing::PdToolTest {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("forcenet-batch-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    PdToolTest::SetUp();
     fs::create_directories(dir_ / "in");
     // Networks of both dimensions and very different sizes, so threads finish out of order.
     for (int k = 0; k < 12; ++k) {
@@ -63,30 +39,27 @@ protected:
       names_.push_back("net" + std::to_string(k));
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path in(const std::string& name) const { return dir_ / "in" / (name + ".contacts"); }
 
-  fs::path dir_;
   std::vector<std::string> names_;
 };
 
 TEST_F(PdToolBatch, SameBytesAsSerialDiagramsAtAnyThreadCount) {
   fs::create_directories(dir_ / "serial");
   for (const auto& n : names_) {
-    const auto r = pd_tool("diagrams '" + in(n).string() + "' --max-hom 1 -o '" + (dir_ / "serial" / (n + ".json")).string() + "'", dir_);
-    ASSERT_EQ(r.status, 0) << r.err;
+    const auto r = tool("diagrams '" + in(n).string() + "' --max-hom 1 -o '" + (dir_ / "serial" / (n + ".json")).string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   for (int jobs : {1, 2, 4}) {
     const fs::path out = dir_ / ("out" + std::to_string(jobs));
-    const auto r = pd_tool("batch '" + (dir_ / "in").string() + "' --max-hom 1 --out-dir '" + out.string() +
-                               "' -j " + std::to_string(jobs), dir_);
-    ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.err.find("12/12 files, 0 failed"), std::string::npos) << r.err;
+    const auto r = tool("batch '" + (dir_ / "in").string() + "' --max-hom 1 --out-dir '" + out.string() +
+                               "' -j " + std::to_string(jobs));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err.find("files,"), std::string::npos) << r.err;  // stderr is not a terminal: no progress line
     for (const auto& n : names_) {
-      const auto expected = slurp(dir_ / "serial" / (n + ".json"));
+      const auto expected = forcenet::testing::read_text(dir_ / "serial" / (n + ".json"));
       ASSERT_FALSE(expected.empty());
-      EXPECT_EQ(slurp(out / (n + ".json")), expected) << n << " with " << jobs << " jobs";
+      EXPECT_EQ(forcenet::testing::read_text(out / (n + ".json")), expected) << n << " with " << jobs << " jobs";
     }
   }
 }
@@ -94,16 +67,16 @@ TEST_F(PdToolBatch, SameBytesAsSerialDiagramsAtAnyThreadCount) {
 TEST_F(PdToolBatch, ExplicitFilesFormatsAndBackends) {
   for (const char* backend : {"gudhi", "native"}) {
     const fs::path out = dir_ / backend;
-    const auto r = pd_tool("batch '" + in("net1").string() + "' '" + in("net2").string() + "' --format csv --backend " +
-                               backend + " --out-dir '" + out.string() + "'", dir_);
-    ASSERT_EQ(r.status, 0) << r.err;
+    const auto r = tool("batch '" + in("net1").string() + "' '" + in("net2").string() + "' --format csv --backend " +
+                               backend + " --out-dir '" + out.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(out / "net1.csv"));
     EXPECT_TRUE(fs::exists(out / "net2.csv"));
     EXPECT_FALSE(fs::exists(out / "net3.csv"));
   }
   // CSV holds only the points: the two backends must agree byte for byte.
-  EXPECT_EQ(slurp(dir_ / "gudhi" / "net1.csv"), slurp(dir_ / "native" / "net1.csv"));
-  EXPECT_EQ(slurp(dir_ / "gudhi" / "net2.csv"), slurp(dir_ / "native" / "net2.csv"));
+  EXPECT_EQ(forcenet::testing::read_text(dir_ / "gudhi" / "net1.csv"), forcenet::testing::read_text(dir_ / "native" / "net1.csv"));
+  EXPECT_EQ(forcenet::testing::read_text(dir_ / "gudhi" / "net2.csv"), forcenet::testing::read_text(dir_ / "native" / "net2.csv"));
 }
 
 TEST_F(PdToolBatch, BadFilesAreReportedWithLineAndDoNotStopTheOthers) {
@@ -112,9 +85,9 @@ TEST_F(PdToolBatch, BadFilesAreReportedWithLineAndDoNotStopTheOthers) {
     bad << "# a comment\n0 1 1.5\n2 3 not-a-force\n";
   }
   const fs::path out = dir_ / "out";
-  const auto r = pd_tool("batch '" + (dir_ / "in").string() + "' '" + (dir_ / "missing.contacts").string() +
-                             "' --out-dir '" + out.string() + "' -j 3", dir_);
-  EXPECT_NE(r.status, 0);
+  const auto r = tool("batch '" + (dir_ / "in").string() + "' '" + (dir_ / "missing.contacts").string() +
+                             "' --out-dir '" + out.string() + "' -j 3");
+  EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("bad.contacts:3:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("missing.contacts"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("2 of 14 files failed"), std::string::npos) << r.err;
@@ -128,17 +101,35 @@ TEST_F(PdToolBatch, BadFilesAreReportedWithLineAndDoNotStopTheOthers) {
 TEST_F(PdToolBatch, RefusesTwoInputsWithOneOutputName) {
   fs::create_directories(dir_ / "other");
   fs::copy_file(in("net0"), dir_ / "other" / "net0.contacts");
-  const auto r = pd_tool("batch '" + in("net0").string() + "' '" + (dir_ / "other" / "net0.contacts").string() +
-                             "' --out-dir '" + (dir_ / "out").string() + "'", dir_);
-  EXPECT_EQ(r.status, 2);
+  const auto r = tool("batch '" + in("net0").string() + "' '" + (dir_ / "other" / "net0.contacts").string() +
+                             "' --out-dir '" + (dir_ / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("would both write net0.json"), std::string::npos) << r.err;
 }
 
 TEST_F(PdToolBatch, EmptyDirectoryIsAnError) {
   fs::create_directories(dir_ / "empty");
-  const auto r = pd_tool("batch '" + (dir_ / "empty").string() + "' --out-dir '" + (dir_ / "out").string() + "'", dir_);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("no *.contacts file"), std::string::npos) << r.err;
+  const auto r = tool("batch '" + (dir_ / "empty").string() + "' --out-dir '" + (dir_ / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no *.contacts (or *.contacts.gz) file"), std::string::npos) << r.err;
+}
+
+TEST_F(PdToolBatch, ProgressIsOneUpdatingLineOnATerminal) {
+  // script(1) gives pd-tool a terminal and records what it wrote there.
+  const auto typescript = dir_ / "typescript";
+  const std::string command = shell_quote(forcenet::testing::pd_tool_path()) + " batch " + shell_quote((dir_ / "in").string()) +
+                              " -o " + shell_quote((dir_ / "out").string()) + " -j 2";
+  const auto r = forcenet::testing::run_command("script -qec " + forcenet::testing::shell_quote(command) + " " +
+                               forcenet::testing::shell_quote(typescript.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto text = forcenet::testing::read_text(typescript);
+  // Between script's own first and last lines: the progress line alone.
+  text = text.substr(text.find('\n') + 1);
+  text = text.substr(0, text.rfind("Script done"));
+  EXPECT_NE(text.find("\rpd-tool batch: 1/12 files, 0 failed\033[K"), std::string::npos) << text;
+  EXPECT_NE(text.find("\rpd-tool batch: 12/12 files, 0 failed\033[K"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;  // the progress line's end, and script's
 }
 
 }  // namespace
+

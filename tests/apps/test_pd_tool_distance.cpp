@@ -5,38 +5,16 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "run_command.hpp"
+#include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
 namespace {
 
-const std::string kTool = PD_TOOL;
+const std::string kTool = pd_tool_path();
 const std::string kPlot = std::string(FORCENET_SOURCE_DIR) + "/scripts/plot-distance-series.sh";
 const std::string kRaw = " --normalize none --rattlers keep";
 
-class PdToolDistance : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = scratch_dir("pd-distance-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::filesystem::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return shell_quote(p.string());
-  }
-  CommandResult tool(const std::string& args) { return run_command(shell_quote(kTool) + " " + args); }
-  static void expect_one_line_error(const CommandResult& r, const std::string& fragment) {
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_EQ(r.out, "");
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
-  }
-
-  std::filesystem::path dir_;
-};
+using PdToolDistance = PdToolTest;
 
 // A: one cluster born at 3 (the third particle joins at once: no pair).
 // B: clusters born at 2 and 1.5, the younger dying at 0.5.
@@ -44,33 +22,33 @@ const char* kA = "# dim 2\n1 2 3.0\n2 3 1.0\n";
 const char* kB = "# dim 2\n1 2 2.0\n3 4 1.5\n2 3 0.5\n";
 
 TEST_F(PdToolDistance, PairOfContactFilesMatchesTheClosedForm) {
-  const auto a = write("a.contacts", kA), b = write("b.contacts", kB);
+  const auto a = write_arg("a.contacts", kA), b = write_arg("b.contacts", kB);
   // H0: essential 3 vs 2 (gap 1); the pair (1.5, 0.5) goes to the diagonal (0.5). H1 empty.
   auto r = tool("distance " + a + " " + b + kRaw);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "dim,distance\n0,1\n1,0\n");
-  r = tool("distance " + a + " " + b + kRaw + " --metric wasserstein --p 1 --dim 0");
+  r = tool("distance " + a + " " + b + kRaw + " --metric wasserstein --p 1 --hom-dim 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "dim,distance\n0,1.5\n");
-  r = tool("distance " + a + " " + b + kRaw + " --metric wasserstein --dim 0");
+  r = tool("distance " + a + " " + b + kRaw + " --metric wasserstein --hom-dim 0");
   EXPECT_EQ(r.out, "dim,distance\n0,1.118033988749895\n");  // sqrt(1 + 0.25)
   // Capped: (3, 0) against (2, 0) and (1.5, 0.5): bottleneck 1 still.
-  r = tool("distance " + a + " " + b + kRaw + " --essential cap --dim 0");
+  r = tool("distance " + a + " " + b + kRaw + " --essential cap --hom-dim 0");
   EXPECT_EQ(r.out, "dim,distance\n0,1\n");
 }
 
 TEST_F(PdToolDistance, DifferentEssentialCountsAreInfiniteUnlessCapped) {
-  const auto a = write("a.contacts", kA);
-  const auto c = write("c.contacts", "# dim 2\n1 2 3.0\n4 5 2.0\n");  // two clusters that never merge
-  auto r = tool("distance " + a + " " + c + kRaw + " --dim 0");
+  const auto a = write_arg("a.contacts", kA);
+  const auto c = write_arg("c.contacts", "# dim 2\n1 2 3.0\n4 5 2.0\n");  // two clusters that never merge
+  auto r = tool("distance " + a + " " + c + kRaw + " --hom-dim 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "dim,distance\n0,inf\n");
-  r = tool("distance " + a + " " + c + kRaw + " --dim 0 --essential cap");
+  r = tool("distance " + a + " " + c + kRaw + " --hom-dim 0 --essential cap");
   EXPECT_EQ(r.out, "dim,distance\n0,1\n");  // (2, 0) to the diagonal
 }
 
 TEST_F(PdToolDistance, DiagramJsonInputsGiveTheSameDistances) {
-  const auto a = write("a.contacts", kA), b = write("b.contacts", kB);
+  const auto a = write_arg("a.contacts", kA), b = write_arg("b.contacts", kB);
   const auto aj = shell_quote((dir_ / "a.json").string()), bj = shell_quote((dir_ / "b.json").string());
   ASSERT_EQ(tool("diagrams " + a + kRaw + " -o " + aj).exit_code, 0);
   ASSERT_EQ(tool("diagrams " + b + kRaw + " -o " + bj).exit_code, 0);
@@ -94,10 +72,10 @@ TEST_F(PdToolDistance, MatrixIsSymmetricAndParallelEqualsSerial) {
       if (i % 2 == 0)
         net += std::to_string(i) + " " + std::to_string((i + 5) % 30) + " " + std::to_string(0.5 + ((i + k) % 7) * 0.21) + "\n";
     }
-    files += " " + write("m" + std::to_string(k) + ".contacts", net);
+    files += " " + write_arg("m" + std::to_string(k) + ".contacts", net);
   }
-  const auto parallel = tool("distance" + files + " --metric wasserstein --essential cap --dim 1");
-  const auto serial = tool("distance" + files + " --metric wasserstein --essential cap --dim 1 --serial");
+  const auto parallel = tool("distance" + files + " --metric wasserstein --essential cap --hom-dim 1");
+  const auto serial = tool("distance" + files + " --metric wasserstein --essential cap --hom-dim 1 -j 1");
   ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
   EXPECT_EQ(parallel.out, serial.out);
   std::istringstream in(parallel.out);
@@ -119,17 +97,17 @@ TEST_F(PdToolDistance, MatrixIsSymmetricAndParallelEqualsSerial) {
   }
   // Each entry is the pair distance.
   const auto pair = tool("distance" + files.substr(0, files.find(" ", 1)) + " " +
-                         write("m1.contacts", read_text(dir_ / "m1.contacts")) +
-                         " --metric wasserstein --essential cap --dim 1");
+                         write_arg("m1.contacts", read_text(dir_ / "m1.contacts")) +
+                         " --metric wasserstein --essential cap --hom-dim 1");
   EXPECT_EQ(pair.out, "dim,distance\n1," + cells[1][2] + "\n");
 }
 
 TEST_F(PdToolDistance, SeriesInNaturalOrderToPreviousAndFirst) {
   // Names sort as 1, 2, 10 naturally (as text: 1, 10, 2).
-  write("run/snap10.contacts", "# dim 2\n1 2 1.0\n2 3 0.5\n3 1 0.25\n");
-  write("run/snap2.contacts", kB);
-  write("run/snap1.contacts", kA);
-  write("run/notes.txt", "not a snapshot");
+  write_arg("run/snap10.contacts", "# dim 2\n1 2 1.0\n2 3 0.5\n3 1 0.25\n");
+  write_arg("run/snap2.contacts", kB);
+  write_arg("run/snap1.contacts", kA);
+  write_arg("run/notes.txt", "not a snapshot");
   const auto run = shell_quote((dir_ / "run").string());
   const auto r = tool("distance --series " + run + kRaw + " --three-cycles keep");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -148,14 +126,14 @@ TEST_F(PdToolDistance, SeriesInNaturalOrderToPreviousAndFirst) {
   EXPECT_EQ(row2, "2,snap10.contacts,1,2,inf,inf");
   // The same pairs by the pair mode.
   const auto pair = tool("distance " + shell_quote((dir_ / "run/snap1.contacts").string()) + " " +
-                         shell_quote((dir_ / "run/snap10.contacts").string()) + kRaw + " --three-cycles keep --dim 0");
+                         shell_quote((dir_ / "run/snap10.contacts").string()) + kRaw + " --three-cycles keep --hom-dim 0");
   EXPECT_EQ(pair.out, "dim,distance\n0,2\n");
 }
 
 TEST_F(PdToolDistance, SeriesPlot) {
-  write("run/s1.contacts", kA);
-  write("run/s2.contacts", kB);
-  write("run/s3.contacts", "# dim 2\n1 2 1.0\n2 3 0.5\n3 4 0.7\n4 1 0.25\n");
+  write_arg("run/s1.contacts", kA);
+  write_arg("run/s2.contacts", kB);
+  write_arg("run/s3.contacts", "# dim 2\n1 2 1.0\n2 3 0.5\n3 4 0.7\n4 1 0.25\n");
   const auto csv = shell_quote((dir_ / "series.csv").string());
   ASSERT_EQ(tool("distance --series " + shell_quote((dir_ / "run").string()) + kRaw + " -o " + csv).exit_code, 0);
   const auto png = dir_ / "series.png";
@@ -164,22 +142,22 @@ TEST_F(PdToolDistance, SeriesPlot) {
   const auto bytes = read_text(png);
   ASSERT_GT(bytes.size(), 1000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
-  const auto bad = run_command("bash " + shell_quote(kPlot) + " " + write("x.csv", "a,b\n1,2\n") + " " +
+  const auto bad = run_command("bash " + shell_quote(kPlot) + " " + write_arg("x.csv", "a,b\n1,2\n") + " " +
                                shell_quote((dir_ / "x.png").string()));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir_ / "x.png"));
 }
 
 TEST_F(PdToolDistance, BadInputIsOneLineAndExitTwo) {
-  const auto a = write("a.contacts", kA), b = write("b.contacts", kB);
+  const auto a = write_arg("a.contacts", kA), b = write_arg("b.contacts", kB);
   expect_one_line_error(tool("distance " + a), "at least two inputs");
   expect_one_line_error(tool("distance " + a + " " + b + " --metric wasserstein --p 0.5"), "--p must be");
-  expect_one_line_error(tool("distance " + a + " " + write("bad.json", "{\"format\":\"forcenet-diagrams\",\n\"version\":1,\n]")),
+  expect_one_line_error(tool("distance " + a + " " + write_arg("bad.json", "{\"format\":\"forcenet-diagrams\",\n\"version\":1,\n]")),
                         "bad.json:3: invalid JSON");
-  expect_one_line_error(tool("distance " + a + " " + write("bad.contacts", "1 2 abc\n")), "bad.contacts:1: field 3");
+  expect_one_line_error(tool("distance " + a + " " + write_arg("bad.contacts", "1 2 abc\n")), "bad.contacts:1: field 3");
   const auto aj = shell_quote((dir_ / "a.json").string());
   ASSERT_EQ(tool("diagrams " + a + kRaw + " -o " + aj).exit_code, 0);
-  expect_one_line_error(tool("distance " + aj + " " + aj + " --dim 2"), "has no H2 diagram");
+  expect_one_line_error(tool("distance " + aj + " " + aj + " --hom-dim 2"), "has no H2 diagram");
   // Raw forces against mean-normalised ones.
   expect_one_line_error(tool("distance " + aj + " " + b), "compare like with like");
   expect_one_line_error(tool("distance --series " + shell_quote(dir_.string()) + " " + a), "not both");
@@ -188,8 +166,8 @@ TEST_F(PdToolDistance, BadInputIsOneLineAndExitTwo) {
 
 TEST_F(PdToolDistance, LocateClustersAndLoopsByOriginalId) {
   // Square 10-20-30-40 (forces 1..4) and the triangle 50-60-70 (6, 5, 0.5).
-  const auto f = write("sq.contacts", "# dim 2\n10 20 1.0\n20 30 2.0\n30 40 3.0\n40 10 4.0\n50 60 6.0\n60 70 5.0\n70 50 0.5\n");
-  auto r = tool("locate " + f + kRaw + " --dim 0 --top 5");
+  const auto f = write_arg("sq.contacts", "# dim 2\n10 20 1.0\n20 30 2.0\n30 40 3.0\n40 10 4.0\n50 60 6.0\n60 70 5.0\n70 50 0.5\n");
+  auto r = tool("locate " + f + kRaw + " --hom-dim 0 --top 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["format"], "forcenet-representatives");
@@ -200,7 +178,7 @@ TEST_F(PdToolDistance, LocateClustersAndLoopsByOriginalId) {
   EXPECT_EQ(j["points"][0]["cluster_at_birth"], nlohmann::json::parse("[50, 60]"));
   EXPECT_EQ(j["points"][0]["cluster_before_death"], nlohmann::json::parse("[50, 60, 70]"));
   EXPECT_EQ(j["points"][1]["cluster_before_death"], nlohmann::json::parse("[10, 20, 30, 40]"));
-  r = tool("locate " + f + kRaw + " --dim 1 --point 0");
+  r = tool("locate " + f + kRaw + " --hom-dim 1 --point 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["points"].size(), 1u);
@@ -211,7 +189,7 @@ TEST_F(PdToolDistance, LocateClustersAndLoopsByOriginalId) {
   const auto at = std::find(cycle.begin(), cycle.end(), 10) - cycle.begin();
   const auto next = cycle[static_cast<std::size_t>((at + 1) % 4)];
   EXPECT_TRUE(next == 20 || next == 40);
-  expect_one_line_error(tool("locate " + f + kRaw + " --dim 1 --point 1"), "does not exist");
+  expect_one_line_error(tool("locate " + f + kRaw + " --hom-dim 1 --point 1"), "does not exist");
   expect_one_line_error(tool("locate " + f + kRaw), "give --point I or --top N");
 }
 

@@ -7,29 +7,14 @@
 #include <cmath>
 #include <sstream>
 
-#include "run_command.hpp"
+#include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
 namespace {
 
-const std::string kTool = PD_TOOL;
+const std::string kTool = pd_tool_path();
 
-class PdToolStats : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = scratch_dir("pd-tool-stats-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  CommandResult tool(const std::string& args) { return run_command(shell_quote(kTool) + " " + args); }
-
-  std::filesystem::path dir_;
-};
+using PdToolStats = PdToolTest;
 
 // A chain 1-2-3-4-5 from wall x- to wall x+ and a triangle 10-11-12 apart.
 const char* kChain =
@@ -113,7 +98,7 @@ TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
 }
 
 TEST_F(PdToolStats, ANetworkWithoutWallsGetsANote) {
-  const auto file = write("nowalls.contacts", "1 2 1\n2 3 1\n3 1 1\n");
+  const auto file = write("nowalls.contacts", "# dim 2\n1 2 1\n2 3 1\n3 1 1\n");
   const auto r = tool("stats " + shell_quote(file) + " -t 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "pd-tool: note: " + file + " has no wall contacts, so no cluster can percolate\n");
@@ -177,7 +162,7 @@ TEST_F(PdToolStats, BadInputGivesOneLineExitTwoAndNoOutput) {
       {"stats /nonexistent/x.contacts", "pd-tool: /nonexistent/x.contacts: cannot open: No such file or directory\n"},
       {"stats " + shell_quote(good) + " -t -1,2", ""},
       {"stats " + shell_quote(good) + " -t 0:1", ""},
-      {"stats " + shell_quote(good) + " -t 0,x", "pd-tool: --thresholds: 'x' is not a number\n"},
+      {"stats " + shell_quote(good) + " -t 0,x", "pd-tool: -t: 'x' is not a number (LO:HI:STEP or T1,T2,...)\n"},
       {"stats " + shell_quote(good) + " --walls some", ""},
       {"stats " + shell_quote(good) + " --backend gudhi", ""},
       {"pdf " + shell_quote(good) + " --bins 0", ""},

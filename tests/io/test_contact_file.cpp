@@ -118,8 +118,8 @@ TEST(ContactReader, TooFewColumns) {
 }
 
 TEST(ContactReader, EmptyFile) {
-  EXPECT_EQ(error_of(""), "net.contacts: no contacts (the file is empty or only comments)");
-  EXPECT_EQ(error_of("# only\n# comments\n\n"), "net.contacts: no contacts (the file is empty or only comments)");
+  EXPECT_EQ(error_of(""), "net.contacts: no contacts and no '# forcenet contacts' header (the file is empty or only comments); a network without contacts needs the header or a positions file");
+  EXPECT_EQ(error_of("# only\n# comments\n\n"), "net.contacts: no contacts and no '# forcenet contacts' header (the file is empty or only comments); a network without contacts needs the header or a positions file");
 }
 
 TEST(ContactReader, UnknownWallName) {

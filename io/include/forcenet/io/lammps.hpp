@@ -82,8 +82,8 @@ private:
   std::unique_ptr<State> state_;
 };
 
-// The companion atom dump of a local dump: same path with extension ".atoms",
-// if such a file exists.
+// The companion atom dump of a local dump: same path with extension ".atoms"
+// (a trailing .gz of either ignored), if such a file exists.
 std::optional<std::filesystem::path> companion_atoms(const std::filesystem::path& local);
 
 // Convenience: every timestep of one local dump (and its atom dump).
@@ -95,5 +95,6 @@ std::vector<topology::Snapshot> read_lammps_dump(const std::filesystem::path& lo
 // dump, or not a LAMMPS dump at all.
 enum class LammpsDumpKind { NotADump, Local, Atoms };
 LammpsDumpKind sniff_lammps_dump(const std::filesystem::path& path);
+LammpsDumpKind sniff_lammps_dump(std::istream& in);
 
 }  // namespace forcenet::io

@@ -20,9 +20,10 @@ namespace forcenet::io {
 // "snap2" < "snap10": runs of digits compare as numbers, the rest byte by byte.
 bool natural_less(std::string_view a, std::string_view b);
 
-// The *.contacts files of a directory (not recursive) in natural order, each
-// with its companion .positions file when one exists. Metadata comments in a
-// file's leading comment block (`# step N`, `# time T`, `# rho R`) fill the
+// The *.contacts (and *.contacts.gz) files of a directory (not recursive) in
+// natural order, each with its companion .positions file when one exists.
+// Metadata comments in a file's leading comment block (`# step N`, `# time T`,
+// `# rho R`, or those pairs on a `# forcenet contacts:` line) fill the
 // snapshot's step, time and packing fraction.
 class ContactDirectorySource final : public topology::SnapshotSource {
 public:
