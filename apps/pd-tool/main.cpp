@@ -124,7 +124,17 @@ int main(int argc, char** argv) {
     }
     return usage_error(message + " (see pd-tool " + (chosen ? chosen->get_name() + " " : "") + "--help)");
   } catch (const CLI::ParseError& e) {
-    return usage_error(std::string(e.what()) + " (see --help)");
+    // CLI11 names an option by its long name: say -j if the user typed -j.
+    std::string message = e.what();
+    if (chosen)
+      for (const auto* opt : chosen->get_options()) {
+        if (opt->get_snames().empty() || opt->get_lnames().empty()) continue;
+        const std::string long_name = "--" + opt->get_lnames().front(), short_name = "-" + opt->get_snames().front();
+        if (message.rfind(long_name + ":", 0) == 0 &&
+            pdtool::typed_option({short_name.c_str(), long_name.c_str()}) == short_name)
+          message.replace(0, long_name.size(), short_name);
+      }
+    return usage_error(message + " (see --help)");
   } catch (const pdtool::Interrupted& e) {
     std::fprintf(stderr, "pd-tool %s\n", e.what());
     return 128 + e.signal();

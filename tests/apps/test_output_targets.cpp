@@ -9,35 +9,34 @@
 #include <algorithm>
 #include <cstring>
 
-#include "run_command.hpp"
+#include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kTool = PD_TOOL;
+const std::string kTool = pd_tool_path();
 
-class OutputTargets : public ::testing::Test {
+class OutputTargets : public PdToolTest {
 protected:
   void SetUp() override {
-    dir_ = scratch_dir("output-targets-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    PdToolTest::SetUp();
     fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                               fs::perms::others_read | fs::perms::others_exec);
-    input_ = (dir_ / "square.contacts").string();
-    std::ofstream(input_) << "# dim 2\n10 20 1.0\n20 30 2.0\n30 40 3.0\n40 10 4.0\n";
+    input_ = write("square.contacts", "# dim 2\n10 20 1.0\n20 30 2.0\n30 40 3.0\n40 10 4.0\n");
     fs::permissions(input_, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                                 fs::perms::others_read);
-    const auto r = run_command(shell_quote(kTool) + " diagrams " + shell_quote(input_));
+    const auto r = tool("diagrams " + shell_quote(input_));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     expected_ = r.out;
   }
   void TearDown() override {
     std::error_code ec;
     fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
+    PdToolTest::TearDown();
   }
   CommandResult diagrams_to(const fs::path& out) {
-    return run_command(shell_quote(kTool) + " diagrams " + shell_quote(input_) + " -o " + shell_quote(out.string()));
+    return tool("diagrams " + shell_quote(input_) + " -o " + shell_quote(out.string()));
   }
   void make_char_device(const fs::path& p, unsigned maj, unsigned min) {
     ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0666, ::makedev(maj, min)), 0) << p << ": " << std::strerror(errno);
@@ -55,7 +54,6 @@ protected:
   }
   static int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-  fs::path dir_;
   std::string input_;
   std::string expected_;
 };

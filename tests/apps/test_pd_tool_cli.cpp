@@ -14,6 +14,17 @@ const char* kSquare = "# dim 2\n10 20 1.0\n20 30 2.0\n30 40 3.0\n40 10 4.0\n";
 
 using PdToolCli = PdToolTest;
 
+// A contact file without its header: every line that starts with '#' dropped.
+std::string without_comments(const std::string& text) {
+  std::string kept;
+  for (std::size_t k = 0; k < text.size();) {
+    const auto end = std::min(text.find('\n', k), text.size() - 1);
+    if (text[k] != '#') kept += text.substr(k, end - k + 1);
+    k = end + 1;
+  }
+  return kept;
+}
+
 TEST_F(PdToolCli, MistypedSubcommandsAndOptionsGetDidYouMean) {
   expect_one_line_error(tool("summry x"), "unknown subcommand 'summry'; did you mean 'summary'?");
   expect_one_line_error(tool("dagrams x"), "did you mean 'diagrams'?");
@@ -53,6 +64,9 @@ TEST_F(PdToolCli, OneThresholdSyntaxEverywhereAndNoHugeNumbers) {
     expect_one_line_error(tool(sub + " " + file + " --thresholds 0:3:-1"), "--thresholds 0:3:-1: ");
     expect_one_line_error(tool(sub + " " + file + " --thresholds -1"), "non-negative");
   }
+  // CLI11's own messages also name the option as typed.
+  expect_one_line_error(tool("series " + file + " -j x"), "-j: ");
+  expect_one_line_error(tool("series " + file + " --jobs x"), "--jobs: ");
   for (const std::string& bad : {"batch " + file + " -o " + shell_quote(path("o")) + " -j -1", "series " + file + " -j x",
                                  "vtk " + file + " -o x.vtp --snapshot -1"}) {
     const auto r = tool(bad);
@@ -111,30 +125,14 @@ TEST_F(PdToolCli, GzipAndStandardInputInEveryReader) {
 
 TEST_F(PdToolCli, WithoutAHeaderTwoDimensionsAreAssumedAndSaidOrRefused) {
   // The 2D packing without its header or positions: analysed as 2D, one note.
-  std::string body = read_text(kPacking2d);
-  std::string stripped;
-  for (std::size_t k = 0; k < body.size();) {
-    const auto end = body.find('\n', k);
-    const auto line = body.substr(k, end - k + 1);
-    if (line.rfind("#", 0) != 0) stripped += line;
-    k = end + 1;
-  }
-  const auto flat = write_arg("flat.contacts", stripped);
+  const auto flat = write_arg("flat.contacts", without_comments(read_text(kPacking2d)));
   auto r = tool("betti " + flat + " -t 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "threshold,B0,B1\n1,33,257\n");
   EXPECT_EQ(r.err, "pd-tool: note: " + path("flat.contacts") +
                        " has no '# dim' header or positions: analysed as 2D (--dim 3 for 3D)\n");
   // The 3D packing the same way: it cannot be planar, so pd-tool asks.
-  body = read_text(kPacking3d);
-  stripped.clear();
-  for (std::size_t k = 0; k < body.size();) {
-    const auto end = body.find('\n', k);
-    const auto line = body.substr(k, end - k + 1);
-    if (line.rfind("#", 0) != 0) stripped += line;
-    k = end + 1;
-  }
-  const auto deep = write_arg("deep.contacts", stripped);
+  const auto deep = write_arg("deep.contacts", without_comments(read_text(kPacking3d)));
   expect_one_line_error(tool("summary " + deep), "the network cannot be 2D");
   r = tool("summary " + deep + " --dim 3");
   EXPECT_EQ(r.exit_code, 0) << r.err;

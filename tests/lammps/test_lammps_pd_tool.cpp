@@ -107,7 +107,8 @@ TEST(LammpsPdTool, SeriesIsByteIdenticalSerialAndParallel) {
   const auto parallel = run_command(base + shell_quote((dir / "parallel.csv").string()) + " -j 3");
   ASSERT_EQ(serial.exit_code, 0) << serial.err;
   ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
-  EXPECT_NE(serial.err.find("pd-tool series: 3 snapshots"), std::string::npos) << serial.err;
+  // stderr is not a terminal here: no progress line (one updating line on a terminal).
+  EXPECT_EQ(serial.err.find("pd-tool series:"), std::string::npos) << serial.err;
   const auto a = read_text(dir / "serial.csv"), b = read_text(dir / "parallel.csv");
   EXPECT_EQ(a, b);
   std::istringstream in(a);

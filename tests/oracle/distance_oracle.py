@@ -82,7 +82,7 @@ def read_diagrams(path):
 
 
 def run_matrix(tool, files, dim, metric, p, cap):
-    args = [tool, "distance", "--matrix", "--dim", str(dim), "--metric", metric, "--p", repr(p),
+    args = [tool, "distance", "--matrix", "--hom-dim", str(dim), "--metric", metric, "--p", repr(p),
             "--essential", "cap" if cap else "match"] + files
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     rows = [line.split(",") for line in out.strip().split("\n")][1:]
