@@ -78,16 +78,7 @@ TEST_F(PdToolDistance, MatrixIsSymmetricAndParallelEqualsSerial) {
   const auto serial = tool("distance" + files + " --metric wasserstein --essential cap --hom-dim 1 -j 1");
   ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
   EXPECT_EQ(parallel.out, serial.out);
-  std::istringstream in(parallel.out);
-  std::string line;
-  std::vector<std::vector<std::string>> cells;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::stringstream s(line);
-    std::string cell;
-    while (std::getline(s, cell, ',')) row.push_back(cell);
-    cells.push_back(row);
-  }
+  const auto cells = csv_rows(parallel.out);
   ASSERT_EQ(cells.size(), 7u);
   EXPECT_EQ(cells[0][0], "file");
   for (std::size_t i = 1; i <= 6; ++i) {

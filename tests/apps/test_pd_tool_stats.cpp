@@ -23,19 +23,6 @@ const char* kChain =
     "10 11 5\n11 12 5\n12 10 5\n"
     "1 x- 4\n5 x+ 4\n";
 
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::istringstream fields(line);
-    std::string f;
-    while (std::getline(fields, f, ',')) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 const char* kHeader =
     "threshold,N,clusters,particles_in_clusters,contacts_in_clusters,largest_cluster,"
@@ -67,11 +54,11 @@ TEST_F(PdToolStats, WallRuleAny) {
   const auto file = write("weak-walls.contacts", "1 2 2\n2 3 3\n3 4 2\n4 5 2\n1 x- 1\n5 x+ 1\n");
   auto r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(parse_csv(r.out)[1][7], "none");
+  EXPECT_EQ(csv_rows(r.out)[1][7], "none");
   r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5 --walls any");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(parse_csv(r.out)[1][7], "x");
-  EXPECT_EQ(parse_csv(r.out)[1][9], "1");
+  EXPECT_EQ(csv_rows(r.out)[1][7], "x");
+  EXPECT_EQ(csv_rows(r.out)[1][9], "1");
 }
 
 TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
@@ -85,7 +72,7 @@ TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
   const auto betti = tool("betti " + shell_quote(file) + " -t 0:3:0.1 --max-hom 0");
   ASSERT_EQ(stats.exit_code, 0) << stats.err;
   ASSERT_EQ(betti.exit_code, 0) << betti.err;
-  const auto s = parse_csv(stats.out), b = parse_csv(betti.out);
+  const auto s = csv_rows(stats.out), b = csv_rows(betti.out);
   ASSERT_EQ(s.size(), 32u);
   ASSERT_EQ(b.size(), s.size());
   bool varies = false;
@@ -103,7 +90,7 @@ TEST_F(PdToolStats, ANetworkWithoutWallsGetsANote) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "pd-tool: note: " + file + " has no wall contacts, so no cluster can percolate\n");
   // The triangle is then a non-percolating cluster: <S>/N = 3/3.
-  EXPECT_EQ(parse_csv(r.out)[1][11], "1");
+  EXPECT_EQ(csv_rows(r.out)[1][11], "1");
   EXPECT_EQ(tool("stats " + shell_quote(write("walls.contacts", kChain)) + " -t 0").err, "");
 }
 
@@ -128,7 +115,7 @@ TEST_F(PdToolStats, DefaultPdfIntegratesToOne) {
   const auto file = write("ring.contacts", text);
   const auto r = tool("pdf " + shell_quote(file) + " -b 9");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto rows = parse_csv(r.out);
+  const auto rows = csv_rows(r.out);
   ASSERT_EQ(rows.size(), 10u);
   double integral = 0, mean = 0;
   std::size_t count = 0;

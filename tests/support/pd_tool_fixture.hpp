@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "run_command.hpp"
@@ -17,6 +19,20 @@ namespace forcenet::testing {
 inline const std::string& pd_tool_path() {
   static const std::string path = PD_TOOL;
   return path;
+}
+
+// The cells of a CSV text, row by row (no quoting: pd-tool's CSV quotes only
+// labels with commas, which these tests do not use).
+inline std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(f);
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 class PdToolTest : public ::testing::Test {
