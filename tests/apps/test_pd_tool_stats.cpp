@@ -7,29 +7,14 @@
 #include <cmath>
 #include <sstream>
 
-#include "run_command.hpp"
+#include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
 namespace {
 
-const std::string kTool = PD_TOOL;
+const std::string kTool = pd_tool_path();
 
-class PdToolStats : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = scratch_dir("pd-tool-stats-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  CommandResult tool(const std::string& args) { return run_command(shell_quote(kTool) + " " + args); }
-
-  std::filesystem::path dir_;
-};
+using PdToolStats = PdToolTest;
 
 // A chain 1-2-3-4-5 from wall x- to wall x+ and a triangle 10-11-12 apart.
 const char* kChain =
@@ -38,19 +23,6 @@ const char* kChain =
     "10 11 5\n11 12 5\n12 10 5\n"
     "1 x- 4\n5 x+ 4\n";
 
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::istringstream fields(line);
-    std::string f;
-    while (std::getline(fields, f, ',')) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 const char* kHeader =
     "threshold,N,clusters,particles_in_clusters,contacts_in_clusters,largest_cluster,"
@@ -82,11 +54,11 @@ TEST_F(PdToolStats, WallRuleAny) {
   const auto file = write("weak-walls.contacts", "1 2 2\n2 3 3\n3 4 2\n4 5 2\n1 x- 1\n5 x+ 1\n");
   auto r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(parse_csv(r.out)[1][7], "none");
+  EXPECT_EQ(csv_rows(r.out)[1][7], "none");
   r = tool("stats " + shell_quote(file) + " --normalize none -t 1.5 --walls any");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(parse_csv(r.out)[1][7], "x");
-  EXPECT_EQ(parse_csv(r.out)[1][9], "1");
+  EXPECT_EQ(csv_rows(r.out)[1][7], "x");
+  EXPECT_EQ(csv_rows(r.out)[1][9], "1");
 }
 
 TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
@@ -100,7 +72,7 @@ TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
   const auto betti = tool("betti " + shell_quote(file) + " -t 0:3:0.1 --max-hom 0");
   ASSERT_EQ(stats.exit_code, 0) << stats.err;
   ASSERT_EQ(betti.exit_code, 0) << betti.err;
-  const auto s = parse_csv(stats.out), b = parse_csv(betti.out);
+  const auto s = csv_rows(stats.out), b = csv_rows(betti.out);
   ASSERT_EQ(s.size(), 32u);
   ASSERT_EQ(b.size(), s.size());
   bool varies = false;
@@ -113,12 +85,12 @@ TEST_F(PdToolStats, ClusterCountIsB0OfBetti) {
 }
 
 TEST_F(PdToolStats, ANetworkWithoutWallsGetsANote) {
-  const auto file = write("nowalls.contacts", "1 2 1\n2 3 1\n3 1 1\n");
+  const auto file = write("nowalls.contacts", "# dim 2\n1 2 1\n2 3 1\n3 1 1\n");
   const auto r = tool("stats " + shell_quote(file) + " -t 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "pd-tool: note: " + file + " has no wall contacts, so no cluster can percolate\n");
   // The triangle is then a non-percolating cluster: <S>/N = 3/3.
-  EXPECT_EQ(parse_csv(r.out)[1][11], "1");
+  EXPECT_EQ(csv_rows(r.out)[1][11], "1");
   EXPECT_EQ(tool("stats " + shell_quote(write("walls.contacts", kChain)) + " -t 0").err, "");
 }
 
@@ -143,7 +115,7 @@ TEST_F(PdToolStats, DefaultPdfIntegratesToOne) {
   const auto file = write("ring.contacts", text);
   const auto r = tool("pdf " + shell_quote(file) + " -b 9");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto rows = parse_csv(r.out);
+  const auto rows = csv_rows(r.out);
   ASSERT_EQ(rows.size(), 10u);
   double integral = 0, mean = 0;
   std::size_t count = 0;
@@ -177,7 +149,7 @@ TEST_F(PdToolStats, BadInputGivesOneLineExitTwoAndNoOutput) {
       {"stats /nonexistent/x.contacts", "pd-tool: /nonexistent/x.contacts: cannot open: No such file or directory\n"},
       {"stats " + shell_quote(good) + " -t -1,2", ""},
       {"stats " + shell_quote(good) + " -t 0:1", ""},
-      {"stats " + shell_quote(good) + " -t 0,x", "pd-tool: --thresholds: 'x' is not a number\n"},
+      {"stats " + shell_quote(good) + " -t 0,x", "pd-tool: -t: 'x' is not a number (LO:HI:STEP or T1,T2,...)\n"},
       {"stats " + shell_quote(good) + " --walls some", ""},
       {"stats " + shell_quote(good) + " --backend gudhi", ""},
       {"pdf " + shell_quote(good) + " --bins 0", ""},
