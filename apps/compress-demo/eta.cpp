@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace compress_demo {
 
@@ -16,38 +17,60 @@ void TimeLeft::stage_done(std::uint32_t windows, std::uint64_t step, double seco
   if (recent_.size() > kRecent + 1) recent_.pop_front();
 }
 
+double TimeLeft::side_at(double rho) const { return std::pow(shape_.particle_volume / rho, 1.0 / shape_.dim); }
+
 double TimeLeft::windows_per_stage() const {
   if (recent_.empty()) return 1;
   double sum = 0;
-  for (const auto& m : recent_) sum += m.windows;
-  return sum / static_cast<double>(recent_.size());
+  std::size_t n = 0;
+  for (std::size_t k = recent_.size() > kRecent ? 1 : 0; k < recent_.size(); ++k, ++n) sum += recent_[k].windows;
+  return sum / static_cast<double>(n);
 }
 
-double TimeLeft::steps_left(double box_side, double target_rho, std::uint32_t window, bool stage_finished) const {
+std::optional<double> TimeLeft::cost(std::uint64_t step, double seconds_now) const {
+  // Seconds per step of each recent stage.
+  std::vector<double> points;
+  Mark prev = start_;
+  for (const Mark& m : recent_) {
+    if (m.step > prev.step && m.seconds > prev.seconds)
+      points.push_back((m.seconds - prev.seconds) / static_cast<double>(m.step - prev.step));
+    prev = m;
+  }
+  if (points.empty()) {  // the first stage: what it has cost so far
+    if (step <= start_.step || seconds_now <= start_.seconds) return std::nullopt;
+    return (seconds_now - start_.seconds) / static_cast<double>(step - start_.step);
+  }
+  // The last stage's cost. (A line through the recent costs, extrapolated
+  // in rho, overshot by 2-3x after jamming, where the cost jumps once and
+  // then rises slowly: docs/dem.md.)
+  return points.back();
+}
+
+std::optional<double> TimeLeft::seconds(double box_side, double target_rho, std::uint32_t window, bool finished,
+                                        std::uint64_t step, double seconds_now) const {
   const auto& s = shape_;
-  // Every wall moves in at v: a side shrinks by 2 v dt per step (the box is a
-  // square or cube). The last stage ends at rho_max.
-  const double final_side = std::pow(s.particle_volume / s.rho_max, 1.0 / s.dim);
-  const double per_step = 2 * s.wall_speed * s.dt;
-  const double compression = per_step > 0 ? std::max(0.0, box_side - final_side) / per_step : 0;
-  // Stages after the running one: the targets go up in steps of delta_rho, the last capped at rho_max.
-  const double later = std::max(0.0, std::ceil((s.rho_max - target_rho) / s.delta_rho - 1e-9));
+  const double per_step = 2 * s.wall_speed * s.dt;  // every wall moves in at v: a side shrinks by 2 v dt
+  if (!(per_step > 0)) return std::nullopt;
+  const auto c = cost(step, seconds_now);
+  if (!c) return std::nullopt;
+  const double window_steps = static_cast<double>(s.relax_window);
   const double windows = windows_per_stage();
-  double relaxation = later * windows * static_cast<double>(s.relax_window);
-  if (!stage_finished)  // the running stage: at least the window under way
-    relaxation += std::max(windows - std::max<double>(window, 1) + 1, 1.0) * static_cast<double>(s.relax_window);
-  return compression + relaxation;
-}
-
-std::optional<double> TimeLeft::seconds(double box_side, double target_rho, std::uint32_t window, std::uint64_t step,
-                                        double seconds_now) const {
-  // The rate over the recent stages and the running one: snapshots, the
-  // topology of each stage and the denser contact lists all count.
-  const Mark from = recent_.size() > 1 ? recent_.front() : start_;
-  if (step <= from.step || seconds_now <= from.seconds) return std::nullopt;
-  const double rate = static_cast<double>(step - from.step) / (seconds_now - from.seconds);
-  const bool finished = !recent_.empty() && recent_.back().step == step;
-  return steps_left(box_side, target_rho, window, finished) / rate;
+  double total = 0;
+  if (!finished) {
+    const double compression = std::max(0.0, box_side - side_at(target_rho)) / per_step;
+    const double relaxation = std::max(windows - std::max<double>(window, 1) + 1, 1.0) * window_steps;
+    total += (compression + relaxation) * *c;
+  }
+  // The stages after the running one: targets up by delta_rho, the last at rho_max.
+  double rho = target_rho, side = finished ? box_side : side_at(target_rho);
+  while (rho < s.rho_max - 1e-12) {
+    const double next = std::min(s.rho_max, rho + s.delta_rho);
+    const double next_side = side_at(next);
+    total += (std::max(0.0, side - next_side) / per_step + windows * window_steps) * *c;
+    rho = next;
+    side = next_side;
+  }
+  return total;
 }
 
 }  // namespace compress_demo

@@ -1,7 +1,8 @@
-// compress-demo's time left: the cost measured so far (steps per second of
-// the recent stages) times the steps the protocol still needs (the walls'
-// remaining travel, and relaxation windows estimated from those the last
-// stages needed). docs/dem.md ("Progress and time left") gives its measured error.
+// compress-demo's time left: the measured cost of the last stage (seconds
+// per step, snapshots and topology included) times the steps the protocol
+// still needs (the walls' remaining travel, stage by stage, and relaxation
+// windows estimated from those the recent stages needed). docs/dem.md ("Progress and time left") gives its
+// measured error.
 #pragma once
 
 #include <cstdint>
@@ -29,27 +30,27 @@ public:
   // `seconds` since the start of this command.
   void stage_done(std::uint32_t windows, std::uint64_t step, double seconds);
 
-  // Seconds left, from now: box side now, the running stage's target and
-  // where it is (window = 0 while compressing, else the window under way).
-  // Empty until a rate can be measured. Right after a stage has ended, pass
-  // its own target and windows: the next stage starts from there.
-  std::optional<double> seconds(double box_side, double target_rho, std::uint32_t window, std::uint64_t step,
-                                double seconds_now) const;
-
-  // Steps still to run (the model, without the rate).
-  double steps_left(double box_side, double target_rho, std::uint32_t window, bool stage_finished) const;
+  // Seconds left, from now: the box side now, the running stage's target
+  // and where it is (window 0 while compressing, else the window under way;
+  // right after a stage has ended: its target, windows and finished = true).
+  // Empty until a cost has been measured.
+  std::optional<double> seconds(double box_side, double target_rho, std::uint32_t window, bool finished,
+                                std::uint64_t step, double seconds_now) const;
 
 private:
-  double windows_per_stage() const;
-
-  ProtocolShape shape_;
   struct Mark {
     std::uint64_t step;
     double seconds;
     std::uint32_t windows;
   };
-  std::deque<Mark> recent_;  // the last few stage ends (rate and windows come from them)
+  double side_at(double rho) const;
+  double windows_per_stage() const;
+  // Seconds per step (empty when nothing has been measured yet).
+  std::optional<double> cost(std::uint64_t step, double seconds_now) const;
+
+  ProtocolShape shape_;
   Mark start_;
+  std::deque<Mark> recent_;  // the last few stage ends
 };
 
 }  // namespace compress_demo

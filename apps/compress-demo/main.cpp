@@ -154,7 +154,8 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
         status.step = p.step;
         status.rho = sim.packing_fraction();
         status.steps_per_second = rate(first_step);
-        status.seconds_left = time_left.seconds(box_side(), p.target_rho, p.relaxing ? p.window : 0, p.step, log.elapsed());
+        status.seconds_left =
+            time_left.seconds(box_side(), p.target_rho, p.relaxing ? p.window : 0, false, p.step, log.elapsed());
         log.update(status);
       },
       1000);
@@ -182,7 +183,8 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     status.rho = r.rho;
     status.steps_per_second = rate(first_step);
     status.seconds_left = r.last ? std::optional<double>(0.0)
-                                 : time_left.seconds(box_side(), r.target_rho, r.relax_windows, r.total_steps, log.elapsed());
+                                 : time_left.seconds(box_side(), r.target_rho, r.relax_windows, true, r.total_steps,
+                                                     log.elapsed());
     log.update(status, true);
     const std::string base = stage_name(r.stage);
     char provenance[256];
