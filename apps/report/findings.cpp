@@ -282,6 +282,49 @@ Judgement b0_ridge(const std::vector<System>& v, const Criteria& c) {
   return j;
 }
 
+// --- S_p near 1 (F4 and F15) -------------------------------------------------------------
+
+struct SpNearOne {
+  bool measurable = false;  // some S_p != 0 among the entries
+  bool fine = false;        // mean within 1 ± sp_mean_band, and the majority within 1 ± sp_band
+  bool short_paths = false, complex_clusters = false;  // why not: mean below 1, or at least 1
+};
+
+// S_p of one system over the stages `rows` and the thresholds `keep` accepts,
+// where S_p != 0 (0: fewer than half the realizations have a cluster); adds
+// the system's evidence row.
+template <class Keep>
+SpNearOne sp_near_one(const System& s, const std::string& name, const std::vector<std::size_t>& rows, Keep keep,
+                      const Criteria& c, Evidence& ev) {
+  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::size_t count = 0, inside = 0;
+  for (std::size_t r : rows)
+    for (std::size_t k = 0; k < s.f_th.size(); ++k) {
+      if (!keep(s.f_th[k])) continue;
+      auto t = trow(s, r, k);
+      if (!t) continue;
+      const double sp = s.thresholds.at(*t, "Sp");
+      if (!std::isfinite(sp) || sp == 0) continue;
+      ++count;
+      sum += sp;
+      lo = std::min(lo, sp);
+      hi = std::max(hi, sp);
+      if (std::abs(sp - 1) <= c.sp_band) ++inside;
+    }
+  SpNearOne out;
+  if (count == 0) {
+    ev.rows.push_back({name, "0", "—", "—", "—", "—"});
+    return out;
+  }
+  out.measurable = true;
+  const double mean = sum / static_cast<double>(count);
+  const double share = static_cast<double>(inside) / static_cast<double>(count);
+  out.fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
+  if (!out.fine) (mean < 1 ? out.short_paths : out.complex_clusters) = true;
+  ev.rows.push_back({name, std::to_string(count), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
+  return out;
+}
+
 // --- F4: S_p ~ 1 below jamming (2D) ---------------------------------------------------------
 
 std::string sp_below_criterion(const Criteria& c) {
@@ -304,31 +347,14 @@ Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
     const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
-    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    std::size_t count = 0, inside = 0;
-    for (std::size_t r : below)
-      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
-        auto t = trow(s, r, k);
-        if (!t) continue;
-        const double sp = s.thresholds.at(*t, "Sp");
-        if (!std::isfinite(sp) || sp == 0) continue;
-        ++count;
-        sum += sp;
-        lo = std::min(lo, sp);
-        hi = std::max(hi, sp);
-        if (std::abs(sp - 1) <= c.sp_band) ++inside;
-      }
-    if (count == 0) {
+    const SpNearOne sp = sp_near_one(s, n, below, [](double) { return true; }, c, ev);
+    if (!sp.measurable) {
       measurable = false;
-      ev.rows.push_back({n, "0", "—", "—", "—", "—"});
       continue;
     }
-    const double mean = sum / static_cast<double>(count);
-    const double share = static_cast<double>(inside) / static_cast<double>(count);
-    const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
-    all = all && fine;
-    if (!fine) (mean < 1 ? any_short : any_complex) = true;
-    ev.rows.push_back({n, std::to_string(count), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
+    all = all && sp.fine;
+    any_short = any_short || sp.short_paths;
+    any_complex = any_complex || sp.complex_clusters;
   }
   if (!measurable) {
     j.verdict = Verdict::unmeasurable;
@@ -873,34 +899,15 @@ Judgement sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
   ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2)};
   bool ok = true, measurable = !v.empty(), any_short = false, any_complex = false;
   for (const auto& s : v) {
-    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    std::size_t n = 0, inside = 0;
-    for (std::size_t r : s.shown) {
-      if (rho(s, r) <= s.rho_j + c.below_gap) continue;
-      for (std::size_t k = 0; k < s.f_th.size(); ++k) {
-        if (s.f_th[k] <= 2 + 1e-9) continue;
-        auto t = trow(s, r, k);
-        if (!t) continue;
-        const double sp = s.thresholds.at(*t, "Sp");
-        if (!std::isfinite(sp) || sp == 0) continue;
-        ++n;
-        sum += sp;
-        lo = std::min(lo, sp);
-        hi = std::max(hi, sp);
-        if (std::abs(sp - 1) <= c.sp_band) ++inside;
-      }
-    }
-    if (n == 0) {
+    const auto beyond = shown_where(s, [&](double r) { return r > s.rho_j + c.below_gap; });
+    const SpNearOne sp = sp_near_one(s, s.name, beyond, [](double f) { return f > 2 + 1e-9; }, c, ev);
+    if (!sp.measurable) {
       measurable = false;
-      ev.rows.push_back({s.name, "0", "—", "—", "—", "—"});
       continue;
     }
-    const double mean = sum / static_cast<double>(n);
-    const double share = static_cast<double>(inside) / static_cast<double>(n);
-    const bool fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
-    ok = ok && fine;
-    if (!fine) (mean < 1 ? any_short : any_complex) = true;
-    ev.rows.push_back({s.name, std::to_string(n), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
+    ok = ok && sp.fine;
+    any_short = any_short || sp.short_paths;
+    any_complex = any_complex || sp.complex_clusters;
   }
   if (!measurable) {
     j.verdict = Verdict::unmeasurable;

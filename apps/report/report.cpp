@@ -377,10 +377,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     md << "| " << s.name << " | φ_c at ρ_J | " << pm(phi, interp_all(s, "phi_c_se", s.rho_j), 3)
        << "; 1/(⟨k⟩ − 1) = " << fixed(z > 1 ? 1 / (z - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
     if (s.transitions.has("Z_jammed")) {
-      const double rj = s.transitions.at_or_nan(0, "rho_jammed");
+      const double rho_jammed = s.transitions.at_or_nan(0, "rho_jammed");
       const double zj = s.transitions.at_or_nan(0, "Z_jammed"), pj = s.transitions.at_or_nan(0, "phi_c_jammed");
-      md << "| " << s.name << " | ⟨k⟩ = Z at the first jammed stage (ρ = " << fixed(rj, 3) << ") | " << fixed(zj, 2)
-         << " | " << pv.k_at_jamming << " |\n";
+      md << "| " << s.name << " | ⟨k⟩ = Z at the first jammed stage (ρ = " << fixed(rho_jammed, 3) << ") | "
+         << fixed(zj, 2) << " | " << pv.k_at_jamming << " |\n";
       md << "| " << s.name << " | φ_c at the first jammed stage | " << fixed(pj, 3) << "; 1/(⟨k⟩ − 1) = "
          << fixed(zj > 1 ? 1 / (zj - 1) : nan, 3) << " | " << pv.phi_c << " |\n";
     }

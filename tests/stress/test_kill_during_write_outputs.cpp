@@ -161,6 +161,9 @@ protected:
         const auto want = rows_without_time(read_text(reference / name));
         ASSERT_EQ(got.size(), stages_done + 1);  // header + one row per stage
         EXPECT_TRUE(std::equal(got.begin(), got.end(), want.begin()));
+      } else if (name == "progress.txt") {
+        // Where the run was when it died (times, pid): whole, not the reference's.
+        EXPECT_NE(read_text(out / name).find("\nmax_rss_kb = "), std::string::npos);
       } else if (name != "checkpoint.bin") {
         EXPECT_EQ(read_text(out / name), read_text(reference / name));
       }
