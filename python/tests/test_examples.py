@@ -51,3 +51,22 @@ def test_dem_b0_rho(tmp_path):
               cwd=tmp_path)
     assert out.count("stage") >= 5
     assert is_png(tmp_path / "b0.png")
+
+
+def test_readme_python_block(tmp_path):
+    # The README's Python example runs as written (from the repository root, as the README
+    # says), apart from the DEM loop's end, shortened to keep the test quick; its numbers
+    # agree with the C++ command line.
+    text = (SOURCE / "README.md").read_text()
+    start = text.index("## Using it from Python")
+    block = text[text.index("```python\n", start) + len("```python\n"):text.index("```\n", text.index("```python\n", start))]
+    assert "forcenet.dem.compress" in block and "rho_max=0.8" in block
+    block = block.replace("rho_max=0.8", "rho_max=0.56")
+    env = dict(os.environ, MPLBACKEND="Agg")
+    out = subprocess.run([sys.executable, "-c", block], env=env, cwd=str(SOURCE), check=True,
+                         stdout=subprocess.PIPE, universal_newlines=True).stdout
+    # bins and total persistence of the rho = 0.85 packing, as the pd-tool summary prints them
+    assert "{'rough': 79, 'weak': 5, 'medium': 261, 'strong': 30}" in out
+    assert "160.54" in out and "848.59" in out
+    stages = [line for line in out.splitlines() if line.startswith("0.5")]
+    assert len(stages) == 4, out  # rho 0.50, 0.52, 0.54, 0.56
