@@ -21,3 +21,9 @@ forcenet_set_warnings(distance_bench)
 # (docs/reliability.md, "A 10^7-contact network"): gen_contact_network 10000000 > big.contacts
 add_executable(gen_contact_network gen_contact_network.cpp)
 forcenet_set_warnings(gen_contact_network)
+
+# pd-tool's stages (read, filtration before/after issue 15, persistence, write):
+# docs/performance.md, "Filtration build"; apps/bench/topo_bench.sh runs it.
+add_executable(stage_bench stage_bench.cpp)
+target_link_libraries(stage_bench PRIVATE forcenet::io forcenet::topology CLI11::CLI11)
+forcenet_set_warnings(stage_bench)

@@ -6,8 +6,15 @@
 // method with the time (best of --repeats), the value and the ratio.
 //
 //   distance_bench A.json B.json [--dim K] [--cap] [--repeats R]
+//   distance_bench --random N [--seed S] [--repeats R]
 //
-// A and B are diagram JSON files (`pd-tool diagrams FILE -o A.json`).
+// A and B are diagram JSON files (`pd-tool diagrams FILE -o A.json`). With
+// --random, two independent random diagrams of N finite points each (plus one
+// essential class near birth 3, matched) are written to a temporary folder and compared:
+// births uniform in [1, 2], lifespans uniform in [0.5, 1], so that every point
+// lies far nearer to points of the other diagram than to the diagonal (all
+// points contested, the hard case for the matching). The number of
+// contested points is printed.
 #include <CLI/CLI.hpp>
 
 #include <array>
@@ -16,9 +23,13 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
+#include <unistd.h>
 
 #include "forcenet/error.hpp"
+#include "forcenet/io/atomic_file.hpp"
+#include "forcenet/io/diagram_file.hpp"
 #include "forcenet/io/diagram_json.hpp"
 #include "forcenet/topology/distance.hpp"
 
@@ -42,6 +53,35 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+ft::PersistenceResult random_diagram(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> birth(1.0, 2.0), lifespan(0.5, 1.0);
+  ft::PersistenceResult r;
+  r.max_hom = 0;
+  r.diagrams.resize(1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double b = birth(rng);
+    r.diagrams[0].pairs.push_back({b, b - lifespan(rng)});
+  }
+  // Essential classes at nearly the same birth: their gap (1e-3 at most) is
+  // far below the finite distance, which is what the benchmark measures.
+  r.diagrams[0].essential.push_back(3 + 1e-3 * birth(rng));
+  r.diagrams[0].canonicalize();
+  return r;
+}
+
+// Points nearer (L-infinity) to some point of the other diagram than to the diagonal.
+std::size_t contested(const ft::Diagram& x, const ft::Diagram& y) {
+  std::size_t count = 0;
+  for (const auto& p : x.pairs)
+    for (const auto& q : y.pairs)
+      if (std::max(std::abs(p.birth - q.birth), std::abs(p.death - q.death)) < p.lifespan() / 2) {
+        ++count;
+        break;
+      }
+  return count;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,21 +89,41 @@ int main(int argc, char** argv) {
   std::string a_path, b_path, python = "/usr/bin/python3";
   int dim = 0, repeats = 3;
   bool cap = false;
-  app.add_option("A", a_path, "First diagram JSON")->required();
-  app.add_option("B", b_path, "Second diagram JSON")->required();
+  std::size_t random_points = 0;
+  std::uint64_t seed = 1;
+  app.add_option("A", a_path, "First diagram JSON");
+  app.add_option("B", b_path, "Second diagram JSON");
+  app.add_option("--random", random_points, "Compare two random all-contested diagrams of this many points");
+  app.add_option("--seed", seed, "Seed of --random")->capture_default_str();
   app.add_option("--dim", dim, "Homology dimension")->capture_default_str();
   app.add_flag("--cap", cap, "Essential classes as points (b, 0)");
   app.add_option("--repeats", repeats, "Best of this many runs")->capture_default_str();
   app.add_option("--python", python, "python3 with gudhi")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  std::filesystem::path scratch;
   try {
+    if (random_points > 0) {
+      scratch = std::filesystem::temp_directory_path() / ("distance_bench_" + std::to_string(::getpid()));
+      std::filesystem::create_directories(scratch);
+      a_path = (scratch / "a.json").string();
+      b_path = (scratch / "b.json").string();
+      for (const auto& [path, s] : {std::pair{a_path, seed}, std::pair{b_path, seed + 1000}}) {
+        const auto r = random_diagram(random_points, s);
+        forcenet::io::write_file_atomically(path, [&](std::ostream& out) {
+          forcenet::io::write_diagrams(out, r, forcenet::io::DiagramFormat::Json);
+        });
+      }
+    } else if (a_path.empty() || b_path.empty()) {
+      throw forcenet::InputError("give two diagram files, or --random N");
+    }
     const auto a = forcenet::io::read_diagram_json(std::filesystem::path(a_path));
     const auto b = forcenet::io::read_diagram_json(std::filesystem::path(b_path));
     const auto& x = a.diagram(dim);
     const auto& y = b.diagram(dim);
     const auto policy = cap ? ft::EssentialPolicy::Cap : ft::EssentialPolicy::Match;
-    std::printf("diagrams: H%d, %zu + %zu points (%zu + %zu essential), essential %s\n", dim, x.size(), y.size(),
-                x.essential.size(), y.essential.size(), cap ? "capped" : "matched");
+    std::printf("diagrams: H%d, %zu + %zu points (%zu + %zu essential), essential %s; contested: %zu + %zu\n", dim,
+                x.size(), y.size(), x.essential.size(), y.essential.size(), cap ? "capped" : "matched",
+                contested(x, y), contested(y, x));
 
     // The baseline, same diagrams, in a child process.
     const std::string script = std::string(FORCENET_BENCH_DIR) + "/distance_bench_hera.py";
@@ -101,7 +161,9 @@ int main(int argc, char** argv) {
     }
   } catch (const forcenet::Error& e) {
     std::fprintf(stderr, "distance_bench: %s\n", e.what());
+    if (!scratch.empty()) std::filesystem::remove_all(scratch);
     return 2;
   }
+  if (!scratch.empty()) std::filesystem::remove_all(scratch);
   return 0;
 }

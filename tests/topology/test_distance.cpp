@@ -1,8 +1,13 @@
-// Diagram distances: closed forms, the essential-class rules, and the exact
-// assignment solver against brute force over every matching of small diagrams.
+// Diagram distances: closed forms, the essential-class rules, the exact
+// assignment solver against brute force over every matching of small
+// diagrams, and both distances against dense textbook algorithms (every pair
+// a candidate) on diagrams large enough for the neighbour searches and the
+// certificate rounds to matter.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -204,6 +209,149 @@ TEST(Distance, AssignmentSolverMatchesBruteForceOnSmallDiagrams) {
         << "trial " << trial;
   }
   EXPECT_EQ(cases, 3000);
+}
+
+// --- dense references: every pair is an entry ------------------------------
+
+// W_p by the O(N^3) Hungarian method on the full (n + m) x (n + m) matrix with
+// one diagonal slot per point (forbidden entries at a huge cost).
+double dense_wasserstein(const std::vector<PersistencePair>& a, const std::vector<PersistencePair>& b, double p) {
+  const std::size_t n = a.size(), m = b.size(), size = n + m;
+  if (size == 0) return 0;
+  constexpr double kForbidden = 1e200;
+  auto cost = [&](std::size_t i, std::size_t j) {
+    if (i < n && j < m) return std::pow(BruteForce::linf(a[i], b[j]), p);
+    if (i < n) return j - m == i ? std::pow(BruteForce::diag(a[i]), p) : kForbidden;
+    if (j < m) return j == i - n ? std::pow(BruteForce::diag(b[j]), p) : kForbidden;
+    return 0.0;
+  };
+  // e-maxx's formulation, 1-based with a virtual column 0.
+  std::vector<double> u(size + 1, 0), v(size + 1, 0), minv(size + 1);
+  std::vector<std::size_t> match(size + 1, 0), way(size + 1, 0);
+  std::vector<char> used(size + 1);
+  for (std::size_t i = 1; i <= size; ++i) {
+    match[0] = i;
+    std::size_t j0 = 0;
+    std::fill(minv.begin(), minv.end(), kInf);
+    std::fill(used.begin(), used.end(), 0);
+    do {
+      used[j0] = 1;
+      const std::size_t i0 = match[j0];
+      double delta = kInf;
+      std::size_t j1 = 0;
+      for (std::size_t j = 1; j <= size; ++j) {
+        if (used[j]) continue;
+        const double cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
+        if (cur < minv[j]) minv[j] = cur, way[j] = j0;
+        if (minv[j] < delta) delta = minv[j], j1 = j;
+      }
+      for (std::size_t j = 0; j <= size; ++j) {
+        if (used[j]) u[match[j]] += delta, v[j] -= delta;
+        else minv[j] -= delta;
+      }
+      j0 = j1;
+    } while (match[j0] != 0);
+    do {
+      const std::size_t j1 = way[j0];
+      match[j0] = match[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  double total = 0;
+  for (std::size_t j = 1; j <= size; ++j) total += cost(match[j] - 1, j - 1);
+  return std::pow(total, 1.0 / p);
+}
+
+// The bottleneck distance as the smallest of all candidate values with a
+// perfect matching of the slot graph (Kuhn's augmenting paths, dense).
+double dense_bottleneck(const std::vector<PersistencePair>& a, const std::vector<PersistencePair>& b) {
+  const std::size_t n = a.size(), m = b.size(), size = n + m;
+  // GUDHI's midpoint formula for the diagonal, as the library uses it.
+  auto diag = [](const PersistencePair& q) {
+    const double x = -q.birth, y = -q.death, mid = (x + y) / 2;
+    return std::max(std::abs(x - mid), std::abs(y - mid));
+  };
+  std::vector<double> candidates{0.0};
+  for (const auto& q : a) candidates.push_back(diag(q));
+  for (const auto& q : b) candidates.push_back(diag(q));
+  for (const auto& q : a)
+    for (const auto& r : b) candidates.push_back(BruteForce::linf(q, r));
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  auto allowed = [&](std::size_t i, std::size_t j, double r) {
+    if (i < n && j < m) return BruteForce::linf(a[i], b[j]) <= r;
+    if (i < n) return j - m == i && diag(a[i]) <= r;
+    if (j < m) return j == i - n && diag(b[j]) <= r;
+    return true;
+  };
+  auto feasible = [&](double r) {
+    std::vector<std::size_t> owner(size, size);
+    std::vector<char> seen(size);
+    std::function<bool(std::size_t)> augment = [&](std::size_t i) {
+      for (std::size_t j = 0; j < size; ++j) {
+        if (seen[j] || !allowed(i, j, r)) continue;
+        seen[j] = 1;
+        if (owner[j] == size || augment(owner[j])) {
+          owner[j] = i;
+          return true;
+        }
+      }
+      return false;
+    };
+    for (std::size_t i = 0; i < size; ++i) {
+      std::fill(seen.begin(), seen.end(), 0);
+      if (!augment(i)) return false;
+    }
+    return true;
+  };
+  std::size_t lo = 0, hi = candidates.size() - 1;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (feasible(candidates[mid])) hi = mid;
+    else lo = mid + 1;
+  }
+  return candidates[lo];
+}
+
+// Clustered diagrams: groups of points of both diagrams around a few
+// centres, so that a point's nearest neighbours are often taken by others
+// and the optimal matching reaches past them (what the sparse start misses).
+std::vector<PersistencePair> clustered_points(std::size_t n, std::mt19937_64& rng, double spread) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<PersistencePair> points;
+  const std::array<PersistencePair, 3> centres{{{5.0, 1.0}, {3.0, 2.0}, {4.0, 0.5}}};
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& c = centres[rng() % 3];
+    double x = c.birth + spread * (u(rng) - 0.5), y = c.death + spread * (u(rng) - 0.5);
+    if (x < y) std::swap(x, y);
+    points.push_back({x, y});
+  }
+  return points;
+}
+
+TEST(Distance, SparseSolversMatchDenseReferences) {
+  std::mt19937_64 rng(15);
+  int cases = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const std::size_t n = 10 + rng() % 70, m = 10 + rng() % 70;
+    std::vector<PersistencePair> a, b;
+    switch (trial % 4) {
+      case 0: a = random_points(n, rng, false), b = random_points(m, rng, false); break;
+      case 1: a = random_points(n, rng, true), b = random_points(m, rng, true); break;  // heavy ties
+      case 2: a = clustered_points(n, rng, 0.3), b = clustered_points(m, rng, 0.3); break;
+      default: a = clustered_points(n, rng, 2.0), b = clustered_points(m, rng, 0.05); break;
+    }
+    for (double p : {1.0, 2.0, 3.5}) {
+      const double expected = dense_wasserstein(a, b, p);
+      ASSERT_NEAR(topology::wasserstein_finite(a, b, p), expected, 1e-11 * std::max(1.0, expected))
+          << "trial " << trial << " p " << p;
+      ++cases;
+    }
+    const double expected = dense_bottleneck(a, b);
+    ASSERT_EQ(bottleneck_distance(diagram(a), diagram(b)), expected) << "trial " << trial;
+    ASSERT_EQ(bottleneck_distance(diagram(b), diagram(a)), expected) << "trial " << trial;
+  }
+  EXPECT_EQ(cases, 360);
 }
 
 TEST(Distance, MetricPropertiesOnRandomDiagrams) {

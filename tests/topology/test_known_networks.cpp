@@ -2,9 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
+#include <string>
 
 #include "forcenet/error.hpp"
 #include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/resources.hpp"
 #include "network_builders.hpp"
 
 namespace forcenet::testing {
@@ -236,6 +240,77 @@ TEST(ContactNetwork, RejectsImpossibleContacts) {
   EXPECT_THROW(net.add_wall_contact(a, topology::Wall::ZPlus, 1.0), InputError);  // no z wall in 2D
   EXPECT_THROW(net.add_particle(1), InputError);
   EXPECT_THROW(net.add_particle(-4), InputError);
+}
+
+TEST(Filtration, TheSmallestDuplicatedPairIsNamed) {
+  // Indices follow first appearance: 1 -> 0, 3 -> 1, 5 -> 2, 6 -> 3. The
+  // 5-6 twin comes first in the list, but the message names the smallest
+  // duplicated index pair, (0, 1), as it always has.
+  auto net = network_of({{1, 3, 1.0}, {5, 6, 1.0}, {6, 5, 0.5}, {3, 1, 2.0}, {1, 5, 0.0}});
+  try {
+    topology::build_filtration(net, raw_options());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "particles 1 and 3 are in contact twice");
+  }
+}
+
+// Large enough for the radix sort of the edges, with heavy ties and zero
+// forces: decreasing values, ties in (u, v) order, every positive contact once.
+TEST(Filtration, EdgesAreSortedByValueThenVertices) {
+  std::mt19937_64 rng(15);
+  topology::ContactNetwork net(2);
+  const std::size_t n = 3000;
+  for (std::size_t p = 0; p < n; ++p) net.add_particle(static_cast<ParticleId>(n - p));  // ids backwards
+  std::set<std::pair<std::size_t, std::size_t>> seen;
+  std::size_t positive = 0;
+  while (seen.size() < 12000) {
+    std::size_t i = rng() % n, j = rng() % n;
+    if (i == j || !seen.insert({std::min(i, j), std::max(i, j)}).second) continue;
+    const double f = static_cast<double>(rng() % 7) * 0.25 + (rng() % 3 == 0 ? 1e-9 * static_cast<double>(rng() % 1000) : 0);
+    positive += f > 0;
+    net.add_contact(static_cast<ParticleIndex>(i), static_cast<ParticleIndex>(j), f);
+  }
+  auto options = raw_options();
+  options.rattlers = topology::RattlerPolicy::Keep;
+  const auto g = topology::build_filtration(net, options);
+  ASSERT_EQ(g.edges.size(), positive);
+  for (std::size_t e = 1; e < g.edges.size(); ++e) {
+    const auto& x = g.edges[e - 1];
+    const auto& y = g.edges[e];
+    ASSERT_TRUE(x.value > y.value || (x.value == y.value && (x.u < y.u || (x.u == y.u && x.v < y.v)))) << e;
+  }
+  for (const auto& edge : g.edges) {
+    ASSERT_LT(edge.u, edge.v);
+    EXPECT_LE(edge.value, g.vertex_value[edge.u]);
+    EXPECT_LE(edge.value, g.vertex_value[edge.v]);
+  }
+}
+
+TEST(Resources, TheEstimateCountsTheNetworkAndTheFiltration) {
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 2.0}, {3, 1, 3.0}, {3, 4, 1.5}});
+  const auto g = topology::build_filtration(net, raw_options());
+  EXPECT_EQ(g.network_bytes, net.memory_bytes());
+  EXPECT_GT(g.network_bytes, 4 * (2 * sizeof(ParticleIndex) + 3 * sizeof(Force)));
+  const auto e = topology::estimate_complex(g, "native");
+  EXPECT_EQ(e.network_bytes, static_cast<double>(g.network_bytes));
+  EXPECT_EQ(e.filtration_bytes, static_cast<double>(4 * sizeof(topology::FilteredEdge) +
+                                                    4 * (sizeof(ParticleIndex) + sizeof(Force))));
+  EXPECT_GT(e.backend_bytes, 0);
+  EXPECT_EQ(e.bytes, e.network_bytes + e.filtration_bytes + e.backend_bytes);
+  auto small = g;
+  small.memory_budget = static_cast<std::size_t>(e.bytes) - 1;
+  try {
+    topology::check_memory_budget(small, "native");
+    FAIL() << "expected InputError";
+  } catch (const InputError& ex) {
+    const std::string what = ex.what();
+    EXPECT_EQ(what.rfind("the native backend would need about ", 0), 0u) << what;
+    EXPECT_NE(what.find("; network "), std::string::npos) << what;
+    EXPECT_NE(what.find(", filtration "), std::string::npos) << what;
+  }
+  small.memory_budget = static_cast<std::size_t>(e.bytes) + 1;
+  EXPECT_NO_THROW(topology::check_memory_budget(small, "native"));
 }
 
 TEST(ContactNetwork, WallNamesRoundTrip) {

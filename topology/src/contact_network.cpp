@@ -120,4 +120,15 @@ std::vector<std::size_t> ContactNetwork::degrees(bool count_walls) const {
   return degree;
 }
 
+std::size_t ContactNetwork::memory_bytes() const noexcept {
+  // A node of the id map holds the next pointer and the (id, index) pair:
+  // 24 bytes, a 32-byte block from malloc; each bucket is one pointer.
+  constexpr std::size_t kMapNode = 32;
+  const std::size_t particles = ids_.size(), contacts = force_.size(), walls = wall_particle_.size();
+  return particles * (sizeof(ParticleId) + sizeof(std::array<Coord, 3>) + sizeof(Coord) + 1) +
+         index_of_.size() * kMapNode + index_of_.bucket_count() * sizeof(void*) +
+         contacts * (2 * sizeof(ParticleIndex) + 3 * sizeof(Force)) +
+         walls * (sizeof(ParticleIndex) + sizeof(Wall) + 3 * sizeof(Force));
+}
+
 }  // namespace forcenet::topology

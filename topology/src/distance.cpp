@@ -1,7 +1,5 @@
 #include "forcenet/topology/distance.hpp"
 
-#include <gudhi/Bottleneck.h>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -78,12 +76,17 @@ struct SparseCosts {
 // column reduction, reduction of the free rows, then one Dijkstra search per
 // row still free, over the finite entries only). Exact up to rounding of the
 // additions; O(N E log E) in the worst case. A perfect matching of finite cost
-// must exist. Returns row_of[j], the row matched to column j.
-std::vector<std::size_t> solve_assignment(const SparseCosts& c) {
+// must exist. Returns row_of[j], the row matched to column j, and the duals:
+// u_i + v_j <= c_ij on every entry, with equality on the matched ones.
+struct Assignment {
+  std::vector<std::size_t> row_of;
+  std::vector<double> u, v;
+};
+
+void reduce_columns_and_rows(const SparseCosts& c, std::vector<double>& u, std::vector<double>& v,
+                             std::vector<std::size_t>& row_of, std::vector<std::size_t>& col_of) {
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   const std::size_t n = c.size;
-  std::vector<double> u(n, 0), v(n, kInf);
-  std::vector<std::size_t> row_of(n, kNone), col_of(n, kNone);
 
   // Column reduction: v_j = min_i c_ij with u = 0 is dual feasible; a row
   // takes a column where its cost is that minimum (a tight edge) if both are free.
@@ -115,6 +118,44 @@ std::vector<std::size_t> solve_assignment(const SparseCosts& c) {
       row_of[best_col] = i;
       col_of[i] = best_col;
     }
+  }
+}
+
+// A warm start from an earlier solution of a problem with fewer entries (the
+// same rows and columns): its duals are kept, and a row whose new entries
+// break u_i + v_j <= c_ij lowers u_i until they hold again, which loosens its
+// matched entry, so the row is freed and augments anew. Rows the new entries
+// leave alone keep their match.
+void restore_feasibility(const SparseCosts& c, std::vector<double>& u, const std::vector<double>& v,
+                         std::vector<std::size_t>& row_of, std::vector<std::size_t>& col_of) {
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  for (std::size_t i = 0; i < c.size; ++i) {
+    double lowest = 0;
+    for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e)
+      lowest = std::min(lowest, c.cost[e] - u[i] - v[c.col[e]]);
+    if (lowest >= 0) continue;
+    u[i] += lowest;
+    if (col_of[i] != kNone) {
+      row_of[col_of[i]] = kNone;
+      col_of[i] = kNone;
+    }
+  }
+}
+
+Assignment solve_assignment(const SparseCosts& c, const Assignment* warm = nullptr) {
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  const std::size_t n = c.size;
+  std::vector<double> u(n, 0), v(n, kInf);
+  std::vector<std::size_t> row_of(n, kNone), col_of(n, kNone);
+  if (warm) {
+    u = warm->u;
+    v = warm->v;
+    row_of = warm->row_of;
+    for (std::size_t j = 0; j < n; ++j)
+      if (row_of[j] != kNone) col_of[row_of[j]] = j;
+    restore_feasibility(c, u, v, row_of, col_of);
+  } else {
+    reduce_columns_and_rows(c, u, v, row_of, col_of);
   }
 
   // Shortest augmenting paths from each free row, in reduced costs (>= 0).
@@ -181,61 +222,243 @@ std::vector<std::size_t> solve_assignment(const SparseCosts& c) {
     scanned.clear();
     heap = {};
   }
-  return row_of;
+  return {std::move(row_of), std::move(u), std::move(v)};
 }
+
+// Points sorted by their first coordinate, for the neighbour searches of both
+// distances: the L-infinity ball of radius r around q lies in the band
+// |x - q.x| <= r, found by binary search. Contested diagrams spread their
+// points over the plane, so a band holds a small part of them.
+class SortedByX {
+public:
+  explicit SortedByX(std::span<const std::pair<double, double>> points) {
+    order_.resize(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) order_[k] = k;
+    std::sort(order_.begin(), order_.end(), [&](std::size_t s, std::size_t t) {
+      return points[s].first < points[t].first || (points[s].first == points[t].first && s < t);
+    });
+    x_.reserve(points.size());
+    y_.reserve(points.size());
+    for (std::size_t k : order_) {
+      x_.push_back(points[k].first);
+      y_.push_back(points[k].second);
+    }
+  }
+  std::size_t size() const noexcept { return order_.size(); }
+
+  // Calls visit(index, x, y) for every point with |x - q.x| <= r at least:
+  // the band is widened by a few ulps so that rounding of q.x -+ r never
+  // drops a point whose computed distance is <= r; callers test the distance.
+  template <class Visit>
+  void band(double qx, double r, const Visit& visit) const {
+    const double slack = (std::abs(qx) + r) * 1e-15 + std::numeric_limits<double>::denorm_min();
+    const double low = qx - r - slack, high = qx + r + slack;
+    for (std::size_t k = static_cast<std::size_t>(std::lower_bound(x_.begin(), x_.end(), low) - x_.begin());
+         k < x_.size() && x_[k] <= high; ++k)
+      visit(order_[k], x_[k], y_[k]);
+  }
+
+  // The k points nearest to q in L-infinity (fewer if there are fewer), by
+  // walking outwards from q.x until the band cannot hold a nearer one.
+  void nearest(double qx, double qy, std::size_t k, std::vector<std::pair<double, std::size_t>>& out) const {
+    out.clear();
+    if (k == 0 || x_.empty()) return;
+    // A max-heap on distance holds the best k so far.
+    auto worse = [](const auto& s, const auto& t) { return s.first < t.first; };
+    const auto mid = static_cast<std::size_t>(std::lower_bound(x_.begin(), x_.end(), qx) - x_.begin());
+    std::size_t left = mid, right = mid;  // next candidates: left - 1 and right
+    while (left > 0 || right < x_.size()) {
+      const double dl = left > 0 ? qx - x_[left - 1] : kInf;
+      const double dr = right < x_.size() ? x_[right] - qx : kInf;
+      const bool go_left = dl <= dr;
+      const double dx = go_left ? dl : dr;
+      if (out.size() == k && dx > out.front().first) break;
+      const std::size_t s = go_left ? --left : right++;
+      const double d = std::max(std::abs(x_[s] - qx), std::abs(y_[s] - qy));
+      if (out.size() < k) {
+        out.emplace_back(d, order_[s]);
+        std::push_heap(out.begin(), out.end(), worse);
+      } else if (d < out.front().first) {
+        std::pop_heap(out.begin(), out.end(), worse);
+        out.back() = {d, order_[s]};
+        std::push_heap(out.begin(), out.end(), worse);
+      }
+    }
+  }
+
+private:
+  std::vector<std::size_t> order_;
+  std::vector<double> x_, y_;
+};
+
+std::vector<std::pair<double, double>> coordinates(std::span<const PersistencePair> points) {
+  std::vector<std::pair<double, double>> xy;
+  xy.reserve(points.size());
+  for (const auto& q : points) xy.emplace_back(q.birth, q.death);
+  return xy;
+}
+
+// How many nearest neighbours of each point the first sparse problem offers.
+// The optimal matching of contested diagrams pairs points with near
+// neighbours; the certificate below adds whatever edge this guess missed.
+constexpr std::size_t kInitialNeighbours = 6;
+// How many violated pairs of a row join S per round of the certificate.
+constexpr std::size_t kViolationsPerRow = 3;
 
 }  // namespace
 
+// W_p is an assignment problem on rows a_0..a_{n-1}, then one diagonal slot
+// per point of b, and columns b_0..b_{m-1}, then one diagonal slot per point
+// of a. Point a_i may go to the diagonal only through its own slot m + i (and
+// b_j through row n + j); diagonal slots pair with each other at no cost. One
+// slot per point changes no optimum (all slots are alike) and removes ties
+// the solver would explore. A pair (a_i, b_j) costing at least both their
+// diagonal costs is never needed: sending both to the diagonal instead is
+// never worse. Call P this problem: the pairs below the diagonal costs and
+// the complete block of diagonal slots.
+//
+// P has up to (n + m)^2 entries. It is solved on a sparse subset S: the pairs
+// among near neighbours, and the slot entries (n + j, m + i) of those pairs
+// only (what a matching of a_i to b_j frees). The solver returns a matching
+// of S and duals u, v that are feasible on S and tight on the matching. If
+// they are also feasible on every entry of P (u_i + v_j <= c_ij), the
+// matching is optimal for P by linear-programming duality: that check is the
+// certificate, and it costs a band search per point, not (n + m)^2. Entries
+// that fail it (the worst few of each row) join S, and S is solved again from
+// the previous duals and matching (restore_feasibility).
 Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p) {
   check_order(p);
   const std::size_t n = a.size(), m = b.size();
   if (n == 0 && m == 0) return 0;
-  // Rows: the points of a, then one diagonal slot per point of b; columns: the
-  // points of b, then one diagonal slot per point of a. Point a_i may go to the
-  // diagonal only through its own slot m + i (and b_j through row n + j);
-  // diagonal slots pair with each other at no cost. One slot per point changes
-  // no optimum (all slots are alike) and removes ties the solver would explore.
-  // A pair (a_i, b_j) costing at least both their diagonal costs is left out:
-  // sending both to the diagonal instead is never worse (and always possible:
-  // a_i's slot and b_j's slot are then held by diagonal slots, which swap).
   std::vector<double> a_diag(n), b_diag(m);
   for (std::size_t i = 0; i < n; ++i) a_diag[i] = power(to_diagonal(a[i]), p);
   for (std::size_t j = 0; j < m; ++j) b_diag[j] = power(to_diagonal(b[j]), p);
-  SparseCosts c;
-  c.size = n + m;
-  c.start.reserve(n + m + 1);
-  c.start.push_back(0);
-  for (std::size_t i = 0; i < n; ++i) {
+  const double b_diag_max = m ? *std::max_element(b_diag.begin(), b_diag.end()) : 0;
+  const auto a_xy = coordinates(a), b_xy = coordinates(b);
+  const SortedByX a_index(a_xy), b_index(b_xy);
+
+  // The sparse pairs (i, j), sorted and unique.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  {
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t i = 0; i < n; ++i) {
+      b_index.nearest(a_xy[i].first, a_xy[i].second, kInitialNeighbours, near);
+      for (const auto& [d, j] : near)
+        if (power(d, p) < a_diag[i] + b_diag[j]) pairs.emplace_back(i, j);
+    }
     for (std::size_t j = 0; j < m; ++j) {
-      const double d = power(linf(a[i], b[j]), p);
-      if (d < a_diag[i] + b_diag[j]) {
-        c.col.push_back(j);
-        c.cost.push_back(d);
+      a_index.nearest(b_xy[j].first, b_xy[j].second, kInitialNeighbours, near);
+      for (const auto& [d, i] : near)
+        if (power(d, p) < a_diag[i] + b_diag[j]) pairs.emplace_back(i, j);
+    }
+  }
+
+  std::vector<std::size_t> in_row(m);  // in_row[j] == i: (i, j) is in S
+  Assignment solution;
+  std::vector<std::pair<double, std::size_t>> worst;  // row i's violations: (reduced cost, j)
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (;;) {
+    std::fill(in_row.begin(), in_row.end(), std::numeric_limits<std::size_t>::max());
+    SparseCosts c;
+    c.size = n + m;
+    c.start.reserve(n + m + 1);
+    c.col.reserve(2 * pairs.size() + n + m);
+    c.cost.reserve(2 * pairs.size() + n + m);
+    c.start.push_back(0);
+    for (std::size_t e = 0, i = 0; i < n; ++i) {
+      for (; e < pairs.size() && pairs[e].first == i; ++e) {
+        c.col.push_back(pairs[e].second);
+        c.cost.push_back(power(linf(a[i], b[pairs[e].second]), p));
       }
+      c.col.push_back(m + i);
+      c.cost.push_back(a_diag[i]);
+      c.start.push_back(c.col.size());
     }
-    c.col.push_back(m + i);
-    c.cost.push_back(a_diag[i]);
-    c.start.push_back(c.col.size());
-  }
-  for (std::size_t j = 0; j < m; ++j) {
-    c.col.push_back(j);
-    c.cost.push_back(b_diag[j]);
-    for (std::size_t k = 0; k < n; ++k) {
-      c.col.push_back(m + k);
-      c.cost.push_back(0.0);
+    // The slot rows: b_j's own diagonal cost, and the slots of the a_i paired with b_j.
+    std::vector<std::size_t> by_b(m + 1, 0);
+    for (const auto& pr : pairs) ++by_b[pr.second + 1];
+    for (std::size_t j = 0; j < m; ++j) by_b[j + 1] += by_b[j];
+    std::vector<std::size_t> a_of(pairs.size());
+    {
+      std::vector<std::size_t> fill(by_b.begin(), by_b.end() - 1);
+      for (const auto& pr : pairs) a_of[fill[pr.second]++] = pr.first;
     }
-    c.start.push_back(c.col.size());
+    for (std::size_t j = 0; j < m; ++j) {
+      c.col.push_back(j);
+      c.cost.push_back(b_diag[j]);
+      for (std::size_t e = by_b[j]; e < by_b[j + 1]; ++e) {
+        c.col.push_back(m + a_of[e]);
+        c.cost.push_back(0.0);
+      }
+      c.start.push_back(c.col.size());
+    }
+    solution = solve_assignment(c, solution.row_of.empty() ? nullptr : &solution);
+    const Assignment& s = solution;
+
+    // The certificate. Rounding in the solver leaves reduced costs a few
+    // ulps below zero; only a clear violation is one.
+    auto violated = [](double reduced, double scale) { return reduced < -1e-13 * scale; };
+    std::vector<std::pair<std::size_t, std::size_t>> missing;
+    // Slot entries (n + j, m + i): 0 - u - v >= 0 for every j and i.
+    std::size_t best_slot_col = 0, best_slot_row = 0;
+    double v_slot_max = -kInf, u_slot_max = -kInf;
+    for (std::size_t i = 0; i < n; ++i)
+      if (s.v[m + i] > v_slot_max) v_slot_max = s.v[m + i], best_slot_col = i;
+    for (std::size_t j = 0; j < m; ++j)
+      if (s.u[n + j] > u_slot_max) u_slot_max = s.u[n + j], best_slot_row = j;
+    if (n > 0 && m > 0) {
+      for (std::size_t j = 0; j < m; ++j)
+        if (violated(-s.u[n + j] - v_slot_max, std::abs(s.u[n + j]) + std::abs(v_slot_max)))
+          missing.emplace_back(best_slot_col, j);
+      for (std::size_t i = 0; i < n; ++i)
+        if (violated(-u_slot_max - s.v[m + i], std::abs(u_slot_max) + std::abs(s.v[m + i])))
+          missing.emplace_back(i, best_slot_row);
+    }
+    // Pairs (a_i, b_j) of P outside S: a violation needs c_ij < u_i + v_j and
+    // c_ij < a_diag_i + b_diag_j, which bounds the band to search.
+    double v_max = -kInf;
+    for (std::size_t j = 0; j < m; ++j) v_max = std::max(v_max, s.v[j]);
+    for (std::size_t e = 0, i = 0; i < n; ++i) {
+      for (; e < pairs.size() && pairs[e].first == i; ++e) in_row[pairs[e].second] = i;
+      const double bound = std::min(s.u[i] + v_max, a_diag[i] + b_diag_max);
+      if (!(bound > 0)) continue;
+      const double radius = p == 1 ? bound : std::pow(bound, 1.0 / p) * (1 + 1e-12);
+      worst.clear();
+      b_index.band(a_xy[i].first, radius, [&](std::size_t j, double bx, double by) {
+        if (in_row[j] == i) return;
+        const double d = std::max(std::abs(a_xy[i].first - bx), std::abs(a_xy[i].second - by));
+        if (d > radius) return;
+        const double cost = power(d, p);
+        if (!(cost < a_diag[i] + b_diag[j])) return;
+        const double reduced = cost - s.u[i] - s.v[j];
+        if (violated(reduced, cost + std::abs(s.u[i]) + std::abs(s.v[j]))) worst.emplace_back(reduced, j);
+      });
+      // Only the worst few join S: the duals of the next, warm-started round
+      // change, and most of the other violations go with them.
+      const std::size_t keep = std::min(worst.size(), kViolationsPerRow);
+      std::partial_sort(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(keep), worst.end());
+      for (std::size_t k = 0; k < keep; ++k) missing.emplace_back(i, worst[k].second);
+    }
+    // A slot entry already in S can show a violation only by the solver's
+    // rounding (its reduced costs are clamped at 0): if nothing new joins S,
+    // the duals are as feasible as the solver makes them anywhere.
+    const std::size_t before = pairs.size();
+    pairs.insert(pairs.end(), missing.begin(), missing.end());
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    if (pairs.size() == before) {
+      // The value is summed from the matching itself, not from the duals,
+      // so it is the cost of an actual matching.
+      double total = 0;
+      for (std::size_t j = 0; j < n + m; ++j) {
+        const std::size_t i = s.row_of[j];
+        if (i < n) total += j < m ? power(linf(a[i], b[j]), p) : a_diag[i];
+        else if (j < m) total += b_diag[j];
+      }
+      return p == 1 ? total : std::pow(total, 1.0 / p);
+    }
   }
-  const auto row_of = solve_assignment(c);
-  // The value is summed from the matching itself, not from the potentials, so
-  // it is the cost of an actual matching.
-  double total = 0;
-  for (std::size_t j = 0; j < n + m; ++j) {
-    const std::size_t i = row_of[j];
-    if (i < n) total += j < m ? power(linf(a[i], b[j]), p) : a_diag[i];
-    else if (j < m) total += b_diag[j];
-  }
-  return p == 1 ? total : std::pow(total, 1.0 / p);
 }
 
 Distance wasserstein_distance(const Diagram& a, const Diagram& b, double p, EssentialPolicy essential) {
@@ -254,164 +477,243 @@ Distance wasserstein_distance(const Diagram& a, const Diagram& b, double p, Esse
 
 namespace {
 
-// The bottleneck problem on the finite points, in GUDHI's sublevel coordinates
-// (x, y) = (-b, -d), with GUDHI's own formulas for the two kinds of distance
-// so that every value GUDHI can return is one of our candidates, bit for bit.
+// Maximum matching of a bipartite graph given by the rows of its left
+// vertices (CSR), by Hopcroft and Karp: O(E sqrt(V)). Returns its size.
+std::size_t maximum_matching(std::size_t left, std::size_t right, const std::vector<std::size_t>& start,
+                             const std::vector<std::size_t>& adjacent) {
+  constexpr std::size_t kFree = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> match_left(left, kFree), match_right(right, kFree), layer(left), next(left);
+  std::vector<std::size_t> queue, path;
+  std::size_t matched = 0;
+  // A greedy pass first: most vertices of a feasible radius match at once.
+  for (std::size_t l = 0; l < left; ++l)
+    for (std::size_t e = start[l]; e < start[l + 1]; ++e)
+      if (match_right[adjacent[e]] == kFree) {
+        match_left[l] = adjacent[e];
+        match_right[adjacent[e]] = l;
+        ++matched;
+        break;
+      }
+  while (matched < left) {
+    // Breadth-first layers from the free left vertices.
+    queue.clear();
+    for (std::size_t l = 0; l < left; ++l) {
+      layer[l] = match_left[l] == kFree ? 0 : kFree;
+      if (layer[l] == 0) queue.push_back(l);
+    }
+    bool found = false;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t l = queue[q];
+      for (std::size_t e = start[l]; e < start[l + 1]; ++e) {
+        const std::size_t owner = match_right[adjacent[e]];
+        if (owner == kFree) found = true;
+        else if (layer[owner] == kFree) {
+          layer[owner] = layer[l] + 1;
+          queue.push_back(owner);
+        }
+      }
+    }
+    if (!found) break;
+    // Depth-first augmentation along the layers, iterative; next[l] is
+    // where l's scan resumes, so every edge is tried once per phase.
+    for (std::size_t l = 0; l < left; ++l) next[l] = start[l];
+    const std::size_t before = matched;
+    for (std::size_t root = 0; root < left; ++root) {
+      if (match_left[root] != kFree) continue;
+      path.assign(1, root);
+      while (!path.empty()) {
+        const std::size_t l = path.back();
+        bool advanced = false;
+        for (; next[l] < start[l + 1]; ++next[l]) {
+          const std::size_t r = adjacent[next[l]];
+          const std::size_t owner = match_right[r];
+          if (owner == kFree) {
+            // Augment: every vertex on the path takes the right vertex it went down by.
+            for (std::size_t k = path.size(); k-- > 0;) {
+              const std::size_t pl = path[k];
+              const std::size_t pr = k + 1 == path.size() ? r : adjacent[next[pl]];
+              match_left[pl] = pr;
+              match_right[pr] = pl;
+            }
+            ++matched;
+            path.clear();
+            advanced = true;
+            break;
+          }
+          if (layer[owner] == layer[l] + 1) {
+            path.push_back(owner);
+            advanced = true;
+            break;
+          }
+        }
+        if (path.empty()) break;
+        if (!advanced) {
+          layer[l] = kFree;  // a dead end for this phase
+          path.pop_back();
+          if (!path.empty()) ++next[path.back()];
+        }
+      }
+    }
+    if (matched == before) break;
+  }
+  return matched;
+}
+
+// The bottleneck problem on the finite points, in sublevel coordinates
+// (x, y) = (-b, -d) with GUDHI's formulas for the two kinds of distance (the
+// values are the same as in superlevel coordinates, bit for bit).
 struct BottleneckGraph {
   std::vector<std::pair<double, double>> a, b;
+  std::vector<double> da, db;  // distances to the diagonal
 
   static double between(const std::pair<double, double>& p, const std::pair<double, double>& q) {
     return std::max(std::abs(p.first - q.first), std::abs(p.second - q.second));
   }
   static double diagonal(const std::pair<double, double>& p) {
-    const double m = (p.first + p.second) / 2;  // the projection GUDHI uses
-    return std::max(std::abs(p.first - m), std::abs(p.second - m));
+    const double mid = (p.first + p.second) / 2;  // the projection GUDHI uses
+    return std::max(std::abs(p.first - mid), std::abs(p.second - mid));
   }
 
-  // Is there a matching of cost <= r? Points of a and b may pair when within r,
-  // and a point may go to the diagonal when within r of it. Equivalently (the
-  // spare diagonal slots pair among themselves): some matching of a to b with
-  // edges <= r covers every point farther than r from the diagonal. Found by
-  // Hopcroft-Karp on the full graph with one diagonal slot per point.
-  bool feasible(double r) const {
-    const std::size_t n = a.size(), m = b.size(), size = n + m;
-    constexpr std::size_t kFree = std::numeric_limits<std::size_t>::max();
-    // Left: a_0..a_{n-1}, then diagonal slots of b (left n + j pairs with b_j or any
-    // right diagonal slot). Right: b_0..b_{m-1}, then diagonal slots of a.
-    std::vector<double> da(n), db(m);
-    for (std::size_t i = 0; i < n; ++i) da[i] = diagonal(a[i]);
-    for (std::size_t j = 0; j < m; ++j) db[j] = diagonal(b[j]);
-    auto for_each_neighbor = [&](std::size_t left, const auto& visit) {
-      if (left < n) {
-        for (std::size_t j = 0; j < m; ++j)
-          if (between(a[left], b[j]) <= r && visit(j)) return;
-        if (da[left] <= r) visit(m + left);
-      } else {
-        const std::size_t j = left - n;
-        if (db[j] <= r && visit(j)) return;
-        for (std::size_t k = 0; k < n; ++k)
-          if (visit(m + k)) return;
-      }
-    };
-    std::vector<std::size_t> match_left(size, kFree), match_right(size, kFree), layer(size);
-    std::vector<std::size_t> queue;
-    std::size_t matched = 0;
-    while (true) {
-      // Breadth-first layers from the free left vertices.
-      constexpr std::size_t kUnreached = std::numeric_limits<std::size_t>::max();
-      queue.clear();
-      for (std::size_t l = 0; l < size; ++l) {
-        layer[l] = match_left[l] == kFree ? 0 : kUnreached;
-        if (layer[l] == 0) queue.push_back(l);
-      }
-      bool found = false;
-      for (std::size_t q = 0; q < queue.size(); ++q) {
-        const std::size_t l = queue[q];
-        for_each_neighbor(l, [&](std::size_t rv) {
-          const std::size_t next = match_right[rv];
-          if (next == kFree) {
-            found = true;
-          } else if (layer[next] == kUnreached) {
-            layer[next] = layer[l] + 1;
-            queue.push_back(next);
-          }
-          return false;
-        });
-      }
-      if (!found) break;
-      const std::size_t matched_before = matched;
-      // Depth-first augmentation along the layers (iterative, no recursion depth limit).
-      std::vector<std::size_t> path;
-      for (std::size_t start = 0; start < size; ++start) {
-        if (match_left[start] != kFree) continue;
-        // Each frame: a left vertex; we search its neighbours anew (dense graph, cheap).
-        path.assign(1, start);
-        std::vector<std::size_t> via;  // right vertex used to go down from path[k]
-        while (!path.empty()) {
-          const std::size_t l = path.back();
-          std::size_t chosen = kFree;
-          bool free_end = false;
-          for_each_neighbor(l, [&](std::size_t rv) {
-            const std::size_t next = match_right[rv];
-            if (next == kFree) {
-              chosen = rv;
-              free_end = true;
-              return true;
-            }
-            if (layer[next] == layer[l] + 1) {
-              chosen = rv;
-              return true;
-            }
-            return false;
-          });
-          if (chosen == kFree) {
-            layer[l] = kUnreached;  // dead end for this phase
-            path.pop_back();
-            if (!via.empty()) via.pop_back();
-            continue;
-          }
-          if (free_end) {
-            via.push_back(chosen);
-            for (std::size_t k = 0; k < path.size(); ++k) {
-              match_left[path[k]] = via[k];
-              match_right[via[k]] = path[k];
-            }
-            ++matched;
-            layer[start] = kUnreached;
-            break;
-          }
-          via.push_back(chosen);
-          path.push_back(match_right[chosen]);
-        }
-      }
-      if (matched == matched_before) break;  // cannot happen; guards the loop
+  // Is there a matching of cost <= r? A point farther than r from the
+  // diagonal must be matched to a point of the other diagram within r; the
+  // others may go to the diagonal (the spare diagonal slots pair among
+  // themselves). So: does the graph of pairs within r have a matching that
+  // covers the points of both sides that must be matched? By the
+  // Mendelsohn-Dulmage theorem it does iff one matching covers those of a
+  // and another those of b: two maximum matchings, with neighbours from a
+  // band search, never the (n + m)^2 pairs.
+  bool feasible(double r, const SortedByX& a_index, const SortedByX& b_index) const {
+    return covers(a, da, b, b_index, r) && covers(b, db, a, a_index, r);
+  }
+
+  static bool covers(const std::vector<std::pair<double, double>>& from, const std::vector<double>& diag,
+                     const std::vector<std::pair<double, double>>& to, const SortedByX& to_index, double r) {
+    std::vector<std::size_t> start{0}, adjacent;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      if (diag[i] <= r) continue;
+      const auto& q = from[i];
+      to_index.band(q.first, r, [&](std::size_t j, double, double) {
+        if (between(q, to[j]) <= r) adjacent.push_back(j);
+      });
+      if (adjacent.size() == start.back()) return false;  // nothing within r
+      start.push_back(adjacent.size());
     }
-    return matched == size;
+    const std::size_t must = start.size() - 1;
+    return maximum_matching(must, to.size(), start, adjacent) == must;
+  }
+
+  // Every candidate value (a pair distance or a distance to the diagonal) in
+  // (lo, hi]; false (and a partial list) as soon as there are more than limit.
+  bool candidates(double lo, double hi, std::size_t limit, const SortedByX& b_index,
+                  std::vector<double>& out) const {
+    out.clear();
+    for (double d : da)
+      if (d > lo && d <= hi) out.push_back(d);
+    for (double d : db)
+      if (d > lo && d <= hi) out.push_back(d);
+    if (out.size() > limit) return false;
+    for (const auto& q : a) {
+      bool over = false;
+      b_index.band(q.first, hi, [&](std::size_t j, double, double) {
+        const double d = between(q, b[j]);
+        if (d > lo && d <= hi) out.push_back(d);
+      });
+      if (out.size() > limit) over = true;
+      if (over) return false;
+    }
+    return true;
   }
 };
 
+// The nearest point of `to` to q in L-infinity, infinite when `to` is empty.
+double nearest_distance(const std::pair<double, double>& q, const SortedByX& to_index) {
+  std::vector<std::pair<double, std::size_t>> near;
+  to_index.nearest(q.first, q.second, 1, near);
+  return near.empty() ? kInf : near.front().first;
+}
+
 }  // namespace
 
+// The exact bottleneck distance is the smallest candidate value r (0, a pair
+// distance or a distance to the diagonal) with a matching of cost <= r. The
+// search keeps lo < d* <= hi with lo infeasible and hi feasible, bisects the
+// value until (lo, hi] holds few candidates, lists those and bisects the
+// list; the answer is a candidate with a matching whose next smaller
+// candidate has none, which certifies it. It starts from bounds that are
+// themselves candidates: every point must go to the diagonal or to a point
+// of the other diagram, so d* >= max over points of min(diagonal, nearest
+// neighbour); sending everything to the diagonal costs the largest diagonal
+// distance.
 Distance bottleneck_distance(const Diagram& a, const Diagram& b, EssentialPolicy essential) {
   double essential_gap = 0;
   if (essential == EssentialPolicy::Match) {
     essential_gap = essential_cost(a, b, 1).second;
     if (std::isinf(essential_gap)) return kInf;
   }
-  // GUDHI wants sublevel points (x, y) with x < y: a superlevel point (b, d)
-  // is (-b, -d). The L-infinity distance and the distance to the diagonal are
-  // unchanged by the sign flip.
+  // Sublevel points (x, y) = (-b, -d) as GUDHI takes them; the L-infinity
+  // distance and the distance to the diagonal are unchanged by the sign flip.
   BottleneckGraph g;
   for (const auto& q : finite_points(a, essential)) g.a.emplace_back(-q.birth, -q.death);
   for (const auto& q : finite_points(b, essential)) g.b.emplace_back(-q.birth, -q.death);
-  // e = 0 asks GUDHI for the exact distance, one of the pairwise distances.
-  double d = Gudhi::persistence_diagram::bottleneck_distance(g.a, g.b, 0.0);
-  // GUDHI 3.7's matching can give up too early (the early exit of
-  // Graph_matching::multi_augment, fixed upstream in GUDHI pull request 1367)
-  // and so return a candidate above the true distance. Its answer is a
-  // candidate with a matching; it is exact iff the next smaller candidate has
-  // none. One matching check certifies it; otherwise search the smaller ones.
-  std::vector<double> below;
-  below.push_back(0.0);
-  for (const auto& p : g.a) {
-    below.push_back(BottleneckGraph::diagonal(p));
-    for (const auto& q : g.b) below.push_back(BottleneckGraph::between(p, q));
+  for (const auto& q : g.a) g.da.push_back(BottleneckGraph::diagonal(q));
+  for (const auto& q : g.b) g.db.push_back(BottleneckGraph::diagonal(q));
+  if (g.a.empty() && g.b.empty()) return essential_gap;
+  const SortedByX a_index(g.a), b_index(g.b);
+
+  double lower = 0, upper = 0;
+  for (std::size_t i = 0; i < g.a.size(); ++i) {
+    upper = std::max(upper, g.da[i]);
+    if (g.da[i] > lower) lower = std::max(lower, std::min(g.da[i], nearest_distance(g.a[i], b_index)));
   }
-  for (const auto& q : g.b) below.push_back(BottleneckGraph::diagonal(q));
-  std::erase_if(below, [&](double c) { return !(c < d); });
-  if (!below.empty()) {
-    const double next = *std::max_element(below.begin(), below.end());
-    if (g.feasible(next)) {
-      std::sort(below.begin(), below.end());
-      below.erase(std::unique(below.begin(), below.end()), below.end());
-      // The smallest feasible candidate; `next` (the largest) is feasible.
-      std::size_t lo = 0, hi = below.size() - 1;
-      while (lo < hi) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (g.feasible(below[mid])) hi = mid;
-        else lo = mid + 1;
+  for (std::size_t j = 0; j < g.b.size(); ++j) {
+    upper = std::max(upper, g.db[j]);
+    if (g.db[j] > lower) lower = std::max(lower, std::min(g.db[j], nearest_distance(g.b[j], a_index)));
+  }
+  // The essential classes already cost essential_gap: if the finite points
+  // can be matched within it, the answer is essential_gap.
+  if (essential_gap >= upper || (essential_gap > lower && g.feasible(essential_gap, a_index, b_index)))
+    return essential_gap;
+  lower = std::max(lower, essential_gap);  // infeasible if above the bound
+  double d = upper;
+  if (lower >= upper || g.feasible(lower, a_index, b_index)) {
+    d = std::min(lower, upper);
+  } else {
+    // Walk up from the lower bound in steps of 1.5 first: d* is usually a
+    // small multiple of it, and a test at small r is cheap (few neighbours),
+    // while one near the upper bound sees most pairs.
+    double lo = lower, hi = upper;
+    for (double r = lower * 1.5; lower > 0 && r < upper; r *= 1.5) {
+      if (g.feasible(r, a_index, b_index)) {
+        hi = r;
+        break;
       }
-      d = below[lo];
+      lo = r;
+    }
+    const std::size_t limit = 4 * (g.a.size() + g.b.size()) + 64;
+    std::vector<double> list;
+    bool listed = false;
+    while (!(listed = g.candidates(lo, hi, limit, b_index, list))) {
+      // Geometric steps while the bounds are far apart (distances span
+      // decades), halving once they are close.
+      const double mid = lo > 0 && hi > 4 * lo ? std::sqrt(lo) * std::sqrt(hi) : lo + (hi - lo) / 2;
+      if (!(mid > lo && mid < hi)) break;  // no double between them
+      if (g.feasible(mid, a_index, b_index)) hi = mid;
+      else lo = mid;
+    }
+    if (!listed || list.empty()) {
+      // (lo, hi] holds no double but hi (many tied candidates), and d* lies in it.
+      d = hi;
+    } else {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      // The largest listed candidate is >= d*, so feasible; find the smallest feasible one.
+      std::size_t first = 0, last = list.size() - 1;
+      while (first < last) {
+        const std::size_t mid = first + (last - first) / 2;
+        if (g.feasible(list[mid], a_index, b_index)) last = mid;
+        else first = mid + 1;
+      }
+      d = list[first];
     }
   }
   return std::max(d, essential_gap);

@@ -1,9 +1,13 @@
 #include "forcenet/topology/filtration.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "forcenet/error.hpp"
 
@@ -21,23 +25,123 @@ std::pair<int, int> resolve_dimensions(const ContactNetwork& network, const Filt
 
 namespace {
 
-std::uint64_t pair_key(ParticleIndex a, ParticleIndex b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t{a} << 32) | b;
+// Kept contacts ordered by (smaller, larger) particle index with two stable
+// counting sorts (by the larger index, then by the smaller): linear in the
+// contacts and the particles, where a comparison sort of 64-bit keys was
+// the second most expensive step of the build.
+template <class Index>
+std::vector<Index> contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned char>& keep,
+                                    std::size_t kept_count) {
+  const std::size_t n = network.particle_count();
+  const auto ci = network.contact_i();
+  const auto cj = network.contact_j();
+  std::vector<Index> count(n + 1, 0);
+  for (std::size_t c = 0; c < ci.size(); ++c)
+    if (keep[ci[c]] && keep[cj[c]]) ++count[std::max(ci[c], cj[c]) + 1];
+  for (std::size_t p = 0; p < n; ++p) count[p + 1] += count[p];
+  std::vector<Index> by_high(kept_count);
+  for (std::size_t c = 0; c < ci.size(); ++c)
+    if (keep[ci[c]] && keep[cj[c]]) by_high[count[std::max(ci[c], cj[c])]++] = static_cast<Index>(c);
+  std::fill(count.begin(), count.end(), 0);
+  for (Index c : by_high) ++count[std::min(ci[c], cj[c]) + 1];
+  for (std::size_t p = 0; p < n; ++p) count[p + 1] += count[p];
+  std::vector<Index> ordered(kept_count);
+  for (Index c : by_high) ordered[count[std::min(ci[c], cj[c])]++] = c;
+  return ordered;
 }
 
-void reject_duplicates(const ContactNetwork& network, const std::vector<std::size_t>& kept) {
-  std::vector<std::uint64_t> keys;
-  keys.reserve(kept.size());
-  for (std::size_t c : kept) keys.push_back(pair_key(network.contact_i(c), network.contact_j(c)));
-  std::sort(keys.begin(), keys.end());
-  auto dup = std::adjacent_find(keys.begin(), keys.end());
-  if (dup != keys.end()) {
-    const auto a = static_cast<ParticleIndex>(*dup >> 32);
-    const auto b = static_cast<ParticleIndex>(*dup & 0xffffffffu);
-    throw InputError("particles " + std::to_string(network.id(a)) + " and " +
-                     std::to_string(network.id(b)) + " are in contact twice");
+// The pairs are sorted, so a duplicate sits next to its twin; the first one
+// found is the smallest duplicated pair, the one the message has always named.
+template <class Index>
+void reject_duplicates(const ContactNetwork& network, const std::vector<Index>& ordered) {
+  const auto ci = network.contact_i();
+  const auto cj = network.contact_j();
+  for (std::size_t k = 1; k < ordered.size(); ++k) {
+    const Index x = ordered[k - 1], y = ordered[k];
+    const ParticleIndex a = std::min(ci[x], cj[x]), b = std::max(ci[x], cj[x]);
+    if (a == std::min(ci[y], cj[y]) && b == std::max(ci[y], cj[y]))
+      throw InputError("particles " + std::to_string(network.id(a)) + " and " + std::to_string(network.id(b)) +
+                       " are in contact twice");
   }
+}
+
+// Sorts edges that are already in (u, v) order by decreasing value, ties kept
+// in (u, v) order: a stable LSD radix sort on the value's bits (positive
+// doubles order like their bit patterns), 11 bits a pass, passes whose digit
+// is the same for every edge skipped (the exponent bits usually are).
+void sort_by_decreasing_value(std::vector<FilteredEdge>& edges) {
+  constexpr int kBits = 11, kPasses = 6;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  auto key = [](const FilteredEdge& e) { return ~std::bit_cast<std::uint64_t>(e.value); };
+  std::vector<std::array<std::size_t, kBuckets>> count(kPasses);
+  for (auto& c : count) c.fill(0);
+  for (const auto& e : edges) {
+    const std::uint64_t k = key(e);
+    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (pass * kBits)) & (kBuckets - 1)];
+  }
+  std::vector<FilteredEdge> buffer;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    auto& c = count[pass];
+    if (std::find(c.begin(), c.end(), edges.size()) != c.end()) continue;  // one digit for all
+    if (buffer.empty()) buffer.resize(edges.size());
+    std::size_t offset = 0;
+    for (auto& slot : c) offset += std::exchange(slot, offset);
+    for (const auto& e : edges) buffer[c[(key(e) >> (pass * kBits)) & (kBuckets - 1)]++] = e;
+    edges.swap(buffer);
+  }
+}
+
+// Index numbers the contacts: 32 bits while they fit (every real network),
+// which halves the scratch arrays.
+template <class Index, class Normalise>
+void build_edges(const ContactNetwork& network, const std::vector<unsigned char>& keep, std::size_t kept_count,
+                 const Normalise& normalised, FilteredGraph& g) {
+  const auto ci = network.contact_i();
+  const auto cj = network.contact_j();
+  const auto forces = network.forces();
+  std::vector<Index> ordered = contacts_by_pair<Index>(network, keep, kept_count);
+  reject_duplicates(network, ordered);
+
+  // Dense vertex ids in particle order, for particles with a positive-force contact.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
+  std::vector<Force> values(ordered.size());
+  // A positive force whose normalised value underflows to 0 (1e-300 next to a
+  // mean of 1e299) is treated like a zero-force contact: it never enters.
+  std::size_t positive = 0;
+  for (std::size_t k = 0; k < ordered.size(); ++k) {
+    const Index c = ordered[k];
+    values[k] = normalised(forces[c]);
+    if (values[k] > 0) {
+      vertex_of[ci[c]] = 0;
+      vertex_of[cj[c]] = 0;
+      ++positive;
+    }
+  }
+  for (std::size_t p = 0; p < vertex_of.size(); ++p) {
+    if (vertex_of[p] == kNone) continue;
+    vertex_of[p] = static_cast<std::uint32_t>(g.vertex_particle.size());
+    g.vertex_particle.push_back(static_cast<ParticleIndex>(p));
+  }
+  g.vertex_value.assign(g.vertex_particle.size(), 0);
+
+  // Vertex ids grow with the particle index, so the edges come out in (u, v) order.
+  g.edges.reserve(positive);
+  for (std::size_t k = 0; k < ordered.size(); ++k) {
+    const Force value = values[k];
+    if (!(value > 0)) continue;
+    const Index c = ordered[k];
+    std::uint32_t u = vertex_of[ci[c]];
+    std::uint32_t v = vertex_of[cj[c]];
+    if (u > v) std::swap(u, v);
+    g.edges.push_back({u, v, value});
+    g.vertex_value[u] = std::max(g.vertex_value[u], value);
+    g.vertex_value[v] = std::max(g.vertex_value[v], value);
+  }
+  std::vector<Index>().swap(ordered);
+  std::vector<Force>().swap(values);
+  std::vector<std::uint32_t>().swap(vertex_of);
+  sort_by_decreasing_value(g.edges);
 }
 
 }  // namespace
@@ -54,30 +158,41 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   g.normalization = options.normalize;
   g.memory_budget = options.memory_budget;
   g.particles = network.particle_count();
+  g.network_bytes = network.memory_bytes();
 
   // Rattlers are decided once, on the input network, wall contacts counted.
-  std::vector<unsigned char> keep(network.particle_count(), 1);
+  const std::size_t n = network.particle_count();
+  const auto ci = network.contact_i();
+  const auto cj = network.contact_j();
+  const auto forces = network.forces();
+  std::vector<unsigned char> keep(n, 1);
   if (options.rattlers == RattlerPolicy::Remove) {
-    const auto degree = network.degrees(/*count_walls=*/true);
-    for (std::size_t p = 0; p < degree.size(); ++p)
+    // Degrees saturate at 2: only "fewer than 2" matters, and a byte each keeps the pass in cache.
+    std::vector<unsigned char> degree(n, 0);
+    auto touch = [&](ParticleIndex p) { degree[p] = static_cast<unsigned char>(degree[p] + (degree[p] < 2)); };
+    for (std::size_t c = 0; c < ci.size(); ++c) {
+      touch(ci[c]);
+      touch(cj[c]);
+    }
+    for (std::size_t w = 0; w < network.wall_contact_count(); ++w) touch(network.wall_contact_particle(w));
+    for (std::size_t p = 0; p < n; ++p)
       if (degree[p] < 2) {
         keep[p] = 0;
         ++g.rattlers_removed;
       }
   }
 
-  std::vector<std::size_t> kept;
-  kept.reserve(network.contact_count());
+  // The sum runs in contact order, as it always has, so the mean is the same to the bit.
+  std::size_t kept_count = 0;
   Force sum = 0;
-  for (std::size_t c = 0; c < network.contact_count(); ++c) {
-    if (!keep[network.contact_i(c)] || !keep[network.contact_j(c)]) continue;
-    kept.push_back(c);
-    sum += network.force(c);
-    if (network.force(c) == 0) ++g.zero_force_contacts;
+  for (std::size_t c = 0; c < ci.size(); ++c) {
+    if (!keep[ci[c]] || !keep[cj[c]]) continue;
+    ++kept_count;
+    sum += forces[c];
+    if (forces[c] == 0) ++g.zero_force_contacts;
   }
-  reject_duplicates(network, kept);
-  g.contacts = kept.size();
-  g.mean_force = kept.empty() ? 0 : sum / static_cast<Force>(kept.size());
+  g.contacts = kept_count;
+  g.mean_force = kept_count == 0 ? 0 : sum / static_cast<Force>(kept_count);
   g.scale = (options.normalize == Normalization::Mean && g.mean_force > 0) ? g.mean_force : 1;
 
   // The plain sum overflows when forces are near the top of the double range
@@ -87,53 +202,25 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   // (f / max) / mean(f / max). Ordinary inputs keep the plain division.
   Force largest = 0;
   Force relative_mean = 0;  // mean(f / largest); 0 means "divide by scale"
-  if (options.normalize == Normalization::Mean && !kept.empty() &&
+  if (options.normalize == Normalization::Mean && kept_count > 0 &&
       (!std::isfinite(sum) || g.mean_force < std::numeric_limits<Force>::min())) {
-    for (std::size_t c : kept) largest = std::max(largest, network.force(c));
+    for (std::size_t c = 0; c < ci.size(); ++c)
+      if (keep[ci[c]] && keep[cj[c]]) largest = std::max(largest, forces[c]);
     if (largest > 0) {
       Force relative_sum = 0;
-      for (std::size_t c : kept) relative_sum += network.force(c) / largest;
-      relative_mean = relative_sum / static_cast<Force>(kept.size());
+      for (std::size_t c = 0; c < ci.size(); ++c)
+        if (keep[ci[c]] && keep[cj[c]]) relative_sum += forces[c] / largest;
+      relative_mean = relative_sum / static_cast<Force>(kept_count);
       g.mean_force = largest * relative_mean;  // may round, but is finite and > 0
       g.scale = g.mean_force;
     }
   }
   auto normalised = [&](Force f) { return relative_mean > 0 ? (f / largest) / relative_mean : f / g.scale; };
 
-  // Dense vertex ids in particle order, for particles with a positive-force contact.
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
-  // A positive force whose normalised value underflows to 0 (1e-300 next to a
-  // mean of 1e299) is treated like a zero-force contact: it never enters.
-  for (std::size_t c : kept) {
-    if (normalised(network.force(c)) > 0) {
-      vertex_of[network.contact_i(c)] = 0;
-      vertex_of[network.contact_j(c)] = 0;
-    }
-  }
-  for (std::size_t p = 0; p < vertex_of.size(); ++p) {
-    if (vertex_of[p] == kNone) continue;
-    vertex_of[p] = static_cast<std::uint32_t>(g.vertex_particle.size());
-    g.vertex_particle.push_back(static_cast<ParticleIndex>(p));
-  }
-  g.vertex_value.assign(g.vertex_particle.size(), 0);
-
-  g.edges.reserve(kept.size());
-  for (std::size_t c : kept) {
-    const Force value = normalised(network.force(c));
-    if (!(value > 0)) continue;
-    std::uint32_t u = vertex_of[network.contact_i(c)];
-    std::uint32_t v = vertex_of[network.contact_j(c)];
-    if (u > v) std::swap(u, v);
-    g.edges.push_back({u, v, value});
-    g.vertex_value[u] = std::max(g.vertex_value[u], value);
-    g.vertex_value[v] = std::max(g.vertex_value[v], value);
-  }
-  std::sort(g.edges.begin(), g.edges.end(), [](const FilteredEdge& a, const FilteredEdge& b) {
-    if (a.value != b.value) return a.value > b.value;
-    if (a.u != b.u) return a.u < b.u;
-    return a.v < b.v;
-  });
+  if (ci.size() < std::numeric_limits<std::uint32_t>::max())
+    build_edges<std::uint32_t>(network, keep, kept_count, normalised, g);
+  else
+    build_edges<std::size_t>(network, keep, kept_count, normalised, g);
   return g;
 }
 

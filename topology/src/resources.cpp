@@ -50,15 +50,20 @@ ComplexEstimate estimate_complex(const FilteredGraph& graph, std::string_view ba
   }
   e.simplices = static_cast<double>(e.vertices) + static_cast<double>(e.edges) + e.triangles + e.tetrahedra;
   if (backend == "gudhi") {
-    e.bytes = kGudhiBytesPerSimplex * e.simplices;
+    e.backend_bytes = kGudhiBytesPerSimplex * e.simplices;
   } else {
-    e.bytes = kNativeBytesPerEdge * static_cast<double>(e.edges) +
-              kNativeBytesPerVertex * static_cast<double>(e.vertices);
+    e.backend_bytes = kNativeBytesPerEdge * static_cast<double>(e.edges) +
+                      kNativeBytesPerVertex * static_cast<double>(e.vertices);
     // Only the top built dimension's simplices are listed (H_k needs the (k+1)-simplices
     // as cofacets, which are enumerated, never stored; the k-simplices are the columns).
-    if (graph.max_hom >= 2) e.bytes += 16 * e.triangles;
-    if (graph.max_hom >= 3) e.bytes += 24 * e.tetrahedra;
+    if (graph.max_hom >= 2) e.backend_bytes += 16 * e.triangles;
+    if (graph.max_hom >= 3) e.backend_bytes += 24 * e.tetrahedra;
   }
+  e.network_bytes = static_cast<double>(graph.network_bytes);
+  e.filtration_bytes = static_cast<double>(graph.edges.size() * sizeof(FilteredEdge) +
+                                           graph.vertex_particle.size() * sizeof(ParticleIndex) +
+                                           graph.vertex_value.size() * sizeof(Force));
+  e.bytes = e.network_bytes + e.filtration_bytes + e.backend_bytes;
   return e;
 }
 
@@ -115,7 +120,9 @@ void check_memory_budget(const FilteredGraph& graph, std::string_view backend) {
   std::snprintf(simplices, sizeof simplices, "%.3g", e.simplices);
   throw InputError("the " + std::string(backend) + " backend would need about " + format_bytes(e.bytes) +
                    " for this network (" + std::to_string(e.vertices) + " vertices, " + std::to_string(e.edges) +
-                   " edges, up to " + simplices + " simplices), above the memory budget of " +
+                   " edges, up to " + simplices + " simplices; network " + format_bytes(e.network_bytes) +
+                   ", filtration " + format_bytes(e.filtration_bytes) + ", " + std::string(backend) + " " +
+                   format_bytes(e.backend_bytes) + "), above the memory budget of " +
                    format_bytes(static_cast<double>(graph.memory_budget)) +
                    " (raise it with --memory-budget, or lower --max-hom)");
 }

@@ -81,6 +81,11 @@ public:
   // Number of contacts (particle-particle plus wall) of every particle.
   std::vector<std::size_t> degrees(bool count_walls = true) const;
 
+  // Bytes the network occupies in memory, as resident pages count them: the
+  // elements held (not the vectors' spare capacity, which is never touched)
+  // and the id map's nodes and buckets. For the memory budget (resources.hpp).
+  std::size_t memory_bytes() const noexcept;
+
   static constexpr Force kUnknown = std::numeric_limits<Force>::quiet_NaN();
 
 private:

@@ -1,6 +1,6 @@
-// Distances between persistence diagrams: the bottleneck distance (through
-// GUDHI's Bottleneck.h, exact) and the Wasserstein distance W_p (an exact
-// assignment solver of our own), both with the L-infinity ground metric and
+// Distances between persistence diagrams: the bottleneck distance and the
+// Wasserstein distance W_p, both exact with a certificate and searching
+// neighbours only (docs/distances.md, last section), with the L-infinity ground metric and
 // the usual matching of points to the diagonal; pairwise matrices and the
 // distances along a run of snapshots. docs/distances.md states the rules.
 #pragma once
@@ -49,7 +49,8 @@ Distance wasserstein_distance(const Diagram& a, const Diagram& b, double p,
 Distance diagram_distance(const Diagram& a, const Diagram& b, const DistanceOptions& options);
 
 // The finite part only: W_p between point sets (birth, death) with the
-// diagonal, exactly, by the shortest-augmenting-path assignment algorithm.
+// diagonal, exactly: the shortest-augmenting-path assignment algorithm on
+// near-neighbour pairs, certified optimal on all of them by its duals.
 // Exposed for tests and benchmarks.
 Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p);
 

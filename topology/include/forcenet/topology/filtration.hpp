@@ -76,6 +76,9 @@ struct FilteredGraph {
   Force scale = 1;                   // forces were divided by this (mean, or 1)
   Normalization normalization = Normalization::Mean;
   std::size_t memory_budget = 0;     // FiltrationOptions::memory_budget
+  // ContactNetwork::memory_bytes() of the network the graph was built from:
+  // it is still in memory while persistence runs, so the budget counts it.
+  std::size_t network_bytes = 0;
 
   std::size_t vertex_count() const noexcept { return vertex_value.size(); }
 };

@@ -1,6 +1,7 @@
 // Bounded resources: a cheap upper bound on the size of the flag complex a
-// query would build, and the memory a backend would need for it, computed
-// from the vertex degrees before anything is built, so that an oversized
+// query would build, and the memory the process needs while the backend runs
+// (the network, the filtration's graph and the backend's own structures),
+// computed from the vertex degrees before the complex is built, so that an oversized
 // network (a dense clique, a 10^7-contact file with too little memory) is
 // refused with a clear error instead of being killed by the OOM killer.
 // docs/reliability.md states the model and its constants.
@@ -22,7 +23,14 @@ struct ComplexEstimate {
   double triangles = 0;
   double tetrahedra = 0;
   double simplices = 0;  // vertices + edges + triangles + tetrahedra (bounds)
-  double bytes = 0;      // what the backend is expected to allocate, at most about
+  // Memory while persistence runs, in bytes: the network the graph came from
+  // (FilteredGraph::network_bytes), the graph itself, and what the backend is
+  // expected to allocate, at most about. bytes is their sum, the figure the
+  // budget is held to.
+  double network_bytes = 0;
+  double filtration_bytes = 0;
+  double backend_bytes = 0;
+  double bytes = 0;
 };
 
 // A triangle on edge {u, v} needs a common neighbour, so edge e lies in at most
