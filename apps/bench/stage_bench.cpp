@@ -11,12 +11,15 @@
 //
 // Runs are interleaved (one of each stage per repetition) and the medians
 // printed, so that a change in machine load hits both filtration builds alike.
+// Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID, page faults
+// included), not wall time: on a shared machine the wall time of a 10 ms
+// stage mostly measures how long the scheduler kept us waiting.
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,7 +36,6 @@
 #include "forcenet/topology/persistence.hpp"
 
 namespace ft = forcenet::topology;
-using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -125,8 +127,10 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2);
 }
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 }  // namespace
@@ -155,26 +159,26 @@ int main(int argc, char** argv) {
       std::vector<double> read, before, after, pers, write;
       std::size_t contacts = 0;
       for (int r = 0; r < reps; ++r) {
-        auto t0 = Clock::now();
+        double t0 = cpu_ms();
         const auto network = forcenet::io::read_contact_file(file, forcenet::io::companion_positions(file));
-        read.push_back(ms_since(t0));
+        read.push_back(cpu_ms() - t0);
         contacts = network.contact_count();
-        t0 = Clock::now();
+        t0 = cpu_ms();
         const auto old_graph = build_filtration_before(network, options);
-        before.push_back(ms_since(t0));
-        t0 = Clock::now();
+        before.push_back(cpu_ms() - t0);
+        t0 = cpu_ms();
         const auto graph = ft::build_filtration(network, options);
-        after.push_back(ms_since(t0));
+        after.push_back(cpu_ms() - t0);
         if (!same_graph(old_graph, graph)) throw forcenet::Error(file + ": the two filtration builds differ");
-        t0 = Clock::now();
+        t0 = cpu_ms();
         auto result = ft::compute_persistence(graph, *backend);
         result.wall_contacts = network.wall_contact_count();
-        pers.push_back(ms_since(t0));
-        t0 = Clock::now();
+        pers.push_back(cpu_ms() - t0);
+        t0 = cpu_ms();
         forcenet::io::write_file_atomically(out, [&](std::ostream& os) {
           forcenet::io::write_diagrams(os, result, forcenet::io::DiagramFormat::Json);
         });
-        write.push_back(ms_since(t0));
+        write.push_back(cpu_ms() - t0);
       }
       std::filesystem::remove(out);
       const double mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;

@@ -35,7 +35,7 @@ import gudhi
 import gudhi.hera
 
 TOL = 1e-9
-MAX_POINTS = 1400
+MAX_POINTS = 3000
 
 
 def to_sublevel(pairs, essential, cap):
@@ -202,7 +202,7 @@ def main():
                             checked += compare(f"real H{k}", [e[0] for e in chosen], [e[2][k] for e in chosen],
                                                m, metric, p, cap, failures, overshoots)
         if skipped:
-            print(f"distance oracle: {skipped} real comparisons above {MAX_POINTS} points skipped (time)")
+            print(f"distance oracle: {skipped} real comparisons above {MAX_POINTS} points skipped (Hera's time)")
         print(f"distance oracle: {len(real)} real networks, {checked} distances compared with hera")
         if overshoots:
             print(f"note: gudhi.bottleneck_distance (GUDHI {gudhi.__version__}, e=0) exceeded the exact value "

@@ -67,10 +67,11 @@ void reject_duplicates(const ContactNetwork& network, const std::vector<Index>& 
 
 // Sorts edges that are already in (u, v) order by decreasing value, ties kept
 // in (u, v) order: a stable LSD radix sort on the value's bits (positive
-// doubles order like their bit patterns), 11 bits a pass, passes whose digit
-// is the same for every edge skipped (the exponent bits usually are).
+// doubles order like their bit patterns), a byte a pass (256 buckets, whose
+// write positions stay in L1; 2048 buckets were 4x slower), passes whose
+// digit is the same for every edge skipped (the top byte usually is).
 void sort_by_decreasing_value(std::vector<FilteredEdge>& edges) {
-  constexpr int kBits = 11, kPasses = 6;
+  constexpr int kBits = 8, kPasses = 8;
   constexpr std::size_t kBuckets = std::size_t{1} << kBits;
   auto key = [](const FilteredEdge& e) { return ~std::bit_cast<std::uint64_t>(e.value); };
   std::vector<std::array<std::size_t, kBuckets>> count(kPasses);
