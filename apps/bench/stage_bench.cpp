@@ -163,12 +163,19 @@ int main(int argc, char** argv) {
         const auto network = forcenet::io::read_contact_file(file, forcenet::io::companion_positions(file));
         read.push_back(cpu_ms() - t0);
         contacts = network.contact_count();
-        t0 = cpu_ms();
-        const auto old_graph = build_filtration_before(network, options);
-        before.push_back(cpu_ms() - t0);
-        t0 = cpu_ms();
-        const auto graph = ft::build_filtration(network, options);
-        after.push_back(cpu_ms() - t0);
+        // The two builds take turns at going first: on a busy VM fresh pages
+        // cost ~10 us each, and the second build reuses what the first freed.
+        ft::FilteredGraph old_graph, graph;
+        for (int turn = 0; turn < 2; ++turn) {
+          t0 = cpu_ms();
+          if ((turn == 0) == (r % 2 == 0)) {
+            old_graph = build_filtration_before(network, options);
+            before.push_back(cpu_ms() - t0);
+          } else {
+            graph = ft::build_filtration(network, options);
+            after.push_back(cpu_ms() - t0);
+          }
+        }
         if (!same_graph(old_graph, graph)) throw forcenet::Error(file + ": the two filtration builds differ");
         t0 = cpu_ms();
         auto result = ft::compute_persistence(graph, *backend);

@@ -25,100 +25,124 @@ std::pair<int, int> resolve_dimensions(const ContactNetwork& network, const Filt
 
 namespace {
 
-// Kept contacts ordered by (smaller, larger) particle index with two stable
-// counting sorts (by the larger index, then by the smaller): linear in the
-// contacts and the particles, where a comparison sort of 64-bit keys was
-// the second most expensive step of the build.
-template <class Index>
-std::vector<Index> contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned char>& keep,
-                                    std::size_t kept_count) {
+bool by_pair(const FilteredEdge& a, const FilteredEdge& b) { return a.u < b.u || (a.u == b.u && a.v < b.v); }
+
+bool by_decreasing_value(const FilteredEdge& a, const FilteredEdge& b) {
+  return a.value > b.value || (a.value == b.value && by_pair(a, b));
+}
+
+template <class Less>
+void insertion_sort(FilteredEdge* first, std::size_t size, const Less& less) {
+  for (std::size_t k = 1; k < size; ++k) {
+    const FilteredEdge e = first[k];
+    std::size_t m = k;
+    for (; m > 0 && less(e, first[m - 1]); --m) first[m] = first[m - 1];
+    first[m] = e;
+  }
+}
+
+// The kept contacts as records {smaller index, larger index, force}, ordered
+// by (smaller, larger): one counting sort by the smaller index, written
+// straight from the network into the one array that becomes the edges, then
+// each particle's few records sorted by the larger index. No second array:
+// on a busy machine the first touch of fresh pages costs as much as the
+// sorting itself, so the build touches as little new memory as it can.
+std::vector<FilteredEdge> contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned char>& keep,
+                                           std::size_t kept_count) {
   const std::size_t n = network.particle_count();
   const auto ci = network.contact_i();
   const auto cj = network.contact_j();
-  std::vector<Index> count(n + 1, 0);
+  const auto forces = network.forces();
+  // end[p + 1] counts, then bounds, then (as the write cursor of particle p
+  // moves from its start to its end) ends: afterwards particle p's records
+  // are [end[p], end[p + 1]). One array of n + 1 counters, not two.
+  std::vector<std::size_t> end(n + 1, 0);
   for (std::size_t c = 0; c < ci.size(); ++c)
-    if (keep[ci[c]] && keep[cj[c]]) ++count[std::max(ci[c], cj[c]) + 1];
-  for (std::size_t p = 0; p < n; ++p) count[p + 1] += count[p];
-  std::vector<Index> by_high(kept_count);
+    if (keep[ci[c]] && keep[cj[c]]) ++end[std::min(ci[c], cj[c]) + 1];
+  for (std::size_t p = 0; p < n; ++p) end[p + 1] += end[p];
+  std::vector<FilteredEdge> records(kept_count);
   for (std::size_t c = 0; c < ci.size(); ++c)
-    if (keep[ci[c]] && keep[cj[c]]) by_high[count[std::max(ci[c], cj[c])]++] = static_cast<Index>(c);
-  std::fill(count.begin(), count.end(), 0);
-  for (Index c : by_high) ++count[std::min(ci[c], cj[c]) + 1];
-  for (std::size_t p = 0; p < n; ++p) count[p + 1] += count[p];
-  std::vector<Index> ordered(kept_count);
-  for (Index c : by_high) ordered[count[std::min(ci[c], cj[c])]++] = c;
-  return ordered;
+    if (keep[ci[c]] && keep[cj[c]])
+      records[end[std::min(ci[c], cj[c])]++] = {std::min(ci[c], cj[c]), std::max(ci[c], cj[c]), forces[c]};
+  // end[p] now holds particle p's end; shift so that end[p] is its start again.
+  for (std::size_t p = n; p > 0; --p) end[p] = end[p - 1];
+  end[0] = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    FilteredEdge* first = records.data() + end[p];
+    const std::size_t size = end[p + 1] - end[p];
+    if (size <= 32) insertion_sort(first, size, by_pair);
+    else std::sort(first, first + size, by_pair);  // a hub: keep it n log n
+  }
+  return records;
 }
 
-// The pairs are sorted, so a duplicate sits next to its twin; the first one
-// found is the smallest duplicated pair, the one the message has always named.
-template <class Index>
-void reject_duplicates(const ContactNetwork& network, const std::vector<Index>& ordered) {
-  const auto ci = network.contact_i();
-  const auto cj = network.contact_j();
-  for (std::size_t k = 1; k < ordered.size(); ++k) {
-    const Index x = ordered[k - 1], y = ordered[k];
-    const ParticleIndex a = std::min(ci[x], cj[x]), b = std::max(ci[x], cj[x]);
-    if (a == std::min(ci[y], cj[y]) && b == std::max(ci[y], cj[y]))
-      throw InputError("particles " + std::to_string(network.id(a)) + " and " + std::to_string(network.id(b)) +
-                       " are in contact twice");
+// The records are sorted by pair, so a duplicate sits next to its twin; the
+// first one found is the smallest duplicated pair, the one the message has
+// always named.
+void reject_duplicates(const ContactNetwork& network, const std::vector<FilteredEdge>& ordered) {
+  for (std::size_t k = 1; k < ordered.size(); ++k)
+    if (ordered[k - 1].u == ordered[k].u && ordered[k - 1].v == ordered[k].v)
+      throw InputError("particles " + std::to_string(network.id(ordered[k].u)) + " and " +
+                       std::to_string(network.id(ordered[k].v)) + " are in contact twice");
+}
+
+// Byte `byte` (0 = lowest) of the key that orders edges by decreasing value:
+// the complement of the value's bits (positive doubles order like their bit patterns).
+unsigned digit(const FilteredEdge& e, int byte) {
+  return static_cast<unsigned>((~std::bit_cast<std::uint64_t>(e.value) >> (8 * byte)) & 0xffu);
+}
+
+// In-place MSD radix sort (American flag sort) by decreasing value, a byte a
+// level from the top, a level skipped when one byte value holds everything;
+// small buckets by insertion sort and equal values by (u, v), so the order
+// is exactly the comparison order (value, then u, then v) without a buffer.
+void sort_by_decreasing_value(FilteredEdge* first, std::size_t size, int byte) {
+  for (;;) {
+    if (size <= 32) return insertion_sort(first, size, by_decreasing_value);
+    if (byte < 0) return std::sort(first, first + size, by_pair);  // all values equal
+    std::array<std::size_t, 256> count{};
+    for (std::size_t k = 0; k < size; ++k) ++count[digit(first[k], byte)];
+    if (std::find(count.begin(), count.end(), size) == count.end()) break;
+    --byte;  // one byte value for all: the next byte decides
+  }
+  std::array<std::size_t, 256> count{}, head{}, end{};
+  for (std::size_t k = 0; k < size; ++k) ++count[digit(first[k], byte)];
+  std::size_t offset = 0;
+  for (unsigned b = 0; b < 256; ++b) {
+    head[b] = offset;
+    offset += count[b];
+    end[b] = offset;
+  }
+  // Cycle every element into its bucket.
+  for (unsigned b = 0; b < 256; ++b)
+    while (head[b] < end[b]) {
+      FilteredEdge e = first[head[b]];
+      unsigned d = digit(e, byte);
+      while (d != b) {
+        std::swap(e, first[head[d]++]);
+        d = digit(e, byte);
+      }
+      first[head[b]++] = e;
+    }
+  for (unsigned b = 0; b < 256; ++b) {
+    const std::size_t from = end[b] - count[b];
+    if (count[b] > 1) sort_by_decreasing_value(first + from, count[b], byte - 1);
   }
 }
 
-// Sorts edges that are already in (u, v) order by decreasing value, ties kept
-// in (u, v) order: a stable LSD radix sort on the value's bits (positive
-// doubles order like their bit patterns), a byte a pass (256 buckets, whose
-// write positions stay in L1; 2048 buckets were 4x slower), passes whose
-// digit is the same for every edge skipped (the top byte usually is).
-void sort_by_decreasing_value(std::vector<FilteredEdge>& edges) {
-  constexpr int kBits = 8, kPasses = 8;
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  auto key = [](const FilteredEdge& e) { return ~std::bit_cast<std::uint64_t>(e.value); };
-  std::vector<std::array<std::size_t, kBuckets>> count(kPasses);
-  for (auto& c : count) c.fill(0);
-  for (const auto& e : edges) {
-    const std::uint64_t k = key(e);
-    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (pass * kBits)) & (kBuckets - 1)];
-  }
-  std::vector<FilteredEdge> buffer;
-  for (int pass = 0; pass < kPasses; ++pass) {
-    auto& c = count[pass];
-    if (std::find(c.begin(), c.end(), edges.size()) != c.end()) continue;  // one digit for all
-    if (buffer.empty()) buffer.resize(edges.size());
-    std::size_t offset = 0;
-    for (auto& slot : c) offset += std::exchange(slot, offset);
-    for (const auto& e : edges) buffer[c[(key(e) >> (pass * kBits)) & (kBuckets - 1)]++] = e;
-    edges.swap(buffer);
-  }
-}
-
-// Index numbers the contacts: 32 bits while they fit (every real network),
-// which halves the scratch arrays.
-template <class Index, class Normalise>
+template <class Normalise>
 void build_edges(const ContactNetwork& network, const std::vector<unsigned char>& keep, std::size_t kept_count,
                  const Normalise& normalised, FilteredGraph& g) {
-  const auto ci = network.contact_i();
-  const auto cj = network.contact_j();
-  const auto forces = network.forces();
-  std::vector<Index> ordered = contacts_by_pair<Index>(network, keep, kept_count);
-  reject_duplicates(network, ordered);
+  std::vector<FilteredEdge> edges = contacts_by_pair(network, keep, kept_count);
+  reject_duplicates(network, edges);
 
   // Dense vertex ids in particle order, for particles with a positive-force contact.
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
-  std::vector<Force> values(ordered.size());
   // A positive force whose normalised value underflows to 0 (1e-300 next to a
   // mean of 1e299) is treated like a zero-force contact: it never enters.
-  std::size_t positive = 0;
-  for (std::size_t k = 0; k < ordered.size(); ++k) {
-    const Index c = ordered[k];
-    values[k] = normalised(forces[c]);
-    if (values[k] > 0) {
-      vertex_of[ci[c]] = 0;
-      vertex_of[cj[c]] = 0;
-      ++positive;
-    }
-  }
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
+  for (const auto& r : edges)
+    if (normalised(r.value) > 0) vertex_of[r.u] = vertex_of[r.v] = 0;
   for (std::size_t p = 0; p < vertex_of.size(); ++p) {
     if (vertex_of[p] == kNone) continue;
     vertex_of[p] = static_cast<std::uint32_t>(g.vertex_particle.size());
@@ -126,23 +150,21 @@ void build_edges(const ContactNetwork& network, const std::vector<unsigned char>
   }
   g.vertex_value.assign(g.vertex_particle.size(), 0);
 
-  // Vertex ids grow with the particle index, so the edges come out in (u, v) order.
-  g.edges.reserve(positive);
-  for (std::size_t k = 0; k < ordered.size(); ++k) {
-    const Force value = values[k];
+  // In place: records become edges. Vertex ids grow with the particle index,
+  // so the edges stay in (u, v) order.
+  std::size_t kept_edges = 0;
+  for (const auto& r : edges) {
+    const Force value = normalised(r.value);
     if (!(value > 0)) continue;
-    const Index c = ordered[k];
-    std::uint32_t u = vertex_of[ci[c]];
-    std::uint32_t v = vertex_of[cj[c]];
-    if (u > v) std::swap(u, v);
-    g.edges.push_back({u, v, value});
+    const std::uint32_t u = vertex_of[r.u], v = vertex_of[r.v];
+    edges[kept_edges++] = {u, v, value};
     g.vertex_value[u] = std::max(g.vertex_value[u], value);
     g.vertex_value[v] = std::max(g.vertex_value[v], value);
   }
-  std::vector<Index>().swap(ordered);
-  std::vector<Force>().swap(values);
+  edges.resize(kept_edges);
   std::vector<std::uint32_t>().swap(vertex_of);
-  sort_by_decreasing_value(g.edges);
+  sort_by_decreasing_value(edges.data(), edges.size(), 7);
+  g.edges = std::move(edges);
 }
 
 }  // namespace
@@ -218,10 +240,7 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   }
   auto normalised = [&](Force f) { return relative_mean > 0 ? (f / largest) / relative_mean : f / g.scale; };
 
-  if (ci.size() < std::numeric_limits<std::uint32_t>::max())
-    build_edges<std::uint32_t>(network, keep, kept_count, normalised, g);
-  else
-    build_edges<std::size_t>(network, keep, kept_count, normalised, g);
+  build_edges(network, keep, kept_count, normalised, g);
   return g;
 }
 
