@@ -3,7 +3,7 @@
 // certificate) and exact W_1, W_2, against gudhi.bottleneck_distance (e = 0)
 // and Hera (bottleneck, and Wasserstein with relative error 1e-12), timed in a
 // child process by apps/bench/distance_bench_hera.py. Prints one row per
-// method with the time (best of --repeats), the value and the ratio.
+// method with the CPU time (best of --repeats), the value and the ratio.
 //
 //   distance_bench A.json B.json [--dim K] [--cap] [--repeats R]
 //   distance_bench --random N [--seed S] [--repeats R]
@@ -18,7 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -37,12 +37,20 @@ namespace ft = forcenet::topology;
 
 namespace {
 
+// CPU seconds of this process, as the baseline script measures its own: on
+// a shared machine wall time measures the other sessions as much as the method.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
 std::pair<double, double> best_of(int repeats, const std::function<double()>& f) {
   double best = 1e300, value = 0;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     value = f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best, cpu_seconds() - t0);
   }
   return {best, value};
 }

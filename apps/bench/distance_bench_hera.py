@@ -2,7 +2,9 @@
 """Baseline for distance_bench: times python3-gudhi on the same diagrams.
 
 Usage: distance_bench_hera.py A.json B.json DIM CAP(0|1) REPEATS
-Prints one line per method: NAME SECONDS VALUE (best of REPEATS).
+Prints one line per method: NAME SECONDS VALUE (best of REPEATS), in CPU
+seconds of this process (time.process_time): on a shared machine wall time
+measures the other sessions as much as the method.
 """
 import json
 import math
@@ -24,9 +26,9 @@ def load(path, dim, cap):
 def best(fn, repeats):
     times, value = [], None
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = time.process_time()
         value = fn()
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
     return min(times), value
 
 
