@@ -363,9 +363,10 @@ py::dict locate(const NetworkPtr& network, int hom_dim, const std::optional<std:
     py::dict pj;
     pj["index"] = p.index;
     pj["birth"] = p.point.birth;
-    pj["death"] = p.point.death;
+    // as in pd-tool locate (schema 2): an essential class never dies, so None
+    pj["death"] = p.point.essential ? py::object(py::none()) : py::object(py::float_(p.point.death));
     pj["essential"] = p.point.essential;
-    pj["persistence"] = p.point.persistence();
+    pj["persistence"] = p.point.essential ? py::object(py::none()) : py::object(py::float_(p.point.persistence()));
     if (hom_dim == 0) {
       pj["cluster_at_birth"] = to_numpy(p.a);
       pj["cluster_before_death"] = to_numpy(p.b);

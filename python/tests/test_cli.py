@@ -110,7 +110,7 @@ def test_pdf_matches(example):
 def test_locate_matches():
     path = EXAMPLES[0]
     for hom_dim in (0, 1):
-        want = json.loads(cli("pd-tool", "locate", path, "--dim", hom_dim, "--top", 5).stdout)
+        want = json.loads(cli("pd-tool", "locate", path, "--hom-dim", hom_dim, "--top", 5).stdout)
         got = forcenet.locate(forcenet.read(path), hom_dim, top=5)
         assert got["diagram_size"] == want["diagram_size"]
         assert got["mean_force"] == want["mean_force"]
