@@ -40,3 +40,20 @@ endif()
 
 # Inputs the fuzzers found (fuzz/regressions/), each refused with a clean error.
 forcenet_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LABELS stress)
+
+# Durable writes and full disks (issue 12, items 1 and 4), through the
+# LD_PRELOAD shim io_shim.c: the order write, fsync, close, rename, fsync(dir)
+# of every output, and ENOSPC on a named output for pd-tool and compress-demo.
+if(FORCENET_BUILD_APPS)
+  enable_language(C)
+  add_library(io_shim MODULE io_shim.c)
+  target_link_libraries(io_shim PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+  forcenet_add_test(test_durable_writes SOURCES test_durable_writes.cpp LABELS stress)
+  target_compile_definitions(test_durable_writes PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>"
+                                                         IO_SHIM="$<TARGET_FILE:io_shim>")
+  add_dependencies(test_durable_writes pd-tool io_shim)
+  if(TARGET compress-demo)
+    target_compile_definitions(test_durable_writes PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
+    add_dependencies(test_durable_writes compress-demo)
+  endif()
+endif()
