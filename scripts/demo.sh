@@ -8,8 +8,10 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
-scripts/install-deps.sh
-cmake --preset release >/dev/null
+# Only the build's packages; scripts/test.sh adds the test-only ones and reuses
+# this build tree.
+scripts/install-deps.sh --demo
+cmake --preset release -DFORCENET_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release --target pd-tool compress-demo
 
 example=examples/packing2d-rho085.contacts

@@ -5,6 +5,10 @@
 #
 #   scripts/fuzz.sh                 every harness, 1000000 runs each
 #   scripts/fuzz.sh contacts 20000  one harness, 20000 runs
+#   scripts/fuzz.sh all 10000       every harness, 10000 runs (scripts/test.sh, stage 4)
+#
+# Only what the harnesses use is built with clang: forcenet::io and
+# forcenet::topology (no DEM, no programs, no tests).
 #
 # Corpora grow in build/fuzz/corpus/NAME; crashes land in build/fuzz/findings/
 # and the run stops with the harness's exit code.
@@ -15,7 +19,7 @@ cd "$root"
 all=(contacts positions diagram_json lammps fstat persistence)
 names=("${all[@]}")
 runs=1000000
-if (($# >= 1)); then names=("$1"); fi
+if (($# >= 1)) && [[ $1 != all ]]; then names=("$1"); fi
 if (($# >= 2)); then runs=$2; fi
 
 build=build/fuzz

@@ -1,29 +1,55 @@
 #!/usr/bin/env bash
-# The README's second command (and what CI runs): install what is missing,
-# build everything and run the test suite, then build again with ASan + UBSan
-# and run the unit tests under them (docs/reliability.md).
+# The README's second command (and what CI runs, .ci/run): install what is
+# missing, then four stages (docs/reliability.md, "Sanitizers in CI"):
+#   1. the optimised build (the same build/release tree scripts/demo.sh made,
+#      now with the tests) and every test but the `long` ones;
+#   2. every target again under AddressSanitizer + UBSan, the DEM included,
+#      and every test but the `long` ones;
+#   3. ThreadSanitizer over the parallel paths (scripts/tsan.sh);
+#   4. the libFuzzer harnesses, built with clang, 10^4 executions each
+#      (scripts/fuzz.sh).
+# FORCENET_SKIP_ASAN=1, FORCENET_SKIP_TSAN=1, FORCENET_SKIP_FUZZ=1 leave out
+# stage 2, 3 or 4 for a quick local run; `ctest --test-dir build/release -L long`
+# runs the long tests.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
 scripts/install-deps.sh
+jobs=$(nproc)
+begin=$(date +%s)
+stage() {  # stage N TEXT START: one line with the stage's wall time
+  echo "test.sh: stage $1 ($2) took $(( $(date +%s) - $3 )) s"
+}
 
-# Stage 1: the optimised build and every test but the `long` ones
-# (ctest --test-dir build/ci -L long runs those).
+# Stage 1. demo.sh configures this tree without tests (and so without their
+# packages); switching them on keeps every object it built.
 start=$(date +%s)
-cmake --preset ci
-cmake --build --preset ci
-ctest --preset ci --parallel "$(nproc)" --timeout 900
-echo "test.sh: stage 1 (build and tests) took $(( $(date +%s) - start )) s"
+mpi=OFF
+command -v mpicxx >/dev/null 2>&1 && mpi=ON
+cmake --preset release -DFORCENET_BUILD_TESTS=ON -DFORCENET_WITH_MPI=$mpi
+cmake --build --preset release
+ctest --preset release --label-exclude long --parallel "$jobs" --timeout 900
+stage 1 "optimised build and tests" "$start"
 
-# Stage 2: the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
-# The asan test preset leaves out the long, lammps, oracle and install tests
-# (real LAMMPS runs, python oracles, a second build), which stage 1 ran.
-# FORCENET_SKIP_ASAN=1 skips this stage for a quick local run.
 if [[ "${FORCENET_SKIP_ASAN:-0}" != 1 ]]; then
   start=$(date +%s)
   cmake --preset asan
   cmake --build --preset asan
-  ctest --preset asan --parallel "$(nproc)" --timeout 900
-  echo "test.sh: stage 2 (ASan + UBSan build and unit tests) took $(( $(date +%s) - start )) s"
+  ctest --preset asan --parallel "$jobs" --timeout 1800
+  stage 2 "ASan + UBSan build and tests" "$start"
 fi
+
+if [[ "${FORCENET_SKIP_TSAN:-0}" != 1 ]]; then
+  start=$(date +%s)
+  scripts/tsan.sh
+  stage 3 "ThreadSanitizer over the parallel paths" "$start"
+fi
+
+if [[ "${FORCENET_SKIP_FUZZ:-0}" != 1 ]]; then
+  start=$(date +%s)
+  scripts/fuzz.sh all 10000
+  stage 4 "fuzz harnesses, clang, 10^4 runs each" "$start"
+fi
+echo "test.sh: all stages took $(( $(date +%s) - begin )) s; CPU time (user, system) of this shell, then of its children:"
+times

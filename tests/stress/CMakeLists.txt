@@ -57,3 +57,11 @@ if(FORCENET_BUILD_APPS)
     add_dependencies(test_durable_writes compress-demo)
   endif()
 endif()
+
+# Soak (issue 12, item 3): pd-tool series over a 10^4-snapshot dump and batch
+# over 10^4 files, peak RSS against 10^2, results against one run per input.
+if(FORCENET_BUILD_APPS)
+  forcenet_add_test(test_soak SOURCES test_soak.cpp LABELS long)
+  target_compile_definitions(test_soak PRIVATE PD_TOOL="$<TARGET_FILE:pd-tool>")
+  add_dependencies(test_soak pd-tool)
+endif()

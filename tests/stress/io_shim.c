@@ -20,7 +20,11 @@
  *     FORCENET_SHIM_ENOSPC_SKIP=K   let the first K such files be written
  *                            whole (e.g. 1: fail the second checkpoint)
  *
- * With neither variable set the shim passes every call through unchanged. */
+ *   FORCENET_SHIM_NO_FSYNC=1  make fsync and fdatasync return 0 at once
+ *                            without syncing (what an option to skip them
+ *                            would save: docs/reliability.md, "Cost of the fsyncs")
+ *
+ * With none of these set the shim passes every call through unchanged. */
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <dlfcn.h>
@@ -201,6 +205,8 @@ static int synced(const char* symbol, int fd) {
     char path[PATH_MAX];
     if (path_of(fd, path, sizeof path)) log_line("fsync-dir", path, -1);
   }
+  const char* skip = getenv("FORCENET_SHIM_NO_FSYNC");
+  if (skip && strcmp(skip, "1") == 0) return 0;
   return real(fd);
 }
 

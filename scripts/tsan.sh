@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# ThreadSanitizer over forcenet's parallel paths (docs/reliability.md, "Races"):
+# builds pd-tool and compress-demo with -fsanitize=thread (the `tsan` preset)
+# and runs every threaded code path on small generated inputs:
+#   pd-tool batch -j 4, pd-tool series -j 4 (a multi-timestep LAMMPS dump and
+#   a directory of contact files), pd-tool distance matrices (TBB), and
+#   compress-demo ensembles with --jobs 2 (worker processes) and --analyze
+#   (threads).
+# Any ThreadSanitizer report fails the run (halt_on_error); so does a result
+# that differs from the same command on one thread.
+#
+#   scripts/tsan.sh            what scripts/test.sh runs as its third stage
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan --target pd-tool compress-demo
+pd_tool=$root/build/tsan/apps/pd-tool/pd-tool
+compress_demo=$root/build/tsan/apps/compress-demo/compress-demo
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/forcenet-tsan.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+# halt_on_error: the first report ends the program with exit 66.
+export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 history_size=4"
+
+# Networks: rings of n particles with chords every 4, deterministic forces.
+ring() {  # ring N SEED
+  awk -v n="$1" -v seed="$2" 'BEGIN {
+    s = seed * 7919 + 13; print "# dim 2"; print "# columns: i j force"
+    for (i = 0; i < n; i++) { s = (s * 1103515245 + 12345) % 2147483648; print i, (i + 1) % n, 0.05 + (s % 100000) / 40000 }
+    for (i = 0; i + 5 < n; i += 4) { s = (s * 1103515245 + 12345) % 2147483648; print i, i + 5, 0.05 + (s % 100000) / 40000 }
+  }'
+}
+dump_local() {  # dump_local SNAPSHOTS: one ring per timestep, LAMMPS dump local
+  for ((k = 0; k < $1; k++)); do
+    ring $((30 + k % 40)) "$k" | awk -v step=$((100 * k)) '
+      /^#/ { next } { row[++m] = $0 }
+      END { print "ITEM: TIMESTEP"; print step; print "ITEM: NUMBER OF ENTRIES"; print m
+            print "ITEM: BOX BOUNDS pp pp pp"; print "0 100"; print "0 100"; print "-0.5 0.5"
+            print "ITEM: ENTRIES index c_cid[1] c_cid[2] c_cpf[1] c_cpf[2] c_cpf[3] c_cpf[4] c_cpf[5]"
+            for (r = 1; r <= m; r++) { split(row[r], f, " "); print r, f[1] + 1, f[2] + 1, f[3], 0, 0.1 * f[3], 0, 0.1 * f[3] } }'
+  done
+}
+
+mkdir -p "$work/in"
+for ((k = 0; k < 40; k++)); do ring $((20 + 3 * k)) "$k" >"$work/in/ring-$k.contacts"; done
+cp examples/*.contacts examples/*.positions "$work/in/"
+dump_local 60 >"$work/run.local"
+
+failures=0
+# check NAME COMMAND...: runs it with stderr in a log; fails on a non-zero exit
+# or any ThreadSanitizer output.
+check() {
+  local name=$1; shift
+  local log=$work/$name.log start status=0
+  start=$(date +%s)
+  "$@" >"$work/$name.out" 2>"$log" || status=$?
+  if ((status != 0)) || grep -q "ThreadSanitizer" "$log"; then
+    echo "tsan.sh: $name: FAILED (exit $status)"
+    sed -n '1,80p' "$log"
+    failures=$((failures + 1))
+  else
+    echo "tsan.sh: $name: no report ($(( $(date +%s) - start )) s)"
+  fi
+}
+same() {  # same NAME A B: the threaded result equals the serial one
+  if cmp -s "$2" "$3"; then echo "tsan.sh: $1: identical to one thread"; else
+    echo "tsan.sh: $1: differs from one thread ($2 vs $3)"; failures=$((failures + 1)); fi
+}
+
+check batch "$pd_tool" batch "$work/in" --out-dir "$work/batch-4" -j 4
+check batch-serial "$pd_tool" batch "$work/in" --out-dir "$work/batch-1" -j 1
+if diff -r "$work/batch-1" "$work/batch-4" >/dev/null; then echo "tsan.sh: batch: identical to one thread"; else
+  echo "tsan.sh: batch: differs from one thread"; failures=$((failures + 1)); fi
+
+check series-dump "$pd_tool" series "$work/run.local" --dim 2 -j 4 -q -o "$work/series-4.csv"
+check series-dump-serial "$pd_tool" series "$work/run.local" --dim 2 -j 1 -q -o "$work/series-1.csv"
+same series-dump "$work/series-1.csv" "$work/series-4.csv"
+check series-dir "$pd_tool" series "$work/in" -j 4 -q -o "$work/series-dir.csv"
+
+rings=("$work"/in/ring-{0..11}.contacts)
+check distance-matrix "$pd_tool" distance --matrix "${rings[@]}" -o "$work/matrix.csv"
+check distance-matrix-wasserstein "$pd_tool" distance --matrix --metric wasserstein "${rings[@]}" examples/*.contacts \
+  -o "$work/matrix-w.csv"
+check distance-series "$pd_tool" distance --series "$work/run.local" -o "$work/distance-series.csv"
+
+# Ensembles: two realizations on two worker processes, then the analysis on
+# two threads; the tables must not depend on the number of threads.
+demo=(--preset 2d-hertz --size small --rho-max 0.56 --relax-window 1000 --realizations 3 --no-figures)
+check ensemble-jobs "$compress_demo" "${demo[@]}" --jobs 2 --analyze --out-dir "$work/ensemble-2"
+check ensemble-serial "$compress_demo" "${demo[@]}" --jobs 1 --analyze --out-dir "$work/ensemble-1"
+for table in "$work"/ensemble-1/tables/*.csv; do
+  same "ensemble $(basename "$table")" "$table" "$work/ensemble-2/tables/$(basename "$table")"
+done
+
+if ((failures)); then echo "tsan.sh: $failures check(s) failed"; exit 1; fi
+echo "tsan.sh: every parallel path ran without a ThreadSanitizer report"
