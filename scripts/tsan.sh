@@ -9,6 +9,12 @@
 # Any ThreadSanitizer report fails the run (halt_on_error); so does a result
 # that differs from the same command on one thread.
 #
+# Debian's libtbb is not instrumented: tests/stress/tsan/tbb_tsan_bridge.c
+# (LD_PRELOAD, and libtbb's ITT collector) shows TSan its synchronisation, and
+# tests/stress/tsan/suppressions.txt drops the two kinds of report it cannot
+# (docs/reliability.md says which). A canary with deliberate races, under the
+# same bridge and suppressions, must still be reported.
+#
 #   scripts/tsan.sh            what scripts/test.sh runs as its third stage
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -21,8 +27,13 @@ compress_demo=$root/build/tsan/apps/compress-demo/compress-demo
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/forcenet-tsan.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+tsan_dir=$root/tests/stress/tsan
+bridge=$root/build/tsan/libtbb_tsan_bridge.so
+cc -shared -fPIC -O1 -o "$bridge" "$tsan_dir/tbb_tsan_bridge.c" -ldl
+c++ -std=c++20 -O1 -g -fsanitize=thread -o "$root/build/tsan/tsan_canary" "$tsan_dir/canary.cpp" -ltbb -pthread
 # halt_on_error: the first report ends the program with exit 66.
-export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 history_size=4"
+export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 history_size=4 suppressions=$tsan_dir/suppressions.txt"
+tsan_env=(env "LD_PRELOAD=$bridge" "INTEL_LIBITTNOTIFY64=$bridge" INTEL_ITTNOTIFY_GROUPS=sync,fsync)
 
 # Networks: rings of n particles with chords every 4, deterministic forces.
 ring() {  # ring N SEED
@@ -55,7 +66,7 @@ check() {
   local name=$1; shift
   local log=$work/$name.log start status=0
   start=$(date +%s)
-  "$@" >"$work/$name.out" 2>"$log" || status=$?
+  "${tsan_env[@]}" "$@" >"$work/$name.out" 2>"$log" || status=$?
   if ((status != 0)) || grep -q "ThreadSanitizer" "$log"; then
     echo "tsan.sh: $name: FAILED (exit $status)"
     sed -n '1,80p' "$log"
@@ -68,6 +79,17 @@ same() {  # same NAME A B: the threaded result equals the serial one
   if cmp -s "$2" "$3"; then echo "tsan.sh: $1: identical to one thread"; else
     echo "tsan.sh: $1: differs from one thread ($2 vs $3)"; failures=$((failures + 1)); fi
 }
+
+# The detector is not blinded: the canary's races are reported (exit 66).
+for race in tbb threads; do
+  status=0
+  "${tsan_env[@]}" "$root/build/tsan/tsan_canary" "$race" >/dev/null 2>"$work/canary.log" || status=$?
+  if ((status == 66)) && grep -q "WARNING: ThreadSanitizer: data race" "$work/canary.log"; then
+    echo "tsan.sh: canary ($race): its deliberate race is reported"
+  else
+    echo "tsan.sh: canary ($race): the deliberate race was NOT reported (exit $status)"; failures=$((failures + 1))
+  fi
+done
 
 check batch "$pd_tool" batch "$work/in" --out-dir "$work/batch-4" -j 4
 check batch-serial "$pd_tool" batch "$work/in" --out-dir "$work/batch-1" -j 1
