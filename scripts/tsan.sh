@@ -2,8 +2,8 @@
 # ThreadSanitizer over forcenet's parallel paths (docs/reliability.md, "Races"):
 # builds pd-tool and compress-demo with -fsanitize=thread (the `tsan` preset)
 # and runs every threaded code path on small generated inputs:
-#   pd-tool batch -j 4, pd-tool series -j 4 (a multi-timestep LAMMPS dump and
-#   a directory of contact files), pd-tool distance matrices (TBB), and
+#   pd-tool batch -j 4, pd-tool distance matrices and distance --series
+#   (TBB parallel_for), and
 #   compress-demo ensembles with --jobs 2 (worker processes) and --analyze
 #   (threads).
 # Any ThreadSanitizer report fails the run (halt_on_error); so does a result
@@ -96,10 +96,9 @@ check batch-serial "$pd_tool" batch "$work/in" --out-dir "$work/batch-1" -j 1
 if diff -r "$work/batch-1" "$work/batch-4" >/dev/null; then echo "tsan.sh: batch: identical to one thread"; else
   echo "tsan.sh: batch: differs from one thread"; failures=$((failures + 1)); fi
 
-check series-dump "$pd_tool" series "$work/run.local" --dim 2 -j 4 -q -o "$work/series-4.csv"
-check series-dump-serial "$pd_tool" series "$work/run.local" --dim 2 -j 1 -q -o "$work/series-1.csv"
-same series-dump "$work/series-1.csv" "$work/series-4.csv"
-check series-dir "$pd_tool" series "$work/in" -j 4 -q -o "$work/series-dir.csv"
+# pd-tool series (parallel_pipeline) is not run here: libtbb passes the
+# pipeline's items and the end of the pipeline without any notification, so
+# every series run is reported, falsely (docs/reliability.md, "Races").
 
 rings=("$work"/in/ring-{0..11}.contacts)
 check distance-matrix "$pd_tool" distance --matrix "${rings[@]}" -o "$work/matrix.csv"
