@@ -75,8 +75,12 @@ check() {
     echo "tsan.sh: $name: no report ($(( $(date +%s) - start )) s)"
   fi
 }
-same() {  # same NAME A B: the threaded result equals the serial one
-  if cmp -s "$2" "$3"; then echo "tsan.sh: $1: identical to one thread"; else
+untimed() {  # untimed CSV: the table without its cpu_seconds and wall_seconds columns
+  awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) drop[i] = ($i == "cpu_seconds" || $i == "wall_seconds") }
+    { line = ""; n = 0; for (i = 1; i <= NF; i++) if (!drop[i]) line = line (n++ ? OFS : "") $i; print line }' "$1"
+}
+same() {  # same NAME A B: the threaded result equals the serial one (timings aside)
+  if cmp -s <(untimed "$2") <(untimed "$3"); then echo "tsan.sh: $1: identical to one thread"; else
     echo "tsan.sh: $1: differs from one thread ($2 vs $3)"; failures=$((failures + 1)); fi
 }
 
