@@ -87,7 +87,14 @@ private:
 void write_through(int fd, const std::string& name, const std::function<void(std::ostream&)>& write) {
   FdBuffer buffer(fd);
   std::ostream out(&buffer);
-  write(out);
+  try {
+    write(out);
+  } catch (...) {
+    // A writer that checks its stream (the DEM's checkpoint) throws its own
+    // words when a write fails; the system's reason, with the file, says more.
+    if (buffer.error() != 0) throw Error(name + ": write failed: " + system_message(buffer.error()));
+    throw;
+  }
   out.flush();
   if (!out || buffer.error() != 0) throw Error(name + ": write failed: " + system_message(buffer.error()));
 }

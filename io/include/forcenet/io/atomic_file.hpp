@@ -36,7 +36,8 @@ enum class Durability {
 };
 
 // The durability every write_file_atomically call without an explicit one
-// uses; process-wide (pd-tool --no-fsync sets it once in main).
+// uses; process-wide (pd-tool batch --no-fsync sets it, then syncs the
+// output directory once at the end).
 void set_default_durability(Durability durability);
 Durability default_durability();
 
