@@ -71,6 +71,7 @@ void add_batch_command(CLI::App& app) {
     std::string out_dir;
     std::string format = "json";
     int jobs = 0;
+    bool sync_at_end = false;
   };
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand("batch", "Persistence diagrams of many contact files, in parallel");
@@ -85,6 +86,9 @@ void add_batch_command(CLI::App& app) {
       ->check(CLI::IsMember({"json", "csv", "gudhi"}))
       ->capture_default_str();
   add_jobs_option(*cmd, state->jobs, "Threads");
+  cmd->add_flag("--sync-at-end", state->sync_at_end,
+                "One sync of the output file system at the end instead of an fsync per output (about 2x faster "
+                "on many small files; a power cut during the run can leave some outputs empty)");
   cmd->callback([state] {
     const auto format = forcenet::io::parse_diagram_format(state->format);
     (void)forcenet::topology::make_backend(state->network.backend);  // an unknown name fails before any work
@@ -123,7 +127,8 @@ void add_batch_command(CLI::App& app) {
         const auto result = run_persistence(options, &totals);
         totals.count_input();
         forcenet::io::write_file_atomically(
-            outputs[i], [&](std::ostream& out) { forcenet::io::write_diagrams(out, result, format); });
+            outputs[i], [&](std::ostream& out) { forcenet::io::write_diagrams(out, result, format); },
+            state->sync_at_end ? forcenet::io::Durability::none : forcenet::io::default_durability());
       } catch (const forcenet::ParseError& e) {
         errors[i] = e.what();  // already FILE:LINE: problem
         input_error[i] = 1;
@@ -147,6 +152,8 @@ void add_batch_command(CLI::App& app) {
     });
 
     progress.finish();
+    // Also after an interruption or failures: what was written is made durable.
+    if (state->sync_at_end) forcenet::io::sync_file_system(state->out_dir);
     if (state->network.timing) totals.print("batch");
     if (InterruptScope::requested()) {
       std::size_t written = 0;

@@ -325,4 +325,14 @@ void install_file(const fs::path& temporary, const fs::path& target) {
 
 void sync_directory(const fs::path& directory) { fsync_directory(directory, directory.string()); }
 
+void sync_file_system(const fs::path& directory) {
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw Error(directory.string() + ": cannot open to sync: " + system_message(errno));
+  const int rc = ::syncfs(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw Error(directory.string() + ": syncing its file system failed: " + system_message(err));
+  fsync_directory(directory, directory.string());
+}
+
 }  // namespace forcenet::io

@@ -211,6 +211,15 @@ static int synced(const char* symbol, int fd) {
 }
 
 int fsync(int fd) { return synced("fsync", fd); }
+
+int syncfs(int fd) {
+  fd_fn real = (fd_fn)dlsym(RTLD_NEXT, "syncfs");
+  char path[PATH_MAX];
+  if (fd > 2 && is_directory(fd) && path_of(fd, path, sizeof path)) log_line("syncfs", path, -1);
+  const char* skip = getenv("FORCENET_SHIM_NO_FSYNC");
+  if (skip && strcmp(skip, "1") == 0) return 0;
+  return real(fd);
+}
 int fdatasync(int fd) { return synced("fdatasync", fd); }
 
 int close(int fd) {

@@ -211,6 +211,34 @@ TEST_F(Shim, EveryOutputOfAParallelBatchIsDurable) {
   EXPECT_EQ(written, expected);
 }
 
+TEST_F(Shim, BatchSyncAtEndSyncsOnceInsteadOfPerOutput) {
+  for (int k = 0; k < 12; ++k) {
+    const fs::path f = dir_ / "in" / ("net-" + std::to_string(k) + ".contacts");
+    fs::create_directories(f.parent_path());
+    write_network(f, 60 + 7 * k, static_cast<unsigned>(k));
+  }
+  const fs::path out = dir_ / "diagrams", reference = dir_ / "reference";
+  auto r = run_command(kTool + " batch " + shell_quote((dir_ / "in").string()) + " --out-dir " +
+                       shell_quote(reference.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_command(traced(kTool + " batch " + shell_quote((dir_ / "in").string()) + " --out-dir " +
+                         shell_quote(out.string()) + " -j 2 --sync-at-end"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto log = calls();
+  const auto count = [&](const char* what) {
+    return std::count_if(log.begin(), log.end(), [&](const Call& c) { return c.what == what; });
+  };
+  EXPECT_EQ(count("fsync"), 0) << render(log);
+  EXPECT_EQ(count("syncfs"), 1) << render(log);
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().what, "fsync-dir") << render(log);  // the directory last, after the syncfs
+  EXPECT_EQ(count("rename"), 12);
+  for (int k = 0; k < 12; ++k) {
+    const std::string name = "net-" + std::to_string(k) + ".json";
+    EXPECT_EQ(read_text(out / name), read_text(reference / name)) << name;
+  }
+}
+
 // pd-tool commands with -o, each on a full disk: exit 1, one line, the old
 // file intact, no temporary left.
 struct FullDiskCase {

@@ -71,4 +71,9 @@ void install_file(const std::filesystem::path& temporary, const std::filesystem:
 // Error on failure.
 void sync_directory(const std::filesystem::path& directory);
 
+// Flushes everything written to the file system that holds `directory`
+// (syncfs(2)), then fsyncs the directory: one call that makes many
+// Durability::none writes as durable as Durability::full ones. Throws Error.
+void sync_file_system(const std::filesystem::path& directory);
+
 }  // namespace forcenet::io
