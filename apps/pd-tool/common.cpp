@@ -13,6 +13,7 @@
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/input_file.hpp"
+#include "forcenet/io/mercury.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
 #include "forcenet/topology/resources.hpp"
@@ -260,16 +261,7 @@ forcenet::io::SourceOptions source_options(const NetworkOptions& o) {
   }
   for (const auto& w : o.fstat_walls) {
     auto [wall, j] = split_assignment(w, "--fstat-wall");
-    std::size_t used = 0;
-    long long value = 0;
-    try {
-      value = std::stoll(j, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != j.size() || value >= 0)
-      throw forcenet::InputError("--fstat-wall: J must be a negative integer (the partner index of the wall), got '" + j + "'");
-    s.fstat.walls.emplace_back(value, wall_option(wall, "--fstat-wall"));
+    s.fstat.walls.emplace_back(forcenet::io::parse_fstat_wall_index(j, "--fstat-wall"), wall_option(wall, "--fstat-wall"));
   }
   s.lammps.dim = o.dim;
   s.fstat.dim = o.dim;

@@ -237,6 +237,19 @@ FstatSource::~FstatSource() = default;
 
 std::optional<Snapshot> FstatSource::next() { return state_->next(); }
 
+long long parse_fstat_wall_index(const std::string& j, const std::string& option) {
+  std::size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(j, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != j.size() || value >= 0)
+    throw InputError(option + ": J must be a negative integer (the partner index of the wall), got '" + j + "'");
+  return value;
+}
+
 std::vector<Snapshot> read_fstat(const std::filesystem::path& path, const FstatOptions& options) {
   FstatSource source(path, options);
   std::vector<Snapshot> all;

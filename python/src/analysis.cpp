@@ -13,6 +13,7 @@
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
 #include "forcenet/io/diagram_file.hpp"
+#include "forcenet/io/mercury.hpp"
 #include "forcenet/io/snapshot_sources.hpp"
 #include "forcenet/topology/distance.hpp"
 #include "forcenet/topology/measures.hpp"
@@ -442,18 +443,8 @@ ReadOptions read_options(const std::string& path, const py::dict& kw) {
     else if (key == "lammps_wall") {
       for (const auto& [wall, fix] : assignments(v, key)) s.lammps.atoms.walls.push_back({wall_named(wall, key), fix});
     } else if (key == "fstat_wall") {
-      for (const auto& [wall, j] : assignments(v, key)) {
-        std::size_t used = 0;
-        long long value = 0;
-        try {
-          value = std::stoll(j, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != j.size() || value >= 0)
-          throw InputError(key + ": J must be a negative integer (the partner index of the wall), got '" + j + "'");
-        s.fstat.walls.emplace_back(value, wall_named(wall, key));
-      }
+      for (const auto& [wall, j] : assignments(v, key))
+        s.fstat.walls.emplace_back(forcenet::io::parse_fstat_wall_index(j, key), wall_named(wall, key));
     } else {
       throw InputError("unknown option '" + key + "'");
     }

@@ -43,4 +43,9 @@ private:
 
 std::vector<topology::Snapshot> read_fstat(const std::filesystem::path& path, const FstatOptions& options = {});
 
+// The J of a WALL=J wall option (pd-tool --fstat-wall, Python fstat_wall): a
+// negative integer, the partner index MercuryDPM writes for that wall. Throws
+// InputError naming `option` otherwise.
+long long parse_fstat_wall_index(const std::string& j, const std::string& option);
+
 }  // namespace forcenet::io
