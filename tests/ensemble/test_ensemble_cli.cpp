@@ -224,8 +224,14 @@ TEST(EnsembleCli, FailingRealizationIsReportedAndOthersKept) {
 // rerun resumes what they had done.
 TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
   const auto dir = scratch_dir("ensemble-term");
+  // The signal is sent once both workers have written to their logs (so the
+  // parent is past its set-up), not after a fixed second: on a loaded machine
+  // a second was sometimes too short.
+  const std::string log1 = shell_quote((dir / "e" / "run-01" / "log.txt").string());
+  const std::string log2 = shell_quote((dir / "e" / "run-02" / "log.txt").string());
   const auto r = run_command("{ " + demo(kSmall + " --realizations 2 --jobs 2", dir / "e") +
-                             " & p=$!; sleep 1; kill -TERM $p; wait $p; }");
+                             " & p=$!; for i in $(seq 600); do [ -s " + log1 + " ] && [ -s " + log2 +
+                             " ] && break; sleep 0.1; done; sleep 0.5; kill -TERM $p; wait $p; }");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("interrupted by signal 15"), std::string::npos) << r.err;
   // The workers are gone: their logs do not grow any more.
