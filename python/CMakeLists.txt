@@ -114,6 +114,12 @@ if(FORCENET_BUILD_TESTS)
     set_tests_properties(python_${_t} PROPERTIES ENVIRONMENT "${_env}" LABELS "python;unit" TIMEOUT 600)
   endforeach()
   set_tests_properties(python_install PROPERTIES LABELS "python;install")
+  # The speed-up test wants both cores to itself, and glibc's malloc kept from
+  # handing each call's large blocks back to the kernel: otherwise the two
+  # threads' page faults on fresh memory serialise (0.8-1.0x measured on an
+  # idle machine; 1.76-1.80x with these settings; docs/python.md "Threads").
+  set_tests_properties(python_threads PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
+    "${_env};MALLOC_MMAP_THRESHOLD_=2147483647;MALLOC_TRIM_THRESHOLD_=4294967295;MALLOC_TOP_PAD_=268435456")
   # pip install . into a fresh venv builds the whole library again: slow.
   add_test(NAME python_pip_install
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider
