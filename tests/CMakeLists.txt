@@ -66,3 +66,8 @@ endif()
 add_subdirectory(figures)
 add_subdirectory(report)
 add_subdirectory(ensemble)
+
+# The docs name no path of the machine that wrote them.
+add_test(NAME docs_have_no_machine_paths
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_machine_paths.cmake)
+set_tests_properties(docs_have_no_machine_paths PROPERTIES LABELS unit)

@@ -1,0 +1,26 @@
+# ctest docs_have_no_machine_paths: README.md and docs/*.md name no absolute
+# path of the machine that wrote them (/work/, /root/, /home/, /tmp/), so a
+# reader can run every command from a clone. Run with -DROOT=<source dir>.
+set(pattern "(^|[^A-Za-z0-9_.~])/(work|root|home|tmp)/")
+# The pattern must catch what it is for, or the check proves nothing.
+foreach(bad "see /work/shared/FACTS.md" "--out /tmp/x" "`/home/u/runs`")
+  if(NOT bad MATCHES "${pattern}")
+    message(FATAL_ERROR "check_no_machine_paths: the pattern misses '${bad}'")
+  endif()
+endforeach()
+file(GLOB docs "${ROOT}/docs/*.md")
+set(found "")
+foreach(f "${ROOT}/README.md" ${docs})
+  file(STRINGS "${f}" lines)
+  set(n 0)
+  foreach(line IN LISTS lines)
+    math(EXPR n "${n} + 1")
+    if(line MATCHES "${pattern}")
+      file(RELATIVE_PATH rel "${ROOT}" "${f}")
+      string(APPEND found "\n  ${rel}:${n}: ${line}")
+    endif()
+  endforeach()
+endforeach()
+if(found)
+  message(FATAL_ERROR "absolute machine paths in the docs (make them relative):${found}")
+endif()
