@@ -38,6 +38,7 @@ file(GLOB FORCENET_REAL_NETWORKS CONFIGURE_DEPENDS
 if(NOT FORCENET_PYTHON3)
   set(FORCENET_PYTHON3 /usr/bin/python3)  # the oracle test then fails and says so: run scripts/install-deps.sh
 endif()
+add_subdirectory(vtk)  # VTK output and what it shows (docs/visualization.md)
 if(FORCENET_BUILD_APPS AND FORCENET_REAL_NETWORKS)
   add_test(NAME oracle.gudhi_python_matches_pd_tool
            COMMAND ${FORCENET_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/oracle/gudhi_oracle.py"

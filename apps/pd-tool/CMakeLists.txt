@@ -9,7 +9,8 @@ add_executable(pd-tool
   cmd_series.cpp
   cmd_vtk.cpp
   cmd_distance.cpp
-  cmd_locate.cpp)
+  cmd_locate.cpp
+  cmd_track.cpp)
 target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 forcenet_set_warnings(pd-tool)
 install(TARGETS pd-tool RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -1,6 +1,7 @@
 // pd-tool locate: the particles behind diagram points, as JSON with the
 // original particle ids: for an H0 point its cluster at birth and just before
-// it merges, for an H1 point one loop of particles in order.
+// it merges, for an H1 point one loop of particles in order, for an H2 point
+// the triangles (and their particles) of a closed surface around the void.
 #include "common.hpp"
 
 #include <nlohmann/json.hpp>
@@ -39,14 +40,19 @@ void add_locate_command(CLI::App& app) {
   auto state = std::make_shared<State>();
   auto* cmd = app.add_subcommand(
       "locate",
-      "Particles (original ids) of diagram points as JSON: H0 clusters at birth and before death, H1 loops");
+      "Particles (original ids) of diagram points as JSON: H0 clusters at birth and before death, H1 loops, "
+      "H2 void boundaries (triangles)");
   auto& n = state->network;
   // Representatives come from the filtration itself: no backend, no --max-hom.
   add_input_options(*cmd, n);
   add_three_cycles_option(*cmd, n);
+  cmd->add_option("--max-simplex-dim", n.max_simplex_dim,
+                  "Stop the complex at this simplex dimension, e.g. 2 in 3D: triangles filled, tetrahedra "
+                  "hollow, so every 4-clique is a void (default 0: the full flag complex)")
+      ->check(CLI::Range(0, 4));
   add_timing_option(*cmd, n);
-  cmd->add_option("--hom-dim", state->hom_dim, "Homology dimension: 0 (clusters) or 1 (loops)")
-      ->check(CLI::IsMember({0, 1}))
+  cmd->add_option("--hom-dim", state->hom_dim, "Homology dimension: 0 (clusters), 1 (loops) or 2 (voids, 3D)")
+      ->check(CLI::IsMember({0, 1, 2}))
       ->capture_default_str();
   auto* point = cmd->add_option("--point", state->points,
                                 "Index of the point in the diagram as `pd-tool diagrams` prints it: finite pairs "
@@ -61,6 +67,9 @@ void add_locate_command(CLI::App& app) {
     options.max_hom = state->hom_dim;  // build only what the query needs
     const auto network = load_network(state->network);
     timer.lap("read");
+    if (state->hom_dim == 2 && ft::resolve_dimensions(network, options).first != 3)
+      throw forcenet::InputError("--hom-dim 2: " + forcenet::io::input_name(state->network.file) +
+                                 " is 2D, and voids (H2) exist only in 3D (give --dim 3 if it is 3D)");
     const auto graph = ft::build_filtration(network, options);
     timer.lap("filtration");
     const ft::Representatives reps(graph);
@@ -90,8 +99,17 @@ void add_locate_command(CLI::App& app) {
         const auto r = reps.cluster(index);
         pj["cluster_at_birth"] = ids_of(network, r.at_birth, true);
         pj["cluster_before_death"] = ids_of(network, r.before_death, true);
-      } else {
+      } else if (k == 1) {
         pj["cycle"] = ids_of(network, reps.cycle(index).cycle, false);
+      } else {
+        const auto r = reps.void_boundary(index);
+        pj["particles"] = ids_of(network, r.particles, true);
+        auto& triangles = pj["triangles"] = nlohmann::ordered_json::array();
+        for (const auto& t : r.triangles) {
+          std::vector<forcenet::ParticleId> ids{network.id(t[0]), network.id(t[1]), network.id(t[2])};
+          std::sort(ids.begin(), ids.end());
+          triangles.push_back(ids);
+        }
       }
       points.push_back(std::move(pj));
     }

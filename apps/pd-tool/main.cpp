@@ -13,6 +13,10 @@
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 
+namespace pdtool {
+void add_track_command(CLI::App& app);  // cmd_track.cpp
+}  // namespace pdtool
+
 namespace {
 
 // Levenshtein distance, for "did you mean".
@@ -77,6 +81,7 @@ int main(int argc, char** argv) {
   pdtool::add_vtk_command(app);
   pdtool::add_distance_command(app);
   pdtool::add_locate_command(app);
+  pdtool::add_track_command(app);
   pdtool::remember_arguments(argc, argv);
 
   std::vector<std::string> commands;

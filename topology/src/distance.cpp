@@ -326,8 +326,16 @@ constexpr std::size_t kViolationsPerRow = 3;
 // certificate, and it costs a band search per point, not (n + m)^2. Entries
 // that fail it (the worst few of each row) join S, and S is solved again from
 // the previous duals and matching (restore_feasibility).
-Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p) {
+namespace {
+
+// wasserstein_finite, and when `partner` is given, the matching it sums:
+// partner[i] is the point of b that a_i goes to, or kNoPartner (the diagonal).
+constexpr std::size_t kNoPartner = std::numeric_limits<std::size_t>::max();
+
+Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p,
+                           std::vector<std::size_t>* partner) {
   check_order(p);
+  if (partner) partner->assign(a.size(), kNoPartner);
   const std::size_t n = a.size(), m = b.size();
   if (n == 0 && m == 0) return 0;
   std::vector<double> a_diag(n), b_diag(m);
@@ -455,10 +463,17 @@ Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const 
         const std::size_t i = s.row_of[j];
         if (i < n) total += j < m ? power(linf(a[i], b[j]), p) : a_diag[i];
         else if (j < m) total += b_diag[j];
+        if (partner && i < n && j < m) (*partner)[i] = j;
       }
       return p == 1 ? total : std::pow(total, 1.0 / p);
     }
   }
+}
+
+}  // namespace
+
+Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p) {
+  return wasserstein_solve(a, b, p, nullptr);
 }
 
 Distance wasserstein_distance(const Diagram& a, const Diagram& b, double p, EssentialPolicy essential) {
@@ -480,7 +495,7 @@ namespace {
 // Maximum matching of a bipartite graph given by the rows of its left
 // vertices (CSR), by Hopcroft and Karp: O(E sqrt(V)). Returns its size.
 std::size_t maximum_matching(std::size_t left, std::size_t right, const std::vector<std::size_t>& start,
-                             const std::vector<std::size_t>& adjacent) {
+                             const std::vector<std::size_t>& adjacent, std::vector<std::size_t>* matching = nullptr) {
   constexpr std::size_t kFree = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> match_left(left, kFree), match_right(right, kFree), layer(left), next(left);
   std::vector<std::size_t> queue, path;
@@ -556,6 +571,7 @@ std::size_t maximum_matching(std::size_t left, std::size_t right, const std::vec
     }
     if (matched == before) break;
   }
+  if (matching) *matching = std::move(match_left);
   return matched;
 }
 
@@ -717,6 +733,98 @@ Distance bottleneck_distance(const Diagram& a, const Diagram& b, EssentialPolicy
     }
   }
   return std::max(d, essential_gap);
+}
+
+namespace {
+
+// A matching of the finite points of cost <= r (r = the bottleneck distance,
+// so one exists): a perfect matching of points and diagonal slots as in
+// W_p's problem, whose slot-to-slot edges are only those of pairs within r
+// (a matched pair (a_i, b_j) frees exactly b_j's slot and a_i's slot).
+std::vector<std::size_t> bottleneck_partners(const BottleneckGraph& g, double r, const SortedByX& b_index) {
+  const std::size_t n = g.a.size(), m = g.b.size();
+  std::vector<std::vector<std::size_t>> near(n);
+  std::vector<std::vector<std::size_t>> slot_edges(m);
+  for (std::size_t i = 0; i < n; ++i) {
+    b_index.band(g.a[i].first, r, [&](std::size_t j, double, double) {
+      if (BottleneckGraph::between(g.a[i], g.b[j]) <= r) near[i].push_back(j);
+    });
+    std::sort(near[i].begin(), near[i].end());
+    for (auto j : near[i]) slot_edges[j].push_back(m + i);
+  }
+  // Left: a_0..a_{n-1}, then b's slots; right: b_0..b_{m-1}, then a's slots.
+  std::vector<std::size_t> start{0}, adjacent;
+  for (std::size_t i = 0; i < n; ++i) {
+    adjacent.insert(adjacent.end(), near[i].begin(), near[i].end());
+    if (g.da[i] <= r) adjacent.push_back(m + i);
+    start.push_back(adjacent.size());
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    if (g.db[j] <= r) adjacent.push_back(j);
+    adjacent.insert(adjacent.end(), slot_edges[j].begin(), slot_edges[j].end());
+    start.push_back(adjacent.size());
+  }
+  std::vector<std::size_t> match;
+  if (maximum_matching(n + m, n + m, start, adjacent, &match) != n + m)
+    throw Error("internal: no matching of the points within the bottleneck distance");
+  std::vector<std::size_t> partner(n, kNoPartner);
+  for (std::size_t i = 0; i < n; ++i)
+    if (match[i] < m) partner[i] = match[i];
+  return partner;
+}
+
+}  // namespace
+
+DiagramMatching optimal_matching(const Diagram& a, const Diagram& b, const DistanceOptions& options) {
+  DiagramMatching result;
+  result.distance = diagram_distance(a, b, options);
+  if (std::isinf(result.distance))
+    throw InputError("the diagrams have " + std::to_string(a.essential.size()) + " and " +
+                     std::to_string(b.essential.size()) +
+                     " essential classes: no matching of finite cost keeps them apart from the others");
+  const auto x = finite_points(a, options.essential), y = finite_points(b, options.essential);
+  std::vector<std::size_t> partner;
+  if (options.metric == Metric::Wasserstein) {
+    wasserstein_solve(x, y, options.p, &partner);
+  } else {
+    BottleneckGraph g;
+    for (const auto& q : x) g.a.emplace_back(-q.birth, -q.death);
+    for (const auto& q : y) g.b.emplace_back(-q.birth, -q.death);
+    for (const auto& q : g.a) g.da.push_back(BottleneckGraph::diagonal(q));
+    for (const auto& q : g.b) g.db.push_back(BottleneckGraph::diagonal(q));
+    const SortedByX b_index(g.b);
+    partner = bottleneck_partners(g, result.distance, b_index);
+  }
+  // x and y are the pairs then (capped) the essential classes: the numbering of the diagrams.
+  std::vector<char> b_used(b.size(), 0);
+  for (std::size_t i = 0; i < partner.size(); ++i) {
+    if (partner[i] == kNoPartner) continue;
+    result.matched.emplace_back(i, partner[i]);
+    b_used[partner[i]] = 1;
+  }
+  if (options.essential == EssentialPolicy::Match) {
+    // Sorted births, as the distance matched them; ties by position, so reproducible.
+    auto by_birth = [](const Diagram& d) {
+      std::vector<std::size_t> order(d.essential.size());
+      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t u, std::size_t v) { return d.essential[u] < d.essential[v]; });
+      return order;
+    };
+    const auto oa = by_birth(a), ob = by_birth(b);
+    for (std::size_t k = 0; k < oa.size(); ++k) {
+      result.matched.emplace_back(a.pairs.size() + oa[k], b.pairs.size() + ob[k]);
+      b_used[b.pairs.size() + ob[k]] = 1;
+    }
+  }
+  std::sort(result.matched.begin(), result.matched.end());
+  std::vector<char> a_used(a.size(), 0);
+  for (const auto& [i, j] : result.matched) a_used[i] = 1;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!a_used[i]) result.a_to_diagonal.push_back(i);
+  for (std::size_t j = 0; j < b.size(); ++j)
+    if (!b_used[j]) result.b_to_diagonal.push_back(j);
+  return result;
 }
 
 Distance diagram_distance(const Diagram& a, const Diagram& b, const DistanceOptions& options) {

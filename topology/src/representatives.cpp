@@ -6,7 +6,10 @@
 #include <gudhi/Simplex_tree.h>
 
 #include <algorithm>
+#include <array>
 #include <deque>
+#include <iterator>
+#include <map>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -27,7 +30,7 @@ using Cohomology = Gudhi::persistent_cohomology::Persistent_cohomology<SimplexTr
 }  // namespace
 
 Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
-  max_hom_ = std::min(graph.max_hom, 1);
+  max_hom_ = std::min(graph.max_hom, 2);
   origins_.resize(static_cast<std::size_t>(max_hom_) + 1);
 
   const std::size_t nv = graph.vertex_count();
@@ -63,6 +66,13 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
   // triangle of the same force).
   std::unordered_map<std::uint64_t, std::size_t> edge_order;
   auto edge_key = [](std::uint64_t a, std::uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; };
+  std::map<std::array<std::uint32_t, 3>, std::size_t> triangle_order;
+  auto triangle_key = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    std::array<std::uint32_t, 3> t{a, b, c};
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::vector<std::pair<std::size_t, std::array<std::uint32_t, 3>>> triangles;  // filtration order
   std::size_t position = 0;
   for (auto sh : st.filtration_simplex_range()) {
     if (st.dimension(sh) == 1) {
@@ -70,8 +80,56 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
       int k = 0;
       for (auto vertex : st.simplex_vertex_range(sh)) ends[k++] = static_cast<std::uint64_t>(vertex);
       edge_order.emplace(edge_key(ends[0], ends[1]), position);
+    } else if (st.dimension(sh) == 2 && max_hom_ >= 2) {
+      std::array<std::uint32_t, 3> t{};
+      int k = 0;
+      for (auto vertex : st.simplex_vertex_range(sh)) t[static_cast<std::size_t>(k++)] = static_cast<std::uint32_t>(vertex);
+      t = triangle_key(t[0], t[1], t[2]);
+      triangle_order.emplace(t, position);
+      triangles.emplace_back(position, t);
     }
     ++position;
+  }
+  if (max_hom_ >= 2) {
+    // H2 representatives come from the homology side: reduce the boundary
+    // matrix of the triangles (rows: edges by filtration position) column by
+    // column in filtration order, remembering which triangles were added to
+    // each column. A column that reduces to zero is a 2-cycle made of its own
+    // triangle and earlier ones; the pairing equals the cohomology's, so
+    // these are exactly the triangles that create H2 classes.
+    const std::size_t nt = triangles.size();
+    std::vector<std::vector<std::size_t>> reduced(nt), added(nt);  // sorted sets (edge positions / triangle indices)
+    std::unordered_map<std::size_t, std::size_t> owner;            // lowest edge -> column that has it
+    auto sym_diff = [](std::vector<std::size_t>& x, const std::vector<std::size_t>& y) {
+      std::vector<std::size_t> out;
+      out.reserve(x.size() + y.size());
+      std::set_symmetric_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(out));
+      x.swap(out);
+    };
+    for (std::size_t c = 0; c < nt; ++c) {
+      const auto& t = triangles[c].second;
+      auto& col = reduced[c];
+      col = {edge_order.at(edge_key(t[0], t[1])), edge_order.at(edge_key(t[0], t[2])),
+             edge_order.at(edge_key(t[1], t[2]))};
+      std::sort(col.begin(), col.end());
+      added[c] = {c};
+      for (;;) {
+        if (col.empty()) break;
+        const auto it = owner.find(col.back());
+        if (it == owner.end()) break;
+        sym_diff(col, reduced[it->second]);
+        sym_diff(added[c], added[it->second]);
+      }
+      if (col.empty()) {
+        auto& cycle = void_cycles_[triangles[c].first];
+        for (auto k : added[c]) cycle.push_back(triangles[k].second);
+        std::sort(cycle.begin(), cycle.end());
+        added[c].clear();  // a cycle column is never added to another
+        added[c].shrink_to_fit();
+      } else {
+        owner.emplace(col.back(), c);
+      }
+    }
   }
   std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (const auto& e : graph.edges) {
@@ -101,7 +159,9 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
     std::sort(vertices.begin(), vertices.end());
     o.u = vertices.front();
     o.v = vertices.back();
+    o.w = vertices[vertices.size() / 2];
     if (k == 1) o.order = edge_order.at(edge_key(o.u, o.v));
+    if (k == 2) o.order = triangle_order.at(triangle_key(o.u, o.w, o.v));
     origins_[static_cast<std::size_t>(k)].push_back(o);
   }
   // Canonical order; equal points (interchangeable) by their creating simplex,
@@ -112,7 +172,8 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
       if (a.point.birth != b.point.birth) return a.point.birth > b.point.birth;
       if (a.point.death != b.point.death) return a.point.death > b.point.death;
       if (a.u != b.u) return a.u < b.u;
-      return a.v < b.v;
+      if (a.v != b.v) return a.v < b.v;
+      return a.w < b.w;
     });
   }
 }
@@ -123,8 +184,9 @@ std::size_t Representatives::size(int dim) const {
 }
 
 const Representatives::Origin& Representatives::origin(int dim, std::size_t index) const {
-  if (dim < 0 || dim > 1)
-    throw InputError("representatives exist for H0 (clusters) and H1 (loops) only, not H" + std::to_string(dim));
+  if (dim < 0 || dim > 2)
+    throw InputError("representatives exist for H0 (clusters), H1 (loops) and H2 (voids) only, not H" +
+                     std::to_string(dim));
   if (dim > max_hom_)
     throw InputError("H" + std::to_string(dim) + " was not computed (--max-hom " + std::to_string(max_hom_) + ")");
   const auto& list = origins_[static_cast<std::size_t>(dim)];
@@ -218,6 +280,25 @@ CycleRepresentative Representatives::cycle(std::size_t index) const {
   for (auto x = o.v; x != o.u; x = parent[x]) r.cycle.push_back(graph_->vertex_particle[x]);
   r.cycle.push_back(graph_->vertex_particle[o.u]);
   std::reverse(r.cycle.begin(), r.cycle.end());  // u first, then around to v
+  return r;
+}
+
+VoidRepresentative Representatives::void_boundary(std::size_t index) const {
+  const auto& o = origin(2, index);
+  VoidRepresentative r;
+  r.point = o.point;
+  const auto it = void_cycles_.find(o.order);
+  if (it == void_cycles_.end()) throw Error("internal: the triangle that created an H2 class closes no 2-cycle");
+  for (const auto& t : it->second) {
+    std::array<ParticleIndex, 3> p{graph_->vertex_particle[t[0]], graph_->vertex_particle[t[1]],
+                                   graph_->vertex_particle[t[2]]};
+    std::sort(p.begin(), p.end());
+    r.triangles.push_back(p);
+    r.particles.insert(r.particles.end(), p.begin(), p.end());
+  }
+  std::sort(r.triangles.begin(), r.triangles.end());
+  std::sort(r.particles.begin(), r.particles.end());
+  r.particles.erase(std::unique(r.particles.begin(), r.particles.end()), r.particles.end());
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "forcenet/topology/diagram.hpp"
@@ -53,6 +54,21 @@ Distance diagram_distance(const Diagram& a, const Diagram& b, const DistanceOpti
 // near-neighbour pairs, certified optimal on all of them by its duals.
 // Exposed for tests and benchmarks.
 Distance wasserstein_finite(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p);
+
+// One optimal matching behind diagram_distance(a, b, options). Points are
+// numbered as the diagrams list them: finite pairs 0..pairs-1, then the
+// essential classes. `matched` holds (i, j): point i of a goes to point j of
+// b; every other point goes to the diagonal (under EssentialPolicy::Match an
+// essential class is always matched, by sorted birth). For the bottleneck
+// distance the matching is one whose largest cost is the distance; for W_p
+// it minimises the sum of costs. Throws InputError when the distance is
+// infinite (different numbers of essential classes under Match).
+struct DiagramMatching {
+  Distance distance = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> matched;  // sorted by i
+  std::vector<std::size_t> a_to_diagonal, b_to_diagonal;     // sorted
+};
+DiagramMatching optimal_matching(const Diagram& a, const Diagram& b, const DistanceOptions& options);
 
 // Symmetric n x n matrix, row-major, zero diagonal. parallel = true spreads
 // the pairs over TBB's threads; every entry is computed by the same code on

@@ -1,12 +1,15 @@
 // Where a diagram point lives in the packing: for an H0 point the particles of
 // its cluster at birth and just before it merges; for an H1 point one cycle of
 // particles that carries the loop. Points are numbered as the diagram prints
-// them (docs/conventions.md's canonical order: finite pairs first, then the
+// them; for an H2 point the triangles of a closed surface around the void
+// (docs/conventions.md's canonical order: finite pairs first, then the
 // essential classes), so index I here is entry I of `pd-tool diagrams`.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "forcenet/topology/diagram.hpp"
@@ -39,8 +42,19 @@ struct CycleRepresentative {
   std::vector<ParticleIndex> cycle;
 };
 
+struct VoidRepresentative {
+  DiagramPoint point;
+  // A 2-cycle (mod 2) that carries the void: every edge of these triangles
+  // is shared by an even number of them, every triangle is in K(t) for t
+  // just below the birth, and the triangle whose arrival created the class is
+  // one of them. Vertices sorted within a triangle, triangles sorted.
+  std::vector<std::array<ParticleIndex, 3>> triangles;
+  std::vector<ParticleIndex> particles;  // their vertices, sorted
+};
+
 // Runs the persistence pairing once (GUDHI, remembering which simplex created
-// each class) and answers for any point. H0 and H1 only (H2 voids: InputError).
+// each class) and answers for any point of H0, H1 and H2 (voids need a 3D
+// graph with max_hom >= 2).
 class Representatives {
 public:
   explicit Representatives(const FilteredGraph& graph);
@@ -56,11 +70,13 @@ public:
 
   ClusterRepresentative cluster(std::size_t index) const;  // an H0 point
   CycleRepresentative cycle(std::size_t index) const;      // an H1 point
+  VoidRepresentative void_boundary(std::size_t index) const;  // an H2 point
 
 private:
   struct Origin {
     DiagramPoint point;
-    std::uint32_t u = 0, v = 0;  // creating simplex: vertex u (H0) or edge (u, v) (H1)
+    std::uint32_t u = 0, v = 0;  // creating simplex: vertex u (H0), edge (u, v) (H1), triangle (u, w, v) (H2)
+    std::uint32_t w = 0;
     std::size_t order = 0;       // its position in the filtration's total order
   };
   struct Neighbor {
@@ -78,6 +94,10 @@ private:
   std::vector<std::vector<Origin>> origins_;  // per dim, canonical order
   std::vector<std::size_t> offsets_;          // CSR adjacency
   std::vector<Neighbor> neighbors_;
+  // H2: for each class's creating triangle (by its position in the filtration
+  // order), the triangles (dense vertices) of the 2-cycle the boundary-matrix
+  // reduction closed there.
+  std::unordered_map<std::size_t, std::vector<std::array<std::uint32_t, 3>>> void_cycles_;
 };
 
 }  // namespace forcenet::topology
