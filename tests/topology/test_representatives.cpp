@@ -238,12 +238,21 @@ TEST(Representatives, DenseNetworksWithManyTriangles) {
   }
 }
 
-TEST(Representatives, H2IsRefused) {
-  const auto net = random_dense_network(10, 0.6, ForceLaw::Exponential, 3, 3);
-  const auto g = topology::build_filtration(net, raw_options(2, 3));
-  const Representatives reps(g);
-  EXPECT_EQ(reps.max_hom(), 1);
-  EXPECT_THROW(reps.point(2, 0), InputError);
+// H2 (voids) is answered since issue 18 (tests/vtk/test_voids.cpp checks the
+// surfaces); its diagram is the backend's on dense random 3D networks, and
+// anything above H2 is refused.
+TEST(Representatives, H2DiagramIsTheBackendsAndH3IsRefused) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const auto net = random_dense_network(10, 0.6, ForceLaw::Exponential, seed, 3);
+    auto options = raw_options(2, 3);
+    options.max_simplex_dim = 2;  // hollow tetrahedra: voids that never die
+    const auto g = topology::build_filtration(net, options);
+    const Representatives reps(g);
+    EXPECT_EQ(reps.max_hom(), 2);
+    EXPECT_TRUE(same_diagram(reps.diagram(2), persistence_of(net, options).diagram(2))) << seed;
+    for (std::size_t k = 0; k < reps.size(2); ++k) EXPECT_FALSE(reps.void_boundary(k).triangles.empty());
+    EXPECT_THROW(reps.point(3, 0), InputError);
+  }
 }
 
 }  // namespace
