@@ -242,6 +242,7 @@ TEST(Representatives, DenseNetworksWithManyTriangles) {
 // surfaces); its diagram is the backend's on dense random 3D networks, and
 // anything above H2 is refused.
 TEST(Representatives, H2DiagramIsTheBackendsAndH3IsRefused) {
+  std::size_t voids = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const auto net = random_dense_network(10, 0.6, ForceLaw::Exponential, seed, 3);
     auto options = raw_options(2, 3);
@@ -251,8 +252,10 @@ TEST(Representatives, H2DiagramIsTheBackendsAndH3IsRefused) {
     EXPECT_EQ(reps.max_hom(), 2);
     EXPECT_TRUE(same_diagram(reps.diagram(2), persistence_of(net, options).diagram(2))) << seed;
     for (std::size_t k = 0; k < reps.size(2); ++k) EXPECT_FALSE(reps.void_boundary(k).triangles.empty());
+    voids += reps.size(2);
     EXPECT_THROW(reps.point(3, 0), InputError);
   }
+  EXPECT_GT(voids, 0u);  // the check saw voids at all
 }
 
 }  // namespace
