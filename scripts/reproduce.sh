@@ -2,25 +2,35 @@
 # The paper's reproduction in one command: build compress-demo and repro-report
 # (release preset), run the three systems' ensembles with the built-in DEM and
 # analyse them, find F_max by the paper's rule, analyse again with that cap,
-# and write docs/reproduction.md (with its figures) from the tables.
+# copy the small outputs of every ensemble into the repository (--data-dir),
+# and write docs/reproduction.md (with its figures) from that copy alone.
 #
 #   scripts/reproduce.sh [--size small|paper] [--realizations R] [--jobs N] [--out-root DIR]
-#                        [--report FILE] [--figures-dir DIR] [--no-build] [--extra-command TEXT]...
-#                        [--size-check NAME=DIR]...
+#                        [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
+#                        [--paper-check PRESET]... [--size-check NAME=DIR]...
+#                        [--extra-command TEXT]...
+#   scripts/reproduce.sh --report-only [--size small|paper] [--data-dir DIR] [--report FILE] [--figures-dir DIR]
 #
 # Defaults: --size small, --realizations 20, --jobs 2, --out-root ./reproduction-runs,
-# --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
-# --extra-command adds a line to the report's list of commands (e.g. how
-# realizations made elsewhere came into --out-root). --size-check NAME=DIR
-# sets the ensemble in DIR (the same preset at another size, analysed with
-# compress-demo --analyze) beside the main one in the report.
+# --data-dir docs/data, --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
+# Relative --data-dir, --report and --figures-dir are relative to the repository's
+# root, and the page names them so (no machine's paths on it).
+# --data-dir receives, per ensemble, ensemble.txt, tables/ (every CSV and
+# analysis.txt) and each run-rr/run.txt and stages.csv -- not the snapshots --
+# plus commands.txt, the commands shown on the page; repro-report reads only
+# that copy, so the page can be regenerated from a clone (--report-only).
+# --paper-check PRESET also runs one realization of PRESET at the paper's size
+# (seed 1) and sets it beside the main ensemble as a size check; --size-check
+# NAME=DIR does the same for an ensemble made elsewhere (analysed with
+# compress-demo --analyze). --extra-command adds a line to the page's list of
+# commands (e.g. how realizations made elsewhere came into --out-root).
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. The paper's full
 # ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
 set -euo pipefail
 
 usage() {
-  sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -32,6 +42,9 @@ figures_dir=
 build=1
 extra=()
 size_checks=()
+paper_checks=()
+data_dir=docs/data
+report_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=${2:?--size needs a value}; shift 2 ;;
@@ -47,8 +60,12 @@ while [ $# -gt 0 ]; do
     --figures-dir) figures_dir=${2:?--figures-dir needs a value}; shift 2 ;;
     --figures-dir=*) figures_dir=${1#*=}; shift ;;
     --no-build) build=0; shift ;;
+    --data-dir) data_dir=${2:?--data-dir needs a value}; shift 2 ;;
+    --data-dir=*) data_dir=${1#*=}; shift ;;
+    --report-only) report_only=1; build=0; shift ;;
+    --paper-check) paper_checks+=("${2:?--paper-check needs a preset}"); shift 2 ;;
     --extra-command) extra+=("${2:?--extra-command needs a value}"); shift 2 ;;
-    --size-check) size_checks+=(--size-check "${2:?--size-check needs NAME=DIR}"); shift 2 ;;
+    --size-check) size_checks+=("${2:?--size-check needs NAME=DIR}"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -57,16 +74,26 @@ case "$size" in small|paper) ;; *) echo "reproduce.sh: --size must be small or p
 [[ "$realizations" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --realizations must be a positive integer, not '$realizations'" >&2; exit 2; }
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --jobs must be a positive integer, not '$jobs'" >&2; exit 2; }
 
+for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
+  case "$p" in 2d-hertz|2d-linear|3d-hertz) ;; *) echo "reproduce.sh: --paper-check must be 2d-hertz, 2d-linear or 3d-hertz, not '$p'" >&2; exit 2 ;; esac
+done
+for c in ${size_checks[@]+"${size_checks[@]}"}; do
+  [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --size-check must be PRESET=DIR, not '$c'" >&2; exit 2; }
+done
+
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-mkdir -p "$out_root"
-out_root_abs=$(cd "$out_root" && pwd)
-# Paths relative to the repository root, as the report shows them.
+# The report, its figures and the data are named relative to the repository's
+# root, on the page too; absolute paths are refused, so that none can reach it.
 report=${report:-docs/reproduction.md}
 figures_dir=${figures_dir:-docs/figures/reproduction}
-case "$report" in /*) ;; *) report="$PWD/$report" ;; esac
-case "$figures_dir" in /*) ;; *) figures_dir="$PWD/$figures_dir" ;; esac
+for p in "$report" "$figures_dir" "$data_dir"; do
+  case "$p" in /*) echo "reproduce.sh: '$p': give --report, --figures-dir and --data-dir relative to the repository's root" >&2; exit 2 ;; esac
+done
+if [ "$report_only" = 0 ]; then
+  mkdir -p "$out_root"
+  out_root_abs=$(cd "$out_root" && pwd)
+fi
 cd "$root"
-
 say() { printf '[reproduce %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 
 # FORCENET_BUILD_DIR: use (and build) another build directory instead of the release preset's.
@@ -83,62 +110,135 @@ if [ "$build" = 1 ]; then
 fi
 demo=$bindir/apps/compress-demo/compress-demo
 repro=$bindir/apps/report/repro-report
-for exe in "$demo" "$repro"; do
+exes=("$repro")
+[ "$report_only" = 1 ] || exes+=("$demo")
+for exe in "${exes[@]}"; do
   [ -x "$exe" ] || { echo "reproduce.sh: $exe is not built (drop --no-build)" >&2; exit 1; }
 done
 
 presets=(2d-hertz 2d-linear 3d-hertz)
-commands=(${extra[@]+"${extra[@]}"})
-ensemble_dir() { printf '%s/ens-%s-%s' "$out_root_abs" "$1" "$size"; }
-shown_dir() { printf '%s/ens-%s-%s' "${out_root%/}" "$1" "$size"; }
+data_name() { printf 'ens-%s-%s' "$1" "$2"; }   # PRESET SIZE -> the directory name in OUT and DATA
 
-# 1. The DEM runs and a first analysis (no cap yet: F_max needs all three).
-n=0
-for p in "${presets[@]}"; do
-  n=$((n + 1))
-  say "[$n/3] $p: $realizations realizations ($size), $jobs at a time -> $(ensemble_dir "$p")"
-  "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
-    --out-dir "$(ensemble_dir "$p")"
-  commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
-done
-
-# 2. F_max by the paper's rule (Sec. III): min over systems of max over rho of <F>.
-systems=()
-for p in "${presets[@]}"; do systems+=(--system "$p=$(ensemble_dir "$p")"); done
-fmax=$("$repro" "${systems[@]}" --print-fmax)
-say "F_max = $fmax N (the smallest of the three systems' largest mean force)"
-
-# 3. The analysis again with that cap (the DEM runs are complete and skipped),
-#    into a sibling directory whose run-rr entries link to the same
-#    realizations: the first analysis keeps the whole runs (the paper's rho
-#    range) for the report's figures, the capped one has the tables and figures
-#    under the paper's F_max rule. Both analyses read the same runs, so
-#    no DEM step is repeated.
-capped_args=()
-for p in "${presets[@]}"; do
-  dir=$(ensemble_dir "$p")
-  capped="$dir-fmax"
-  say "$p: analysis with --mean-force-max $fmax in $capped"
-  mkdir -p "$capped"
-  # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
-  # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
-  if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$size" --realizations "$realizations" \
-       --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
-    rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
-  fi
-  for run in "$dir"/run-*; do
-    [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
+# copy_small SRC DST: what the page needs of an ensemble, without its snapshots,
+# checkpoints and figures (a few hundred kB per ensemble). DST is replaced.
+copy_small() {
+  local src=$1 dst=$2 run f
+  [ -f "$src/tables/transitions.csv" ] || { echo "reproduce.sh: $src has no tables (its analysis failed?)" >&2; exit 1; }
+  rm -rf "$dst.tmp"
+  mkdir -p "$dst.tmp/tables"
+  [ -f "$src/ensemble.txt" ] && cp "$src/ensemble.txt" "$dst.tmp/"
+  for f in "$src"/tables/*.csv "$src"/tables/analysis.txt; do
+    [ -f "$f" ] && cp "$f" "$dst.tmp/tables/"
   done
-  "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
-    --mean-force-max "$fmax" --out-dir "$capped"
-  commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
-  capped_args+=(--capped "$p=$capped")
-done
+  # A capped analysis's run-rr are links to the uncapped runs: copied once, there.
+  for run in "$src"/run-*; do
+    [ -d "$run" ] && [ ! -L "$run" ] || continue
+    mkdir -p "$dst.tmp/$(basename "$run")"
+    for f in run.txt stages.csv; do
+      [ -f "$run/$f" ] && cp "$run/$f" "$dst.tmp/$(basename "$run")/"
+    done
+  done
+  rm -rf "$dst"
+  mv "$dst.tmp" "$dst"
+}
 
-# 4. The report.
-cmd_args=()
-for c in "${commands[@]}"; do cmd_args+=(--command "$c"); done
-cmd_args+=(--command "repro-report ... --out docs/reproduction.md   # this page (scripts/reproduce.sh --size $size --realizations $realizations --jobs $jobs)")
-say "writing $report (figures in $figures_dir)"
-"$repro" "${systems[@]}" "${capped_args[@]}" ${size_checks[@]+"${size_checks[@]}"} --out "$report" --figures-dir "$figures_dir" "${cmd_args[@]}"
+if [ "$report_only" = 0 ]; then
+  commands=(${extra[@]+"${extra[@]}"})
+  ensemble_dir() { printf '%s/%s' "$out_root_abs" "$(data_name "$1" "$size")"; }
+  shown_dir() { printf '%s/%s' "${out_root%/}" "$(data_name "$1" "$size")"; }
+
+  # 1. The DEM runs and a first analysis (no cap yet: F_max needs all three).
+  n=0
+  for p in "${presets[@]}"; do
+    n=$((n + 1))
+    say "[$n/3] $p: $realizations realizations ($size), $jobs at a time -> $(ensemble_dir "$p")"
+    "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
+      --out-dir "$(ensemble_dir "$p")"
+    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
+  done
+
+  # 2. F_max by the paper's rule (Sec. III): min over systems of max over rho of <F>.
+  systems=()
+  for p in "${presets[@]}"; do systems+=(--system "$p=$(ensemble_dir "$p")"); done
+  fmax=$("$repro" "${systems[@]}" --print-fmax)
+  say "F_max = $fmax N (the smallest of the three systems' largest mean force)"
+
+  # 3. The analysis again with that cap (the DEM runs are complete and skipped),
+  #    into a sibling directory whose run-rr entries link to the same
+  #    realizations: the first analysis keeps the whole runs (the paper's rho
+  #    range) for the report's figures, the capped one has the tables and figures
+  #    under the paper's F_max rule. Both analyses read the same runs, so
+  #    no DEM step is repeated.
+  for p in "${presets[@]}"; do
+    dir=$(ensemble_dir "$p")
+    capped="$dir-fmax"
+    say "$p: analysis with --mean-force-max $fmax in $capped"
+    mkdir -p "$capped"
+    # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
+    # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
+    if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$size" --realizations "$realizations" \
+         --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
+      rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
+    fi
+    for run in "$dir"/run-*; do
+      [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
+    done
+    "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
+      --mean-force-max "$fmax" --out-dir "$capped"
+    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
+  done
+
+  # 4. Size checks: one realization at the paper's size, or ensembles made elsewhere.
+  checks=()
+  for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
+    dir="$out_root_abs/$(data_name "$p" paper)"
+    say "$p: one realization at the paper's size -> $dir"
+    "$demo" --preset "$p" --size paper --realizations 1 --analyze --out-dir "$dir"
+    commands+=("compress-demo --preset $p --size paper --realizations 1 --analyze --out-dir ${out_root%/}/$(data_name "$p" paper)   # the size check")
+    checks+=("$p=$dir")
+  done
+  checks+=(${size_checks[@]+"${size_checks[@]}"})
+
+  # 5. The small outputs into the repository: the page is made from them alone.
+  say "copying tables, run.txt and stages.csv into $data_dir"
+  mkdir -p "$data_dir"
+  for p in "${presets[@]}"; do
+    copy_small "$(ensemble_dir "$p")" "$data_dir/$(data_name "$p" "$size")"
+    copy_small "$(ensemble_dir "$p")-fmax" "$data_dir/$(data_name "$p" "$size")-fmax"
+  done
+  for c in ${checks[@]+"${checks[@]}"}; do
+    name=${c%%=*}
+    dir=${c#*=}
+    csize=$(sed -n 's/^size = //p' "$dir/ensemble.txt" 2>/dev/null || true)
+    [ -n "$csize" ] || csize=check
+    copy_small "$dir" "$data_dir/$(data_name "$name" "$csize")"
+  done
+  {
+    for c in "${commands[@]}"; do printf '%s\n' "$c"; done
+    printf '%s\n' "scripts/reproduce.sh --size $size --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)   # all of the above, then the copy into $data_dir and this page"
+  } > "$data_dir/commands.txt"
+fi
+
+# 6. The report, from the copy in the data directory only (relative paths).
+[ -f "$data_dir/commands.txt" ] || { echo "reproduce.sh: $data_dir/commands.txt is missing (run without --report-only first)" >&2; exit 1; }
+args=()
+for p in "${presets[@]}"; do
+  d="$data_dir/$(data_name "$p" "$size")"
+  [ -f "$d/tables/transitions.csv" ] || { echo "reproduce.sh: $d/tables/transitions.csv is missing" >&2; exit 1; }
+  args+=(--system "$p=$d")
+done
+for p in "${presets[@]}"; do
+  d="$data_dir/$(data_name "$p" "$size")-fmax"
+  [ -f "$d/tables/transitions.csv" ] && args+=(--capped "$p=$d")
+done
+for p in "${presets[@]}"; do
+  for csize in small paper check; do
+    [ "$csize" = "$size" ] && continue
+    d="$data_dir/$(data_name "$p" "$csize")"
+    [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
+  done
+done
+say "writing $report (figures in $figures_dir) from $data_dir"
+mkdir -p "$(dirname "$report")"
+"$repro" "${args[@]}" --commands-file "$data_dir/commands.txt" --draw-figures --figures-dir "$figures_dir" --out "$report"
 say "done: $report"

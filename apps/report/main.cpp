@@ -35,13 +35,26 @@ int main(int argc, char** argv) {
   app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
                                       "z-rho, fig06-b0, fig11-bins, fig12-total-persistence)");
   app.add_option("--command", options.commands, "a command that made the data, shown verbatim (repeatable)");
-  app.add_option("--bootstrap", options.bootstrap, "replicates of the rho_J bootstrap")->check(CLI::Range(2, 100000));
-  app.add_option("--max-figure-kb", options.max_figure_kb, "do not copy PNGs larger than this (kB)")
+  std::string commands_file;
+  app.add_option("--commands-file", commands_file,
+                 "a file of the commands that made the data, one per line, shown verbatim after any --command");
+  app.add_flag("--draw-figures", options.draw_figures,
+               "draw the figures from each DIR's tables (gnuplot) instead of copying DIR/figures/NAME.png");
+  auto* bootstrap_opt = app.add_option("--bootstrap", options.bootstrap, "replicates of the rho_J bootstrap")->check(CLI::Range(2, 100000));
+  auto* max_kb_opt = app.add_option("--max-figure-kb", options.max_figure_kb, "do not copy PNGs larger than this (kB)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--print-fmax", print_fmax, "print F_max (N) of the paper's rule and exit");
   try {
     app.parse(argc, argv);
     if (!print_fmax && out.empty()) throw CLI::ValidationError("--out", "required (unless --print-fmax)");
+    options.bootstrap_given = bootstrap_opt->count() > 0;
+    options.max_figure_kb_given = max_kb_opt->count() > 0;
+    options.figures_given = !figures.empty();
+    options.command_args = options.commands.size();
+    if (!commands_file.empty()) {
+      options.commands_file = commands_file;
+      for (auto& c : fr::read_commands_file(commands_file)) options.commands.push_back(std::move(c));
+    }
     for (const auto& arg : system_args) {
       const auto eq = arg.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())

@@ -34,7 +34,21 @@ struct Options {
   std::vector<SystemInput> size_checks;
   int bootstrap = 100;                              // replicates for the standard error of rho_J
   double max_figure_kb = 210;                       // larger PNGs are not copied (the report says so)
+  // Draw the figures from each system's tables (forcenet::figures, gnuplot)
+  // instead of copying DIR/figures/NAME.png: the page and its figures are then
+  // a function of the tables alone, as for the committed data of docs/data.
+  bool draw_figures = false;
+  // Where options.commands came from (--commands-file), shown in the
+  // regenerate command instead of the commands themselves.
+  std::optional<std::filesystem::path> commands_file;
+  std::size_t command_args = 0;  // how many of `commands` were given as --command (they come first)
+  // Options given explicitly, so the regenerate command repeats them.
+  bool figures_given = false, bootstrap_given = false, max_figure_kb_given = false;
 };
+
+// The commands of a --commands-file: one per line (comment lines too, shown as
+// they are), blank lines skipped. Throws InputError when it cannot be read.
+std::vector<std::string> read_commands_file(const std::filesystem::path& path);
 
 // The figures copied by default, per system (docs/ensembles.md names them).
 std::vector<std::string> default_figures();

@@ -137,6 +137,21 @@ System load_system(const SystemInput& input) {
   return s;
 }
 
+std::vector<std::string> read_commands_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot read the commands file");
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    out.push_back(line);
+  }
+  if (in.bad()) throw InputError(path.string() + ": read error");
+  if (out.empty()) throw InputError(path.string() + ": no command in the file");
+  return out;
+}
+
 double compute_fmax(const std::vector<System>& systems) {
   double f = std::numeric_limits<double>::infinity();
   for (const auto& s : systems) f = std::min(f, s.fmax_own);

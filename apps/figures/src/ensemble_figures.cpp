@@ -651,7 +651,7 @@ std::vector<fs::path> render_ensemble_figures(const fs::path& ensemble_dir, cons
   scripts.push_back(fig_total_persistence(e));
   scripts.push_back(fig_z_rho(e));
 
-  const fs::path out = ensemble_dir / "figures";
+  const fs::path out = options.out_dir.empty() ? ensemble_dir / "figures" : options.out_dir;
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw Error("cannot create " + out.string() + ": " + ec.message());

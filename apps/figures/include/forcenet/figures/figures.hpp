@@ -19,12 +19,15 @@ struct FigureOptions {
   std::string title;
   // 2d-hertz | 2d-linear | 3d-hertz; empty: the preset of tables/transitions.csv.
   std::string preset;
+  // Where the figures go; empty: ensemble_dir/figures. Lets a reader draw the
+  // figures of a read-only or committed ensemble (docs/data) somewhere else.
+  std::filesystem::path out_dir{};  // (a default initializer: brace-initialised options may leave it out)
 };
 
 // Reads ensemble_dir/tables/*.csv (and the last stage snapshot of
 // ensemble_dir/run-01 for fig01-network, which is skipped when run-01 has no
-// snapshot) and writes ensemble_dir/figures/NAME.png, NAME.svg and NAME.gp for
-// every figure. Returns the files written, in a fixed order.
+// snapshot) and writes ensemble_dir/figures/NAME.png, NAME.svg and NAME.gp (or
+// into options.out_dir) for every figure. Returns the files written, in a fixed order.
 // Throws forcenet::InputError (one line, naming the file and, if it applies,
 // the column) for a missing or broken table, and forcenet::Error when gnuplot
 // is not on PATH or fails (the message carries gnuplot's first error line).

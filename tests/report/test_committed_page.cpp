@@ -1,0 +1,156 @@
+// docs/reproduction.md is regenerated from the committed data (docs/data) by
+// the command the page itself shows: run that command in a scratch copy of the
+// repository's layout and compare what it writes with what is committed. A
+// page edited by hand, data changed without regenerating the page, or a
+// command on the page that no longer reproduces it all fail here.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_command.hpp"
+
+namespace fs = std::filesystem;
+using forcenet::testing::read_text;
+using forcenet::testing::run_command;
+using forcenet::testing::scratch_dir;
+using forcenet::testing::shell_quote;
+
+namespace {
+
+const fs::path kSource = FORCENET_SOURCE_DIR;
+
+// The regenerate command: the one line of the page's last sh block that
+// starts with "repro-report ".
+std::string regenerate_command(const std::string& page) {
+  std::istringstream in(page);
+  std::string line, found;
+  bool in_block = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```", 0) == 0) {
+      in_block = !in_block;
+      continue;
+    }
+    if (in_block && line.rfind("repro-report ", 0) == 0) found = line;
+  }
+  return found;
+}
+
+// The page's arguments split at spaces; the regenerate command quotes nothing
+// (its paths are repository-relative and have no spaces), so a quote is an error.
+std::vector<std::string> words(const std::string& command) {
+  std::vector<std::string> out;
+  std::istringstream in(command);
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+}  // namespace
+
+TEST(CommittedPage, RegeneratesFromDocsDataByItsOwnCommand) {
+  const std::string committed = read_text(kSource / "docs" / "reproduction.md");
+  ASSERT_FALSE(committed.empty()) << "docs/reproduction.md is missing";
+  const std::string command = regenerate_command(committed);
+  ASSERT_FALSE(command.empty()) << "docs/reproduction.md shows no repro-report command";
+  ASSERT_EQ(command.find_first_of("'\"\\$`"), std::string::npos) << "unexpected quoting in: " << command;
+  const auto argv = words(command);
+
+  // Every path the command names is under docs/ (the data, the figures, the
+  // page), relative to the repository's root.
+  std::string out_arg, figures_arg;
+  for (std::size_t k = 1; k < argv.size(); ++k) {
+    const std::string& a = argv[k];
+    if (a == "--out" && k + 1 < argv.size()) out_arg = argv[k + 1];
+    if (a == "--figures-dir" && k + 1 < argv.size()) figures_arg = argv[k + 1];
+    const auto eq = a.find('=');
+    const std::string path = eq == std::string::npos ? a : a.substr(eq + 1);
+    if (a.rfind("--", 0) == 0 && eq == std::string::npos) continue;
+    EXPECT_NE(path.front(), '/') << "absolute path in the regenerate command: " << a;
+    EXPECT_EQ(path.find(".."), std::string::npos) << "path leaving the repository: " << a;
+  }
+  ASSERT_EQ(out_arg, "docs/reproduction.md");
+  ASSERT_FALSE(figures_arg.empty()) << "the command must name --figures-dir";
+  EXPECT_NE(command.find(" --draw-figures"), std::string::npos) << "figures must be drawn from the committed tables";
+
+  // A scratch root whose docs/data is the committed data (read only through a
+  // link); the page and its figures are written beside it.
+  const fs::path root = scratch_dir("committed-page");
+  fs::create_directories(root / "docs");
+  fs::create_directory_symlink(kSource / "docs" / "data", root / "docs" / "data");
+  std::string line = "cd " + shell_quote(root.string()) + " && " + shell_quote(REPRO_REPORT);
+  for (std::size_t k = 1; k < argv.size(); ++k) line += " " + shell_quote(argv[k]);
+  const auto r = run_command(line);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  const std::string regenerated = read_text(root / "docs" / "reproduction.md");
+  if (regenerated != committed) {
+    // Name the first differing line, so the failure says what changed.
+    std::istringstream a(committed), b(regenerated);
+    std::string la, lb;
+    int n = 0;
+    while (true) {
+      ++n;
+      const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+      if (!ga && !gb) break;
+      if (!ga || !gb || la != lb) {
+        ADD_FAILURE() << "docs/reproduction.md differs from what its command writes, first at line " << n
+                      << ":\n  committed:   " << (ga ? la : "(end)") << "\n  regenerated: " << (gb ? lb : "(end)")
+                      << "\nregenerate it with the command at the end of the page";
+        break;
+      }
+    }
+  }
+
+  // Every figure the page links is written by the command and committed.
+  const std::regex link(R"(\]\((figures/reproduction/[^)]+\.png)\))");
+  std::set<std::string> linked;
+  for (auto it = std::sregex_iterator(committed.begin(), committed.end(), link); it != std::sregex_iterator(); ++it)
+    linked.insert((*it)[1].str());
+  EXPECT_FALSE(linked.empty());
+  for (const auto& rel : linked) {
+    EXPECT_TRUE(fs::exists(root / "docs" / rel)) << rel << " is linked but not written";
+    EXPECT_TRUE(fs::exists(kSource / "docs" / rel)) << rel << " is linked but not committed";
+  }
+  fs::remove_all(root);
+}
+
+// Where text names an absolute path of a machine (/work/, /root/, /home/,
+// /tmp/ not inside a longer word, the rule of docs_have_no_machine_paths);
+// npos if nowhere. A plain search: the data are a few MB.
+std::size_t machine_path(const std::string& text) {
+  for (const char* root : {"/work/", "/root/", "/home/", "/tmp/"}) {
+    for (std::size_t at = text.find(root); at != std::string::npos; at = text.find(root, at + 1)) {
+      const char before = at == 0 ? ' ' : text[at - 1];
+      const bool word = std::isalnum(static_cast<unsigned char>(before)) || before == '_' || before == '.' || before == '~';
+      if (!word) return at;
+    }
+  }
+  return std::string::npos;
+}
+
+// The committed data name no machine's paths (a run.txt or commands.txt that
+// recorded where it ran would put them on the page or in the repository).
+TEST(CommittedPage, DataNameNoMachinePaths) {
+  // The search catches what it is for, and leaves relative paths alone.
+  ASSERT_NE(machine_path("out_dir = /work/x/runs"), std::string::npos);
+  ASSERT_NE(machine_path("--out-dir /tmp/ens"), std::string::npos);
+  ASSERT_EQ(machine_path("runs/ens-2d-hertz-small docs/data/tmp/x"), std::string::npos);
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kSource / "docs" / "data")) {
+    if (!e.is_regular_file()) continue;
+    const auto ext = e.path().extension().string();
+    if (ext != ".txt" && ext != ".csv" && ext != ".md") continue;
+    ++files;
+    const std::string text = read_text(e.path());
+    const auto at = machine_path(text);
+    EXPECT_EQ(at, std::string::npos) << fs::relative(e.path(), kSource).string() << ": absolute machine path near '"
+                                     << (at == std::string::npos ? std::string() : text.substr(at, 40)) << "'";
+  }
+  EXPECT_GT(files, 0u) << "docs/data holds no data";
+}
