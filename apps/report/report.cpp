@@ -488,6 +488,55 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     md << "\n";
   }
 
+  // --- contacts with the walls (the realizations' stages.csv) ---
+  {
+    bool any = false;
+    for (const auto& s : systems) any = any || !s.run_stages.empty();
+    if (any) {
+      md << "### Contacts with the walls\n\n"
+            "Our systems are walled boxes, and a small box puts a large share of its particles at a wall. The "
+            "contact numbers above count particle–particle contacts only; here each realization's `run-rr/stages.csv` "
+            "(C particle–particle contacts, W particle–wall contacts, N particles) gives both, averaged over the "
+            "realizations at the first jammed stage (the first with ρ ≥ ρ_J) and at the last one: Z_pp = 2C/N "
+            "(every particle, rattlers included, as Z_all), Z_walls = (2C + W)/N with a wall contact counted as a "
+            "contact of its particle, and W/N, about the share of particles touching a wall.\n\n";
+      md << "| system | stage | ρ | realizations | Z_pp = 2C/N | Z_walls = (2C + W)/N | W/N | ⟨k⟩ (paper) |\n"
+            "|---|---|---|---|---|---|---|---|\n";
+      for (const auto& s : systems) {
+        if (s.run_stages.empty()) continue;
+        std::vector<std::size_t> rows;  // stage rows: the first jammed and the last
+        for (std::size_t r : s.order)
+          if (rho(s, r) >= s.rho_j) {
+            rows.push_back(r);
+            break;
+          }
+        if (!s.order.empty() && (rows.empty() || rows.back() != s.order.back())) rows.push_back(s.order.back());
+        for (std::size_t r : rows) {
+          // Table stage k is run stage k - 1 (docs/ensembles.md).
+          const long run_stage = std::lround(s.stages.at(r, "stage")) - 1;
+          double zpp = 0, zw = 0, wn = 0;
+          int n = 0;
+          for (const auto& t : s.run_stages) {
+            for (std::size_t k = 0; k < t.rows(); ++k) {
+              if (std::lround(t.at(k, "stage")) != run_stage) continue;
+              const double c = t.at(k, "contacts"), w = t.at(k, "wall_contacts");
+              if (!std::isfinite(c) || !std::isfinite(w) || !(s.particles > 0)) continue;
+              zpp += 2 * c / s.particles;
+              zw += (2 * c + w) / s.particles;
+              wn += w / s.particles;
+              ++n;
+            }
+          }
+          if (n == 0) continue;
+          md << "| " << s.name << " | " << (r == rows.front() && rho(s, r) >= s.rho_j ? "first jammed" : "last") << " | "
+             << fixed(rho(s, r), 3) << " | " << n << " | " << fixed(zpp / n, 2) << " | " << fixed(zw / n, 2) << " | "
+             << fixed(wn / n, 3) << " | " << paper_values(s.name).k_at_jamming << " |\n";
+        }
+      }
+      md << "\n";
+    }
+  }
+
   // --- findings: over the paper's rho range (primary) and under F_max ---
   std::vector<System> paper_range = systems;
   for (auto& s : paper_range) {

@@ -84,6 +84,7 @@ struct System {
   Table stages, thresholds, pdf, transitions, diagram;
   std::map<std::string, std::string> ensemble;  // DIR/ensemble.txt, if present
   std::map<std::string, std::string> run;       // DIR/run-01/run.txt, if present
+  std::vector<Table> run_stages;                // DIR/run-rr/stages.csv of every realization present (rr order)
   std::vector<std::size_t> order;               // stage rows sorted by rho
   std::vector<std::size_t> shown;               // rows of `order` with <F> (SI) <= F_max
   std::vector<double> f_th;                     // the distinct thresholds, ascending

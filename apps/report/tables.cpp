@@ -86,6 +86,21 @@ System load_system(const SystemInput& input) {
   s.diagram = read_required(input.dir, "diagram_example.csv");
   s.ensemble = read_key_values(input.dir / "ensemble.txt");
   s.run = read_key_values(input.dir / "run-01" / "run.txt");
+  // The realizations' own stage logs, for what the tables do not carry (wall contacts).
+  {
+    std::vector<fs::path> logs;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(input.dir, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("run-", 0) == 0 && fs::exists(e.path() / "stages.csv")) logs.push_back(e.path() / "stages.csv");
+    }
+    std::sort(logs.begin(), logs.end());
+    for (const auto& p : logs) {
+      Table t(io::read_csv_table(p));
+      require_columns(t, {"stage", "contacts", "wall_contacts"});
+      s.run_stages.push_back(std::move(t));
+    }
+  }
 
   require_columns(s.stages, {"stage", "target_rho", "rho", "realizations", "Z", "Z_se", "phi_c", "phi_c_se",
                              "mean_force_si", "B0_N", "B1_N", "TP0_N", "TP1_N", "weak_N", "strong_N",

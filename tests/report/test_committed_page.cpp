@@ -107,15 +107,19 @@ TEST(CommittedPage, RegeneratesFromDocsDataByItsOwnCommand) {
     }
   }
 
-  // Every figure the page links is written by the command and committed.
+  // Every figure the page links is written by the command and committed as drawn.
   const std::regex link(R"(\]\((figures/reproduction/[^)]+\.png)\))");
   std::set<std::string> linked;
   for (auto it = std::sregex_iterator(committed.begin(), committed.end(), link); it != std::sregex_iterator(); ++it)
     linked.insert((*it)[1].str());
   EXPECT_FALSE(linked.empty());
+  // gnuplot's PNGs carry no date or path, so the committed figures are the
+  // bytes the command draws (with the gnuplot of scripts/install-deps.sh).
   for (const auto& rel : linked) {
-    EXPECT_TRUE(fs::exists(root / "docs" / rel)) << rel << " is linked but not written";
-    EXPECT_TRUE(fs::exists(kSource / "docs" / rel)) << rel << " is linked but not committed";
+    ASSERT_TRUE(fs::exists(root / "docs" / rel)) << rel << " is linked but not written";
+    ASSERT_TRUE(fs::exists(kSource / "docs" / rel)) << rel << " is linked but not committed";
+    EXPECT_TRUE(read_text(root / "docs" / rel) == read_text(kSource / "docs" / rel))
+        << "docs/" << rel << " differs from the figure its command draws";
   }
   fs::remove_all(root);
 }

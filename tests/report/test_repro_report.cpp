@@ -465,6 +465,40 @@ TEST(ReproReport, SizeCheckSetsAnotherSizeBesideTheMainEnsemble) {
   EXPECT_NE(err.find("--size-check 2d-hertz: expected NAME=DIR"), std::string::npos) << err;
 }
 
+// Wall contacts come from the realizations' own stages.csv: two runs of the 3D
+// system, 1000 and 1100 particle-particle contacts, 100 and 60 wall contacts,
+// 500 particles, give Z_pp = 4.20, (2C + W)/N = 4.36 and W/N = 0.160.
+TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
+  Set set = write_set("walls", make_hertz2d(), make_linear2d(), make_hertz3d());
+  EXPECT_EQ(run_report(set).find("### Contacts with the walls"), std::string::npos);  // no stage logs: no section
+  const int stages = make_hertz3d().stages;
+  for (int r = 0; r < 2; ++r) {
+    CsvTable t({"stage", "rho", "contacts", "wall_contacts"});
+    for (int k = 0; k < stages; ++k)
+      t.add_row({std::to_string(k), "0.5", r == 0 ? "1000" : "1100", r == 0 ? "100" : "60"});
+    const fs::path dir = set.root / "d" / (r == 0 ? "run-01" : "run-02");
+    fs::create_directories(dir);
+    write_table(dir / "stages.csv", t);
+  }
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("### Contacts with the walls");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = md.substr(at, md.find("## ", at + 4) - at);
+  EXPECT_NE(section.find("| 3d-hertz | first jammed | "), std::string::npos) << section;
+  EXPECT_NE(section.find(" | 2 | 4.20 | 4.36 | 0.160 | ≈ 6 |"), std::string::npos) << section;
+  EXPECT_EQ(section.find("| 2d-hertz |"), std::string::npos) << section;  // no logs for the 2D systems
+  // A stage log without the wall column is a one-line error naming the file.
+  CsvTable bad({"stage", "contacts"});
+  bad.add_row({"0", "1"});
+  write_table(set.root / "d" / "run-02" / "stages.csv", bad);
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("run-02/stages.csv: no column 'wall_contacts'"), std::string::npos) << err;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
