@@ -288,6 +288,12 @@ struct SpNearOne {
   bool measurable = false;  // some S_p != 0 among the entries
   bool fine = false;        // mean within 1 ± sp_mean_band, and the majority within 1 ± sp_band
   bool short_paths = false, complex_clusters = false;  // why not: mean below 1, or at least 1
+  // The measured reason: the mean size <s> of the clusters over the same
+  // entries (thresholds.csv S_plain_N x N), and the S_p that open paths (trees:
+  // e = s - 1 edges) of that size would have, 1 - 1/<s>, averaged alike.
+  double mean_size = std::numeric_limits<double>::quiet_NaN();
+  double tree_sp = std::numeric_limits<double>::quiet_NaN();
+  double mean_sp = std::numeric_limits<double>::quiet_NaN();
 };
 
 // S_p of one system over the stages `rows` and the thresholds `keep` accepts,
@@ -296,8 +302,8 @@ struct SpNearOne {
 template <class Keep>
 SpNearOne sp_near_one(const System& s, const std::string& name, const std::vector<std::size_t>& rows, Keep keep,
                       const Criteria& c, Evidence& ev) {
-  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  std::size_t count = 0, inside = 0;
+  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo, size_sum = 0, tree_sum = 0;
+  std::size_t count = 0, inside = 0, sized = 0;
   for (std::size_t r : rows)
     for (std::size_t k = 0; k < s.f_th.size(); ++k) {
       if (!keep(s.f_th[k])) continue;
@@ -310,19 +316,49 @@ SpNearOne sp_near_one(const System& s, const std::string& name, const std::vecto
       lo = std::min(lo, sp);
       hi = std::max(hi, sp);
       if (std::abs(sp - 1) <= c.sp_band) ++inside;
+      const double size = s.thresholds.has("S_plain_N") ? s.thresholds.at(*t, "S_plain_N") * s.particles : 0;
+      if (std::isfinite(size) && size >= 1) {
+        size_sum += size;
+        tree_sum += 1 - 1 / size;
+        ++sized;
+      }
     }
   SpNearOne out;
   if (count == 0) {
-    ev.rows.push_back({name, "0", "—", "—", "—", "—"});
+    ev.rows.push_back({name, "0", "—", "—", "—", "—", "—", "—"});
     return out;
+  }
+  if (sized > 0) {
+    out.mean_size = size_sum / static_cast<double>(sized);
+    out.tree_sp = tree_sum / static_cast<double>(sized);
   }
   out.measurable = true;
   const double mean = sum / static_cast<double>(count);
   const double share = static_cast<double>(inside) / static_cast<double>(count);
   out.fine = std::abs(mean - 1) <= c.sp_mean_band && share >= c.majority - 1e-12;
   if (!out.fine) (mean < 1 ? out.short_paths : out.complex_clusters) = true;
-  ev.rows.push_back({name, std::to_string(count), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2)});
+  out.mean_sp = mean;
+  ev.rows.push_back({name, std::to_string(count), fixed(mean, 3), fixed(lo, 3), fixed(hi, 3), fixed(share, 2),
+                     fixed(out.mean_size, 2), fixed(out.tree_sp, 3)});
   return out;
+}
+
+// The measured part of the reason of F4 and F15: systems whose S_p is what
+// open paths of their measured cluster size give (within the band).
+std::string tree_reason(const std::vector<std::pair<std::string, SpNearOne>>& sps, const Criteria& c) {
+  std::ostringstream r;
+  bool any = false;
+  for (const auto& [name, sp] : sps) {
+    if (!sp.measurable || sp.fine || !std::isfinite(sp.tree_sp)) continue;
+    r << (any ? "; " : " Measured: ") << name << " ⟨s⟩ = " << fixed(sp.mean_size, 2) << " particles, 1 − 1/⟨s⟩ = "
+      << fixed(sp.tree_sp, 3) << " against S_p = " << fixed(sp.mean_sp, 3)
+      << (std::abs(sp.tree_sp - sp.mean_sp) <= c.sp_mean_band ? " (open paths of the measured size)" : " (not open paths alone)");
+    any = true;
+  }
+  if (any)
+    r << ". Where S_p matches 1 − 1/⟨s⟩, the clusters are open paths as the paper says, and S_p is below 1 only "
+         "because they are short; S_p ≈ 1 would need paths of ten or more particles (1 − 1/⟨s⟩ ≥ 0.9).";
+  return r.str();
 }
 
 // --- F4: S_p ~ 1 below jamming (2D) ---------------------------------------------------------
@@ -342,12 +378,15 @@ Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
   const auto missing = missing_systems(v, {"2d-hertz", "2d-linear"});
   if (!missing.empty()) return missing_tables(missing);
   Evidence& ev = j.evidence;
-  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2)};
+  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2),
+                "mean cluster size ⟨s⟩ (particles)", "S_p of open paths of that size, 1 − 1/⟨s⟩"};
   bool all = true, measurable = true, any_short = false, any_complex = false;
+  std::vector<std::pair<std::string, SpNearOne>> sps;
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
     const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
     const SpNearOne sp = sp_near_one(s, n, below, [](double) { return true; }, c, ev);
+    sps.emplace_back(n, sp);
     if (!sp.measurable) {
       measurable = false;
       continue;
@@ -369,6 +408,7 @@ Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
                  "(N_L − 1)/N_L); values near its lower end mean that the clusters below jamming are short paths of two "
                  "or three particles — which the paper's description (open paths) allows but its \"S_p ≈ 1\" does "
                  "not. In a small box few particles outside the wall layers carry two or more contacts before jamming.";
+    if (!all) j.reason += tree_reason(sps, c);
   }
   return j;
 }
@@ -896,11 +936,14 @@ std::string sp_large_threshold_criterion(const Criteria& c) {
 Judgement sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
   Judgement j;
   Evidence& ev = j.evidence;
-  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2)};
+  ev.columns = {"system", "values", "mean S_p", "min", "max", "share within 1 ± " + fixed(c.sp_band, 2),
+                "mean cluster size ⟨s⟩ (particles)", "S_p of open paths of that size, 1 − 1/⟨s⟩"};
   bool ok = true, measurable = !v.empty(), any_short = false, any_complex = false;
+  std::vector<std::pair<std::string, SpNearOne>> sps;
   for (const auto& s : v) {
     const auto beyond = shown_where(s, [&](double r) { return r > s.rho_j + c.below_gap; });
     const SpNearOne sp = sp_near_one(s, s.name, beyond, [](double f) { return f > 2 + 1e-9; }, c, ev);
+    sps.emplace_back(s.name, sp);
     if (!sp.measurable) {
       measurable = false;
       continue;
@@ -918,6 +961,7 @@ Judgement sp_large_threshold(const std::vector<System>& v, const Criteria& c) {
     if (any_short)
       j.reason += "S_p in [0.5, 1) is still the range of open paths, as the paper concludes; values near 0.5 mean short "
                  "paths of two or three particles above 2⟨F⟩ rather than long chains — what \"S_p ≈ 1\" suggests.";
+    if (!ok) j.reason += tree_reason(sps, c);
   }
   return j;
 }
