@@ -39,6 +39,7 @@ struct Synth {
   bool weak_peak = false, strong_peak = false;
   double pdf_sd = 0.3;
   double sp_below = 1.0, sp_mid = 1.2;
+  double s_plain_below = -1;     // S_plain_N below jamming; negative: the default sn / 2
   double nper_near = 0.9, nper_high = 0.6;
   double tp_scale = 1.0;
   double s_peak_fth = 1.5;
@@ -150,7 +151,7 @@ void write_system(const fs::path& dir, const Synth& s) {
       else if (f > 2 + 1e-9)
         sp = 1.0;
       thr.add_row({st, num(rho[k]), num(f), num(b0f), "0.002", num(b1), "0.001", d3 ? num(flag) : "",
-                   d3 ? "0.0001" : "", num(sn), "0.001", num(sn / 2), "0.001", percf ? "1" : "0",
+                   d3 ? "0.0001" : "", num(sn), "0.001", num(x < 0 && s.s_plain_below >= 0 ? s.s_plain_below : sn / 2), "0.001", percf ? "1" : "0",
                    percf ? num(nper) : "", percf ? "0.01" : "", percf ? num(nper) : "0", num(sp), "0.01", "4", "1"});
     }
     double norm = 0;
@@ -302,11 +303,17 @@ TEST(ReproReport, SpAndPercolationCriteriaFail) {
   d.nper_near = 0.9;
   d.nper_high = 0;  // never percolates above 2<F>
   Synth h = make_hertz2d();
-  h.sp_below = 0.6;  // short open paths below jamming
+  h.sp_below = 0.6;  // short open paths below jamming: clusters of 2.5 particles on average
+  h.s_plain_below = 2.5 / 500;
   const Set set = write_set("sp", h, l, d);
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F4"), "does not hold");
   EXPECT_NE(md.find("short paths of two or three particles"), std::string::npos);
+  // The measured reason: open paths of 2.5 particles have S_p = 1 - 1/2.5 = 0.6, what the table says.
+  EXPECT_NE(md.find("| 0.00 | 2.50 | 0.600 |"), std::string::npos);
+  EXPECT_NE(md.find("Measured: 2d-hertz ⟨s⟩ = 2.50 particles, 1 − 1/⟨s⟩ = 0.600 against S_p = 0.600 (open paths of the "
+                    "measured size)"),
+            std::string::npos);
   EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
