@@ -418,13 +418,18 @@ Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
 struct SpPairs {
   std::size_t pairs = 0, linear_larger = 0;
   double mean_diff = nan, se_diff = nan;
+  // What the pairs measure besides S_p, for the reason: the mean difference
+  // (linear minus nonlinear) of the stages' Z over the paired stages, and of
+  // the open-path S_p of each pair's cluster sizes, 1 - 1/<s> (S_plain_N x N).
+  std::size_t stages = 0, sized = 0;
+  double z_diff = nan, tree_diff = nan;
 };
 
 // Pairs (same stage index = same target rho, same F_th in [lo, hi]) where both
 // systems are on the same side of their own rho_J and both S_p are non-zero.
 SpPairs sp_pairs(const System& lin, const System& hz, double lo, double hi, bool above, const Criteria& c) {
   SpPairs out;
-  double sum = 0, var = 0;
+  double sum = 0, var = 0, zsum = 0, tsum = 0;
   for (std::size_t rl : lin.shown) {
     const double tl = lin.stages.at(rl, "target_rho");
     std::optional<std::size_t> rh;
@@ -435,6 +440,7 @@ SpPairs sp_pairs(const System& lin, const System& hz, double lo, double hi, bool
       return above ? rho(s, r) > s.rho_j + c.below_gap : rho(s, r) < s.rho_j - c.below_gap;
     };
     if (!side(lin, rl) || !side(hz, *rh)) continue;
+    const std::size_t before = out.pairs;
     for (std::size_t kl = 0; kl < lin.f_th.size(); ++kl) {
       const double fth = lin.f_th[kl];
       if (fth < lo - 1e-9 || fth > hi + 1e-9) continue;
@@ -450,12 +456,29 @@ SpPairs sp_pairs(const System& lin, const System& hz, double lo, double hi, bool
       sum += sl - sh;
       const double e = combine_se(se_at(lin.thresholds, *a, "Sp"), se_at(hz.thresholds, *b, "Sp"));
       if (std::isfinite(e)) var += e * e;
+      if (lin.thresholds.has("S_plain_N") && hz.thresholds.has("S_plain_N")) {
+        const double zl = lin.thresholds.at(*a, "S_plain_N") * lin.particles;
+        const double zh = hz.thresholds.at(*b, "S_plain_N") * hz.particles;
+        if (std::isfinite(zl) && std::isfinite(zh) && zl >= 1 && zh >= 1) {
+          tsum += (1 - 1 / zl) - (1 - 1 / zh);
+          ++out.sized;
+        }
+      }
+    }
+    if (out.pairs > before) {
+      const double zl = lin.stages.at(rl, "Z"), zh = hz.stages.at(*rh, "Z");
+      if (std::isfinite(zl) && std::isfinite(zh)) {
+        zsum += zl - zh;
+        ++out.stages;
+      }
     }
   }
   if (out.pairs > 0) {
     out.mean_diff = sum / static_cast<double>(out.pairs);
     out.se_diff = std::sqrt(var) / static_cast<double>(out.pairs);
   }
+  if (out.stages > 0) out.z_diff = zsum / static_cast<double>(out.stages);
+  if (out.sized > 0) out.tree_diff = tsum / static_cast<double>(out.sized);
   return out;
 }
 
@@ -493,6 +516,16 @@ Judgement sp_linear_vs_nonlinear(const std::vector<System>& v, const Criteria& c
     j.reason = above ? "both laws reach similar contact numbers at the same ρ in our DEM; the paper compares its own ρ "
                        "ranges, and the difference it reports may need its larger systems."
                      : "below jamming few clusters survive in a small system, so S_p rests on few clusters per stage.";
+  if (!ok && p.stages > 0) {
+    std::ostringstream m;
+    m << " Measured over the same pairs: the non-rattler Z of the linear system minus the nonlinear one's, over "
+      << p.stages << (p.stages == 1 ? " paired stage" : " paired stages") << ", is " << fixed(p.z_diff, 2);
+    if (p.sized > 0)
+      m << "; the S_p that open paths of each pair's measured cluster sizes would have (1 − 1/⟨s⟩) differs by "
+        << fixed(p.tree_diff, 3) << " (linear minus nonlinear), against the S_p difference " << fixed(p.mean_diff, 3);
+    m << ".";
+    j.reason += m.str();
+  }
   return j;
 }
 
