@@ -737,8 +737,14 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           "end states are what the snapshots record.\n";
     md << "- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); the small presets use "
           "shorter windows (below).\n";
+    bool walls = false;
+    for (const auto& s : systems) walls = walls || !s.run_stages.empty();
     md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; compare "
-          "ρ_J above.\n\n";
+          "ρ_J above"
+       << (walls ? ", and \"Contacts with the walls\" for the share of particles at a wall and the contact number "
+                   "with wall contacts counted"
+                 : "")
+       << ".\n\n";
     md << "The DEM parameters of realization 1 of each system (`run-01/run.txt`):\n\n";
     md << "| system | integrator | dt (τ_c) | zero-force rule | μ | damping limit | relaxation window (steps) | γ_n |\n"
           "|---|---|---|---|---|---|---|---|\n";
