@@ -39,6 +39,7 @@ struct Synth {
   bool weak_peak = false, strong_peak = false;
   double pdf_sd = 0.3;
   double sp_below = 1.0, sp_mid = 1.2;
+  double s_plain_below = -1;     // S_plain_N below jamming; negative: the default sn / 2
   double nper_near = 0.9, nper_high = 0.6;
   double tp_scale = 1.0;
   double s_peak_fth = 1.5;
@@ -150,7 +151,7 @@ void write_system(const fs::path& dir, const Synth& s) {
       else if (f > 2 + 1e-9)
         sp = 1.0;
       thr.add_row({st, num(rho[k]), num(f), num(b0f), "0.002", num(b1), "0.001", d3 ? num(flag) : "",
-                   d3 ? "0.0001" : "", num(sn), "0.001", num(sn / 2), "0.001", percf ? "1" : "0",
+                   d3 ? "0.0001" : "", num(sn), "0.001", num(x < 0 && s.s_plain_below >= 0 ? s.s_plain_below : sn / 2), "0.001", percf ? "1" : "0",
                    percf ? num(nper) : "", percf ? "0.01" : "", percf ? num(nper) : "0", num(sp), "0.01", "4", "1"});
     }
     double norm = 0;
@@ -302,11 +303,17 @@ TEST(ReproReport, SpAndPercolationCriteriaFail) {
   d.nper_near = 0.9;
   d.nper_high = 0;  // never percolates above 2<F>
   Synth h = make_hertz2d();
-  h.sp_below = 0.6;  // short open paths below jamming
+  h.sp_below = 0.6;  // short open paths below jamming: clusters of 2.5 particles on average
+  h.s_plain_below = 2.5 / 500;
   const Set set = write_set("sp", h, l, d);
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F4"), "does not hold");
   EXPECT_NE(md.find("short paths of two or three particles"), std::string::npos);
+  // The measured reason: open paths of 2.5 particles have S_p = 1 - 1/2.5 = 0.6, what the table says.
+  EXPECT_NE(md.find("| 0.00 | 2.50 | 0.600 |"), std::string::npos);
+  EXPECT_NE(md.find("Measured: 2d-hertz ⟨s⟩ = 2.50 particles, 1 − 1/⟨s⟩ = 0.600 against S_p = 0.600 (open paths of the "
+                    "measured size)"),
+            std::string::npos);
   EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
@@ -463,6 +470,40 @@ TEST(ReproReport, SizeCheckSetsAnotherSizeBesideTheMainEnsemble) {
   run_report(bad, &err, &code);
   EXPECT_EQ(code, 2);
   EXPECT_NE(err.find("--size-check 2d-hertz: expected NAME=DIR"), std::string::npos) << err;
+}
+
+// Wall contacts come from the realizations' own stages.csv: two runs of the 3D
+// system, 1000 and 1100 particle-particle contacts, 100 and 60 wall contacts,
+// 500 particles, give Z_pp = 4.20, (2C + W)/N = 4.36 and W/N = 0.160.
+TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
+  Set set = write_set("walls", make_hertz2d(), make_linear2d(), make_hertz3d());
+  EXPECT_EQ(run_report(set).find("### Contacts with the walls"), std::string::npos);  // no stage logs: no section
+  const int stages = make_hertz3d().stages;
+  for (int r = 0; r < 2; ++r) {
+    CsvTable t({"stage", "rho", "contacts", "wall_contacts"});
+    for (int k = 0; k < stages; ++k)
+      t.add_row({std::to_string(k), "0.5", r == 0 ? "1000" : "1100", r == 0 ? "100" : "60"});
+    const fs::path dir = set.root / "d" / (r == 0 ? "run-01" : "run-02");
+    fs::create_directories(dir);
+    write_table(dir / "stages.csv", t);
+  }
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("### Contacts with the walls");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = md.substr(at, md.find("## ", at + 4) - at);
+  EXPECT_NE(section.find("| 3d-hertz | first jammed | "), std::string::npos) << section;
+  EXPECT_NE(section.find(" | 2 | 4.20 | 4.36 | 0.160 | ≈ 6 |"), std::string::npos) << section;
+  EXPECT_EQ(section.find("| 2d-hertz |"), std::string::npos) << section;  // no logs for the 2D systems
+  // A stage log without the wall column is a one-line error naming the file.
+  CsvTable bad({"stage", "contacts"});
+  bad.add_row({"0", "1"});
+  write_table(set.root / "d" / "run-02" / "stages.csv", bad);
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("run-02/stages.csv: no column 'wall_contacts'"), std::string::npos) << err;
 }
 
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
