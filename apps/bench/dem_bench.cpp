@@ -55,12 +55,13 @@ struct Dense {
 // The paper system compressed quickly (10 v0) to rho and relaxed briefly.
 template <int D>
 std::unique_ptr<dem::CompressionProtocol<D>> make_dense(const std::string& preset, Real rho, dem::IntegratorKind kind,
-                                                        Real dt) {
+                                                        Real dt, Real skin) {
   dem::Preset p = dem::make_preset(preset, "paper", 1);
   dem::SimulationOptions so;
   so.model = dem::make_contact_model(p.model, dem::make_units(dem::MaterialParameters{}, p.law));
   so.integrator = kind;
   so.dt = dt > 0 ? dt : p.dt;
+  if (skin > 0) so.skin = skin;
   p.protocol.wall_speed *= 10;  // faster than the paper (a benchmark set-up), slow enough to stay gentle
   p.protocol.delta_rho = rho;  // one stage: the first target is rho itself
   p.protocol.rho_max = rho;
@@ -146,12 +147,14 @@ int throughput(dem::CompressionProtocol<D>& proto, std::uint64_t steps, const st
   const auto c0 = sim.counters();
   const double rate = steps_per_second(sim, steps);
   const auto& c = sim.counters();
-  std::printf("%s: %zu particles, rho %.4f, Z %.3f, %s dt %.4g: %.3f M particle-steps/s (%llu steps, %llu list builds, "
-              "damping limit acted %.3g times per contact-step)\n",
+  std::printf("%s: %zu particles, rho %.4f, Z %.3f, %s dt %.4g, skin %.3g: %.3f M particle-steps/s (%llu steps, %llu "
+              "list builds, %.2f list pairs per particle, damping limit acted %.3g times per contact-step)\n",
               label, sim.size(), sim.packing_fraction(), 2.0 * static_cast<double>(net.contact_count()) / static_cast<double>(sim.size()),
-              dem::integrator_name(sim.options().integrator).c_str(), sim.options().dt,
+              dem::integrator_name(sim.options().integrator).c_str(), sim.options().dt, sim.options().skin,
               rate * static_cast<double>(sim.size()) / 1e6, static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(c.neighbour_builds - c0.neighbour_builds),
+              static_cast<double>(c.pair_checks - c0.pair_checks) / static_cast<double>(steps) /
+                  static_cast<double>(sim.size()),
               static_cast<double>(c.damping_limited - c0.damping_limited) /
                   std::max(1.0, static_cast<double>(steps) * static_cast<double>(net.contact_count())));
   if (!lammps.empty()) {
@@ -169,13 +172,14 @@ int main(int argc, char** argv) {
   app.add_subcommand("accuracy", "Collision error against dt for both integrators, with run time");
   auto* thr = app.add_subcommand("throughput", "Particle-steps per second on a dense paper system");
   std::string preset = "2d-hertz", lammps, integrator = "verlet";
-  double rho = 0.85, dt = 0;
+  double rho = 0.85, dt = 0, skin = 0;
   std::uint64_t steps = 20000;
   thr->add_option("--preset", preset, "2d-hertz or 3d-hertz")->capture_default_str();
   thr->add_option("--rho", rho, "Packing fraction")->capture_default_str();
   thr->add_option("--steps", steps, "Steps to time")->capture_default_str();
   thr->add_option("--integrator", integrator, "verlet or gear")->capture_default_str();
   thr->add_option("--dt", dt, "Time step (default: the paper's)");
+  thr->add_option("--skin", skin, "Verlet-list skin in d_ave (default: the library's; LAMMPS gets the same)");
   thr->add_option("--lammps", lammps, "Also write BASE.data and BASE.in: the same packing and model for LAMMPS");
   try {
     app.parse(argc, argv);
@@ -186,10 +190,10 @@ int main(int argc, char** argv) {
     if (*thr) {
       const auto kind = dem::parse_integrator(integrator);
       if (preset == "3d-hertz") {
-        auto p = make_dense<3>(preset, rho, kind, dt);
+        auto p = make_dense<3>(preset, rho, kind, dt, skin);
         return throughput(*p, steps, lammps, preset.c_str());
       }
-      auto p = make_dense<2>(preset, rho, kind, dt);
+      auto p = make_dense<2>(preset, rho, kind, dt, skin);
       return throughput(*p, steps, lammps, preset.c_str());
     }
     // Accuracy: Hertz pair at impact speed v0 (the paper's units), e = 0.5.
@@ -209,7 +213,7 @@ int main(int argc, char** argv) {
     std::printf("| integrator | dt / tau_c | error in e | rel. error in duration | elastic: rel. error in duration | "
                 "elastic: energy drift | s per tau_c, 2000 dense disks |\n|---|---|---|---|---|---|---|\n");
     for (auto kind : {dem::IntegratorKind::Verlet, dem::IntegratorKind::Gear}) {
-      auto dense = make_dense<2>("2d-hertz", 0.85, kind, 0.005);
+      auto dense = make_dense<2>("2d-hertz", 0.85, kind, 0.005, 0);
       const double sps = steps_per_second(dense->simulation(), 2000);
       for (Real h : {0.05, 0.02, 0.01, 0.005, 0.002, 0.001}) {
         const auto d = collide(damped, hz.v0, h, kind);

@@ -45,6 +45,11 @@ std::vector<std::string> single_run_arguments(const Config& cfg) {
   if (cfg.rho_max != 0) a.insert(a.end(), {"--rho-max", exact(cfg.rho_max)});
   if (cfg.mean_force_cap != 0) a.insert(a.end(), {"--mean-force-cap", exact(cfg.mean_force_cap)});
   if (cfg.damping_limit >= 0) a.insert(a.end(), {"--damping-limit", exact(cfg.damping_limit)});
+  if (!cfg.rule.empty()) a.insert(a.end(), {"--zero-force-rule", cfg.rule});
+  if (cfg.tangential_damping >= 0) a.insert(a.end(), {"--tangential-damping", exact(cfg.tangential_damping)});
+  if (!cfg.wall_friction) a.insert(a.end(), {"--wall-friction", "off"});
+  if (cfg.wall_speed_factor != 1) a.insert(a.end(), {"--wall-speed-factor", exact(cfg.wall_speed_factor)});
+  if (!cfg.start.empty()) a.insert(a.end(), {"--start", cfg.start});
   if (!cfg.topology) a.push_back("--no-topology");
   if (cfg.stop_after != 0) a.insert(a.end(), {"--stop-after", std::to_string(cfg.stop_after)});
   return a;

@@ -207,13 +207,13 @@ void classify(Realization& r, const Setup& s) {
   r.stages = 0;
   const fs::path run_file = r.dir / "run.txt", checkpoint = r.dir / "checkpoint.bin";
   if (!fs::exists(run_file)) return;
-  if (read_text(run_file) != r.print)
+  if (!dem::fingerprint_matches(read_text(run_file), s.preset, s.sim))
     throw forcenet::InputError(run_file.string() + ": this realization was made with other parameters (" +
                                first_difference(read_text(run_file), r.print) + "); use another --out-dir");
   if (!fs::exists(checkpoint)) return;  // it never finished a stage: start over
   r.state = State::Resume;               // a checkpoint that does not load: the worker says why
   try {
-    const dem::Packing packing = dem::make_grid_packing(s.preset.packing);
+    const dem::Packing packing = dem::make_packing(s.preset.packing);
     dem::CompressionProtocol<D> proto(s.sim, packing, s.preset.protocol);
     std::ifstream in(checkpoint, std::ios::binary);
     proto.load(in);
@@ -227,7 +227,7 @@ void classify(Realization& r, const Setup& s) {
 // is reported before anything is written.
 template <int D>
 void check_protocol(const Setup& s) {
-  const dem::Packing packing = dem::make_grid_packing(s.preset.packing);
+  const dem::Packing packing = dem::make_packing(s.preset.packing);
   dem::CompressionProtocol<D> proto(s.sim, packing, s.preset.protocol);
   (void)proto;
 }
@@ -610,7 +610,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
       const fs::path file = out / "ensemble.txt";
       if (fs::exists(file)) {
         const std::string there = read_text(file);
-        if (there != text)
+        if (!dem::fingerprint_matches(there, text, first.preset, first.sim))
           throw forcenet::InputError(file.string() + ": this ensemble was made with other parameters (" +
                                      first_difference(there, text) + "); use another --out-dir");
       } else {

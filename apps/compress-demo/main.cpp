@@ -84,7 +84,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
         const std::function<void()>& banner, double progress_seconds) {
   // The DEM checks every parameter when the protocol is built: do that
   // before anything is printed or created, so bad input leaves nothing behind.
-  const dem::Packing packing = dem::make_grid_packing(preset.packing);
+  const dem::Packing packing = dem::make_packing(preset.packing);
   dem::CompressionProtocol<D> proto(so, packing, preset.protocol);
   banner();
 
@@ -110,7 +110,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
   std::vector<std::string> rows;
   if (cfg.resume) {
     if (!fs::exists(checkpoint)) throw forcenet::InputError(checkpoint.string() + ": no checkpoint to resume from");
-    if (read_text(run_file) != print)
+    if (!dem::fingerprint_matches(read_text(run_file), preset, so))
       throw forcenet::InputError(run_file.string() + ": the checkpoint was made with other parameters");
     std::ifstream in(checkpoint, std::ios::binary);
     proto.load(in);
@@ -304,13 +304,33 @@ int main(int argc, char** argv) {
   app.add_option("--mu", cfg.mu, "Friction coefficient (0: no friction, no rotation)")->capture_default_str();
   app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");
   app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
-  app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (0: off; docs/dem.md)")
+  app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (default 0.2; 0 or off: no cap; docs/dem.md)")
       ->check(CLI::Validator([](std::string& v) {
+                               if (v == "off") v = "0";
                                char* end = nullptr;
                                const double x = std::strtod(v.c_str(), &end);
-                               return (end != v.c_str() && *end == '\0' && x >= 0) ? std::string() : std::string("must be a number >= 0");
+                               return (end != v.c_str() && *end == '\0' && x >= 0) ? std::string() : std::string("must be a number >= 0 or off");
                              },
                              "NUMBER >= 0"));
+  // The sensitivity knobs (docs/dem.md, "Sensitivity options"); each default is the preset's choice.
+  app.add_option("--zero-force-rule", cfg.rule,
+                 "Reading of F_n = 0 in Eq. 1: attractive (default: the net force is clipped at 0) or literal "
+                 "(0 whenever |damping| > |elastic|, during loading too)")
+      ->check(CLI::IsMember({"attractive", "literal"}));
+  app.add_option("--tangential-damping", cfg.tangential_damping,
+                 "gamma_t / gamma_n (default 1: gamma_t = gamma_n; 0: no tangential damping)")
+      ->check(CLI::Range(0.0, 1e6));
+  std::string wall_friction = "on";
+  app.add_option("--wall-friction", wall_friction, "on (default: walls have the particles' friction) or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--wall-speed-factor", cfg.wall_speed_factor, "Wall speed in units of the preset's v0")
+      ->check(CLI::Range(1e-6, 1e6))
+      ->capture_default_str();
+  app.add_option("--start", cfg.start,
+                 "grid (default: the paper's square/cubic grid) or random (random sequential addition in the same "
+                 "box, so the same rho0)")
+      ->check(CLI::IsMember({"grid", "random"}));
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   bool no_topology = false, no_figures = false;
   double progress_seconds = 10;
@@ -345,6 +365,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   cfg.topology = !no_topology;
+  cfg.wall_friction = wall_friction == "on";
   ens.figures = !no_figures;
   ens.active = ens.realizations > 1 || ens.analyze;
   ens.out_dir_given = out_opt->count() > 0;

@@ -5,6 +5,8 @@
 // the forces (force_loop.hpp), correct.
 #pragma once
 
+#include <algorithm>
+
 #include "forcenet/dem/simulation.hpp"
 
 namespace forcenet::dem {
@@ -19,6 +21,10 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
   const std::uint32_t interval = options_.check_interval;
   for (std::uint64_t s = 0; s < steps; ++s) {
     move_walls();
+    // One pass per particle (each particle's arithmetic is the same as in
+    // separate passes, so the bits are too), measuring the displacement since
+    // the last list build on the way: the state is read from memory once.
+    Real worst2 = 0;
     if constexpr (Kind == IntegratorKind::Gear) {
       // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
       for (std::size_t p = 0; p < n; ++p) {
@@ -27,23 +33,23 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
         d2_[p] += 3 * d3_[p] + 6 * d4_[p];
         d3_[p] += 4 * d4_[p];
         v_[p] = d1_[p] * inv_dt;
-      }
-      if constexpr (Friction)
-        for (std::size_t p = 0; p < n; ++p) {
+        if constexpr (Friction) {
           s1_[p] += 2 * s2_[p] + 3 * s3_[p] + 4 * s4_[p];
           s2_[p] += 3 * s3_[p] + 6 * s4_[p];
           s3_[p] += 4 * s4_[p];
           w_[p] = s1_[p] * inv_dt;
         }
+        worst2 = std::max(worst2, (x_[p] - x_build_[p]).squaredNorm());
+      }
     } else {
       for (std::size_t p = 0; p < n; ++p) {
         x_[p] += v_[p] * dt + acc_[p] * h2;
         v_[p] += acc_[p] * (0.5 * dt);
+        if constexpr (Friction) w_[p] += wacc_[p] * (0.5 * dt);
+        worst2 = std::max(worst2, (x_[p] - x_build_[p]).squaredNorm());
       }
-      if constexpr (Friction)
-        for (std::size_t p = 0; p < n; ++p) w_[p] += wacc_[p] * (0.5 * dt);
     }
-    if (needs_rebuild()) build_neighbours();
+    if (needs_rebuild(worst2)) build_neighbours();
     compute_forces<Law, Friction, Rule, false>(dt);
     if constexpr (Kind == IntegratorKind::Gear) {
       constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
@@ -57,27 +63,25 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
         d3_[p] += c3 * corr;
         d4_[p] += c4 * corr;
         v_[p] = d1_[p] * inv_dt;
-      }
-      if constexpr (Friction)
-        for (std::size_t p = 0; p < n; ++p) {
-          const S corr = torque_[p] * (inv_inertia_[p] * h2) - s2_[p];
-          s1_[p] += c1 * corr;
-          s2_[p] += corr;
-          s3_[p] += c3 * corr;
-          s4_[p] += c4 * corr;
+        if constexpr (Friction) {
+          const S scorr = torque_[p] * (inv_inertia_[p] * h2) - s2_[p];
+          s1_[p] += c1 * scorr;
+          s2_[p] += scorr;
+          s3_[p] += c3 * scorr;
+          s4_[p] += c4 * scorr;
           w_[p] = s1_[p] * inv_dt;
         }
+      }
     } else {
       for (std::size_t p = 0; p < n; ++p) {
         acc_[p] = f_[p] * inv_mass_[p];
         if (gravity) acc_[p] += g;
         v_[p] += acc_[p] * (0.5 * dt);
-      }
-      if constexpr (Friction)
-        for (std::size_t p = 0; p < n; ++p) {
+        if constexpr (Friction) {
           wacc_[p] = torque_[p] * inv_inertia_[p];
           w_[p] += wacc_[p] * (0.5 * dt);
         }
+      }
     }
     ++step_;
     ++counters_.steps;

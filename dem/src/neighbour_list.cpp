@@ -110,10 +110,7 @@ void Simulation<D>::build_neighbours() {
 }
 
 template <int D>
-bool Simulation<D>::needs_rebuild() const {
-  Real worst2 = 0;
-  const std::size_t n = x_.size();
-  for (std::size_t p = 0; p < n; ++p) worst2 = std::max(worst2, (x_[p] - x_build_[p]).squaredNorm());
+bool Simulation<D>::needs_rebuild(Real worst2) const {
   const Real disp = std::sqrt(worst2);
   Real wall_move = 0;
   for (int a = 0; a < D; ++a)
@@ -124,7 +121,7 @@ bool Simulation<D>::needs_rebuild() const {
 
 template void Simulation<2>::build_neighbours();
 template void Simulation<3>::build_neighbours();
-template bool Simulation<2>::needs_rebuild() const;
-template bool Simulation<3>::needs_rebuild() const;
+template bool Simulation<2>::needs_rebuild(Real) const;
+template bool Simulation<3>::needs_rebuild(Real) const;
 
 }  // namespace forcenet::dem

@@ -95,3 +95,78 @@ Packing make_grid_packing(const PackingSpec& s) {
 }
 
 }  // namespace forcenet::dem
+
+namespace forcenet::dem {
+
+std::string start_name(StartKind kind) { return kind == StartKind::Grid ? "grid" : "random"; }
+
+StartKind parse_start(const std::string& name) {
+  if (name == "grid") return StartKind::Grid;
+  if (name == "random") return StartKind::RandomSequential;
+  throw InputError("start: '" + name + "' is not one of grid, random");
+}
+
+Packing make_packing(const PackingSpec& spec) {
+  Packing p = make_grid_packing(spec);
+  if (spec.start == StartKind::Grid) return p;
+  const int dim = p.dim;
+  const std::size_t n = p.size();
+  // A second stream, so that sizes and velocities stay those of the grid start.
+  SplitMix64 rng(spec.seed ^ 0x5eed5a1e5eed5a1eull);
+  const Real r_max = *std::max_element(p.radius.begin(), p.radius.end());
+  const Real box = p.hi[0] - p.lo[0];
+  // Cells at least one largest diameter wide: a new centre only meets the
+  // particles of its own and the neighbouring cells.
+  const int cells = std::max(1, static_cast<int>(box / (2 * r_max)));
+  const Real width = box / cells;
+  std::vector<std::vector<std::uint32_t>> bucket(static_cast<std::size_t>(std::pow(cells, dim) + 0.5));
+  auto cell_of = [&](const std::array<Real, 3>& x, int a) {
+    return std::clamp(static_cast<int>(std::floor((x[a] - p.lo[a]) / width)), 0, cells - 1);
+  };
+  // Largest first (by index within a size): a small disk fits in the gaps the
+  // large ones leave, the reverse is what jams random addition early.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.radius[a] > p.radius[b]; });
+  for (std::size_t placed_count = 0; placed_count < n; ++placed_count) {
+    const std::size_t i = order[placed_count];
+    const Real ri = p.radius[i];
+    bool placed = false;
+    for (std::uint64_t t = 0; t < kMaxPlacementTries && !placed; ++t) {
+      std::array<Real, 3> x{0, 0, 0};
+      for (int a = 0; a < dim; ++a) x[a] = p.lo[a] + ri + rng.uniform() * (box - 2 * ri);
+      std::array<int, 3> c{0, 0, 0};
+      for (int a = 0; a < dim; ++a) c[a] = cell_of(x, a);
+      bool free = true;
+      for (int dz = (dim == 3 ? -1 : 0); free && dz <= (dim == 3 ? 1 : 0); ++dz)
+        for (int dy = -1; free && dy <= 1; ++dy)
+          for (int dx = -1; free && dx <= 1; ++dx) {
+            const int qx = c[0] + dx, qy = c[1] + dy, qz = c[2] + dz;
+            if (qx < 0 || qy < 0 || qz < 0 || qx >= cells || qy >= cells || (dim == 3 && qz >= cells)) continue;
+            const std::size_t idx = (static_cast<std::size_t>(qz) * cells + qy) * cells + qx;
+            for (std::uint32_t j : bucket[idx]) {
+              Real d2 = 0;
+              for (int a = 0; a < dim; ++a) d2 += (x[a] - p.position[j][a]) * (x[a] - p.position[j][a]);
+              const Real dij = ri + p.radius[j];
+              if (d2 < dij * dij) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      p.position[i] = x;
+      bucket[(static_cast<std::size_t>(dim == 3 ? c[2] : 0) * cells + c[1]) * cells + c[0]].push_back(
+          static_cast<std::uint32_t>(i));
+      placed = true;
+    }
+    if (!placed)
+      throw InputError("random start: particle " + std::to_string(i + 1) + " (the " +
+                       std::to_string(placed_count + 1) + "th placed, largest first) of " + std::to_string(n) +
+                       " found no free place in " + std::to_string(kMaxPlacementTries) +
+                       " tries; the box is too full for random sequential addition");
+  }
+  return p;
+}
+
+}  // namespace forcenet::dem

@@ -1,6 +1,9 @@
 #include "forcenet/dem/run_setup.hpp"
 
+#include <cmath>
 #include <cstdio>
+
+#include "forcenet/error.hpp"
 
 namespace forcenet::dem {
 
@@ -15,13 +18,43 @@ RunSetup make_run_setup(const RunOptions& o, std::uint64_t seed) {
   if (o.mean_force_cap != 0) preset.protocol.mean_force_cap = o.mean_force_cap;
   preset.model.restitution = o.restitution;
   preset.model.mu = o.mu;
+  const ZeroForceRule rule = o.rule.empty() ? preset.model.rule : parse_rule(o.rule);
+  if (rule == ZeroForceRule::None)
+    throw InputError("zero-force rule: 'none' is only for the collision solver; use attractive or literal");
+  if (o.tangential_damping >= 0 || !std::isfinite(o.tangential_damping)) {
+    if (!std::isfinite(o.tangential_damping))
+      throw InputError("tangential damping: gamma_t / gamma_n = " + std::to_string(o.tangential_damping) +
+                       " must be a finite number >= 0");
+    preset.model.gammat_over_gamman = o.tangential_damping;
+  }
+  if (!(o.wall_speed_factor > 0) || !std::isfinite(o.wall_speed_factor))
+    throw InputError("wall speed factor = " + std::to_string(o.wall_speed_factor) + " must be finite and > 0");
+  // Times 1 is exact: the default keeps the preset's v0 to the bit.
+  preset.protocol.wall_speed *= o.wall_speed_factor;
+  if (!o.start.empty()) preset.packing.start = parse_start(o.start);
   s.units = make_units(MaterialParameters{}, preset.law);
   s.sim.model = make_contact_model(preset.model, s.units);
+  // The rule changes alone: gamma_n stays the one calibrated under the
+  // preset's (attractive) rule at the same e, which the literal rule could not
+  // reach (docs/dem.md, "Sensitivity options").
+  s.sim.model.rule = rule;
   s.sim.integrator = preset.integrator;
   s.sim.dt = preset.dt;
   if (o.damping_limit >= 0) s.sim.damping_limit = o.damping_limit;
+  s.sim.wall_friction = o.wall_friction;
   return s;
 }
+
+namespace {
+
+std::string sensitivity_lines(const Preset& p, const SimulationOptions& so) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "restitution = %.17g\nwall_friction = %s\nstart = %s\n", p.model.restitution,
+                so.wall_friction ? "on" : "off", start_name(p.packing.start).c_str());
+  return buf;
+}
+
+}  // namespace
 
 std::string run_fingerprint(const Preset& p, const SimulationOptions& so) {
   char buf[1024];
@@ -36,7 +69,21 @@ std::string run_fingerprint(const Preset& p, const SimulationOptions& so) {
                 so.model.mu, so.damping_limit, p.packing.count, p.packing.box_side,
                 static_cast<unsigned long long>(p.protocol.relax_window), p.protocol.ke_sample_interval,
                 p.protocol.rho_max, p.protocol.delta_rho, p.protocol.wall_speed, p.protocol.mean_force_cap);
-  return buf;
+  // The sensitivity knobs (newer than the lines above, which stay as they were).
+  return std::string(buf) + sensitivity_lines(p, so);
+}
+
+bool fingerprint_matches(const std::string& recorded, const std::string& now, const Preset& preset,
+                         const SimulationOptions& sim) {
+  if (recorded == now) return true;
+  const std::string knobs = sensitivity_lines(preset, sim);
+  const bool defaults = sim.wall_friction && preset.packing.start == StartKind::Grid;
+  return defaults && now.size() > knobs.size() && now.compare(now.size() - knobs.size(), knobs.size(), knobs) == 0 &&
+         recorded == now.substr(0, now.size() - knobs.size());
+}
+
+bool fingerprint_matches(const std::string& recorded, const Preset& preset, const SimulationOptions& sim) {
+  return fingerprint_matches(recorded, run_fingerprint(preset, sim), preset, sim);
 }
 
 }  // namespace forcenet::dem

@@ -15,6 +15,7 @@ template <class Law, bool Friction, bool Record, class Contact>
 void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
   const std::size_t n_near = near_wall_.size();
   const Real vw = wall_speed_;
+  const bool wall_friction = options_.wall_friction;
   for (std::size_t q = 0; q < n_near; ++q) {
     const std::uint32_t i = near_wall_[q];
     const unsigned mask = near_mask_[q];
@@ -40,6 +41,12 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
       const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass_[i]);
       V force = fn * n;
       if constexpr (Friction) {
+        if (!wall_friction) {
+          if constexpr (Record) wall_ft_[slot] = 0;
+          if constexpr (Record) wall_fn_[slot] = fn;
+          f_[i] += force;
+          continue;
+        }
         const V vc = vrel - detail::spin_cross(ri * w_[i], n);
         const V vt = vc - vc.dot(n) * n;
         const V ft = law.tangential(xi, n, vt, root, fn, inv_mass_[i] + lever_[i]);

@@ -60,7 +60,16 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadCase{"--dt -0.01", "dt"}, BadCase{"--dt nan", "dt"}, BadCase{"--dt 0.5", "stability bound"},
                       BadCase{"--mu -1", "mu"}, BadCase{"--mu nan", "mu"}, BadCase{"--restitution 2", "restitution"},
                       BadCase{"--restitution -0.5", "restitution"}, BadCase{"--rho-max 0.1", "rho_max"},
-                      BadCase{"--rho-max 1.5", "rho_max"}, BadCase{"--mean-force-cap -1", "mean_force_cap"}));
+                      BadCase{"--rho-max 1.5", "rho_max"}, BadCase{"--mean-force-cap -1", "mean_force_cap"},
+                      BadCase{"--zero-force-rule none", "--zero-force-rule"},
+                      BadCase{"--zero-force-rule sticky", "--zero-force-rule"},
+                      BadCase{"--tangential-damping -1", "--tangential-damping"},
+                      BadCase{"--wall-friction maybe", "--wall-friction"},
+                      BadCase{"--wall-speed-factor 0", "--wall-speed-factor"},
+                      BadCase{"--wall-speed-factor x", "--wall-speed-factor"},
+                      BadCase{"--start hexagonal", "--start"},
+                      BadCase{"--damping-limit -0.1", "--damping-limit"},
+                      BadCase{"--damping-limit of", "--damping-limit"}));
 
 }  // namespace
 }  // namespace forcenet::testing

@@ -5,14 +5,24 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "forcenet/dem/types.hpp"
 
 namespace forcenet::dem {
 
+// Where the particles start: on the grid (the paper's start), or placed one
+// by one at uniformly random non-overlapping positions in the same box with
+// the same sizes and velocities (random sequential addition), so that rho0 is
+// the same.
+enum class StartKind { Grid, RandomSequential };
+std::string start_name(StartKind kind);       // "grid", "random"
+StartKind parse_start(const std::string& name);  // throws InputError naming the accepted values
+
 struct PackingSpec {
   int dim = 2;
+  StartKind start = StartKind::Grid;  // make_packing only; make_grid_packing ignores it
   std::size_t count = 2000;       // particles
   Real size_ratio = 1.4;          // d_large / d_small
   Real small_per_large = 2.0;     // number ratio small : large
@@ -45,6 +55,15 @@ inline constexpr std::size_t kMaxPackingCount = std::size_t{1} << 28;
 // count 0 or above kMaxPackingCount, size ratio < 1, negative or non-finite
 // number ratio, box side, grid gap or initial speed.
 Packing make_grid_packing(const PackingSpec& spec);
+
+// The start spec.start asks for. RandomSequential: the grid packing's sizes,
+// masses and velocities, with each particle (largest first, then by index) put at the first
+// of up to kMaxPlacementTries uniformly random centres, inside the walls, that
+// overlaps no particle placed before it; the seed's stream of the grid is
+// untouched (the placements draw from a second stream). Throws InputError when
+// a particle finds no place (a box too full for random addition).
+inline constexpr std::uint64_t kMaxPlacementTries = 1000000;
+Packing make_packing(const PackingSpec& spec);
 
 // A small seeded generator whose stream is the same on every platform
 // (splitmix64), so that a seed means the same initial state everywhere.

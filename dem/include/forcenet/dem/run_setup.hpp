@@ -26,6 +26,13 @@ struct RunOptions {
   double rho_max = 0;              // 0: the preset's
   double mean_force_cap = 0;       // 0: none
   double damping_limit = -1;       // < 0: the library default
+  // The sensitivity knobs (docs/dem.md, "Sensitivity options"); their
+  // defaults are the presets' own choices.
+  std::string rule;                 // zero-force rule: empty (the preset's, attractive), "attractive", "literal"
+  double tangential_damping = -1;   // gamma_t / gamma_n; < 0: the preset's (1)
+  bool wall_friction = true;        // friction at the walls as between particles
+  double wall_speed_factor = 1;     // v0 times this
+  std::string start;                // empty (the preset's, grid), "grid", "random"
 };
 
 // What the options resolve to for one seed.
@@ -42,5 +49,14 @@ RunSetup make_run_setup(const RunOptions& options, std::uint64_t seed);
 // Everything that determines the trajectory, one "key = value" per line
 // (compress-demo's run.txt: a resumed run must match it exactly).
 std::string run_fingerprint(const Preset& preset, const SimulationOptions& sim);
+
+// Whether a run.txt read back names the same trajectory as these settings.
+// Besides the exact text, run.txt files written before the sensitivity knobs
+// existed (without their lines) match when every knob is at its default,
+// since those runs followed the same trajectory.
+bool fingerprint_matches(const std::string& recorded, const Preset& preset, const SimulationOptions& sim);
+// The same for a text that ends with run_fingerprint (ensemble.txt).
+bool fingerprint_matches(const std::string& recorded, const std::string& now, const Preset& preset,
+                         const SimulationOptions& sim);
 
 }  // namespace forcenet::dem

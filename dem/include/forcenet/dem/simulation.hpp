@@ -41,6 +41,9 @@ struct SimulationOptions {
   Real skin = 0.3;     // Verlet-list skin in d_ave: larger means fewer rebuilds, longer lists
   std::array<Real, 3> gravity = {0, 0, 0};  // acceleration, d_ave / tau_c^2
   unsigned walls = kAllWalls;  // which walls exist (masked to the dimension)
+  // Friction (Cundall-Strack spring and tangential damping) at the walls too,
+  // when the model has friction; false: walls push along their normal only.
+  bool wall_friction = true;
   // Blow-up detection: stop when an overlap exceeds this fraction of the
   // contact distance r_i + r_j (a mean diameter; 2 r_i for a wall), ...
   Real max_overlap_fraction = 0.25;
@@ -174,7 +177,9 @@ private:
   void prepare();
   void build_neighbours();
   void build_wall_list();
-  bool needs_rebuild() const;
+  // worst2: the largest squared displacement of a particle since the last
+  // build (the predictor measures it while it moves the particles).
+  bool needs_rebuild(Real worst2) const;
   void move_walls();
   void check_health(const char* where) const;
   [[noreturn]] void blow_up(const std::string& why) const;

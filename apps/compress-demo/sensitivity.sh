@@ -1,0 +1,56 @@
+#!/bin/sh
+# The sensitivity study of issue 16 (docs/sensitivity.md): one ensemble per
+# setting of 2d-hertz small, each varying one option from the preset, run one
+# after the other at the lowest priority; the small outputs (run.txt and
+# stages.csv of every realization, the ensemble's tables/*.csv) are copied to
+# docs/data/sensitivity/SETTING/. A setting whose tables exist is skipped, and
+# an interrupted ensemble continues where it stopped (compress-demo resumes
+# its realizations), so running the script again continues the study.
+# Usage: apps/compress-demo/sensitivity.sh COMPRESS_DEMO [SETTING ...]
+#   (run from the top of the clone; default: every setting, in the order below)
+set -eu
+demo=${1:?usage: sensitivity.sh COMPRESS_DEMO [SETTING ...]}
+shift
+runs=${SENSITIVITY_RUNS:-out/sensitivity}
+realizations=${SENSITIVITY_REALIZATIONS:-10}
+all="preset mu-0 rule-literal gamma-t-0 damping-0.05 wall-friction-off mu-0.1 mu-1 restitution-0.3 restitution-0.8
+damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
+[ $# -gt 0 ] || set -- $all
+
+options() {  # setting -> the compress-demo options that differ from the preset
+  case $1 in
+    preset) echo "" ;;
+    mu-*) echo "--mu ${1#mu-}" ;;
+    rule-literal) echo "--zero-force-rule literal" ;;
+    gamma-t-0) echo "--tangential-damping 0" ;;
+    damping-off) echo "--damping-limit off --dt 0.0035" ;;  # below the stability bound of the uncapped damping, 0.00387
+    damping-*) echo "--damping-limit ${1#damping-}" ;;
+    wall-friction-off) echo "--wall-friction off" ;;
+    restitution-*) echo "--restitution ${1#restitution-}" ;;
+    window-1.5e5) echo "--relax-window 150000" ;;
+    wall-speed-*) echo "--wall-speed-factor ${1#wall-speed-}" ;;
+    gear) echo "--integrator gear --dt 0.005" ;;
+    start-random) echo "--start random" ;;
+    *) echo "sensitivity.sh: unknown setting '$1' (known: $all)" >&2; return 2 ;;
+  esac
+}
+
+for setting in "$@"; do
+  opts=$(options "$setting")
+  data=docs/data/sensitivity/$setting
+  if [ -f "$data/tables/transitions.csv" ]; then
+    echo "sensitivity.sh: $setting is done ($data)"
+    continue
+  fi
+  echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size small --realizations $realizations $opts"
+  # shellcheck disable=SC2086
+  nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs 1 --analyze --no-figures \
+    --out-dir "$runs/$setting" $opts
+  mkdir -p "$data/tables"
+  cp "$runs/$setting"/tables/*.csv "$data/tables/"
+  cp "$runs/$setting/ensemble.txt" "$data/"
+  for run in "$runs/$setting"/run-*; do
+    mkdir -p "$data/${run##*/}"
+    cp "$run/run.txt" "$run/stages.csv" "$data/${run##*/}/"
+  done
+done
