@@ -38,7 +38,9 @@ struct SimulationOptions {
   ContactModel model;
   IntegratorKind integrator = IntegratorKind::Gear;
   Real dt = 0.02;      // in tau_c
-  Real skin = 0.3;     // Verlet-list skin in d_ave: larger means fewer rebuilds, longer lists
+  // Verlet-list skin in d_ave: larger means fewer rebuilds, longer lists.
+  // 0.1: dense paper packings run 1.37x faster than at 0.3 (3D; docs/performance.md).
+  Real skin = 0.1;
   std::array<Real, 3> gravity = {0, 0, 0};  // acceleration, d_ave / tau_c^2
   unsigned walls = kAllWalls;  // which walls exist (masked to the dimension)
   // Friction (Cundall-Strack spring and tangential damping) at the walls too,
@@ -169,6 +171,9 @@ private:
   void compute_forces(Real xi_dt);
   template <class Law, bool Friction, bool Record, class Contact>
   void wall_contacts(Contact& law, Real& worst);
+  template <class Law, bool Friction, bool Record, class Contact>
+  void pair_contact(Contact& law, std::size_t k, std::uint32_t i, std::uint32_t j, const V& dx, Real r2, V& xi,
+                    Real& worst);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
@@ -213,6 +218,12 @@ private:
   std::vector<std::uint32_t> near_wall_;
   std::vector<std::uint8_t> near_mask_;
   std::vector<V> wall_xi_;
+
+  // Force loop scratch: the touching pairs of this step (list index,
+  // separation, squared distance, spring).
+  std::vector<std::uint32_t> touch_k_;
+  std::vector<V> touch_dx_, touch_xi_;
+  std::vector<Real> touch_r2_;
 
   // Cell list scratch.
   std::vector<std::int32_t> cell_head_, cell_next_;
