@@ -27,3 +27,9 @@ forcenet_set_warnings(gen_contact_network)
 add_executable(stage_bench stage_bench.cpp)
 target_link_libraries(stage_bench PRIVATE forcenet::io forcenet::topology CLI11::CLI11)
 forcenet_set_warnings(stage_bench)
+
+# Reader throughput in MB/s (docs/performance.md, "Readers and writers";
+# apps/bench/io_bench.sh runs it).
+add_executable(read_bench read_bench.cpp)
+target_link_libraries(read_bench PRIVATE forcenet::io forcenet::topology)
+forcenet_set_warnings(read_bench)

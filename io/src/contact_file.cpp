@@ -9,6 +9,8 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/input_file.hpp"
+#include "line_reader.hpp"
+#include "repeated_pairs.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -132,11 +134,12 @@ void check_unique(std::vector<Seen>& seen, const std::string& name, Describe des
 
 ContactNetwork read_positions(std::istream& in, const std::string& name) {
   ContactNetwork network;
-  std::string line;
+  detail::LineReader lines(in);
+  std::string_view line;
   std::size_t line_no = 0;
   std::size_t expected_fields = 0, first_line = 0;
   std::vector<std::string_view> fields;
-  while (std::getline(in, line)) {
+  while (lines.next(line)) {
     ++line_no;
     if (starts_with_hash(line)) continue;
     detail::split_fields(detail::strip_comment(line), fields);
@@ -168,14 +171,16 @@ ContactNetwork read_positions(std::istream& in, const std::string& name) {
 
 ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactNetwork network) {
   const bool ids_fixed = network.particle_count() > 0;
-  std::string line;
+  detail::LineReader lines(in);
+  std::string_view line;
   std::size_t line_no = 0, records = 0;
   std::size_t normal_column = 3, tangential_column = 4;  // 0-based; changed by "# columns:"
   std::vector<std::string_view> fields;
-  std::vector<Seen> contacts_seen, walls_seen;
+  std::vector<detail::PairSeen> contacts_seen;
+  std::vector<Seen> walls_seen;
   bool header = false;  // a "# forcenet" line or a directive: the file is a network, even without contacts
 
-  while (std::getline(in, line)) {
+  while (lines.next(line)) {
     ++line_no;
     if (starts_with_hash(line)) {
       const Directive d = parse_directive(line, name, line_no);
@@ -238,8 +243,7 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
       if (id_i == id_j) p.fail("particle " + std::to_string(id_i) + " is in contact with itself");
       const auto pj = index(id_j);
       network.add_contact(pi, pj, f, fn, ft);
-      const auto lo = std::min(pi, pj), hi = std::max(pi, pj);
-      contacts_seen.push_back({(std::uint64_t{lo} << 32) | hi, line_no});
+      contacts_seen.push_back({pi, pj, line_no});
     }
   }
   if (in.bad()) throw ParseError(name, line_no, "read error");
@@ -250,10 +254,13 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
                      "no contacts and no '# forcenet contacts' header (the file is empty or only comments); "
                      "a network without contacts needs the header or a positions file");
 
-  check_unique(contacts_seen, name, [&](std::uint64_t key) {
-    return "contact between particles " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 32))) +
-           " and " + std::to_string(network.id(static_cast<ParticleIndex>(key & 0xffffffffu)));
-  });
+  if (const auto repeat = detail::first_repeated_pair(contacts_seen, network.particle_count())) {
+    const auto& [again, first] = *repeat;
+    const auto& c = contacts_seen[again];
+    throw ParseError(name, c.line, "contact between particles " + std::to_string(network.id(std::min(c.i, c.j))) +
+                                       " and " + std::to_string(network.id(std::max(c.i, c.j))) +
+                                       " appears twice (first on line " + std::to_string(contacts_seen[first].line) + ")");
+  }
   check_unique(walls_seen, name, [&](std::uint64_t key) {
     return "contact of particle " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 3))) +
            " with wall " + std::string(topology::wall_name(static_cast<Wall>(key & 7)));

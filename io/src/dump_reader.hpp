@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "forcenet/topology/snapshot.hpp"
+#include "line_reader.hpp"
 
 namespace forcenet::io::detail {
 
@@ -63,8 +64,9 @@ private:
   void next_row(const DumpBlockHeader& header, std::size_t k, std::vector<std::string_view>& fields);
 
   std::unique_ptr<std::istream> in_;
+  LineReader lines_;
   std::string name_;
-  std::string line_;
+  std::string_view line_;  // the current line, a view into lines_
   std::size_t line_no_ = 0;
   bool have_previous_ = false;
   std::int64_t previous_step_ = 0;

@@ -5,11 +5,13 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <unordered_map>
 
 #include "dump_reader.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/input_file.hpp"
+#include "repeated_pairs.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -205,10 +207,35 @@ struct WallRow {
   std::array<double, 3> f;
 };
 
-std::uint64_t pair_key(ParticleIndex a, ParticleIndex b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | b;
-}
+// The line each atom id was first seen on, in a flat table while the ids are
+// no sparser than the ContactNetwork's own table allows, else in a hash map.
+class FirstLines {
+public:
+  explicit FirstLines(std::size_t rows) : limit_((std::size_t{1} << 16) + 8 * rows) {}
+  // 0 when `id` is new (and now recorded on `line`), else its first line.
+  std::size_t insert(std::int64_t id, std::size_t line) {
+    const auto slot = static_cast<std::uint64_t>(id);
+    if (sparse_.empty() && slot < limit_) {
+      if (slot >= dense_.size()) dense_.resize(std::min<std::size_t>(limit_, std::max<std::size_t>(slot + 1, 2 * dense_.size())), 0);
+      auto& first = dense_[static_cast<std::size_t>(slot)];
+      if (first) return first;
+      first = line;
+      return 0;
+    }
+    if (sparse_.empty())  // move what the table holds, once
+      for (std::size_t k = 0; k < dense_.size(); ++k)
+        if (dense_[k]) sparse_.emplace(static_cast<std::int64_t>(k), dense_[k]);
+    dense_.clear();
+    limit_ = 0;
+    auto [it, fresh] = sparse_.emplace(id, line);
+    return fresh ? 0 : it->second;
+  }
+
+private:
+  std::size_t limit_;
+  std::vector<std::size_t> dense_;
+  std::unordered_map<std::int64_t, std::size_t> sparse_;
+};
 
 }  // namespace
 
@@ -251,7 +278,8 @@ struct LammpsDumpSource::State {
     const auto& m = atom_map;
     has_z_column = m.x[2] >= 0;
     has_z_spread = false;
-    std::unordered_map<std::int64_t, std::size_t> seen;
+    FirstLines seen(h.count);
+    rows.reserve(h.count);
     atoms->read_rows(h, [&](const std::vector<std::string_view>& f, std::size_t line) {
       AtomRow row{parse_id(*atoms, line, f[static_cast<std::size_t>(m.id)], static_cast<std::size_t>(m.id)), {0, 0, 0}, 0, line};
       for (int a = 0; a < 3; ++a) {
@@ -267,9 +295,9 @@ struct LammpsDumpSource::State {
       if (m.diameter) row.radius /= 2;
       if (!(row.radius > 0))
         atoms->fail(line, "field " + std::to_string(rk + 1) + ": radius " + detail::quote(f[rk]) + " is not positive");
-      if (auto [it, fresh] = seen.emplace(row.id, line); !fresh)
+      if (const auto first = seen.insert(row.id, line))
         atoms->fail(line, "atom id " + std::to_string(row.id) + " appears twice in timestep " +
-                              std::to_string(step) + " (first on line " + std::to_string(it->second) + ")");
+                              std::to_string(step) + " (first on line " + std::to_string(first) + ")");
       if (!rows.empty() && row.x[2] != rows.front().x[2]) has_z_spread = true;
       // Several fixes of one wall (one per atom type) add up.
       std::array<std::optional<std::array<double, 3>>, 6> per_wall;
@@ -324,8 +352,16 @@ struct LammpsDumpSource::State {
     if (dim == 0 && atoms) dim = z_column && z_spread ? 3 : 2;
     Snapshot s{ContactNetwork(dim), local->name() + " step " + std::to_string(h.step), h.step, h.time, {}, h.box, {}, {}};
     auto& net = s.network;
-    for (const auto& a : atom_rows) {
-      const auto p = net.add_particle(a.id);
+    {
+      std::vector<ParticleId> ids(atom_rows.size());
+      for (std::size_t k = 0; k < atom_rows.size(); ++k) ids[k] = atom_rows[k].id;
+      net.reserve(atom_rows.size(), h.count);
+      // Sizes the id table once; the ids are distinct (checked as they were read).
+      net.add_particles(ids);
+    }
+    for (std::size_t k = 0; k < atom_rows.size(); ++k) {
+      const auto& a = atom_rows[k];
+      const auto p = static_cast<ParticleIndex>(k);
       net.set_geometry(p, a.x, a.radius);
     }
     for (const auto& w : wall_rows) {
@@ -341,7 +377,23 @@ struct LammpsDumpSource::State {
 
     const auto& m = local_map;
     const bool closed = atoms != nullptr;  // with an atom dump, the particle set is fixed
-    std::unordered_map<std::uint64_t, std::size_t> first_line;
+    // Repeated pairs are found after the block, in one linear pass; a row
+    // that fails before then gives way to a repeat listed above it, so the
+    // error reported is still the first one in the file.
+    std::vector<detail::PairSeen> pairs;
+    pairs.reserve(h.count);
+    const auto report_repeat = [&](std::size_t before) {
+      const auto repeat = detail::first_repeated_pair(pairs, net.particle_count());
+      if (!repeat || pairs[repeat->first].line > before) return;
+      const auto& again = pairs[repeat->first];
+      local->fail(again.line, "contact between atoms " + std::to_string(net.id(again.i)) + " and " +
+                                  std::to_string(net.id(again.j)) + " appears twice in timestep " +
+                                  std::to_string(h.step) + " (first on line " +
+                                  std::to_string(pairs[repeat->second].line) +
+                                  "; with newton off a pair can be listed twice: use newton on)");
+    };
+    net.reserve(net.particle_count(), h.count);
+    try {
     local->read_rows(h, [&](const std::vector<std::string_view>& f, std::size_t line) {
       auto col = [&](int k) { return f[static_cast<std::size_t>(k)]; };
       const auto a = parse_id(*local, line, col(m.id1), static_cast<std::size_t>(m.id1));
@@ -382,10 +434,7 @@ struct LammpsDumpSource::State {
         // The normal and tangential parts are orthogonal: |F| = |F_n n + F_t|.
         force = std::isnan(tangential) ? std::abs(normal) : std::hypot(normal, tangential);
       }
-      if (auto [it, fresh] = first_line.emplace(pair_key(i, j), line); !fresh)
-        local->fail(line, "contact between atoms " + std::to_string(a) + " and " + std::to_string(b) +
-                              " appears twice in timestep " + std::to_string(h.step) + " (first on line " +
-                              std::to_string(it->second) + "; with newton off a pair can be listed twice: use newton on)");
+      pairs.push_back({i, j, line});
       try {
         net.add_contact(i, j, force, normal, tangential);
       } catch (const ParseError&) {
@@ -394,6 +443,12 @@ struct LammpsDumpSource::State {
         local->fail(line, e.what());
       }
     });
+    } catch (const ParseError& e) {
+      // A gzip error has no line: it comes after every row read so far.
+      report_repeat(e.line() == 0 ? std::numeric_limits<std::size_t>::max() : e.line());
+      throw;
+    }
+    report_repeat(std::numeric_limits<std::size_t>::max());
     return s;
   }
 };

@@ -28,13 +28,14 @@ int DumpBlockHeader::column(std::string_view name) const {
   return -1;
 }
 
-DumpReader::DumpReader(const std::filesystem::path& path) : in_(open_input_file(path)), name_(input_name(path)) {}
+DumpReader::DumpReader(const std::filesystem::path& path)
+    : in_(open_input_file(path)), lines_(*in_), name_(input_name(path)) {}
 
 void DumpReader::fail(const std::string& problem) const { throw ParseError(name_, line_no_, problem); }
 void DumpReader::fail(std::size_t line, const std::string& problem) const { throw ParseError(name_, line, problem); }
 
 bool DumpReader::getline() {
-  if (!std::getline(*in_, line_)) return false;
+  if (!lines_.next(line_)) return false;
   ++line_no_;
   return true;
 }

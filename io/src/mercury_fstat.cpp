@@ -1,6 +1,7 @@
 // FstatSource: MercuryDPM .fstat files, one time step at a time (mercury.hpp).
 #include "forcenet/io/mercury.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cerrno>
@@ -14,6 +15,7 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/input_file.hpp"
+#include "line_reader.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -43,9 +45,10 @@ bool same_force(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(
 struct FstatSource::State {
   std::string name;
   std::unique_ptr<std::istream> stream;
+  std::unique_ptr<detail::LineReader> lines;  // reads `stream`
   FstatOptions options;
   std::size_t line_no = 0;
-  std::string line;
+  std::string_view line;  // a view into `lines`, valid until its next read
   bool pending_header = false;  // `line` holds a header line of the next block
   bool done = false;
 
@@ -91,7 +94,7 @@ struct FstatSource::State {
     }
     std::vector<Row> rows;
     std::vector<std::string_view> f;
-    while (std::getline(*stream, line)) {
+    while (lines->next(line)) {
       ++line_no;
       if (is_header(line)) {
         if (!rows.empty()) {
@@ -138,29 +141,54 @@ struct FstatSource::State {
     if (rows.empty() && !header_time) s.time.reset();
     auto& net = s.network;
 
-    // Merge the two listings of a contact.
-    struct Seen {
-      std::size_t row;
-      int count;
-    };
-    std::map<std::pair<std::int64_t, std::int64_t>, Seen> seen;
-    std::vector<std::size_t> unique;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
+    // Merge the two listings of a contact. Rows sorted by their key (then by
+    // row) put each contact's listings side by side; the row that breaks a
+    // rule earliest in the file is the one reported, as a pass in file order
+    // would report it.
+    const auto key_of = [&](std::size_t k) {
       const auto& r = rows[k];
-      const auto key = r.j < 0 ? std::make_pair(r.i, r.j) : std::make_pair(std::min(r.i, r.j), std::max(r.i, r.j));
-      auto [it, fresh] = seen.emplace(key, Seen{k, 1});
-      if (fresh) {
-        unique.push_back(k);
-        continue;
+      return r.j < 0 ? std::make_pair(r.i, r.j) : std::make_pair(std::min(r.i, r.j), std::max(r.i, r.j));
+    };
+    std::vector<std::size_t> order(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      const auto ka = key_of(a), kb = key_of(b);
+      return ka != kb ? ka < kb : a < b;
+    });
+    std::vector<unsigned char> first_listing(rows.size(), 0);
+    std::size_t bad = rows.size(), bad_first = 0;
+    bool bad_count = false;
+    for (std::size_t g = 0; g < order.size();) {
+      std::size_t e = g + 1;
+      while (e < order.size() && key_of(order[e]) == key_of(order[g])) ++e;
+      first_listing[order[g]] = 1;
+      const auto& first = rows[order[g]];
+      for (std::size_t k = g + 1; k < e && k - g < 3; ++k) {
+        const std::size_t row = order[k];
+        const bool too_many = k - g >= 2;
+        const bool differ = !same_force(first.fn, rows[row].fn) || !same_force(first.ft, rows[row].ft);
+        if ((too_many || differ) && row < bad) {
+          bad = row;
+          bad_first = order[g];
+          bad_count = too_many;
+          break;
+        }
       }
-      const auto& first = rows[it->second.row];
+      g = e;
+    }
+    if (bad < rows.size()) {
+      const auto& r = rows[bad];
+      const auto key = key_of(bad);
       const std::string what = r.j < 0 ? "contact of particle " + std::to_string(r.i) + " with wall j = " + std::to_string(r.j)
                                        : "contact between particles " + std::to_string(key.first) + " and " + std::to_string(key.second);
-      if (++it->second.count > 2)
-        fail(r.line, what + " appears more than twice (first on line " + std::to_string(first.line) + ")");
-      if (!same_force(first.fn, r.fn) || !same_force(first.ft, r.ft))
-        fail(r.line, what + " appears twice with different forces (first on line " + std::to_string(first.line) + ")");
+      const std::string first_line = std::to_string(rows[bad_first].line);
+      if (bad_count) fail(r.line, what + " appears more than twice (first on line " + first_line + ")");
+      fail(r.line, what + " appears twice with different forces (first on line " + first_line + ")");
     }
+    std::vector<std::size_t> unique;
+    unique.reserve(rows.size() / 2 + 1);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (first_listing[k]) unique.push_back(k);
 
     // Name the walls.
     std::map<std::int64_t, Wall> names(options.walls.begin(), options.walls.end());
@@ -231,6 +259,7 @@ FstatSource::FstatSource(const std::filesystem::path& path, FstatOptions options
   if (state_->options.dim != 0 && state_->options.dim != 2 && state_->options.dim != 3)
     throw InputError("dimension must be 2 or 3, got " + std::to_string(state_->options.dim));
   state_->stream = open_input_file(path);
+  state_->lines = std::make_unique<detail::LineReader>(*state_->stream);
 }
 
 FstatSource::~FstatSource() = default;

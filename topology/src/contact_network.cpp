@@ -1,5 +1,6 @@
 #include "forcenet/topology/contact_network.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -34,8 +35,16 @@ ParticleIndex ContactNetwork::add_particle(ParticleId id) {
   if (ids_.size() >= std::numeric_limits<ParticleIndex>::max())
     throw InputError("too many particles for a 32-bit particle index");
   const auto index = static_cast<ParticleIndex>(ids_.size());
-  if (!index_of_.emplace(id, index).second)
-    throw InputError("particle id " + std::to_string(id) + " appears twice");
+  if (!sparse_ && !fits_dense(id)) go_sparse();
+  if (sparse_) {
+    if (!index_of_.emplace(id, index).second)
+      throw InputError("particle id " + std::to_string(id) + " appears twice");
+  } else {
+    const auto slot = static_cast<std::size_t>(id);
+    if (slot >= dense_.size()) dense_.resize(std::max(slot + 1, 2 * dense_.size()), kNoIndex);
+    if (dense_[slot] != kNoIndex) throw InputError("particle id " + std::to_string(id) + " appears twice");
+    dense_[slot] = index;
+  }
   ids_.push_back(id);
   positions_.push_back({0, 0, 0});
   radii_.push_back(0);
@@ -49,9 +58,62 @@ ParticleIndex ContactNetwork::particle(ParticleId id) {
 }
 
 std::optional<ParticleIndex> ContactNetwork::find(ParticleId id) const {
+  if (!sparse_) {
+    if (id < 0 || static_cast<std::uint64_t>(id) >= dense_.size()) return std::nullopt;
+    const ParticleIndex p = dense_[static_cast<std::size_t>(id)];
+    if (p == kNoIndex) return std::nullopt;
+    return p;
+  }
   auto it = index_of_.find(id);
   if (it == index_of_.end()) return std::nullopt;
   return it->second;
+}
+
+namespace {
+// The flat table may hold up to this many slots per particle (plus a floor for
+// small networks) before the ids count as sparse: 8 slots of 4 bytes cost less
+// than the 40 or so bytes a hash map spends per particle.
+constexpr std::uint64_t kDenseSlack = 8;
+constexpr std::uint64_t kDenseFloor = 1u << 16;
+}  // namespace
+
+bool ContactNetwork::fits_dense(ParticleId id) const noexcept {
+  const auto slot = static_cast<std::uint64_t>(id);
+  return slot < dense_.size() || slot < kDenseFloor + kDenseSlack * (ids_.size() + 1);
+}
+
+void ContactNetwork::go_sparse() {
+  index_of_.reserve(ids_.size() + 1);
+  for (std::size_t p = 0; p < ids_.size(); ++p) index_of_.emplace(ids_[p], static_cast<ParticleIndex>(p));
+  dense_.clear();
+  dense_.shrink_to_fit();
+  sparse_ = true;
+}
+
+void ContactNetwork::reserve(std::size_t particles, std::size_t contacts) {
+  ids_.reserve(particles);
+  positions_.reserve(particles);
+  radii_.reserve(particles);
+  has_geometry_.reserve(particles);
+  if (sparse_) index_of_.reserve(particles);
+  i_.reserve(contacts);
+  j_.reserve(contacts);
+  force_.reserve(contacts);
+  normal_.reserve(contacts);
+  tangential_.reserve(contacts);
+}
+
+void ContactNetwork::add_particles(std::span<const ParticleId> ids) {
+  if (!sparse_ && !ids.empty()) {
+    // Size the flat table once, from the largest id, when it stays dense.
+    ParticleId top = 0;
+    for (ParticleId id : ids) top = std::max(top, id);
+    if (top >= 0 && static_cast<std::uint64_t>(top) < kDenseFloor + kDenseSlack * (ids_.size() + ids.size()) &&
+        static_cast<std::size_t>(top) >= dense_.size())
+      dense_.resize(static_cast<std::size_t>(top) + 1, kNoIndex);
+  }
+  reserve(ids_.size() + ids.size(), force_.size());
+  for (ParticleId id : ids) add_particle(id);
 }
 
 void ContactNetwork::set_geometry(ParticleIndex p, const std::array<Coord, 3>& position, Coord radius) {
@@ -122,10 +184,12 @@ std::vector<std::size_t> ContactNetwork::degrees(bool count_walls) const {
 
 std::size_t ContactNetwork::memory_bytes() const noexcept {
   // A node of the id map holds the next pointer and the (id, index) pair:
-  // 24 bytes, a 32-byte block from malloc; each bucket is one pointer.
+  // 24 bytes, a 32-byte block from malloc; each bucket is one pointer. The
+  // flat table counts whole, since every slot of it is written when it grows.
   constexpr std::size_t kMapNode = 32;
   const std::size_t particles = ids_.size(), contacts = force_.size(), walls = wall_particle_.size();
   return particles * (sizeof(ParticleId) + sizeof(std::array<Coord, 3>) + sizeof(Coord) + 1) +
+         dense_.size() * sizeof(ParticleIndex) +
          index_of_.size() * kMapNode + index_of_.bucket_count() * sizeof(void*) +
          contacts * (2 * sizeof(ParticleIndex) + 3 * sizeof(Force)) +
          walls * (sizeof(ParticleIndex) + sizeof(Wall) + 3 * sizeof(Force));

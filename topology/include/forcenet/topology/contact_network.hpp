@@ -39,6 +39,12 @@ public:
   // The index of an id, adding the particle if it is new.
   ParticleIndex particle(ParticleId id);
   std::optional<ParticleIndex> find(ParticleId id) const;
+  // Room for `particles` particles and `contacts` contacts, so that a reader
+  // that knows the counts (a LAMMPS block header) grows nothing while it adds.
+  void reserve(std::size_t particles, std::size_t contacts = 0);
+  // Adds particles with these ids, in order (indices particle_count() onward);
+  // throws InputError, as add_particle does, at the first negative or repeated id.
+  void add_particles(std::span<const ParticleId> ids);
 
   std::size_t particle_count() const noexcept { return ids_.size(); }
   ParticleId id(ParticleIndex p) const { return ids_[p]; }
@@ -93,8 +99,17 @@ private:
   static void check_force(Force f, const char* what);
 
   int dim_ = 0;
+  // The id -> index map. Ids are usually 0..N-1 or 1..N (LAMMPS, DEM
+  // output), so a flat table indexed by id serves the common case with one
+  // load per lookup; ids too sparse for it (see kDenseSlack) move every entry
+  // to the hash map once, for good.
+  static constexpr ParticleIndex kNoIndex = std::numeric_limits<ParticleIndex>::max();
+  bool fits_dense(ParticleId id) const noexcept;
+  void go_sparse();
   std::vector<ParticleId> ids_;
-  std::unordered_map<ParticleId, ParticleIndex> index_of_;
+  std::vector<ParticleIndex> dense_;  // dense_[id]: index of id, or kNoIndex
+  bool sparse_ = false;
+  std::unordered_map<ParticleId, ParticleIndex> index_of_;  // only when sparse_
   std::vector<std::array<Coord, 3>> positions_;
   std::vector<Coord> radii_;
   std::vector<unsigned char> has_geometry_;
