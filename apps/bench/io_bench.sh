@@ -32,7 +32,7 @@ paper="$source_dir/examples/packing2d-rho085.contacts"
 to_dump() {
   awk -v steps="$2" '
     /^#/ || NF == 0 { next }
-    { i[n] = $1; j[n] = $2; f[n] = $3; n++ }
+    { i[n + 0] = $1; j[n + 0] = $2; f[n + 0] = $3; n++ }
     END {
       for (s = 0; s < steps; s++) {
         printf "ITEM: TIMESTEP\n%d\nITEM: NUMBER OF ENTRIES\n%d\n", 1000 * s, n

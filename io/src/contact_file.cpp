@@ -176,7 +176,7 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
   std::size_t line_no = 0, records = 0;
   std::size_t normal_column = 3, tangential_column = 4;  // 0-based; changed by "# columns:"
   std::vector<std::string_view> fields;
-  std::vector<detail::PairSeen> contacts_seen;
+  detail::RecordLines contact_lines;  // line of each particle-particle contact
   std::vector<Seen> walls_seen;
   bool header = false;  // a "# forcenet" line or a directive: the file is a network, even without contacts
 
@@ -242,8 +242,8 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
     } else {
       if (id_i == id_j) p.fail("particle " + std::to_string(id_i) + " is in contact with itself");
       const auto pj = index(id_j);
+      contact_lines.add(network.contact_count(), line_no);
       network.add_contact(pi, pj, f, fn, ft);
-      contacts_seen.push_back({pi, pj, line_no});
     }
   }
   if (in.bad()) throw ParseError(name, line_no, "read error");
@@ -254,12 +254,13 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
                      "no contacts and no '# forcenet contacts' header (the file is empty or only comments); "
                      "a network without contacts needs the header or a positions file");
 
-  if (const auto repeat = detail::first_repeated_pair(contacts_seen, network.particle_count())) {
-    const auto& [again, first] = *repeat;
-    const auto& c = contacts_seen[again];
-    throw ParseError(name, c.line, "contact between particles " + std::to_string(network.id(std::min(c.i, c.j))) +
-                                       " and " + std::to_string(network.id(std::max(c.i, c.j))) +
-                                       " appears twice (first on line " + std::to_string(contacts_seen[first].line) + ")");
+  if (const auto repeat = detail::first_repeated_pair(network.contact_i(), network.contact_j(), network.particle_count())) {
+    const auto [again, first] = *repeat;
+    const auto i = network.contact_i(again), j = network.contact_j(again);
+    throw ParseError(name, contact_lines.line(again),
+                     "contact between particles " + std::to_string(network.id(std::min(i, j))) + " and " +
+                         std::to_string(network.id(std::max(i, j))) + " appears twice (first on line " +
+                         std::to_string(contact_lines.line(first)) + ")");
   }
   check_unique(walls_seen, name, [&](std::uint64_t key) {
     return "contact of particle " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 3))) +
@@ -278,6 +279,18 @@ ContactNetwork read_contact_file(const std::filesystem::path& contacts,
   if (positions) {
     const auto in = open_input_file(*positions);
     network = read_positions(*in, input_name(*positions));
+  }
+  // Room for the contacts up front, from the file's size (records of 15-50
+  // bytes are typical; a gzip file gets too little room, which only means
+  // some growth), so that the arrays are not copied as they grow: capacity
+  // that is never written costs address space, not memory.
+  std::error_code ec;
+  if (!is_standard_input(contacts)) {
+    const auto bytes = std::filesystem::file_size(contacts, ec);
+    if (!ec) {
+      const auto records = static_cast<std::size_t>(std::min<std::uintmax_t>(bytes / 16 + 16, std::uintmax_t{1} << 31));
+      network.reserve(std::max(network.particle_count(), records / 2), records);
+    }
   }
   const auto in = open_input_file(contacts);
   return read_contacts(*in, input_name(contacts), std::move(network));

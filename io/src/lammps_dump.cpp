@@ -2,6 +2,7 @@
 // blocks of the same timestep, one timestep at a time (see lammps.hpp).
 #include "forcenet/io/lammps.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -380,19 +381,21 @@ struct LammpsDumpSource::State {
     // Repeated pairs are found after the block, in one linear pass; a row
     // that fails before then gives way to a repeat listed above it, so the
     // error reported is still the first one in the file.
-    std::vector<detail::PairSeen> pairs;
-    pairs.reserve(h.count);
-    const auto report_repeat = [&](std::size_t before) {
-      const auto repeat = detail::first_repeated_pair(pairs, net.particle_count());
-      if (!repeat || pairs[repeat->first].line > before) return;
-      const auto& again = pairs[repeat->first];
-      local->fail(again.line, "contact between atoms " + std::to_string(net.id(again.i)) + " and " +
-                                  std::to_string(net.id(again.j)) + " appears twice in timestep " +
-                                  std::to_string(h.step) + " (first on line " +
-                                  std::to_string(pairs[repeat->second].line) +
-                                  "; with newton off a pair can be listed twice: use newton on)");
+    // Rows sit on consecutive lines after the ITEM line (anything else is an
+    // error), so contact c of this block is on line first_row + c.
+    const std::size_t first_row = h.columns_line + 1;
+    const auto repeat_message = [&](std::int64_t a, std::int64_t b, std::size_t first) {
+      return "contact between atoms " + std::to_string(a) + " and " + std::to_string(b) +
+             " appears twice in timestep " + std::to_string(h.step) + " (first on line " +
+             std::to_string(first_row + first) + "; with newton off a pair can be listed twice: use newton on)";
     };
-    net.reserve(net.particle_count(), h.count);
+    const auto report_repeat = [&](std::size_t before) {
+      const auto repeat = detail::first_repeated_pair(net.contact_i(), net.contact_j(), net.particle_count());
+      if (!repeat || first_row + repeat->first > before) return;
+      const auto c = repeat->first;
+      local->fail(first_row + c, repeat_message(net.id(net.contact_i(c)), net.id(net.contact_j(c)), repeat->second));
+    };
+    net.reserve(std::max(net.particle_count(), closed ? std::size_t{0} : h.count / 2), h.count);
     try {
     local->read_rows(h, [&](const std::vector<std::string_view>& f, std::size_t line) {
       auto col = [&](int k) { return f[static_cast<std::size_t>(k)]; };
@@ -434,12 +437,15 @@ struct LammpsDumpSource::State {
         // The normal and tangential parts are orthogonal: |F| = |F_n n + F_t|.
         force = std::isnan(tangential) ? std::abs(normal) : std::hypot(normal, tangential);
       }
-      pairs.push_back({i, j, line});
       try {
         net.add_contact(i, j, force, normal, tangential);
       } catch (const ParseError&) {
         throw;
       } catch (const InputError& e) {
+        // A repeated pair is reported before any other problem of its row.
+        for (std::size_t c = 0; c < net.contact_count(); ++c)
+          if (std::minmax(net.contact_i(c), net.contact_j(c)) == std::minmax(i, j))
+            local->fail(line, repeat_message(a, b, c));
         local->fail(line, e.what());
       }
     });

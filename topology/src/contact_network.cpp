@@ -52,18 +52,7 @@ ParticleIndex ContactNetwork::add_particle(ParticleId id) {
   return index;
 }
 
-ParticleIndex ContactNetwork::particle(ParticleId id) {
-  if (auto found = find(id)) return *found;
-  return add_particle(id);
-}
-
-std::optional<ParticleIndex> ContactNetwork::find(ParticleId id) const {
-  if (!sparse_) {
-    if (id < 0 || static_cast<std::uint64_t>(id) >= dense_.size()) return std::nullopt;
-    const ParticleIndex p = dense_[static_cast<std::size_t>(id)];
-    if (p == kNoIndex) return std::nullopt;
-    return p;
-  }
+std::optional<ParticleIndex> ContactNetwork::find_sparse(ParticleId id) const {
   auto it = index_of_.find(id);
   if (it == index_of_.end()) return std::nullopt;
   return it->second;

@@ -37,8 +37,18 @@ public:
   // Adds a particle with the given original id; throws InputError if the id exists.
   ParticleIndex add_particle(ParticleId id);
   // The index of an id, adding the particle if it is new.
-  ParticleIndex particle(ParticleId id);
-  std::optional<ParticleIndex> find(ParticleId id) const;
+  ParticleIndex particle(ParticleId id) {
+    if (auto found = find(id)) return *found;
+    return add_particle(id);
+  }
+  // Inline: readers call it twice a contact.
+  std::optional<ParticleIndex> find(ParticleId id) const {
+    if (sparse_) return find_sparse(id);
+    if (id < 0 || static_cast<std::uint64_t>(id) >= dense_.size()) return std::nullopt;
+    const ParticleIndex p = dense_[static_cast<std::size_t>(id)];
+    if (p == kNoIndex) return std::nullopt;
+    return p;
+  }
   // Room for `particles` particles and `contacts` contacts, so that a reader
   // that knows the counts (a LAMMPS block header) grows nothing while it adds.
   void reserve(std::size_t particles, std::size_t contacts = 0);
@@ -105,6 +115,7 @@ private:
   // to the hash map once, for good.
   static constexpr ParticleIndex kNoIndex = std::numeric_limits<ParticleIndex>::max();
   bool fits_dense(ParticleId id) const noexcept;
+  std::optional<ParticleIndex> find_sparse(ParticleId id) const;
   void go_sparse();
   std::vector<ParticleId> ids_;
   std::vector<ParticleIndex> dense_;  // dense_[id]: index of id, or kNoIndex
