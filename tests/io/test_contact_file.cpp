@@ -5,7 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
@@ -215,6 +218,59 @@ TEST(Companion, FindsThePositionsFileBesideTheContacts) {
   std::ofstream(dir / "a.positions") << "1 0 0 1\n2 1 0 1\n";
   EXPECT_EQ(companion_positions(dir / "a.contacts"), dir / "a.positions");
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace forcenet::io
+
+namespace forcenet::io {
+namespace {
+
+// Ids too sparse for the flat id table move the network to its hash map
+// mid-file; indices, lookups and messages stay what they were.
+TEST(ContactReader, SparseIdsSwitchToTheHashMapMidFile) {
+  const auto net = parse("1 2 1\n2 3 1\n3 900000000000 2\n900000000000 1 3\n");
+  ASSERT_EQ(net.particle_count(), 4u);
+  EXPECT_EQ(net.id(3), 900000000000);
+  EXPECT_EQ(net.find(900000000000), std::optional<ParticleIndex>(3));
+  EXPECT_EQ(net.find(2), std::optional<ParticleIndex>(1));
+  EXPECT_EQ(net.find(4), std::nullopt);
+  EXPECT_EQ(error_of("1 2 1\n5 900000000000 1\n2 1 1\n"),
+            "net.contacts:3: contact between particles 1 and 2 appears twice (first on line 1)");
+  EXPECT_EQ(error_of("900000000000 7 1\n1 2 1\n7 900000000000 1\n"),
+            "net.contacts:3: contact between particles 900000000000 and 7 appears twice (first on line 1)");
+}
+
+// Line numbers of repeated contacts across comments, blank lines, wall
+// contacts and many records (the reader keeps only where lines skip).
+TEST(ContactReader, RepeatedContactLinesAcrossSkippedLines) {
+  std::string text = "# forcenet contacts\n";
+  for (int k = 0; k < 5000; ++k) {
+    text += std::to_string(k) + " " + std::to_string(k + 1) + " 1\n";
+    if (k % 700 == 3) text += "\n# a comment\n" + std::to_string(k) + " y- 1\n";
+  }
+  // Line of record 4000: 1 header + 4001 records + 3 lines after each of k = 3, 703, ..., 3503 (6 of them).
+  text += "4001 4000 2\n";
+  EXPECT_EQ(error_of(text), "net.contacts:" + std::to_string(1 + 5000 + 3 * 8 + 1) +
+                                ": contact between particles 4000 and 4001 appears twice (first on line " +
+                                std::to_string(1 + 4001 + 3 * 6) + ")");
+}
+
+TEST(ContactNetwork, AddParticlesAndReserveKeepIdsAndRefuseRepeats) {
+  topology::ContactNetwork net;
+  net.reserve(10, 10);
+  const std::vector<ParticleId> ids{5, 3, 8};
+  net.add_particles(ids);
+  EXPECT_EQ(net.find(3), std::optional<ParticleIndex>(1));
+  EXPECT_EQ(net.particle(8), 2u);
+  EXPECT_EQ(net.particle(1), 3u);
+  const std::vector<ParticleId> again{9, 5};
+  EXPECT_THROW(net.add_particles(again), InputError);
+  const std::vector<ParticleId> far{1000000000000};
+  net.add_particles(far);
+  EXPECT_EQ(net.find(1000000000000), std::optional<ParticleIndex>(5));
+  EXPECT_EQ(net.find(9), std::optional<ParticleIndex>(4));
+  EXPECT_THROW(net.add_particle(3), InputError);
 }
 
 }  // namespace

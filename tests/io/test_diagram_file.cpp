@@ -1,7 +1,10 @@
 // Diagram writers: the JSON schema of docs/formats.md, CSV and GUDHI text.
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <sstream>
 
 #include "forcenet/error.hpp"
@@ -55,6 +58,62 @@ TEST(DiagramFile, CsvAndGudhiText) {
 TEST(DiagramFile, FormatNames) {
   EXPECT_EQ(parse_diagram_format("csv"), DiagramFormat::Csv);
   EXPECT_THROW(parse_diagram_format("xml"), InputError);
+}
+
+}  // namespace
+}  // namespace forcenet::io
+
+namespace forcenet::io {
+namespace {
+
+// The streamed JSON writer against the document nlohmann::json builds and
+// dumps (what the writer did before it streamed): the same bytes, numbers
+// whose two shortest forms differ (1e+20, 1e-07, integral values, NaN)
+// included, and a string that needs escapes.
+TEST(DiagramFile, StreamedJsonIsTheBytesOfNlohmannsDump) {
+  auto r = example();
+  r.backend = "a\"b\\c\n\x01";
+  r.mean_force = std::nan("");
+  r.diagrams[0].pairs = {{1e20, 1e-7}, {123456789012345678.0, 2.0}, {0.30000000000000004, 5e-324}};
+  r.diagrams[1].essential = {1e15, 1e16, 0.0001};
+  nlohmann::ordered_json j;
+  j["format"] = "forcenet-diagrams";
+  j["version"] = 1;
+  j["normalization"] = "mean";
+  j["mean_force"] = r.mean_force;
+  j["particles"] = r.particles;
+  j["contacts"] = r.contacts;
+  j["dim"] = r.dim;
+  j["backend"] = r.backend;
+  auto& diagrams = j["diagrams"] = nlohmann::ordered_json::array();
+  for (const auto& d : r.diagrams) {
+    nlohmann::ordered_json dj;
+    dj["dim"] = d.dim;
+    auto& pairs = dj["pairs"] = nlohmann::ordered_json::array();
+    for (const auto& p : d.pairs) pairs.push_back({p.birth, p.death});
+    dj["essential"] = d.essential;
+    diagrams.push_back(std::move(dj));
+  }
+  std::ostringstream out;
+  write_diagrams(out, r, DiagramFormat::Json);
+  EXPECT_EQ(out.str(), j.dump() + "\n");
+}
+
+// Output larger than the writer's 64 kB block comes out whole.
+TEST(DiagramFile, LargeOutputsCrossTheBlockBoundary) {
+  topology::PersistenceResult r = example();
+  r.diagrams[0].pairs.clear();
+  for (int k = 0; k < 20000; ++k) r.diagrams[0].pairs.push_back({2.0 + k, 1.0 / (k + 1)});
+  std::ostringstream csv;
+  write_diagrams(csv, r, DiagramFormat::Csv);
+  std::string expected = "dim,birth,death\n";
+  for (int k = 0; k < 20000; ++k) {
+    char b[32], d[32];
+    expected += "0," + std::string(b, std::to_chars(b, b + 32, 2.0 + k).ptr) + "," +
+                std::string(d, std::to_chars(d, d + 32, 1.0 / (k + 1)).ptr) + "\n";
+  }
+  expected += "0,5,inf\n1,0.1,inf\n";
+  EXPECT_EQ(csv.str(), expected);
 }
 
 }  // namespace
