@@ -58,7 +58,9 @@ def python_loop(directory):
     files = sorted(pathlib.Path(directory).glob("*.contacts"))
     t0 = time.perf_counter()
     for path in files:
-        data = np.loadtxt(path, comments="#", usecols=(0, 1, 2), ndmin=2)
+        # Particle-particle rows only: "i j force ...", skipping comments and wall contacts ("i y- force").
+        rows = [line.split()[:3] for line in open(path) if line.strip() and not line.lstrip().startswith("#")]
+        data = np.array([r for r in rows if r[1].isdigit()], dtype=float)
         gudhi_pipeline(data[:, 0].astype(np.int64), data[:, 1].astype(np.int64), data[:, 2])
     return len(files), time.perf_counter() - t0
 
@@ -74,6 +76,7 @@ def main():
     ap.add_argument("--paper", required=True)
     ap.add_argument("--dump", required=True)
     ap.add_argument("--directory", required=True)
+    ap.add_argument("--series-only", action="store_true", help="skip the diagrams timings")
     a = ap.parse_args()
     pin = shlex.split(a.pin)
     out = tempfile.mkdtemp()
@@ -85,7 +88,7 @@ def main():
         return pin + tool + ["diagrams", path, "--backend", backend, "-o", os.path.join(out, "d.json")] + extra
 
     keep = ["--normalize", "none", "--rattlers", "keep"]
-    for title, path, extra in (("75k stand-in, --normalize none --rattlers keep", a.lattice, keep),
+    for title, path, extra in () if a.series_only else (("75k stand-in, --normalize none --rattlers keep", a.lattice, keep),
                                ("paper size (2000 disks) to JSON, defaults", a.paper, [])):
         commands = {}
         for name, tool in tools.items():
@@ -112,7 +115,7 @@ def main():
     for name, s in m.items():
         print(f"  {name:22s} {s:7.2f} s  {1000 / s:8.1f} snapshots/s")
     n, s = python_loop(a.directory)
-    print(f"  python-gudhi loop      {s:7.2f} s  {n / s:8.1f} snapshots/s (np.loadtxt + SimplexTree, one run)")
+    print(f"  python-gudhi loop      {s:7.2f} s  {n / s:8.1f} snapshots/s (Python parsing + SimplexTree, one run)")
     for source in ("dump", "directory"):
         nat = m[f"{source} native -j1"]
         print(f"  {source}: gudhi / native (-j1) = {m[f'{source} gudhi -j1'] / nat:.2f}x, "

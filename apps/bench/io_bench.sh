@@ -1,6 +1,6 @@
 #!/bin/sh
 # Issue 15 items 1, 3 and 4 in one command: reader throughput (MB/s) on the
-# 75k stand-in and a ~100 MB generated file, in the plain format and as a
+# 75k stand-in and a 114 MB generated file, in the plain format and as a
 # LAMMPS dump local; whole-process `pd-tool diagrams` native against
 # --backend gudhi (75k stand-in and the paper-size packing, medians of
 # interleaved runs); and `pd-tool series` over 1000 paper-size snapshots (one
@@ -31,7 +31,7 @@ paper="$source_dir/examples/packing2d-rho085.contacts"
 # takes c_f[1] as the normal force, and the force is its magnitude).
 to_dump() {
   awk -v steps="$2" '
-    /^#/ || NF == 0 { next }
+    /^#/ || NF == 0 || $2 !~ /^[0-9]+$/ { next }  # comments, blanks, wall contacts
     { i[n + 0] = $1; j[n + 0] = $2; f[n + 0] = $3; n++ }
     END {
       for (s = 0; s < steps; s++) {
@@ -43,7 +43,7 @@ to_dump() {
 }
 
 "$build/apps/bench/gen_contact_network" 150000 1 0.3333 > "$scratch/lattice75k.contacts"
-"$build/apps/bench/gen_contact_network" 4300000 1 0.3333 > "$scratch/big.contacts"
+"$build/apps/bench/gen_contact_network" 4300000 1 0.3333 > "$scratch/big.contacts"  # 114 MB
 to_dump "$scratch/lattice75k.contacts" 1 > "$scratch/lattice75k.local"
 to_dump "$scratch/big.contacts" 1 > "$scratch/big.local"
 
