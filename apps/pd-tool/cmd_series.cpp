@@ -9,6 +9,8 @@
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <malloc.h>
+
 #include <charconv>
 #include <cmath>
 #include <chrono>
@@ -128,6 +130,12 @@ void add_series_command(CLI::App& app) {
   add_jobs_option(*cmd, state->jobs, "Threads");
   cmd->add_flag("-q,--quiet", state->quiet, "No progress line on stderr");
   cmd->callback([state] {
+    // Every snapshot allocates and frees the same few megabytes; glibc would
+    // hand them back to the kernel each time (brk, munmap) and the next
+    // snapshot would fault them in again, which took more system time than
+    // the native backend's own work at paper size. Keep them for reuse.
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
     const auto& o = state->network;
     // Threshold 0 has its columns already (B<k>_at_0): a grid from 0 does not repeat them.
     auto thresholds = state->thresholds.empty() ? std::vector<double>{} : parse_thresholds(state->thresholds);
