@@ -46,7 +46,7 @@ message(STATUS "forcenet: Python package for ${Python3_EXECUTABLE} (${Python3_VE
 
 set(FORCENET_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/forcenet")
 
-pybind11_add_module(forcenet_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/analysis.cpp src/dem.cpp)
+pybind11_add_module(forcenet_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/network_input.cpp src/analysis.cpp src/dem.cpp)
 set_target_properties(forcenet_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${FORCENET_PYTHON_DIR}")
@@ -114,12 +114,11 @@ if(FORCENET_BUILD_TESTS)
     set_tests_properties(python_${_t} PROPERTIES ENVIRONMENT "${_env}" LABELS "python;unit" TIMEOUT 600)
   endforeach()
   set_tests_properties(python_install PROPERTIES LABELS "python;install")
-  # The speed-up test wants both cores to itself, and glibc's malloc kept from
-  # handing each call's large blocks back to the kernel: otherwise the two
-  # threads' page faults on fresh memory serialise (0.8-1.0x measured on an
-  # idle machine; 1.76-1.80x with these settings; docs/python.md "Threads").
-  set_tests_properties(python_threads PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
-    "${_env};MALLOC_MMAP_THRESHOLD_=2147483647;MALLOC_TRIM_THRESHOLD_=4294967295;MALLOC_TOP_PAD_=268435456")
+  # The speed-up test wants both cores to itself. It runs with glibc's default
+  # malloc: the library keeps its scratch arrays across calls
+  # (topology/src/workspace.hpp), so two threads no longer page-fault fresh
+  # memory on every call (docs/python.md "Threads").
+  set_tests_properties(python_threads PROPERTIES RUN_SERIAL TRUE)
   # pip install . into a fresh venv builds the whole library again: slow.
   add_test(NAME python_pip_install
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider

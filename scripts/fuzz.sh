@@ -7,8 +7,9 @@
 #   scripts/fuzz.sh contacts 20000  one harness, 20000 runs
 #   scripts/fuzz.sh all 10000       every harness, 10000 runs (scripts/test.sh, stage 4)
 #
-# Only what the harnesses use is built with clang: forcenet::io and
-# forcenet::topology (no DEM, no programs, no tests).
+# Only what the harnesses use is built with clang: forcenet::io,
+# forcenet::topology, forcenet::dem (for the checkpoint reader) and the C++ core
+# of the Python package's argument conversion (no programs, no tests).
 #
 # Corpora grow in build/fuzz/corpus/NAME; crashes land in build/fuzz/findings/
 # and the run stops with the harness's exit code.
@@ -16,7 +17,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
-all=(contacts positions diagram_json lammps fstat persistence)
+all=(contacts positions diagram_json lammps fstat persistence input_file checkpoint python_convert)
 names=("${all[@]}")
 runs=1000000
 if (($# >= 1)) && [[ $1 != all ]]; then names=("$1"); fi
@@ -25,7 +26,7 @@ if (($# >= 2)); then runs=$2; fi
 build=build/fuzz
 cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DFORCENET_BUILD_FUZZ=ON \
-      -DFORCENET_BUILD_TESTS=OFF -DFORCENET_BUILD_APPS=OFF -DFORCENET_WITH_DEM=OFF >/dev/null
+      -DFORCENET_BUILD_TESTS=OFF -DFORCENET_BUILD_APPS=OFF -DFORCENET_WITH_DEM=ON >/dev/null
 cmake --build "$build" -j2
 
 seed() {  # seed NAME FILES...: copies the seeds into the corpus once
@@ -39,16 +40,23 @@ seed diagram_json fuzz/seeds/diagram_json/*
 seed lammps fuzz/seeds/lammps/*
 seed fstat fuzz/seeds/fstat/*
 seed persistence tests/data/*.contacts fuzz/seeds/contacts/*
+seed input_file fuzz/seeds/input_file/*
+seed python_convert fuzz/seeds/python_convert/* fuzz/regressions/python_convert/*
+# Checkpoints are binary and follow the format: the harness writes them itself.
+FORCENET_FUZZ_WRITE_SEEDS=$build/corpus/checkpoint "$build/fuzz/fuzz_checkpoint" -runs=0 >/dev/null 2>&1
 
 mkdir -p "$build/findings"
 for name in "${names[@]}"; do
   echo "== fuzz_$name: $runs runs"
   start=$(date +%s)
-  # -max_len 1024: the example packings (100 kB) are kept as seeds but cut;
-  # -rss_limit_mb guards against memory blow-ups, -timeout flags hangs.
+  # -max_len 1024: the example packings (100 kB) are kept as seeds but cut
+  # (a 3D checkpoint of 8 spheres needs 4 kB); -rss_limit_mb guards against
+  # memory blow-ups, -timeout flags hangs.
+  max_len=1024
+  [[ $name == checkpoint ]] && max_len=4096
   log=$build/fuzz_$name.log
   status=0
-  "$build/fuzz/fuzz_$name" "$build/corpus/$name" -runs="$runs" -max_len=1024 -timeout=10 \
+  "$build/fuzz/fuzz_$name" "$build/corpus/$name" -runs="$runs" -max_len=$max_len -timeout=10 \
       -rss_limit_mb=2048 -artifact_prefix="$build/findings/$name-" -print_final_stats=1 >"$log" 2>&1 || status=$?
   grep -E "^(#[0-9]+ +(INITED|DONE)|Done|stat::(number_of_executed_units|peak_rss_mb)|==[0-9]+==|fuzz finding|SUMMARY)" "$log" || true
   echo "== fuzz_$name: exit $status, $(( $(date +%s) - start )) s, corpus $(ls "$build/corpus/$name" | wc -l) files"

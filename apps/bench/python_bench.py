@@ -1,6 +1,7 @@
 """Speed of the forcenet Python package (docs/performance.md, section "Python").
 
     taskset -c 1 env PYTHONPATH=build/ci/python /usr/bin/python3 apps/bench/python_bench.py [--side 275] [--reps 7]
+    env PYTHONPATH=build/ci/python /usr/bin/python3 apps/bench/python_bench.py --threads-only [--reps 15]
 
 On a 2D network of about 75 000 particles given as NumPy arrays it times:
   - forcenet.persistence(net) called from Python, against the same library
@@ -13,7 +14,9 @@ On a 2D network of about 75 000 particles given as NumPy arrays it times:
   - building the ContactNetwork from the arrays, and reading the same network
     from a contact file (what a user had to do before: write, then parse);
 and on the paper-size 2000-disk network examples/packing2d-rho085 the call
-overhead: Python call minus in-process C++ time.
+overhead: Python call minus in-process C++ time. --threads-only times instead
+two persistence calls on two 75k networks, serial against two new Python
+threads, with the minor page faults per call (docs/python.md, "Threads").
 
 The 75k network is synthetic (forcenet.testing.triangular_lattice: a 275 x 275
 triangular lattice whose bonds are kept with probability 2/3, exponential
@@ -24,8 +27,10 @@ LAMMPS network of the issue is not in the repository. Times are best of --reps.
 import argparse
 import os
 import pathlib
+import resource
 import sys
 import tempfile
+import threading
 import time
 
 import numpy as np
@@ -54,6 +59,42 @@ def interleaved(net, reps):
     return min(py), min(cpp)
 
 
+def threads(side, reps):
+    """Two 75k networks: one after the other on this thread, then on two new
+    threads at once (new each time, as a user's threading.Thread is), best of
+    `reps`; and the minor page faults of the process per call, which count the
+    fresh memory the calls touch (the kernel zeroes a page at each)."""
+    nets = [forcenet.ContactNetwork(*forcenet.testing.triangular_lattice(side, seed=s)) for s in (1, 2)]
+    for n in nets:
+        forcenet.persistence(n)  # first calls: the library's scratch arrays are made here
+
+    def serial():
+        t0 = time.perf_counter()
+        for n in nets:
+            forcenet.persistence(n)
+        return time.perf_counter() - t0
+
+    def parallel():
+        ts = [threading.Thread(target=forcenet.persistence, args=(n,)) for n in nets]
+        t0 = time.perf_counter()
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+        return time.perf_counter() - t0
+
+    def faults(run, calls):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        run()
+        return (resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before) / calls
+
+    f_serial = min(faults(serial, 2) for _ in range(3))
+    f_parallel = min(faults(parallel, 2) for _ in range(3))
+    s = min(serial() for _ in range(reps))
+    p = min(parallel() for _ in range(reps))
+    return s, p, f_serial, f_parallel
+
+
 def gudhi_pipeline(i, j, f):
     import gudhi
 
@@ -80,7 +121,16 @@ def main():
     ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--gudhi-reps", type=int, default=3)
     ap.add_argument("--paper", default=str(ROOT / "examples" / "packing2d-rho085.contacts"))
+    ap.add_argument("--threads-only", action="store_true",
+                    help="only the two-thread speed-up (run it unpinned: it needs two cores)")
     args = ap.parse_args()
+
+    if args.threads_only:
+        s, p, f_serial, f_parallel = threads(args.side, args.reps)
+        print("two networks of side {}: serial {:.1f} ms, two new threads {:.1f} ms: speed-up {:.2f}x "
+              "(best of {}, load {:.1f})".format(args.side, 1e3 * s, 1e3 * p, s / p, args.reps, os.getloadavg()[0]))
+        print("minor page faults per call: {:.0f} on this thread, {:.0f} on new threads".format(f_serial, f_parallel))
+        return
 
     i, j, f = forcenet.testing.triangular_lattice(args.side, seed=1)
     # rattlers="keep" everywhere below so that gudhi and forcenet see the same complex.

@@ -1,7 +1,11 @@
 // Checkpoints: the whole dynamic state in a binary format that restores the
 // same bits, so a resumed run equals one never stopped (--resume).
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
+#include <string>
+#include <type_traits>
 #include <istream>
 #include <ostream>
 
@@ -11,7 +15,6 @@
 namespace forcenet::dem {
 
 namespace {
-
 
 template <class T>
 void write_pod(std::ostream& out, const T& value) {
@@ -27,14 +30,41 @@ void write_vector(std::ostream& out, const std::vector<T>& v) {
   write_pod(out, static_cast<std::uint64_t>(v.size()));
   if (!v.empty()) out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
 }
+// Reads a length and then the elements, in chunks, so that a corrupt length
+// in a short file fails at the end of the file instead of allocating first.
 template <class T>
 void read_vector(std::istream& in, std::vector<T>& v, std::uint64_t max_size) {
   std::uint64_t n = 0;
   read_pod(in, n);
   if (n > max_size) throw InputError("checkpoint is corrupt (an array is too long)");
-  v.resize(n);
-  if (n) in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-  if (!in) throw InputError("checkpoint is truncated");
+  v.clear();
+  constexpr std::uint64_t kChunk = std::uint64_t{1} << 16;
+  for (std::uint64_t done = 0; done < n;) {
+    const std::uint64_t take = std::min(kChunk, n - done);
+    v.resize(static_cast<std::size_t>(done + take));
+    in.read(reinterpret_cast<char*>(v.data() + done), static_cast<std::streamsize>(take * sizeof(T)));
+    if (!in) throw InputError("checkpoint is truncated");
+    done += take;
+  }
+}
+
+// Each per-particle array holds exactly one finite entry per particle.
+template <class T>
+void read_per_particle(std::istream& in, std::vector<T>& v, std::uint64_t n, const char* what) {
+  read_vector(in, v, n);
+  if (v.size() != n) throw InputError(std::string("checkpoint is corrupt (") + what + " has the wrong length)");
+  for (const auto& x : v) {
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (!std::isfinite(x)) throw InputError(std::string("checkpoint is corrupt (") + what + " is not finite)");
+    } else {
+      if (!x.allFinite()) throw InputError(std::string("checkpoint is corrupt (") + what + " is not finite)");
+    }
+  }
+}
+
+void positive(const std::vector<double>& v, const char* what) {
+  for (double x : v)
+    if (!(x > 0)) throw InputError(std::string("checkpoint is corrupt (") + what + " is not positive)");
 }
 
 constexpr char kMagic[8] = {'F', 'N', 'D', 'E', 'M', 'S', 'T', '1'};
@@ -77,6 +107,10 @@ void Simulation<D>::save_state(std::ostream& out) const {
   if (!out) throw Error("could not write the simulation state");
 }
 
+// Everything is read and checked into locals first: a refused checkpoint
+// leaves the simulation as it was, and an accepted one is a state the
+// stepping loops can run on (every array the right length, every number
+// finite, masses and radii positive, springs on distinct pairs in order).
 template <int D>
 void Simulation<D>::load_state(std::istream& in) {
   char magic[sizeof kMagic];
@@ -95,28 +129,76 @@ void Simulation<D>::load_state(std::istream& in) {
   if (dim != D || count != radius_.size() || integrator != static_cast<std::int32_t>(options_.integrator) ||
       dt != options_.dt || k_n != options_.model.k_n || gamma_n != options_.model.gamma_n || mu != options_.model.mu)
     throw InputError("checkpoint was written by a simulation with different parameters");
+  if (count == 0) throw InputError("checkpoint is corrupt (no particles)");
+  std::uint64_t step = 0;
   std::uint8_t prepared = 0;
-  read_pod(in, step_);
+  Real wall_speed = 0;
+  V lo, hi;
+  read_pod(in, step);
   read_pod(in, prepared);
-  read_pod(in, wall_speed_);
-  read_pod(in, lo_);
-  read_pod(in, hi_);
+  read_pod(in, wall_speed);
+  read_pod(in, lo);
+  read_pod(in, hi);
+  if (prepared > 1) throw InputError("checkpoint is corrupt (the started flag)");
+  // The extent too must be finite: the cell grid is sized from it.
+  if (!std::isfinite(wall_speed) || !lo.allFinite() || !hi.allFinite() || !(hi.array() > lo.array()).all() ||
+      !(hi - lo).allFinite())
+    throw InputError("checkpoint is corrupt (the box or the wall speed)");
   const std::uint64_t n = count;
-  read_vector(in, radius_, n);
-  read_vector(in, mass_, n);
-  read_vector(in, inv_inertia_, n);
-  for (auto* v : {&x_, &v_, &acc_, &d1_, &d2_, &d3_, &d4_}) read_vector(in, *v, n);
-  for (auto* v : {&w_, &wacc_, &s1_, &s2_, &s3_, &s4_}) read_vector(in, *v, n);
+  std::vector<Real> radius, mass, inv_inertia;
+  read_per_particle(in, radius, n, "a radius");
+  read_per_particle(in, mass, n, "a mass");
+  read_per_particle(in, inv_inertia, n, "an inverse inertia");
+  positive(radius, "a radius");
+  positive(mass, "a mass");
+  positive(inv_inertia, "an inverse inertia");
+  std::array<std::vector<V>, 7> vecs;  // x, v, acc, d1..d4 in the order save_state writes them
+  for (auto& v : vecs) read_per_particle(in, v, n, "a position or its derivatives");
+  std::array<std::vector<S>, 6> spins;  // w, wacc, s1..s4
+  for (auto& s : spins) read_per_particle(in, s, n, "a spin or its derivatives");
   std::vector<std::uint32_t> ti, tj;
   std::vector<V> txi;
-  const std::uint64_t max_pairs = n * n;
+  const std::uint64_t max_pairs = n * (n - 1) / 2;
   read_vector(in, ti, max_pairs);
   read_vector(in, tj, max_pairs);
   read_vector(in, txi, max_pairs);
   if (ti.size() != tj.size() || ti.size() != txi.size()) throw InputError("checkpoint is corrupt (spring arrays)");
-  read_vector(in, wall_xi_, n * 2 * D);
-  for (std::size_t k = 0; k < ti.size(); ++k)
-    if (ti[k] >= n || tj[k] >= n) throw InputError("checkpoint is corrupt (spring particle index)");
+  for (std::size_t k = 0; k < ti.size(); ++k) {
+    if (!(ti[k] < tj[k] && tj[k] < n)) throw InputError("checkpoint is corrupt (spring particle index)");
+    // save_state writes the springs of the sorted pair list; the list merge
+    // in build_neighbours relies on that order.
+    if (k > 0 && !(ti[k - 1] < ti[k] || (ti[k - 1] == ti[k] && tj[k - 1] < tj[k])))
+      throw InputError("checkpoint is corrupt (springs out of order)");
+    if (!txi[k].allFinite()) throw InputError("checkpoint is corrupt (a spring is not finite)");
+  }
+  std::vector<V> wall_xi;
+  read_vector(in, wall_xi, n * 2 * D);
+  if (!wall_xi.empty() && wall_xi.size() != n * 2 * D) throw InputError("checkpoint is corrupt (wall springs)");
+  for (const auto& x : wall_xi)
+    if (!x.allFinite()) throw InputError("checkpoint is corrupt (a wall spring is not finite)");
+
+  // Accepted: nothing below throws except an allocation failure.
+  step_ = step;
+  wall_speed_ = wall_speed;
+  lo_ = lo;
+  hi_ = hi;
+  radius_ = std::move(radius);
+  mass_ = std::move(mass);
+  inv_inertia_ = std::move(inv_inertia);
+  x_ = std::move(vecs[0]);
+  v_ = std::move(vecs[1]);
+  acc_ = std::move(vecs[2]);
+  d1_ = std::move(vecs[3]);
+  d2_ = std::move(vecs[4]);
+  d3_ = std::move(vecs[5]);
+  d4_ = std::move(vecs[6]);
+  w_ = std::move(spins[0]);
+  wacc_ = std::move(spins[1]);
+  s1_ = std::move(spins[2]);
+  s2_ = std::move(spins[3]);
+  s3_ = std::move(spins[4]);
+  s4_ = std::move(spins[5]);
+  wall_xi_ = std::move(wall_xi);
   inv_mass_.resize(n);
   lever_.resize(n);
   for (std::size_t p = 0; p < n; ++p) {

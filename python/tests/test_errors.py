@@ -18,6 +18,9 @@ def net(**changes):
 
 @pytest.mark.parametrize("changes,message", [
     (dict(i=[0, -1, 2]), r"^i\[1\]: particle id -1 is negative$"),
+    (dict(i=[0.0, -2.0, 2.0]), r"^i\[1\]: particle id -2 is negative$"),
+    # Beyond the 64-bit range: was undefined behaviour (fuzz_python_convert).
+    (dict(i=[0.0, -3e231, 2.0]), r"^i\[1\]: particle id -3.0000000000000002e\+231 is negative$"),
     (dict(j=[1.5, 2, 0]), r"^j\[0\]: particle id .* is not a whole number$"),
     (dict(force=[1.0, np.nan, 3.0]), r"^contact 1: contact force is NaN$"),
     (dict(force=[1.0, -2.0, 3.0]), r"^contact 1: contact force is negative$"),

@@ -2,6 +2,7 @@
 persistence on two cores."""
 
 import os
+import resource
 import threading
 import time
 
@@ -62,6 +63,30 @@ def test_two_calls_overlap():
     assert overlap > 0.5 * min(a1 - a0, b1 - b0), spans
 
 
+def test_new_threads_reuse_the_scratch_memory():
+    # The library keeps its scratch arrays across calls (topology/src/workspace.hpp),
+    # so a call on a new thread page-faults only for its own results. Measured
+    # on two 75k networks: 1505 minor faults a call before (every scratch array
+    # fresh from the kernel: what serialised two threads), 364 after.
+    nets = [big(1), big(2)]
+    for n in nets:
+        forcenet.persistence(n)
+
+    def on_new_threads():
+        threads = [threading.Thread(target=forcenet.persistence, args=(n,)) for n in nets]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+
+    per_call = []
+    for _ in range(3):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        on_new_threads()
+        per_call.append((resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before) / len(nets))
+    assert min(per_call) < 800, per_call
+
+
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
 def test_two_threads_speed_up():
     nets = [big(1), big(2)]
@@ -94,4 +119,6 @@ def test_two_threads_speed_up():
         # A busy machine has no free second core to give; the overlap test
         # above still proves that the calls run at once.
         pytest.skip("machine busy (load {:.1f}): {}".format(load, report))
-    assert s / p > 1.2, report
+    # 1.76-1.80x was measured only with malloc settings before the scratch
+    # arrays were kept; 1.5 leaves room for a little noise on an idle machine.
+    assert s / p > 1.5, report

@@ -1,5 +1,5 @@
 forcenet_add_test(dem_tests
-  SOURCES test_units.cpp test_collision.cpp test_contacts.cpp test_protocol.cpp
+  SOURCES test_units.cpp test_collision.cpp test_contacts.cpp test_protocol.cpp test_checkpoint.cpp
   LIBS forcenet::dem)
 
 # Input validation: randomized parameter sets (thousands, fixed seeds), the

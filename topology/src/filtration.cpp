@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "forcenet/error.hpp"
+#include "workspace.hpp"
 
 namespace forcenet::topology {
 
@@ -47,8 +48,8 @@ void insertion_sort(FilteredEdge* first, std::size_t size, const Less& less) {
 // each particle's few records sorted by the larger index. No second array:
 // on a busy machine the first touch of fresh pages costs as much as the
 // sorting itself, so the build touches as little new memory as it can.
-std::vector<FilteredEdge> contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned char>& keep,
-                                           std::size_t kept_count) {
+void contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned char>& keep, std::size_t kept_count,
+                      std::vector<FilteredEdge>& records) {
   const std::size_t n = network.particle_count();
   const auto ci = network.contact_i();
   const auto cj = network.contact_j();
@@ -56,11 +57,13 @@ std::vector<FilteredEdge> contacts_by_pair(const ContactNetwork& network, const 
   // end[p + 1] counts, then bounds, then (as the write cursor of particle p
   // moves from its start to its end) ends: afterwards particle p's records
   // are [end[p], end[p + 1]). One array of n + 1 counters, not two.
-  std::vector<std::size_t> end(n + 1, 0);
+  detail::Pooled<std::size_t> end_pool;
+  std::vector<std::size_t>& end = *end_pool;
+  end.assign(n + 1, 0);
   for (std::size_t c = 0; c < ci.size(); ++c)
     if (keep[ci[c]] && keep[cj[c]]) ++end[std::min(ci[c], cj[c]) + 1];
   for (std::size_t p = 0; p < n; ++p) end[p + 1] += end[p];
-  std::vector<FilteredEdge> records(kept_count);
+  records.resize(kept_count);
   for (std::size_t c = 0; c < ci.size(); ++c)
     if (keep[ci[c]] && keep[cj[c]])
       records[end[std::min(ci[c], cj[c])]++] = {std::min(ci[c], cj[c]), std::max(ci[c], cj[c]), forces[c]};
@@ -73,7 +76,6 @@ std::vector<FilteredEdge> contacts_by_pair(const ContactNetwork& network, const 
     if (size <= 32) insertion_sort(first, size, by_pair);
     else std::sort(first, first + size, by_pair);  // a hub: keep it n log n
   }
-  return records;
 }
 
 // The records are sorted by pair, so a duplicate sits next to its twin; the
@@ -133,14 +135,17 @@ void sort_by_decreasing_value(FilteredEdge* first, std::size_t size, int byte) {
 template <class Normalise>
 void build_edges(const ContactNetwork& network, const std::vector<unsigned char>& keep, std::size_t kept_count,
                  const Normalise& normalised, FilteredGraph& g) {
-  std::vector<FilteredEdge> edges = contacts_by_pair(network, keep, kept_count);
+  std::vector<FilteredEdge>& edges = g.edges;
+  contacts_by_pair(network, keep, kept_count, edges);
   reject_duplicates(network, edges);
 
   // Dense vertex ids in particle order, for particles with a positive-force contact.
   // A positive force whose normalised value underflows to 0 (1e-300 next to a
   // mean of 1e299) is treated like a zero-force contact: it never enters.
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> vertex_of(network.particle_count(), kNone);
+  detail::Pooled<std::uint32_t> vertex_of_pool;
+  std::vector<std::uint32_t>& vertex_of = *vertex_of_pool;
+  vertex_of.assign(network.particle_count(), kNone);
   for (const auto& r : edges)
     if (normalised(r.value) > 0) vertex_of[r.u] = vertex_of[r.v] = 0;
   for (std::size_t p = 0; p < vertex_of.size(); ++p) {
@@ -162,15 +167,29 @@ void build_edges(const ContactNetwork& network, const std::vector<unsigned char>
     g.vertex_value[v] = std::max(g.vertex_value[v], value);
   }
   edges.resize(kept_edges);
-  std::vector<std::uint32_t>().swap(vertex_of);
   sort_by_decreasing_value(edges.data(), edges.size(), 7);
-  g.edges = std::move(edges);
 }
 
 }  // namespace
 
 FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOptions& options) {
   FilteredGraph g;
+  build_filtration(network, options, g);
+  return g;
+}
+
+void build_filtration(const ContactNetwork& network, const FiltrationOptions& options, FilteredGraph& g) {
+  {
+    // Everything is set afresh; only the arrays' memory is kept.
+    FilteredGraph fresh;
+    fresh.vertex_particle.swap(g.vertex_particle);
+    fresh.vertex_value.swap(g.vertex_value);
+    fresh.edges.swap(g.edges);
+    fresh.vertex_particle.clear();
+    fresh.vertex_value.clear();
+    fresh.edges.clear();
+    g = std::move(fresh);
+  }
   std::tie(g.dim, g.max_hom) = resolve_dimensions(network, options);
   const bool fill = options.three_cycles == ThreeCycles::Fill;
   g.max_simplex_dim = (g.max_hom == 0 || !fill) ? 1 : g.max_hom + 1;
@@ -188,10 +207,13 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   const auto ci = network.contact_i();
   const auto cj = network.contact_j();
   const auto forces = network.forces();
-  std::vector<unsigned char> keep(n, 1);
+  detail::Pooled<unsigned char> keep_pool, degree_pool;
+  std::vector<unsigned char>& keep = *keep_pool;
+  keep.assign(n, 1);
   if (options.rattlers == RattlerPolicy::Remove) {
     // Degrees saturate at 2: only "fewer than 2" matters, and a byte each keeps the pass in cache.
-    std::vector<unsigned char> degree(n, 0);
+    std::vector<unsigned char>& degree = *degree_pool;
+    degree.assign(n, 0);
     auto touch = [&](ParticleIndex p) { degree[p] = static_cast<unsigned char>(degree[p] + (degree[p] < 2)); };
     for (std::size_t c = 0; c < ci.size(); ++c) {
       touch(ci[c]);
@@ -241,7 +263,6 @@ FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOp
   auto normalised = [&](Force f) { return relative_mean > 0 ? (f / largest) / relative_mean : f / g.scale; };
 
   build_edges(network, keep, kept_count, normalised, g);
-  return g;
 }
 
 }  // namespace forcenet::topology

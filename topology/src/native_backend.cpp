@@ -8,6 +8,7 @@
 #include "forcenet/error.hpp"
 #include "native/cohomology.hpp"
 #include "native/flag_complex.hpp"
+#include "workspace.hpp"
 
 namespace forcenet::topology {
 
@@ -20,10 +21,12 @@ using native::Vertex;
 // H0 by union-find over the edges in filtration order (decreasing value).
 // Elder rule: when two components meet at an edge, the one born later (lower
 // birth value) dies there. Returns which edges joined two components: they
-// are the pivots of dimension 0, cleared from the H1 columns.
-std::vector<bool> zero_dimensional(const FilteredGraph& graph, Diagram& diagram) {
+// are the pivots of dimension 0, cleared from the H1 columns (in `joins`).
+void zero_dimensional(const FilteredGraph& graph, Diagram& diagram, std::vector<bool>& joins) {
   const std::size_t n = graph.vertex_count();
-  std::vector<Vertex> parent(n);
+  detail::Pooled<Vertex> parent_pool;
+  std::vector<Vertex>& parent = *parent_pool;
+  parent.resize(n);
   for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Vertex>(v);
   // The root of a component is its eldest vertex, so its birth is vertex_value[root].
   auto find = [&](Vertex v) {
@@ -33,7 +36,7 @@ std::vector<bool> zero_dimensional(const FilteredGraph& graph, Diagram& diagram)
     }
     return v;
   };
-  std::vector<bool> joins(graph.edges.size(), false);
+  joins.assign(graph.edges.size(), false);
   for (std::size_t r = 0; r < graph.edges.size(); ++r) {
     const auto& e = graph.edges[r];
     Vertex a = find(e.u), b = find(e.v);
@@ -46,7 +49,6 @@ std::vector<bool> zero_dimensional(const FilteredGraph& graph, Diagram& diagram)
   }
   for (std::size_t v = 0; v < n; ++v)
     if (parent[v] == v) diagram.essential.push_back(graph.vertex_value[v]);
-  return joins;
 }
 
 // Reduces dimension K (K >= 2) from `columns`, its uncleared K-simplices in
@@ -62,7 +64,8 @@ void reduce_next(const native::FlagComplex& complex, const FilteredGraph& graph,
                  const native::CoboundaryReduction<K>& previous, std::vector<Diagram>& diagrams) {
   if constexpr (K + 1 <= 3) {
     if (graph.max_hom < K + 1) return;
-    std::vector<SimplexKey<K + 1>> columns;
+    detail::Pooled<SimplexKey<K + 1>> columns_pool;
+    std::vector<SimplexKey<K + 1>>& columns = *columns_pool;
     complex.for_each_simplex_descending<K + 1>([&](const SimplexKey<K + 1>& s) {
       if (!previous.is_pivot(s)) columns.push_back(s);
     });
@@ -97,7 +100,9 @@ std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::siz
   if (graph.edges.size() >= std::numeric_limits<EdgeRank>::max() - 1)
     throw InputError("native backend: more than 4 294 967 293 contacts");
 
-  const std::vector<bool> joins = zero_dimensional(graph, diagrams[0]);
+  detail::Pooled<bool> joins_pool;
+  std::vector<bool>& joins = *joins_pool;
+  zero_dimensional(graph, diagrams[0], joins);
   if (graph.max_hom >= 1) {
     if (graph.max_simplex_dim < 2) {
       // No triangles: every cycle of the graph is a loop that never dies.
@@ -106,7 +111,8 @@ std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::siz
     } else {
       const native::Adjacency adjacency(graph);
       const native::FlagComplex complex(graph, adjacency);
-      std::vector<SimplexKey<2>> triangles;
+      detail::Pooled<SimplexKey<2>> triangles_pool;
+      std::vector<SimplexKey<2>>& triangles = *triangles_pool;
       {
         native::CoboundaryReduction<1> reduction(complex);
         if (graph.max_hom >= 2) reduction.collect_triangles(&triangles);
@@ -126,7 +132,7 @@ std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::siz
         }
         // Clearing: triangles that were pivots reduce to zero in dimension 2.
         std::erase_if(triangles, [&](const SimplexKey<2>& t) { return reduction.is_pivot(t); });
-        triangles.shrink_to_fit();
+        triangles.shrink_to_fit();  // the peak of dimension 2 stays what the memory estimate says
       }
       if (graph.max_hom >= 2) reduce_from<2>(complex, graph, triangles, diagrams);
     }

@@ -6,6 +6,7 @@
 #include "forcenet/topology/resources.hpp"
 #include "gudhi_backend.hpp"
 #include "native_backend.hpp"
+#include "workspace.hpp"
 
 namespace forcenet::topology {
 
@@ -43,7 +44,29 @@ PersistenceResult compute_persistence(const FilteredGraph& graph, const Persiste
 
 PersistenceResult compute_persistence(const ContactNetwork& network, const FiltrationOptions& options,
                                       const PersistenceBackend& backend) {
-  PersistenceResult result = compute_persistence(build_filtration(network, options), backend);
+  // The graph's arrays come from the scratch pool and go back to it, so that
+  // after the first network a call writes into memory the process already
+  // has (workspace.hpp says why).
+  detail::Pooled<ParticleIndex> vertex_particle;
+  detail::Pooled<Force> vertex_value;
+  detail::Pooled<FilteredEdge> edges;
+  FilteredGraph graph;
+  graph.vertex_particle.swap(*vertex_particle);
+  graph.vertex_value.swap(*vertex_value);
+  graph.edges.swap(*edges);
+  struct GiveBack {
+    FilteredGraph& g;
+    detail::Pooled<ParticleIndex>& a;
+    detail::Pooled<Force>& b;
+    detail::Pooled<FilteredEdge>& c;
+    ~GiveBack() {
+      g.vertex_particle.swap(*a);
+      g.vertex_value.swap(*b);
+      g.edges.swap(*c);
+    }
+  } give_back{graph, vertex_particle, vertex_value, edges};
+  build_filtration(network, options, graph);
+  PersistenceResult result = compute_persistence(graph, backend);
   result.wall_contacts = network.wall_contact_count();
   return result;
 }

@@ -21,6 +21,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/topology/diagram.hpp"
 #include "flag_complex.hpp"
+#include "../workspace.hpp"
 #include "pivot_map.hpp"
 
 namespace forcenet::topology::native {
@@ -189,12 +190,18 @@ private:
   // Dimension 1: for each edge in an apparent pair, the triangle's apex. The
   // pair could be recomputed from the adjacency, but looking it up here costs
   // one cache miss instead of a chain of five, and 4 bytes an edge.
-  std::vector<Vertex> apparent_apex_;
+  // Every array is kept by the thread for the next call (workspace.hpp).
+  detail::Pooled<Vertex> apparent_apex_pool_;
+  detail::Pooled<Column> cochains_pool_, cochain_pool_;
+  detail::Pooled<std::size_t> offsets_pool_;
+  detail::Pooled<Cofacet> cofacets_pool_, heap_pool_;
+  std::vector<Vertex>& apparent_apex_ = *apparent_apex_pool_;
   std::vector<Cofacet>* triangles_ = nullptr;
-  std::vector<Column> cochains_;       // stored cochains, back to back
-  std::vector<std::size_t> offsets_;   // cochain j is cochains_[offsets_[j] .. offsets_[j+1])
-  std::vector<Cofacet> cofacets_, heap_;
-  std::vector<Column> cochain_;
+  std::vector<Column>& cochains_ = *cochains_pool_;      // stored cochains, back to back
+  std::vector<std::size_t>& offsets_ = *offsets_pool_;  // cochain j is cochains_[offsets_[j] .. offsets_[j+1])
+  std::vector<Cofacet>& cofacets_ = *cofacets_pool_;
+  std::vector<Cofacet>& heap_ = *heap_pool_;
+  std::vector<Column>& cochain_ = *cochain_pool_;
 };
 
 }  // namespace forcenet::topology::native

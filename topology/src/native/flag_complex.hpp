@@ -25,6 +25,7 @@
 #include <span>
 #include <vector>
 
+#include "../workspace.hpp"
 #include "forcenet/topology/filtration.hpp"
 
 namespace forcenet::topology::native {
@@ -84,7 +85,9 @@ public:
     }
     for (std::size_t v = 0; v < n; ++v) offsets_[v + 1] += offsets_[v];
     neighbors_.resize(2 * graph.edges.size());
-    std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
+    detail::Pooled<std::size_t> fill_pool;
+    std::vector<std::size_t>& fill = *fill_pool;
+    fill.assign(offsets_.begin(), offsets_.end() - 1);
     const std::size_t m = graph.edges.size();
     for (std::size_t r = 0; r < m; ++r) {
       // Edges come in value order, so the rows are touched at random: ask for
@@ -131,9 +134,15 @@ public:
     return offsets_.capacity() * sizeof(std::size_t) + neighbors_.capacity() * sizeof(Neighbor);
   }
 
+  Adjacency(const Adjacency&) = delete;
+  Adjacency& operator=(const Adjacency&) = delete;
+
 private:
-  std::vector<std::size_t> offsets_;
-  std::vector<Neighbor> neighbors_;
+  // Kept by the thread for the next network (workspace.hpp).
+  detail::Pooled<std::size_t> offsets_pool_;
+  detail::Pooled<Neighbor> neighbors_pool_;
+  std::vector<std::size_t>& offsets_ = *offsets_pool_;
+  std::vector<Neighbor>& neighbors_ = *neighbors_pool_;
 };
 
 // The operations the cohomology reduction needs on K-simplices.

@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "../workspace.hpp"
 #include "flag_complex.hpp"
 
 namespace forcenet::topology::native {
@@ -56,9 +57,15 @@ private:
     return static_cast<std::size_t>(h) & mask_;
   }
 
+  // The old table goes to a spare from the thread's pool and back there, so
+  // a map that grows as large as the last call's reuses its memory.
   void grow() {
-    std::vector<Key> old_keys = std::move(keys_);
-    std::vector<std::uint32_t> old_values = std::move(values_);
+    detail::Pooled<Key> old_keys_pool;
+    detail::Pooled<std::uint32_t> old_values_pool;
+    std::vector<Key>& old_keys = *old_keys_pool;
+    std::vector<std::uint32_t>& old_values = *old_values_pool;
+    old_keys.swap(keys_);
+    old_values.swap(values_);
     const std::size_t capacity = old_keys.empty() ? 1024 : 2 * old_keys.size();
     Key empty{};
     empty[0] = kEmpty;
@@ -70,8 +77,10 @@ private:
       if (old_keys[i][0] != kEmpty) insert(old_keys[i], old_values[i]);
   }
 
-  std::vector<Key> keys_;
-  std::vector<std::uint32_t> values_;
+  detail::Pooled<Key> keys_pool_;
+  detail::Pooled<std::uint32_t> values_pool_;
+  std::vector<Key>& keys_ = *keys_pool_;
+  std::vector<std::uint32_t>& values_ = *values_pool_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
 };

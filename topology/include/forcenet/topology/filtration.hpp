@@ -89,5 +89,9 @@ std::pair<int, int> resolve_dimensions(const ContactNetwork& network, const Filt
 
 // Throws InputError on an invalid network (duplicate contacts) or options.
 FilteredGraph build_filtration(const ContactNetwork& network, const FiltrationOptions& options);
+// The same into `graph`, reusing the memory of its arrays: a caller that keeps
+// one graph per thread (the Python package does) touches no fresh memory for
+// the graph after its first network. Leaves `graph` unspecified on a throw.
+void build_filtration(const ContactNetwork& network, const FiltrationOptions& options, FilteredGraph& graph);
 
 }  // namespace forcenet::topology
