@@ -50,10 +50,10 @@ for name in "${names[@]}"; do
   echo "== fuzz_$name: $runs runs"
   start=$(date +%s)
   # -max_len 1024: the example packings (100 kB) are kept as seeds but cut
-  # (a 3D checkpoint of 8 spheres needs 4 kB); -rss_limit_mb guards against
+  # (a 3D checkpoint of 8 spheres takes 4.1 kB); -rss_limit_mb guards against
   # memory blow-ups, -timeout flags hangs.
   max_len=1024
-  [[ $name == checkpoint ]] && max_len=4096
+  [[ $name == checkpoint ]] && max_len=8192
   log=$build/fuzz_$name.log
   status=0
   "$build/fuzz/fuzz_$name" "$build/corpus/$name" -runs="$runs" -max_len=$max_len -timeout=10 \
