@@ -22,6 +22,7 @@
 #include <zlib.h>
 
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <functional>
 #include <iterator>
@@ -117,15 +118,22 @@ void through_standard_input(const std::filesystem::path& stored, const Outcome& 
     const auto second = read_all("-");
     // A failed read of standard input is reported as <stdin>, so only the
     // verdict and the bytes are compared.
-    const bool same = first.ok == expected.ok && (!first.ok || first.text == expected.text) &&
-                      second.ok == first.ok && (!first.ok || second.text == first.text);
-    ::_exit(same ? 0 : 4);
+    if (first.ok != expected.ok || (first.ok && first.text != expected.text)) ::_exit(4);
+    // After a failed first read nothing is kept, and a second open reads on
+    // from where the first stopped (io/src/input_file.cpp); programs stop at
+    // the first error, so only a kept copy is compared.
+    if (first.ok && (!second.ok || second.text != first.text)) ::_exit(5);
+    ::_exit(0);
   }
   int status = 0;
-  check(::waitpid(pid, &status, 0) == pid, "waitpid");
+  pid_t got = -1;
+  do got = ::waitpid(pid, &status, 0);  // libFuzzer's timer (-timeout) interrupts it every second
+  while (got < 0 && errno == EINTR);
+  check(got == pid, "waitpid");
   if (WIFSIGNALED(status)) forcenet::fuzz::finding("standard input: the reading child died on a signal");
   check(WEXITSTATUS(status) != 3, "standard input: the child could not redirect its input");
   check(WEXITSTATUS(status) != 4, "standard input: gives other bytes than the file");
+  check(WEXITSTATUS(status) != 5, "standard input: a second open gives other bytes than the first");
   // Anything else is a sanitizer report (ASan exits 1), printed by the child.
   check(WEXITSTATUS(status) == 0, "standard input: the reading child failed");
 }
