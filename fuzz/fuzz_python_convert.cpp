@@ -109,7 +109,10 @@ void check_network(const fp::NetworkInput& in, const ft::ContactNetwork& net) {
     check(static_cast<double>(net.id(net.contact_j(c))) == value(in.j, c), "convert: contact j");
     check(net.force(c) == value(in.force, c), "convert: force");
   }
-  if (in.positions) check(net.particle_count() == in.positions->rows && net.has_geometry(), "convert: particles");
+  // (No particles: has_geometry() is false, there being nothing to have it.)
+  if (in.positions)
+    check(net.particle_count() == in.positions->rows && (in.positions->rows == 0 || net.has_geometry()),
+          "convert: particles");
   if (in.wall_particle) check(net.wall_contact_count() == in.wall_particle->size, "convert: wall contacts");
   std::ostringstream out;
   forcenet::io::write_contacts(out, net);
