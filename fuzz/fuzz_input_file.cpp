@@ -9,7 +9,8 @@
 //   bits 2-3  zlib level (1, 3, 6, 9) for the compressed plans
 //   bit 4     the payload is diagram JSON rather than a contact file
 //   bits 5-7  all set: the stored bytes are also fed through standard input,
-//             in a forked child (standard input is read once per process)
+//             in a forked child (standard input is read once per process),
+//             for one such input in 16
 //
 // What must hold: the stream gives back exactly the payload when it was stored
 // plain (without gzip's magic) or compressed whole; a cut stream is a
@@ -200,6 +201,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
 
-  if ((plan >> 5) == 7u) through_standard_input(path, got);
+  // A fork of this process costs tens of ms (its sanitizer shadow), so only
+  // one standard-input plan in 16, picked by a hash of the whole input (the
+  // same input always makes the same choice, so findings reproduce).
+  if ((plan >> 5) == 7u && std::hash<std::string_view>{}(forcenet::fuzz::as_text(data, size)) % 16 == 0)
+    through_standard_input(path, got);
   return 0;
 }
