@@ -145,7 +145,9 @@ ft::ContactNetwork build_network(const NetworkInput& in) {
   } else if (in.radii) {
     for (std::size_t k = 0; k < in.radii->size; ++k) net.add_particle(static_cast<ParticleId>(k));
   }
-  const bool fixed = net.particle_count() > 0 || in.ids.has_value();
+  // Positions fix the particles even when there are none: empty positions
+  // with contacts used to be ignored silently (a fuzz finding).
+  const bool fixed = net.particle_count() > 0 || in.ids.has_value() || in.positions.has_value();
   if (in.positions) {
     const auto r = values_of(*in.radii);
     const auto& m = *in.positions;

@@ -19,6 +19,8 @@ def net(**changes):
 @pytest.mark.parametrize("changes,message", [
     (dict(i=[0, -1, 2]), r"^i\[1\]: particle id -1 is negative$"),
     (dict(i=[0.0, -2.0, 2.0]), r"^i\[1\]: particle id -2 is negative$"),
+    # Empty positions fix an empty set of particles (fuzz_python_convert: they were ignored).
+    (dict(positions=np.zeros((0, 2)), radii=[]), r"^contact 0: particle 0 is not among the particles \(ids\)$"),
     # Beyond the 64-bit range: was undefined behaviour (fuzz_python_convert).
     (dict(i=[0.0, -3e231, 2.0]), r"^i\[1\]: particle id -3.0000000000000002e\+231 is negative$"),
     (dict(j=[1.5, 2, 0]), r"^j\[0\]: particle id .* is not a whole number$"),
