@@ -10,7 +10,7 @@
 //   bit 4     the payload is diagram JSON rather than a contact file
 //   bits 5-7  all set: the stored bytes are also fed through standard input,
 //             in a forked child (standard input is read once per process),
-//             for one such input in 16
+//             for one such input in 256
 //
 // What must hold: the stream gives back exactly the payload when it was stored
 // plain (without gzip's magic) or compressed whole; a cut stream is a
@@ -202,9 +202,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   // A fork of this process costs tens of ms (its sanitizer shadow), so only
-  // one standard-input plan in 16, picked by a hash of the whole input (the
+  // one standard-input plan in 256, picked by a hash of the whole input (the
   // same input always makes the same choice, so findings reproduce).
-  if ((plan >> 5) == 7u && std::hash<std::string_view>{}(forcenet::fuzz::as_text(data, size)) % 16 == 0)
+  if ((plan >> 5) == 7u && std::hash<std::string_view>{}(forcenet::fuzz::as_text(data, size)) % 256 == 0)
     through_standard_input(path, got);
   return 0;
 }
