@@ -51,6 +51,7 @@ std::vector<std::string> single_run_arguments(const Config& cfg) {
   if (cfg.wall_speed_factor != 1) a.insert(a.end(), {"--wall-speed-factor", exact(cfg.wall_speed_factor)});
   if (!cfg.start.empty()) a.insert(a.end(), {"--start", cfg.start});
   if (!cfg.topology) a.push_back("--no-topology");
+  if (cfg.vtk) a.push_back("--vtk");
   if (cfg.stop_after != 0) a.insert(a.end(), {"--stop-after", std::to_string(cfg.stop_after)});
   return a;
 }

@@ -23,6 +23,7 @@ struct Config : dem::RunOptions {
   std::string out_dir = "compress-out";
   bool resume = false;
   bool topology = true;
+  bool vtk = false;  // also OUT/stage-NNN.vtp and OUT/stages.pvd (ParaView)
   std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
 };
 

@@ -25,6 +25,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
+#include "forcenet/io/vtk_stage.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
 #include "run_log.hpp"
@@ -78,6 +79,40 @@ struct Stopped {
 const char* kCsvHeader =
     "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
     "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,B0,B1,B2,TP0,TP1,TP2\n";
+
+// --vtk: the stage for ParaView as OUT/stage-NNN.vtp (docs/visualization.md,
+// "DEM stages"), from the snapshot and the simulation it was taken of.
+template <int D>
+void write_stage_vtk(const fs::path& file, const dem::StageResult& r, const dem::Simulation<D>& sim) {
+  auto stage = forcenet::io::vtk_stage_from_network(r.network);
+  if (stage.positions.size() != sim.size())
+    throw std::logic_error("the snapshot of stage " + std::to_string(r.stage) + " does not list every particle");
+  stage.dim = D;
+  stage.rho = r.rho;
+  stage.step = sim.step_count();
+  stage.time = sim.time();
+  for (int a = 0; a < D; ++a) {
+    stage.box_lo[a] = sim.box_lo()[a];
+    stage.box_hi[a] = sim.box_hi()[a];
+  }
+  stage.walls = sim.options().walls;
+  stage.kinetic_energy.resize(sim.size());
+  for (std::size_t p = 0; p < sim.size(); ++p) stage.kinetic_energy[p] = sim.kinetic_energy(p);
+  forcenet::io::write_vtk_stage_file(file, stage);
+}
+
+// OUT/stages.pvd over every stage of stages.csv (rows: stage,target_rho,rho,...)
+// that has its .vtp: a run resumed with --vtk lists only the stages it wrote.
+void write_stages_pvd(const fs::path& out, const std::vector<std::string>& rows) {
+  std::vector<forcenet::io::PvdEntry> entries;
+  for (const auto& row : rows) {
+    const auto c1 = row.find(','), c2 = row.find(',', c1 + 1), c3 = row.find(',', c2 + 1);
+    if (c3 == std::string::npos) continue;
+    const std::string file = stage_name(std::stoul(row.substr(0, c1))) + ".vtp";
+    if (fs::exists(out / file)) entries.push_back({std::stod(row.substr(c2 + 1, c3 - c2 - 1)), file});
+  }
+  forcenet::io::write_pvd_file(out / "stages.pvd", entries);
+}
 
 template <int D>
 int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so,
@@ -210,6 +245,10 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
                   static_cast<unsigned long long>(r.relaxation_steps), static_cast<unsigned long long>(r.total_steps),
                   r.relax_windows, r.relaxed ? 1 : 0, r.wall_seconds, betti[0], betti[1], betti[2], tp[0], tp[1], tp[2]);
     rows.emplace_back(row);
+    if (cfg.vtk) {
+      write_stage_vtk<D>(out / (base + ".vtp"), r, proto.simulation());
+      write_stages_pvd(out, rows);
+    }
     forcenet::io::write_file_atomically(table, [&](std::ostream& o) {
       o << kCsvHeader;
       for (const auto& line : rows) o << line;
@@ -336,6 +375,9 @@ int main(int argc, char** argv) {
   double progress_seconds = 10;
   // Plain flags: the negated form ("!--no-topology") shows as --no-topology{false} in the help.
   app.add_flag("--no-topology", no_topology, "Skip the persistence summary of the snapshots");
+  app.add_flag("--vtk", cfg.vtk,
+               "Also write each stage as OUT/stage-NNN.vtp and the series as OUT/stages.pvd, time = rho "
+               "(ParaView; docs/visualization.md)");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
   app.add_option("--progress-every", progress_seconds,
                  "Seconds between rewrites of OUT/progress.txt, where the run is and why it ended (docs/dem.md)")

@@ -144,6 +144,13 @@ Real Simulation<D>::kinetic_energy() const {
 }
 
 template <int D>
+Real Simulation<D>::kinetic_energy(std::size_t p) const {
+  Real e = mass_[p] * v_[p].squaredNorm();
+  if (options_.model.friction()) e += w_[p].squaredNorm() / inv_inertia_[p];
+  return 0.5 * e;
+}
+
+template <int D>
 typename Simulation<D>::V Simulation<D>::momentum() const {
   V m = V::Zero();
   for (std::size_t p = 0; p < radius_.size(); ++p) m += mass_[p] * v_[p];

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = FORCENET_SOURCE_DIR;
 const std::vector<std::string> kSubcommands{"diagrams", "betti", "summary", "stats", "pdf",
-                                            "batch",    "series", "vtk",    "distance", "locate"};
+                                            "batch",    "series", "vtk",    "distance", "locate", "track"};
 const std::string kMarker = "<!-- tested by tests/apps/test_readme.cpp -->";
 
 std::vector<std::string> lines_of(const std::string& text) {

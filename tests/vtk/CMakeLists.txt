@@ -13,6 +13,12 @@ if(FORCENET_BUILD_APPS)
     add_dependencies(${name} pd-tool)
   endforeach()
 endif()
+if(TARGET compress-demo)
+  forcenet_add_test(test_compress_demo_vtk SOURCES test_compress_demo_vtk.cpp)
+  target_compile_definitions(test_compress_demo_vtk PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>"
+                             FORCENET_PYTHON3="${FORCENET_PYTHON3}" CHECK_VTK="${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py")
+  add_dependencies(test_compress_demo_vtk compress-demo)
+endif()
 if(FORCENET_BUILD_APPS)
   add_test(NAME vtk.render_loops_script
            COMMAND ${CMAKE_COMMAND} -DPD_TOOL=$<TARGET_FILE:pd-tool> -DPYTHON=${FORCENET_PYTHON3}

@@ -142,6 +142,7 @@ public:
   Real radius(std::size_t p) const { return radius_[p]; }
   Real mass(std::size_t p) const { return mass_[p]; }
   Real kinetic_energy() const;   // translational + rotational
+  Real kinetic_energy(std::size_t p) const;  // of one particle, the same way
   // Elastic energy stored in the contacts now: normal springs of every
   // touching pair and wall (k_n x^2 / 2 linear, 2 k_n x^(5/2) / 5 Hertz) and
   // the Cundall-Strack springs (k_t x^beta |xi|^2 / 2; for Hertz k_t x^beta
