@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "dump_reader.hpp"
@@ -208,6 +209,47 @@ struct WallRow {
   std::array<double, 3> f;
 };
 
+// rho of a dump block with atoms (docs/lammps.md, "Packing fraction"): the
+// particles' area (2D) or volume (3D) over the container's. The container is
+// the dump's box in each of the first `dim` axes, except that a side where
+// particles touch a wall named by --lammps-wall is the wall itself, placed at
+// the outermost surface of the particles touching it (their overlap with the
+// wall is neglected): a fix wall/gran inside the box is found that way. None
+// without a box, or when the container is empty.
+std::optional<double> packing_fraction(int dim, const std::optional<topology::Box>& box,
+                                       const std::vector<AtomRow>& atoms, const std::vector<WallRow>& walls) {
+  if (!box || (dim != 2 && dim != 3)) return std::nullopt;
+  std::array<double, 3> lo{}, hi{};
+  std::array<bool, 6> touched{};
+  for (const auto& w : walls) {
+    const auto k = static_cast<std::size_t>(w.wall);
+    const std::size_t axis = k / 2;
+    if (axis >= static_cast<std::size_t>(dim)) continue;
+    const auto& a = atoms[w.atom];
+    const double surface = (k % 2 == 0) ? a.x[axis] - a.radius : a.x[axis] + a.radius;
+    if (!touched[k]) {
+      touched[k] = true;
+      (k % 2 == 0 ? lo : hi)[axis] = surface;
+    } else if (k % 2 == 0) {
+      lo[axis] = std::min(lo[axis], surface);
+    } else {
+      hi[axis] = std::max(hi[axis], surface);
+    }
+  }
+  double container = 1;
+  for (std::size_t axis = 0; axis < static_cast<std::size_t>(dim); ++axis) {
+    const double l = touched[2 * axis] ? lo[axis] : box->lo[axis];
+    const double u = touched[2 * axis + 1] ? hi[axis] : box->hi[axis];
+    container *= u - l;
+  }
+  if (!(container > 0) || !std::isfinite(container)) return std::nullopt;
+  constexpr double pi = 3.14159265358979323846;
+  double particles = 0;
+  for (const auto& a : atoms)
+    particles += dim == 2 ? pi * a.radius * a.radius : 4.0 / 3.0 * pi * a.radius * a.radius * a.radius;
+  return particles / container;
+}
+
 // The line each atom id was first seen on, in a flat table while the ids are
 // no sparser than the ContactNetwork's own table allows, else in a hash map.
 class FirstLines {
@@ -376,6 +418,7 @@ struct LammpsDumpSource::State {
       }
     }
 
+    if (atoms) s.packing_fraction = packing_fraction(dim, h.box, atom_rows, wall_rows);
     const auto& m = local_map;
     const bool closed = atoms != nullptr;  // with an atom dump, the particle set is fixed
     // Repeated pairs are found after the block, in one linear pass; a row

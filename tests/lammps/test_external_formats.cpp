@@ -97,6 +97,24 @@ TEST_F(ExternalFormats, LammpsDumpWithAtomsAndWalls) {
   EXPECT_EQ(snaps[1].network.particle_count(), 3u);
 }
 
+// rho (docs/lammps.md, "Packing fraction"): three disks of radius 0.5 in the
+// 10 x 10 box; the floor named by --lammps-wall sits at the lowest surface of
+// the disks touching it (y = 0.4 - 0.5 = -0.1), the other sides are the box.
+TEST_F(ExternalFormats, LammpsPackingFractionFromBoxRadiiAndWalls) {
+  const auto local = write(dir, "run.local", block_local(100, kContacts, 3));
+  write(dir, "run.atoms", block_atoms(100, kAtoms, 3));
+  const double disks = 3 * M_PI * 0.25;
+  const auto with_floor = read_lammps_dump(local, dir / "run.atoms", floor_wall());
+  ASSERT_TRUE(with_floor[0].packing_fraction.has_value());
+  EXPECT_NEAR(*with_floor[0].packing_fraction, disks / (10 * 10.1), 1e-15);
+  const auto box_only = read_lammps_dump(local, dir / "run.atoms", LammpsOptions{});
+  ASSERT_TRUE(box_only[0].packing_fraction.has_value());
+  EXPECT_NEAR(*box_only[0].packing_fraction, disks / 100, 1e-15);
+  // Without an atom dump there are no radii, so no rho.
+  const auto no_atoms = read_lammps_dump(local, std::nullopt, LammpsOptions{});
+  EXPECT_FALSE(no_atoms[0].packing_fraction.has_value());
+}
+
 TEST_F(ExternalFormats, LammpsNamedColumnsAndNoAtomDump) {
   const auto local = write(dir, "named.local",
                            block_local(7, "9 4 2.5 1 1 0.5\n4 11 1.0 0 0 0.25\n", 2, "a b fn tx ty total"));
