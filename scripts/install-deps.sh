@@ -27,7 +27,7 @@ test_packages=(
   python3 python3-gudhi python3-vtk9 python3-pytest python3-matplotlib python3-pandas
   python3-venv python3-pip python3-setuptools   # the Python package's install test
   time        # /usr/bin/time -v for the memory records (docs/reliability.md)
-  xvfb        # VTK 9.1 renders only through X: scripts/render-loops.py runs under xvfb-run
+  xvfb xauth  # VTK 9.1 renders only through X: scripts/render-loops.py runs under xvfb-run, which needs xauth
   gnuplot-nox  # the ensemble figures (apps/figures, forcenet-plot) and scripts/plot-distance-series.sh
   # fuzzing (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
