@@ -158,8 +158,12 @@ void write_vtk_polydata(std::ostream& out, const topology::Snapshot& snapshot, c
   out << "      <PointData Scalars=\"radius\">\n";
   data_array(out, "Int64", "id", 1, n, [&](std::size_t p) { put(out, static_cast<std::int64_t>(net.id(static_cast<ParticleIndex>(p)))); });
   data_array(out, "Float64", "radius", 1, n, [&](std::size_t p) { put(out, net.radius(static_cast<ParticleIndex>(p))); });
-  for (const auto& [name, values] : extras.point_arrays)
-    data_array(out, "Int64", name.c_str(), 1, n, [&](std::size_t p) { put(out, values[p]); });
+  // Named loop variables, not structured bindings: clang before 16 cannot
+  // capture a structured binding in a lambda.
+  for (const auto& array : extras.point_arrays) {
+    const auto& values = array.second;
+    data_array(out, "Int64", array.first.c_str(), 1, n, [&](std::size_t p) { put(out, values[p]); });
+  }
   out << "      </PointData>\n";
   // Cells are the contacts (lines), then the triangles (polygons).
   const std::size_t cells = c + nt;
@@ -168,11 +172,16 @@ void write_vtk_polydata(std::ostream& out, const topology::Snapshot& snapshot, c
   data_array(out, "Float64", "force_normalized", 1, cells,
              [&](std::size_t k) { put(out, k < c ? net.force(k) / graph_scale : 0.0); });
   data_array(out, "Float64", "cluster_birth", 1, cells, [&](std::size_t k) { put(out, k < c ? births[k] : -1.0); });
-  for (const auto& [name, values] : extras.contact_arrays)
-    data_array(out, "Int64", name.c_str(), 1, cells, [&](std::size_t k) { put(out, k < c ? values[k] : std::int64_t{-1}); });
-  for (const auto& [name, values] : extras.triangle_arrays)
-    data_array(out, "Int64", name.c_str(), 1, cells,
+  for (const auto& array : extras.contact_arrays) {
+    const auto& values = array.second;
+    data_array(out, "Int64", array.first.c_str(), 1, cells,
+               [&](std::size_t k) { put(out, k < c ? values[k] : std::int64_t{-1}); });
+  }
+  for (const auto& array : extras.triangle_arrays) {
+    const auto& values = array.second;
+    data_array(out, "Int64", array.first.c_str(), 1, cells,
                [&](std::size_t k) { put(out, k < c ? std::int64_t{-1} : values[k - c]); });
+  }
   if (nt > 0)
     data_array(out, "Int64", "kind", 1, cells, [&](std::size_t k) { put(out, std::int64_t{k < c ? 0 : 2}); });
   out << "      </CellData>\n";
