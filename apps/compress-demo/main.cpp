@@ -210,7 +210,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     r = proto.run_stage();
     ++ran;
     any = true;
-    time_left.stage_done(r.relax_windows, r.total_steps, log.elapsed());
+    time_left.stage_done(r.relax_windows, r.total_steps, log.elapsed(), r.rho, r.mean_contact_number);
     status.stage = r.stage;
     status.target_rho = r.target_rho;
     status.phase = "snapshot and topology";

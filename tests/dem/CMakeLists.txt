@@ -35,3 +35,9 @@ if(TARGET compress-demo)
   target_compile_definitions(compress_demo_progress_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
   add_dependencies(compress_demo_progress_tests compress-demo)
 endif()
+
+# compress-demo's time left (apps/compress-demo/eta.cpp) on synthetic stage
+# histories: the cost jump at jamming foreseen, priors replaced by measurements.
+forcenet_add_test(compress_demo_eta_tests SOURCES test_eta.cpp ${PROJECT_SOURCE_DIR}/apps/compress-demo/eta.cpp
+                  LIBS forcenet::dem)
+target_include_directories(compress_demo_eta_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/compress-demo)
