@@ -45,9 +45,10 @@ JammingPriors jamming_priors(int dim) {
   // (O'Hern et al., PRE 68, 011306, 2003). Windows: the most the small runs
   // needed per jammed stage on average. contact_cost: one contact per
   // particle costs about what a particle's whole dilute step does (measured
-  // 0.9-1.7x); 1.5 errs long. Sources and measurements: docs/dem.md.
-  if (dim == 3) return {0.55, 4.0, 7.7, 2.0, 1.0, 4.0, 1.5};
-  return {0.78, 3.0, 3.5, 1.5, 1.0, 4.0, 1.5};
+  // 0.6-1.6x, median 1.24); 1.3 errs long. Sources and measurements:
+  // docs/dem.md.
+  if (dim == 3) return {0.55, 4.0, 7.7, 2.0, 1.0, 4.0, 1.3};
+  return {0.78, 3.0, 3.5, 1.5, 1.0, 4.0, 1.3};
 }
 
 TimeLeft::TimeLeft(const ProtocolShape& shape, std::uint64_t step)
@@ -136,15 +137,16 @@ TimeLeft::Model TimeLeft::model_at(double rho_now) const {
     m.c1 = sum / static_cast<double>(n);
     m.c1_measured = true;
   } else {
-    // The prior, in units of the first dilute step this command measured
-    // (so on a loaded machine both are dearer).
-    const Stage* first = nullptr;
+    // The prior, in units of the cheapest dilute step this command measured:
+    // the cheapest, since another job slows a stage down, never up (on a
+    // loaded machine both are dearer: the unit follows).
+    double unit = 0;
     for (const Stage& s : stages_)
-      if (s.steps > 0 && s.seconds > 0) {
-        first = &s;
-        break;
+      if (!s.jammed && s.steps > 0 && s.seconds > 0) {
+        const double c = s.seconds / static_cast<double>(s.steps);
+        if (unit == 0 || c < unit) unit = c;
       }
-    if (first) m.c1 = priors_.contact_cost * first->seconds / static_cast<double>(first->steps);
+    m.c1 = priors_.contact_cost * unit;
   }
   // Windows per stage, dilute and jammed. The stage that jammed relaxes the
   // jump itself (3D small: 7 windows, then 2-3): not a guide to the next.

@@ -34,7 +34,7 @@ struct JammingPriors {
   double jammed_z;        // a stage ending with Z at or above this has jammed
   double dilute_windows;  // relaxation windows per stage before jamming ...
   double jammed_windows;  // ... and after
-  double contact_cost;    // c1 / (the first dilute stage's cost per step)
+  double contact_cost;    // c1 / (the cheapest dilute stage's cost per step)
 };
 JammingPriors jamming_priors(int dim);
 

@@ -89,8 +89,8 @@ TEST(CompressDemoEta, CostJumpAtJammingIsPredictedBeforeIt) {
   const double dilute_total = stages[2].seconds / static_cast<double>(stages[2].step) *
                               static_cast<double>(stages.back().step - stages[2].step);
   EXPECT_LT(dilute_total / (stages.back().seconds - stages[2].seconds), 0.4);
-  // From the priors (rho_J 0.78, Z 3 + 3.5 sqrt, 4 windows, a contact 1.5x
-  // the first stage's step, here 1.3x the truth's) every dilute stage's
+  // From the priors (rho_J 0.78, Z 3 + 3.5 sqrt, 4 windows, a contact 1.3x
+  // the cheapest dilute step, here 1.15x the truth's) every dilute stage's
   // estimate is long, by less than 50 %.
   for (std::size_t k = 1; k < stages.size() - 1 && stages[k].rho < t.rho_j; ++k) {
     const double r = ratio_after(s, stages, k);
@@ -115,11 +115,11 @@ TEST(CompressDemoEta, MeasuredValuesReplaceThePriors) {
   EXPECT_FALSE(eta.model().jammed);
   EXPECT_FALSE(eta.model().c1_measured);
   EXPECT_DOUBLE_EQ(eta.model().jammed_windows, 4);
-  // c1 is 1.5 times the first stage's cost per step.
+  // c1 is 1.3 times the cheapest dilute stage's cost per step (the first here).
   const double first_cost = stages[0].seconds / static_cast<double>(stages[0].step);
-  EXPECT_NEAR(eta.model().c1, 1.5 * first_cost, 1e-9 * first_cost);
+  EXPECT_NEAR(eta.model().c1, 1.3 * first_cost, 1e-9 * first_cost);
   EXPECT_DOUBLE_EQ(eta.model().rho_j, 0.78);
-  EXPECT_GT(before, 0.3);  // contacts 2.5x dearer than the prior, jamming 0.08 early: short, within 3.3x
+  EXPECT_GT(before, 0.3);  // contacts 2.9x dearer than the prior, jamming 0.08 early: short, within 3.3x
   // Three jammed stages later, the run's own values.
   const double after = ratio_after(s, stages, first + 2, &eta);
   const auto m = eta.model();
@@ -201,6 +201,26 @@ TEST(CompressDemoEta, DiluteWindowsAreMeasured) {
   EXPECT_DOUBLE_EQ(m.dilute_windows, 3);
   EXPECT_DOUBLE_EQ(m.jammed_windows, 4);  // never fewer than the dilute stages needed
   EXPECT_NEAR(m.c0_slope, t.c0_slope, 1e-3 * t.c0_slope);
+}
+
+TEST(CompressDemoEta, SlowStartDoesNotInflateTheContactPrior) {
+  // The first two stages ran at half speed (another job on the core): the
+  // prior on contacts takes the cheapest dilute step, not the first.
+  const ProtocolShape s = shape_2d();
+  const Truth t;
+  const auto plain = run(s, t);
+  auto stages = plain;
+  double extra = 0;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (i < 2) extra += plain[i].seconds - (i ? plain[i - 1].seconds : 0);
+    stages[i].seconds += extra;
+  }
+  TimeLeft eta(s, 0);
+  const double r = ratio_after(s, stages, 5, &eta);
+  const double cheapest = (stages[2].seconds - stages[1].seconds) / static_cast<double>(stages[2].step - stages[1].step);
+  EXPECT_NEAR(eta.model().c1, 1.3 * cheapest, 1e-9 * cheapest);
+  EXPECT_GT(r, 1.0);
+  EXPECT_LT(r, 1.5);
 }
 
 }  // namespace
