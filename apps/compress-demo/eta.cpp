@@ -42,13 +42,14 @@ JammingPriors jamming_priors(int dim) {
   // spheres ~0.55-0.64); the low end is taken, since jamming early means a
   // longer estimate. z_j = d + 1, the isostatic contact number with
   // friction; z_rise the prefactor of Z - Z_c ~ (phi - phi_c)^(1/2)
-  // (O'Hern et al., PRE 68, 011306, 2003). Windows: the most the small runs
-  // needed per jammed stage on average. contact_cost: one contact per
+  // (O'Hern et al., PRE 68, 011306, 2003). Windows: the mean over the small
+  // runs' jammed stages (2-4 by preset). contact_cost: one contact per
   // particle costs about what a particle's whole dilute step does (measured
-  // 0.6-1.6x, median 1.24); 1.3 errs long. Sources and measurements:
-  // docs/dem.md.
-  if (dim == 3) return {0.55, 4.0, 7.7, 2.0, 1.0, 4.0, 1.3};
-  return {0.78, 3.0, 3.5, 1.5, 1.0, 4.0, 1.3};
+  // 0.6-1.6x, median 1.24). Central values rather than long ones: three
+  // long choices multiplied to 2x in 3D, and rho_j already errs long.
+  // Sources and measurements: docs/dem.md.
+  if (dim == 3) return {0.55, 4.0, 7.7, 2.0, 1.0, 3.0, 1.25};
+  return {0.78, 3.0, 3.5, 1.5, 1.0, 3.0, 1.25};
 }
 
 TimeLeft::TimeLeft(const ProtocolShape& shape, std::uint64_t step)

@@ -19,7 +19,7 @@ struct Truth {
   double c1 = 6e-6;                   // per unit of Z
   double rho_j = 0.80;                // first jammed stage
   double z_j = 3.0, z_rise = 3.5;
-  double dilute_windows = 1, jammed_windows = 4;
+  double dilute_windows = 1, jammed_windows = 3;
   double z(double rho) const { return rho + 1e-9 >= rho_j ? z_j + z_rise * std::sqrt(rho - rho_j + 0.01) : 0.05; }
   double windows(double rho) const { return rho + 1e-9 >= rho_j ? jammed_windows : dilute_windows; }
   double cost(double rho) const { return c0 + c0_slope * (std::min(rho, rho_j) - 0.5) + c1 * z(rho); }
@@ -89,8 +89,8 @@ TEST(CompressDemoEta, CostJumpAtJammingIsPredictedBeforeIt) {
   const double dilute_total = stages[2].seconds / static_cast<double>(stages[2].step) *
                               static_cast<double>(stages.back().step - stages[2].step);
   EXPECT_LT(dilute_total / (stages.back().seconds - stages[2].seconds), 0.4);
-  // From the priors (rho_J 0.78, Z 3 + 3.5 sqrt, 4 windows, a contact 1.3x
-  // the cheapest dilute step, here 1.15x the truth's) every dilute stage's
+  // From the priors (rho_J 0.78, Z 3 + 3.5 sqrt, 3 windows, a contact 1.25x
+  // the cheapest dilute step, here 1.1x the truth's) every dilute stage's
   // estimate is long, by less than 50 %.
   for (std::size_t k = 1; k < stages.size() - 1 && stages[k].rho < t.rho_j; ++k) {
     const double r = ratio_after(s, stages, k);
@@ -111,15 +111,15 @@ TEST(CompressDemoEta, MeasuredValuesReplaceThePriors) {
   while (stages[first].rho < t.rho_j - 1e-9) ++first;
   TimeLeft eta(s, 0);
   const double before = ratio_after(s, stages, first - 1, &eta);
-  // Before jamming the priors (rho_J 0.78, 4 windows, c1 from the calibration) rule.
+  // Before jamming the priors (rho_J 0.78, 3 windows, c1 from the dilute cost) rule.
   EXPECT_FALSE(eta.model().jammed);
   EXPECT_FALSE(eta.model().c1_measured);
-  EXPECT_DOUBLE_EQ(eta.model().jammed_windows, 4);
-  // c1 is 1.3 times the cheapest dilute stage's cost per step (the first here).
+  EXPECT_DOUBLE_EQ(eta.model().jammed_windows, 3);
+  // c1 is 1.25 times the cheapest dilute stage's cost per step (the first here).
   const double first_cost = stages[0].seconds / static_cast<double>(stages[0].step);
-  EXPECT_NEAR(eta.model().c1, 1.3 * first_cost, 1e-9 * first_cost);
+  EXPECT_NEAR(eta.model().c1, 1.25 * first_cost, 1e-9 * first_cost);
   EXPECT_DOUBLE_EQ(eta.model().rho_j, 0.78);
-  EXPECT_GT(before, 0.3);  // contacts 2.9x dearer than the prior, jamming 0.08 early: short, within 3.3x
+  EXPECT_GT(before, 0.3);  // contacts 3x dearer than the prior, jamming 0.08 early: short, within 3.3x
   // Three jammed stages later, the run's own values.
   const double after = ratio_after(s, stages, first + 2, &eta);
   const auto m = eta.model();
@@ -192,13 +192,13 @@ TEST(CompressDemoEta, DearRunningStageRaisesTheEstimate) {
 TEST(CompressDemoEta, DiluteWindowsAreMeasured) {
   ProtocolShape s = shape_2d();
   Truth t;
-  t.dilute_windows = 3;
+  t.dilute_windows = 4;
   const auto stages = run(s, t);
   TimeLeft eta(s, 0);
   for (std::size_t i = 0; i < 4; ++i)
     eta.stage_done(stages[i].windows, stages[i].step, stages[i].seconds, stages[i].rho, stages[i].z);
   const auto m = eta.model();
-  EXPECT_DOUBLE_EQ(m.dilute_windows, 3);
+  EXPECT_DOUBLE_EQ(m.dilute_windows, 4);
   EXPECT_DOUBLE_EQ(m.jammed_windows, 4);  // never fewer than the dilute stages needed
   EXPECT_NEAR(m.c0_slope, t.c0_slope, 1e-3 * t.c0_slope);
 }
@@ -218,7 +218,7 @@ TEST(CompressDemoEta, SlowStartDoesNotInflateTheContactPrior) {
   TimeLeft eta(s, 0);
   const double r = ratio_after(s, stages, 5, &eta);
   const double cheapest = (stages[2].seconds - stages[1].seconds) / static_cast<double>(stages[2].step - stages[1].step);
-  EXPECT_NEAR(eta.model().c1, 1.3 * cheapest, 1e-9 * cheapest);
+  EXPECT_NEAR(eta.model().c1, 1.25 * cheapest, 1e-9 * cheapest);
   EXPECT_GT(r, 1.0);
   EXPECT_LT(r, 1.5);
 }
