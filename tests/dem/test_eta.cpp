@@ -5,10 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "eta.hpp"
+#include "forcenet/dem/packing.hpp"
+#include "forcenet/dem/protocol.hpp"
 
 namespace compress_demo {
 namespace {
@@ -221,6 +226,49 @@ TEST(CompressDemoEta, SlowStartDoesNotInflateTheContactPrior) {
   EXPECT_NEAR(eta.model().c1, 1.25 * cheapest, 1e-9 * cheapest);
   EXPECT_GT(r, 1.0);
   EXPECT_LT(r, 1.5);
+}
+
+// Real histories: the five paper-size 2D Hertz runs shipped in
+// docs/data/ens-2d-hertz-paper (each stage's wall_seconds, file writes not
+// included), replayed stage by stage. Recorded on a shared machine, so
+// within 2.5x rather than 2x (docs/dem.md gives the figures).
+TEST(CompressDemoEta, PaperSizeHistoriesWithinAFactorOfTwoAndAHalf) {
+  const auto preset = forcenet::dem::make_preset("2d-hertz", "paper", 1);
+  const auto packing = forcenet::dem::make_packing(preset.packing);
+  ProtocolShape s;
+  s.dim = 2;
+  for (double r : packing.radius) s.particle_volume += std::numbers::pi * r * r;
+  s.wall_speed = preset.protocol.wall_speed;
+  s.dt = preset.dt;
+  s.delta_rho = preset.protocol.delta_rho;
+  s.rho_max = preset.protocol.rho_max;
+  s.relax_window = preset.protocol.relax_window;
+  for (int run = 1; run <= 5; ++run) {
+    const std::string file =
+        std::string(FORCENET_SOURCE_DIR) + "/docs/data/ens-2d-hertz-paper/run-0" + std::to_string(run) + "/stages.csv";
+    std::ifstream in(file);
+    ASSERT_TRUE(in) << file;
+    std::string line;
+    std::getline(in, line);
+    std::vector<StageRecord> stages;
+    double elapsed = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream fields(line);
+      for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+      ASSERT_GE(f.size(), 15u) << file;
+      elapsed += std::stod(f[14]);
+      stages.push_back({std::stod(f[2]), std::stoull(f[11]), elapsed, static_cast<std::uint32_t>(std::stoul(f[12])),
+                        std::stod(f[3])});
+    }
+    ASSERT_GT(stages.size(), 15u) << file;
+    for (std::size_t k = 0; k + 1 < stages.size(); ++k) {
+      if (stages[k].seconds < 0.1 * elapsed) continue;
+      const double r = ratio_after(s, stages, k);
+      EXPECT_GT(r, 0.5) << file << " after stage " << k;
+      EXPECT_LT(r, 2.5) << file << " after stage " << k;
+    }
+  }
 }
 
 }  // namespace
