@@ -84,7 +84,8 @@ TimeLeft::Model TimeLeft::model_at(double rho_now) const {
   // c0: a line in rho through the recent dilute stages.
   std::vector<std::pair<double, double>> dilute;
   for (auto it = stages_.rbegin(); it != stages_.rend() && dilute.size() < kDiluteFit; ++it)
-    if (!it->jammed && it->steps > 0 && it->seconds > 0) dilute.emplace_back(it->rho, it->seconds / static_cast<double>(it->steps));
+    if (!it->jammed && it->steps > 0 && it->seconds > 0)
+      dilute.emplace_back(it->rho, it->seconds / static_cast<double>(it->steps));
   if (!dilute.empty()) {
     const Line l = fit_line(dilute);
     m.rho0 = l.x0;
@@ -187,7 +188,8 @@ std::optional<double> TimeLeft::seconds(double box_side, double target_rho, std:
   Model m = model_at(rho_now);
   // Nothing finished yet: the running stage's cost so far is the dilute cost.
   const bool running_measured = step >= last_step_ + 1000 && seconds_now > last_seconds_;
-  const double running_cost = running_measured ? (seconds_now - last_seconds_) / static_cast<double>(step - last_step_) : 0;
+  const double running_cost =
+      running_measured ? (seconds_now - last_seconds_) / static_cast<double>(step - last_step_) : 0;
   if (stages_.empty() && running_measured) {
     m.rho0 = rho_now;
     m.c0_at_rho0 = running_cost;

@@ -222,7 +222,8 @@ TEST(CompressDemoEta, SlowStartDoesNotInflateTheContactPrior) {
   }
   TimeLeft eta(s, 0);
   const double r = ratio_after(s, stages, 5, &eta);
-  const double cheapest = (stages[2].seconds - stages[1].seconds) / static_cast<double>(stages[2].step - stages[1].step);
+  const double cheapest =
+      (stages[2].seconds - stages[1].seconds) / static_cast<double>(stages[2].step - stages[1].step);
   EXPECT_NEAR(eta.model().c1, 1.25 * cheapest, 1e-9 * cheapest);
   EXPECT_GT(r, 1.0);
   EXPECT_LT(r, 1.5);
