@@ -142,7 +142,7 @@ ContactNetwork read_positions(std::istream& in, const std::string& name) {
   while (lines.next(line)) {
     ++line_no;
     if (starts_with_hash(line)) continue;
-    detail::split_fields(detail::strip_comment(line), fields);
+    detail::split_record(line, fields);
     if (fields.empty()) continue;
     LineParser p(name, line_no);
     if (expected_fields == 0) {
@@ -180,9 +180,20 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
   std::vector<Seen> walls_seen;
   bool header = false;  // a "# forcenet" line or a directive: the file is a network, even without contacts
 
+  detail::SimpleRecord simple;
   while (lines.next(line)) {
     ++line_no;
-    if (starts_with_hash(line)) {
+    // "i j force", the usual record, in one pass; anything else below.
+    std::int64_t id_i = 0, id_j = -1;
+    std::optional<Wall> wall;
+    double f = 0, fn = ContactNetwork::kUnknown, ft = ContactNetwork::kUnknown;
+    const bool is_simple = detail::parse_simple_record(line, simple);
+    if (is_simple) {
+      id_i = simple.i;
+      id_j = simple.j;
+      f = simple.force;
+      ++records;
+    } else if (starts_with_hash(line)) {
       const Directive d = parse_directive(line, name, line_no);
       if (d.dim != 0 || !d.columns.empty() || is_forcenet_header(line)) header = true;
       if (d.dim != 0) {
@@ -200,31 +211,30 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
       }
       continue;
     }
-    detail::split_fields(detail::strip_comment(line), fields);
-    if (fields.empty()) continue;
-    ++records;
     LineParser p(name, line_no);
-    if (fields.size() < 3)
-      p.fail("expected at least 3 fields (i j force), got " + std::to_string(fields.size()));
+    if (!is_simple) {
+      detail::split_record(line, fields);
+      if (fields.empty()) continue;
+      ++records;
+      if (fields.size() < 3)
+        p.fail("expected at least 3 fields (i j force), got " + std::to_string(fields.size()));
 
-    const auto id_i = p.id(fields[0], 1);
-    std::optional<Wall> wall;
-    std::int64_t id_j = -1;
-    if (looks_numeric(fields[1])) {
-      id_j = p.id(fields[1], 2);
-    } else {
-      wall = topology::parse_wall(fields[1]);
-      if (!wall) p.fail("field 2: unknown wall name " + detail::quote(fields[1]) + " (walls are x- x+ y- y+ z- z+)");
-      if (network.dim() == 2 && topology::wall_axis(*wall) == 2)
-        p.fail("field 2: wall " + std::string(fields[1]) + " in a 2D network");
-    }
-    const double f = p.force(fields[2], 3, "force");
-    double fn = ContactNetwork::kUnknown, ft = ContactNetwork::kUnknown;
-    for (std::size_t k = 3; k < fields.size(); ++k) {
-      const int column = static_cast<int>(k + 1);
-      if (k == normal_column) fn = p.force(fields[k], column, "normal force");
-      else if (k == tangential_column) ft = p.force(fields[k], column, "tangential force");
-      else p.number(fields[k], column, "value");  // further columns: checked, not kept
+      id_i = p.id(fields[0], 1);
+      if (looks_numeric(fields[1])) {
+        id_j = p.id(fields[1], 2);
+      } else {
+        wall = topology::parse_wall(fields[1]);
+        if (!wall) p.fail("field 2: unknown wall name " + detail::quote(fields[1]) + " (walls are x- x+ y- y+ z- z+)");
+        if (network.dim() == 2 && topology::wall_axis(*wall) == 2)
+          p.fail("field 2: wall " + std::string(fields[1]) + " in a 2D network");
+      }
+      f = p.force(fields[2], 3, "force");
+      for (std::size_t k = 3; k < fields.size(); ++k) {
+        const int column = static_cast<int>(k + 1);
+        if (k == normal_column) fn = p.force(fields[k], column, "normal force");
+        else if (k == tangential_column) ft = p.force(fields[k], column, "tangential force");
+        else p.number(fields[k], column, "value");  // further columns: checked, not kept
+      }
     }
 
     auto index = [&](std::int64_t id) {

@@ -91,7 +91,7 @@ bool DumpReader::read_header(DumpBlockHeader& h) {
       std::vector<std::string_view> fields;
       for (int axis = 0; axis < 3; ++axis) {
         if (!getline()) truncated();
-        split_fields(strip_comment(line_), fields);
+        split_record(line_, fields);
         if (fields.size() < 2) fail("box bounds: expected 'lo hi' (and a tilt factor if triclinic)");
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const auto v = parse_double(fields[k]);
@@ -131,7 +131,7 @@ void DumpReader::next_row(const DumpBlockHeader& h, std::size_t k, std::vector<s
   };
   if (!getline()) short_block("the file ends after");
   if (starts_with(trim(line_), "ITEM:")) short_block("the block has only");
-  split_fields(strip_comment(line_), fields);
+  split_record(line_, fields);
   if (fields.size() != h.columns.size())
     fail("expected " + std::to_string(h.columns.size()) + " fields as named on line " +
          std::to_string(h.columns_line) + ", got " + std::to_string(fields.size()));

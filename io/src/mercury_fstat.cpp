@@ -104,7 +104,7 @@ struct FstatSource::State {
         take_header();
         continue;
       }
-      detail::split_fields(detail::strip_comment(line), f);
+      detail::split_record(line, f);
       if (f.empty()) continue;
       if (f.size() < kMinFields)
         fail(line_no, "expected at least 10 fields (t i j cx cy cz delta delta_t Fn Ft), got " + std::to_string(f.size()));

@@ -31,6 +31,28 @@ inline std::optional<std::pair<std::size_t, std::size_t>> first_repeated_pair(st
   constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
   const auto lo = [&](std::size_t c) { return std::min(i[c], j[c]); };
   const auto hi = [&](std::size_t c) { return std::max(i[c], j[c]); };
+  // Most writers list the contacts particle by particle (lower index first):
+  // then the pairs are already grouped, and when they also rise within each
+  // group no pair can repeat. One sequential pass finds out, and spares the
+  // sort's two arrays (or all three) with their fresh pages.
+  bool grouped = true, rising = true;
+  for (std::size_t c = 1; c < n && grouped; ++c) {
+    const auto a = lo(c - 1), b = lo(c);
+    grouped = a <= b;
+    rising = rising && (a < b || (a == b && hi(c - 1) < hi(c)));
+  }
+  if (grouped && rising) return std::nullopt;
+  if (grouped) {
+    // The general pass below with the identity for `order`: the first repeat
+    // in the file is the first one met.
+    std::vector<std::uint32_t> mark(particles, kNone);
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t m = mark[hi(c)];
+      if (m != kNone && lo(m) == lo(c)) return std::make_pair(c, std::size_t{m});
+      mark[hi(c)] = static_cast<std::uint32_t>(c);
+    }
+    return std::nullopt;
+  }
   // Contacts grouped by their lower index, in file order within a group;
   // after the placement, end[p] is where group p ends (and group p - 1's end
   // is where it begins).
