@@ -118,16 +118,23 @@ std::unique_ptr<std::istream> open_input_file(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw ParseError(name, 0, "is a directory, not a file");
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw ParseError(name, 0, std::string("cannot open: ") + std::strerror(errno));
+  // One open for a plain file: its first byte, looked at without taking it,
+  // cannot start the gzip magic, and the stream is returned as it is. Only a
+  // file that starts with 0x1f is opened again, to check the second byte
+  // and hand it to zlib.
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) throw ParseError(name, 0, std::string("cannot open: ") + std::strerror(errno));
+  if (in->peek() != 0x1f) {
+    in->clear();  // an empty file, or a read error, shows again at the first read, as before
+    return in;
   }
+  in.reset();
   if (has_gzip_magic(path)) {
     gzFile file = gzopen(name.c_str(), "rb");
     if (!file) throw ParseError(name, 0, std::string("cannot open: ") + std::strerror(errno));
     return std::make_unique<OwningStream<GzBuf>>(std::make_unique<GzBuf>(file, name));
   }
-  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  in = std::make_unique<std::ifstream>(path, std::ios::binary);
   if (!*in) throw ParseError(name, 0, std::string("cannot open: ") + std::strerror(errno));
   return in;
 }

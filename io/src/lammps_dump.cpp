@@ -177,23 +177,35 @@ AtomMap resolve_atoms(const DumpReader& r, const DumpBlockHeader& h, const Lammp
   return m;
 }
 
-// A LAMMPS atom id: an integer, possibly printed as a float by dump_modify format.
-std::int64_t parse_id(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column) {
-  std::int64_t value = 0;
-  if (detail::parse_non_negative(field, value) == detail::IntStatus::Ok) return value;
+// The cold half of parse_id: ids printed as floats, and the error.
+std::int64_t parse_float_id(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column) {
   const auto d = detail::parse_double(field);
   if (d && *d >= 0 && *d < 9007199254740992.0 && std::floor(*d) == *d) return static_cast<std::int64_t>(*d);
   r.fail(line, "field " + std::to_string(column + 1) + ": atom id " + detail::quote(field) +
                    " is not a non-negative integer");
 }
 
-double parse_number(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column,
-                    const char* what) {
+// A LAMMPS atom id: an integer, possibly printed as a float by dump_modify
+// format. This hot half and parse_number's are small enough to be inlined
+// into the row loop, which the messages, kept out of line, would prevent.
+inline std::int64_t parse_id(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column) {
+  std::int64_t value = 0;
+  if (detail::parse_non_negative(field, value) == detail::IntStatus::Ok) return value;
+  return parse_float_id(r, line, field, column);
+}
+
+// Why a field is not a finite number (v is parse_double's answer).
+[[noreturn]] void number_problem(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column,
+                                 const char* what, const std::optional<double>& v) {
+  r.fail(line, "field " + std::to_string(column + 1) + ": " + what + " " + detail::quote(field) +
+                   (v ? " is not finite" : " is not a number"));
+}
+
+inline double parse_number(const DumpReader& r, std::size_t line, std::string_view field, std::size_t column,
+                           const char* what) {
   const auto v = detail::parse_double(field);
-  if (!v) r.fail(line, "field " + std::to_string(column + 1) + ": " + what + " " + detail::quote(field) + " is not a number");
-  if (!std::isfinite(*v))
-    r.fail(line, "field " + std::to_string(column + 1) + ": " + what + " " + detail::quote(field) + " is not finite");
-  return *v;
+  if (v && std::isfinite(*v)) return *v;
+  number_problem(r, line, field, column, what, v);
 }
 
 struct AtomRow {
@@ -445,12 +457,15 @@ struct LammpsDumpSource::State {
       const auto a = parse_id(*local, line, col(m.id1), static_cast<std::size_t>(m.id1));
       const auto b = parse_id(*local, line, col(m.id2), static_cast<std::size_t>(m.id2));
       if (a == b) local->fail(line, "atom " + std::to_string(a) + " is in contact with itself");
-      auto index = [&](std::int64_t id) -> ParticleIndex {
-        if (auto p = net.find(id)) return *p;
+      const auto add = [&](std::int64_t id) -> ParticleIndex {  // a new id: the cold path
         if (closed)
           local->fail(line, "atom " + std::to_string(id) + " is not in timestep " + std::to_string(h.step) +
                                 " of the atom dump " + atoms->name());
         return net.add_particle(id);
+      };
+      const auto index = [&](std::int64_t id) -> ParticleIndex {
+        if (auto p = net.find(id)) return *p;
+        return add(id);
       };
       const auto i = index(a), j = index(b);
       const auto num = [&](int k, const char* what) {

@@ -130,7 +130,11 @@ void DumpReader::next_row(const DumpBlockHeader& h, std::size_t k, std::vector<s
          " rows (line " + std::to_string(h.count_line) + ") but " + how + " " + std::to_string(k));
   };
   if (!getline()) short_block("the file ends after");
-  if (starts_with(trim(line_), "ITEM:")) short_block("the block has only");
+  // starts_with(trim(line_), "ITEM:"), without the trim: a row starts with a digit.
+  std::size_t first = 0;
+  while (first < line_.size() && (line_[first] == ' ' || line_[first] == '\t')) ++first;
+  if (first < line_.size() && line_[first] == 'I' && starts_with(line_.substr(first), "ITEM:"))
+    short_block("the block has only");
   split_record(line_, fields);
   if (fields.size() != h.columns.size())
     fail("expected " + std::to_string(h.columns.size()) + " fields as named on line " +
