@@ -52,6 +52,20 @@ public:
       row(fields, line_no_);
     }
   }
+  // The same, with a first try at each row: fast(line, line_no) parses the
+  // line itself and returns true, or returns false and the row goes through
+  // the split and row(fields, line_no) as above. The end-of-block checks come
+  // first either way.
+  template <class Fast, class Row>
+  void read_rows(const DumpBlockHeader& header, Fast&& fast, Row&& row) {
+    std::vector<std::string_view> fields;
+    for (std::size_t k = 0; k < header.count; ++k) {
+      next_row_line(header, k);
+      if (fast(line_, line_no_)) continue;
+      split_row(header, fields);
+      row(fields, line_no_);
+    }
+  }
   void skip_rows(const DumpBlockHeader& header) {
     read_rows(header, [](const auto&, std::size_t) {});
   }
@@ -61,7 +75,14 @@ public:
 
 private:
   bool getline();
-  void next_row(const DumpBlockHeader& header, std::size_t k, std::vector<std::string_view>& fields);
+  void next_row(const DumpBlockHeader& header, std::size_t k, std::vector<std::string_view>& fields) {
+    next_row_line(header, k);
+    split_row(header, fields);
+  }
+  // Row k's line, or the error for a block that ends early.
+  void next_row_line(const DumpBlockHeader& header, std::size_t k);
+  // The current line's fields, as many as the ITEM line names.
+  void split_row(const DumpBlockHeader& header, std::vector<std::string_view>& fields);
 
   std::unique_ptr<std::istream> in_;
   LineReader lines_;

@@ -452,10 +452,33 @@ struct LammpsDumpSource::State {
     };
     net.reserve(std::max(net.particle_count(), closed ? std::size_t{0} : h.count / 2), h.count);
     try {
-    local->read_rows(h, [&](const std::vector<std::string_view>& f, std::size_t line) {
+    // A row is first scanned in one pass for the columns the mapping uses
+    // (detail::RowScan); a row it declines is split and parsed field by
+    // field, which words every problem. Both end in `row`, with the values
+    // already parsed (scanned) or not (nullptr).
+    std::vector<unsigned char> roles(h.columns.size(), detail::RowScan::kSkip);
+    bool scannable = m.id1 >= 0 && m.id2 >= 0;
+    const auto assign = [&](int k, unsigned char role) {
+      if (k < 0) return;
+      auto& r = roles[static_cast<std::size_t>(k)];
+      if (r != detail::RowScan::kSkip && r != role) scannable = false;
+      r = role;
+    };
+    assign(m.id1, detail::RowScan::kId);
+    assign(m.id2, detail::RowScan::kId);
+    assign(m.normal, detail::RowScan::kNumber);
+    assign(m.force, detail::RowScan::kNumber);
+    for (int k : m.tangential) assign(k, detail::RowScan::kNumber);
+    for (int k : m.check_vector) assign(k, detail::RowScan::kNumber);
+    detail::RowScan scan(std::move(roles));
+    const auto row = [&](const std::vector<std::string_view>& f, std::size_t line, const detail::RowScan* scanned) {
       auto col = [&](int k) { return f[static_cast<std::size_t>(k)]; };
-      const auto a = parse_id(*local, line, col(m.id1), static_cast<std::size_t>(m.id1));
-      const auto b = parse_id(*local, line, col(m.id2), static_cast<std::size_t>(m.id2));
+      const auto id_at = [&](int k) {
+        return scanned ? scanned->ints[static_cast<std::size_t>(k)]
+                       : parse_id(*local, line, col(k), static_cast<std::size_t>(k));
+      };
+      const auto a = id_at(m.id1);
+      const auto b = id_at(m.id2);
       if (a == b) local->fail(line, "atom " + std::to_string(a) + " is in contact with itself");
       const auto add = [&](std::int64_t id) -> ParticleIndex {  // a new id: the cold path
         if (closed)
@@ -469,7 +492,8 @@ struct LammpsDumpSource::State {
       };
       const auto i = index(a), j = index(b);
       const auto num = [&](int k, const char* what) {
-        return parse_number(*local, line, col(k), static_cast<std::size_t>(k), what);
+        return scanned ? scanned->numbers[static_cast<std::size_t>(k)]
+                       : parse_number(*local, line, col(k), static_cast<std::size_t>(k), what);
       };
       double normal = ContactNetwork::kUnknown, tangential = ContactNetwork::kUnknown, force;
       if (m.normal >= 0) normal = num(m.normal, "normal force");
@@ -506,7 +530,15 @@ struct LammpsDumpSource::State {
             local->fail(line, repeat_message(a, b, c));
         local->fail(line, e.what());
       }
-    });
+    };
+    local->read_rows(
+        h,
+        [&](std::string_view text, std::size_t line) {
+          if (!scannable || !scan.scan(text)) return false;
+          row(scan.fields, line, &scan);
+          return true;
+        },
+        [&](const std::vector<std::string_view>& f, std::size_t line) { row(f, line, nullptr); });
     } catch (const ParseError& e) {
       // A gzip error has no line: it comes after every row read so far.
       report_repeat(e.line() == 0 ? std::numeric_limits<std::size_t>::max() : e.line());

@@ -124,7 +124,7 @@ bool DumpReader::read_header(DumpBlockHeader& h) {
   return true;
 }
 
-void DumpReader::next_row(const DumpBlockHeader& h, std::size_t k, std::vector<std::string_view>& fields) {
+void DumpReader::next_row_line(const DumpBlockHeader& h, std::size_t k) {
   const auto short_block = [&](const char* how) {
     fail("truncated block: timestep " + std::to_string(h.step) + " declares " + std::to_string(h.count) +
          " rows (line " + std::to_string(h.count_line) + ") but " + how + " " + std::to_string(k));
@@ -135,6 +135,9 @@ void DumpReader::next_row(const DumpBlockHeader& h, std::size_t k, std::vector<s
   while (first < line_.size() && (line_[first] == ' ' || line_[first] == '\t')) ++first;
   if (first < line_.size() && line_[first] == 'I' && starts_with(line_.substr(first), "ITEM:"))
     short_block("the block has only");
+}
+
+void DumpReader::split_row(const DumpBlockHeader& h, std::vector<std::string_view>& fields) {
   split_record(line_, fields);
   if (fields.size() != h.columns.size())
     fail("expected " + std::to_string(h.columns.size()) + " fields as named on line " +

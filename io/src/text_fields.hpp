@@ -180,4 +180,58 @@ inline bool parse_simple_record(std::string_view line, SimpleRecord& record) {
   return true;
 }
 
+// A row of a table with named columns (a LAMMPS dump) in one pass, for the
+// columns a reader uses: role[k] is kSkip (field k is only counted), kId (1
+// to 18 digits) or kNumber (a finite number). True when the line has exactly
+// role.size() fields and every used one parses so; then fields[k] is field k
+// for the used columns, ints[k] its id and numbers[k] its value. False for
+// anything else, which the reader then takes through split_record and its
+// checked parsers: for a line accepted here they give the same values.
+struct RowScan {
+  static constexpr unsigned char kSkip = 0, kId = 1, kNumber = 2;
+  std::vector<unsigned char> role;
+  std::vector<std::string_view> fields;
+  std::vector<std::int64_t> ints;
+  std::vector<double> numbers;
+
+  explicit RowScan(std::vector<unsigned char> roles)
+      : role(std::move(roles)), fields(role.size()), ints(role.size(), 0), numbers(role.size(), 0) {}
+
+  bool scan(std::string_view line) {
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    const std::size_t n = role.size();
+    std::size_t k = 0;
+    for (;;) {
+      while (p != end && byte_class(*p) == 1) ++p;
+      if (p == end || *p == '#') break;
+      if (k == n) return false;  // too many fields
+      const char* start = p;
+      if (role[k] == kId) {
+        std::uint64_t v = 0;
+        while (p != end) {
+          const auto d = static_cast<unsigned>(static_cast<unsigned char>(*p)) - unsigned{'0'};
+          if (d > 9) break;
+          v = v * 10 + d;
+          ++p;
+        }
+        if (p == start || p - start > 18 || (p != end && byte_class(*p) == 0)) return false;
+        ints[k] = static_cast<std::int64_t>(v);
+      } else if (role[k] == kNumber) {
+        double v = 0;
+        const auto [ptr, ec] = fast_float::from_chars(p, end, v);
+        if (ec != std::errc() || ptr == p || (ptr != end && byte_class(*ptr) == 0) || !std::isfinite(v))
+          return false;
+        p = ptr;
+        numbers[k] = v;
+      } else {
+        while (p != end && byte_class(*p) == 0) ++p;
+      }
+      fields[k] = std::string_view(start, static_cast<std::size_t>(p - start));
+      ++k;
+    }
+    return k == n;
+  }
+};
+
 }  // namespace forcenet::io::detail

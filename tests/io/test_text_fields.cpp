@@ -169,5 +169,41 @@ TEST(TextFields, SimpleRecordAgreesWithTheCheckedPath) {
   }
 }
 
+// The one-pass dump row scanner: what it accepts, the split and the checked
+// parsers accept with the same fields and values.
+TEST(TextFields, RowScanAgreesWithTheCheckedPath) {
+  RowScan scan({RowScan::kSkip, RowScan::kId, RowScan::kId, RowScan::kNumber});
+  const auto check = [&](const std::string& t) {
+    if (!scan.scan(t)) return false;
+    std::vector<std::string_view> f;
+    split_record(t, f);
+    EXPECT_EQ(f.size(), 4u) << "'" << t << "'";
+    if (f.size() != 4) return true;
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(scan.fields[k], f[k]) << "'" << t << "' field " << k;
+    for (std::size_t k : {1, 2}) {
+      std::int64_t v = -1;
+      EXPECT_EQ(static_cast<int>(parse_non_negative(f[k], v)), static_cast<int>(IntStatus::Ok)) << "'" << t << "'";
+      EXPECT_EQ(scan.ints[k], v) << "'" << t << "'";
+    }
+    const auto x = parse_double(f[3]);
+    EXPECT_TRUE(x && std::isfinite(*x)) << "'" << t << "'";
+    if (x) EXPECT_EQ(std::memcmp(&scan.numbers[3], &*x, sizeof(double)), 0) << "'" << t << "'";
+    return true;
+  };
+  for (const char* t : {"1 1 21 4.07", "x 3 4 -1e-3", " 7\t8,9 0 # c", "a 1 2 3#c", "1 2 3 -0\r"})
+    EXPECT_TRUE(check(t)) << t;
+  for (const char* t : {"1 1 21", "1 1 21 4 5", "1 +1 2 3", "1 1.0 2 3", "1 -1 2 3", "1 1 2 nan", "1 1 2 inf",
+                        "1 1 2 1e999", "1 1 2 3x", "1 1x 2 3", "1 1 2 +3", "1 1234567890123456789 2 3", "# 1 2 3 4"})
+    EXPECT_FALSE(check(t)) << t;
+  std::mt19937_64 rng(15151);
+  const std::string alphabet = "0123456789 .,e-+#\txn";
+  for (int n = 0; n < 200000; ++n) {
+    std::string t;
+    const auto length = rng() % 16;
+    for (std::size_t k = 0; k < length; ++k) t += alphabet[rng() % alphabet.size()];
+    check(t);
+  }
+}
+
 }  // namespace
 }  // namespace forcenet::io::detail
