@@ -91,7 +91,7 @@ bool DumpReader::read_header(DumpBlockHeader& h) {
       std::vector<std::string_view> fields;
       for (int axis = 0; axis < 3; ++axis) {
         if (!getline()) truncated();
-        split_fields(strip_comment(line_), fields);
+        split_record(line_, fields);
         if (fields.size() < 2) fail("box bounds: expected 'lo hi' (and a tilt factor if triclinic)");
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const auto v = parse_double(fields[k]);
@@ -124,14 +124,21 @@ bool DumpReader::read_header(DumpBlockHeader& h) {
   return true;
 }
 
-void DumpReader::next_row(const DumpBlockHeader& h, std::size_t k, std::vector<std::string_view>& fields) {
+void DumpReader::next_row_line(const DumpBlockHeader& h, std::size_t k) {
   const auto short_block = [&](const char* how) {
     fail("truncated block: timestep " + std::to_string(h.step) + " declares " + std::to_string(h.count) +
          " rows (line " + std::to_string(h.count_line) + ") but " + how + " " + std::to_string(k));
   };
   if (!getline()) short_block("the file ends after");
-  if (starts_with(trim(line_), "ITEM:")) short_block("the block has only");
-  split_fields(strip_comment(line_), fields);
+  // starts_with(trim(line_), "ITEM:"), without the trim: a row starts with a digit.
+  std::size_t first = 0;
+  while (first < line_.size() && (line_[first] == ' ' || line_[first] == '\t')) ++first;
+  if (first < line_.size() && line_[first] == 'I' && starts_with(line_.substr(first), "ITEM:"))
+    short_block("the block has only");
+}
+
+void DumpReader::split_row(const DumpBlockHeader& h, std::vector<std::string_view>& fields) {
+  split_record(line_, fields);
   if (fields.size() != h.columns.size())
     fail("expected " + std::to_string(h.columns.size()) + " fields as named on line " +
          std::to_string(h.columns_line) + ", got " + std::to_string(fields.size()));
