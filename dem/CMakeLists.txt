@@ -3,6 +3,10 @@ add_library(forcenet_dem
   src/contact_model.cpp
   src/simulation.cpp
   src/dispatch.cpp
+  src/dispatch_linear_2d.cpp
+  src/dispatch_linear_3d.cpp
+  src/dispatch_hertz_2d.cpp
+  src/dispatch_hertz_3d.cpp
   src/neighbour_list.cpp
   src/walls.cpp
   src/startup_checks.cpp

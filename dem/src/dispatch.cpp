@@ -1,21 +1,12 @@
 // One compiled stepping loop per (law, friction, zero-force rule,
 // integrator), chosen once in the constructor, so that no contact branches
 // on the model. The loops themselves are in integrators.hpp and
-// force_loop.hpp; this file only instantiates them.
+// force_loop.hpp; dispatch_{linear,hertz}_{2d,3d}.cpp instantiate them, and
+// this file only calls the instantiations (it sees no loop's definition).
 #include "contact_law.hpp"
-#include "force_loop.hpp"
 #include "forcenet/dem/simulation.hpp"
-#include "integrators.hpp"
 
 namespace forcenet::dem {
-
-template <int D>
-template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
-void Simulation<D>::select() {
-  runner_ = &Simulation::run_impl<Law, Friction, Rule, Kind>;
-  forces_ = &Simulation::compute_forces<Law, Friction, Rule, false>;
-  recorder_ = &Simulation::compute_forces<Law, Friction, Rule, true>;
-}
 
 template <int D>
 void Simulation<D>::select_dispatch() {
