@@ -12,6 +12,10 @@ option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
 option(FORCENET_WITH_DEM "Build the built-in DEM front-end (dem/, compress-demo)" ON)
 option(FORCENET_BUILD_PYTHON "Build the forcenet Python package (python/; needs Python 3 with NumPy and pybind11)" ${FORCENET_IS_TOP_LEVEL})
 option(FORCENET_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; instruments everything)" OFF)
+# Precompiled gtest.h and CLI11: the heaviest headers, compiled once instead of
+# in each test file and each of pd-tool's files (CI builds everything twice).
+# ccache caches such builds only with `ccache -o sloppiness=pch_defines,time_macros`.
+option(FORCENET_PRECOMPILED_HEADERS "Precompile gtest.h for the tests and CLI11 for pd-tool" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

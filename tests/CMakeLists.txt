@@ -11,11 +11,29 @@ function(forcenet_add_test name)
   target_compile_definitions(${name} PRIVATE
     FORCENET_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     FORCENET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The tests' own code is compiled at -O1 in optimised builds: the work they
+  # check runs in the libraries and programs (built at -O3), and -O1 cuts a
+  # third of the compile time of a test file. Without -ffast-math the
+  # optimisation level does not change a floating-point result.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+  # gtest.h costs about 2 s of compile time in each of the ~50 test files, in
+  # every build (release, then ASan in CI): the first test target precompiles
+  # it once and the others reuse that copy. GCC falls back to the header
+  # itself if a target's flags make the copy unusable.
+  if(FORCENET_PRECOMPILED_HEADERS)
+    get_property(pch_owner GLOBAL PROPERTY FORCENET_TEST_PCH_OWNER)
+    if(pch_owner)
+      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+    else()
+      target_precompile_headers(${name} PRIVATE <gtest/gtest.h>)
+      set_property(GLOBAL PROPERTY FORCENET_TEST_PCH_OWNER ${name})
+    endif()
+  endif()
 endfunction()
 
 add_subdirectory(topology)

@@ -245,8 +245,12 @@ TEST(CompressDemoEta, PaperSizeHistoriesWithinAFactorOfTwoAndAHalf) {
   s.rho_max = preset.protocol.rho_max;
   s.relax_window = preset.protocol.relax_window;
   for (int run = 1; run <= 5; ++run) {
-    const std::string file =
-        std::string(FORCENET_SOURCE_DIR) + "/docs/data/ens-2d-hertz-paper/run-0" + std::to_string(run) + "/stages.csv";
+    // Appended piece by piece: GCC 12 at -O1 warns, wrongly, of an overflow
+    // in the one-expression form (-Wstringop-overflow).
+    std::string file = FORCENET_SOURCE_DIR;
+    file += "/docs/data/ens-2d-hertz-paper/run-0";
+    file += std::to_string(run);
+    file += "/stages.csv";
     std::ifstream in(file);
     ASSERT_TRUE(in) << file;
     std::string line;
