@@ -19,6 +19,7 @@ build_packages=(
   libgudhi-dev libcgal-dev libboost-graph-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev
   zlib1g-dev   # gzip-compressed inputs
+  libfast-float-dev   # the readers parse numbers with fast_float (io/CMakeLists.txt)
   pybind11-dev python3-dev python3-numpy   # the Python package, built by default
 )
 # Only the tests, benchmarks, fuzzing and reference runs (scripts/test.sh).
