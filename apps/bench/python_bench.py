@@ -90,8 +90,12 @@ def threads(side, reps):
 
     f_serial = min(faults(serial, 2) for _ in range(3))
     f_parallel = min(faults(parallel, 2) for _ in range(3))
-    s = min(serial() for _ in range(reps))
-    p = min(parallel() for _ in range(reps))
+    # Interleaved, so that a change of the machine's speed during the run
+    # (other jobs, a VM's stolen time) reaches both sides alike.
+    s, p = float("inf"), float("inf")
+    for _ in range(reps):
+        s = min(s, serial())
+        p = min(p, parallel())
     return s, p, f_serial, f_parallel
 
 
