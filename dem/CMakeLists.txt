@@ -16,6 +16,17 @@ add_library(forcenet_dem
   src/protocol.cpp
   src/run_setup.cpp)
 add_library(forcenet::dem ALIAS forcenet_dem)
+# Under AddressSanitizer the stepping loops (every Eigen temporary of the
+# inlined loop body poisoned and unpoisoned on each iteration) ran the DEM
+# tests 20x slower than an optimised build; without use-after-scope checks in
+# these four files they run 3.7x faster (DemGolden.HertzGearFrictionless2D:
+# 65.5 s -> 17.6 s). Heap, global and stack-overflow checks stay on, and every
+# other file keeps use-after-scope (docs/reliability.md, "Sanitizers in CI").
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set_source_files_properties(src/dispatch_linear_2d.cpp src/dispatch_linear_3d.cpp
+                              src/dispatch_hertz_2d.cpp src/dispatch_hertz_3d.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
+endif()
 set_target_properties(forcenet_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME forcenet_dem)
 target_include_directories(forcenet_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

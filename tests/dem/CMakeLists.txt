@@ -20,7 +20,7 @@ if(TARGET compress-demo)
   add_test(NAME compress_demo_resume
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:compress-demo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/resume
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.cmake)
-  set_tests_properties(compress_demo_resume PROPERTIES LABELS unit TIMEOUT 120)
+  set_tests_properties(compress_demo_resume PROPERTIES LABELS unit TIMEOUT 300)
   # The binary reproduces the first golden trajectory byte for byte.
   add_test(NAME compress_demo_golden
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:compress-demo> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden

@@ -3,6 +3,7 @@
 // 2D and 3D, and across --resume.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,9 +46,14 @@ std::size_t count(const std::string& text, const std::string& what) {
 class CompressDemoVtk : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("forcenet-demo-vtk-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
+    // A fresh directory of its own (mkdtemp), so that two runs of the suite
+    // at once (a build tree and a clean clone) never share one.
+    std::string pattern = (fs::temp_directory_path() /
+                           ("forcenet-demo-vtk-" +
+                            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-XXXXXX"))
+                              .string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr) << pattern;
+    dir_ = pattern;
   }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
