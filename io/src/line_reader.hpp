@@ -6,6 +6,7 @@
 // when it is not empty), so line numbers and messages are unchanged.
 #pragma once
 
+#include <algorithm>
 #include <cstring>
 #include <istream>
 #include <string_view>
@@ -15,7 +16,13 @@ namespace forcenet::io::detail {
 
 class LineReader {
 public:
-  explicit LineReader(std::istream& in, std::size_t chunk = std::size_t{1} << 18) : in_(in), chunk_(chunk) {}
+  // chunk: the largest read. The first read is at most 16 kB and each full
+  // read doubles the next, so a small file costs a small buffer (a 256 kB one
+  // is mmapped, zeroed and unmapped again by malloc for every file: 64 page
+  // faults, and under ASan the fuzzers' main cost) while a large one soon
+  // reads 256 kB at a time.
+  explicit LineReader(std::istream& in, std::size_t chunk = std::size_t{1} << 18)
+      : in_(in), max_chunk_(chunk), chunk_(std::min(chunk, std::size_t{1} << 14)) {}
 
   // The next line, without its '\n'; false at the end of the stream (or after
   // a read error: the caller checks stream().bad(), as it did after getline).
@@ -54,10 +61,11 @@ private:
     const auto got = static_cast<std::size_t>(in_.gcount());
     end_ += got;
     if (got == 0 || !in_) eof_ = true;
+    if (got == chunk_ && chunk_ < max_chunk_) chunk_ = std::min(2 * chunk_, max_chunk_);
   }
 
   std::istream& in_;
-  std::size_t chunk_;
+  std::size_t max_chunk_, chunk_;
   std::vector<char> buffer_;
   std::size_t pos_ = 0, end_ = 0;
   bool eof_ = false;
