@@ -144,6 +144,19 @@ struct SimpleRecord {
   double force = 0;
 };
 
+// Advances p over decimal digits and returns their value (the callers allow at
+// most 18 digits, so it cannot overflow where it is used).
+inline std::uint64_t scan_digits(const char*& p, const char* end) {
+  std::uint64_t v = 0;
+  while (p != end) {
+    const auto d = static_cast<unsigned>(static_cast<unsigned char>(*p)) - unsigned{'0'};
+    if (d > 9) break;
+    v = v * 10 + d;
+    ++p;
+  }
+  return v;
+}
+
 inline bool parse_simple_record(std::string_view line, SimpleRecord& record) {
   const char* p = line.data();
   const char* const end = p + line.size();
@@ -153,13 +166,7 @@ inline bool parse_simple_record(std::string_view line, SimpleRecord& record) {
   // Digits up to a separator; nothing else.
   const auto id = [&](std::int64_t& value) {
     const char* start = p;
-    std::uint64_t v = 0;
-    while (p != end) {
-      const auto d = static_cast<unsigned>(static_cast<unsigned char>(*p)) - unsigned{'0'};
-      if (d > 9) break;
-      v = v * 10 + d;
-      ++p;
-    }
+    const std::uint64_t v = scan_digits(p, end);
     if (p == start || p - start > 18 || p == end || byte_class(*p) != 1) return false;
     value = static_cast<std::int64_t>(v);
     return true;
@@ -208,13 +215,7 @@ struct RowScan {
       if (k == n) return false;  // too many fields
       const char* start = p;
       if (role[k] == kId) {
-        std::uint64_t v = 0;
-        while (p != end) {
-          const auto d = static_cast<unsigned>(static_cast<unsigned char>(*p)) - unsigned{'0'};
-          if (d > 9) break;
-          v = v * 10 + d;
-          ++p;
-        }
+        const std::uint64_t v = scan_digits(p, end);
         if (p == start || p - start > 18 || (p != end && byte_class(*p) == 0)) return false;
         ints[k] = static_cast<std::int64_t>(v);
       } else if (role[k] == kNumber) {
