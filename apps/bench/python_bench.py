@@ -30,7 +30,6 @@ import pathlib
 import resource
 import sys
 import tempfile
-import threading
 import time
 
 import numpy as np
@@ -68,20 +67,7 @@ def threads(side, reps):
     for n in nets:
         forcenet.persistence(n)  # first calls: the library's scratch arrays are made here
 
-    def serial():
-        t0 = time.perf_counter()
-        for n in nets:
-            forcenet.persistence(n)
-        return time.perf_counter() - t0
-
-    def parallel():
-        ts = [threading.Thread(target=forcenet.persistence, args=(n,)) for n in nets]
-        t0 = time.perf_counter()
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
-        return time.perf_counter() - t0
+    serial, parallel = forcenet.testing.serial_and_threaded(forcenet.persistence, nets)
 
     def faults(run, calls):
         before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt

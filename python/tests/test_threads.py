@@ -93,20 +93,7 @@ def test_two_threads_speed_up():
     for n in nets:
         forcenet.persistence(n)  # warm up the allocator
 
-    def serial():
-        t0 = time.perf_counter()
-        for n in nets:
-            forcenet.persistence(n)
-        return time.perf_counter() - t0
-
-    def parallel():
-        threads = [threading.Thread(target=forcenet.persistence, args=(n,)) for n in nets]
-        t0 = time.perf_counter()
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        return time.perf_counter() - t0
+    serial, parallel = forcenet.testing.serial_and_threaded(forcenet.persistence, nets)
 
     # Best of five of each: other programs share these cores.
     s = min(serial() for _ in range(5))

@@ -10,20 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "check_vtk.hpp"
 #include "run_command.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using forcenet::testing::run_command;
+using forcenet::testing::check_vtk;
 using forcenet::testing::shell_quote;
-
-std::string check(const std::vector<std::string>& args) {
-  std::string command = shell_quote(FORCENET_PYTHON3) + " " + shell_quote(CHECK_VTK);
-  for (const auto& a : args) command += " " + shell_quote(a);
-  const auto r = run_command(command);
-  return r.exit_code == 0 ? std::string() : "exit " + std::to_string(r.exit_code) + ": " + r.out + r.err;
-}
 
 std::string demo(const std::string& args) {
   const auto r = run_command(shell_quote(COMPRESS_DEMO) + " " + args);
@@ -68,7 +63,7 @@ TEST_F(CompressDemoVtk, TwoDimensionalStagesCarryTheArraysAndThePvdFollowsResume
     EXPECT_TRUE(fs::exists(out / s)) << s;
   EXPECT_EQ(count(slurp(out / "stages.pvd"), "<DataSet"), 3u);
   // 500 disks and two end points for each of the 4 wall segments.
-  EXPECT_EQ(check({(out / "stage-002.vtp").string(), "points=508", "point:radius", "point:Z", "point:kinetic_energy",
+  EXPECT_EQ(check_vtk({(out / "stage-002.vtp").string(), "points=508", "point:radius", "point:Z", "point:kinetic_energy",
                    "point:kind", "cell:normal_force", "cell:tangential_force", "cell:force_over_mean", "field:rho",
                    "range:point:kinetic_energy=0,1"}),
             "");
@@ -78,7 +73,7 @@ TEST_F(CompressDemoVtk, TwoDimensionalStagesCarryTheArraysAndThePvdFollowsResume
   const std::string pvd = slurp(out / "stages.pvd");
   EXPECT_EQ(count(pvd, "<DataSet"), 4u) << pvd;
   EXPECT_NE(pvd.find("file=\"stage-003.vtp\""), std::string::npos) << pvd;
-  EXPECT_EQ(check({(out / "stages.pvd").string(), "point:radius", "cell:force_over_mean"}), "");
+  EXPECT_EQ(check_vtk({(out / "stages.pvd").string(), "point:radius", "cell:force_over_mean"}), "");
 }
 
 TEST_F(CompressDemoVtk, ThreeDimensionalStagesOpen) {
@@ -87,7 +82,7 @@ TEST_F(CompressDemoVtk, ThreeDimensionalStagesOpen) {
                  shell_quote(out.string())),
             "");
   // 500 spheres and four corners for each of the 6 wall faces.
-  EXPECT_EQ(check({(out / "stages.pvd").string(), "points=524", "point:radius", "point:Z", "point:kinetic_energy",
+  EXPECT_EQ(check_vtk({(out / "stages.pvd").string(), "points=524", "point:radius", "point:Z", "point:kinetic_energy",
                    "cell:normal_force", "cell:force_over_mean"}),
             "");
 }

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "check_vtk.hpp"
 #include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
@@ -14,12 +15,7 @@ const std::string kExamples = FORCENET_SOURCE_DIR "/examples/";
 
 class PdToolVtk : public PdToolTest {
 protected:
-  std::string check(const std::vector<std::string>& args) const {
-    std::string command = shell_quote(FORCENET_PYTHON3) + " " + shell_quote(CHECK_VTK);
-    for (const auto& a : args) command += " " + shell_quote(a);
-    const auto r = run_command(command);
-    return r.exit_code == 0 ? std::string() : "exit " + std::to_string(r.exit_code) + ": " + r.out + r.err;
-  }
+  static std::string check(const std::vector<std::string>& args) { return check_vtk(args); }
 };
 
 TEST_F(PdToolVtk, FeaturesAndThresholdIn2D) {

@@ -10,20 +10,15 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/vtk_stage.hpp"
+#include "check_vtk.hpp"
 #include "run_command.hpp"
 
 namespace {
 
 namespace fi = forcenet::io;
 using forcenet::testing::run_command;
+using forcenet::testing::check_vtk;
 using forcenet::testing::shell_quote;
-
-std::string check(const std::vector<std::string>& args) {
-  std::string command = shell_quote(FORCENET_PYTHON3) + " " + shell_quote(CHECK_VTK);
-  for (const auto& a : args) command += " " + shell_quote(a);
-  const auto r = run_command(command);
-  return r.exit_code == 0 ? std::string() : "exit " + std::to_string(r.exit_code) + ": " + r.out + r.err;
-}
 
 // Three particles in a row, two contacts, one wall contact.
 fi::VtkStage three_in_a_row(int dim) {
@@ -59,7 +54,7 @@ TEST_F(VtkStage, TwoDimensionalStageHasParticlesContactsAndFourWallSegments) {
   const auto file = dir_ / "stage-000.vtp";
   fi::write_vtk_stage_file(file, s);
   // 3 particles + 4 walls x 2 corners; 2 contacts + 4 wall segments.
-  EXPECT_EQ(check({file.string(), "points=11", "cells=6", "point:radius", "point:Z", "point:kinetic_energy",
+  EXPECT_EQ(check_vtk({file.string(), "points=11", "cells=6", "point:radius", "point:Z", "point:kinetic_energy",
                    "point:kind", "cell:normal_force", "cell:tangential_force", "cell:force_over_mean", "cell:kind",
                    "field:rho", "field:TimeValue", "range:cell:force_over_mean=0,1.5", "range:point:Z=0,2",
                    "range:cell:kind=0,4"}),
@@ -76,7 +71,7 @@ TEST_F(VtkStage, ThreeDimensionalWallsAreClosedOutlinesOfEnabledWallsOnly) {
   s.walls = 0x3f & ~(1u << 5);  // no z+ lid
   const auto file = dir_ / "stage.vtp";
   fi::write_vtk_stage_file(file, s);
-  EXPECT_EQ(check({file.string(), "points=23", "cells=7", "point:radius", "cell:force_over_mean",
+  EXPECT_EQ(check_vtk({file.string(), "points=23", "cells=7", "point:radius", "cell:force_over_mean",
                    "range:cell:kind=0,5"}),
             "");
 }
@@ -91,7 +86,7 @@ TEST_F(VtkStage, CollectionListsStagesWithRhoAsTime) {
     entries.push_back({s.rho, name});
   }
   fi::write_pvd_file(dir_ / "stages.pvd", entries);
-  EXPECT_EQ(check({(dir_ / "stages.pvd").string(), "point:radius", "cell:force_over_mean"}), "");
+  EXPECT_EQ(check_vtk({(dir_ / "stages.pvd").string(), "point:radius", "cell:force_over_mean"}), "");
   std::ifstream in(dir_ / "stages.pvd");
   std::stringstream text;
   text << in.rdbuf();
