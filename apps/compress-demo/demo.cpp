@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "forcenet/error.hpp"
 
@@ -14,6 +15,49 @@ std::string read_text(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+namespace {
+
+constexpr std::string_view kBuild = "build = ", kResumed = "resumed_build = ";
+
+bool starts_with(std::string_view line, std::string_view prefix) { return line.substr(0, prefix.size()) == prefix; }
+
+template <class F>
+void for_each_line(const std::string& text, F&& f) {
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at);
+    const std::size_t stop = end == std::string::npos ? text.size() : end + 1;
+    f(std::string_view(text).substr(at, stop - at));
+    at = stop;
+  }
+}
+
+}  // namespace
+
+std::string run_record(const std::string& fingerprint) { return fingerprint + std::string(kBuild) + build_id() + "\n"; }
+
+std::string without_build_lines(const std::string& run_txt) {
+  std::string kept;
+  kept.reserve(run_txt.size());
+  for_each_line(run_txt, [&](std::string_view line) {
+    if (!starts_with(line, kBuild) && !starts_with(line, kResumed)) kept += line;
+  });
+  return kept;
+}
+
+std::vector<std::string> recorded_builds(const std::string& run_txt) {
+  std::vector<std::string> ids;
+  for_each_line(run_txt, [&](std::string_view line) {
+    std::string_view rest;
+    if (starts_with(line, kBuild)) rest = line.substr(kBuild.size());
+    else if (starts_with(line, kResumed)) rest = line.substr(kResumed.size());
+    else return;
+    const std::size_t end = rest.find_first_of(" \n");
+    ids.emplace_back(rest.substr(0, end));
+  });
+  return ids;
 }
 
 std::string stage_name(std::size_t stage) {

@@ -37,6 +37,20 @@ inline std::string fingerprint(const dem::Preset& p, const dem::SimulationOption
   return dem::run_fingerprint(p, so);
 }
 
+// run.txt is the fingerprint plus the build that made the run:
+//   build = COMMIT                  (the binary that started it)
+//   resumed_build = COMMIT at stage N (each later binary that continued it)
+// COMMIT is `git describe --always --dirty` of the source tree at build time
+// ("unknown" outside git). Those lines are a record, not part of the
+// fingerprint: a run is resumed by its parameters, and the report lists the
+// builds behind its data.
+const char* build_id() noexcept;
+std::string run_record(const std::string& fingerprint);
+std::string without_build_lines(const std::string& run_txt);
+// The build lines' commits in order (the start, then every resume); empty
+// for runs made before run.txt named them.
+std::vector<std::string> recorded_builds(const std::string& run_txt);
+
 std::string read_text(const std::filesystem::path& path);
 std::string stage_name(std::size_t stage);  // "stage-007"
 std::string format_seconds(double s);

@@ -207,9 +207,10 @@ void classify(Realization& r, const Setup& s) {
   r.stages = 0;
   const fs::path run_file = r.dir / "run.txt", checkpoint = r.dir / "checkpoint.bin";
   if (!fs::exists(run_file)) return;
-  if (!dem::fingerprint_matches(read_text(run_file), s.preset, s.sim))
+  const std::string recorded = without_build_lines(read_text(run_file));
+  if (!dem::fingerprint_matches(recorded, s.preset, s.sim))
     throw forcenet::InputError(run_file.string() + ": this realization was made with other parameters (" +
-                               first_difference(read_text(run_file), r.print) + "); use another --out-dir");
+                               first_difference(recorded, r.print) + "); use another --out-dir");
   if (!fs::exists(checkpoint)) return;  // it never finished a stage: start over
   r.state = State::Resume;               // a checkpoint that does not load: the worker says why
   try {

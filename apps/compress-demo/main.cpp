@@ -145,10 +145,23 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
   std::vector<std::string> rows;
   if (cfg.resume) {
     if (!fs::exists(checkpoint)) throw forcenet::InputError(checkpoint.string() + ": no checkpoint to resume from");
-    if (!dem::fingerprint_matches(read_text(run_file), preset, so))
+    const std::string recorded = read_text(run_file);
+    if (!dem::fingerprint_matches(compress_demo::without_build_lines(recorded), preset, so))
       throw forcenet::InputError(run_file.string() + ": the checkpoint was made with other parameters");
     std::ifstream in(checkpoint, std::ios::binary);
     proto.load(in);
+    // Another binary continues the run: say so, and add it to run.txt, so the
+    // data's builds stay on record (the trajectory is the same only if that
+    // binary's DEM is).
+    const auto builds = compress_demo::recorded_builds(recorded);
+    if (builds.empty() || builds.back() != compress_demo::build_id()) {
+      std::fprintf(stderr, "compress-demo: note: %s was made by build %s; build %s continues it at stage %zu\n",
+                   run_file.string().c_str(), builds.empty() ? "(not recorded)" : builds.back().c_str(),
+                   compress_demo::build_id(), proto.stage());
+      forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) {
+        o << recorded << "resumed_build = " << compress_demo::build_id() << " at stage " << proto.stage() << "\n";
+      });
+    }
     // Keep the table rows of the stages that the checkpoint covers.
     std::istringstream old(fs::exists(table) ? read_text(table) : std::string());
     std::string line;
@@ -157,7 +170,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     std::fprintf(stderr, "resuming %s at stage %zu (step %llu)\n", cfg.out_dir.c_str(), proto.stage(),
                  static_cast<unsigned long long>(proto.simulation().step_count()));
   } else {
-    forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) { o << print; });
+    forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) { o << compress_demo::run_record(print); });
     fs::remove(checkpoint, ec);
   }
   auto backend = ft::make_backend(ft::default_backend_name());

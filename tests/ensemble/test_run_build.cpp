@@ -1,0 +1,98 @@
+// run.txt names the build that made a run (`build = COMMIT`) and every other
+// build that continued it (`resumed_build = COMMIT at stage N`); those lines
+// are a record, not part of the fingerprint, so runs made before them (or by
+// another build) still resume, and the parameters alone decide a mismatch.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "build_id.hpp"  // compress-demo's generated header: the id it writes
+#include "run_command.hpp"
+
+namespace fs = std::filesystem;
+using forcenet::testing::read_text;
+using forcenet::testing::run_command;
+using forcenet::testing::scratch_dir;
+using forcenet::testing::shell_quote;
+
+namespace {
+
+const std::string kArgs = " --preset 2d-hertz --size small --no-topology --rho-max 0.54 --relax-window 2000";
+const std::string kBuildLine = std::string("build = ") + FORCENET_BUILD_ID + "\n";
+
+forcenet::testing::CommandResult demo(const std::string& extra, const fs::path& out) {
+  return run_command(shell_quote(COMPRESS_DEMO) + kArgs + extra + " --out-dir " + shell_quote(out.string()));
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(RunBuild, RunTxtEndsWithTheBuildOfTheBinary) {
+  const auto dir = scratch_dir("run-build-fresh");
+  const auto r = demo("", dir / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string text = read_text(dir / "run" / "run.txt");
+  ASSERT_GT(text.size(), kBuildLine.size());
+  EXPECT_EQ(text.substr(text.size() - kBuildLine.size()), kBuildLine) << text;
+  EXPECT_NE(std::string(FORCENET_BUILD_ID), "");
+  fs::remove_all(dir);
+}
+
+TEST(RunBuild, ResumeBySameBuildAddsNothing) {
+  const auto dir = scratch_dir("run-build-same");
+  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
+  const std::string before = read_text(dir / "run" / "run.txt");
+  const auto r = demo(" --resume", dir / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_text(dir / "run" / "run.txt"), before);
+  EXPECT_EQ(r.err.find("continues it"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(RunBuild, ResumeByAnotherBuildIsRecordedAndSaid) {
+  const auto dir = scratch_dir("run-build-other");
+  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
+  const fs::path run_txt = dir / "run" / "run.txt";
+  const std::string other = replace(read_text(run_txt), kBuildLine, "build = 0123456789ab\n");
+  ASSERT_NE(other, read_text(run_txt));
+  std::ofstream(run_txt, std::ios::binary | std::ios::trunc) << other;
+  const auto r = demo(" --resume", dir / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("was made by build 0123456789ab; build " + std::string(FORCENET_BUILD_ID) +
+                       " continues it at stage 1"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(read_text(run_txt), other + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
+  fs::remove_all(dir);
+}
+
+TEST(RunBuild, RunWithoutBuildLineStillResumes) {
+  const auto dir = scratch_dir("run-build-none");
+  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
+  const fs::path run_txt = dir / "run" / "run.txt";
+  const std::string old = replace(read_text(run_txt), kBuildLine, "");
+  std::ofstream(run_txt, std::ios::binary | std::ios::trunc) << old;
+  const auto r = demo(" --resume", dir / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("was made by build (not recorded)"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(run_txt), old + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
+  fs::remove_all(dir);
+}
+
+TEST(RunBuild, OtherParametersAreStillRefused) {
+  const auto dir = scratch_dir("run-build-params");
+  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
+  const fs::path run_txt = dir / "run" / "run.txt";
+  std::ofstream(run_txt, std::ios::binary | std::ios::trunc)
+      << replace(read_text(run_txt), "mu = 0.5\n", "mu = 0.25\n");
+  const auto r = demo(" --resume", dir / "run");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the checkpoint was made with other parameters"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
