@@ -238,6 +238,10 @@ for p in "${presets[@]}"; do
     [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
   done
 done
+# The sensitivity study (docs/sensitivity.md), when any of it is there.
+if [ -d "$data_dir/sensitivity" ] && ls "$data_dir"/sensitivity/*/ensemble.txt >/dev/null 2>&1; then
+  args+=(--sensitivity "$data_dir/sensitivity")
+fi
 say "writing $report (figures in $figures_dir) from $data_dir"
 mkdir -p "$(dirname "$report")"
 "$repro" "${args[@]}" --commands-file "$data_dir/commands.txt" --draw-figures --figures-dir "$figures_dir" --out "$report"

@@ -7,12 +7,17 @@
 # an interrupted ensemble continues where it stopped (compress-demo resumes
 # its realizations), so running the script again continues the study.
 # Usage: apps/compress-demo/sensitivity.sh COMPRESS_DEMO [SETTING ...]
+#        apps/compress-demo/sensitivity.sh --collect [SETTING ...]
 #   (run from the top of the clone; default: every setting, in the order below)
+# --collect runs nothing: it copies what the runs folder holds now (the
+# realizations begun so far) into docs/data/sensitivity, so a study that is
+# stopped part-way can be committed and shown on the page as it stands.
 set -eu
-demo=${1:?usage: sensitivity.sh COMPRESS_DEMO [SETTING ...]}
+demo=${1:?usage: sensitivity.sh COMPRESS_DEMO|--collect [SETTING ...]}
 shift
 runs=${SENSITIVITY_RUNS:-out/sensitivity}
 realizations=${SENSITIVITY_REALIZATIONS:-10}
+jobs=${SENSITIVITY_JOBS:-1}
 all="preset mu-0 rule-literal gamma-t-0 damping-0.05 wall-friction-off mu-0.1 mu-1 restitution-0.3 restitution-0.8
 damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
 [ $# -gt 0 ] || set -- $all
@@ -35,8 +40,31 @@ options() {  # setting -> the compress-demo options that differ from the preset
   esac
 }
 
+# Copies a setting's small outputs from the runs folder into docs/data.
+collect() {
+  src=$runs/$1
+  data=docs/data/sensitivity/$1
+  [ -f "$src/ensemble.txt" ] || return 0
+  mkdir -p "$data"
+  cp "$src/ensemble.txt" "$data/"
+  if ls "$src"/tables/*.csv >/dev/null 2>&1; then
+    mkdir -p "$data/tables"
+    cp "$src"/tables/*.csv "$data/tables/"
+  fi
+  for run in "$src"/run-*; do
+    [ -f "$run/stages.csv" ] || continue
+    mkdir -p "$data/${run##*/}"
+    cp "$run/run.txt" "$run/stages.csv" "$data/${run##*/}/"
+  done
+  echo "sensitivity.sh: $1: copied to $data"
+}
+
 for setting in "$@"; do
   opts=$(options "$setting")
+  if [ "$demo" = "--collect" ]; then
+    collect "$setting"
+    continue
+  fi
   data=docs/data/sensitivity/$setting
   if [ -f "$data/tables/transitions.csv" ]; then
     echo "sensitivity.sh: $setting is done ($data)"
@@ -44,13 +72,7 @@ for setting in "$@"; do
   fi
   echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size small --realizations $realizations $opts"
   # shellcheck disable=SC2086
-  nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs 1 --analyze --no-figures \
+  nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs "$jobs" --analyze --no-figures \
     --out-dir "$runs/$setting" $opts
-  mkdir -p "$data/tables"
-  cp "$runs/$setting"/tables/*.csv "$data/tables/"
-  cp "$runs/$setting/ensemble.txt" "$data/"
-  for run in "$runs/$setting"/run-*; do
-    mkdir -p "$data/${run##*/}"
-    cp "$run/run.txt" "$run/stages.csv" "$data/${run##*/}/"
-  done
+  collect "$setting"
 done

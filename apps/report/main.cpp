@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
   app.add_option("--size-check", size_args,
                  "NAME=DIR: the same preset run at another size (e.g. --size paper, fewer realizations); its rho_J "
                  "and contact numbers are shown beside the main ensemble's (optional, repeatable)");
+  std::string sensitivity;
+  app.add_option("--sensitivity", sensitivity,
+                 "DIR: the sensitivity study, one 2d-hertz ensemble per setting in DIR/SETTING as "
+                 "apps/compress-demo/sensitivity.sh copies them (optional): the section \"What moves rho_J\"");
   app.add_option("--out", out, "the markdown file to write");
   app.add_option("--figures-dir", figures_dir, "where the PNGs go (default: OUT's directory/figures/reproduction)");
   app.add_option("--figure", figures, "a figure name to copy from DIR/figures/NAME.png (repeatable; default: "
@@ -93,6 +97,11 @@ int main(int argc, char** argv) {
     }
     fr::apply_fmax(systems, fmax);
     options.out = out;
+    if (!sensitivity.empty()) {
+      if (!std::filesystem::is_directory(sensitivity))
+        throw forcenet::InputError(sensitivity + ": the sensitivity directory does not exist");
+      options.sensitivity = sensitivity;
+    }
     if (!figures_dir.empty()) options.figures_dir = figures_dir;
     options.figures = figures.empty() ? fr::default_figures() : figures;
     const std::string text = fr::build_report(systems, options, fmax);

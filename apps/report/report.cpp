@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "findings.hpp"
+#include "sensitivity.hpp"
 #include "format.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/figures/figures.hpp"
@@ -232,6 +233,7 @@ std::string regenerate_arguments(const std::vector<System>& systems, const Optio
   for (const auto& s : systems) a << " --system " << s.name << "=" << shell_word(s.dir.generic_string());
   for (const auto& [name, dir] : options.capped) a << " --capped " << name << "=" << shell_word(dir.generic_string());
   for (const auto& c : options.size_checks) a << " --size-check " << c.name << "=" << shell_word(c.dir.generic_string());
+  if (options.sensitivity) a << " --sensitivity " << shell_word(options.sensitivity->generic_string());
   for (std::size_t k = 0; k < options.command_args && k < options.commands.size(); ++k)
     a << " --command " << shell_word(options.commands[k]);
   if (options.commands_file) a << " --commands-file " << shell_word(options.commands_file->generic_string());
@@ -547,6 +549,19 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   const auto findings = evaluate_findings(paper_range, crit);
   const auto findings_fmax = evaluate_findings(systems, crit);
+
+  // --- the sensitivity study (2d-hertz, one option changed at a time) ---
+  if (options.sensitivity) {
+    SensitivityInput in;
+    in.dir = *options.sensitivity;
+    in.systems = &paper_range;
+    in.findings = &findings;
+    in.criteria = crit;
+    in.range_slack = kRangeSlack;
+    in.paper_rho_j = std::stod(paper_values("2d-hertz").rho_j);
+    in.paper_rho_max = std::stod(paper_values("2d-hertz").rho_max);
+    md << sensitivity_section(in);
+  }
   md << "## The paper's qualitative findings, one by one\n\n";
   md << "Each finding of Secs. III–V became a criterion that the tables either meet or not. Common definitions: "
         "*below jamming* is ρ < ρ_J − "

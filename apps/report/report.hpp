@@ -32,6 +32,9 @@ struct Options {
   // The same presets run at another size (e.g. --size paper with fewer
   // realizations): their rho_J and contact numbers are set beside the main ones.
   std::vector<SystemInput> size_checks;
+  // The sensitivity study (docs/sensitivity.md): one 2d-hertz ensemble per
+  // setting in DIR/SETTING, as apps/compress-demo/sensitivity.sh copies them.
+  std::optional<std::filesystem::path> sensitivity;
   int bootstrap = 100;                              // replicates for the standard error of rho_J
   double max_figure_kb = 210;                       // larger PNGs are not copied (the report says so)
   // Draw the figures from each system's tables (forcenet::figures, gnuplot)
@@ -92,6 +95,11 @@ struct System {
   double rho_j = 0;
   double fmax_own = 0;                          // max over stages of mean_force_si
 };
+
+// "key = value" lines (run.txt, ensemble.txt); "key: value" and "key value"
+// are accepted too, '#' starts a comment line, the first of a key wins. An
+// unreadable file gives an empty map.
+std::map<std::string, std::string> read_key_values(const std::filesystem::path& path);
 
 // Reads DIR/tables/*.csv (every table of docs/ensembles.md is required) and
 // the optional text files. Throws InputError naming the file on bad input.

@@ -31,6 +31,21 @@ double Table::at_or_nan(std::size_t row, const std::string& column) const {
 
 namespace {
 
+Table read_required(const fs::path& dir, const std::string& name) {
+  const fs::path path = dir / "tables" / name;
+  if (!fs::exists(path)) throw InputError(path.string() + ": missing table (run compress-demo --analyze first)");
+  auto table = io::read_csv_table(path);
+  if (table.row_count() == 0) throw ParseError(path.string(), 0, "table has no rows");
+  return Table(std::move(table));
+}
+
+void require_columns(const Table& t, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (!t.has(n)) throw InputError(t.csv().source() + ": no column '" + n + "'");
+}
+
+}  // namespace
+
 // "key = value" lines (run.txt, ensemble.txt); "key: value" and "key value"
 // are accepted too. '#' starts a comment line.
 std::map<std::string, std::string> read_key_values(const fs::path& path) {
@@ -57,21 +72,6 @@ std::map<std::string, std::string> read_key_values(const fs::path& path) {
   }
   return out;
 }
-
-Table read_required(const fs::path& dir, const std::string& name) {
-  const fs::path path = dir / "tables" / name;
-  if (!fs::exists(path)) throw InputError(path.string() + ": missing table (run compress-demo --analyze first)");
-  auto table = io::read_csv_table(path);
-  if (table.row_count() == 0) throw ParseError(path.string(), 0, "table has no rows");
-  return Table(std::move(table));
-}
-
-void require_columns(const Table& t, std::initializer_list<const char*> names) {
-  for (const char* n : names)
-    if (!t.has(n)) throw InputError(t.csv().source() + ": no column '" + n + "'");
-}
-
-}  // namespace
 
 System load_system(const SystemInput& input) {
   if (input.name != "2d-hertz" && input.name != "2d-linear" && input.name != "3d-hertz")

@@ -31,6 +31,16 @@ std::string replace(std::string text, const std::string& from, const std::string
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
 
+// A run stopped after its first stage, its run.txt rewritten by `edit`, then resumed.
+template <class Edit>
+forcenet::testing::CommandResult resume_edited(const fs::path& dir, Edit edit) {
+  EXPECT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
+  const fs::path run_txt = dir / "run" / "run.txt";
+  const std::string edited = edit(read_text(run_txt));
+  std::ofstream(run_txt, std::ios::binary | std::ios::trunc) << edited;
+  return demo(" --resume", dir / "run");
+}
+
 TEST(RunBuild, RunTxtEndsWithTheBuildOfTheBinary) {
   const auto dir = scratch_dir("run-build-fresh");
   const auto r = demo("", dir / "run");
@@ -55,41 +65,30 @@ TEST(RunBuild, ResumeBySameBuildAddsNothing) {
 
 TEST(RunBuild, ResumeByAnotherBuildIsRecordedAndSaid) {
   const auto dir = scratch_dir("run-build-other");
-  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
-  const fs::path run_txt = dir / "run" / "run.txt";
-  const std::string other = replace(read_text(run_txt), kBuildLine, "build = 0123456789ab\n");
-  ASSERT_NE(other, read_text(run_txt));
-  std::ofstream(run_txt, std::ios::binary | std::ios::trunc) << other;
-  const auto r = demo(" --resume", dir / "run");
+  std::string other;
+  const auto r = resume_edited(dir, [&](const std::string& t) { return other = replace(t, kBuildLine, "build = 0123456789ab\n"); });
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("was made by build 0123456789ab; build " + std::string(FORCENET_BUILD_ID) +
                        " continues it at stage 1"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(read_text(run_txt), other + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
+  EXPECT_EQ(read_text(dir / "run" / "run.txt"), other + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
   fs::remove_all(dir);
 }
 
 TEST(RunBuild, RunWithoutBuildLineStillResumes) {
   const auto dir = scratch_dir("run-build-none");
-  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
-  const fs::path run_txt = dir / "run" / "run.txt";
-  const std::string old = replace(read_text(run_txt), kBuildLine, "");
-  std::ofstream(run_txt, std::ios::binary | std::ios::trunc) << old;
-  const auto r = demo(" --resume", dir / "run");
+  std::string old;
+  const auto r = resume_edited(dir, [&](const std::string& t) { return old = replace(t, kBuildLine, ""); });
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("was made by build (not recorded)"), std::string::npos) << r.err;
-  EXPECT_EQ(read_text(run_txt), old + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
+  EXPECT_EQ(read_text(dir / "run" / "run.txt"), old + "resumed_build = " + FORCENET_BUILD_ID + " at stage 1\n");
   fs::remove_all(dir);
 }
 
 TEST(RunBuild, OtherParametersAreStillRefused) {
   const auto dir = scratch_dir("run-build-params");
-  ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
-  const fs::path run_txt = dir / "run" / "run.txt";
-  std::ofstream(run_txt, std::ios::binary | std::ios::trunc)
-      << replace(read_text(run_txt), "mu = 0.5\n", "mu = 0.25\n");
-  const auto r = demo(" --resume", dir / "run");
+  const auto r = resume_edited(dir, [](const std::string& t) { return replace(t, "mu = 0.5\n", "mu = 0.25\n"); });
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("the checkpoint was made with other parameters"), std::string::npos) << r.err;
   fs::remove_all(dir);

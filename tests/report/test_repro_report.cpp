@@ -537,3 +537,87 @@ TEST(ReproReport, EvidenceRendersAsMarkdown) {
   e.note.clear();
   EXPECT_EQ(e.markdown(), "| system | x | y |\n|---|---|---|\n| 2d-hertz | 1 | |\n| 3d-hertz | — | 2 |\n");
 }
+
+namespace {
+
+// One realization's stage log for the sensitivity study: 11 stages from
+// rho = 0.70 in steps of 0.02 (the last at `rho_max` when complete, fewer
+// otherwise); Z = 2C/N jumps from 1 to 4 between `jump` and jump + 0.02, so its
+// steepest rise is at jump + 0.01; 50 wall contacts at every stage.
+void write_stage_log(const fs::path& dir, double jump, int stages = 11, const std::string& build = "") {
+  fs::create_directories(dir);
+  CsvTable t({"stage", "target_rho", "rho", "Z", "contacts", "wall_contacts"});
+  for (int k = 0; k < stages; ++k) {
+    const double rho = 0.70 + 0.02 * k;
+    const double z = rho > jump + 0.01 ? 4.0 : 1.0;
+    t.add_row({std::to_string(k), num(rho), num(rho), num(z), num(z * 500 / 2), "50"});
+  }
+  write_table(dir / "stages.csv", t);
+  std::ofstream(dir / "run.txt") << "preset = 2d-hertz\nseed = 1\n" << (build.empty() ? "" : "build = " + build + "\n");
+}
+
+void write_setting(const fs::path& dir, const std::string& mu, int planned) {
+  fs::create_directories(dir);
+  std::ofstream(dir / "ensemble.txt") << "realizations = " << planned << "\nbase_seed = 1\npreset = 2d-hertz\nmu = " << mu
+                                      << "\ncount = 500\nrho_max = 0.9\n";
+}
+
+}  // namespace
+
+TEST(ReproReport, SensitivityStudyTableFromTheSettingsRuns) {
+  Set set = write_set("sensitivity", make_hertz2d(), make_linear2d(), make_hertz3d());
+  const fs::path study = set.root / "sensitivity";
+  write_setting(study / "preset", "0.5", 3);
+  for (int r = 1; r <= 3; ++r) write_stage_log(study / "preset" / ("run-0" + std::to_string(r)), 0.80, 11, r == 1 ? "abc123" : "");
+  write_setting(study / "mu-0", "0", 4);
+  for (int r = 1; r <= 3; ++r) write_stage_log(study / "mu-0" / ("run-0" + std::to_string(r)), 0.84);
+  write_stage_log(study / "mu-0" / "run-04", 0.84, 6);  // under way: not counted
+  // A complete setting with its tables: loops below jamming in 2d-hertz, which fails F1.
+  Synth loops = make_hertz2d();
+  loops.b1_below = 0.02;
+  write_system(study / "gamma-t-0", loops);
+  write_setting(study / "gamma-t-0", "0.5", 4);
+  for (int r = 1; r <= 4; ++r) write_stage_log(study / "gamma-t-0" / ("run-0" + std::to_string(r)), 0.80);
+  set.args += " --sensitivity " + shell_quote(study.string());
+
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("## What moves ρ_J");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = md.substr(at, md.find("\n## ", at) - at);
+  EXPECT_NE(section.find("| preset | (the preset) | 3 of 3 | 0.8100 ± 0.0000 | — | -0.0320 | 4.00 | 4.10 | — | — |"),
+            std::string::npos)
+      << section;
+  EXPECT_NE(section.find("| mu-0 | mu = 0 | 3 of 4 (1 under way) | 0.8500 ± 0.0000 | +0.0400 | +0.0080 | 4.00 | 4.10 "
+                         "| — | — |"),
+            std::string::npos)
+      << section;
+  // The preset comes first; the complete setting shows its tables' columns and its changed verdict.
+  EXPECT_LT(section.find("| preset |"), section.find("| gamma-t-0 |"));
+  EXPECT_NE(section.find("| gamma-t-0 | — | 4 of 4 | 0.8100 ± 0.0000 | +0.0000 | -0.0320 | 4.00 | 4.10 | 0.8000 | — |"),
+            std::string::npos)
+      << section;
+  EXPECT_NE(section.find("| gamma-t-0 | F1: holds → **does not hold**"), std::string::npos) << section;
+  EXPECT_NE(section.find("2 of the 3 settings begun have all their realizations"), std::string::npos) << section;
+  EXPECT_NE(section.find("within ±0.015 of the paper's ρ_J: mu-0"), std::string::npos) << section;
+  EXPECT_NE(section.find("by more than twice the standard error of the difference: mu-0 (+0.040)"), std::string::npos)
+      << section;
+  EXPECT_NE(section.find("`abc123`; not recorded for runs made before"), std::string::npos) << section;
+  EXPECT_EQ(section.find("nan"), std::string::npos) << section;
+  // The regenerate command repeats the option.
+  EXPECT_NE(md.find(" --sensitivity " + study.generic_string() + " "), std::string::npos);
+
+  // A stage log without a needed column is a one-line error naming the file.
+  CsvTable bad({"stage", "rho"});
+  bad.add_row({"0", "0.5"});
+  write_table(study / "mu-0" / "run-02" / "stages.csv", bad);
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("mu-0/run-02/stages.csv: no column 'target_rho'"), std::string::npos) << err;
+  // So is a directory that does not exist.
+  set.args += " --sensitivity " + shell_quote((set.root / "nowhere").string());
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+}

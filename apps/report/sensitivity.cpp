@@ -1,0 +1,327 @@
+#include "sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+#include "forcenet/error.hpp"
+#include "forcenet/io/csv_table.hpp"
+#include "forcenet/topology/network_stats.hpp"
+#include "format.hpp"
+
+namespace forcenet::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+struct Realization {
+  std::string name;  // run-rr
+  bool complete = false;
+  double rho_j = nan;
+  Table stages;
+};
+
+struct Setting {
+  std::string name;
+  fs::path dir;
+  std::map<std::string, std::string> ensemble;
+  double planned = nan;  // ensemble.txt realizations
+  double particles = nan;
+  std::vector<Realization> runs;
+  std::vector<std::string> builds;  // distinct, in order of first appearance
+  bool builds_missing = false;      // some run.txt names no build
+  // Over the complete realizations.
+  std::size_t complete = 0;
+  double rho_j = nan, rho_j_se = nan;
+  double z_pp = nan, z_walls = nan, w_share = nan;  // at the first stage with rho >= rho_j, each realization
+  // From tables/transitions.csv, when the ensemble was analysed with every realization.
+  bool tables = false;
+  double table_rho_j = nan, z_jammed = nan, phi_c_jammed = nan;
+};
+
+double number_or_nan(const std::string& s) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    return used == s.size() ? v : nan;
+  } catch (const std::exception&) {
+    return nan;
+  }
+}
+
+// ensemble.txt values as a reader wants them: 0.20000000000000001 as 0.2.
+std::string shown_value(const std::string& v) {
+  const double x = number_or_nan(v);
+  return std::isfinite(x) ? general(x, 6) : v;
+}
+
+std::vector<std::string> builds_of(const fs::path& run_txt, bool& missing) {
+  std::vector<std::string> ids;
+  std::ifstream in(run_txt);
+  std::string line;
+  bool any = false;
+  while (std::getline(in, line)) {
+    for (std::string_view key : {std::string_view("build = "), std::string_view("resumed_build = ")}) {
+      if (line.compare(0, key.size(), key) != 0) continue;
+      const std::string rest = line.substr(key.size());
+      ids.push_back(rest.substr(0, rest.find(' ')));
+      any = true;
+    }
+  }
+  if (!any) missing = true;
+  return ids;
+}
+
+Setting load_setting(const fs::path& dir) {
+  Setting s;
+  s.name = dir.filename().string();
+  s.dir = dir;
+  s.ensemble = read_key_values(dir / "ensemble.txt");
+  const auto get = [&](const char* key) {
+    const auto it = s.ensemble.find(key);
+    if (it == s.ensemble.end()) throw InputError((dir / "ensemble.txt").string() + ": no '" + key + "' line");
+    const double v = number_or_nan(it->second);
+    if (!std::isfinite(v)) throw InputError((dir / "ensemble.txt").string() + ": '" + key + "' is not a number");
+    return v;
+  };
+  s.planned = get("realizations");
+  s.particles = get("count");
+  const double rho_max = get("rho_max");
+
+  std::vector<fs::path> run_dirs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("run-", 0) == 0 && fs::exists(e.path() / "stages.csv")) run_dirs.push_back(e.path());
+  }
+  std::sort(run_dirs.begin(), run_dirs.end());
+  for (const auto& rd : run_dirs) {
+    Realization r;
+    r.name = rd.filename().string();
+    r.stages = Table(io::read_csv_table(rd / "stages.csv"));
+    for (const char* c : {"stage", "target_rho", "rho", "Z", "contacts", "wall_contacts"})
+      if (!r.stages.has(c)) throw InputError((rd / "stages.csv").string() + ": no column '" + c + "'");
+    const std::size_t n = r.stages.rows();
+    r.complete = n > 0 && r.stages.at(n - 1, "target_rho") >= rho_max - 1e-9;
+    if (r.complete) {
+      try {
+        r.rho_j = topology::steepest_rise(r.stages.col("rho"), r.stages.col("Z"));
+      } catch (const InputError& e) {
+        throw InputError((rd / "stages.csv").string() + ": no rho_J from its Z(rho): " + e.what());
+      }
+    }
+    for (auto& b : builds_of(rd / "run.txt", s.builds_missing))
+      if (std::find(s.builds.begin(), s.builds.end(), b) == s.builds.end()) s.builds.push_back(std::move(b));
+    s.runs.push_back(std::move(r));
+  }
+
+  std::vector<double> rj;
+  for (const auto& r : s.runs)
+    if (r.complete) rj.push_back(r.rho_j);
+  s.complete = rj.size();
+  if (!rj.empty()) {
+    double sum = 0;
+    for (double x : rj) sum += x;
+    s.rho_j = sum / static_cast<double>(rj.size());
+    if (rj.size() > 1) {
+      double ss = 0;
+      for (double x : rj) ss += (x - s.rho_j) * (x - s.rho_j);
+      s.rho_j_se = std::sqrt(ss / static_cast<double>(rj.size() - 1) / static_cast<double>(rj.size()));
+    }
+    // Contacts at each complete realization's first stage at or past the setting's rho_J.
+    double zpp = 0, zw = 0, wn = 0;
+    int k = 0;
+    for (const auto& r : s.runs) {
+      if (!r.complete) continue;
+      for (std::size_t row = 0; row < r.stages.rows(); ++row) {
+        if (r.stages.at(row, "rho") < s.rho_j) continue;
+        const double c = r.stages.at(row, "contacts"), w = r.stages.at(row, "wall_contacts");
+        if (std::isfinite(c) && std::isfinite(w)) {
+          zpp += 2 * c / s.particles;
+          zw += (2 * c + w) / s.particles;
+          wn += w / s.particles;
+          ++k;
+        }
+        break;
+      }
+    }
+    if (k > 0) {
+      s.z_pp = zpp / k;
+      s.z_walls = zw / k;
+      s.w_share = wn / k;
+    }
+  }
+
+  const fs::path transitions = dir / "tables" / "transitions.csv";
+  if (fs::exists(transitions)) {
+    Table t(io::read_csv_table(transitions));
+    if (t.rows() > 0 && t.has("realizations") && t.at(0, "realizations") == s.planned &&
+        s.complete == static_cast<std::size_t>(s.planned)) {
+      s.tables = true;
+      s.table_rho_j = t.at_or_nan(0, "rho_J");
+      s.z_jammed = t.at_or_nan(0, "Z_jammed");
+      s.phi_c_jammed = t.at_or_nan(0, "phi_c_jammed");
+    }
+  }
+  return s;
+}
+
+// "+0.0123" / "-0.0123": the sign always shown, for differences.
+std::string signed_fixed(double x, int digits) { return (x >= 0 ? std::string("+") : std::string()) + fixed(x, digits); }
+
+std::string differences(const Setting& s, const Setting* preset) {
+  if (!preset || &s == preset) return "(the preset)";
+  std::string out;
+  for (const auto& [key, value] : s.ensemble) {
+    if (key == "realizations" || key == "base_seed") continue;
+    const auto it = preset->ensemble.find(key);
+    if (it != preset->ensemble.end() && it->second == value) continue;
+    out += (out.empty() ? "" : ", ") + key + " = " + shown_value(value);
+  }
+  return out.empty() ? "—" : out;
+}
+
+// The verdicts with this setting's ensemble in place of the main 2d-hertz one.
+std::string verdict_changes(const Setting& s, const SensitivityInput& in) {
+  std::vector<System> systems = *in.systems;
+  auto main = std::find_if(systems.begin(), systems.end(), [](const System& x) { return x.name == "2d-hertz"; });
+  if (main == systems.end()) return "";
+  System alt = load_system({"2d-hertz", s.dir});
+  for (std::size_t r : alt.order)
+    if (alt.stages.at(r, "rho") <= in.paper_rho_max + in.range_slack) alt.shown.push_back(r);
+  *main = std::move(alt);
+  const auto verdicts = evaluate_findings(systems, in.criteria);
+  std::string out;
+  for (std::size_t k = 0; k < verdicts.size() && k < in.findings->size(); ++k) {
+    if (verdicts[k].verdict == (*in.findings)[k].verdict) continue;
+    out += (out.empty() ? "" : "; ") + verdicts[k].id + ": " + verdict_text((*in.findings)[k].verdict) + " → **" +
+           verdict_text(verdicts[k].verdict) + "**";
+  }
+  return out.empty() ? "none (every verdict as in the main result)" : out;
+}
+
+}  // namespace
+
+std::string sensitivity_section(const SensitivityInput& in) {
+  std::vector<Setting> settings;
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(in.dir, ec))
+    if (fs::exists(e.path() / "ensemble.txt")) dirs.push_back(e.path());
+  if (ec) throw InputError(in.dir.string() + ": cannot read the sensitivity directory: " + ec.message());
+  std::sort(dirs.begin(), dirs.end());
+  // The preset first, the others by name.
+  std::stable_partition(dirs.begin(), dirs.end(), [](const fs::path& p) { return p.filename() == "preset"; });
+  for (const auto& d : dirs) settings.push_back(load_setting(d));
+  const Setting* preset = nullptr;
+  for (const auto& s : settings)
+    if (s.name == "preset") preset = &s;
+
+  std::ostringstream md;
+  md << "## What moves ρ_J: the sensitivity study\n\n";
+  md << "One 2d-hertz ensemble per setting, each changing one option of `compress-demo` from the preset "
+        "([sensitivity.md](sensitivity.md) has the commands and the options). ρ_J of a realization is the steepest "
+        "rise of its own Z(ρ) between stages (stages.csv `Z` = 2C/N), refined as the ensembles' estimator is; the "
+        "table gives the mean ± standard error over the realizations that reached ρ_max, Δ against the preset's "
+        "mean (standard errors added in quadrature), and at each realization's first stage at or past that mean "
+        "Z_pp = 2C/N and Z_walls = (2C + W)/N (W: wall contacts). The last columns come from the ensemble's tables, "
+        "once every realization is in: ρ_J of the stage means, and Z (rattlers removed) and φ_c at its first "
+        "jammed stage. The paper's ρ_J is "
+     << fixed(in.paper_rho_j, 3) << " (*paper*).\n\n";
+  if (settings.empty()) {
+    md << "No setting has been run yet (`" << in.dir.generic_string() << "` holds none).\n\n";
+    return md.str();
+  }
+
+  md << "| setting | differs from the preset (ensemble.txt) | realizations at ρ_max | ρ_J ± se | Δρ_J vs preset "
+        "| ρ_J − paper | Z_pp there | Z_walls there | ρ_J (stage means) | Z, φ_c at the first jammed stage |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : settings) {
+    std::string delta = "—";
+    if (preset && &s != preset && s.complete > 0 && preset->complete > 0) {
+      const double d = s.rho_j - preset->rho_j;
+      const double se = std::hypot(std::isfinite(s.rho_j_se) ? s.rho_j_se : 0.0,
+                                   std::isfinite(preset->rho_j_se) ? preset->rho_j_se : 0.0);
+      delta = se > 0 ? signed_fixed(d, 4) + " ± " + fixed(se, 4) : signed_fixed(d, 4);
+    }
+    const std::string to_paper =
+        s.complete > 0 ? signed_fixed(s.rho_j - in.paper_rho_j, 4) : std::string("—");
+    md << "| " << s.name << " | " << differences(s, preset) << " | " << s.complete << " of " << integer(s.planned)
+       << (s.runs.size() > s.complete ? " (" + std::to_string(s.runs.size() - s.complete) + " under way)" : "")
+       << " | " << pm(s.rho_j, s.rho_j_se, 4) << " | " << delta << " | " << to_paper << " | " << fixed(s.z_pp, 2)
+       << " | " << fixed(s.z_walls, 2) << " | " << (s.tables ? fixed(s.table_rho_j, 4) : "—") << " | "
+       << (s.tables && (std::isfinite(s.z_jammed) || std::isfinite(s.phi_c_jammed))
+               ? fixed(s.z_jammed, 2) + ", " + fixed(s.phi_c_jammed, 3)
+               : std::string("—"))
+       << " |\n";
+  }
+  md << "\n";
+
+  // The findings with each analysed setting in place of the main 2d-hertz ensemble.
+  bool any_tables = false;
+  for (const auto& s : settings) any_tables = any_tables || s.tables;
+  if (any_tables) {
+    md << "The paper's findings (next section) judged again with each complete setting's ensemble in place of the "
+          "main 2d-hertz one (the other systems as they are), over the paper's ρ range; only the verdicts that "
+          "change are listed:\n\n| setting | verdicts that change |\n|---|---|\n";
+    for (const auto& s : settings)
+      if (s.tables) md << "| " << s.name << " | " << verdict_changes(s, in) << " |\n";
+    md << "\n";
+  }
+
+  // Where the study stands, and what it shows so far, from the numbers above.
+  std::size_t done = 0;
+  for (const auto& s : settings) done += s.complete == static_cast<std::size_t>(s.planned) ? 1 : 0;
+  md << "**Where it stands.** " << done << " of the " << settings.size()
+     << " settings begun have all their realizations";
+  if (done < settings.size())
+    md << "; the study continues with `apps/compress-demo/sensitivity.sh COMPRESS_DEMO SETTING ...` "
+          "(sensitivity.md), which resumes what is under way";
+  md << ".";
+  std::vector<std::string> reach, moves;
+  for (const auto& s : settings) {
+    if (s.complete < 2) continue;
+    if (std::abs(s.rho_j - in.paper_rho_j) <= 0.015) reach.push_back(s.name);
+    if (preset && &s != preset && preset->complete >= 2) {
+      const double d = s.rho_j - preset->rho_j, se = std::hypot(s.rho_j_se, preset->rho_j_se);
+      if (std::isfinite(se) && std::abs(d) > 2 * se)
+        moves.push_back(s.name + " (" + signed_fixed(d, 3) + ")");
+    }
+  }
+  md << " Of the settings with at least two realizations at ρ_max, ";
+  if (reach.empty())
+    md << "none comes within ±0.015 of the paper's ρ_J";
+  else {
+    md << "within ±0.015 of the paper's ρ_J: ";
+    for (std::size_t k = 0; k < reach.size(); ++k) md << (k ? ", " : "") << reach[k];
+  }
+  md << "; ";
+  if (moves.empty())
+    md << "none moves ρ_J from the preset's by more than twice the standard error of the difference";
+  else {
+    md << "moving ρ_J from the preset's by more than twice the standard error of the difference: ";
+    for (std::size_t k = 0; k < moves.size(); ++k) md << (k ? ", " : "") << moves[k];
+  }
+  md << ".";
+  std::vector<std::string> builds;
+  bool missing = false;
+  for (const auto& s : settings) {
+    missing = missing || s.builds_missing;
+    for (const auto& b : s.builds)
+      if (std::find(builds.begin(), builds.end(), b) == builds.end()) builds.push_back(b);
+  }
+  md << " Builds behind these runs (run.txt `build`, `resumed_build`): ";
+  for (std::size_t k = 0; k < builds.size(); ++k) md << (k ? ", " : "") << "`" << builds[k] << "`";
+  if (missing) md << (builds.empty() ? "" : "; ") << "not recorded for runs made before run.txt named its build";
+  md << ".\n\n";
+  return md.str();
+}
+
+}  // namespace forcenet::report

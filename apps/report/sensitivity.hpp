@@ -1,0 +1,32 @@
+// The "What moves ρ_J" section of the report: the sensitivity study of
+// docs/sensitivity.md, one 2d-hertz ensemble per setting, each varying one
+// option of compress-demo from the preset. Read from what
+// apps/compress-demo/sensitivity.sh copies (DIR/SETTING/ensemble.txt,
+// run-rr/{run.txt,stages.csv} and, once a setting is complete, tables/*.csv),
+// so the section shows a study in progress as well as a finished one.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "findings.hpp"
+#include "report.hpp"
+
+namespace forcenet::report {
+
+struct SensitivityInput {
+  std::filesystem::path dir;               // DIR: one subdirectory per setting
+  const std::vector<System>* systems;      // the main systems, stages over the paper's ρ range
+  const std::vector<Finding>* findings;    // their verdicts (the main result)
+  Criteria criteria;
+  double range_slack = 0;                  // as the report's "paper's ρ range"
+  double paper_rho_j = 0;                  // 2d-hertz, *paper*
+  double paper_rho_max = 0;
+};
+
+// The section's markdown (starting with its "##" heading). Throws InputError
+// naming the file for a setting whose files cannot be read.
+std::string sensitivity_section(const SensitivityInput& in);
+
+}  // namespace forcenet::report
