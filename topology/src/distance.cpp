@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <limits>
 #include <queue>
 #include <string>
@@ -63,168 +65,221 @@ std::pair<double, double> essential_cost(const Diagram& a, const Diagram& b, dou
   return {sum, largest};
 }
 
-// A square assignment problem given by its finite entries, row by row (CSR).
-struct SparseCosts {
-  std::size_t size = 0;
-  std::vector<std::size_t> start;  // row i's entries are [start[i], start[i + 1])
+// W_p as a transportation problem with one node for each diagonal. Rows:
+// the points a_0..a_{n-1} (one unit each), then D, the diagonal of a's side,
+// which supplies m units; columns: the points b_0..b_{m-1} (one unit each),
+// then E, the diagonal of b's side, which takes n units. Edges: a_i -> b_j
+// at c_ij for the pairs given (CSR), a_i -> E at a_i's diagonal cost, D ->
+// b_j at b_j's, and D -> E at 0 with no limit. One node per diagonal instead
+// of a slot per point keeps the diagonal's duals single numbers, so nothing
+// about the diagonal ever needs certifying, and no search wanders among
+// thousands of equivalent slots.
+struct DiagonalProblem {
+  std::size_t n = 0, m = 0;
+  std::vector<std::size_t> start;  // a_i's pairs are [start[i], start[i + 1])
   std::vector<std::size_t> col;
   std::vector<double> cost;
+  std::vector<double> a_diag, b_diag;
 };
 
-// Minimum-cost perfect matching by successive shortest augmenting paths with
-// dual potentials (the Hungarian method as Jonker and Volgenant organise it:
-// column reduction, reduction of the free rows, then one Dijkstra search per
-// row still free, over the finite entries only). Exact up to rounding of the
-// additions; O(N E log E) in the worst case. A perfect matching of finite cost
-// must exist. Returns row_of[j], the row matched to column j, and the duals:
-// u_i + v_j <= c_ij on every entry, with equality on the matched ones.
-struct Assignment {
-  std::vector<std::size_t> row_of;
-  std::vector<double> u, v;
-};
+// A flow of minimum cost by successive shortest augmenting paths with dual
+// potentials, one unit per search (Dijkstra over the residual edges in
+// reduced costs). Duals: u (rows, u[n] = D's), v (columns, v[m] = E's), with
+// c - u - v >= 0 on every edge and = 0 on every edge that carries flow;
+// that is the optimality condition the certificate extends to the pairs
+// left out. The flow: a_i sends to col_of[i] (a column, m = E, or kNone
+// while a_i is unassigned); b_j receives from row_of[j] (a row, n = D, or
+// kNone); D also sends to_e units straight to E.
+class DiagonalFlow {
+public:
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
-void reduce_columns_and_rows(const SparseCosts& c, std::vector<double>& u, std::vector<double>& v,
-                             std::vector<std::size_t>& row_of, std::vector<std::size_t>& col_of) {
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  const std::size_t n = c.size;
-
-  // Column reduction: v_j = min_i c_ij with u = 0 is dual feasible; a row
-  // takes a column where its cost is that minimum (a tight edge) if both are free.
-  for (std::size_t e = 0; e < c.col.size(); ++e) v[c.col[e]] = std::min(v[c.col[e]], c.cost[e]);
-  for (std::size_t j = 0; j < n; ++j)
-    if (std::isinf(v[j])) throw Error("assignment problem without a finite perfect matching");
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t e = c.start[i]; e < c.start[i + 1] && col_of[i] == kNone; ++e)
-      if (c.cost[e] == v[c.col[e]] && row_of[c.col[e]] == kNone) {
-        row_of[c.col[e]] = i;
-        col_of[i] = c.col[e];
+  // Dual feasible potentials and as much tight flow as a greedy pass finds
+  // (Jonker and Volgenant's column and row reductions, per kind of node).
+  void start_cold(const DiagonalProblem& c) {
+    const std::size_t n = c.n, m = c.m;
+    u.assign(n + 1, 0);
+    v.assign(m + 1, 0);
+    col_of.assign(n, kNone);
+    row_of.assign(m, kNone);
+    to_e = into_e = out_of_d = 0;
+    // Column reduction: v_j = the cheapest edge into b_j (D's included); v_E
+    // = 0, D's edge. All costs are >= 0, so u = 0 is feasible with these.
+    for (std::size_t j = 0; j < m; ++j) v[j] = c.b_diag[j];
+    for (std::size_t e = 0; e < c.col.size(); ++e) v[c.col[e]] = std::min(v[c.col[e]], c.cost[e]);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t e = c.start[i]; e < c.start[i + 1] && col_of[i] == kNone; ++e)
+        if (c.cost[e] == v[c.col[e]] && row_of[c.col[e]] == kNone) assign(i, c.col[e]);
+    for (std::size_t j = 0; j < m; ++j)
+      if (row_of[j] == kNone && c.b_diag[j] == v[j]) {
+        row_of[j] = n;
+        ++out_of_d;
       }
-  // Row reduction of the free rows: u_i = min_j (c_ij - v_j) keeps feasibility;
-  // the row takes its best column when that column is free.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (col_of[i] != kNone) continue;
-    double best = kInf;
-    std::size_t best_col = kNone;
-    for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
-      const double reduced = c.cost[e] - v[c.col[e]];
-      if (reduced < best || (reduced == best && row_of[c.col[e]] == kNone)) {
-        best = reduced;
-        best_col = c.col[e];
+    // Row reduction of the free points: u_i = their smallest reduced cost;
+    // a point takes that column when it is free.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (col_of[i] != kNone) continue;
+      double best = c.a_diag[i] - v[m];
+      std::size_t best_col = m;
+      for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
+        const double reduced = c.cost[e] - v[c.col[e]];
+        if (reduced < best || (reduced == best && row_of[c.col[e]] == kNone)) {
+          best = reduced;
+          best_col = c.col[e];
+        }
       }
+      u[i] = best;
+      if (best_col == m ? into_e < n : row_of[best_col] == kNone) assign(i, best_col);
     }
-    if (best_col == kNone) throw Error("assignment problem without a finite perfect matching");
-    u[i] = best;
-    if (row_of[best_col] == kNone) {
-      row_of[best_col] = i;
-      col_of[i] = best_col;
-    }
+    // u_D = 0 keeps D's edges feasible (b_diag_j >= v_j, and v_E = 0), and
+    // D -> E is tight: D's spare units go straight to E while E has room.
+    const std::size_t spare = std::min(m - out_of_d, n - into_e);
+    to_e += spare;
+    into_e += spare;
+    out_of_d += spare;
   }
-}
 
-// A warm start from an earlier solution of a problem with fewer entries (the
-// same rows and columns): its duals are kept, and a row whose new entries
-// break u_i + v_j <= c_ij lowers u_i until they hold again, which loosens its
-// matched entry, so the row is freed and augments anew. Rows the new entries
-// leave alone keep their match.
-void restore_feasibility(const SparseCosts& c, std::vector<double>& u, const std::vector<double>& v,
-                         std::vector<std::size_t>& row_of, std::vector<std::size_t>& col_of) {
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  for (std::size_t i = 0; i < c.size; ++i) {
-    double lowest = 0;
-    for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e)
-      lowest = std::min(lowest, c.cost[e] - u[i] - v[c.col[e]]);
-    if (lowest >= 0) continue;
-    u[i] += lowest;
-    if (col_of[i] != kNone) {
-      row_of[col_of[i]] = kNone;
+  // After pairs joined the problem: a point whose new edges break
+  // c - u - v >= 0 lowers u_i until they hold, which loosens the edge it
+  // sends on, so it is unassigned and searches anew; the others keep theirs.
+  void restore_feasibility(const DiagonalProblem& c) {
+    for (std::size_t i = 0; i < c.n; ++i) {
+      double lowest = 0;
+      for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e)
+        lowest = std::min(lowest, c.cost[e] - u[i] - v[c.col[e]]);
+      if (lowest >= 0) continue;
+      u[i] += lowest;
+      if (col_of[i] == c.m) --into_e;
+      else if (col_of[i] != kNone) row_of[col_of[i]] = kNone;
       col_of[i] = kNone;
     }
   }
-}
 
-Assignment solve_assignment(const SparseCosts& c, const Assignment* warm = nullptr) {
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  const std::size_t n = c.size;
-  std::vector<double> u(n, 0), v(n, kInf);
-  std::vector<std::size_t> row_of(n, kNone), col_of(n, kNone);
-  if (warm) {
-    u = warm->u;
-    v = warm->v;
-    row_of = warm->row_of;
-    for (std::size_t j = 0; j < n; ++j)
-      if (row_of[j] != kNone) col_of[row_of[j]] = j;
-    restore_feasibility(c, u, v, row_of, col_of);
-  } else {
-    reduce_columns_and_rows(c, u, v, row_of, col_of);
+  // Routes every unit still unassigned: each free point, then D's spare units.
+  void solve(const DiagonalProblem& c) {
+    const std::size_t n = c.n, m = c.m;
+    dist.assign(m + 1, kInf);
+    pred.assign(m + 1, kNone);
+    done.assign(m + 1, 0);
+    row_dist.assign(n + 1, 0);
+    via.assign(n + 1, kNone);
+    reached.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (col_of[i] == kNone) augment(c, i);
+    while (out_of_d < m) augment(c, n);
   }
 
-  // Shortest augmenting paths from each free row, in reduced costs (>= 0).
-  std::vector<double> dist(n, kInf);
-  std::vector<std::size_t> pred(n, kNone);  // the row from which a column was reached
-  std::vector<char> done(n, 0);
-  std::vector<std::size_t> touched, scanned;
-  using Entry = std::pair<double, std::size_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  for (std::size_t root = 0; root < n; ++root) {
-    if (col_of[root] != kNone) continue;
-    auto relax = [&](std::size_t i, double base) {
-      for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
-        const std::size_t j = c.col[e];
-        if (done[j]) continue;
-        const double d = base + std::max(0.0, c.cost[e] - u[i] - v[j]);
+  // The cost of the flow, summed from its edges (not from the duals).
+  double cost(const DiagonalProblem& c, const std::function<double(std::size_t, std::size_t)>& pair_cost) const {
+    double total = 0;
+    for (std::size_t i = 0; i < c.n; ++i) total += col_of[i] == c.m ? c.a_diag[i] : pair_cost(i, col_of[i]);
+    for (std::size_t j = 0; j < c.m; ++j)
+      if (row_of[j] == c.n) total += c.b_diag[j];
+    return total;
+  }
+
+  std::vector<double> u, v;
+  std::vector<std::size_t> col_of, row_of;
+
+private:
+  void assign(std::size_t i, std::size_t j) {
+    col_of[i] = j;
+    if (j == row_of.size()) ++into_e;
+    else row_of[j] = i;
+  }
+
+  // One shortest path from row `root` (a point, or D when root == n) to a
+  // column with room: a free b_j, or E while it has taken fewer than n units.
+  void augment(const DiagonalProblem& c, std::size_t root) {
+    const std::size_t n = c.n, m = c.m;
+    auto relax = [&](std::size_t r, double base) {
+      auto offer = [&](std::size_t j, double edge_cost) {
+        if (done[j]) return;
+        const double d = base + std::max(0.0, edge_cost - u[r] - v[j]);
         if (d < dist[j]) {
           if (std::isinf(dist[j])) touched.push_back(j);
           dist[j] = d;
-          pred[j] = i;
+          pred[j] = r;
           heap.emplace(d, j);
         }
+      };
+      if (r < n) {
+        for (std::size_t e = c.start[r]; e < c.start[r + 1]; ++e) offer(c.col[e], c.cost[e]);
+        offer(m, c.a_diag[r]);
+      } else {
+        for (std::size_t j = 0; j < m; ++j) offer(j, c.b_diag[j]);
+        offer(m, 0.0);
       }
     };
-    relax(root, 0.0);
+    // A row is reached through a column it sends to, at that column's
+    // distance (the edge is tight); D sends to many, and counts once.
+    auto reach = [&](std::size_t r, std::size_t through, double d) {
+      if (reached[r]) return;
+      reached[r] = 1;
+      reached_rows.push_back(r);
+      row_dist[r] = d;
+      via[r] = through;
+      relax(r, d);
+    };
+    reach(root, kNone, 0.0);
     std::size_t end = kNone;
     double total = 0;
     while (!heap.empty()) {
       const auto [d, j] = heap.top();
       heap.pop();
       if (done[j] || d > dist[j]) continue;
-      if (row_of[j] == kNone) {
+      if (j < m ? row_of[j] == kNone : into_e < n) {
         end = j;
         total = d;
         break;
       }
       done[j] = 1;
       scanned.push_back(j);
-      relax(row_of[j], d);  // the matched edge into row_of[j] has reduced cost 0
+      if (j < m) {
+        reach(row_of[j], j, d);
+      } else {
+        for (std::size_t i = 0; i < n; ++i)
+          if (col_of[i] == m) reach(i, m, d);
+        if (to_e > 0) reach(n, m, d);
+      }
     }
-    if (end == kNone) throw Error("assignment problem without a finite perfect matching");
-    // Potentials: every scanned column and its row move by (total - dist), the
-    // root by total; reduced costs stay >= 0 and the path becomes tight.
-    for (std::size_t j : scanned) {
-      const double shift = total - dist[j];
-      v[j] -= shift;
-      u[row_of[j]] += shift;
-    }
-    u[root] += total;
-    // Augment: flip the path back from the free column to the root.
+    if (end == kNone) throw Error("internal: no augmenting path in the diagram matching");
+    // Potentials: scanned columns and reached rows move by (total - dist);
+    // reduced costs stay >= 0 and the path becomes tight.
+    for (std::size_t j : scanned) v[j] -= total - dist[j];
+    for (std::size_t r : reached_rows) u[r] += total - row_dist[r];
+    // Flip the path back from the column with room to the root: each row
+    // sends to the column it reached onwards instead of the one it came by.
     for (std::size_t j = end;;) {
-      const std::size_t i = pred[j];
-      const std::size_t previous = col_of[i];
-      row_of[j] = i;
-      col_of[i] = j;
-      if (i == root) break;
-      j = previous;
+      const std::size_t r = pred[j];
+      if (r < n) col_of[r] = j;
+      else if (j == m) ++to_e;
+      if (j < m) row_of[j] = r;
+      if (r == root) break;
+      j = via[r];
+      if (r == n && j == m) --to_e;  // D stops sending to E on this path
     }
+    if (end == m) ++into_e;
+    if (root == n) ++out_of_d;
     for (std::size_t j : touched) {
       dist[j] = kInf;
       done[j] = 0;
     }
+    for (std::size_t r : reached_rows) reached[r] = 0;
     touched.clear();
     scanned.clear();
+    reached_rows.clear();
     heap = {};
   }
-  return {std::move(row_of), std::move(u), std::move(v)};
-}
 
+  std::size_t to_e = 0, into_e = 0, out_of_d = 0;
+  // Search scratch, kept between searches.
+  std::vector<double> dist, row_dist;
+  std::vector<std::size_t> pred, via, touched, scanned, reached_rows;
+  std::vector<char> done, reached;
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+};
 // Points sorted by their first coordinate, for the neighbour searches of both
 // distances: the L-infinity ball of radius r around q lies in the band
 // |x - q.x| <= r, found by binary search. Contested diagrams spread their
@@ -307,25 +362,18 @@ constexpr std::size_t kViolationsPerRow = 3;
 
 }  // namespace
 
-// W_p is an assignment problem on rows a_0..a_{n-1}, then one diagonal slot
-// per point of b, and columns b_0..b_{m-1}, then one diagonal slot per point
-// of a. Point a_i may go to the diagonal only through its own slot m + i (and
-// b_j through row n + j); diagonal slots pair with each other at no cost. One
-// slot per point changes no optimum (all slots are alike) and removes ties
-// the solver would explore. A pair (a_i, b_j) costing at least both their
-// diagonal costs is never needed: sending both to the diagonal instead is
-// never worse. Call P this problem: the pairs below the diagonal costs and
-// the complete block of diagonal slots.
-//
-// P has up to (n + m)^2 entries. It is solved on a sparse subset S: the pairs
-// among near neighbours, and the slot entries (n + j, m + i) of those pairs
-// only (what a matching of a_i to b_j frees). The solver returns a matching
-// of S and duals u, v that are feasible on S and tight on the matching. If
-// they are also feasible on every entry of P (u_i + v_j <= c_ij), the
-// matching is optimal for P by linear-programming duality: that check is the
-// certificate, and it costs a band search per point, not (n + m)^2. Entries
-// that fail it (the worst few of each row) join S, and S is solved again from
-// the previous duals and matching (restore_feasibility).
+// W_p is the transportation problem of DiagonalFlow on every pair (a_i, b_j)
+// costing less than both their diagonal costs together (a dearer pair is
+// never needed: sending both to the diagonal instead is never worse). Call
+// P this problem; it has up to n m pairs. It is solved on a sparse subset S
+// of them, the pairs among near neighbours. The solver returns a flow of
+// S's problem and duals u, v that are feasible on it and tight on the flow.
+// If they are also feasible on every pair of P (u_i + v_j <= c_ij), the
+// flow is optimal for P by linear-programming duality: that check is the
+// certificate, and it costs a band search per point, not n m. Pairs that
+// fail it (the worst few of each row) join S, and S is solved again from the
+// previous duals and flow (restore_feasibility). The diagonal's edges are
+// all in every round, so only pairs ever need certifying.
 namespace {
 
 // wasserstein_finite, and when `partner` is given, the matching it sums:
@@ -338,12 +386,17 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
   if (partner) partner->assign(a.size(), kNoPartner);
   const std::size_t n = a.size(), m = b.size();
   if (n == 0 && m == 0) return 0;
-  std::vector<double> a_diag(n), b_diag(m);
-  for (std::size_t i = 0; i < n; ++i) a_diag[i] = power(to_diagonal(a[i]), p);
-  for (std::size_t j = 0; j < m; ++j) b_diag[j] = power(to_diagonal(b[j]), p);
-  const double b_diag_max = m ? *std::max_element(b_diag.begin(), b_diag.end()) : 0;
+  DiagonalProblem c;
+  c.n = n;
+  c.m = m;
+  c.a_diag.resize(n);
+  c.b_diag.resize(m);
+  for (std::size_t i = 0; i < n; ++i) c.a_diag[i] = power(to_diagonal(a[i]), p);
+  for (std::size_t j = 0; j < m; ++j) c.b_diag[j] = power(to_diagonal(b[j]), p);
+  const double b_diag_max = m ? *std::max_element(c.b_diag.begin(), c.b_diag.end()) : 0;
   const auto a_xy = coordinates(a), b_xy = coordinates(b);
   const SortedByX a_index(a_xy), b_index(b_xy);
+  auto pair_cost = [&](std::size_t i, std::size_t j) { return power(linf(a[i], b[j]), p); };
 
   // The sparse pairs (i, j), sorted and unique.
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
@@ -352,84 +405,50 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
     for (std::size_t i = 0; i < n; ++i) {
       b_index.nearest(a_xy[i].first, a_xy[i].second, kInitialNeighbours, near);
       for (const auto& [d, j] : near)
-        if (power(d, p) < a_diag[i] + b_diag[j]) pairs.emplace_back(i, j);
+        if (power(d, p) < c.a_diag[i] + c.b_diag[j]) pairs.emplace_back(i, j);
     }
     for (std::size_t j = 0; j < m; ++j) {
       a_index.nearest(b_xy[j].first, b_xy[j].second, kInitialNeighbours, near);
       for (const auto& [d, i] : near)
-        if (power(d, p) < a_diag[i] + b_diag[j]) pairs.emplace_back(i, j);
+        if (power(d, p) < c.a_diag[i] + c.b_diag[j]) pairs.emplace_back(i, j);
     }
   }
-
-  std::vector<std::size_t> in_row(m);  // in_row[j] == i: (i, j) is in S
-  Assignment solution;
-  std::vector<std::pair<double, std::size_t>> worst;  // row i's violations: (reduced cost, j)
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  for (;;) {
-    std::fill(in_row.begin(), in_row.end(), std::numeric_limits<std::size_t>::max());
-    SparseCosts c;
-    c.size = n + m;
-    c.start.reserve(n + m + 1);
-    c.col.reserve(2 * pairs.size() + n + m);
-    c.cost.reserve(2 * pairs.size() + n + m);
-    c.start.push_back(0);
+
+  DiagonalFlow flow;
+  std::vector<std::size_t> in_row(m);  // in_row[j] == i: (i, j) is in S
+  std::vector<std::pair<double, std::size_t>> worst;  // row i's violations: (reduced cost, j)
+  std::vector<std::pair<std::size_t, std::size_t>> missing;
+  for (bool first = true;; first = false) {
+    c.start.assign(1, 0);
+    c.col.clear();
+    c.cost.clear();
     for (std::size_t e = 0, i = 0; i < n; ++i) {
       for (; e < pairs.size() && pairs[e].first == i; ++e) {
         c.col.push_back(pairs[e].second);
-        c.cost.push_back(power(linf(a[i], b[pairs[e].second]), p));
-      }
-      c.col.push_back(m + i);
-      c.cost.push_back(a_diag[i]);
-      c.start.push_back(c.col.size());
-    }
-    // The slot rows: b_j's own diagonal cost, and the slots of the a_i paired with b_j.
-    std::vector<std::size_t> by_b(m + 1, 0);
-    for (const auto& pr : pairs) ++by_b[pr.second + 1];
-    for (std::size_t j = 0; j < m; ++j) by_b[j + 1] += by_b[j];
-    std::vector<std::size_t> a_of(pairs.size());
-    {
-      std::vector<std::size_t> fill(by_b.begin(), by_b.end() - 1);
-      for (const auto& pr : pairs) a_of[fill[pr.second]++] = pr.first;
-    }
-    for (std::size_t j = 0; j < m; ++j) {
-      c.col.push_back(j);
-      c.cost.push_back(b_diag[j]);
-      for (std::size_t e = by_b[j]; e < by_b[j + 1]; ++e) {
-        c.col.push_back(m + a_of[e]);
-        c.cost.push_back(0.0);
+        c.cost.push_back(pair_cost(i, pairs[e].second));
       }
       c.start.push_back(c.col.size());
     }
-    solution = solve_assignment(c, solution.row_of.empty() ? nullptr : &solution);
-    const Assignment& s = solution;
+    if (first) flow.start_cold(c);
+    else flow.restore_feasibility(c);
+    flow.solve(c);
+    const auto& u = flow.u;
+    const auto& v = flow.v;
 
-    // The certificate. Rounding in the solver leaves reduced costs a few
-    // ulps below zero; only a clear violation is one.
+    // The certificate: pairs (a_i, b_j) of P outside S. A violation needs
+    // c_ij < u_i + v_j and c_ij < a_diag_i + b_diag_j, which bounds the band
+    // to search. Rounding in the solver leaves reduced costs a few ulps
+    // below zero; only a clear violation is one.
     auto violated = [](double reduced, double scale) { return reduced < -1e-13 * scale; };
-    std::vector<std::pair<std::size_t, std::size_t>> missing;
-    // Slot entries (n + j, m + i): 0 - u - v >= 0 for every j and i.
-    std::size_t best_slot_col = 0, best_slot_row = 0;
-    double v_slot_max = -kInf, u_slot_max = -kInf;
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.v[m + i] > v_slot_max) v_slot_max = s.v[m + i], best_slot_col = i;
-    for (std::size_t j = 0; j < m; ++j)
-      if (s.u[n + j] > u_slot_max) u_slot_max = s.u[n + j], best_slot_row = j;
-    if (n > 0 && m > 0) {
-      for (std::size_t j = 0; j < m; ++j)
-        if (violated(-s.u[n + j] - v_slot_max, std::abs(s.u[n + j]) + std::abs(v_slot_max)))
-          missing.emplace_back(best_slot_col, j);
-      for (std::size_t i = 0; i < n; ++i)
-        if (violated(-u_slot_max - s.v[m + i], std::abs(u_slot_max) + std::abs(s.v[m + i])))
-          missing.emplace_back(i, best_slot_row);
-    }
-    // Pairs (a_i, b_j) of P outside S: a violation needs c_ij < u_i + v_j and
-    // c_ij < a_diag_i + b_diag_j, which bounds the band to search.
+    missing.clear();
+    std::fill(in_row.begin(), in_row.end(), std::numeric_limits<std::size_t>::max());
     double v_max = -kInf;
-    for (std::size_t j = 0; j < m; ++j) v_max = std::max(v_max, s.v[j]);
+    for (std::size_t j = 0; j < m; ++j) v_max = std::max(v_max, v[j]);
     for (std::size_t e = 0, i = 0; i < n; ++i) {
       for (; e < pairs.size() && pairs[e].first == i; ++e) in_row[pairs[e].second] = i;
-      const double bound = std::min(s.u[i] + v_max, a_diag[i] + b_diag_max);
+      const double bound = std::min(u[i] + v_max, c.a_diag[i] + b_diag_max);
       if (!(bound > 0)) continue;
       const double radius = p == 1 ? bound : std::pow(bound, 1.0 / p) * (1 + 1e-12);
       worst.clear();
@@ -438,9 +457,9 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
         const double d = std::max(std::abs(a_xy[i].first - bx), std::abs(a_xy[i].second - by));
         if (d > radius) return;
         const double cost = power(d, p);
-        if (!(cost < a_diag[i] + b_diag[j])) return;
-        const double reduced = cost - s.u[i] - s.v[j];
-        if (violated(reduced, cost + std::abs(s.u[i]) + std::abs(s.v[j]))) worst.emplace_back(reduced, j);
+        if (!(cost < c.a_diag[i] + c.b_diag[j])) return;
+        const double reduced = cost - u[i] - v[j];
+        if (violated(reduced, cost + std::abs(u[i]) + std::abs(v[j]))) worst.emplace_back(reduced, j);
       });
       // Only the worst few join S: the duals of the next, warm-started round
       // change, and most of the other violations go with them.
@@ -448,25 +467,21 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
       std::partial_sort(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(keep), worst.end());
       for (std::size_t k = 0; k < keep; ++k) missing.emplace_back(i, worst[k].second);
     }
-    // A slot entry already in S can show a violation only by the solver's
-    // rounding (its reduced costs are clamped at 0): if nothing new joins S,
-    // the duals are as feasible as the solver makes them anywhere.
-    const std::size_t before = pairs.size();
-    pairs.insert(pairs.end(), missing.begin(), missing.end());
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    if (pairs.size() == before) {
-      // The value is summed from the matching itself, not from the duals,
-      // so it is the cost of an actual matching.
-      double total = 0;
-      for (std::size_t j = 0; j < n + m; ++j) {
-        const std::size_t i = s.row_of[j];
-        if (i < n) total += j < m ? power(linf(a[i], b[j]), p) : a_diag[i];
-        else if (j < m) total += b_diag[j];
-        if (partner && i < n && j < m) (*partner)[i] = j;
-      }
+    if (missing.empty()) {
+      // The value is summed from the flow itself, not from the duals, so it
+      // is the cost of an actual matching.
+      if (partner)
+        for (std::size_t i = 0; i < n; ++i)
+          if (flow.col_of[i] < m) (*partner)[i] = flow.col_of[i];
+      const double total = flow.cost(c, pair_cost);
       return p == 1 ? total : std::pow(total, 1.0 / p);
     }
+    // `missing` holds no pair of S: sorted, it merges in.
+    std::vector<std::pair<std::size_t, std::size_t>> merged;
+    merged.reserve(pairs.size() + missing.size());
+    std::sort(missing.begin(), missing.end());
+    std::merge(pairs.begin(), pairs.end(), missing.begin(), missing.end(), std::back_inserter(merged));
+    pairs = std::move(merged);
   }
 }
 
