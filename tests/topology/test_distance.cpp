@@ -354,6 +354,81 @@ TEST(Distance, SparseSolversMatchDenseReferences) {
   EXPECT_EQ(cases, 360);
 }
 
+// Points as the benchmark draws them (births in [1, 2], lifespans in
+// [0.5, 1]): every point is far nearer to points of the other diagram than
+// to the diagonal, so the whole problem is contested, the searches pass
+// through both diagonal nodes and the certificate takes several rounds.
+std::vector<PersistencePair> contested_points(std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> birth(1.0, 2.0), lifespan(0.5, 1.0);
+  std::vector<PersistencePair> points;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = birth(rng);
+    points.push_back({x, x - lifespan(rng)});
+  }
+  return points;
+}
+
+// The cost of the finite part of a matching as optimal_matching reports it
+// (indices past the pairs are essential classes).
+double matching_cost(const Diagram& a, const Diagram& b, const topology::DiagramMatching& m, double p) {
+  double total = 0;
+  for (const auto& [i, j] : m.matched) {
+    EXPECT_EQ(i < a.pairs.size(), j < b.pairs.size());
+    if (i < a.pairs.size() && j < b.pairs.size()) total += std::pow(BruteForce::linf(a.pairs[i], b.pairs[j]), p);
+  }
+  for (auto i : m.a_to_diagonal) total += std::pow(BruteForce::diag(a.pairs.at(i)), p);
+  for (auto j : m.b_to_diagonal) total += std::pow(BruteForce::diag(b.pairs.at(j)), p);
+  return std::pow(total, 1.0 / p);
+}
+
+TEST(Distance, WassersteinMatchesDenseOnContestedSharedAndDegenerateDiagrams) {
+  std::mt19937_64 rng(2026);
+  int cases = 0;
+  for (int trial = 0; trial < 48; ++trial) {
+    const std::size_t n = rng() % 120, m = trial % 8 == 7 ? 0 : 1 + rng() % 120;
+    auto a = contested_points(n, rng), b = contested_points(m, rng);
+    switch (trial % 4) {
+      case 1:  // shared points: exact copies across the diagrams (ties of cost 0)
+        for (std::size_t k = 0; k < std::min(n, m) / 2; ++k) b[k] = a[(k * 7) % n];
+        break;
+      case 2:  // a coarse grid: many equal costs, and points on the diagonal
+        for (auto* d : {&a, &b})
+          for (auto& q : *d) {
+            q.birth = std::round(q.birth * 8) / 8;
+            q.death = std::min(q.birth, std::round(q.death * 8) / 8 + (rng() % 5 == 0 ? 1.0 : 0.0));
+          }
+        break;
+      case 3:  // one diagram a shifted copy of the other, plus a few extras
+        b = a;
+        for (auto& q : b) q.birth += 0.01, q.death += 0.02;
+        for (auto& q : contested_points(rng() % 5, rng)) b.push_back(q);
+        break;
+      default: break;
+    }
+    if (trial % 8 == 7) std::swap(a, b);  // the empty diagram on either side
+    for (double p : {1.0, 2.0, 3.5}) {
+      const double expected = dense_wasserstein(a, b, p);
+      ASSERT_NEAR(topology::wasserstein_finite(a, b, p), expected, 1e-11 * std::max(1.0, expected))
+          << "trial " << trial << " p " << p;
+      ASSERT_NEAR(topology::wasserstein_finite(b, a, p), expected, 1e-11 * std::max(1.0, expected))
+          << "trial " << trial << " p " << p;
+      // The matching behind it costs the same, with essential classes beside it.
+      const auto x = diagram(a, {3.0, 3.5}), y = diagram(b, {3.25, 3.0});
+      topology::DistanceOptions options;
+      options.metric = topology::Metric::Wasserstein;
+      options.p = p;
+      const auto matching = topology::optimal_matching(x, y, options);
+      const double essential = std::pow(0.0, p) + std::pow(0.25, p);
+      const double both = std::pow(std::pow(expected, p) + essential, 1.0 / p);
+      ASSERT_NEAR(matching.distance, both, 1e-11 * std::max(1.0, both)) << "trial " << trial << " p " << p;
+      ASSERT_NEAR(matching_cost(x, y, matching, p), expected, 1e-11 * std::max(1.0, expected))
+          << "trial " << trial << " p " << p;
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 144);
+}
+
 TEST(Distance, MetricPropertiesOnRandomDiagrams) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 60; ++trial) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <iterator>
 #include <limits>
@@ -102,6 +103,8 @@ public:
     v.assign(m + 1, 0);
     col_of.assign(n, kNone);
     row_of.assign(m, kNone);
+    e_rows.clear();
+    e_position.assign(n, kNone);
     to_e = into_e = out_of_d = 0;
     // Column reduction: v_j = the cheapest edge into b_j (D's included); v_E
     // = 0, D's edge. All costs are >= 0, so u = 0 is feasible with these.
@@ -151,19 +154,32 @@ public:
       u[i] += lowest;
       if (col_of[i] == c.m) --into_e;
       else if (col_of[i] != kNone) row_of[col_of[i]] = kNone;
-      col_of[i] = kNone;
+      set_col(i, kNone);
     }
   }
 
   // Routes every unit still unassigned: each free point, then D's spare units.
   void solve(const DiagonalProblem& c) {
     const std::size_t n = c.n, m = c.m;
+    reduce_free_rows(c);
     dist.assign(m + 1, kInf);
     pred.assign(m + 1, kNone);
     done.assign(m + 1, 0);
     row_dist.assign(n + 1, 0);
     via.assign(n + 1, kNone);
     reached.assign(n + 1, 0);
+    // D's edges in increasing order of b_diag_j - v_j as it stands now: v
+    // only falls during the searches, so these keys stay lower bounds of the
+    // reduced costs (plus u_D), and a search offers D's edges lazily in this
+    // order, only as far as its distances reach, instead of all m each time.
+    d_order.resize(m);
+    d_key.resize(m);
+    for (std::size_t j = 0; j < m; ++j) d_order[j] = j;
+    std::sort(d_order.begin(), d_order.end(), [&](std::size_t s, std::size_t t) {
+      const double ks = c.b_diag[s] - v[s], kt = c.b_diag[t] - v[t];
+      return ks < kt || (ks == kt && s < t);
+    });
+    for (std::size_t k = 0; k < m; ++k) d_key[k] = c.b_diag[d_order[k]] - v[d_order[k]];
     for (std::size_t i = 0; i < n; ++i)
       if (col_of[i] == kNone) augment(c, i);
     while (out_of_d < m) augment(c, n);
@@ -182,33 +198,106 @@ public:
   std::vector<std::size_t> col_of, row_of;
 
 private:
+  // Jonker and Volgenant's augmenting row reduction, on the points only: a
+  // free point takes its cheapest column j1, lowering v_j1 until its second
+  // cheapest is as good (so u_i + v = c on both, and no other edge breaks:
+  // v only fell), and the point that held j1 is freed to do the same. An
+  // auction without a search; it settles most free points of a round at the
+  // cost of a scan of their entries. Where the move would loosen an edge
+  // that carries flow (E, whose v the D -> E flow pins, or a column D
+  // serves), or on a tie with a held column, the point is left to the
+  // searches; the steps are bounded, so ties cannot cycle.
+  void reduce_free_rows(const DiagonalProblem& c) {
+    const std::size_t n = c.n, m = c.m;
+    std::deque<std::size_t> queue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (col_of[i] == kNone) queue.push_back(i);
+    for (std::size_t steps = 0, limit = 4 * queue.size() + 16; !queue.empty() && steps < limit; ++steps) {
+      const std::size_t i = queue.front();
+      queue.pop_front();
+      double u1 = c.a_diag[i] - v[m], u2 = kInf;
+      std::size_t j1 = m;
+      for (std::size_t e = c.start[i]; e < c.start[i + 1]; ++e) {
+        const double reduced = c.cost[e] - v[c.col[e]];
+        if (reduced < u1) {
+          u2 = u1;
+          u1 = reduced;
+          j1 = c.col[e];
+        } else if (reduced < u2) {
+          u2 = reduced;
+        }
+      }
+      if (j1 == m) {
+        if (into_e < n) {
+          u[i] = u1;
+          assign(i, m);
+        }
+        continue;  // else E is full: a search moves a unit out of it
+      }
+      const std::size_t holder = row_of[j1];
+      if (holder == n || !(u1 < u2)) {
+        if (holder == kNone) {  // a tie, with a free column: take it
+          u[i] = u1;
+          assign(i, j1);
+        }
+        continue;
+      }
+      v[j1] -= u2 - u1;
+      u[i] = u2;
+      if (holder != kNone) {
+        set_col(holder, kNone);
+        queue.push_front(holder);
+      }
+      assign(i, j1);
+    }
+  }
+
   void assign(std::size_t i, std::size_t j) {
-    col_of[i] = j;
+    set_col(i, j);
     if (j == row_of.size()) ++into_e;
     else row_of[j] = i;
+  }
+
+  // col_of[i] = j, keeping e_rows, the points that send to E, up to date (a
+  // search that reaches E reaches them all, and they are few).
+  void set_col(std::size_t i, std::size_t j) {
+    const std::size_t e = row_of.size();
+    if (col_of[i] == e && j != e) {
+      const std::size_t last = e_rows.back();
+      e_rows[e_position[i]] = last;
+      e_position[last] = e_position[i];
+      e_rows.pop_back();
+      e_position[i] = kNone;
+    } else if (col_of[i] != e && j == e) {
+      e_position[i] = e_rows.size();
+      e_rows.push_back(i);
+    }
+    col_of[i] = j;
   }
 
   // One shortest path from row `root` (a point, or D when root == n) to a
   // column with room: a free b_j, or E while it has taken fewer than n units.
   void augment(const DiagonalProblem& c, std::size_t root) {
     const std::size_t n = c.n, m = c.m;
+    auto offer = [&](std::size_t r, double base, std::size_t j, double edge_cost) {
+      if (done[j]) return;
+      const double d = base + std::max(0.0, edge_cost - u[r] - v[j]);
+      if (d < dist[j]) {
+        if (std::isinf(dist[j])) touched.push_back(j);
+        dist[j] = d;
+        pred[j] = r;
+        heap.emplace(d, j);
+      }
+    };
     auto relax = [&](std::size_t r, double base) {
-      auto offer = [&](std::size_t j, double edge_cost) {
-        if (done[j]) return;
-        const double d = base + std::max(0.0, edge_cost - u[r] - v[j]);
-        if (d < dist[j]) {
-          if (std::isinf(dist[j])) touched.push_back(j);
-          dist[j] = d;
-          pred[j] = r;
-          heap.emplace(d, j);
-        }
-      };
       if (r < n) {
-        for (std::size_t e = c.start[r]; e < c.start[r + 1]; ++e) offer(c.col[e], c.cost[e]);
-        offer(m, c.a_diag[r]);
+        for (std::size_t e = c.start[r]; e < c.start[r + 1]; ++e) offer(r, base, c.col[e], c.cost[e]);
+        offer(r, base, m, c.a_diag[r]);
       } else {
-        for (std::size_t j = 0; j < m; ++j) offer(j, c.b_diag[j]);
-        offer(m, 0.0);
+        offer(n, base, m, 0.0);
+        d_base = base;
+        d_next = 0;
+        if (m > 0) heap.emplace(base + std::max(0.0, d_key[0] - u[n]), kCursor);
       }
     };
     // A row is reached through a column it sends to, at that column's
@@ -227,6 +316,14 @@ private:
     while (!heap.empty()) {
       const auto [d, j] = heap.top();
       heap.pop();
+      if (j == kCursor) {
+        // D's next edge in key order; then the cursor moves on, at a key
+        // that is a lower bound of every edge after it.
+        const std::size_t col = d_order[d_next];
+        offer(n, d_base, col, c.b_diag[col]);
+        if (++d_next < m) heap.emplace(d_base + std::max(0.0, d_key[d_next] - u[n]), kCursor);
+        continue;
+      }
       if (done[j] || d > dist[j]) continue;
       if (j < m ? row_of[j] == kNone : into_e < n) {
         end = j;
@@ -238,8 +335,7 @@ private:
       if (j < m) {
         reach(row_of[j], j, d);
       } else {
-        for (std::size_t i = 0; i < n; ++i)
-          if (col_of[i] == m) reach(i, m, d);
+        for (std::size_t k = 0; k < e_rows.size(); ++k) reach(e_rows[k], m, d);
         if (to_e > 0) reach(n, m, d);
       }
     }
@@ -252,7 +348,7 @@ private:
     // sends to the column it reached onwards instead of the one it came by.
     for (std::size_t j = end;;) {
       const std::size_t r = pred[j];
-      if (r < n) col_of[r] = j;
+      if (r < n) set_col(r, j);
       else if (j == m) ++to_e;
       if (j < m) row_of[j] = r;
       if (r == root) break;
@@ -273,6 +369,13 @@ private:
   }
 
   std::size_t to_e = 0, into_e = 0, out_of_d = 0;
+  std::vector<std::size_t> e_rows, e_position;  // e_rows[e_position[i]] == i while col_of[i] == E
+  // D's edges by key (see solve), and the search's lazy cursor over them.
+  static constexpr std::size_t kCursor = kNone;
+  std::vector<std::size_t> d_order;
+  std::vector<double> d_key;
+  std::size_t d_next = 0;
+  double d_base = 0;
   // Search scratch, kept between searches.
   std::vector<double> dist, row_dist;
   std::vector<std::size_t> pred, via, touched, scanned, reached_rows;
@@ -356,9 +459,9 @@ std::vector<std::pair<double, double>> coordinates(std::span<const PersistencePa
 // How many nearest neighbours of each point the first sparse problem offers.
 // The optimal matching of contested diagrams pairs points with near
 // neighbours; the certificate below adds whatever edge this guess missed.
-constexpr std::size_t kInitialNeighbours = 6;
+constexpr std::size_t kInitialNeighbours = 12;
 // How many violated pairs of a row join S per round of the certificate.
-constexpr std::size_t kViolationsPerRow = 3;
+constexpr std::size_t kViolationsPerRow = 8;
 
 }  // namespace
 
