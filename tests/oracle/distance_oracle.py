@@ -35,7 +35,11 @@ import gudhi
 import gudhi.hera
 
 TOL = 1e-9
-MAX_POINTS = 3000
+# Largest real comparison: points of both diagrams, as Hera receives them.
+# Hera's and GUDHI's time bound it, not forcenet's: on the 9300 capped points
+# of the 3D packing's H1 pair Hera's W_1 and W_2 at delta = 1e-12 take 5 and
+# 15 s, GUDHI's exact bottleneck about 10 s.
+MAX_POINTS = 4000
 
 
 def to_sublevel(pairs, essential, cap):
@@ -180,13 +184,15 @@ def main():
             by_dim.setdefault(len(diagrams), []).append((path, out, diagrams, jpath, jittered))
         # Hera's Wasserstein at 1e-12 takes seconds on a thousand points: the
         # real comparisons use three metrics and skip pairs above MAX_POINTS.
+        # Matched essential classes cost Hera nothing (a sort), so they count
+        # only when capped.
         skipped = 0
         for count, entries in by_dim.items():
             for k in range(count):
                 for metric, p in CONFIGS[:3]:
                     for cap in (False, True):
                         def size(d):
-                            return len(d[0]) + len(d[1])
+                            return len(d[0]) + (len(d[1]) if cap else 0)
                         # each real network against its jittered copy
                         for path, out, diagrams, jpath, jittered in entries:
                             if size(diagrams[k]) + size(jittered[k]) > MAX_POINTS:
