@@ -383,10 +383,12 @@ private:
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
 };
-// Points sorted by their first coordinate, for the neighbour searches of both
-// distances: the L-infinity ball of radius r around q lies in the band
-// |x - q.x| <= r, found by binary search. Contested diagrams spread their
-// points over the plane, so a band holds a small part of them.
+// Points indexed for the neighbour searches of both distances: sorted by
+// their first coordinate (nearest neighbours walk outwards from q.x), and
+// bucketed in a uniform grid of about two points a cell (the L-infinity ball
+// of radius r around q is a square, which a few cells cover; a band
+// |x - q.x| <= r would hold a fraction 2r of the points whatever r's
+// height).
 class SortedByX {
 public:
   explicit SortedByX(std::span<const std::pair<double, double>> points) {
@@ -401,19 +403,28 @@ public:
       x_.push_back(points[k].first);
       y_.push_back(points[k].second);
     }
+    build_grid(points);
   }
   std::size_t size() const noexcept { return order_.size(); }
 
-  // Calls visit(index, x, y) for every point with |x - q.x| <= r at least:
-  // the band is widened by a few ulps so that rounding of q.x -+ r never
-  // drops a point whose computed distance is <= r; callers test the distance.
+  // Calls visit(index, x, y) for every point with |x - q.x| <= r and
+  // |y - q.y| <= r at least (and a few more): the square is widened by a few
+  // ulps so that rounding never drops a point whose computed distance is
+  // <= r; callers test the distance.
   template <class Visit>
-  void band(double qx, double r, const Visit& visit) const {
-    const double slack = (std::abs(qx) + r) * 1e-15 + std::numeric_limits<double>::denorm_min();
-    const double low = qx - r - slack, high = qx + r + slack;
-    for (std::size_t k = static_cast<std::size_t>(std::lower_bound(x_.begin(), x_.end(), low) - x_.begin());
-         k < x_.size() && x_[k] <= high; ++k)
-      visit(order_[k], x_[k], y_[k]);
+  void square(double qx, double qy, double r, const Visit& visit) const {
+    if (x_.empty() || !(r >= 0)) return;
+    const double sx = (std::abs(qx) + r) * 1e-15 + std::numeric_limits<double>::denorm_min();
+    const double sy = (std::abs(qy) + r) * 1e-15 + std::numeric_limits<double>::denorm_min();
+    const double xl = qx - r - sx, xh = qx + r + sx, yl = qy - r - sy, yh = qy + r + sy;
+    if (xh < x0_ || xl > x1_ || yh < y0_ || yl > y1_) return;
+    // (x - x0) / side is monotone in x under rounding, so the cells of the
+    // clamped corners bound the cells of every point inside.
+    const std::size_t cx0 = cell(std::max(xl, x0_), x0_, nx_), cx1 = cell(std::min(xh, x1_), x0_, nx_);
+    const std::size_t cy0 = cell(std::max(yl, y0_), y0_, ny_), cy1 = cell(std::min(yh, y1_), y0_, ny_);
+    for (std::size_t cy = cy0; cy <= cy1; ++cy)
+      for (std::size_t k = cell_start_[cy * nx_ + cx0]; k < cell_start_[cy * nx_ + cx1 + 1]; ++k)
+        visit(cell_index_[k], cell_x_[k], cell_y_[k]);
   }
 
   // The k points nearest to q in L-infinity (fewer if there are fewer), by
@@ -445,8 +456,60 @@ public:
   }
 
 private:
+  // Clamped before the conversion (which is undefined past the range).
+  std::size_t cell(double t, double origin, std::size_t cells) const {
+    const double q = (t - origin) / side_;
+    if (!(q < static_cast<double>(cells - 1))) return cells - 1;
+    return q > 0 ? static_cast<std::size_t>(q) : 0;
+  }
+
+  void build_grid(std::span<const std::pair<double, double>> points) {
+    if (points.empty()) return;
+    x0_ = x1_ = points[0].first;
+    y0_ = y1_ = points[0].second;
+    for (const auto& [x, y] : points) {
+      x0_ = std::min(x0_, x), x1_ = std::max(x1_, x);
+      y0_ = std::min(y0_, y), y1_ = std::max(y1_, y);
+    }
+    // About points / 2 cells; never thinner than the longer side / that
+    // many, so that points on a line (a flat box) still get that many cells.
+    const double target = std::max(1.0, static_cast<double>(points.size()) / 2);
+    const double w = x1_ - x0_, h = y1_ - y0_;
+    side_ = std::max(std::sqrt(w * h / target), std::max(w, h) / target);
+    if (!(side_ > 0) || !std::isfinite(side_) || !std::isfinite(w) || !std::isfinite(h)) {
+      side_ = 1;
+      nx_ = ny_ = 1;
+    } else {
+      nx_ = std::min(static_cast<std::size_t>(w / side_) + 1, static_cast<std::size_t>(target) + 1);
+      ny_ = std::min(static_cast<std::size_t>(h / side_) + 1, static_cast<std::size_t>(target) + 1);
+    }
+    // Row-major cells (y, then x): a row of cells of the square is one run.
+    // Points in x order within a cell, so visits are in a fixed order.
+    cell_start_.assign(nx_ * ny_ + 1, 0);
+    std::vector<std::size_t> cell_of(x_.size());
+    for (std::size_t k = 0; k < x_.size(); ++k) {
+      cell_of[k] = nx_ == 1 && ny_ == 1 ? 0 : cell(y_[k], y0_, ny_) * nx_ + cell(x_[k], x0_, nx_);
+      ++cell_start_[cell_of[k] + 1];
+    }
+    for (std::size_t c = 0; c + 1 < cell_start_.size(); ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_index_.resize(x_.size());
+    cell_x_.resize(x_.size());
+    cell_y_.resize(x_.size());
+    std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t k = 0; k < x_.size(); ++k) {
+      const std::size_t at = fill[cell_of[k]]++;
+      cell_index_[at] = order_[k];
+      cell_x_[at] = x_[k];
+      cell_y_[at] = y_[k];
+    }
+  }
+
   std::vector<std::size_t> order_;
   std::vector<double> x_, y_;
+  double x0_ = 0, x1_ = 0, y0_ = 0, y1_ = 0, side_ = 1;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<std::size_t> cell_start_, cell_index_;
+  std::vector<double> cell_x_, cell_y_;
 };
 
 std::vector<std::pair<double, double>> coordinates(std::span<const PersistencePair> points) {
@@ -473,7 +536,7 @@ constexpr std::size_t kViolationsPerRow = 8;
 // S's problem and duals u, v that are feasible on it and tight on the flow.
 // If they are also feasible on every pair of P (u_i + v_j <= c_ij), the
 // flow is optimal for P by linear-programming duality: that check is the
-// certificate, and it costs a band search per point, not n m. Pairs that
+// certificate, and it costs a grid search per point, not n m. Pairs that
 // fail it (the worst few of each row) join S, and S is solved again from the
 // previous duals and flow (restore_feasibility). The diagonal's edges are
 // all in every round, so only pairs ever need certifying.
@@ -541,7 +604,7 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
     const auto& v = flow.v;
 
     // The certificate: pairs (a_i, b_j) of P outside S. A violation needs
-    // c_ij < u_i + v_j and c_ij < a_diag_i + b_diag_j, which bounds the band
+    // c_ij < u_i + v_j and c_ij < a_diag_i + b_diag_j, which bounds the square
     // to search. Rounding in the solver leaves reduced costs a few ulps
     // below zero; only a clear violation is one.
     auto violated = [](double reduced, double scale) { return reduced < -1e-13 * scale; };
@@ -555,7 +618,7 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
       if (!(bound > 0)) continue;
       const double radius = p == 1 ? bound : std::pow(bound, 1.0 / p) * (1 + 1e-12);
       worst.clear();
-      b_index.band(a_xy[i].first, radius, [&](std::size_t j, double bx, double by) {
+      b_index.square(a_xy[i].first, a_xy[i].second, radius, [&](std::size_t j, double bx, double by) {
         if (in_row[j] == i) return;
         const double d = std::max(std::abs(a_xy[i].first - bx), std::abs(a_xy[i].second - by));
         if (d > radius) return;
@@ -715,7 +778,7 @@ struct BottleneckGraph {
   // covers the points of both sides that must be matched? By the
   // Mendelsohn-Dulmage theorem it does iff one matching covers those of a
   // and another those of b: two maximum matchings, with neighbours from a
-  // band search, never the (n + m)^2 pairs.
+  // grid search, never the (n + m)^2 pairs.
   bool feasible(double r, const SortedByX& a_index, const SortedByX& b_index) const {
     return covers(a, da, b, b_index, r) && covers(b, db, a, a_index, r);
   }
@@ -726,7 +789,7 @@ struct BottleneckGraph {
     for (std::size_t i = 0; i < from.size(); ++i) {
       if (diag[i] <= r) continue;
       const auto& q = from[i];
-      to_index.band(q.first, r, [&](std::size_t j, double, double) {
+      to_index.square(q.first, q.second, r, [&](std::size_t j, double, double) {
         if (between(q, to[j]) <= r) adjacent.push_back(j);
       });
       if (adjacent.size() == start.back()) return false;  // nothing within r
@@ -748,7 +811,7 @@ struct BottleneckGraph {
     if (out.size() > limit) return false;
     for (const auto& q : a) {
       bool over = false;
-      b_index.band(q.first, hi, [&](std::size_t j, double, double) {
+      b_index.square(q.first, q.second, hi, [&](std::size_t j, double, double) {
         const double d = between(q, b[j]);
         if (d > lo && d <= hi) out.push_back(d);
       });
@@ -864,7 +927,7 @@ std::vector<std::size_t> bottleneck_partners(const BottleneckGraph& g, double r,
   std::vector<std::vector<std::size_t>> near(n);
   std::vector<std::vector<std::size_t>> slot_edges(m);
   for (std::size_t i = 0; i < n; ++i) {
-    b_index.band(g.a[i].first, r, [&](std::size_t j, double, double) {
+    b_index.square(g.a[i].first, g.a[i].second, r, [&](std::size_t j, double, double) {
       if (BottleneckGraph::between(g.a[i], g.b[j]) <= r) near[i].push_back(j);
     });
     std::sort(near[i].begin(), near[i].end());
