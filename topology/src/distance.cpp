@@ -675,21 +675,32 @@ namespace {
 
 // Maximum matching of a bipartite graph given by the rows of its left
 // vertices (CSR), by Hopcroft and Karp: O(E sqrt(V)). Returns its size.
+// `initial`, when given, is a matching to start from (initial[l] a right
+// vertex adjacent to l, distinct, or kFree).
 std::size_t maximum_matching(std::size_t left, std::size_t right, const std::vector<std::size_t>& start,
-                             const std::vector<std::size_t>& adjacent, std::vector<std::size_t>* matching = nullptr) {
+                             const std::vector<std::size_t>& adjacent, std::vector<std::size_t>* matching = nullptr,
+                             const std::vector<std::size_t>* initial = nullptr) {
   constexpr std::size_t kFree = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> match_left(left, kFree), match_right(right, kFree), layer(left), next(left);
   std::vector<std::size_t> queue, path;
   std::size_t matched = 0;
+  if (initial)
+    for (std::size_t l = 0; l < left; ++l)
+      if ((*initial)[l] != kFree) {
+        match_left[l] = (*initial)[l];
+        match_right[(*initial)[l]] = l;
+        ++matched;
+      }
   // A greedy pass first: most vertices of a feasible radius match at once.
   for (std::size_t l = 0; l < left; ++l)
-    for (std::size_t e = start[l]; e < start[l + 1]; ++e)
-      if (match_right[adjacent[e]] == kFree) {
-        match_left[l] = adjacent[e];
-        match_right[adjacent[e]] = l;
-        ++matched;
-        break;
-      }
+    if (match_left[l] == kFree)
+      for (std::size_t e = start[l]; e < start[l + 1]; ++e)
+        if (match_right[adjacent[e]] == kFree) {
+          match_left[l] = adjacent[e];
+          match_right[adjacent[e]] = l;
+          ++matched;
+          break;
+        }
   while (matched < left) {
     // Breadth-first layers from the free left vertices.
     queue.clear();
@@ -780,24 +791,42 @@ struct BottleneckGraph {
   // and another those of b: two maximum matchings, with neighbours from a
   // grid search, never the (n + m)^2 pairs.
   bool feasible(double r, const SortedByX& a_index, const SortedByX& b_index) const {
-    return covers(a, da, b, b_index, r) && covers(b, db, a, a_index, r);
+    return covers(a, da, b, b_index, r, a_partner) && covers(b, db, a, a_index, r, b_partner);
   }
 
+  // Each test starts from the matching of the test before, less its pairs
+  // farther than r and its points that need no partner at r: the search
+  // tests nearby values, whose matchings differ in few pairs. (Whether a
+  // matching covers is the same whichever one is found.)
   static bool covers(const std::vector<std::pair<double, double>>& from, const std::vector<double>& diag,
-                     const std::vector<std::pair<double, double>>& to, const SortedByX& to_index, double r) {
-    std::vector<std::size_t> start{0}, adjacent;
+                     const std::vector<std::pair<double, double>>& to, const SortedByX& to_index, double r,
+                     std::vector<std::size_t>& partner) {
+    constexpr std::size_t kFree = std::numeric_limits<std::size_t>::max();
+    partner.resize(from.size(), kFree);
+    std::vector<std::size_t> start{0}, adjacent, rows, initial;
     for (std::size_t i = 0; i < from.size(); ++i) {
-      if (diag[i] <= r) continue;
+      if (diag[i] <= r) {
+        partner[i] = kFree;
+        continue;
+      }
       const auto& q = from[i];
       to_index.square(q.first, q.second, r, [&](std::size_t j, double, double) {
         if (between(q, to[j]) <= r) adjacent.push_back(j);
       });
       if (adjacent.size() == start.back()) return false;  // nothing within r
       start.push_back(adjacent.size());
+      rows.push_back(i);
+      initial.push_back(partner[i] != kFree && between(q, to[partner[i]]) <= r ? partner[i] : kFree);
     }
-    const std::size_t must = start.size() - 1;
-    return maximum_matching(must, to.size(), start, adjacent) == must;
+    const std::size_t must = rows.size();
+    std::vector<std::size_t> match;
+    const bool all = maximum_matching(must, to.size(), start, adjacent, &match, &initial) == must;
+    for (std::size_t l = 0; l < must; ++l) partner[rows[l]] = match[l];
+    return all;
   }
+
+  // The matchings of the last tests, a_partner[i] in b and b_partner[j] in a.
+  mutable std::vector<std::size_t> a_partner, b_partner;
 
   // Every candidate value (a pair distance or a distance to the diagonal) in
   // (lo, hi]; false (and a partial list) as soon as there are more than limit.
