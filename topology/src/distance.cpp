@@ -546,9 +546,8 @@ namespace {
 // partner[i] is the point of b that a_i goes to, or kNoPartner (the diagonal).
 constexpr std::size_t kNoPartner = std::numeric_limits<std::size_t>::max();
 
-Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p,
-                           std::vector<std::size_t>* partner) {
-  check_order(p);
+Distance wasserstein_oriented(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p,
+                              std::vector<std::size_t>* partner) {
   if (partner) partner->assign(a.size(), kNoPartner);
   const std::size_t n = a.size(), m = b.size();
   if (n == 0 && m == 0) return 0;
@@ -649,6 +648,29 @@ Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const P
     std::merge(pairs.begin(), pairs.end(), missing.begin(), missing.end(), std::back_inserter(merged));
     pairs = std::move(merged);
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The larger diagram takes the rows: D then supplies the fewer units, and the
+// column reduction of the cold start has the fewer columns to serve (with
+// the rows the other way, few points facing many leave D's many spare units
+// to a search each, O(m) apiece). Either way the same problem; W(a, b) and
+// W(b, a) are then the same computation, so they agree to the bit.
+Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p,
+                           std::vector<std::size_t>* partner) {
+  check_order(p);
+  if (b.size() <= a.size()) return wasserstein_oriented(a, b, p, partner);
+  std::vector<std::size_t> of_b;
+  const Distance d = wasserstein_oriented(b, a, p, partner ? &of_b : nullptr);
+  if (partner) {
+    partner->assign(a.size(), kNoPartner);
+    for (std::size_t j = 0; j < of_b.size(); ++j)
+      if (of_b[j] != kNoPartner) (*partner)[of_b[j]] = j;
+  }
+  return d;
 }
 
 }  // namespace
