@@ -657,8 +657,8 @@ namespace {
 // The larger diagram takes the rows: D then supplies the fewer units, and the
 // column reduction of the cold start has the fewer columns to serve (with
 // the rows the other way, few points facing many leave D's many spare units
-// to a search each, O(m) apiece). Either way the same problem; W(a, b) and
-// W(b, a) are then the same computation, so they agree to the bit.
+// to a search each, O(m) apiece). Either way the same problem; for diagrams
+// of different sizes W(a, b) and W(b, a) are then one computation.
 Distance wasserstein_solve(std::span<const PersistencePair> a, std::span<const PersistencePair> b, double p,
                            std::vector<std::size_t>* partner) {
   check_order(p);
