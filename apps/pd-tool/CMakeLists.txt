@@ -1,5 +1,6 @@
 add_executable(pd-tool
   main.cpp
+  huge_new.cpp
   common.cpp
   cmd_betti.cpp
   cmd_diagrams.cpp

@@ -46,9 +46,11 @@ ParticleIndex ContactNetwork::add_particle(ParticleId id) {
     dense_[slot] = index;
   }
   ids_.push_back(id);
-  positions_.push_back({0, 0, 0});
-  radii_.push_back(0);
-  has_geometry_.push_back(0);
+  if (geometry_) {
+    positions_.push_back({0, 0, 0});
+    radii_.push_back(0);
+    has_geometry_.push_back(0);
+  }
   return index;
 }
 
@@ -81,15 +83,37 @@ void ContactNetwork::go_sparse() {
 
 void ContactNetwork::reserve(std::size_t particles, std::size_t contacts) {
   ids_.reserve(particles);
-  positions_.reserve(particles);
-  radii_.reserve(particles);
-  has_geometry_.reserve(particles);
+  if (geometry_) {
+    positions_.reserve(particles);
+    radii_.reserve(particles);
+    has_geometry_.reserve(particles);
+  }
   if (sparse_) index_of_.reserve(particles);
   i_.reserve(contacts);
   j_.reserve(contacts);
   force_.reserve(contacts);
-  normal_.reserve(contacts);
-  tangential_.reserve(contacts);
+  if (parts_) {
+    normal_.reserve(contacts);
+    tangential_.reserve(contacts);
+  }
+}
+
+void ContactNetwork::start_geometry() {
+  positions_.reserve(ids_.capacity());
+  radii_.reserve(ids_.capacity());
+  has_geometry_.reserve(ids_.capacity());
+  positions_.assign(ids_.size(), {0, 0, 0});
+  radii_.assign(ids_.size(), 0);
+  has_geometry_.assign(ids_.size(), 0);
+  geometry_ = true;
+}
+
+void ContactNetwork::start_parts() {
+  normal_.reserve(i_.capacity());
+  tangential_.reserve(i_.capacity());
+  normal_.assign(i_.size(), kUnknown);
+  tangential_.assign(i_.size(), kUnknown);
+  parts_ = true;
 }
 
 void ContactNetwork::add_particles(std::span<const ParticleId> ids) {
@@ -110,6 +134,7 @@ void ContactNetwork::set_geometry(ParticleIndex p, const std::array<Coord, 3>& p
   for (Coord x : position)
     if (!std::isfinite(x)) throw InputError("particle position is not finite");
   if (!(radius > 0) || !std::isfinite(radius)) throw InputError("particle radius must be positive and finite");
+  if (!geometry_) start_geometry();
   positions_[p] = position;
   radii_[p] = radius;
   if (!has_geometry_[p]) {
@@ -134,17 +159,12 @@ void ContactNetwork::check_force(Force f, const char* what) {
   if (f < 0) throw InputError(std::string(what) + " is negative");
 }
 
-void ContactNetwork::add_contact(ParticleIndex i, ParticleIndex j, Force force, Force normal,
-                                 Force tangential) {
+void ContactNetwork::reject_contact(ParticleIndex i, ParticleIndex j, Force force) const {
   check_particle(i);
   check_particle(j);
   if (i == j) throw InputError("particle " + std::to_string(ids_[i]) + " is in contact with itself");
   check_force(force, "contact force");
-  i_.push_back(i);
-  j_.push_back(j);
-  force_.push_back(force);
-  normal_.push_back(normal);
-  tangential_.push_back(tangential);
+  throw Error("ContactNetwork::reject_contact: the contact is valid");  // unreachable: add_contact's test failed
 }
 
 void ContactNetwork::add_wall_contact(ParticleIndex p, Wall wall, Force force, Force normal,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -13,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "forcenet/topology/huge_pages.hpp"
 #include "forcenet/topology/types.hpp"
 
 namespace forcenet::topology {
@@ -63,23 +65,40 @@ public:
   // Optional geometry: either every particle has a position and radius, or none.
   void set_geometry(ParticleIndex p, const std::array<Coord, 3>& position, Coord radius);
   bool has_geometry() const noexcept;
-  const std::array<Coord, 3>& position(ParticleIndex p) const { return positions_[p]; }
-  Coord radius(ParticleIndex p) const { return radii_[p]; }
+  // {0, 0, 0} and 0 for a particle without geometry.
+  const std::array<Coord, 3>& position(ParticleIndex p) const {
+    static constexpr std::array<Coord, 3> kOrigin{0, 0, 0};
+    return geometry_ ? positions_[p] : kOrigin;
+  }
+  Coord radius(ParticleIndex p) const { return geometry_ ? radii_[p] : 0; }
 
   // --- particle-particle contacts ---------------------------------------
   // force is the magnitude used by the filtration; normal and tangential are
   // optional parts (NaN when unknown). Throws InputError for i == j, a negative
   // or non-finite force, or an index out of range. Duplicates are not checked
   // here (readers check them with a line number; the filtration rejects them).
+  // Inline: the readers call it once a contact.
   void add_contact(ParticleIndex i, ParticleIndex j, Force force, Force normal = kUnknown,
-                   Force tangential = kUnknown);
+                   Force tangential = kUnknown) {
+    if (i >= ids_.size() || j >= ids_.size() || i == j || !(force >= 0 && force <= kLargest)) [[unlikely]]
+      reject_contact(i, j, force);
+    if (!parts_ && (!std::isnan(normal) || !std::isnan(tangential))) [[unlikely]]
+      start_parts();
+    i_.push_back(i);
+    j_.push_back(j);
+    force_.push_back(force);
+    if (parts_) {
+      normal_.push_back(normal);
+      tangential_.push_back(tangential);
+    }
+  }
 
   std::size_t contact_count() const noexcept { return force_.size(); }
   ParticleIndex contact_i(std::size_t c) const { return i_[c]; }
   ParticleIndex contact_j(std::size_t c) const { return j_[c]; }
   Force force(std::size_t c) const { return force_[c]; }
-  Force normal_force(std::size_t c) const { return normal_[c]; }
-  Force tangential_force(std::size_t c) const { return tangential_[c]; }
+  Force normal_force(std::size_t c) const { return parts_ ? normal_[c] : kUnknown; }
+  Force tangential_force(std::size_t c) const { return parts_ ? tangential_[c] : kUnknown; }
   std::span<const ParticleIndex> contact_i() const noexcept { return i_; }
   std::span<const ParticleIndex> contact_j() const noexcept { return j_; }
   std::span<const Force> forces() const noexcept { return force_; }
@@ -107,6 +126,13 @@ public:
 private:
   void check_particle(ParticleIndex p) const;
   static void check_force(Force f, const char* what);
+  static constexpr Force kLargest = std::numeric_limits<Force>::max();
+  // Throws what add_contact's checks, in their order, find wrong.
+  [[noreturn]] void reject_contact(ParticleIndex i, ParticleIndex j, Force force) const;
+  // The first contact with a normal or tangential part: the arrays of parts
+  // begin, NaN for the contacts before it.
+  void start_parts();
+  void start_geometry();
 
   int dim_ = 0;
   // The id -> index map. Ids are usually 0..N-1 or 1..N (LAMMPS, DEM
@@ -117,17 +143,27 @@ private:
   bool fits_dense(ParticleId id) const noexcept;
   std::optional<ParticleIndex> find_sparse(ParticleId id) const;
   void go_sparse();
-  std::vector<ParticleId> ids_;
-  std::vector<ParticleIndex> dense_;  // dense_[id]: index of id, or kNoIndex
+  // The arrays that grow with the input sit on huge pages (huge_pages.hpp):
+  // a fresh process spent most of its reading time on their first touch.
+  template <class T>
+  using Array = std::vector<T, detail::HugePageAllocator<T>>;
+  Array<ParticleId> ids_;
+  Array<ParticleIndex> dense_;  // dense_[id]: index of id, or kNoIndex
   bool sparse_ = false;
   std::unordered_map<ParticleId, ParticleIndex> index_of_;  // only when sparse_
-  std::vector<std::array<Coord, 3>> positions_;
-  std::vector<Coord> radii_;
-  std::vector<unsigned char> has_geometry_;
+  // Geometry and the force parts are stored only once some particle or
+  // contact has them (most contact files have neither): half the bytes of a
+  // contact and four fifths of a particle's are otherwise never written.
+  bool geometry_ = false;  // positions_, radii_, has_geometry_ span every particle
+  Array<std::array<Coord, 3>> positions_;
+  Array<Coord> radii_;
+  Array<unsigned char> has_geometry_;
   std::size_t geometry_count_ = 0;
 
-  std::vector<ParticleIndex> i_, j_;
-  std::vector<Force> force_, normal_, tangential_;
+  Array<ParticleIndex> i_, j_;
+  Array<Force> force_;
+  bool parts_ = false;  // normal_, tangential_ span every contact
+  Array<Force> normal_, tangential_;
 
   std::vector<ParticleIndex> wall_particle_;
   std::vector<Wall> wall_;
