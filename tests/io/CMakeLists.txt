@@ -8,3 +8,6 @@ forcenet_add_test(test_io_detail SOURCES test_text_fields.cpp test_repeated_pair
 target_include_directories(test_io_detail PRIVATE "${PROJECT_SOURCE_DIR}/io/src")
 find_package(FastFloat 3 CONFIG REQUIRED)
 target_link_libraries(test_io_detail PRIVATE FastFloat::fast_float)
+# ContactNetwork's storage as the readers fill it (huge pages, parts and
+# geometry stored only when present).
+forcenet_add_test(test_io_network_storage SOURCES test_network_storage.cpp)
