@@ -18,7 +18,16 @@
 
 #include "forcenet/topology/huge_pages.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// GCC says so with __SANITIZE_*__, Clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FORCENET_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define FORCENET_SANITIZED 1
+#endif
+#endif
+
+#ifndef FORCENET_SANITIZED
 
 namespace {
 
