@@ -29,6 +29,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(ForcenetDependencies)
+include(ForcenetBuildId)
 
 if(FORCENET_BUILD_FUZZ)
   # Coverage for libFuzzer and ASan + UBSan for every target, the libraries included.

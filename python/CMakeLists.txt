@@ -46,7 +46,7 @@ message(STATUS "forcenet: Python package for ${Python3_EXECUTABLE} (${Python3_VE
 
 set(FORCENET_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/forcenet")
 
-pybind11_add_module(forcenet_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/network_input.cpp src/analysis.cpp src/dem.cpp)
+pybind11_add_module(forcenet_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/network_input.cpp src/analysis.cpp src/dem.cpp src/build_id.cpp)
 set_target_properties(forcenet_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${FORCENET_PYTHON_DIR}")
@@ -57,6 +57,8 @@ if(TARGET forcenet_dem)
   target_compile_definitions(forcenet_python PRIVATE FORCENET_PYTHON_WITH_DEM)
 endif()
 forcenet_set_warnings(forcenet_python)
+# run.txt of a DEM run names the build, as compress-demo's does.
+forcenet_add_build_id(forcenet_python)
 
 # The pure-Python part, copied beside the module at every build.
 set(_forcenet_py_sources __init__.py _tables.py dem.py ensemble.py testing.py)

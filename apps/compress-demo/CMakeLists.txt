@@ -1,14 +1,6 @@
 add_executable(compress-demo main.cpp demo.cpp ensemble_run.cpp eta.cpp run_log.cpp build_id.cpp)
-# run.txt names the commit the binary was built from (docs/ensembles.md): the
-# id is looked up at every build and build_id.cpp recompiled when it changes.
-set(_build_id_header "${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.hpp")
-add_custom_target(compress_demo_build_id
-                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_build_id_header}
-                          -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
-                  BYPRODUCTS ${_build_id_header}
-                  COMMENT "The commit compress-demo is built from")
-add_dependencies(compress-demo compress_demo_build_id)
-target_include_directories(compress-demo PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+# run.txt names the commit the binary was built from (docs/ensembles.md).
+forcenet_add_build_id(compress-demo)
 target_link_libraries(compress-demo PRIVATE forcenet::dem forcenet::io forcenet::topology forcenet::ensemble CLI11::CLI11)
 forcenet_set_warnings(compress-demo)
 # Ensembles under mpirun (docs/ensembles.md); without MPI a run under mpirun says so.

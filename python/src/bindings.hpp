@@ -20,6 +20,9 @@
 
 namespace forcenet::python {
 
+// The commit the module was built from (build_id.cpp), for run.txt.
+const char* build_id() noexcept;
+
 namespace py = pybind11;
 namespace ft = forcenet::topology;
 

@@ -89,7 +89,9 @@ public:
       fs::create_directories(*out_, ec);
       if (ec) throw InputError(out_->string() + ": cannot create the output directory: " + ec.message());
       const std::string print = dem::run_fingerprint(setup_.preset, setup_.sim);
-      io::write_file_atomically(*out_ / "run.txt", [&](std::ostream& o) { o << print; });
+      // The same run.txt as compress-demo's: the fingerprint, then the build.
+      io::write_file_atomically(*out_ / "run.txt",
+                                [&](std::ostream& o) { o << print << "build = " << forcenet::python::build_id() << "\n"; });
       fs::remove(*out_ / "checkpoint.bin", ec);
     }
   }
