@@ -28,6 +28,16 @@ inline Vec<3> spin_cross(const Spin<3>& w, const Vec<3>& n) { return w.cross(n);
 inline Spin<2> torque_of(const Vec<2>& n, const Vec<2>& f) { return Spin<2>(n[0] * f[1] - n[1] * f[0]); }
 inline Spin<3> torque_of(const Vec<3>& n, const Vec<3>& f) { return n.cross(f); }
 
+// kappa / dt of the damping limit (SimulationOptions::damping_limit); 0: no cap.
+inline Real damping_kappa_dt(Real damping_limit, Real dt) { return damping_limit > 0 ? damping_limit / dt : 0.0; }
+
+// The capped coefficient kappa / (dt * inverse mass) of one contact. Its
+// partners and so its inverse masses do not change, so the neighbour build
+// stores it per list pair (and per near-wall particle): a contact then
+// divides only when the law needs it, and the value is the same bits as the
+// division at the contact.
+inline Real damping_cap(Real kappa_dt, Real inv_mass) { return kappa_dt / inv_mass; }
+
 template <int D, ZeroForceRule Rule>
 struct ContactLaw {
   using V = Vec<D>;
@@ -42,20 +52,21 @@ struct ContactLaw {
 
   ContactLaw(const ContactModel& m, Real damping_limit, Real dt, Real spring_dt)
       : k_n(m.k_n), gamma_n(m.gamma_n), k_t(m.k_t), gamma_t(m.gamma_t), mu(m.mu),
-        kappa_dt(damping_limit > 0 ? damping_limit / dt : 0.0), xi_dt(spring_dt) {}
+        kappa_dt(damping_kappa_dt(damping_limit, dt)), xi_dt(spring_dt) {}
 
-  Real damping_coefficient(Real coefficient, Real inv_mass) {
+  // cap: damping_cap(kappa_dt, inv_mass), precomputed.
+  Real damping_coefficient(Real coefficient, Real inv_mass, Real cap) {
     if (kappa_dt > 0 && coefficient * inv_mass > kappa_dt) {
       ++limited;
-      return kappa_dt / inv_mass;
+      return cap;
     }
     return coefficient;
   }
 
   // Along n (pointing to the particle the force acts on); vn > 0 means separating.
-  Real normal(Real overlap, Real root, Real vn, Real inv_mass) {
+  Real normal(Real overlap, Real root, Real vn, Real inv_mass, Real cap) {
     const Real elastic = k_n * overlap * root;
-    const Real damping = -damping_coefficient(gamma_n * root, inv_mass) * vn;
+    const Real damping = -damping_coefficient(gamma_n * root, inv_mass, cap) * vn;
     if constexpr (Rule == ZeroForceRule::Literal) {
       return elastic >= std::abs(damping) ? elastic + damping : 0.0;
     } else {
@@ -66,14 +77,14 @@ struct ContactLaw {
 
   // Cundall-Strack: integrate, project, test force, Coulomb cap with the
   // spring rescaled by the same factor.
-  V tangential(V& xi, const V& n, const V& vt, Real root, Real fn, Real inv_mass) {
+  V tangential(V& xi, const V& n, const V& vt, Real root, Real fn, Real inv_mass, Real cap) {
     xi += vt * xi_dt;
     xi -= n * n.dot(xi);
-    V ft = -(k_t * root) * xi - damping_coefficient(gamma_t * root, inv_mass) * vt;
-    const Real cap = mu * fn;
+    V ft = -(k_t * root) * xi - damping_coefficient(gamma_t * root, inv_mass, cap) * vt;
+    const Real coulomb = mu * fn;
     const Real ft2 = ft.squaredNorm();
-    if (ft2 > cap * cap) {
-      const Real s = cap / std::sqrt(ft2);
+    if (ft2 > coulomb * coulomb) {
+      const Real s = coulomb / std::sqrt(ft2);
       ft *= s;
       xi *= s;
     }

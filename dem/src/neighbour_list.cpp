@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
 
 namespace forcenet::dem {
@@ -100,6 +101,14 @@ void Simulation<D>::build_neighbours() {
   pair_i_ = std::move(new_i);
   pair_j_ = std::move(new_j);
   xi_ = std::move(new_xi);
+  const Real kappa_dt = detail::damping_kappa_dt(options_.damping_limit, options_.dt);
+  pair_cap_.resize(pair_i_.size());
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    // The same sums as at the contact (force_loop.hpp), so the same bits.
+    const Real inv_mass = inv_mass_[i] + inv_mass_[j];
+    pair_cap_[k] = {detail::damping_cap(kappa_dt, inv_mass), detail::damping_cap(kappa_dt, inv_mass + lever_[i] + lever_[j])};
+  }
   pair_fn_.assign(pair_i_.size(), 0);
   pair_ft_.assign(pair_i_.size(), 0);
 

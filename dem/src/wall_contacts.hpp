@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <bit>
 
 #include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
@@ -16,18 +18,33 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
   const std::size_t n_near = near_wall_.size();
   const Real vw = wall_speed_;
   const bool wall_friction = options_.wall_friction;
+  // Plain pointers and bounds, held in registers (see detail::ParticleArrays).
+  const std::uint32_t* const near = near_wall_.data();
+  const std::uint8_t* const near_mask = near_mask_.data();
+  const std::array<Real, 2>* const caps = near_cap_.data();
+  const Real* const radius = radius_.data();
+  const Real* const inv_mass = inv_mass_.data();
+  const Real* const lever = lever_.data();
+  const V* const x = x_.data();
+  const V* const v = v_.data();
+  const S* const spin = w_.data();
+  V* const f = f_.data();
+  S* const torque = torque_.data();
+  V* const springs = wall_xi_.data();
+  const V lo = lo_, hi = hi_;
   for (std::size_t q = 0; q < n_near; ++q) {
-    const std::uint32_t i = near_wall_[q];
-    const unsigned mask = near_mask_[q];
-    const Real ri = radius_[i];
-    for (int w = 0; w < 2 * D; ++w) {
-      if (!((mask >> w) & 1u)) continue;
+    const std::uint32_t i = near[q];
+    const Real ri = radius[i];
+    // The walls of the mask in increasing order, as a loop over all 2D
+    // would visit them, without testing the others.
+    for (unsigned bits = near_mask[q]; bits != 0; bits &= bits - 1) {
+      const int w = std::countr_zero(bits);
       const int a = w / 2;
       const bool upper = w & 1;
-      const Real dist = upper ? hi_[a] - x_[i][a] : x_[i][a] - lo_[a];
+      const Real dist = upper ? hi[a] - x[i][a] : x[i][a] - lo[a];
       const Real overlap = ri - dist;
-      const std::size_t slot = static_cast<std::size_t>(i) * 2 * D + w;
-      V& xi = wall_xi_[slot];
+      const std::size_t slot = static_cast<std::size_t>(i) * 2 * D + static_cast<std::size_t>(w);
+      V& xi = springs[slot];
       if (overlap <= 0) {
         if constexpr (Friction) xi.setZero();
         if constexpr (Record) wall_fn_[slot] = wall_ft_[slot] = 0;
@@ -37,27 +54,27 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
       V n = V::Zero();
       n[a] = upper ? -1.0 : 1.0;  // from the wall into the box; the wall moves along n
       const Real root = Law::root(overlap);
-      const V vrel = v_[i] - vw * n;
-      const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass_[i]);
+      const V vrel = v[i] - vw * n;
+      const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass[i], caps[q][0]);
       V force = fn * n;
       if constexpr (Friction) {
         if (!wall_friction) {
           if constexpr (Record) wall_ft_[slot] = 0;
           if constexpr (Record) wall_fn_[slot] = fn;
-          f_[i] += force;
+          f[i] += force;
           continue;
         }
-        const V vc = vrel - detail::spin_cross(ri * w_[i], n);
+        const V vc = vrel - detail::spin_cross(ri * spin[i], n);
         const V vt = vc - vc.dot(n) * n;
-        const V ft = law.tangential(xi, n, vt, root, fn, inv_mass_[i] + lever_[i]);
+        const V ft = law.tangential(xi, n, vt, root, fn, inv_mass[i] + lever[i], caps[q][1]);
         force += ft;
-        torque_[i] -= ri * detail::torque_of(n, ft);
+        torque[i] -= ri * detail::torque_of(n, ft);
         if constexpr (Record) wall_ft_[slot] = ft.norm();
       } else if constexpr (Record) {
         wall_ft_[slot] = 0;
       }
       if constexpr (Record) wall_fn_[slot] = fn;
-      f_[i] += force;
+      f[i] += force;
     }
   }
 }

@@ -1,6 +1,7 @@
 // The walls: their motion, and the list of particles near enough to touch
 // one before the next neighbour build. Their contact forces are computed in
 // the force loop (wall_contacts.hpp).
+#include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
 #include "forcenet/error.hpp"
 
@@ -24,6 +25,8 @@ void Simulation<D>::build_wall_list() {
   const Real skin = options_.skin;
   near_wall_.clear();
   near_mask_.clear();
+  near_cap_.clear();
+  const Real kappa_dt = detail::damping_kappa_dt(options_.damping_limit, options_.dt);
   wall_xi_.resize(n * 2 * D, V::Zero());
   wall_fn_.assign(n * 2 * D, 0);
   wall_ft_.assign(n * 2 * D, 0);
@@ -38,6 +41,8 @@ void Simulation<D>::build_wall_list() {
     if (mask) {
       near_wall_.push_back(static_cast<std::uint32_t>(p));
       near_mask_.push_back(static_cast<std::uint8_t>(mask));
+      near_cap_.push_back({detail::damping_cap(kappa_dt, inv_mass_[p]),
+                           detail::damping_cap(kappa_dt, inv_mass_[p] + lever_[p])});
     }
     for (int w = 0; w < 2 * D; ++w)
       if (!((mask >> w) & 1u)) wall_xi_[p * 2 * D + w].setZero();

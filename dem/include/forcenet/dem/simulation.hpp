@@ -172,9 +172,6 @@ private:
   void compute_forces(Real xi_dt);
   template <class Law, bool Friction, bool Record, class Contact>
   void wall_contacts(Contact& law, Real& worst);
-  template <class Law, bool Friction, bool Record, class Contact>
-  void pair_contact(Contact& law, std::size_t k, std::uint32_t i, std::uint32_t j, const V& dx, Real r2, V& xi,
-                    Real& worst);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
@@ -212,19 +209,20 @@ private:
   // tangential force magnitude.
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<V> xi_;
+  // Damping caps of each list pair, normal and tangential (contact_law.hpp,
+  // damping_cap): fixed by the pair's masses, so computed at the build.
+  std::vector<std::array<Real, 2>> pair_cap_;
   std::vector<V> x_build_;
   V lo_build_, hi_build_;
   // Particles near enough a wall to touch it before the next build, with a
   // bit mask of those walls; wall springs indexed particle * 2D + wall.
   std::vector<std::uint32_t> near_wall_;
   std::vector<std::uint8_t> near_mask_;
+  std::vector<std::array<Real, 2>> near_cap_;  // damping caps of a near-wall particle against a wall
   std::vector<V> wall_xi_;
 
-  // Force loop scratch: the touching pairs of this step (list index,
-  // separation, squared distance, spring).
+  // Force loop scratch: the list indices of this step's touching pairs.
   std::vector<std::uint32_t> touch_k_;
-  std::vector<V> touch_dx_, touch_xi_;
-  std::vector<Real> touch_r2_;
 
   // Cell list scratch.
   std::vector<std::int32_t> cell_head_, cell_next_;
