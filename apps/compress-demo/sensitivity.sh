@@ -25,7 +25,7 @@ damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
 options() {  # setting -> the compress-demo options that differ from the preset
   case $1 in
     preset) echo "" ;;
-    mu-*) echo "--mu ${1#mu-}" ;;
+    mu-*) echo "--mu ${1#mu-}" ;;  # mu-1 stops past rho = 0.84 (docs/sensitivity.md)
     rule-literal) echo "--zero-force-rule literal" ;;
     gamma-t-0) echo "--tangential-damping 0" ;;
     damping-off) echo "--damping-limit off --dt 0.0035" ;;  # below the stability bound of the uncapped damping, 0.00387
@@ -72,7 +72,13 @@ for setting in "$@"; do
   fi
   echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size small --realizations $realizations $opts"
   # shellcheck disable=SC2086
-  nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs "$jobs" --analyze --no-figures \
-    --out-dir "$runs/$setting" $opts
+  # A setting whose realizations fail (the DEM stops with a message in each
+  # run-rr/log.txt) is reported, what it has is copied, and the study goes on.
+  if ! nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs "$jobs" --analyze \
+    --no-figures --out-dir "$runs/$setting" $opts; then
+    echo "sensitivity.sh: $setting: some realizations failed (see $runs/$setting/run-*/log.txt); going on" >&2
+    status=1
+  fi
   collect "$setting"
 done
+exit "${status:-0}"

@@ -234,7 +234,10 @@ std::string sensitivity_section(const SensitivityInput& in) {
         "Z_pp = 2C/N and Z_walls = (2C + W)/N (W: wall contacts). The last columns come from the ensemble's tables, "
         "once every realization is in: ρ_J of the stage means, and Z (rattlers removed) and φ_c at its first "
         "jammed stage. The paper's ρ_J is "
-     << fixed(in.paper_rho_j, 3) << " (*paper*).\n\n";
+     << fixed(in.paper_rho_j, 3)
+     << " (*paper*). A realization's ρ_J is resolved by the stages (Δρ = 0.02, refined by the parabola): where every "
+        "realization jumps between the same two stages the standard error is far below that resolution, so read "
+        "differences under about 0.005 as none.\n\n";
   if (settings.empty()) {
     md << "No setting has been run yet (`" << in.dir.generic_string() << "` holds none).\n\n";
     return md.str();
