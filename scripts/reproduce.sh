@@ -5,14 +5,19 @@
 # copy the small outputs of every ensemble into the repository (--data-dir),
 # and write docs/reproduction.md (with its figures) from that copy alone.
 #
-#   scripts/reproduce.sh [--size small|paper] [--realizations R] [--jobs N] [--out-root DIR]
-#                        [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
+#   scripts/reproduce.sh [--size small|paper] [--size-for PRESET=SIZE]... [--realizations R] [--jobs N]
+#                        [--out-root DIR] [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
 #                        [--paper-check PRESET]... [--size-check NAME=DIR]...
 #                        [--extra-command TEXT]...
-#   scripts/reproduce.sh --report-only [--size small|paper] [--data-dir DIR] [--report FILE] [--figures-dir DIR]
+#   scripts/reproduce.sh --report-only [--size small|paper] [--size-for PRESET=SIZE]... [--data-dir DIR]
+#                        [--report FILE] [--figures-dir DIR]
 #
 # Defaults: --size small, --realizations 20, --jobs 2, --out-root ./reproduction-runs,
 # --data-dir docs/data, --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
+# --size-for PRESET=SIZE gives one preset's main ensemble another size than
+# --size (e.g. --size small --size-for 2d-hertz=paper: 2d-hertz at the paper's
+# size, the others small); an ensemble of a preset at the other size found in
+# --data-dir is set beside it as a size check.
 # Relative --data-dir, --report and --figures-dir are relative to the repository's
 # root, and the page names them so (no machine's paths on it).
 # --data-dir receives, per ensemble, ensemble.txt, tables/ (every CSV and
@@ -30,7 +35,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -43,12 +48,15 @@ build=1
 extra=()
 size_checks=()
 paper_checks=()
+size_for=()
 data_dir=docs/data
 report_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=${2:?--size needs a value}; shift 2 ;;
     --size=*) size=${1#*=}; shift ;;
+    --size-for) size_for+=("${2:?--size-for needs PRESET=SIZE}"); shift 2 ;;
+    --size-for=*) size_for+=("${1#*=}"); shift ;;
     --realizations) realizations=${2:?--realizations needs a value}; shift 2 ;;
     --realizations=*) realizations=${1#*=}; shift ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
@@ -77,8 +85,26 @@ case "$size" in small|paper) ;; *) echo "reproduce.sh: --size must be small or p
 for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
   case "$p" in 2d-hertz|2d-linear|3d-hertz) ;; *) echo "reproduce.sh: --paper-check must be 2d-hertz, 2d-linear or 3d-hertz, not '$p'" >&2; exit 2 ;; esac
 done
+for c in ${size_for[@]+"${size_for[@]}"}; do
+  [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=(small|paper)$ ]] || { echo "reproduce.sh: --size-for must be PRESET=small or PRESET=paper (PRESET 2d-hertz, 2d-linear or 3d-hertz), not '$c'" >&2; exit 2; }
+done
 for c in ${size_checks[@]+"${size_checks[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --size-check must be PRESET=DIR, not '$c'" >&2; exit 2; }
+done
+
+# size_of PRESET: the size of its main ensemble (--size, or its --size-for; the last one given wins).
+size_of() {
+  local c found=$size
+  for c in ${size_for[@]+"${size_for[@]}"}; do
+    if [ "${c%%=*}" = "$1" ]; then found=${c#*=}; fi
+  done
+  printf '%s' "$found"
+}
+for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
+  if [ "$(size_of "$p")" = paper ]; then
+    echo "reproduce.sh: --paper-check $p: its main ensemble is already at the paper's size" >&2
+    exit 2
+  fi
 done
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -118,6 +144,12 @@ done
 
 presets=(2d-hertz 2d-linear 3d-hertz)
 data_name() { printf 'ens-%s-%s' "$1" "$2"; }   # PRESET SIZE -> the directory name in OUT and DATA
+# The options that choose the sizes, as a command on the page repeats them.
+size_options() {
+  local c
+  printf -- '--size %s' "$size"
+  for c in ${size_for[@]+"${size_for[@]}"}; do printf -- ' --size-for %s' "$c"; done
+}
 
 # copy_small SRC DST: what the page needs of an ensemble, without its snapshots,
 # checkpoints and figures (a few hundred kB per ensemble). DST is replaced.
@@ -144,17 +176,17 @@ copy_small() {
 
 if [ "$report_only" = 0 ]; then
   commands=(${extra[@]+"${extra[@]}"})
-  ensemble_dir() { printf '%s/%s' "$out_root_abs" "$(data_name "$1" "$size")"; }
-  shown_dir() { printf '%s/%s' "${out_root%/}" "$(data_name "$1" "$size")"; }
+  ensemble_dir() { printf '%s/%s' "$out_root_abs" "$(data_name "$1" "$(size_of "$1")")"; }
+  shown_dir() { printf '%s/%s' "${out_root%/}" "$(data_name "$1" "$(size_of "$1")")"; }
 
   # 1. The DEM runs and a first analysis (no cap yet: F_max needs all three).
   n=0
   for p in "${presets[@]}"; do
     n=$((n + 1))
-    say "[$n/3] $p: $realizations realizations ($size), $jobs at a time -> $(ensemble_dir "$p")"
-    "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
+    say "[$n/3] $p: $realizations realizations ($(size_of "$p")), $jobs at a time -> $(ensemble_dir "$p")"
+    "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" --jobs "$jobs" --analyze \
       --out-dir "$(ensemble_dir "$p")"
-    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
+    commands+=("compress-demo --preset $p --size $(size_of "$p") --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
   done
 
   # 2. F_max by the paper's rule (Sec. III): min over systems of max over rho of <F>.
@@ -176,16 +208,16 @@ if [ "$report_only" = 0 ]; then
     mkdir -p "$capped"
     # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
     # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
-    if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$size" --realizations "$realizations" \
+    if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" \
          --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
       rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
     fi
     for run in "$dir"/run-*; do
       [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
     done
-    "$demo" --preset "$p" --size "$size" --realizations "$realizations" --jobs "$jobs" --analyze \
+    "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" --jobs "$jobs" --analyze \
       --mean-force-max "$fmax" --out-dir "$capped"
-    commands+=("compress-demo --preset $p --size $size --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
+    commands+=("compress-demo --preset $p --size $(size_of "$p") --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
   done
 
   # 4. Size checks: one realization at the paper's size, or ensembles made elsewhere.
@@ -203,8 +235,8 @@ if [ "$report_only" = 0 ]; then
   say "copying tables, run.txt and stages.csv into $data_dir"
   mkdir -p "$data_dir"
   for p in "${presets[@]}"; do
-    copy_small "$(ensemble_dir "$p")" "$data_dir/$(data_name "$p" "$size")"
-    copy_small "$(ensemble_dir "$p")-fmax" "$data_dir/$(data_name "$p" "$size")-fmax"
+    copy_small "$(ensemble_dir "$p")" "$data_dir/$(data_name "$p" "$(size_of "$p")")"
+    copy_small "$(ensemble_dir "$p")-fmax" "$data_dir/$(data_name "$p" "$(size_of "$p")")-fmax"
   done
   for c in ${checks[@]+"${checks[@]}"}; do
     name=${c%%=*}
@@ -215,7 +247,7 @@ if [ "$report_only" = 0 ]; then
   done
   {
     for c in "${commands[@]}"; do printf '%s\n' "$c"; done
-    printf '%s\n' "scripts/reproduce.sh --size $size --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)   # all of the above, then the copy into $data_dir and this page"
+    printf '%s\n' "scripts/reproduce.sh $(size_options) --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)   # all of the above, then the copy into $data_dir and this page"
   } > "$data_dir/commands.txt"
 fi
 
@@ -223,17 +255,17 @@ fi
 [ -f "$data_dir/commands.txt" ] || { echo "reproduce.sh: $data_dir/commands.txt is missing (run without --report-only first)" >&2; exit 1; }
 args=()
 for p in "${presets[@]}"; do
-  d="$data_dir/$(data_name "$p" "$size")"
+  d="$data_dir/$(data_name "$p" "$(size_of "$p")")"
   [ -f "$d/tables/transitions.csv" ] || { echo "reproduce.sh: $d/tables/transitions.csv is missing" >&2; exit 1; }
   args+=(--system "$p=$d")
 done
 for p in "${presets[@]}"; do
-  d="$data_dir/$(data_name "$p" "$size")-fmax"
+  d="$data_dir/$(data_name "$p" "$(size_of "$p")")-fmax"
   [ -f "$d/tables/transitions.csv" ] && args+=(--capped "$p=$d")
 done
 for p in "${presets[@]}"; do
   for csize in small paper check; do
-    [ "$csize" = "$size" ] && continue
+    [ "$csize" = "$(size_of "$p")" ] && continue
     d="$data_dir/$(data_name "$p" "$csize")"
     [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
   done

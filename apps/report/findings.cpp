@@ -809,8 +809,9 @@ Judgement bin_peak(const std::vector<System>& v, const Criteria& c, bool strong)
   const bool ok = strong ? (p[0].has && !p[1].has && !p[2].has) : (!p[0].has && p[1].has && p[2].has);
   j.verdict = ok ? Verdict::holds : Verdict::fails;
   if (!ok)
-    j.reason = strong ? "the strong bin (births ≥ 2.5⟨F⟩) near jamming holds the few clusters made by strong collisions; "
-                        "how many survive relaxation depends on the damping, which docs/dem.md caps in dense 2D states."
+    j.reason = strong ? "the linear system's strong-bin N0/N near jamming is close to its value beyond jamming (the ratio "
+                        "column), as in the nonlinear systems, so there is no peak to single it out; the next line "
+                        "gives the sizes and the readings of the model measured."
                       : "the weak bin near jamming counts small clusters of weak contacts, a few per system at our size; "
                         "it follows the B0 ridge (F3).";
   return j;

@@ -268,6 +268,68 @@ private:
   fs::path path_;
 };
 
+
+// The builds behind a system's runs, for the data table.
+std::string builds_text(const System& s) {
+  std::string out;
+  for (const auto& b : s.builds) out += (out.empty() ? "`" : ", `") + b + "`";
+  if (s.builds_missing) out += out.empty() ? "not recorded (runs made before run.txt named its build)" : " and unrecorded";
+  return out.empty() ? "—" : out;
+}
+
+// The system of `systems` named `name`, or null.
+const System* named(const std::vector<System>& systems, const std::string& name) {
+  for (const auto& s : systems)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// The stages up to the paper's largest rho (the verdicts' range).
+void show_paper_range(System& s) {
+  s.shown.clear();
+  const double top = std::stod(paper_values(s.name).rho_max);
+  for (std::size_t r : s.order)
+    if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
+}
+
+
+// A finding's verdict at the other sizes and under the sensitivity settings,
+// measured: which of them change it, so that a reason about size or about a
+// reading of the paper can be checked against data. Empty without either.
+std::string measured_elsewhere(std::size_t k, const std::vector<Finding>& main,
+                               const std::vector<Alternative>& checks, const std::vector<Alternative>& settings) {
+  std::ostringstream out;
+  auto verdict_of = [&](const Alternative& a) { return k < a.findings.size() ? a.findings[k].verdict : Verdict::unmeasurable; };
+  const Verdict here = main[k].verdict;
+  for (const auto& a : checks) {
+    const Verdict v = verdict_of(a);
+    out << "With " << a.label << ": **" << verdict_text(v) << "**" << (v == here ? " (as here)" : "") << ". ";
+  }
+  const Alternative* preset = nullptr;
+  for (const auto& a : settings)
+    if (a.setting == "preset") preset = &a;
+  if (!settings.empty()) {
+    const Verdict base = preset ? verdict_of(*preset) : here;
+    std::vector<std::string> moved;
+    for (const auto& a : settings) {
+      if (&a == preset) continue;
+      const Verdict v = verdict_of(a);
+      if (v != base) moved.push_back(a.setting + " **" + verdict_text(v) + "**");
+    }
+    out << "Sensitivity settings";
+    if (preset) out << " (against the preset's setting, **" << verdict_text(base) << "**)";
+    out << ": ";
+    if (moved.empty())
+      out << "none changes the verdict.";
+    else {
+      for (std::size_t i = 0; i < moved.size(); ++i) out << (i ? ", " : "") << moved[i];
+      out << "; every other setting as " << (preset ? "the preset" : "here") << ".";
+    }
+  }
+  std::string s = out.str();
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
 }  // namespace
 
 std::string build_report(std::vector<System>& systems, const Options& options, double fmax) {
@@ -284,15 +346,17 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   // --- the data ---
   md << "## The data\n\n";
   md << "| system | preset | dim | law | particles (ours) | particles (paper) | realizations (ours) | realizations "
-        "(paper) | stages | ρ range |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "(paper) | stages | ρ range | build (run.txt) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : systems) {
     const auto pv = paper_values(s.name);
     md << "| " << system_label(s.name) << " | `" << s.name << "` | " << s.dim << " | " << s.law << " | "
        << integer(s.particles) << " | ≈ " << integer(pv.particles) << " | " << integer(s.realizations) << " | "
        << kPaperRealizations << " | " << s.order.size() << " | " << fixed(rho(s, s.order.front()), 3) << " – "
-       << fixed(rho(s, s.order.back()), 3) << " |\n";
+       << fixed(rho(s, s.order.back()), 3) << " | " << builds_text(s) << " |\n";
   }
   md << "\n";
+  md << "The build is the `git describe` of the compress-demo that ran the DEM (run.txt `build`, and `resumed_build` "
+        "where a run was continued by another binary), so a reader can rebuild the same binary.\n\n";
   bool fewer = false;
   for (const auto& s : systems) fewer = fewer || s.realizations < kPaperRealizations;
   for (const auto& s : systems) {
@@ -468,11 +532,34 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           "where it keeps rising after the jump, the tanh's centre lies above the steepest rise.\n\n";
   }
 
+  // --- findings: over the paper's rho range (primary) and under F_max ---
+  std::vector<System> paper_range = systems;
+  for (auto& s : paper_range) show_paper_range(s);
+  const auto findings = evaluate_findings(paper_range, crit);
+  const auto findings_fmax = evaluate_findings(systems, crit);
+
+  // The size checks, and the findings judged with each in place of its main system.
+  std::vector<System> checks;
+  std::vector<Alternative> check_verdicts;
+  for (const auto& in : options.size_checks) {
+    System other = load_system(in);
+    show_paper_range(other);
+    if (named(paper_range, other.name)) {
+      std::vector<System> alt = paper_range;
+      for (auto& a : alt)
+        if (a.name == other.name) a = other;
+      check_verdicts.push_back({other.name + " at " + integer(other.particles) + " particles (" +
+                                    integer(other.realizations) + " realizations)",
+                                std::string(), evaluate_findings(alt, crit)});
+    }
+    checks.push_back(std::move(other));
+  }
+
   // --- the same presets at another size ---
-  if (!options.size_checks.empty()) {
+  if (!checks.empty()) {
     md << "### System size\n\n"
-          "The same presets run at another size (fewer realizations; the paper's own size where the particle count "
-          "says so). ρ_J by the same estimator; ⟨k⟩ and φ_c at the first stage with ρ ≥ ρ_J.\n\n";
+          "The same presets run at another size. ρ_J by the same estimator; ⟨k⟩ and φ_c at the first stage with "
+          "ρ ≥ ρ_J.\n\n";
     md << "| system | particles | realizations | ρ_J | ρ of the first jammed stage | ⟨k⟩ there | φ_c there | ρ_J (paper) |\n"
           "|---|---|---|---|---|---|---|---|\n";
     auto row = [&](const System& s) {
@@ -481,19 +568,37 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
          << fixed(s.transitions.at_or_nan(0, "Z_jammed"), 2) << " | "
          << fixed(s.transitions.at_or_nan(0, "phi_c_jammed"), 3) << " | " << paper_values(s.name).rho_j << " |\n";
     };
-    for (const auto& in : options.size_checks) {
-      const System other = load_system(in);
-      for (const auto& s : systems)
-        if (s.name == other.name) row(s);
+    for (const auto& other : checks) {
+      if (const System* s = named(systems, other.name)) row(*s);
       row(other);
     }
     md << "\n";
+    if (!check_verdicts.empty()) {
+      md << "The paper's findings (below) judged again with each of these in place of the main system of its preset "
+            "(the other systems as they are), over the paper's ρ range; only the verdicts that change are listed:\n\n"
+            "| in place of the main system | verdicts that change |\n|---|---|\n";
+      for (const auto& a : check_verdicts) {
+        std::string changes;
+        for (std::size_t k = 0; k < a.findings.size() && k < findings.size(); ++k) {
+          if (a.findings[k].verdict == findings[k].verdict) continue;
+          changes += (changes.empty() ? "" : "; ") + findings[k].id + ": " + verdict_text(findings[k].verdict) +
+                     " → **" + verdict_text(a.findings[k].verdict) + "**";
+        }
+        md << "| " << a.label << " | " << (changes.empty() ? "none (every verdict as in the main result)" : changes)
+           << " |\n";
+      }
+      md << "\n";
+    }
   }
 
   // --- contacts with the walls (the realizations' stages.csv) ---
   {
+    // Every system of the page: the main ones, then the size checks.
+    std::vector<const System*> all;
+    for (const auto& s : systems) all.push_back(&s);
+    for (const auto& s : checks) all.push_back(&s);
     bool any = false;
-    for (const auto& s : systems) any = any || !s.run_stages.empty();
+    for (const System* s : all) any = any || !s->run_stages.empty();
     if (any) {
       md << "### Contacts with the walls\n\n"
             "Our systems are walled boxes, and a small box puts a large share of its particles at a wall. The "
@@ -502,9 +607,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
             "realizations at the first jammed stage (the first with ρ ≥ ρ_J) and at the last one: Z_pp = 2C/N "
             "(every particle, rattlers included, as Z_all), Z_walls = (2C + W)/N with a wall contact counted as a "
             "contact of its particle, and W/N, about the share of particles touching a wall.\n\n";
-      md << "| system | stage | ρ | realizations | Z_pp = 2C/N | Z_walls = (2C + W)/N | W/N | ⟨k⟩ (paper) |\n"
-            "|---|---|---|---|---|---|---|---|\n";
-      for (const auto& s : systems) {
+      md << "| system | particles | stage | ρ | realizations | Z_pp = 2C/N | Z_walls = (2C + W)/N | W/N | ⟨k⟩ (paper) |\n"
+            "|---|---|---|---|---|---|---|---|---|\n";
+      for (const System* sp : all) {
+        const System& s = *sp;
         if (s.run_stages.empty()) continue;
         std::vector<std::size_t> rows;  // stage rows: the first jammed and the last
         for (std::size_t r : s.order)
@@ -530,7 +636,8 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
             }
           }
           if (n == 0) continue;
-          md << "| " << s.name << " | " << (r == rows.front() && rho(s, r) >= s.rho_j ? "first jammed" : "last") << " | "
+          md << "| " << s.name << " | " << integer(s.particles) << " | "
+             << (r == rows.front() && rho(s, r) >= s.rho_j ? "first jammed" : "last") << " | "
              << fixed(rho(s, r), 3) << " | " << n << " | " << fixed(zpp / n, 2) << " | " << fixed(zw / n, 2) << " | "
              << fixed(wn / n, 3) << " | " << paper_values(s.name).k_at_jamming << " |\n";
         }
@@ -539,18 +646,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     }
   }
 
-  // --- findings: over the paper's rho range (primary) and under F_max ---
-  std::vector<System> paper_range = systems;
-  for (auto& s : paper_range) {
-    s.shown.clear();
-    const double top = std::stod(paper_values(s.name).rho_max);
-    for (std::size_t r : s.order)
-      if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
-  }
-  const auto findings = evaluate_findings(paper_range, crit);
-  const auto findings_fmax = evaluate_findings(systems, crit);
 
   // --- the sensitivity study (2d-hertz, one option changed at a time) ---
+  std::vector<Alternative> sensitivity_verdicts;
   if (options.sensitivity) {
     SensitivityInput in;
     in.dir = *options.sensitivity;
@@ -560,7 +658,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     in.range_slack = kRangeSlack;
     in.paper_rho_j = std::stod(paper_values("2d-hertz").rho_j);
     in.paper_rho_max = std::stod(paper_values("2d-hertz").rho_max);
-    md << sensitivity_section(in);
+    SensitivityResult sr = sensitivity_section(in);
+    md << sr.markdown;
+    sensitivity_verdicts = std::move(sr.alternatives);
   }
   md << "## The paper's qualitative findings, one by one\n\n";
   md << "Each finding of Secs. III–V became a criterion that the tables either meet or not. Common definitions: "
@@ -600,6 +700,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     md << "*Verdict:* **" << verdict_text(f.verdict) << "**.";
     if (!f.reason.empty()) md << " Likely reason: " << f.reason;
     md << "\n\n";
+    const std::size_t k = static_cast<std::size_t>(&f - findings.data());
+    const std::string elsewhere = measured_elsewhere(k, findings, check_verdicts, sensitivity_verdicts);
+    if (!elsewhere.empty()) md << "*Measured elsewhere.* " << elsewhere << "\n\n";
   }
 
   // --- B2 ---
@@ -838,11 +941,21 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   else
     md << "The tables carry no CPU time, so no estimate of the full run's cost is given.\n\n";
   {
-    bool smaller = false;
-    for (const auto& s : systems) smaller = smaller || s.particles < paper_values(s.name).particles;
-    if (smaller)
+    std::vector<std::string> small, full;
+    for (const auto& s : systems)
+      (s.particles < paper_values(s.name).particles ? small : full).push_back("`" + s.name + "`");
+    auto list = [](const std::vector<std::string>& v) {
+      std::string out;
+      for (std::size_t k = 0; k < v.size(); ++k) out += (k == 0 ? "" : k + 1 == v.size() ? " and " : ", ") + v[k];
+      return out;
+    };
+    if (!small.empty() && full.empty())
       md << "**This page comes from the small systems** (particle counts at the top); the paper-size ensemble was not "
             "run for it, the command above does it.\n\n";
+    else if (!small.empty())
+      md << "**Sizes on this page.** " << list(full) << " at the paper's size; " << list(small)
+         << " smaller (particle counts at the top), for which the estimate above scales the measured time; the "
+            "command above runs them at the paper's size too.\n\n";
   }
   md << (options.draw_figures ? "To regenerate this page and its figures from the tables above (run from the "
                                  "repository's root; build/release/apps/report/repro-report after a release build):"

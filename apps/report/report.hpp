@@ -88,6 +88,8 @@ struct System {
   std::map<std::string, std::string> ensemble;  // DIR/ensemble.txt, if present
   std::map<std::string, std::string> run;       // DIR/run-01/run.txt, if present
   std::vector<Table> run_stages;                // DIR/run-rr/stages.csv of every realization present (rr order)
+  std::vector<std::string> builds;              // run-rr/run.txt `build`, `resumed_build`: distinct, first seen first
+  bool builds_missing = false;                  // some run.txt names no build (made before it recorded one)
   std::vector<std::size_t> order;               // stage rows sorted by rho
   std::vector<std::size_t> shown;               // rows of `order` with <F> (SI) <= F_max
   std::vector<double> f_th;                     // the distinct thresholds, ascending
@@ -100,6 +102,13 @@ struct System {
 // are accepted too, '#' starts a comment line, the first of a key wins. An
 // unreadable file gives an empty map.
 std::map<std::string, std::string> read_key_values(const std::filesystem::path& path);
+
+// The builds a run.txt names (`build = ID` and `resumed_build = ID at stage N`,
+// docs/ensembles.md), in file order; sets `missing` when it names none.
+std::vector<std::string> run_builds(const std::filesystem::path& run_txt, bool& missing);
+
+// Appends the ids of `more` not yet in `into`, keeping first-seen order.
+void merge_builds(std::vector<std::string>& into, const std::vector<std::string>& more);
 
 // Reads DIR/tables/*.csv (every table of docs/ensembles.md is required) and
 // the optional text files. Throws InputError naming the file on bad input.

@@ -6,7 +6,6 @@
 #include <limits>
 #include <map>
 #include <sstream>
-#include <string_view>
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/csv_table.hpp"
@@ -62,23 +61,6 @@ std::string shown_value(const std::string& v) {
   return std::isfinite(x) ? general(x, 6) : v;
 }
 
-std::vector<std::string> builds_of(const fs::path& run_txt, bool& missing) {
-  std::vector<std::string> ids;
-  std::ifstream in(run_txt);
-  std::string line;
-  bool any = false;
-  while (std::getline(in, line)) {
-    for (std::string_view key : {std::string_view("build = "), std::string_view("resumed_build = ")}) {
-      if (line.compare(0, key.size(), key) != 0) continue;
-      const std::string rest = line.substr(key.size());
-      ids.push_back(rest.substr(0, rest.find(' ')));
-      any = true;
-    }
-  }
-  if (!any) missing = true;
-  return ids;
-}
-
 Setting load_setting(const fs::path& dir) {
   Setting s;
   s.name = dir.filename().string();
@@ -117,8 +99,7 @@ Setting load_setting(const fs::path& dir) {
         throw InputError((rd / "stages.csv").string() + ": no rho_J from its Z(rho): " + e.what());
       }
     }
-    for (auto& b : builds_of(rd / "run.txt", s.builds_missing))
-      if (std::find(s.builds.begin(), s.builds.end(), b) == s.builds.end()) s.builds.push_back(std::move(b));
+    merge_builds(s.builds, run_builds(rd / "run.txt", s.builds_missing));
     s.runs.push_back(std::move(r));
   }
 
@@ -189,27 +170,31 @@ std::string differences(const Setting& s, const Setting* preset) {
 }
 
 // The verdicts with this setting's ensemble in place of the main 2d-hertz one.
-std::string verdict_changes(const Setting& s, const SensitivityInput& in) {
+std::vector<Finding> verdicts_with(const Setting& s, const SensitivityInput& in) {
   std::vector<System> systems = *in.systems;
   auto main = std::find_if(systems.begin(), systems.end(), [](const System& x) { return x.name == "2d-hertz"; });
-  if (main == systems.end()) return "";
+  if (main == systems.end()) return {};
   System alt = load_system({"2d-hertz", s.dir});
   for (std::size_t r : alt.order)
     if (alt.stages.at(r, "rho") <= in.paper_rho_max + in.range_slack) alt.shown.push_back(r);
   *main = std::move(alt);
-  const auto verdicts = evaluate_findings(systems, in.criteria);
+  return evaluate_findings(systems, in.criteria);
+}
+
+std::string verdict_changes(const std::vector<Finding>& from, const std::vector<Finding>& to, const char* same) {
   std::string out;
-  for (std::size_t k = 0; k < verdicts.size() && k < in.findings->size(); ++k) {
-    if (verdicts[k].verdict == (*in.findings)[k].verdict) continue;
-    out += (out.empty() ? "" : "; ") + verdicts[k].id + ": " + verdict_text((*in.findings)[k].verdict) + " → **" +
-           verdict_text(verdicts[k].verdict) + "**";
+  for (std::size_t k = 0; k < to.size() && k < from.size(); ++k) {
+    if (to[k].verdict == from[k].verdict) continue;
+    out += (out.empty() ? "" : "; ") + to[k].id + ": " + verdict_text(from[k].verdict) + " → **" +
+           verdict_text(to[k].verdict) + "**";
   }
-  return out.empty() ? "none (every verdict as in the main result)" : out;
+  return out.empty() ? same : out;
 }
 
 }  // namespace
 
-std::string sensitivity_section(const SensitivityInput& in) {
+SensitivityResult sensitivity_section(const SensitivityInput& in) {
+  SensitivityResult result;
   std::vector<Setting> settings;
   std::vector<fs::path> dirs;
   std::error_code ec;
@@ -240,7 +225,8 @@ std::string sensitivity_section(const SensitivityInput& in) {
         "differences under about 0.005 as none.\n\n";
   if (settings.empty()) {
     md << "No setting has been run yet (`" << in.dir.generic_string() << "` holds none).\n\n";
-    return md.str();
+    result.markdown = md.str();
+    return result;
   }
 
   md << "| setting | differs from the preset (ensemble.txt) | realizations at ρ_max | ρ_J ± se | Δρ_J vs preset "
@@ -267,15 +253,43 @@ std::string sensitivity_section(const SensitivityInput& in) {
   }
   md << "\n";
 
-  // The findings with each analysed setting in place of the main 2d-hertz ensemble.
+  // The findings with each analysed setting in place of the main 2d-hertz
+  // ensemble. Where the main one has another size than the settings, the
+  // settings are compared with the preset's setting (one change at a time,
+  // the size included) and the preset's row carries the change of size.
   bool any_tables = false;
   for (const auto& s : settings) any_tables = any_tables || s.tables;
-  if (any_tables) {
+  if (any_tables && in.findings) {
+    double main_particles = nan;
+    for (const auto& x : *in.systems)
+      if (x.name == "2d-hertz") main_particles = x.particles;
+    std::vector<std::pair<const Setting*, std::vector<Finding>>> judged;
+    for (const auto& s : settings)
+      if (s.tables) judged.emplace_back(&s, verdicts_with(s, in));
+    const std::vector<Finding>* baseline = in.findings;
+    const bool other_size = preset && preset->tables && preset->particles != main_particles;
+    if (other_size)
+      for (const auto& [s, v] : judged)
+        if (s == preset) baseline = &v;
     md << "The paper's findings (next section) judged again with each complete setting's ensemble in place of the "
           "main 2d-hertz one (the other systems as they are), over the paper's ρ range; only the verdicts that "
-          "change are listed:\n\n| setting | verdicts that change |\n|---|---|\n";
-    for (const auto& s : settings)
-      if (s.tables) md << "| " << s.name << " | " << verdict_changes(s, in) << " |\n";
+          "change are listed";
+    if (other_size)
+      md << ", against the preset's setting (" << integer(preset->particles)
+         << " particles, as every setting). The preset's row gives what changes from the main result ("
+         << integer(main_particles) << " particles) to the preset at " << integer(preset->particles)
+         << ": the effect of the size";
+    md << ":\n\n| setting | verdicts that change |\n|---|---|\n";
+    for (const auto& [s, v] : judged) {
+      const bool base = other_size && s == preset;
+      md << "| " << s->name << " | "
+         << verdict_changes(base ? *in.findings : *baseline, v,
+                            base || !other_size ? "none (every verdict as in the main result)"
+                                                : "none (every verdict as with the preset)")
+         << " |\n";
+      result.alternatives.push_back({"sensitivity setting " + s->name + " (" + integer(s->particles) + " particles)",
+                                     s->name, v});
+    }
     md << "\n";
   }
 
@@ -317,14 +331,14 @@ std::string sensitivity_section(const SensitivityInput& in) {
   bool missing = false;
   for (const auto& s : settings) {
     missing = missing || s.builds_missing;
-    for (const auto& b : s.builds)
-      if (std::find(builds.begin(), builds.end(), b) == builds.end()) builds.push_back(b);
+    merge_builds(builds, s.builds);
   }
   md << " Builds behind these runs (run.txt `build`, `resumed_build`): ";
   for (std::size_t k = 0; k < builds.size(); ++k) md << (k ? ", " : "") << "`" << builds[k] << "`";
   if (missing) md << (builds.empty() ? "" : "; ") << "not recorded for runs made before run.txt named its build";
   md << ".\n\n";
-  return md.str();
+  result.markdown = md.str();
+  return result;
 }
 
 }  // namespace forcenet::report

@@ -25,8 +25,20 @@ struct SensitivityInput {
   double paper_rho_max = 0;
 };
 
-// The section's markdown (starting with its "##" heading). Throws InputError
+// The findings judged with another ensemble in place of a main system.
+struct Alternative {
+  std::string label;              // what stands in, for the reader ("sensitivity setting mu-0 (500 particles)")
+  std::string setting;            // the sensitivity setting's name ("preset", ...); empty for a size check
+  std::vector<Finding> findings;  // in the order of the main result's
+};
+
+struct SensitivityResult {
+  std::string markdown;                    // the section, starting with its "##" heading
+  std::vector<Alternative> alternatives;  // every complete setting, in the section's order
+};
+
+// The section and the verdicts behind its findings table. Throws InputError
 // naming the file for a setting whose files cannot be read.
-std::string sensitivity_section(const SensitivityInput& in);
+SensitivityResult sensitivity_section(const SensitivityInput& in);
 
 }  // namespace forcenet::report

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <string_view>
 
 #include "forcenet/error.hpp"
 #include "report.hpp"
@@ -73,6 +74,26 @@ std::map<std::string, std::string> read_key_values(const fs::path& path) {
   return out;
 }
 
+std::vector<std::string> run_builds(const fs::path& run_txt, bool& missing) {
+  std::vector<std::string> ids;
+  std::ifstream in(run_txt);
+  std::string line;
+  while (std::getline(in, line)) {
+    for (std::string_view key : {std::string_view("build = "), std::string_view("resumed_build = ")}) {
+      if (line.compare(0, key.size(), key) != 0) continue;
+      const std::string rest = line.substr(key.size());
+      ids.push_back(rest.substr(0, rest.find(' ')));
+    }
+  }
+  if (ids.empty()) missing = true;
+  return ids;
+}
+
+void merge_builds(std::vector<std::string>& into, const std::vector<std::string>& more) {
+  for (const auto& b : more)
+    if (std::find(into.begin(), into.end(), b) == into.end()) into.push_back(b);
+}
+
 System load_system(const SystemInput& input) {
   if (input.name != "2d-hertz" && input.name != "2d-linear" && input.name != "3d-hertz")
     throw InputError("--system " + input.name + ": unknown system (2d-hertz, 2d-linear or 3d-hertz)");
@@ -86,19 +107,21 @@ System load_system(const SystemInput& input) {
   s.diagram = read_required(input.dir, "diagram_example.csv");
   s.ensemble = read_key_values(input.dir / "ensemble.txt");
   s.run = read_key_values(input.dir / "run-01" / "run.txt");
-  // The realizations' own stage logs, for what the tables do not carry (wall contacts).
+  // The realizations' own stage logs, for what the tables do not carry (wall
+  // contacts), and the builds their run.txt name.
   {
-    std::vector<fs::path> logs;
+    std::vector<fs::path> runs;
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(input.dir, ec)) {
-      const std::string n = e.path().filename().string();
-      if (n.rfind("run-", 0) == 0 && fs::exists(e.path() / "stages.csv")) logs.push_back(e.path() / "stages.csv");
-    }
-    std::sort(logs.begin(), logs.end());
-    for (const auto& p : logs) {
-      Table t(io::read_csv_table(p));
-      require_columns(t, {"stage", "contacts", "wall_contacts"});
-      s.run_stages.push_back(std::move(t));
+    for (const auto& e : fs::directory_iterator(input.dir, ec))
+      if (e.path().filename().string().rfind("run-", 0) == 0) runs.push_back(e.path());
+    std::sort(runs.begin(), runs.end());
+    for (const auto& run : runs) {
+      if (fs::exists(run / "stages.csv")) {
+        Table t(io::read_csv_table(run / "stages.csv"));
+        require_columns(t, {"stage", "contacts", "wall_contacts"});
+        s.run_stages.push_back(std::move(t));
+      }
+      if (fs::exists(run / "run.txt")) merge_builds(s.builds, run_builds(run / "run.txt", s.builds_missing));
     }
   }
 

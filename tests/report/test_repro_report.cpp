@@ -44,6 +44,7 @@ struct Synth {
   double tp_scale = 1.0;
   double s_peak_fth = 1.5;
   bool flag_b2_grows = false;
+  int particles = 500;
 };
 
 Synth make_hertz2d() {
@@ -170,7 +171,7 @@ void write_system(const fs::path& dir, const Synth& s) {
                "phi_c_at_rho_J", "rho_max", "mean_force_max_si", "mean_force_cap_si", "rho_shown_max",
                "example_realization", "example_stage", "example_rho", "cpu_seconds", "wall_seconds"});
   const double zj = 0.5 * (s.z_low + s.z_high);
-  tr.add_row({s.name, std::to_string(s.dim), s.law, "500", "4", std::to_string(s.stages), num(s.rho_j), "0.01",
+  tr.add_row({s.name, std::to_string(s.dim), s.law, std::to_string(s.particles), "4", std::to_string(s.stages), num(s.rho_j), "0.01",
               num(0.5 * (s.z_low + s.z_high)), num(0.5 * (s.z_high - s.z_low)), "0.01", "1", num(s.rho_j),
               num(s.rho_j), num(zj), num(zj / (zj * zj + 0.5 - zj)), num(rho.back()), num(s.force_max_si), "",
               num(rho.back()), "1", "6", num(s.rho_j), "400", "120"});
@@ -184,7 +185,8 @@ void write_system(const fs::path& dir, const Synth& s) {
   write_table(dir / "tables" / "diagram_example.csv", diag);
   std::ofstream(dir / "ensemble.txt") << "preset = " << s.name << "\nsize = small\nrealizations = 4\nseed = 1\n";
   std::ofstream(dir / "run-01" / "run.txt") << "preset = " << s.name << "\nintegrator = verlet\ndt = 0.02\nrule = "
-                                               "attractive\nmu = 0.5\ndamping_limit = 0.2\ncount = 500\nbox_side = "
+                                               "attractive\nmu = 0.5\ndamping_limit = 0.2\ncount = "
+                                            << s.particles << "\nbox_side = "
                                             << (s.dim == 2 ? 25 : 10) << "\nrelax_window = 20000\ngamma_n = 139\n";
 }
 
@@ -472,6 +474,55 @@ TEST(ReproReport, SizeCheckSetsAnotherSizeBesideTheMainEnsemble) {
   EXPECT_NE(err.find("--size-check 2d-hertz: expected NAME=DIR"), std::string::npos) << err;
 }
 
+// A run-rr/stages.csv with the wall columns: 1000 contacts and 100 wall
+// contacts at every stage, for the contacts table.
+void write_wall_log(const fs::path& run, int stages) {
+  fs::create_directories(run);
+  CsvTable t({"stage", "rho", "contacts", "wall_contacts"});
+  for (int k = 0; k < stages; ++k) t.add_row({std::to_string(k), "0.5", "1000", "100"});
+  write_table(run / "stages.csv", t);
+}
+
+// The main 2d-hertz at 2000 particles and a size check at 500 whose loops
+// below jamming fail F1: the check gets its verdicts beside the main ones, in
+// the size section and in F1's own section, and its wall contacts; the data
+// table names the builds of the runs.
+TEST(ReproReport, SizeCheckVerdictsWallContactsAndBuilds) {
+  Synth big = make_hertz2d();
+  big.particles = 2000;
+  Set set = write_set("size-verdicts", big, make_linear2d(), make_hertz3d());
+  Synth small = make_hertz2d();
+  small.b1_below = 0.02;
+  write_system(set.root / "h-small", small);
+  write_wall_log(set.root / "h" / "run-01", big.stages);
+  write_wall_log(set.root / "h-small" / "run-01", small.stages);
+  std::ofstream(set.root / "h" / "run-01" / "run.txt", std::ios::app)
+      << "build = feed123\nresumed_build = beef456 at stage 3\n";
+  set.args += " --size-check 2d-hertz=" + shell_quote((set.root / "h-small").string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_EQ(verdict_of(md, "F1"), "holds");
+  EXPECT_NE(md.find("| 2d-hertz at 500 particles (4 realizations) | F1: holds → **does not hold** |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("*Measured elsewhere.* With 2d-hertz at 500 particles (4 realizations): **does not hold**.\n"),
+            std::string::npos);
+  EXPECT_NE(md.find("*Measured elsewhere.* With 2d-hertz at 500 particles (4 realizations): **holds** (as here).\n"),
+            std::string::npos);
+  // Both sizes in the wall-contacts table: Z_pp = 2 * 1000 / N.
+  EXPECT_NE(md.find("| 2d-hertz | 2000 | first jammed | 0.800 | 1 | 1.00 | 1.05 | 0.050 | ≈ 3 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 2d-hertz | 500 | first jammed | 0.800 | 1 | 4.00 | 4.20 | 0.200 | ≈ 3 |"), std::string::npos)
+      << md;
+  // The builds, and which systems are at the paper's size.
+  EXPECT_NE(md.find("| 0.700 – 0.900 | `feed123`, `beef456` |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.700 – 0.900 | not recorded (runs made before run.txt named its build) |"), std::string::npos);
+  EXPECT_NE(md.find("**Sizes on this page.** `2d-hertz` at the paper's size; `2d-linear` and `3d-hertz` smaller"),
+            std::string::npos);
+}
+
 // Wall contacts come from the realizations' own stages.csv: two runs of the 3D
 // system, 1000 and 1100 particle-particle contacts, 100 and 60 wall contacts,
 // 500 particles, give Z_pp = 4.20, (2C + W)/N = 4.36 and W/N = 0.160.
@@ -494,7 +545,7 @@ TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
   const auto at = md.find("### Contacts with the walls");
   ASSERT_NE(at, std::string::npos);
   const std::string section = md.substr(at, md.find("## ", at + 4) - at);
-  EXPECT_NE(section.find("| 3d-hertz | first jammed | "), std::string::npos) << section;
+  EXPECT_NE(section.find("| 3d-hertz | 500 | first jammed | "), std::string::npos) << section;
   EXPECT_NE(section.find(" | 2 | 4.20 | 4.36 | 0.160 | ≈ 6 |"), std::string::npos) << section;
   EXPECT_EQ(section.find("| 2d-hertz |"), std::string::npos) << section;  // no logs for the 2D systems
   // A stage log without the wall column is a one-line error naming the file.
@@ -620,4 +671,33 @@ TEST(ReproReport, SensitivityStudyTableFromTheSettingsRuns) {
   set.args += " --sensitivity " + shell_quote((set.root / "nowhere").string());
   run_report(set, &err, &code);
   EXPECT_EQ(code, 2);
+}
+
+// The main 2d-hertz at another size than the study's settings: the settings'
+// verdicts are compared with the preset's setting, and the preset's row shows
+// what the size changes.
+TEST(ReproReport, SensitivityVerdictsAgainstThePresetOfTheSameSize) {
+  Synth big = make_hertz2d();
+  big.particles = 2000;
+  Set set = write_set("sensitivity-size", big, make_linear2d(), make_hertz3d());
+  const fs::path study = set.root / "sensitivity";
+  Synth loops = make_hertz2d();
+  loops.b1_below = 0.02;  // fails F1, in the preset's setting and in gamma-t-0 alike
+  for (const char* name : {"preset", "gamma-t-0"}) {
+    write_system(study / name, loops);
+    write_setting(study / name, "0.5", 4);
+    for (int r = 1; r <= 4; ++r) write_stage_log(study / name / ("run-0" + std::to_string(r)), 0.80);
+  }
+  set.args += " --sensitivity " + shell_quote(study.string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("against the preset's setting (500 particles, as every setting)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| preset | F1: holds → **does not hold** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| gamma-t-0 | none (every verdict as with the preset) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("*Measured elsewhere.* Sensitivity settings (against the preset's setting, **does not hold**): "
+                    "none changes the verdict."),
+            std::string::npos)
+      << md;
 }
