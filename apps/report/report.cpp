@@ -330,6 +330,36 @@ std::string measured_elsewhere(std::size_t k, const std::vector<Finding>& main,
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s;
 }
+
+// The paper's <k> ~ 6 near jamming in 3D against ours: where our contact
+// number gets there, with and without the walls, and what the isostatic
+// counts are. Every number from the tables and stage logs.
+std::string k_in_3d(const System& s) {
+  std::ostringstream md;
+  double z_first = nan, rho_first = nan, rho_six = nan, z_last = nan;
+  for (std::size_t r : s.order) {
+    const double z = s.stages.at(r, "Z");
+    if (!std::isfinite(rho_first) && rho(s, r) >= s.rho_j) {
+      rho_first = rho(s, r);
+      z_first = z;
+    }
+    if (!std::isfinite(rho_six) && std::isfinite(z) && z >= 6) rho_six = rho(s, r);
+    z_last = z;
+  }
+  if (!std::isfinite(rho_first)) return {};
+  md << "**⟨k⟩ in 3D** (`" << s.name << "`, " << integer(s.particles) << " spheres). The paper's ⟨k⟩ ≈ 6 near jamming (*paper*) "
+     << "is the isostatic count of frictionless spheres (2d = 6 in d = 3); spheres with friction can jam with fewer "
+        "contacts, down to d + 1 = 4 as μ → ∞. Ours (rattlers removed) is "
+     << fixed(z_first, 2) << " at the first jammed stage (ρ = " << fixed(rho_first, 3) << ") and " << fixed(z_last, 2)
+     << " at the last (ρ = " << fixed(rho(s, s.order.back()), 3) << "); ";
+  if (std::isfinite(rho_six))
+    md << "it first reaches 6 at ρ = " << fixed(rho_six, 3) << ", " << fixed(rho_six - s.rho_j, 3) << " above our ρ_J. ";
+  else
+    md << "it does not reach 6 in the data. ";
+  md << "Counting wall contacts raises it by the amounts in the table above: a box of " << integer(s.particles)
+     << " spheres has a large share of them at a wall, where a sphere has fewer neighbours to touch.\n\n";
+  return md.str();
+}
 }  // namespace
 
 std::string build_report(std::vector<System>& systems, const Options& options, double fmax) {
@@ -643,6 +673,8 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         }
       }
       md << "\n";
+      for (const System* s : all)
+        if (s->dim == 3) md << k_in_3d(*s);
     }
   }
 

@@ -548,6 +548,9 @@ TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
   EXPECT_NE(section.find("| 3d-hertz | 500 | first jammed | "), std::string::npos) << section;
   EXPECT_NE(section.find(" | 2 | 4.20 | 4.36 | 0.160 | ≈ 6 |"), std::string::npos) << section;
   EXPECT_EQ(section.find("| 2d-hertz |"), std::string::npos) << section;  // no logs for the 2D systems
+  // The 3D contact number against the paper's 6: the synthetic Z rises from 1 to 7 across rho_J = 0.55.
+  EXPECT_NE(section.find("**⟨k⟩ in 3D** (`3d-hertz`, 500 spheres)"), std::string::npos) << section;
+  EXPECT_NE(section.find("it first reaches 6 at ρ = 0.570, 0.020 above our ρ_J."), std::string::npos) << section;
   // A stage log without the wall column is a one-line error naming the file.
   CsvTable bad({"stage", "contacts"});
   bad.add_row({"0", "1"});
