@@ -17,7 +17,8 @@
 # --size-for PRESET=SIZE gives one preset's main ensemble another size than
 # --size (e.g. --size small --size-for 2d-hertz=paper: 2d-hertz at the paper's
 # size, the others small); an ensemble of a preset at the other size found in
-# --data-dir is set beside it as a size check.
+# --data-dir is set beside it as a size check. --report-only without either
+# option takes them from the reproduce.sh line of DATA/commands.txt.
 # Relative --data-dir, --report and --figures-dir are relative to the repository's
 # root, and the page names them so (no machine's paths on it).
 # --data-dir receives, per ensemble, ensemble.txt, tables/ (every CSV and
@@ -35,7 +36,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -49,14 +50,15 @@ extra=()
 size_checks=()
 paper_checks=()
 size_for=()
+size_given=0
 data_dir=docs/data
 report_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --size) size=${2:?--size needs a value}; shift 2 ;;
-    --size=*) size=${1#*=}; shift ;;
-    --size-for) size_for+=("${2:?--size-for needs PRESET=SIZE}"); shift 2 ;;
-    --size-for=*) size_for+=("${1#*=}"); shift ;;
+    --size) size=${2:?--size needs a value}; size_given=1; shift 2 ;;
+    --size=*) size=${1#*=}; size_given=1; shift ;;
+    --size-for) size_for+=("${2:?--size-for needs PRESET=SIZE}"); size_given=1; shift 2 ;;
+    --size-for=*) size_for+=("${1#*=}"); size_given=1; shift ;;
     --realizations) realizations=${2:?--realizations needs a value}; shift 2 ;;
     --realizations=*) realizations=${1#*=}; shift ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
@@ -120,6 +122,19 @@ if [ "$report_only" = 0 ]; then
   out_root_abs=$(cd "$out_root" && pwd)
 fi
 cd "$root"
+# --report-only without --size or --size-for: the sizes the data were made
+# with (the reproduce.sh line of DATA/commands.txt), so the page comes out as committed.
+if [ "$report_only" = 1 ] && [ "$size_given" = 0 ] && [ -f "$data_dir/commands.txt" ]; then
+  line=$(grep '^scripts/reproduce.sh ' "$data_dir/commands.txt" | tail -n 1 || true)
+  read -ra words <<< "${line%%#*}"
+  for ((i = 0; i + 1 < ${#words[@]}; i++)); do
+    case "${words[i]}" in
+      --size) size=${words[i+1]} ;;
+      --size-for) size_for+=("${words[i+1]}") ;;
+    esac
+  done
+  case "$size" in small|paper) ;; *) echo "reproduce.sh: $data_dir/commands.txt: --size '$size' is not small or paper" >&2; exit 2 ;; esac
+fi
 say() { printf '[reproduce %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 
 # FORCENET_BUILD_DIR: use (and build) another build directory instead of the release preset's.

@@ -5,6 +5,7 @@
 // command on the page that no longer reproduces it all fail here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <regex>
@@ -79,13 +80,19 @@ TEST(CommittedPage, RegeneratesFromDocsDataByItsOwnCommand) {
   EXPECT_NE(command.find(" --draw-figures"), std::string::npos) << "figures must be drawn from the committed tables";
 
   // A scratch root whose docs/data is the committed data (read only through a
-  // link); the page and its figures are written beside it.
+  // link); the page and its figures are written beside it, by what README.md
+  // promises does it: `scripts/reproduce.sh --report-only` (which takes the
+  // sizes from docs/data/commands.txt and runs repro-report). The page prints
+  // the arguments repro-report was given, so a page equal to the committed one
+  // also shows that the script ran the page's own command.
   const fs::path root = scratch_dir("committed-page");
   fs::create_directories(root / "docs");
+  fs::create_directories(root / "scripts");
   fs::create_directory_symlink(kSource / "docs" / "data", root / "docs" / "data");
-  std::string line = "cd " + shell_quote(root.string()) + " && " + shell_quote(REPRO_REPORT);
-  for (std::size_t k = 1; k < argv.size(); ++k) line += " " + shell_quote(argv[k]);
-  const auto r = run_command(line);
+  fs::copy_file(kSource / "scripts" / "reproduce.sh", root / "scripts" / "reproduce.sh");
+  const fs::path build_dir = fs::path(REPRO_REPORT).parent_path().parent_path().parent_path();  // BUILD/apps/report/
+  const auto r = run_command("FORCENET_BUILD_DIR=" + shell_quote(build_dir.string()) + " bash " +
+                             shell_quote((root / "scripts" / "reproduce.sh").string()) + " --report-only");
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   const std::string regenerated = read_text(root / "docs" / "reproduction.md");
@@ -161,4 +168,26 @@ TEST(CommittedPage, DataNameNoMachinePaths) {
                                      << (at == std::string::npos ? std::string() : text.substr(at, 40)) << "'";
   }
   EXPECT_GT(files, 0u) << "docs/data holds no data";
+}
+
+// reproduce.sh refuses bad size options with one line and exit 2, before it
+// builds or runs anything.
+TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
+  const std::string script = "bash " + shell_quote((kSource / "scripts" / "reproduce.sh").string());
+  const struct {
+    const char* args;
+    const char* says;
+  } cases[] = {
+      {"--size-for 2d-hertz=big", "--size-for must be PRESET=small or PRESET=paper"},
+      {"--size-for 4d-hertz=paper", "--size-for must be PRESET=small or PRESET=paper"},
+      {"--size-for 2d-hertz=paper --paper-check 2d-hertz", "--paper-check 2d-hertz: its main ensemble is already at the paper's size"},
+      {"--size paper --paper-check 3d-hertz", "--paper-check 3d-hertz: its main ensemble is already at the paper's size"},
+      {"--size huge", "--size must be small or paper"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_command("FORCENET_BUILD_DIR=/nonexistent " + script + " --no-build " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
 }
