@@ -227,8 +227,10 @@ void Simulation<D>::blow_up(const std::string& why) const {
                 "large for this state, try dt = %.4g%s",
                 static_cast<unsigned long long>(step_), time(), why.c_str(), options_.dt, 0.5 * options_.dt,
                 options_.integrator == IntegratorKind::Gear
-                    ? " (Gear's predictor-corrector is stable only for omega dt < ~0.3 and damping rate * dt < ~0.28; "
-                      "velocity Verlet tolerates several times more)"
+                    ? " (Gear's predictor-corrector is stable only for omega dt < ~0.3 and damping rate * dt < ~0.28, "
+                      "summed over a particle's contacts; velocity Verlet tolerates several times more. Where the "
+                      "damping limit acts it caps the rate at damping_limit / dt, which a smaller dt does not lower: "
+                      "a damping limit of 0.05 is measured stable)"
                     : "");
   throw Error(buf);
 }
@@ -239,13 +241,29 @@ void Simulation<D>::check_health(const char*) const {
   if (!std::isfinite(ke)) blow_up("the kinetic energy is not finite");
   for (const V& x : x_)
     if (!x.allFinite()) blow_up("a position is not finite");
+  const Real per = ke / static_cast<Real>(radius_.size());
   if (worst_overlap_ > options_.max_overlap_fraction) {
-    char buf[160];
+    // A packing at rest whose overlap still grows is squeezed, not unstable:
+    // measured, a disk locked in a box corner by wall friction mu >= 1 trips
+    // the limit at 3e-10 per particle, heated (unstable) packings at 0.03-0.1
+    // (docs/sensitivity.md, mu-1 and gear). A smaller dt cannot help the first.
+    constexpr Real kAtRest = 1e-6;  // kinetic energy per particle, m d_ave^2 / tau_c^2
+    char buf[768];
+    if (per < kAtRest) {
+      std::snprintf(buf, sizeof buf,
+                    "a contact was squeezed to %.3g of its contact distance (limit %.3g) at step %llu (t = %.6g tau_c) "
+                    "while the packing was at rest (kinetic energy per particle %.2g): an overload, not an unstable "
+                    "step, so a smaller dt will not help; the usual cause is a particle wedged in a corner of the "
+                    "box, which wall friction mu >= 1 locks so that the walls squeeze it without limit (turn wall "
+                    "friction off or stop at a lower density)",
+                    worst_overlap_, options_.max_overlap_fraction, static_cast<unsigned long long>(step_), time(),
+                    per);
+      throw Error(buf);
+    }
     std::snprintf(buf, sizeof buf, "an overlap reached %.3g of the contact distance (limit %.3g)", worst_overlap_,
                   options_.max_overlap_fraction);
     blow_up(buf);
   }
-  const Real per = ke / static_cast<Real>(radius_.size());
   if (per > options_.max_kinetic_energy_per_particle) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the kinetic energy per particle reached %.3g (limit %.3g)", per,

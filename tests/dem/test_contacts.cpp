@@ -150,6 +150,26 @@ TEST(DemValidation, RejectsBadParameters) {
   EXPECT_THROW(stiff.run(1), forcenet::InputError);
 }
 
+TEST(DemValidation, SqueezedAtRestIsAnOverloadNotABlowUp) {
+  // One disk between two walls that close on it slowly: it stays at rest
+  // while its overlaps grow, so tripping the overlap limit is an overload,
+  // and the message must not send the user to a smaller dt.
+  auto o = options(model(NormalLaw::Linear, 10.0, 1.0), 0.01, IntegratorKind::Verlet, kAllWalls);
+  o.max_overlap_fraction = 0.01;
+  Simulation<2> sim(o, {0, 0, 0}, {1.02, 3, 0});
+  sim.add_particle(Vec<2>(0.51, 1.5), Vec<2>(0, 0), 0.5, 1, 0.125);
+  sim.set_wall_speed(1e-3);
+  try {
+    sim.run(5000);
+    FAIL() << "the overlap limit did not trip";
+  } catch (const forcenet::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("while the packing was at rest"), std::string::npos) << what;
+    EXPECT_NE(what.find("a smaller dt will not help"), std::string::npos) << what;
+    EXPECT_EQ(what.find("try dt"), std::string::npos) << what;
+  }
+}
+
 TEST(DemValidation, DetectsBlowUp) {
   // Two disks driven into each other far faster than the contact can stop
   // them at this dt: the overlap check stops the run with a message.
