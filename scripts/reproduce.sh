@@ -262,7 +262,7 @@ if [ "$report_only" = 0 ]; then
   done
   {
     for c in "${commands[@]}"; do printf '%s\n' "$c"; done
-    printf '%s\n' "scripts/reproduce.sh $(size_options) --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)   # all of the above, then the copy into $data_dir and this page"
+    printf '%s\n' "scripts/reproduce.sh $(size_options) --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)$(for c in ${size_checks[@]+"${size_checks[@]}"}; do printf ' --size-check %s' "$c"; done)   # all of the above, then the copy into $data_dir and this page"
   } > "$data_dir/commands.txt"
 fi
 
