@@ -169,6 +169,23 @@ std::string differences(const Setting& s, const Setting* preset) {
   return out.empty() ? "—" : out;
 }
 
+// What the setting's ensemble.txt sets otherwise than the main 2d-hertz
+// ensemble's (the size preset's count, box and relaxation window, ...).
+std::string main_differences(const Setting& s, const SensitivityInput& in) {
+  for (const auto& x : *in.systems) {
+    if (x.name != "2d-hertz") continue;
+    std::string out;
+    for (const auto& [key, value] : s.ensemble) {
+      if (key == "realizations" || key == "base_seed" || key == "size") continue;
+      const auto it = x.ensemble.find(key);
+      if (it == x.ensemble.end() || it->second == value) continue;
+      out += (out.empty() ? "" : ", ") + key + " = " + shown_value(value) + " (not " + shown_value(it->second) + ")";
+    }
+    return out.empty() ? "nothing" : out;
+  }
+  return "nothing";
+}
+
 // The verdicts with this setting's ensemble in place of the main 2d-hertz one.
 std::vector<Finding> verdicts_with(const Setting& s, const SensitivityInput& in) {
   std::vector<System> systems = *in.systems;
@@ -277,8 +294,8 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     if (other_size)
       md << ", against the preset's setting (" << integer(preset->particles)
          << " particles, as every setting). The preset's row gives what changes from the main result ("
-         << integer(main_particles) << " particles) to the preset at " << integer(preset->particles)
-         << ": the effect of the size";
+         << integer(main_particles) << " particles) to the preset's setting, which differs from it in "
+         << main_differences(*preset, in) << " (ensemble.txt): the effect of the size, with what the size preset sets";
     md << ":\n\n| setting | verdicts that change |\n|---|---|\n";
     for (const auto& [s, v] : judged) {
       const bool base = other_size && s == preset;

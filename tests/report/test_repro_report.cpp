@@ -691,12 +691,15 @@ TEST(ReproReport, SensitivityVerdictsAgainstThePresetOfTheSameSize) {
     write_setting(study / name, "0.5", 4);
     for (int r = 1; r <= 4; ++r) write_stage_log(study / name / ("run-0" + std::to_string(r)), 0.80);
   }
+  std::ofstream(set.root / "h" / "ensemble.txt", std::ios::app) << "count = 2000\nmu = 0.5\n";
   set.args += " --sensitivity " + shell_quote(study.string());
   std::string err;
   int code = -1;
   const std::string md = run_report(set, &err, &code);
   ASSERT_EQ(code, 0) << err;
   EXPECT_NE(md.find("against the preset's setting (500 particles, as every setting)"), std::string::npos) << md;
+  // What the preset's setting sets otherwise than the main ensemble (mu is the same, so not named).
+  EXPECT_NE(md.find("which differs from it in count = 500 (not 2000) (ensemble.txt)"), std::string::npos) << md;
   EXPECT_NE(md.find("| preset | F1: holds → **does not hold** |"), std::string::npos) << md;
   EXPECT_NE(md.find("| gamma-t-0 | none (every verdict as with the preset) |"), std::string::npos) << md;
   EXPECT_NE(md.find("*Measured elsewhere.* Sensitivity settings (against the preset's setting, **does not hold**): "
