@@ -229,10 +229,12 @@ TEST(CompressDemoEta, SlowStartDoesNotInflateTheContactPrior) {
   EXPECT_LT(r, 1.5);
 }
 
-// Real histories: the five paper-size 2D Hertz runs shipped in
-// docs/data/ens-2d-hertz-paper (each stage's wall_seconds, file writes not
-// included), replayed stage by stage. Recorded on a shared machine, so
-// within 2.5x rather than 2x (docs/dem.md gives the figures).
+// Real histories: five paper-size 2D Hertz runs of 2026-12-17 (their
+// stages.csv, kept in tests/dem/data/eta-2d-hertz-paper: each stage's
+// wall_seconds, file writes not included), replayed stage by stage. Recorded
+// on a shared machine, so within 2.5x rather than 2x (docs/dem.md gives the
+// figures). A fixture of their own, not the page's data (docs/data), whose
+// timings change whenever the ensemble is rerun under another load.
 TEST(CompressDemoEta, PaperSizeHistoriesWithinAFactorOfTwoAndAHalf) {
   const auto preset = forcenet::dem::make_preset("2d-hertz", "paper", 1);
   const auto packing = forcenet::dem::make_packing(preset.packing);
@@ -248,9 +250,9 @@ TEST(CompressDemoEta, PaperSizeHistoriesWithinAFactorOfTwoAndAHalf) {
     // Appended piece by piece: GCC 12 at -O1 warns, wrongly, of an overflow
     // in the one-expression form (-Wstringop-overflow).
     std::string file = FORCENET_SOURCE_DIR;
-    file += "/docs/data/ens-2d-hertz-paper/run-0";
+    file += "/tests/dem/data/eta-2d-hertz-paper/run-0";
     file += std::to_string(run);
-    file += "/stages.csv";
+    file += ".csv";
     std::ifstream in(file);
     ASSERT_TRUE(in) << file;
     std::string line;
