@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "format.hpp"
@@ -111,6 +112,7 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
   Evidence& ev = j.evidence;
   ev.columns = {"system", "ρ_J", "stages below", "max B1/N below (ρ)", "B1/N at ρ_max (ρ)", "zero below", "rises"};
   bool all = true, any = false, unmeas = false;
+  std::ostringstream why;  // the measured reason: where below jamming the loops are
   for (const auto& s : v) {
     const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
     if (s.shown.empty() || below.empty()) {
@@ -128,6 +130,39 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     const bool zero = mb < c.b1_zero;
     const bool rises = tb >= c.b1_rise * c.b1_zero && tb >= c.b1_rise * mb;
     all = all && zero && rises;
+    if (!zero) {
+      // The stages below with loops (B1/N at the bound or above), the lowest of
+      // them, and B1/N at the stage below that one: how far under rho_J the
+      // loops begin, against the stage spacing.
+      std::size_t with = 0;
+      std::optional<std::size_t> first;
+      for (std::size_t r : below)
+        if (s.stages.at(r, "B1_N") >= c.b1_zero) {
+          ++with;
+          if (!first || rho(s, r) < rho(s, *first)) first = r;
+        }
+      const double gap = s.rho_j - rho(s, *first);
+      why << s.name << ": B1/N reaches " << general(c.b1_zero) << " at " << with << " of its " << below.size()
+          << " stages below, from ρ = " << fixed(rho(s, *first), 3) << ", " << fixed(gap, 3) << " under ρ_J = "
+          << fixed(s.rho_j, 3);
+      std::optional<std::size_t> prev;
+      for (std::size_t r : below)
+        if (rho(s, r) < rho(s, *first) && (!prev || rho(s, r) > rho(s, *prev))) prev = r;
+      if (prev)
+        why << " (at the stage before, ρ = " << fixed(rho(s, *prev), 3) << ", it is "
+            << fixed(s.stages.at(*prev, "B1_N"), 4) << ")";
+      std::size_t last = 0;  // the stages below from the first with loops up to rho_J
+      for (std::size_t r : below)
+        if (rho(s, r) >= rho(s, *first) - 1e-12) ++last;
+      if (last == 1)
+        why << "; so the loops are in the last stage before ρ_J";
+      else
+        why << "; so the loops are in the last " << last << " stages before ρ_J" << (with == last ? ", every one of them" : "");
+      why << ". ";
+    }
+    if (!rises)
+      why << s.name << ": B1/N at its largest shown ρ is " << fixed(tb, 4) << ", under " << general(c.b1_rise)
+          << " times the bound or the value below jamming. ";
     ev.rows.push_back({s.name, fixed(s.rho_j, 3), std::to_string(below.size()),
                        pm(mb, se_at(s.stages, arg, "B1_N"), 4) + " (" + fixed(rho(s, arg), 3) + ")",
                        pm(tb, se_at(s.stages, top, "B1_N"), 4) + " (" + fixed(rho(s, top), 3) + ")", yes_no(zero),
@@ -140,8 +175,8 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     j.verdict = Verdict::holds;
   } else {
     j.verdict = Verdict::fails;
-    j.reason = "loops below jamming come from transient contacts of a not fully relaxed dilute system or from a ρ_J "
-               "fitted above the first loops; a smaller system (see the particle counts above) jams over a wider ρ range.";
+    j.reason = why.str() + "The stages are Δρ = 0.02 apart and \"below jamming\" starts " + fixed(c.below_gap, 2) +
+               " under ρ_J: the verdict turns on how many stages just before ρ_J already have loops.";
   }
   return j;
 }
@@ -186,6 +221,9 @@ struct Ridge {
   std::size_t thresholds = 0, present = 0;
   double mean_height = nan;
   std::vector<std::vector<std::string>> rows;
+  std::string misses;  // the measured reason: why each threshold without a ridge has none
+  double worst_excess = 0;  // the largest distance of a missed maximum beyond the window
+  bool other_miss = false;  // a miss that is not (only) outside the window
 };
 
 Ridge ridge_of(const System& s, const Criteria& c) {
@@ -220,6 +258,19 @@ Ridge ridge_of(const System& s, const Criteria& c) {
     const bool significant = height > 2 * (std::isfinite(se) ? se : 0) && height > 0;
     const bool present = near && interior && significant;
     if (present) ++out.present;
+    else {
+      std::ostringstream m;
+      m << (out.misses.empty() ? "" : "; ") << "at F_th = " << fixed(s.f_th[k], 2) << " the maximum is at ρ = "
+        << fixed(r_peak, 3);
+      if (!near) out.worst_excess = std::max(out.worst_excess, std::abs(r_peak - s.rho_j) - c.near);
+      if (!interior || !significant) out.other_miss = true;
+      if (!near)
+        m << ", " << fixed(std::abs(r_peak - s.rho_j), 3) << " from ρ_J = " << fixed(s.rho_j, 3) << " (the window is ±"
+          << fixed(c.near, 2) << ")";
+      if (!interior) m << ", the last shown stage";
+      if (!significant) m << ", with a height under twice its standard error";
+      out.misses += m.str();
+    }
     sum += height;
     ++n;
     out.rows.push_back({s.name, fixed(s.f_th[k], 2), fixed(r_peak, 3), pm(best_v, se, 4), fixed(end, 4),
@@ -269,14 +320,22 @@ Judgement b0_ridge(const std::vector<System>& v, const Criteria& c) {
   } else {
     j.verdict = h_ok && d_ok && l_small ? Verdict::holds : Verdict::fails;
     if (j.verdict == Verdict::fails) {
+      // Measured: where each nonlinear system's maximum lies at the thresholds
+      // that lack a ridge, and the linear system's height against 2d-hertz's.
       std::string parts;
-      if (!h_ok) parts += "2d-hertz has no consistent ridge; ";
-      if (!d_ok) parts += "3d-hertz has no consistent ridge; ";
-      if (!l_small) parts += "the linear ridge is not small against the nonlinear one; ";
-      j.reason = parts +
-                 "the ridge counts a few small clusters per particle at jamming, which are few in absolute number in a "
-                 "small system and sensitive to how far each stage relaxed (docs/dem.md: the damping limit governs the "
-                 "relaxation of dense 2D states).";
+      if (!h_ok) parts += "2d-hertz has a ridge at " + std::to_string(h.present) + " of " + std::to_string(h.thresholds) +
+                          " thresholds: " + h.misses + ". ";
+      if (!d_ok) parts += "3d-hertz has a ridge at " + std::to_string(d.present) + " of " + std::to_string(d.thresholds) +
+                          " thresholds: " + d.misses + ". ";
+      if (!l_small)
+        parts += "The linear ridge is " + fixed(h.mean_height > 0 ? l.mean_height / h.mean_height : nan, 2) +
+                 " of the 2d-hertz one, not under " + fixed(c.ridge_ratio, 2) + ". ";
+      const double step = 0.02;  // the protocol's delta rho (paper)
+      if (l_small && !h.other_miss && !d.other_miss && std::max(h.worst_excess, d.worst_excess) < step)
+        parts += "So every maximum is a significant peak before the last stage, and those that miss lie outside the "
+                 "window around ρ_J by " + fixed(std::max(h.worst_excess, d.worst_excess), 3) +
+                 " at most, less than the stage spacing Δρ = 0.02: the ridge is there, one stage off the window.";
+      j.reason = parts;
     }
   }
   return j;
@@ -401,13 +460,12 @@ Judgement sp_below(const std::vector<System>& v, const Criteria& c) {
   } else {
     j.verdict = all ? Verdict::holds : Verdict::fails;
     if (any_complex)
-      j.reason = "below jamming some clusters are more complex than open paths (mean S_p ≥ 1): the wall layers of a "
-                 "small box hold clusters with loops before the bulk jams. ";
+      j.reason = "below jamming some clusters are more complex than open paths (mean S_p ≥ 1). ";
     if (any_short)
       j.reason += "S_p in [0.5, 1) is the range of open paths (a two-particle cluster has 0.5, a path of N_L particles "
                  "(N_L − 1)/N_L); values near its lower end mean that the clusters below jamming are short paths of two "
                  "or three particles — which the paper's description (open paths) allows but its \"S_p ≈ 1\" does "
-                 "not. In a small box few particles outside the wall layers carry two or more contacts before jamming.";
+                 "not.";
     if (!all) j.reason += tree_reason(sps, c);
   }
   return j;
@@ -512,19 +570,26 @@ Judgement sp_linear_vs_nonlinear(const std::vector<System>& v, const Criteria& c
   const bool ok = static_cast<double>(p.linear_larger) >= c.majority * static_cast<double>(p.pairs) - 1e-9 &&
                   p.mean_diff > 2 * (std::isfinite(p.se_diff) ? p.se_diff : 0);
   j.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok)
-    j.reason = above ? "both laws reach similar contact numbers at the same ρ in our DEM; the paper compares its own ρ "
-                       "ranges, and the difference it reports may need its larger systems."
-                     : "below jamming few clusters survive in a small system, so S_p rests on few clusters per stage.";
-  if (!ok && p.stages > 0) {
+  if (!ok) {
     std::ostringstream m;
-    m << " Measured over the same pairs: the non-rattler Z of the linear system minus the nonlinear one's, over "
-      << p.stages << (p.stages == 1 ? " paired stage" : " paired stages") << ", is " << fixed(p.z_diff, 2);
-    if (p.sized > 0)
-      m << "; the S_p that open paths of each pair's measured cluster sizes would have (1 − 1/⟨s⟩) differs by "
-        << fixed(p.tree_diff, 3) << " (linear minus nonlinear), against the S_p difference " << fixed(p.mean_diff, 3);
-    m << ".";
-    j.reason += m.str();
+    m << "S_p(linear) − S_p(2d-hertz) is " << pm(p.mean_diff, p.se_diff, 3) << " on average, and the linear one is "
+      << "the larger in " << p.linear_larger << " of " << p.pairs << " pairs.";
+    if (p.stages > 0) {
+      m << " Measured over the same pairs: the non-rattler Z of the linear system minus the nonlinear one's, over "
+        << p.stages << (p.stages == 1 ? " paired stage" : " paired stages") << ", is " << fixed(p.z_diff, 2);
+      if (p.sized > 0)
+        m << "; the S_p that open paths of each pair's measured cluster sizes would have (1 − 1/⟨s⟩) differs by "
+          << fixed(p.tree_diff, 3) << " (linear minus nonlinear), against the S_p difference " << fixed(p.mean_diff, 3);
+      m << ".";
+      // Where the open-path S_p of the measured sizes has the sign of the S_p
+      // difference and at least half its size, the cluster sizes account for it.
+      if (p.sized > 0 && std::isfinite(p.tree_diff) && p.tree_diff * p.mean_diff > 0 &&
+          std::abs(p.tree_diff) >= 0.5 * std::abs(p.mean_diff))
+        m << " So S_p follows the cluster sizes: the system whose clusters are smaller has the lower S_p, and our "
+             "linear clusters are "
+          << (p.tree_diff < 0 ? "the smaller" : "the larger") << (above ? " beyond" : " below") << " jamming.";
+    }
+    j.reason = m.str();
   }
   return j;
 }
@@ -547,6 +612,33 @@ double nper_near_jamming(const System& s, const Criteria& c, std::size_t k, std:
   }
   if (where) *where = w.str();
   return n ? sum / static_cast<double>(n) : nan;
+}
+
+// The measured reason of F7. At F_th = 0 a stage where every realization
+// percolates and N_per/N = 1 - (rattler fraction) has every particle with a
+// contact in the percolating cluster: the contact network is one piece.
+std::string percolating_reason(const std::vector<System>& v, const Criteria& c, const double val[3]) {
+  std::ostringstream r;
+  r << "3d-hertz's percolating cluster holds " << fixed(val[0], 3) << " of the spheres near ρ_J on average (2D: "
+    << fixed(val[1], 3) << ", " << fixed(val[2], 3) << "). ";
+  std::size_t stages = 0, whole = 0;
+  for (const char* n : {"3d-hertz", "2d-hertz", "2d-linear"}) {
+    const System& s = *find(v, n);
+    if (!s.stages.has("percolating_share") || !s.stages.has("rattler_fraction") || !s.stages.has("Nper_N")) continue;
+    for (std::size_t row : s.shown) {
+      if (std::abs(rho(s, row) - s.rho_j) > c.near + 1e-12) continue;
+      if (s.stages.at(row, "percolating_share") < 1) continue;
+      ++stages;
+      if (std::abs(s.stages.at(row, "Nper_N") - (1 - s.stages.at(row, "rattler_fraction"))) < 0.005) ++whole;
+    }
+  }
+  if (stages > 0)
+    r << "At " << whole << " of the " << stages << " stages within ±" << fixed(c.near, 2)
+      << " of ρ_J where every realization percolates (the three systems), N_per/N equals 1 − the rattler fraction "
+         "within 0.005, i.e. the percolating cluster at F_th = 0 is every particle with a contact"
+      << (whole == stages ? ": once our packings span the box, their contact network is one piece, in 3D as in 2D."
+                          : ".");
+  return r.str();
 }
 
 std::string percolating_small_near_jamming_criterion(const Criteria& c) {
@@ -585,9 +677,7 @@ Judgement percolating_small_near_jamming(const std::vector<System>& v, const Cri
   const bool ok = val[0] < c.small_cluster && val[0] < 0.5 * val[1] && val[0] < 0.5 * val[2] &&
                   val[1] >= c.small_cluster && val[2] >= c.small_cluster;
   j.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok)
-    j.reason = "in a small box a cluster touches two opposite walls with fewer particles in 2D too, and the stage spacing "
-               "Δρ = 0.02 leaves one or two stages near ρ_J.";
+  if (!ok) j.reason = percolating_reason(v, c, val);
   return j;
 }
 
@@ -769,6 +859,27 @@ Peak jamming_peak(const System& s, const std::string& column, const Criteria& c)
   return p;
 }
 
+// The measured reason of F11 (p: 2d-linear, 2d-hertz, 3d-hertz): which
+// system breaks the pattern, and the linear peak's ratio against the others'.
+std::string weak_peak_reason(const Peak p[3], const Criteria& c) {
+  auto ratio = [](const Peak& q) { return q.later > 0 ? q.value / q.later : std::numeric_limits<double>::quiet_NaN(); };
+  std::ostringstream r;
+  const char* names[3] = {"2d-linear", "2d-hertz", "3d-hertz"};
+  for (int i = 1; i < 3; ++i)
+    if (!p[i].has)
+      r << names[i] << " has no weak-bin peak: its value near jamming is " << fixed(ratio(p[i]), 2)
+        << " times its mean beyond jamming (a peak needs " << general(c.peak_ratio) << "). ";
+  if (p[0].has) {
+    r << "2d-linear has a weak-bin peak too, " << fixed(ratio(p[0]), 2) << " times its mean beyond jamming, against "
+      << fixed(ratio(p[1]), 2) << " (2d-hertz) and " << fixed(ratio(p[2]), 2) << " (3d-hertz)";
+    if (ratio(p[0]) < ratio(p[1]) && ratio(p[0]) < ratio(p[2]))
+      r << ": the linear peak is the smallest, so the paper's contrast is there as a matter of degree, but not as "
+           "the absence the criterion asks for";
+    r << ".";
+  }
+  return r.str();
+}
+
 std::string bin_peak_criterion(const Criteria& c, bool strong) {
   const std::string column = strong ? "strong_N" : "weak_N";
   std::ostringstream cr;
@@ -812,8 +923,7 @@ Judgement bin_peak(const std::vector<System>& v, const Criteria& c, bool strong)
     j.reason = strong ? "the linear system's strong-bin N0/N near jamming is close to its value beyond jamming (the ratio "
                         "column), as in the nonlinear systems, so there is no peak to single it out; the next line "
                         "gives the sizes and the readings of the model measured."
-                      : "the weak bin near jamming counts small clusters of weak contacts, a few per system at our size; "
-                        "it follows the B0 ridge (F3).";
+                      : weak_peak_reason(p, c);
   return j;
 }
 

@@ -35,8 +35,11 @@ struct Synth {
   double force_max_si = 1.0;     // mean_force_si at the last stage
   double z_low = 1.0, z_high = 4.0;
   double b1_below = 0, b1_top = 0.3;
+  double b1_below_from = 0;      // b1_below only at the stages below jamming with rho >= this
   double ridge = 0.05;           // B0/N ridge height at F_th < 0.5
+  double ridge_shift = 0;        // the ridge's centre is rho_J + this
   bool weak_peak = false, strong_peak = false;
+  double weak_height = 0.1;      // of the weak-bin peak, over 0.01 away from it
   double pdf_sd = 0.3;
   double sp_below = 1.0, sp_mid = 1.2;
   double s_plain_below = -1;     // S_plain_N below jamming; negative: the default sn / 2
@@ -123,12 +126,12 @@ void write_system(const fs::path& dir, const Synth& s) {
     const double z = s.z_low + (s.z_high - s.z_low) * step(x);
     const double k2 = z * z + 0.5;
     const double f_si = s.force_max_si * ((rho[k] - rho.front()) / span) * ((rho[k] - rho.front()) / span);
-    const double b0 = 0.01 + s.ridge * bump(x);
-    const double b1 = x < 0 ? s.b1_below : s.b1_top * (1 - std::exp(-x / 0.03));
+    const double b0 = 0.01 + s.ridge * bump(x - s.ridge_shift);
+    const double b1 = x < 0 ? (rho[k] >= s.b1_below_from - 1e-12 ? s.b1_below : 0) : s.b1_top * (1 - std::exp(-x / 0.03));
     const double skel = x < 0 ? 0 : 0.1 * x;
     const double flag = s.flag_b2_grows && x > 0 ? 0.05 * x : 0;
     const double tp = s.tp_scale * step(x);
-    const double weak = s.weak_peak ? 0.01 + 0.1 * bump(x) : 0.1 * step(x);
+    const double weak = s.weak_peak ? 0.01 + s.weak_height * bump(x) : 0.1 * step(x);
     const double strong = s.strong_peak ? 0.01 + 0.1 * bump(x) : 0.1 * step(x);
     const bool perc = x > -0.005;
     const std::string st = std::to_string(k + 1);
@@ -268,6 +271,34 @@ TEST(ReproReport, LoopsBelowJammingFailF1) {
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F1"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F3"), "holds");
+  // The measured reason: which stages below have loops (all five of 0.70 .. 0.78).
+  EXPECT_NE(md.find("2d-linear: B1/N reaches 0.005 at 5 of its 5 stages below, from ρ = 0.700, 0.100 under ρ_J = "
+                    "0.800; so the loops are in the last 5 stages before ρ_J, every one of them."),
+            std::string::npos);
+}
+
+TEST(ReproReport, LoopsOnlyAtTheLastStageBelowAreNamedSo) {
+  Synth l = make_linear2d();
+  l.b1_below = 0.02;
+  l.b1_below_from = 0.775;  // loops at rho = 0.78 only, 0.02 under rho_J
+  const Set set = write_set("b1-last", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F1"), "does not hold");
+  EXPECT_NE(md.find("2d-linear: B1/N reaches 0.005 at 1 of its 5 stages below, from ρ = 0.780, 0.020 under ρ_J = "
+                    "0.800 (at the stage before, ρ = 0.760, it is 0.0000); so the loops are in the last stage before ρ_J."),
+            std::string::npos);
+}
+
+TEST(ReproReport, RidgeOneStageOffTheWindowIsNamedSo) {
+  Synth h = make_hertz2d();
+  h.ridge_shift = -0.04;  // the B0/N maximum at rho = 0.76, 0.04 from rho_J: 0.01 outside the +-0.03 window
+  const Set set = write_set("ridge-off", h, make_linear2d(), make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F3"), "does not hold");
+  EXPECT_NE(md.find("2d-hertz has a ridge at 0 of 5 thresholds: at F_th = 0.00 the maximum is at ρ = 0.760, 0.040 from "
+                    "ρ_J = 0.800 (the window is ±0.03)"),
+            std::string::npos);
+  EXPECT_NE(md.find("lie outside the window around ρ_J by 0.010 at most, less than the stage spacing"), std::string::npos);
 }
 
 TEST(ReproReport, LinearRidgeAsLargeAsNonlinearFailsF3) {
@@ -276,7 +307,7 @@ TEST(ReproReport, LinearRidgeAsLargeAsNonlinearFailsF3) {
   const Set set = write_set("ridge", make_hertz2d(), l, make_hertz3d());
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F3"), "does not hold");
-  EXPECT_NE(md.find("the linear ridge is not small"), std::string::npos);
+  EXPECT_NE(md.find("The linear ridge is 1.00 of the 2d-hertz one, not under 0.50."), std::string::npos);
 }
 
 TEST(ReproReport, StrongPeakInNonlinearFailsF10AndNoWeakPeakFailsF11) {
@@ -287,7 +318,34 @@ TEST(ReproReport, StrongPeakInNonlinearFailsF10AndNoWeakPeakFailsF11) {
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F10"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F11"), "does not hold");
+  EXPECT_NE(md.find("2d-hertz has no weak-bin peak: its value near jamming is"), std::string::npos);
   EXPECT_EQ(verdict_of(md, "F1"), "holds");
+}
+
+TEST(ReproReport, SmallerLinearWeakPeakIsAMatterOfDegree) {
+  Synth l = make_linear2d();
+  l.weak_peak = true;
+  l.weak_height = 0.03;  // a peak (4 times the level beyond jamming), smaller than the nonlinear ones (11 times)
+  const Set set = write_set("weak-degree", make_hertz2d(), l, make_hertz3d());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F11"), "does not hold");
+  EXPECT_NE(md.find("2d-linear has a weak-bin peak too,"), std::string::npos);
+  EXPECT_NE(md.find("the linear peak is the smallest, so the paper's contrast is there as a matter of degree"),
+            std::string::npos);
+}
+
+TEST(ReproReport, PercolatingClusterOfEveryContactIsNamedSo) {
+  // N_per/N = 1 - the rattler fraction (0.05) at every percolating stage near rho_J: F7 fails, and the reason
+  // says the percolating cluster is every particle with a contact.
+  Synth h = make_hertz2d(), l = make_linear2d(), d = make_hertz3d();
+  h.nper_near = l.nper_near = d.nper_near = 0.95;
+  const Set set = write_set("nper-whole", h, l, d);
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
+  EXPECT_NE(md.find("At 6 of the 6 stages within ±0.03 of ρ_J where every realization percolates (the three "
+                    "systems), N_per/N equals 1 − the rattler fraction within 0.005"),
+            std::string::npos);
+  EXPECT_NE(md.find("their contact network is one piece"), std::string::npos);
 }
 
 TEST(ReproReport, WiderLinearPdfFailsF9) {
