@@ -10,7 +10,7 @@
 #                        [--paper-check PRESET]... [--size-check NAME=DIR]...
 #                        [--extra-command TEXT]...
 #   scripts/reproduce.sh --report-only [--size small|paper] [--size-for PRESET=SIZE]... [--data-dir DIR]
-#                        [--report FILE] [--figures-dir DIR]
+#                        [--report FILE] [--figures-dir DIR] [--size-check PRESET=DIR]...
 #
 # Defaults: --size small, --realizations 20, --jobs 2, --out-root ./reproduction-runs,
 # --data-dir docs/data, --report docs/reproduction.md, --figures-dir docs/figures/reproduction.
@@ -30,6 +30,11 @@
 # NAME=DIR does the same for an ensemble made elsewhere (analysed with
 # compress-demo --analyze). --extra-command adds a line to the page's list of
 # commands (e.g. how realizations made elsewhere came into --out-root).
+# --report-only --size-check PRESET=DIR adopts an ensemble run later by its
+# own compress-demo command (e.g. a paper-size check that takes hours), without
+# running the main ensembles again: its small outputs are copied into --data-dir,
+# its command (rebuilt from DIR/ensemble.txt) and the --size-check are added to
+# commands.txt, and the page is written. DIR must be relative (it is shown).
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. The paper's full
 # ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
@@ -92,6 +97,7 @@ for c in ${size_for[@]+"${size_for[@]}"}; do
 done
 for c in ${size_checks[@]+"${size_checks[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --size-check must be PRESET=DIR, not '$c'" >&2; exit 2; }
+  case "${c#*=}" in /*) echo "reproduce.sh: --size-check $c: give DIR relative to the repository's root (the page shows it)" >&2; exit 2 ;; esac
 done
 
 # size_of PRESET: the size of its main ensemble (--size, or its --size-for; the last one given wins).
@@ -268,6 +274,41 @@ fi
 
 # 6. The report, from the copy in the data directory only (relative paths).
 [ -f "$data_dir/commands.txt" ] || { echo "reproduce.sh: $data_dir/commands.txt is missing (run without --report-only first)" >&2; exit 1; }
+
+# --report-only --size-check: adopt each ensemble into the data and commands.txt.
+if [ "$report_only" = 1 ]; then
+  for c in ${size_checks[@]+"${size_checks[@]}"}; do
+    name=${c%%=*}
+    dir=${c#*=}
+    dir=${dir%/}
+    kv() { sed -n "s/^$1 = //p" "$dir/ensemble.txt" | head -n 1; }
+    [ -f "$dir/ensemble.txt" ] && [ -f "$dir/tables/transitions.csv" ] ||
+      { echo "reproduce.sh: --size-check $c: $dir has no ensemble.txt or tables/transitions.csv (run compress-demo --realizations R --analyze there first)" >&2; exit 1; }
+    [ "$(kv preset)" = "$name" ] ||
+      { echo "reproduce.sh: --size-check $c: $dir/ensemble.txt says preset = $(kv preset), not $name" >&2; exit 2; }
+    csize=$(kv size)
+    [ "$csize" = small ] || [ "$csize" = paper ] ||
+      { echo "reproduce.sh: --size-check $c: $dir/ensemble.txt has size = '$csize' (small or paper)" >&2; exit 2; }
+    [ "$csize" != "$(size_of "$name")" ] ||
+      { echo "reproduce.sh: --size-check $c: $dir is at the main ensemble's size ($csize), not another" >&2; exit 2; }
+    say "$name: adopting $dir as the $csize size check -> $data_dir/$(data_name "$name" "$csize")"
+    copy_small "$dir" "$data_dir/$(data_name "$name" "$csize")"
+    # Its command before the reproduce.sh line (once), and the option on that line (once).
+    command="compress-demo --preset $name --size $csize --realizations $(kv realizations) --analyze --out-dir $dir   # a size check, adopted by scripts/reproduce.sh --report-only --size-check $name=$dir"
+    {
+      grep -v -F -e "--out-dir $dir   # a size check, adopted" "$data_dir/commands.txt" | grep -v '^scripts/reproduce.sh ' || true
+      printf '%s\n' "$command"
+      line=$(grep '^scripts/reproduce.sh ' "$data_dir/commands.txt" | tail -n 1 || true)
+      if [ -n "$line" ]; then
+        head=${line%%   #*}
+        tail=${line#"$head"}
+        case " $head " in *" --size-check $name=$dir "*) ;; *) head="$head --size-check $name=$dir" ;; esac
+        printf '%s\n' "$head$tail"
+      fi
+    } > "$data_dir/commands.txt.tmp"
+    mv "$data_dir/commands.txt.tmp" "$data_dir/commands.txt"
+  done
+fi
 args=()
 for p in "${presets[@]}"; do
   d="$data_dir/$(data_name "$p" "$(size_of "$p")")"

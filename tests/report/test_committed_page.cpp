@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -190,4 +191,83 @@ TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
   }
+}
+
+// reproduce.sh --report-only --size-check PRESET=DIR adopts an ensemble run on
+// its own (a paper-size check that takes hours) without running the main
+// ensembles again: its small outputs go into docs/data, its command and the
+// option into commands.txt (once, however often it is adopted), and the page
+// shows it. Here the committed 500-disk 2d-hertz check is taken out of a
+// scratch copy of the data and adopted back from a runs folder.
+TEST(CommittedPage, ReproduceScriptAdoptsASizeCheck) {
+  const fs::path root = scratch_dir("adopt-size-check");
+  fs::create_directories(root / "docs");
+  fs::create_directories(root / "scripts");
+  fs::create_directories(root / "runs");
+  fs::copy(kSource / "docs" / "data", root / "docs" / "data", fs::copy_options::recursive);
+  fs::copy_file(kSource / "scripts" / "reproduce.sh", root / "scripts" / "reproduce.sh");
+  const fs::path data = root / "docs" / "data";
+  ASSERT_TRUE(fs::exists(data / "ens-2d-hertz-small" / "tables" / "transitions.csv"));
+  fs::rename(data / "ens-2d-hertz-small", root / "runs" / "check");
+  // The commands as if the check had never been part of them.
+  {
+    std::istringstream in(read_text(data / "commands.txt"));
+    std::string line, out;
+    const std::string opt = " --size-check 2d-hertz=runs/ens-2d-hertz-small";
+    while (std::getline(in, line)) {
+      if (line.find("--out-dir runs/ens-2d-hertz-small ") != std::string::npos) continue;
+      if (const auto at = line.find(opt); at != std::string::npos) line.erase(at, opt.size());
+      out += line + "\n";
+    }
+    std::ofstream(data / "commands.txt") << out;
+  }
+  const fs::path build_dir = fs::path(REPRO_REPORT).parent_path().parent_path().parent_path();
+  const std::string script = "cd " + shell_quote(root.string()) + " && FORCENET_BUILD_DIR=" +
+                             shell_quote(build_dir.string()) + " bash scripts/reproduce.sh --report-only ";
+  for (int pass = 0; pass < 2; ++pass) {  // the second adoption changes nothing
+    const auto r = run_command(script + "--size-check 2d-hertz=runs/check/");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(read_text(data / "ens-2d-hertz-small" / "tables" / "transitions.csv"),
+            read_text(kSource / "docs" / "data" / "ens-2d-hertz-small" / "tables" / "transitions.csv"));
+  EXPECT_EQ(read_text(data / "ens-2d-hertz-small" / "run-07" / "stages.csv"),
+            read_text(kSource / "docs" / "data" / "ens-2d-hertz-small" / "run-07" / "stages.csv"));
+  EXPECT_FALSE(fs::exists(data / "ens-2d-hertz-small" / "run-07" / "checkpoint.bin"));
+  const std::string commands = read_text(data / "commands.txt");
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = commands.find(what); at != std::string::npos; at = commands.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("compress-demo --preset 2d-hertz --size small --realizations 20 --analyze --out-dir runs/check   # "
+                  "a size check, adopted"),
+            1u)
+      << commands;
+  EXPECT_EQ(count(" --size-check 2d-hertz=runs/check"), 2u) << commands;  // on the adopted line's comment and the reproduce.sh line
+  const auto last = commands.rfind("\nscripts/reproduce.sh ");
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_NE(commands.find(" --size-check 2d-hertz=runs/check   # all of the above", last), std::string::npos) << commands;
+  EXPECT_EQ(commands.find('\n', last + 1), commands.size() - 1) << "the reproduce.sh line must stay the last";
+  const std::string page = read_text(root / "docs" / "reproduction.md");
+  EXPECT_NE(page.find("--size-check 2d-hertz=docs/data/ens-2d-hertz-small"), std::string::npos);
+  EXPECT_NE(page.find("With 2d-hertz at 500 particles (20 realizations)"), std::string::npos);
+
+  // What cannot be adopted: one line, exit 2, nothing changed.
+  const struct {
+    std::string arg;
+    const char* says;
+  } bad[] = {
+      {"3d-hertz=runs/check", "ensemble.txt says preset = 2d-hertz, not 3d-hertz"},
+      {"2d-hertz=docs/data/ens-2d-hertz-paper", "is at the main ensemble's size (paper)"},
+      {"2d-hertz=" + (root / "runs" / "check").string(), "give DIR relative to the repository's root"},
+      {"2d-hertz=runs/none", "has no ensemble.txt or tables/transitions.csv"},
+  };
+  for (const auto& b : bad) {
+    const auto r = run_command(script + "--size-check " + shell_quote(b.arg));
+    EXPECT_NE(r.exit_code, 0) << b.arg;
+    EXPECT_NE(r.err.find(b.says), std::string::npos) << b.arg << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << b.arg << ": " << r.err;
+  }
+  EXPECT_EQ(read_text(data / "commands.txt"), commands);
+  fs::remove_all(root);
 }
