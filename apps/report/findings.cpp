@@ -1233,6 +1233,13 @@ std::string Evidence::markdown() const {
 
 std::span<const FindingRule> finding_rules() { return kRules; }
 
+std::vector<Finding> evaluate_findings_with(std::vector<System> systems, System replacement, const Criteria& c) {
+  auto it = std::find_if(systems.begin(), systems.end(), [&](const System& s) { return s.name == replacement.name; });
+  if (it == systems.end()) return {};
+  *it = std::move(replacement);
+  return evaluate_findings(systems, c);
+}
+
 std::vector<Finding> evaluate_findings(const std::vector<System>& systems, const Criteria& c) {
   std::vector<Finding> out;
   for (const FindingRule& rule : finding_rules()) {

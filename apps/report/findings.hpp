@@ -80,6 +80,10 @@ std::span<const FindingRule> finding_rules();
 // Every rule judged: its text and evidence as markdown.
 std::vector<Finding> evaluate_findings(const std::vector<System>& systems, const Criteria& c);
 
+// The same with `replacement` in place of the system of its name (a size
+// check, a sensitivity setting); empty when `systems` has none of that name.
+std::vector<Finding> evaluate_findings_with(std::vector<System> systems, System replacement, const Criteria& c);
+
 // The B2 section: flag complex against 2-skeleton for the 3D system.
 struct B2Summary {
   bool present = false;         // a 3D system with B2 columns

@@ -284,13 +284,6 @@ const System* named(const std::vector<System>& systems, const std::string& name)
   return nullptr;
 }
 
-// The stages up to the paper's largest rho (the verdicts' range).
-void show_paper_range(System& s) {
-  s.shown.clear();
-  const double top = std::stod(paper_values(s.name).rho_max);
-  for (std::size_t r : s.order)
-    if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
-}
 
 
 // A finding's verdict at the other sizes and under the sensitivity settings,
@@ -361,6 +354,13 @@ std::string k_in_3d(const System& s) {
   return md.str();
 }
 }  // namespace
+
+void show_paper_range(System& s) {
+  s.shown.clear();
+  const double top = std::stod(paper_values(s.name).rho_max);
+  for (std::size_t r : s.order)
+    if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
+}
 
 std::string build_report(std::vector<System>& systems, const Options& options, double fmax) {
   Criteria crit;
@@ -574,14 +574,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   for (const auto& in : options.size_checks) {
     System other = load_system(in);
     show_paper_range(other);
-    if (named(paper_range, other.name)) {
-      std::vector<System> alt = paper_range;
-      for (auto& a : alt)
-        if (a.name == other.name) a = other;
+    if (named(paper_range, other.name))
       check_verdicts.push_back({other.name + " at " + integer(other.particles) + " particles (" +
                                     integer(other.realizations) + " realizations)",
-                                std::string(), evaluate_findings(alt, crit)});
-    }
+                                std::string(), evaluate_findings_with(paper_range, other, crit)});
     checks.push_back(std::move(other));
   }
 
@@ -687,9 +683,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     in.systems = &paper_range;
     in.findings = &findings;
     in.criteria = crit;
-    in.range_slack = kRangeSlack;
     in.paper_rho_j = std::stod(paper_values("2d-hertz").rho_j);
-    in.paper_rho_max = std::stod(paper_values("2d-hertz").rho_max);
     SensitivityResult sr = sensitivity_section(in);
     md << sr.markdown;
     sensitivity_verdicts = std::move(sr.alternatives);

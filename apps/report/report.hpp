@@ -114,6 +114,10 @@ void merge_builds(std::vector<std::string>& into, const std::vector<std::string>
 // the optional text files. Throws InputError naming the file on bad input.
 System load_system(const SystemInput& input);
 
+// Shows the stages up to the paper's largest rho of the system's preset (the
+// findings' range): sets `shown` from `order`.
+void show_paper_range(System& s);
+
 // The paper's rule (Sec. III): F_max = min over systems of max over rho of <F>.
 double compute_fmax(const std::vector<System>& systems);
 

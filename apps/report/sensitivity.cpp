@@ -188,14 +188,9 @@ std::string main_differences(const Setting& s, const SensitivityInput& in) {
 
 // The verdicts with this setting's ensemble in place of the main 2d-hertz one.
 std::vector<Finding> verdicts_with(const Setting& s, const SensitivityInput& in) {
-  std::vector<System> systems = *in.systems;
-  auto main = std::find_if(systems.begin(), systems.end(), [](const System& x) { return x.name == "2d-hertz"; });
-  if (main == systems.end()) return {};
   System alt = load_system({"2d-hertz", s.dir});
-  for (std::size_t r : alt.order)
-    if (alt.stages.at(r, "rho") <= in.paper_rho_max + in.range_slack) alt.shown.push_back(r);
-  *main = std::move(alt);
-  return evaluate_findings(systems, in.criteria);
+  show_paper_range(alt);
+  return evaluate_findings_with(*in.systems, std::move(alt), in.criteria);
 }
 
 std::string verdict_changes(const std::vector<Finding>& from, const std::vector<Finding>& to, const char* same) {

@@ -20,9 +20,7 @@ struct SensitivityInput {
   const std::vector<System>* systems;      // the main systems, stages over the paper's ρ range
   const std::vector<Finding>* findings;    // their verdicts (the main result)
   Criteria criteria;
-  double range_slack = 0;                  // as the report's "paper's ρ range"
   double paper_rho_j = 0;                  // 2d-hertz, *paper*
-  double paper_rho_max = 0;
 };
 
 // The findings judged with another ensemble in place of a main system.
