@@ -6,6 +6,11 @@
 # docs/data/sensitivity/SETTING/. A setting whose tables exist is skipped, and
 # an interrupted ensemble continues where it stopped (compress-demo resumes
 # its realizations), so running the script again continues the study.
+# A setting named NAME-paper is NAME's options at the paper's size (2000
+# disks, the main ensemble's; e.g. mu-0-paper), compared on the page with the
+# main 2d-hertz ensemble rather than the small preset; it is never in the
+# default list (a realization costs 10 min or more), and takes
+# SENSITIVITY_PAPER_REALIZATIONS realizations (default 2).
 # Usage: apps/compress-demo/sensitivity.sh COMPRESS_DEMO [SETTING ...]
 #        apps/compress-demo/sensitivity.sh --collect [SETTING ...]
 #   (run from the top of the clone; default: every setting, in the order below)
@@ -24,6 +29,7 @@ damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
 
 options() {  # setting -> the compress-demo options that differ from the preset
   case $1 in
+    *-paper) options "${1%-paper}" ;;
     preset) echo "" ;;
     mu-*) echo "--mu ${1#mu-}" ;;  # mu-1 stops past rho = 0.84 (docs/sensitivity.md)
     rule-literal) echo "--zero-force-rule literal" ;;
@@ -34,7 +40,7 @@ options() {  # setting -> the compress-demo options that differ from the preset
     restitution-*) echo "--restitution ${1#restitution-}" ;;
     window-1.5e5) echo "--relax-window 150000" ;;
     wall-speed-*) echo "--wall-speed-factor ${1#wall-speed-}" ;;
-    gear) echo "--integrator gear --dt 0.005" ;;
+    gear) echo "--integrator gear --dt 0.005 --damping-limit 0.05" ;;  # Gear is unstable at the 0.2 cap (docs/sensitivity.md): compare with damping-0.05
     start-random) echo "--start random" ;;
     *) echo "sensitivity.sh: unknown setting '$1' (known: $all)" >&2; return 2 ;;
   esac
@@ -70,11 +76,14 @@ for setting in "$@"; do
     echo "sensitivity.sh: $setting is done ($data)"
     continue
   fi
-  echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size small --realizations $realizations $opts"
+  size=small
+  count=$realizations
+  case $setting in *-paper) size=paper; count=${SENSITIVITY_PAPER_REALIZATIONS:-2} ;; esac
+  echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size $size --realizations $count $opts"
   # shellcheck disable=SC2086
   # A setting whose realizations fail (the DEM stops with a message in each
   # run-rr/log.txt) is reported, what it has is copied, and the study goes on.
-  if ! nice -n 19 "$demo" --preset 2d-hertz --size small --realizations "$realizations" --jobs "$jobs" --analyze \
+  if ! nice -n 19 "$demo" --preset 2d-hertz --size "$size" --realizations "$count" --jobs "$jobs" --analyze \
     --no-figures --out-dir "$runs/$setting" $opts; then
     echo "sensitivity.sh: $setting: some realizations failed (see $runs/$setting/run-*/log.txt); going on" >&2
     status=1

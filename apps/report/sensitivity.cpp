@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "forcenet/error.hpp"
@@ -19,6 +20,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// The name of the main 2d-hertz ensemble when it is the base of the settings
+// at its own size (NAME-paper, sensitivity.sh).
+constexpr const char* kMainName = "main 2d-hertz";
 
 struct Realization {
   std::string name;  // run-rr
@@ -157,16 +162,25 @@ Setting load_setting(const fs::path& dir) {
 // "+0.0123" / "-0.0123": the sign always shown, for differences.
 std::string signed_fixed(double x, int digits) { return (x >= 0 ? std::string("+") : std::string()) + fixed(x, digits); }
 
-std::string differences(const Setting& s, const Setting* preset) {
-  if (!preset || &s == preset) return "(the preset)";
+// The ensemble.txt lines of s that `base` sets otherwise, as "key = value".
+std::string ensemble_differences(const Setting& s, const Setting& base) {
   std::string out;
   for (const auto& [key, value] : s.ensemble) {
     if (key == "realizations" || key == "base_seed") continue;
-    const auto it = preset->ensemble.find(key);
-    if (it != preset->ensemble.end() && it->second == value) continue;
+    const auto it = base.ensemble.find(key);
+    if (it != base.ensemble.end() && it->second == value) continue;
     out += (out.empty() ? "" : ", ") + key + " = " + shown_value(value);
   }
   return out.empty() ? "—" : out;
+}
+
+// The "differs from" cell: against the preset, or against the main ensemble
+// for a setting at its size.
+std::string differences(const Setting& s, const Setting* base) {
+  if (!base || &s == base) return "(the preset)";
+  const std::string d = ensemble_differences(s, *base);
+  if (base->name == kMainName) return d + " (at " + integer(s.particles) + " particles, against the main ensemble)";
+  return d;
 }
 
 // What the setting's ensemble.txt sets otherwise than the main 2d-hertz
@@ -220,6 +234,20 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   const Setting* preset = nullptr;
   for (const auto& s : settings)
     if (s.name == "preset") preset = &s;
+  // The settings at the main ensemble's size, where it has another one than the
+  // preset's (NAME-paper), are compared with the main ensemble itself.
+  std::optional<Setting> main_ref;
+  bool other_sizes = false;
+  for (const auto& s : settings) other_sizes = other_sizes || (preset && s.particles != preset->particles);
+  for (const auto& x : *in.systems)
+    if (other_sizes && x.name == "2d-hertz" && x.particles != preset->particles && fs::exists(x.dir / "ensemble.txt")) {
+      main_ref = load_setting(x.dir);
+      main_ref->name = kMainName;
+    }
+  auto base_of = [&](const Setting& s) -> const Setting* {
+    if (main_ref && s.particles == main_ref->particles) return &*main_ref;
+    return preset;
+  };
 
   std::ostringstream md;
   md << "## What moves ρ_J: the sensitivity study\n\n";
@@ -228,7 +256,8 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
         "rise of its own Z(ρ) between stages (stages.csv `Z` = 2C/N), refined as the ensembles' estimator is; the "
         "table gives the mean ± standard error over the realizations that reached ρ_max, Δ against the preset's "
         "mean (standard errors added in quadrature), and at each realization's first stage at or past that mean "
-        "Z_pp = 2C/N and Z_walls = (2C + W)/N (W: wall contacts). The last columns come from the ensemble's tables, "
+        "Z_pp = 2C/N and Z_walls = (2C + W)/N (W: wall contacts). A setting at the main ensemble's size (its name "
+        "ends in -paper) is compared with the main ensemble instead of the preset. The last columns come from the ensemble's tables, "
         "once every realization is in: ρ_J of the stage means, and Z (rattlers removed) and φ_c at its first "
         "jammed stage. The paper's ρ_J is "
      << fixed(in.paper_rho_j, 3)
@@ -246,15 +275,16 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : settings) {
     std::string delta = "—";
-    if (preset && &s != preset && s.complete > 0 && preset->complete > 0) {
-      const double d = s.rho_j - preset->rho_j;
+    const Setting* base = base_of(s);
+    if (base && &s != base && s.complete > 0 && base->complete > 0) {
+      const double d = s.rho_j - base->rho_j;
       const double se = std::hypot(std::isfinite(s.rho_j_se) ? s.rho_j_se : 0.0,
-                                   std::isfinite(preset->rho_j_se) ? preset->rho_j_se : 0.0);
+                                   std::isfinite(base->rho_j_se) ? base->rho_j_se : 0.0);
       delta = se > 0 ? signed_fixed(d, 4) + " ± " + fixed(se, 4) : signed_fixed(d, 4);
     }
     const std::string to_paper =
         s.complete > 0 ? signed_fixed(s.rho_j - in.paper_rho_j, 4) : std::string("—");
-    md << "| " << s.name << " | " << differences(s, preset) << " | " << s.complete << " of " << integer(s.planned)
+    md << "| " << s.name << " | " << differences(s, base) << " | " << s.complete << " of " << integer(s.planned)
        << (s.runs.size() > s.complete ? " (" + std::to_string(s.runs.size() - s.complete) + " under way)" : "")
        << " | " << pm(s.rho_j, s.rho_j_se, 4) << " | " << delta << " | " << to_paper << " | " << fixed(s.z_pp, 2)
        << " | " << fixed(s.z_walls, 2) << " | " << (s.tables ? fixed(s.table_rho_j, 4) : "—") << " | "
@@ -293,7 +323,8 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
          << main_differences(*preset, in) << " (ensemble.txt): the effect of the size, with what the size preset sets";
     md << ":\n\n| setting | verdicts that change |\n|---|---|\n";
     for (const auto& [s, v] : judged) {
-      const bool base = other_size && s == preset;
+      // The preset's row and the settings at the main size: against the main result.
+      const bool base = (other_size && s == preset) || (main_ref && base_of(*s) == &*main_ref);
       md << "| " << s->name << " | "
          << verdict_changes(base ? *in.findings : *baseline, v,
                             base || !other_size ? "none (every verdict as in the main result)"
@@ -318,8 +349,9 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   for (const auto& s : settings) {
     if (s.complete < 2) continue;
     if (std::abs(s.rho_j - in.paper_rho_j) <= 0.015) reach.push_back(s.name);
-    if (preset && &s != preset && preset->complete >= 2) {
-      const double d = s.rho_j - preset->rho_j, se = std::hypot(s.rho_j_se, preset->rho_j_se);
+    const Setting* base = base_of(s);
+    if (base && &s != base && base->complete >= 2) {
+      const double d = s.rho_j - base->rho_j, se = std::hypot(s.rho_j_se, base->rho_j_se);
       if (std::isfinite(se) && std::abs(d) > 2 * se)
         moves.push_back(s.name + " (" + signed_fixed(d, 3) + ")");
     }

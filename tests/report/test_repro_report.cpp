@@ -668,10 +668,10 @@ void write_stage_log(const fs::path& dir, double jump, int stages = 11, const st
   std::ofstream(dir / "run.txt") << "preset = 2d-hertz\nseed = 1\n" << (build.empty() ? "" : "build = " + build + "\n");
 }
 
-void write_setting(const fs::path& dir, const std::string& mu, int planned) {
+void write_setting(const fs::path& dir, const std::string& mu, int planned, int count = 500) {
   fs::create_directories(dir);
   std::ofstream(dir / "ensemble.txt") << "realizations = " << planned << "\nbase_seed = 1\npreset = 2d-hertz\nmu = " << mu
-                                      << "\ncount = 500\nrho_max = 0.9\n";
+                                      << "\ncount = " << count << "\nrho_max = 0.9\n";
 }
 
 }  // namespace
@@ -763,5 +763,33 @@ TEST(ReproReport, SensitivityVerdictsAgainstThePresetOfTheSameSize) {
   EXPECT_NE(md.find("*Measured elsewhere.* Sensitivity settings (against the preset's setting, **does not hold**): "
                     "none changes the verdict."),
             std::string::npos)
+      << md;
+}
+
+// A setting at the main ensemble's size (NAME-paper) is compared with the main
+// 2d-hertz ensemble, not with the small preset: its Δρ_J, its "differs from"
+// cell and the "moves ρ_J" line are against the main realizations.
+TEST(ReproReport, SensitivitySettingAtTheMainSizeAgainstTheMainEnsemble) {
+  Synth big = make_hertz2d();
+  big.particles = 2000;
+  Set set = write_set("sensitivity-main-size", big, make_linear2d(), make_hertz3d());
+  std::ofstream(set.root / "h" / "ensemble.txt", std::ios::app) << "count = 2000\nmu = 0.5\nrho_max = 0.9\n";
+  for (int r = 1; r <= 4; ++r) write_stage_log(set.root / "h" / ("run-0" + std::to_string(r)), 0.80);  // rho_J 0.81
+  const fs::path study = set.root / "sensitivity";
+  write_setting(study / "preset", "0.5", 3);
+  for (int r = 1; r <= 3; ++r) write_stage_log(study / "preset" / ("run-0" + std::to_string(r)), 0.78);  // 0.79
+  write_setting(study / "mu-0-paper", "0", 2, 2000);
+  for (int r = 1; r <= 2; ++r) write_stage_log(study / "mu-0-paper" / ("run-0" + std::to_string(r)), 0.84);  // 0.85
+  set.args += " --sensitivity " + shell_quote(study.string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("| mu-0-paper | mu = 0 (at 2000 particles, against the main ensemble) | 2 of 2 | 0.8500 ± 0.0000 | "
+                    "+0.0400 | +0.0080 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| preset | (the preset) | 3 of 3 | 0.7900 ± 0.0000 | — |"), std::string::npos) << md;
+  EXPECT_NE(md.find("by more than twice the standard error of the difference: mu-0-paper (+0.040)"), std::string::npos)
       << md;
 }
