@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace forcenet::report {
 
@@ -35,6 +36,14 @@ inline std::string integer(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.0f", x);
   return buf;
+}
+
+// The items with `sep` between them, each between `quote` marks (none by default).
+inline std::string join(const std::vector<std::string>& items, const std::string& sep = ", ",
+                        const std::string& quote = "") {
+  std::string out;
+  for (std::size_t k = 0; k < items.size(); ++k) out += (k ? sep : std::string()) + quote + items[k] + quote;
+  return out;
 }
 
 }  // namespace forcenet::report

@@ -315,7 +315,7 @@ std::string measured_elsewhere(std::size_t k, const std::vector<Finding>& main,
     if (moved.empty())
       out << "none changes the verdict.";
     else {
-      for (std::size_t i = 0; i < moved.size(); ++i) out << (i ? ", " : "") << moved[i];
+      out << join(moved);
       out << "; every other setting as " << (preset ? "the preset" : "here") << ".";
     }
   }

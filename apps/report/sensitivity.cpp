@@ -361,14 +361,14 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     md << "none comes within ±0.015 of the paper's ρ_J";
   else {
     md << "within ±0.015 of the paper's ρ_J: ";
-    for (std::size_t k = 0; k < reach.size(); ++k) md << (k ? ", " : "") << reach[k];
+    md << join(reach);
   }
   md << "; ";
   if (moves.empty())
     md << "none moves ρ_J from the preset's by more than twice the standard error of the difference";
   else {
     md << "moving ρ_J from the preset's by more than twice the standard error of the difference: ";
-    for (std::size_t k = 0; k < moves.size(); ++k) md << (k ? ", " : "") << moves[k];
+    md << join(moves);
   }
   md << ".";
   std::vector<std::string> builds;
@@ -378,7 +378,7 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     merge_builds(builds, s.builds);
   }
   md << " Builds behind these runs (run.txt `build`, `resumed_build`): ";
-  for (std::size_t k = 0; k < builds.size(); ++k) md << (k ? ", " : "") << "`" << builds[k] << "`";
+  md << join(builds, ", ", "`");
   if (missing) md << (builds.empty() ? "" : "; ") << "not recorded for runs made before run.txt named its build";
   md << ".\n\n";
   result.markdown = md.str();
