@@ -349,9 +349,25 @@ std::string k_in_3d(const System& s) {
     md << "it first reaches 6 at ρ = " << fixed(rho_six, 3) << ", " << fixed(rho_six - s.rho_j, 3) << " above our ρ_J. ";
   else
     md << "it does not reach 6 in the data. ";
-  md << "Counting wall contacts raises it by the amounts in the table above: a box of " << integer(s.particles)
-     << " spheres has a large share of them at a wall, where a sphere has fewer neighbours to touch.\n\n";
+  md << "Counting wall contacts raises it by the amounts in the table above (W/N: wall contacts per sphere).\n\n";
   return md.str();
+}
+
+// Z (rattlers removed) at the first jammed stage of each 3D system, when there
+// are several sizes: how the size moves it against the paper's ~6.
+std::string k_in_3d_sizes(const std::vector<const System*>& d3) {
+  if (d3.size() < 2) return {};
+  std::vector<std::string> parts;
+  for (const System* s : d3) {
+    for (std::size_t r : s->order)
+      if (rho(*s, r) >= s->rho_j) {
+        parts.push_back(fixed(s->stages.at(r, "Z"), 2) + " with " + integer(s->particles) + " spheres (ρ = " +
+                        fixed(rho(*s, r), 3) + ", ρ_J = " + fixed(s->rho_j, 3) + ")");
+        break;
+      }
+  }
+  return "**⟨k⟩ in 3D against the size.** Z (rattlers removed) at the first jammed stage: " + join(parts, "; ") +
+         ". The paper's ≈ 6 is for ≈ " + integer(paper_values("3d-hertz").particles) + " spheres (*paper*).\n\n";
 }
 }  // namespace
 
@@ -669,8 +685,13 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         }
       }
       md << "\n";
+      std::vector<const System*> d3;
       for (const System* s : all)
-        if (s->dim == 3) md << k_in_3d(*s);
+        if (s->dim == 3) {
+          md << k_in_3d(*s);
+          d3.push_back(s);
+        }
+      md << k_in_3d_sizes(d3);
     }
   }
 

@@ -793,3 +793,30 @@ TEST(ReproReport, SensitivitySettingAtTheMainSizeAgainstTheMainEnsemble) {
   EXPECT_NE(md.find("by more than twice the standard error of the difference: mu-0-paper (+0.040)"), std::string::npos)
       << md;
 }
+
+// With the 3D system at two sizes, a line sets their contact numbers at the
+// first jammed stage side by side (synthetic Z at rho_J: (z_low + z_high) / 2).
+TEST(ReproReport, ContactNumberIn3DAgainstTheSize) {
+  Set set = write_set("k3d-sizes", make_hertz2d(), make_linear2d(), make_hertz3d());
+  Synth big = make_hertz3d();
+  big.particles = 4000;
+  big.z_high = 9;
+  write_system(set.root / "d4000", big);
+  for (const char* sys : {"d", "d4000"}) {
+    CsvTable t({"stage", "rho", "contacts", "wall_contacts"});
+    for (int k = 0; k < big.stages; ++k) t.add_row({std::to_string(k), "0.5", "1000", "100"});
+    fs::create_directories(set.root / sys / "run-01");
+    write_table(set.root / sys / "run-01" / "stages.csv", t);
+  }
+  set.args += " --size-check 3d-hertz=" + shell_quote((set.root / "d4000").string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("**⟨k⟩ in 3D** (`3d-hertz`, 4000 spheres)"), std::string::npos) << md;
+  EXPECT_NE(md.find("**⟨k⟩ in 3D against the size.** Z (rattlers removed) at the first jammed stage: 4.00 with 500 "
+                    "spheres (ρ = 0.550, ρ_J = 0.550); 5.00 with 4000 spheres (ρ = 0.550, ρ_J = 0.550). The paper's ≈ 6 "
+                    "is for ≈ 4000 spheres (*paper*)."),
+            std::string::npos)
+      << md;
+}
