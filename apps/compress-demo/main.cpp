@@ -357,7 +357,7 @@ int main(int argc, char** argv) {
   app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");
   app.add_option("--rho-max", cfg.rho_max, "Final packing fraction (default: 0.906, 0.890, 0.710 as in the paper)");
   app.add_option("--damping-limit", cfg.damping_limit, "Cap on damping coefficient * inverse mass * dt per contact (default 0.2; 0 or off: no cap; docs/dem.md)")
-      ->check(CLI::Validator([](std::string& v) {
+      ->transform(CLI::Validator([](std::string& v) {
                                if (v == "off") v = "0";
                                char* end = nullptr;
                                const double x = std::strtod(v.c_str(), &end);

@@ -34,7 +34,7 @@ options() {  # setting -> the compress-demo options that differ from the preset
     mu-*) echo "--mu ${1#mu-}" ;;  # mu-1 stops past rho = 0.84 (docs/sensitivity.md)
     rule-literal) echo "--zero-force-rule literal" ;;
     gamma-t-0) echo "--tangential-damping 0" ;;
-    damping-off) echo "--damping-limit off --dt 0.0035" ;;  # below the stability bound of the uncapped damping, 0.00387
+    damping-off) echo "--damping-limit 0 --dt 0.0035" ;;  # 0: no cap (builds before 2026-12-22 refuse "off"); dt below the uncapped bound 0.00387
     damping-*) echo "--damping-limit ${1#damping-}" ;;
     wall-friction-off) echo "--wall-friction off" ;;
     restitution-*) echo "--restitution ${1#restitution-}" ;;

@@ -71,5 +71,18 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"--damping-limit -0.1", "--damping-limit"},
                       BadCase{"--damping-limit of", "--damping-limit"}));
 
+// "--damping-limit off", as the help says, is no cap: run.txt records 0.
+// (A check-only validator once rewrote "off" where CLI11 does not keep it, so
+// the option refused the word its help offers.)
+TEST(CompressDemoCli, DampingLimitOffIsNoCap) {
+  const auto dir = scratch_dir("compress-demo-damping-off");
+  const auto out = dir / "out";
+  const auto r = run_command(std::string(COMPRESS_DEMO) + " --preset 2d-hertz --size small --no-topology --stop-after 1 "
+                             "--damping-limit off --dt 0.0035 --out-dir " + shell_quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_text(out / "run.txt").find("\ndamping_limit = 0\n"), std::string::npos) << read_text(out / "run.txt");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace forcenet::testing
