@@ -28,6 +28,7 @@ constexpr const char* kMainName = "main 2d-hertz";
 struct Realization {
   std::string name;  // run-rr
   bool complete = false;
+  std::string failed;  // progress.txt's state when the DEM stopped the run ("failed: ..."), else empty
   double rho_j = nan;
   Table stages;
 };
@@ -103,6 +104,11 @@ Setting load_setting(const fs::path& dir) {
       } catch (const InputError& e) {
         throw InputError((rd / "stages.csv").string() + ": no rho_J from its Z(rho): " + e.what());
       }
+    }
+    if (!r.complete) {
+      const auto progress = read_key_values(rd / "progress.txt");
+      const auto state = progress.find("state");
+      if (state != progress.end() && state->second.rfind("failed", 0) == 0) r.failed = state->second;
     }
     merge_builds(s.builds, run_builds(rd / "run.txt", s.builds_missing));
     s.runs.push_back(std::move(r));
@@ -217,6 +223,28 @@ std::string verdict_changes(const std::vector<Finding>& from, const std::vector<
   return out.empty() ? same : out;
 }
 
+// The realizations the DEM stopped, per setting: where (the stage's target
+// rho, from the message) and the first message in full, from progress.txt.
+std::string stopped_runs(const std::vector<Setting>& settings) {
+  std::ostringstream md;
+  for (const auto& s : settings) {
+    std::vector<std::string> where;
+    std::string first;
+    for (const auto& r : s.runs) {
+      if (r.failed.empty()) continue;
+      if (first.empty()) first = r.name + ": " + r.failed;
+      const auto at = r.failed.find("rho -> ");
+      where.push_back(at == std::string::npos ? r.name
+                                              : r.name + " at ρ → " + r.failed.substr(at + 7, r.failed.find(')', at) - at - 7));
+    }
+    if (where.empty()) continue;
+    md << "**" << s.name << "**: " << where.size() << " of " << integer(s.planned)
+       << " realizations stopped by the DEM (their progress.txt `state`): " << join(where) << ". The first says: \""
+       << first << "\"\n\n";
+  }
+  return md.str();
+}
+
 }  // namespace
 
 SensitivityResult sensitivity_section(const SensitivityInput& in) {
@@ -284,8 +312,12 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     }
     const std::string to_paper =
         s.complete > 0 ? signed_fixed(s.rho_j - in.paper_rho_j, 4) : std::string("—");
+    std::size_t failed = 0;
+    for (const auto& r : s.runs) failed += r.failed.empty() ? 0 : 1;
+    const std::size_t under_way = s.runs.size() - s.complete - failed;
     md << "| " << s.name << " | " << differences(s, base) << " | " << s.complete << " of " << integer(s.planned)
-       << (s.runs.size() > s.complete ? " (" + std::to_string(s.runs.size() - s.complete) + " under way)" : "")
+       << (under_way > 0 ? " (" + std::to_string(under_way) + " under way)" : "")
+       << (failed > 0 ? " (" + std::to_string(failed) + " stopped by the DEM)" : "")
        << " | " << pm(s.rho_j, s.rho_j_se, 4) << " | " << delta << " | " << to_paper << " | " << fixed(s.z_pp, 2)
        << " | " << fixed(s.z_walls, 2) << " | " << (s.tables ? fixed(s.table_rho_j, 4) : "—") << " | "
        << (s.tables && (std::isfinite(s.z_jammed) || std::isfinite(s.phi_c_jammed))
@@ -294,6 +326,7 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
        << " |\n";
   }
   md << "\n";
+  md << stopped_runs(settings);
 
   // The findings with each analysed setting in place of the main 2d-hertz
   // ensemble. Where the main one has another size than the settings, the
@@ -337,10 +370,18 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   }
 
   // Where the study stands, and what it shows so far, from the numbers above.
-  std::size_t done = 0;
-  for (const auto& s : settings) done += s.complete == static_cast<std::size_t>(s.planned) ? 1 : 0;
+  std::size_t done = 0, ended = 0;
+  for (const auto& s : settings) {
+    std::size_t failed = 0;
+    for (const auto& r : s.runs) failed += r.failed.empty() ? 0 : 1;
+    done += s.complete == static_cast<std::size_t>(s.planned) ? 1 : 0;
+    ended += failed > 0 && s.complete + failed == static_cast<std::size_t>(s.planned) ? 1 : 0;
+  }
   md << "**Where it stands.** " << done << " of the " << settings.size()
      << " settings begun have all their realizations";
+  if (ended > 0)
+    md << "; " << ended << (ended == 1 ? " has" : " have") << " the rest of its realizations stopped by the DEM (above)";
+  done += ended;
   if (done < settings.size())
     md << "; the study continues with `apps/compress-demo/sensitivity.sh COMPRESS_DEMO SETTING ...` "
           "(sensitivity.md), which resumes what is under way";

@@ -820,3 +820,42 @@ TEST(ReproReport, ContactNumberIn3DAgainstTheSize) {
             std::string::npos)
       << md;
 }
+
+// A realization the DEM stopped (progress.txt `state = failed: ...`) is counted
+// as stopped, not as under way, and the section names where and why.
+TEST(ReproReport, SensitivityRealizationsStoppedByTheDem) {
+  Set set = write_set("sensitivity-stopped", make_hertz2d(), make_linear2d(), make_hertz3d());
+  const fs::path study = set.root / "sensitivity";
+  write_setting(study / "preset", "0.5", 2);
+  for (int r = 1; r <= 2; ++r) write_stage_log(study / "preset" / ("run-0" + std::to_string(r)), 0.80);
+  write_setting(study / "mu-1", "1", 4);
+  for (int r = 1; r <= 2; ++r) write_stage_log(study / "mu-1" / ("run-0" + std::to_string(r)), 0.78);
+  write_stage_log(study / "mu-1" / "run-03", 0.78, 8);  // stopped by the DEM
+  std::ofstream(study / "mu-1" / "run-03" / "progress.txt")
+      << "# compress-demo progress\nstate = failed: stage 7 (rho -> 0.84): a contact was squeezed to 0.25\npid = 1\n";
+  write_stage_log(study / "mu-1" / "run-04", 0.78, 5);  // under way
+  std::ofstream(study / "mu-1" / "run-04" / "progress.txt") << "state = running\n";
+  set.args += " --sensitivity " + shell_quote(study.string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("| mu-1 | mu = 1 | 2 of 4 (1 under way) (1 stopped by the DEM) | 0.7900 ± 0.0000 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("**mu-1**: 1 of 4 realizations stopped by the DEM (their progress.txt `state`): run-03 at ρ → 0.84. "
+                    "The first says: \"run-03: failed: stage 7 (rho -> 0.84): a contact was squeezed to 0.25\""),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("1 of the 2 settings begun have all their realizations; the study continues"), std::string::npos)
+      << md;
+  // Once the last one is stopped too, the setting has ended: nothing to continue.
+  std::ofstream(study / "mu-1" / "run-04" / "progress.txt") << "state = failed: stage 4 (rho -> 0.78): blew up\n";
+  const std::string ended = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(ended.find("| mu-1 | mu = 1 | 2 of 4 (2 stopped by the DEM) |"), std::string::npos) << ended;
+  EXPECT_NE(ended.find("1 of the 2 settings begun have all their realizations; 1 has the rest of its realizations "
+                       "stopped by the DEM (above). Of the settings"),
+            std::string::npos)
+      << ended;
+}
