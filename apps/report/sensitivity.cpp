@@ -234,8 +234,9 @@ std::string stopped_runs(const std::vector<Setting>& settings) {
       if (r.failed.empty()) continue;
       if (first.empty()) first = r.name + ": " + r.failed;
       const auto at = r.failed.find("rho -> ");
-      where.push_back(at == std::string::npos ? r.name
-                                              : r.name + " at ρ → " + r.failed.substr(at + 7, r.failed.find(')', at) - at - 7));
+      const double target =
+          at == std::string::npos ? nan : number_or_nan(r.failed.substr(at + 7, r.failed.find(')', at) - at - 7));
+      where.push_back(std::isfinite(target) ? r.name + " at ρ → " + fixed(target, 3) : r.name);
     }
     if (where.empty()) continue;
     md << "**" << s.name << "**: " << where.size() << " of " << integer(s.planned)

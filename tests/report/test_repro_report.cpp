@@ -843,7 +843,7 @@ TEST(ReproReport, SensitivityRealizationsStoppedByTheDem) {
   EXPECT_NE(md.find("| mu-1 | mu = 1 | 2 of 4 (1 under way) (1 stopped by the DEM) | 0.7900 ± 0.0000 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("**mu-1**: 1 of 4 realizations stopped by the DEM (their progress.txt `state`): run-03 at ρ → 0.84. "
+  EXPECT_NE(md.find("**mu-1**: 1 of 4 realizations stopped by the DEM (their progress.txt `state`): run-03 at ρ → 0.840. "
                     "The first says: \"run-03: failed: stage 7 (rho -> 0.84): a contact was squeezed to 0.25\""),
             std::string::npos)
       << md;
