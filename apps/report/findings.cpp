@@ -132,28 +132,22 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     all = all && zero && rises;
     if (!zero) {
       // The stages below with loops (B1/N at the bound or above), the lowest of
-      // them, and B1/N at the stage below that one: how far under rho_J the
-      // loops begin, against the stage spacing.
-      std::size_t with = 0;
-      std::optional<std::size_t> first;
-      for (std::size_t r : below)
-        if (s.stages.at(r, "B1_N") >= c.b1_zero) {
+      // them, and B1/N at the stage before it: how far under rho_J the loops
+      // begin, against the stage spacing. `below` is in rho order (shown is).
+      std::size_t with = 0, k_first = below.size();
+      for (std::size_t k = 0; k < below.size(); ++k)
+        if (s.stages.at(below[k], "B1_N") >= c.b1_zero) {
           ++with;
-          if (!first || rho(s, r) < rho(s, *first)) first = r;
+          k_first = std::min(k_first, k);
         }
-      const double gap = s.rho_j - rho(s, *first);
+      const std::size_t first = below[k_first];
       why << s.name << ": B1/N reaches " << general(c.b1_zero) << " at " << with << " of its " << below.size()
-          << " stages below, from ρ = " << fixed(rho(s, *first), 3) << ", " << fixed(gap, 3) << " under ρ_J = "
-          << fixed(s.rho_j, 3);
-      std::optional<std::size_t> prev;
-      for (std::size_t r : below)
-        if (rho(s, r) < rho(s, *first) && (!prev || rho(s, r) > rho(s, *prev))) prev = r;
-      if (prev)
-        why << " (at the stage before, ρ = " << fixed(rho(s, *prev), 3) << ", it is "
-            << fixed(s.stages.at(*prev, "B1_N"), 4) << ")";
-      std::size_t last = 0;  // the stages below from the first with loops up to rho_J
-      for (std::size_t r : below)
-        if (rho(s, r) >= rho(s, *first) - 1e-12) ++last;
+          << " stages below, from ρ = " << fixed(rho(s, first), 3) << ", " << fixed(s.rho_j - rho(s, first), 3)
+          << " under ρ_J = " << fixed(s.rho_j, 3);
+      if (k_first > 0)
+        why << " (at the stage before, ρ = " << fixed(rho(s, below[k_first - 1]), 3) << ", it is "
+            << fixed(s.stages.at(below[k_first - 1], "B1_N"), 4) << ")";
+      const std::size_t last = below.size() - k_first;  // the stages below from the first with loops up to rho_J
       if (last == 1)
         why << "; so the loops are in the last stage before ρ_J";
       else

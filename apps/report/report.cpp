@@ -284,8 +284,6 @@ const System* named(const std::vector<System>& systems, const std::string& name)
   return nullptr;
 }
 
-
-
 // A finding's verdict at the other sizes and under the sensitivity settings,
 // measured: which of them change it, so that a reason about size or about a
 // reading of the paper can be checked against data. Empty without either.

@@ -40,6 +40,7 @@ struct Setting {
   double planned = nan;  // ensemble.txt realizations
   double particles = nan;
   std::vector<Realization> runs;
+  std::size_t stopped = 0;  // realizations the DEM stopped (Realization::failed)
   std::vector<std::string> builds;  // distinct, in order of first appearance
   bool builds_missing = false;      // some run.txt names no build
   // Over the complete realizations.
@@ -110,6 +111,7 @@ Setting load_setting(const fs::path& dir) {
       const auto state = progress.find("state");
       if (state != progress.end() && state->second.rfind("failed", 0) == 0) r.failed = state->second;
     }
+    s.stopped += r.failed.empty() ? 0 : 1;
     merge_builds(s.builds, run_builds(rd / "run.txt", s.builds_missing));
     s.runs.push_back(std::move(r));
   }
@@ -313,12 +315,10 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     }
     const std::string to_paper =
         s.complete > 0 ? signed_fixed(s.rho_j - in.paper_rho_j, 4) : std::string("—");
-    std::size_t failed = 0;
-    for (const auto& r : s.runs) failed += r.failed.empty() ? 0 : 1;
-    const std::size_t under_way = s.runs.size() - s.complete - failed;
+    const std::size_t under_way = s.runs.size() - s.complete - s.stopped;
     md << "| " << s.name << " | " << differences(s, base) << " | " << s.complete << " of " << integer(s.planned)
        << (under_way > 0 ? " (" + std::to_string(under_way) + " under way)" : "")
-       << (failed > 0 ? " (" + std::to_string(failed) + " stopped by the DEM)" : "")
+       << (s.stopped > 0 ? " (" + std::to_string(s.stopped) + " stopped by the DEM)" : "")
        << " | " << pm(s.rho_j, s.rho_j_se, 4) << " | " << delta << " | " << to_paper << " | " << fixed(s.z_pp, 2)
        << " | " << fixed(s.z_walls, 2) << " | " << (s.tables ? fixed(s.table_rho_j, 4) : "—") << " | "
        << (s.tables && (std::isfinite(s.z_jammed) || std::isfinite(s.phi_c_jammed))
@@ -373,10 +373,8 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   // Where the study stands, and what it shows so far, from the numbers above.
   std::size_t done = 0, ended = 0;
   for (const auto& s : settings) {
-    std::size_t failed = 0;
-    for (const auto& r : s.runs) failed += r.failed.empty() ? 0 : 1;
     done += s.complete == static_cast<std::size_t>(s.planned) ? 1 : 0;
-    ended += failed > 0 && s.complete + failed == static_cast<std::size_t>(s.planned) ? 1 : 0;
+    ended += s.stopped > 0 && s.complete + s.stopped == static_cast<std::size_t>(s.planned) ? 1 : 0;
   }
   md << "**Where it stands.** " << done << " of the " << settings.size()
      << " settings begun have all their realizations";
