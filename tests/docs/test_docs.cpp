@@ -1,12 +1,15 @@
 // The docs' examples run (doc_blocks.hpp): ctest runs DocPage.ExamplesRun
 // once per page as docs.PAGE, with FORCENET_DOC_PAGE naming the page
 // (tests/docs/CMakeLists.txt); DocBlocks.* check the harness itself on
-// small pages; DocsIndex.* check docs/README.md against docs/.
+// small pages; DocsIndex.* check docs/README.md against docs/; DocsLinks.*
+// check that every relative link of README.md and docs/ resolves.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <algorithm>
+#include <cctype>
 #include <iostream>
+#include <map>
 #include <regex>
 
 #include "doc_blocks.hpp"
@@ -174,6 +177,146 @@ TEST(DocsIndex, ListsEveryPageOnceUnderTheFourKinds) {
     if ((*m)[1] != "interop.md") EXPECT_TRUE(fs::exists(kSource / "docs" / (*m)[1].str())) << (*m)[1];
   EXPECT_NE(read_text(kSource / "README.md").find("(docs/README.md)"), std::string::npos)
       << "the README points to the map";
+}
+
+// --- every relative link of README.md and docs/ resolves ---------------------
+
+// The anchor GitHub gives a heading: lower case, punctuation dropped (letters
+// beyond ASCII kept), spaces as '-', and "-1", "-2", ... for repeats.
+std::string anchor_of(std::string heading) {
+  // Punctuation beyond ASCII that headings here use: dashes, quotes, ellipsis, ×, →, ·.
+  for (const char* p : {"\u2013", "\u2014", "\u2018", "\u2019", "\u201C", "\u201D", "\u2026", "\u00D7", "\u2192",
+                        "\u00B7"})
+    for (std::size_t at; (at = heading.find(p)) != std::string::npos;) heading.erase(at, std::string(p).size());
+  std::string a;
+  for (unsigned char c : heading) {
+    if (c >= 0x80 || std::isalnum(c) || c == '-' || c == '_') a.push_back(static_cast<char>(std::tolower(c)));
+    else if (c == ' ') a.push_back('-');
+  }
+  return a;
+}
+
+// A page's text outside fenced blocks and inline code, where links live.
+std::string prose_of(const std::string& text) {
+  std::string out;
+  bool fenced = false;
+  for (const auto& line : lines_of(text)) {
+    if (line.rfind("```", 0) == 0) {
+      fenced = !fenced;
+      out += "\n";
+      continue;
+    }
+    if (fenced) {
+      out += "\n";
+      continue;
+    }
+    bool code = false;
+    for (char c : line) {
+      if (c == '`') code = !code;
+      else if (!code) out.push_back(c);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::set<std::string> anchors_of(const fs::path& page) {
+  std::set<std::string> anchors;
+  std::map<std::string, int> seen;
+  bool fenced = false;
+  for (const auto& line : lines_of(read_text(page))) {
+    if (line.rfind("```", 0) == 0) fenced = !fenced;
+    if (fenced || line.rfind("#", 0) != 0) continue;
+    const auto text = line.find_first_not_of('#');
+    if (text == std::string::npos || line[text] != ' ') continue;
+    std::string h = line.substr(text + 1);
+    while (!h.empty() && (h.back() == ' ' || h.back() == '#')) h.pop_back();
+    const std::string a = anchor_of(h);
+    const int n = seen[a]++;
+    anchors.insert(n == 0 ? a : a + "-" + std::to_string(n));
+  }
+  return anchors;
+}
+
+// The pages checked: README.md and every .md under docs/.
+std::vector<fs::path> linked_pages() {
+  std::vector<fs::path> pages{kSource / "README.md"};
+  for (const auto& e : fs::recursive_directory_iterator(kSource / "docs"))
+    if (e.is_regular_file() && e.path().extension() == ".md") pages.push_back(e.path());
+  std::sort(pages.begin(), pages.end());
+  return pages;
+}
+
+// Every link [text](target) whose target is not a URL: the file exists
+// (relative to the page), and a #fragment names a heading of the target page.
+std::vector<std::string> broken_links(const fs::path& page, std::size_t& links) {
+  std::vector<std::string> broken;
+  static const std::regex link(R"(\]\(([^)\s]+)(\s+"[^"]*")?\))");
+  const std::string prose = prose_of(read_text(page));
+  const std::string name = page.lexically_relative(kSource).string();
+  for (std::sregex_iterator m(prose.begin(), prose.end(), link), end; m != end; ++m) {
+    const std::string target = (*m)[1];
+    if (target.find("://") != std::string::npos || target.rfind("mailto:", 0) == 0) continue;
+    ++links;
+    const auto hash = target.find('#');
+    const std::string file = target.substr(0, hash);
+    const fs::path resolved = file.empty() ? page : (page.parent_path() / file).lexically_normal();
+    if (!fs::exists(resolved)) {
+      broken.push_back(name + ": " + target + ": no such file");
+      continue;
+    }
+    if (hash == std::string::npos) continue;
+    if (resolved.extension() != ".md") {
+      broken.push_back(name + ": " + target + ": a fragment of a page that is not Markdown");
+      continue;
+    }
+    if (!anchors_of(resolved).count(target.substr(hash + 1)))
+      broken.push_back(name + ": " + target + ": no heading with that anchor in " +
+                       resolved.lexically_relative(kSource).string());
+  }
+  return broken;
+}
+
+TEST(DocsLinks, AnchorsAreGithubs) {
+  EXPECT_EQ(anchor_of("Output safety: write only what you own"), "output-safety-write-only-what-you-own");
+  EXPECT_EQ(anchor_of("`pd-tool distance`"), "pd-tool-distance");
+  EXPECT_EQ(anchor_of("What moves ρ_J: the sensitivity study"), "what-moves-ρ_j-the-sensitivity-study");
+  EXPECT_EQ(anchor_of("Stability — why Verlet"), "stability--why-verlet");
+  const fs::path dir = work_dir("links");
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "a.md") << "# Top\n## Same\n## Same\n```sh\n# not a heading\n```\n"
+                                 "[ok](sub/b.md) [ok](#same-1) [ok](sub/b.md#b-page) `[code](nowhere.md)`\n"
+                                 "```text\n[fenced](nowhere.md)\n```\n[bad](sub/c.md) [bad](#not-here)\n"
+                                 "[web](https://example.org/x.md) [bad\nacross lines](sub/b.md#nope)\n";
+  std::ofstream(dir / "sub" / "b.md") << "# B page\n[up](../a.md#top)\n";
+  std::size_t links = 0;
+  const auto a = broken_links(dir / "a.md", links);
+  EXPECT_EQ(links, 6u);
+  ASSERT_EQ(a.size(), 3u) << ::testing::PrintToString(a);
+  EXPECT_NE(a[0].find("sub/c.md: no such file"), std::string::npos) << a[0];
+  EXPECT_NE(a[1].find("#not-here: no heading"), std::string::npos) << a[1];
+  EXPECT_NE(a[2].find("sub/b.md#nope: no heading"), std::string::npos) << a[2];
+  EXPECT_TRUE(broken_links(dir / "sub" / "b.md", links).empty());
+  fs::remove_all(dir);
+}
+
+TEST(DocsLinks, EveryRelativeLinkResolves) {
+  std::size_t links = 0, pages = 0;
+  for (const auto& page : linked_pages()) {
+    ++pages;
+    for (const auto& b : broken_links(page, links)) ADD_FAILURE() << b;
+  }
+  std::cout << links << " relative links on " << pages << " pages\n";
+  EXPECT_GE(pages, 15u);
+  EXPECT_GE(links, 100u);
+}
+
+// CITATION.cff cites the version the build is.
+TEST(DocsIndex, CitationVersionIsTheProjects) {
+  const std::string cff = read_text(kSource / "CITATION.cff");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(cff, m, std::regex(R"re((^|\n)version: *"?([0-9.]+)"?)re"))) << "CITATION.cff has no version";
+  EXPECT_EQ(m[2].str(), FORCENET_PROJECT_VERSION) << "CITATION.cff's version against project(forcenet VERSION ...)";
 }
 
 // --- docs/dem.md's stage table against what compress-demo writes ------------
