@@ -1,8 +1,10 @@
-// The README tells the truth about pd-tool:
-// - its code blocks run as every page's do (tests/docs, ctest docs.README:
-//   each command exits 0 and prints what its `#>` lines quote);
-// - the table "Options shared by every subcommand" says, for each option,
-//   exactly which subcommands' --help list it.
+// The pages about pd-tool tell the truth about it:
+// - their code blocks run as every page's do (tests/docs, ctest docs.README,
+//   docs.cli, ...: each command exits 0 and prints what its `#>` lines quote);
+// - docs/cli.md's table "Options shared by every subcommand" says, for each
+//   option, exactly which subcommands' --help list it;
+// - docs/how-to-compare.md says why `--essential match` is the default, and
+//   the default's inf is explained on stderr.
 #include <algorithm>
 #include <map>
 #include <regex>
@@ -76,7 +78,7 @@ TEST_F(Readme, SharedOptionsTableMatchesEveryHelp) {
     ASSERT_EQ(r.exit_code, 0) << s;
     help[s] = r.out;
   }
-  const auto readme = lines_of(read_text(kSource / "README.md"));
+  const auto readme = lines_of(read_text(kSource / "docs" / "cli.md"));
   auto start = std::find_if(readme.begin(), readme.end(),
                             [](const std::string& l) { return l.rfind("Options shared by every subcommand", 0) == 0; });
   ASSERT_NE(start, readme.end());
@@ -107,15 +109,15 @@ TEST_F(Readme, SharedOptionsTableMatchesEveryHelp) {
         const std::regex listed("(^|\\n)\\s+" + prefix + long_name + "[ ,=\\n]");
         const bool in_help = std::regex_search(help[s], listed);
         EXPECT_EQ(in_help, where.count(s) == 1)
-            << short_name << " " << long_name << " in `pd-tool " << s << " --help` (README row: " << *it << ")";
+            << short_name << " " << long_name << " in `pd-tool " << s << " --help` (docs/cli.md row: " << *it << ")";
       }
   }
   EXPECT_GE(rows, 12u);
 }
 
 
-// The distance default a newcomer meets first (README, "Why the first
-// distance is inf"): `match` stays the default; its inf is explained on stderr
+// The distance default a newcomer meets first (docs/how-to-compare.md, "Why
+// the first distance is inf"): `match` stays the default; its inf is explained on stderr
 // with the numbers of essential classes and the option that gives a number.
 TEST_F(Readme, EssentialMatchIsTheDefaultAndItsInfIsExplained) {
   const std::string a = (kSource / "examples" / "packing2d-rho080.contacts").string();
@@ -142,8 +144,8 @@ TEST_F(Readme, EssentialMatchIsTheDefaultAndItsInfIsExplained) {
   ASSERT_EQ(matrix.exit_code, 0) << matrix.err;
   EXPECT_NE(matrix.err.find("note: an inf is a pair whose numbers of essential H1 classes differ"), std::string::npos)
       << matrix.err;
-  const std::string readme = read_text(kSource / "README.md");
-  EXPECT_NE(readme.find("`match` stays the default because"), std::string::npos);
+  const std::string page = read_text(kSource / "docs" / "how-to-compare.md");
+  EXPECT_NE(page.find("`match` stays the default because"), std::string::npos);
 }
 
 
