@@ -7,6 +7,14 @@ if(NOT DOXYGEN_FOUND)
   return()
 endif()
 set(FORCENET_API_DOCS_DIR "${PROJECT_BINARY_DIR}/docs/api")
+# Every library's public headers: each module that has an include/ directory
+# (core holds forcenet/error.hpp; frontend the layer the front-ends share).
+set(FORCENET_API_DOCS_INPUT "")
+foreach(_module core topology io ensemble dem frontend)
+  if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/${_module}/include")
+    string(APPEND FORCENET_API_DOCS_INPUT " \"${PROJECT_SOURCE_DIR}/${_module}/include\"")
+  endif()
+endforeach()
 configure_file(Doxyfile.in "${FORCENET_API_DOCS_DIR}/Doxyfile" @ONLY)
 add_custom_target(api-docs
   COMMAND "${CMAKE_COMMAND}" -E make_directory "${FORCENET_API_DOCS_DIR}"
