@@ -32,6 +32,7 @@ target_include_directories(forcenet_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(forcenet_dem PUBLIC cxx_std_20)
-target_link_libraries(forcenet_dem PUBLIC forcenet::topology Eigen3::Eigen)
+# TBB: the threaded stepping loop (SimulationOptions::threads).
+target_link_libraries(forcenet_dem PUBLIC forcenet::topology Eigen3::Eigen PRIVATE TBB::tbb)
 include(ForcenetWarnings)
 forcenet_set_warnings(forcenet_dem)

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <cstdio>
@@ -56,13 +57,14 @@ struct Dense {
 // The paper system compressed quickly (10 v0) to rho and relaxed briefly.
 template <int D>
 std::unique_ptr<dem::CompressionProtocol<D>> make_dense(const std::string& preset, Real rho, dem::IntegratorKind kind,
-                                                        Real dt, Real skin) {
+                                                        Real dt, Real skin, unsigned threads = 1) {
   dem::Preset p = dem::make_preset(preset, "paper", 1);
   dem::SimulationOptions so;
   so.model = dem::make_contact_model(p.model, dem::make_units(dem::MaterialParameters{}, p.law));
   so.integrator = kind;
   so.dt = dt > 0 ? dt : p.dt;
   if (skin > 0) so.skin = skin;
+  so.threads = threads;
   p.protocol.wall_speed *= 10;  // faster than the paper (a benchmark set-up), slow enough to stay gentle
   p.protocol.delta_rho = rho;  // one stage: the first target is rho itself
   p.protocol.rho_max = rho;
@@ -76,12 +78,30 @@ std::unique_ptr<dem::CompressionProtocol<D>> make_dense(const std::string& prese
 // Process CPU time, not wall time: the benchmark machines are shared, and a
 // single-threaded run's CPU time is what the core actually spent on it.
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The rates of one timed run: per CPU second (all threads' CPU time; on one
+// thread the figure a shared machine still measures fairly) and per second
+// of wall time (what a user of several threads sees).
+struct Rates {
+  double cpu = 0, wall = 0;
+};
 
 template <int D>
 double steps_per_second(dem::Simulation<D>& sim, std::uint64_t steps) {
   const double t0 = cpu_seconds();
   sim.run(steps);
   return static_cast<double>(steps) / (cpu_seconds() - t0);
+}
+
+template <int D>
+Rates timed_rates(dem::Simulation<D>& sim, std::uint64_t steps) {
+  const double c0 = cpu_seconds(), w0 = wall_seconds();
+  sim.run(steps);
+  const double c = cpu_seconds() - c0, w = wall_seconds() - w0;
+  return {static_cast<double>(steps) / c, static_cast<double>(steps) / w};
 }
 
 // Two atom types (1 small, 2 large) so that LAMMPS's per-type-pair
@@ -319,14 +339,20 @@ int throughput(dem::CompressionProtocol<D>& proto, std::uint64_t steps, const st
     write_lammps_input(sim, lm, lammps, "granular", steps);
   }
   const auto c0 = sim.counters();
-  const double rate = steps_per_second(sim, steps);
+  const Rates rates = timed_rates(sim, steps);
+  const double rate = sim.options().threads > 1 ? rates.wall : rates.cpu;
   const auto& c = sim.counters();
   const auto after = sim.snapshot();
-  std::printf("%s: %zu particles, rho %.4f, Z %.3f, %s dt %.4g, skin %.3g: %.3f M particle-steps/s (%llu steps, %llu "
+  // The rate first: per CPU second on one thread, per wall second on several
+  // (dem_vs_lammps.sh reads the number before "M particle-steps/s").
+  std::printf("%s: %u thread(s), %zu particles, rho %.4f, Z %.3f, %s dt %.4g, skin %.3g: %.3f M particle-steps/s (%s; "
+              "%.3f per CPU second, %.3f per wall second; %llu steps, %llu "
               "list builds, %.2f list pairs per particle, damping limit acted %.3g times per contact-step)\n",
-              label, sim.size(), sim.packing_fraction(), 2.0 * static_cast<double>(net.contact_count()) / static_cast<double>(sim.size()),
+              label, sim.options().threads, sim.size(), sim.packing_fraction(), 2.0 * static_cast<double>(net.contact_count()) / static_cast<double>(sim.size()),
               dem::integrator_name(sim.options().integrator).c_str(), sim.options().dt, sim.options().skin,
-              rate * static_cast<double>(sim.size()) / 1e6, static_cast<unsigned long long>(steps),
+              rate * static_cast<double>(sim.size()) / 1e6, sim.options().threads > 1 ? "wall time" : "CPU time",
+              rates.cpu * static_cast<double>(sim.size()) / 1e6, rates.wall * static_cast<double>(sim.size()) / 1e6,
+              static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(c.neighbour_builds - c0.neighbour_builds),
               static_cast<double>(c.pair_checks - c0.pair_checks) / static_cast<double>(steps) /
                   static_cast<double>(sim.size()),
@@ -348,10 +374,14 @@ int main(int argc, char** argv) {
   std::string preset = "2d-hertz", lammps, integrator = "verlet";
   double rho = 0.85, dt = 0, skin = 0;
   std::uint64_t steps = 20000;
+  unsigned threads = 1;
   thr->add_option("--preset", preset, "2d-hertz or 3d-hertz")->capture_default_str();
   thr->add_option("--rho", rho, "Packing fraction")->capture_default_str();
   thr->add_option("--steps", steps, "Steps to time")->capture_default_str();
   thr->add_option("--integrator", integrator, "verlet or gear")->capture_default_str();
+  thr->add_option("--threads", threads, "Threads stepping the system (the rate is then per wall second)")
+      ->check(CLI::Range(1u, dem::kMaxThreads))
+      ->capture_default_str();
   thr->add_option("--dt", dt, "Time step (default: the paper's)");
   thr->add_option("--skin", skin, "Verlet-list skin in d_ave (default: the library's; LAMMPS gets the same)");
   thr->add_option("--lammps", lammps,
@@ -365,10 +395,10 @@ int main(int argc, char** argv) {
     if (*thr) {
       const auto kind = dem::parse_integrator(integrator);
       if (preset == "3d-hertz") {
-        auto p = make_dense<3>(preset, rho, kind, dt, skin);
+        auto p = make_dense<3>(preset, rho, kind, dt, skin, threads);
         return throughput(*p, steps, lammps, preset.c_str());
       }
-      auto p = make_dense<2>(preset, rho, kind, dt, skin);
+      auto p = make_dense<2>(preset, rho, kind, dt, skin, threads);
       return throughput(*p, steps, lammps, preset.c_str());
     }
     // Accuracy: Hertz pair at impact speed v0 (the paper's units), e = 0.5.

@@ -363,6 +363,9 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", cfg.resume, "Continue the run in --out-dir from its last completed stage");
   app.add_option("--integrator", cfg.integrator, "verlet (default) or gear")->check(CLI::IsMember({"verlet", "gear"}));
   app.add_option("--dt", cfg.dt, "Time step in tau_c (default: the paper's, 0.02 in 2D, 0.005 in 3D)");
+  app.add_option("--threads", cfg.threads,
+                 "Threads stepping one simulation (default 1; the trajectory is the same bits for every count)")
+      ->check(CLI::Range(1u, forcenet::dem::kMaxThreads));
   app.add_option("--restitution", cfg.restitution, "Coefficient of restitution gamma_n is calibrated to")->capture_default_str();
   app.add_option("--mu", cfg.mu, "Friction coefficient (0: no friction, no rotation)")->capture_default_str();
   app.add_option("--relax-window", cfg.relax_window, "Steps per kinetic-energy window (default 1.5e5 paper, 2e4 small)");

@@ -8,6 +8,10 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
+
 #include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
 #include "wall_contacts.hpp"
@@ -32,13 +36,15 @@ struct ParticleArrays {
 };
 
 // One touching pair (r2 < (r_i + r_j)^2): Eq. (1) along the normal and,
-// with friction, Cundall-Strack on the spring xi; forces added to both.
-// cap: the pair's damping caps (normal, tangential; damping_cap()). Returns
-// the tangential force, for the snapshots.
+// with friction, Cundall-Strack on the spring xi. Returns the force on i
+// (j gets minus it) and sets tq, the torque factor (torque on i is r_i tq,
+// on j r_j tq) and ft, the tangential force (for the snapshots).
+// cap: the pair's damping caps (normal, tangential; damping_cap()).
 template <class Law, bool Friction, int D, class Contact>
-[[gnu::always_inline]] inline Vec<D> pair_contact(Contact& law, const ParticleArrays<D>& a, std::uint32_t i, std::uint32_t j,
-                           const Vec<D>& dx, Real r2, Vec<D>& xi, const std::array<Real, 2>& cap, Real& worst,
-                           Real& fn_out) {
+[[gnu::always_inline]] inline Vec<D> pair_contact(Contact& law, const ParticleArrays<D>& a, std::uint32_t i,
+                                                  std::uint32_t j, const Vec<D>& dx, Real r2, Vec<D>& xi,
+                                                  const std::array<Real, 2>& cap, Real& worst, Real& fn_out,
+                                                  Spin<D>& tq, Vec<D>& ft_out) {
   using V = Vec<D>;
   const Real ri = a.radius[i], rj = a.radius[j];
   const Real dij = ri + rj;
@@ -59,15 +65,31 @@ template <class Law, bool Friction, int D, class Contact>
   const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass, cap[0]);
   fn_out = fn;
   V force = fn * n;
-  V ft = V::Zero();
   if constexpr (Friction) {
     const V vc = vrel - spin_cross(ri * a.w[i] + rj * a.w[j], n);
     const V vt = vc - vc.dot(n) * n;
-    ft = law.tangential(xi, n, vt, root, fn, inv_mass + a.lever[i] + a.lever[j], cap[1]);
+    const V ft = law.tangential(xi, n, vt, root, fn, inv_mass + a.lever[i] + a.lever[j], cap[1]);
     force += ft;
-    const Spin<D> tq = -torque_of(n, ft);
-    a.torque[i] += ri * tq;
-    a.torque[j] += rj * tq;
+    tq = -torque_of(n, ft);
+    ft_out = ft;
+  } else {
+    ft_out = V::Zero();
+  }
+  return force;
+}
+
+// The same, adding the force and torque to both particles at once (the
+// one-thread loop).
+template <class Law, bool Friction, int D, class Contact>
+[[gnu::always_inline]] inline Vec<D> pair_contact_add(Contact& law, const ParticleArrays<D>& a, std::uint32_t i,
+                                                      std::uint32_t j, const Vec<D>& dx, Real r2, Vec<D>& xi,
+                                                      const std::array<Real, 2>& cap, Real& worst, Real& fn_out) {
+  Spin<D> tq;
+  Vec<D> ft;
+  const Vec<D> force = pair_contact<Law, Friction>(law, a, i, j, dx, r2, xi, cap, worst, fn_out, tq, ft);
+  if constexpr (Friction) {
+    a.torque[i] += a.radius[i] * tq;
+    a.torque[j] += a.radius[j] * tq;
   }
   a.f[i] += force;
   a.f[j] -= force;
@@ -112,7 +134,7 @@ void Simulation<D>::compute_forces(Real xi_dt) {
         continue;
       }
       Real fn = 0;
-      const V ft = detail::pair_contact<Law, Friction>(law, arrays, i, j, dx, r2, springs[k], caps[k], worst, fn);
+      const V ft = detail::pair_contact_add<Law, Friction>(law, arrays, i, j, dx, r2, springs[k], caps[k], worst, fn);
       pair_fn_[k] = fn;
       pair_ft_[k] = Friction ? ft.norm() : 0.0;
     }
@@ -147,15 +169,140 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       V unused;
       V& xi = Friction ? springs[k] : unused;
       Real fn;
-      detail::pair_contact<Law, Friction>(law, arrays, i, j, dx, dx.squaredNorm(), xi, caps[k], worst, fn);
+      detail::pair_contact_add<Law, Friction>(law, arrays, i, j, dx, dx.squaredNorm(), xi, caps[k], worst, fn);
     }
     if constexpr (Friction)
       for (; next < n_pairs; ++next) springs[next].setZero();
   }
 
-  wall_contacts<Law, Friction, Record>(law, worst);
+  wall_contacts<Law, Friction, Record>(law, worst, 0, near_wall_.size());
   worst_overlap_ = worst;
   counters_.damping_limited += law.limited;
+}
+
+
+namespace detail {
+
+// What each chunk of a threaded phase reports: the largest overlap fraction
+// and the damping-cap count. Both combine exactly in any order (a maximum, a
+// sum of integers), so the totals do not depend on how TBB split the work.
+struct ChunkTally {
+  Real worst = 0;
+  std::uint64_t limited = 0;
+  static ChunkTally join(const ChunkTally& a, const ChunkTally& b) {
+    return {std::max(a.worst, b.worst), a.limited + b.limited};
+  }
+};
+
+}  // namespace detail
+
+// A threaded step's forces, in two phases whose arithmetic is that of the
+// one-thread loop above, contact by contact:
+//   pairs      each list pair's force and torque factor into pair_force_ /
+//              pair_torque_ (zero when apart), its spring updated or reset;
+//   particles  each particle's force and torque summed over its list pairs
+//              in list order (part_start_ / part_pairs_), exactly the order
+//              in which the one-thread loop adds them, then its walls, then
+//              finish(p), the corrector of that particle alone.
+// Adding a zero of an apart pair leaves a sum unchanged (a sum that starts
+// at +0 is never -0), so each particle gets the same bits as with one thread,
+// whatever the number of threads and however the ranges were split.
+template <int D>
+template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
+void Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
+  using detail::ChunkTally;
+  const detail::ContactLaw<D, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
+  const std::size_t n_pairs = pair_i_.size(), n_particles = radius_.size();
+  counters_.pair_checks += n_pairs;
+  V* const f = f_.data();
+  S* const torque = torque_.data();
+  const detail::ParticleArrays<D> arrays{radius_.data(), inv_mass_.data(), lever_.data(), v_.data(),
+                                         w_.data(),      f,                torque};
+  const Real* const radius = radius_.data();
+  const V* const x = x_.data();
+  const std::uint32_t* const pi = pair_i_.data();
+  const std::uint32_t* const pj = pair_j_.data();
+  const std::array<Real, 2>* const caps = pair_cap_.data();
+  V* const springs = xi_.data();
+  V* const pf = pair_force_.data();
+  S* const pt = pair_torque_.data();
+  touch_k_.resize(n_pairs);
+  std::uint32_t* const tk = touch_k_.data();
+
+  const ChunkTally pairs = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n_pairs), ChunkTally{},
+      [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
+        auto law = law0;
+        Real worst = 0;
+        const std::size_t b = range.begin(), e = range.end();
+        // The two passes of the one-thread loop, on this range (its own part
+        // of touch_k_).
+        std::size_t m = b;
+        for (std::size_t k = b; k < e; ++k) {
+          const std::uint32_t i = pi[k], j = pj[k];
+          const Real r2 = (x[i] - x[j]).squaredNorm();
+          const Real dij = radius[i] + radius[j];
+          tk[m] = static_cast<std::uint32_t>(k);
+          m += r2 >= dij * dij ? 0 : 1;
+          pf[k].setZero();
+          if constexpr (Friction) pt[k].setZero();
+        }
+        std::size_t next = b;
+        for (std::size_t q = b; q < m; ++q) {
+          const std::uint32_t k = tk[q];
+          if constexpr (Friction)
+            for (; next < k; ++next) springs[next].setZero();
+          next = std::size_t{k} + 1;
+          const std::uint32_t i = pi[k], j = pj[k];
+          const V dx = x[i] - x[j];
+          V unused;
+          V& xi = Friction ? springs[k] : unused;
+          Real fn;
+          S tq;
+          V ft;
+          pf[k] = detail::pair_contact<Law, Friction>(law, arrays, i, j, dx, dx.squaredNorm(), xi, caps[k], worst, fn,
+                                                      tq, ft);
+          if constexpr (Friction) pt[k] = tq;
+        }
+        if constexpr (Friction)
+          for (; next < e; ++next) springs[next].setZero();
+        return ChunkTally::join(tally, {worst, law.limited});
+      },
+      ChunkTally::join, tbb::static_partitioner());
+
+  const std::uint32_t* const start = part_start_.data();
+  const std::uint32_t* const entries = part_pairs_.data();
+  const std::int32_t* const slot = near_slot_.data();
+  const ChunkTally particles = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n_particles), ChunkTally{},
+      [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
+        auto law = law0;
+        Real worst = 0;
+        for (std::size_t p = range.begin(); p != range.end(); ++p) {
+          V fp = V::Zero();
+          S tp = S::Zero();
+          const Real rp = radius[p];
+          for (std::uint32_t a = start[p], z = start[p + 1]; a < z; ++a) {
+            const std::uint32_t entry = entries[a], k = entry >> 1;
+            // x - y is x + (-y) exactly, so the sign may be a product.
+            const Real sign = (entry & 1u) ? -1.0 : 1.0;
+            fp += sign * pf[k];
+            if constexpr (Friction) tp += rp * pt[k];
+          }
+          f[p] = fp;
+          if constexpr (Friction) torque[p] = tp;
+          if (slot[p] >= 0) {
+            const auto q = static_cast<std::size_t>(slot[p]);
+            wall_contacts<Law, Friction, false>(law, worst, q, q + 1);
+          }
+          finish(p);
+        }
+        return ChunkTally::join(tally, {worst, law.limited});
+      },
+      ChunkTally::join, tbb::static_partitioner());
+
+  worst_overlap_ = std::max({worst_overlap_, pairs.worst, particles.worst});
+  counters_.damping_limited += pairs.limited + particles.limited;
 }
 
 }  // namespace forcenet::dem

@@ -7,6 +7,10 @@
 
 #include <algorithm>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
+
 #include "forcenet/dem/simulation.hpp"
 
 namespace forcenet::dem {
@@ -19,6 +23,7 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
   const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(options_.gravity.data()).template head<D>();
   const bool gravity = !g.isZero(0.0);
   const std::uint32_t interval = options_.check_interval;
+  const bool threaded = options_.threads > 1;
   for (std::uint64_t s = 0; s < steps; ++s) {
     move_walls();
     // One pass per particle (each particle's arithmetic is the same as in
@@ -34,60 +39,61 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
     const V* const xb = x_build_.data();
     const Real* const inv_mass = inv_mass_.data();
     const Real* const inv_inertia = inv_inertia_.data();
-    Real worst2 = 0;
-    if constexpr (Kind == IntegratorKind::Gear) {
-      // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
-      for (std::size_t p = 0; p < n; ++p) {
-        x[p] += d1_[p] + d2_[p] + d3_[p] + d4_[p];
-        d1_[p] += 2 * d2_[p] + 3 * d3_[p] + 4 * d4_[p];
-        d2_[p] += 3 * d3_[p] + 6 * d4_[p];
-        d3_[p] += 4 * d4_[p];
-        v[p] = d1_[p] * inv_dt;
+    V* const d1 = d1_.data();
+    V* const d2 = d2_.data();
+    V* const d3 = d3_.data();
+    V* const d4 = d4_.data();
+    S* const s1 = s1_.data();
+    S* const s2 = s2_.data();
+    S* const s3 = s3_.data();
+    S* const s4 = s4_.data();
+    V* const acc = acc_.data();
+    S* const wacc = wacc_.data();
+    // The predictor of one particle; returns its squared displacement since
+    // the last list build.
+    const auto predict = [&](std::size_t p) -> Real {
+      if constexpr (Kind == IntegratorKind::Gear) {
+        // Taylor (Pascal triangle) on the scaled derivatives.
+        x[p] += d1[p] + d2[p] + d3[p] + d4[p];
+        d1[p] += 2 * d2[p] + 3 * d3[p] + 4 * d4[p];
+        d2[p] += 3 * d3[p] + 6 * d4[p];
+        d3[p] += 4 * d4[p];
+        v[p] = d1[p] * inv_dt;
         if constexpr (Friction) {
-          s1_[p] += 2 * s2_[p] + 3 * s3_[p] + 4 * s4_[p];
-          s2_[p] += 3 * s3_[p] + 6 * s4_[p];
-          s3_[p] += 4 * s4_[p];
-          w[p] = s1_[p] * inv_dt;
+          s1[p] += 2 * s2[p] + 3 * s3[p] + 4 * s4[p];
+          s2[p] += 3 * s3[p] + 6 * s4[p];
+          s3[p] += 4 * s4[p];
+          w[p] = s1[p] * inv_dt;
         }
-        worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
-      }
-    } else {
-      const V* const acc = acc_.data();
-      const S* const wacc = wacc_.data();
-      for (std::size_t p = 0; p < n; ++p) {
+      } else {
         x[p] += v[p] * dt + acc[p] * h2;
         v[p] += acc[p] * (0.5 * dt);
         if constexpr (Friction) w[p] += wacc[p] * (0.5 * dt);
-        worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
       }
-    }
-    if (needs_rebuild(worst2)) build_neighbours();
-    compute_forces<Law, Friction, Rule, false>(dt);
-    if constexpr (Kind == IntegratorKind::Gear) {
-      constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
-      for (std::size_t p = 0; p < n; ++p) {
+      return (x[p] - xb[p]).squaredNorm();
+    };
+    // The corrector of one particle, from its force and torque.
+    const auto correct = [&](std::size_t p) {
+      if constexpr (Kind == IntegratorKind::Gear) {
+        constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
         V a = f[p] * inv_mass[p];
         if (gravity) a += g;
-        const V corr = a * h2 - d2_[p];
+        const V corr = a * h2 - d2[p];
         x[p] += c0 * corr;
-        d1_[p] += c1 * corr;
-        d2_[p] += corr;
-        d3_[p] += c3 * corr;
-        d4_[p] += c4 * corr;
-        v[p] = d1_[p] * inv_dt;
+        d1[p] += c1 * corr;
+        d2[p] += corr;
+        d3[p] += c3 * corr;
+        d4[p] += c4 * corr;
+        v[p] = d1[p] * inv_dt;
         if constexpr (Friction) {
-          const S scorr = torque[p] * (inv_inertia[p] * h2) - s2_[p];
-          s1_[p] += c1 * scorr;
-          s2_[p] += scorr;
-          s3_[p] += c3 * scorr;
-          s4_[p] += c4 * scorr;
-          w[p] = s1_[p] * inv_dt;
+          const S scorr = torque[p] * (inv_inertia[p] * h2) - s2[p];
+          s1[p] += c1 * scorr;
+          s2[p] += scorr;
+          s3[p] += c3 * scorr;
+          s4[p] += c4 * scorr;
+          w[p] = s1[p] * inv_dt;
         }
-      }
-    } else {
-      V* const acc = acc_.data();
-      S* const wacc = wacc_.data();
-      for (std::size_t p = 0; p < n; ++p) {
+      } else {
         V a = f[p] * inv_mass[p];
         if (gravity) a += g;
         acc[p] = a;
@@ -98,6 +104,28 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
           w[p] += alpha * (0.5 * dt);
         }
       }
+    };
+    if (!threaded) {
+      Real worst2 = 0;
+      for (std::size_t p = 0; p < n; ++p) worst2 = std::max(worst2, predict(p));
+      if (needs_rebuild(worst2)) build_neighbours();
+      compute_forces<Law, Friction, Rule, false>(dt);
+      for (std::size_t p = 0; p < n; ++p) correct(p);
+    } else {
+      // The same per particle on options_.threads threads (run() enters
+      // their arena): the largest displacement is a maximum, the same
+      // whatever the split; the forces are summed per particle in list order
+      // (threaded_forces), and each particle is corrected as soon as its sum
+      // is complete.
+      const Real worst2 = tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, n), Real{0},
+          [&](const tbb::blocked_range<std::size_t>& range, Real m) {
+            for (std::size_t p = range.begin(); p != range.end(); ++p) m = std::max(m, predict(p));
+            return m;
+          },
+          [](Real a, Real b) { return std::max(a, b); }, tbb::static_partitioner());
+      if (needs_rebuild(worst2)) build_neighbours();
+      threaded_forces<Law, Friction, Rule>(dt, correct);
     }
     ++step_;
     ++counters_.steps;

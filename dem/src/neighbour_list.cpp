@@ -8,6 +8,7 @@
 
 #include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
+#include "forcenet/error.hpp"
 
 namespace forcenet::dem {
 
@@ -108,6 +109,26 @@ void Simulation<D>::build_neighbours() {
     // The same sums as at the contact (force_loop.hpp), so the same bits.
     const Real inv_mass = inv_mass_[i] + inv_mass_[j];
     pair_cap_[k] = {detail::damping_cap(kappa_dt, inv_mass), detail::damping_cap(kappa_dt, inv_mass + lever_[i] + lever_[j])};
+  }
+  if (options_.threads > 1) {
+    // Each particle's pairs in list order (threaded_forces sums them so),
+    // as 2 k + side in 32 bits.
+    if (pair_i_.size() >= (std::size_t{1} << 31)) throw Error("neighbour list: too many pairs for a threaded run");
+    part_start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      ++part_start_[pair_i_[k] + 1];
+      ++part_start_[pair_j_[k] + 1];
+    }
+    for (std::size_t p = 0; p < n; ++p) part_start_[p + 1] += part_start_[p];
+    part_pairs_.resize(2 * pair_i_.size());
+    std::vector<std::uint32_t> fill(part_start_.begin(), part_start_.end() - 1);
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      const auto key = static_cast<std::uint32_t>(2 * k);
+      part_pairs_[fill[pair_i_[k]]++] = key;
+      part_pairs_[fill[pair_j_[k]]++] = key + 1;
+    }
+    pair_force_.resize(pair_i_.size());
+    pair_torque_.resize(pair_i_.size());
   }
   pair_fn_.assign(pair_i_.size(), 0);
   pair_ft_.assign(pair_i_.size(), 0);

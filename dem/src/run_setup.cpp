@@ -42,6 +42,7 @@ RunSetup make_run_setup(const RunOptions& o, std::uint64_t seed) {
   s.sim.dt = preset.dt;
   if (o.damping_limit >= 0) s.sim.damping_limit = o.damping_limit;
   s.sim.wall_friction = o.wall_friction;
+  s.sim.threads = o.threads;
   return s;
 }
 

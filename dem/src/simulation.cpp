@@ -15,6 +15,10 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include "forcenet/error.hpp"
 #include "message_format.hpp"
@@ -50,6 +54,8 @@ Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Rea
     throw InputError("max_kinetic_energy_per_particle = " + number(o.max_kinetic_energy_per_particle) + " must be > 0");
   if (!std::isfinite(o.damping_limit) || o.damping_limit < 0)
     throw InputError("damping_limit = " + number(o.damping_limit) + " must be finite and >= 0 (0: no cap)");
+  if (o.threads < 1 || o.threads > kMaxThreads)
+    throw InputError("threads = " + std::to_string(o.threads) + " must lie in [1, " + std::to_string(kMaxThreads) + "]");
   if (o.check_interval == 0) throw InputError("check_interval = 0 steps; must be at least 1");
   if (!(o.initial_overlap_tolerance >= 0) || !(o.initial_overlap_tolerance <= o.max_overlap_fraction))
     throw InputError("initial_overlap_tolerance = " + number(o.initial_overlap_tolerance) +
@@ -215,7 +221,19 @@ void Simulation<D>::prepare() {
 template <int D>
 void Simulation<D>::run(std::uint64_t steps) {
   if (!prepared_) prepare();
-  (this->*runner_)(steps);
+  if (options_.threads > 1) {
+    // The stepping loop's parallel phases run in an arena of this many
+    // threads (a fresh one per call: a Simulation stays a plain copyable value).
+    // More threads than TBB's pool allows (its default: the cores) get the
+    // pool raised for the call, not capped: the count is the user's choice.
+    std::optional<tbb::global_control> pool;
+    if (options_.threads > tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))
+      pool.emplace(tbb::global_control::max_allowed_parallelism, options_.threads);
+    tbb::task_arena arena(static_cast<int>(options_.threads));
+    arena.execute([&] { (this->*runner_)(steps); });
+  } else {
+    (this->*runner_)(steps);
+  }
   check_health("end of run");
 }
 

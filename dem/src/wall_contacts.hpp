@@ -14,8 +14,7 @@ namespace forcenet::dem {
 
 template <int D>
 template <class Law, bool Friction, bool Record, class Contact>
-void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
-  const std::size_t n_near = near_wall_.size();
+void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end) {
   const Real vw = wall_speed_;
   const bool wall_friction = options_.wall_friction;
   // Plain pointers and bounds, held in registers (see detail::ParticleArrays).
@@ -32,7 +31,7 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst) {
   S* const torque = torque_.data();
   V* const springs = wall_xi_.data();
   const V lo = lo_, hi = hi_;
-  for (std::size_t q = 0; q < n_near; ++q) {
+  for (std::size_t q = q_begin; q < q_end; ++q) {
     const std::uint32_t i = near[q];
     const Real ri = radius[i];
     // The walls of the mask in increasing order, as a loop over all 2D

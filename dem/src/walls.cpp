@@ -27,6 +27,7 @@ void Simulation<D>::build_wall_list() {
   near_mask_.clear();
   near_cap_.clear();
   const Real kappa_dt = detail::damping_kappa_dt(options_.damping_limit, options_.dt);
+  near_slot_.assign(n, -1);
   wall_xi_.resize(n * 2 * D, V::Zero());
   wall_fn_.assign(n * 2 * D, 0);
   wall_ft_.assign(n * 2 * D, 0);
@@ -39,6 +40,7 @@ void Simulation<D>::build_wall_list() {
       if (dist < radius_[p] + skin) mask |= 1u << w;
     }
     if (mask) {
+      near_slot_[p] = static_cast<std::int32_t>(near_wall_.size());
       near_wall_.push_back(static_cast<std::uint32_t>(p));
       near_mask_.push_back(static_cast<std::uint8_t>(mask));
       near_cap_.push_back({detail::damping_cap(kappa_dt, inv_mass_[p]),

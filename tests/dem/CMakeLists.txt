@@ -6,6 +6,9 @@ forcenet_add_test(dem_tests
 # messages, the preset time steps against the stability bound.
 forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forcenet::dem)
 
+# SimulationOptions::threads: 2 and 3 threads give the bits of one.
+forcenet_add_test(dem_thread_tests SOURCES test_threads.cpp LIBS forcenet::dem)
+
 # Trajectories recorded with commit b2ea051 (tests/data/dem-golden), byte for byte.
 forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
 

@@ -33,6 +33,9 @@ struct RunOptions {
   bool wall_friction = true;        // friction at the walls as between particles
   double wall_speed_factor = 1;     // v0 times this
   std::string start;                // empty (the preset's, grid), "grid", "random"
+  // Threads stepping the one simulation (SimulationOptions::threads); not
+  // part of the fingerprint: every count gives the same trajectory.
+  unsigned threads = 1;
 };
 
 // What the options resolve to for one seed.

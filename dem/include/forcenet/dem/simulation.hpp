@@ -67,7 +67,15 @@ struct SimulationOptions {
   // this fraction of its contact distance r_i + r_j, a particle a wall by this
   // fraction of its diameter. Must lie in [0, max_overlap_fraction].
   Real initial_overlap_tolerance = 0.01;
+  // Threads that step this one simulation (docs/dem.md, "Threads"): the pair
+  // forces, the per-particle sums and the integrator run on this many TBB
+  // threads. The result does not depend on it: every particle's force is
+  // summed in the same order whatever the count, so 2 gives the same bits as
+  // 1. Not part of a checkpoint or a run's fingerprint. 1 .. kMaxThreads.
+  unsigned threads = 1;
 };
+
+inline constexpr unsigned kMaxThreads = 256;
 
 // The time-step bound of a simulation (docs/dem.md, "Input validation"):
 // the largest dt the start-up check accepts and what sets it.
@@ -170,8 +178,14 @@ private:
   // The loops (dem/src: force_loop.hpp, wall_contacts.hpp, integrators.hpp).
   template <class Law, bool Friction, ZeroForceRule Rule, bool Record>
   void compute_forces(Real xi_dt);
+  // The walls of the near-wall list entries [q_begin, q_end).
   template <class Law, bool Friction, bool Record, class Contact>
-  void wall_contacts(Contact& law, Real& worst);
+  void wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end);
+  // The force phase of a threaded step (options_.threads > 1): every pair's
+  // force and torque into pair_force_ / pair_torque_; then, per particle,
+  // their sum in list order, its walls and `finish` (the corrector).
+  template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
+  void threaded_forces(Real xi_dt, const Finish& finish);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
@@ -223,6 +237,16 @@ private:
 
   // Force loop scratch: the list indices of this step's touching pairs.
   std::vector<std::uint32_t> touch_k_;
+
+  // Threaded steps only (built with the list when options_.threads > 1):
+  // each particle's list pairs in list order, as 2 k + (1 if it is the pair's
+  // j), from part_start_[p] to part_start_[p + 1]; each pair's force on i and
+  // torque factor (torque on p = r_p times it), written by the pair phase.
+  std::vector<std::uint32_t> part_start_, part_pairs_;
+  std::vector<V> pair_force_;
+  std::vector<S> pair_torque_;
+  // Per particle: its entry in the near-wall list, or -1.
+  std::vector<std::int32_t> near_slot_;
 
   // Cell list scratch.
   std::vector<std::int32_t> cell_head_, cell_next_;
