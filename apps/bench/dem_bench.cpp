@@ -57,7 +57,8 @@ struct Dense {
 // The paper system compressed quickly (10 v0) to rho and relaxed briefly.
 template <int D>
 std::unique_ptr<dem::CompressionProtocol<D>> make_dense(const std::string& preset, Real rho, dem::IntegratorKind kind,
-                                                        Real dt, Real skin, unsigned threads = 1) {
+                                                        Real dt, Real skin, unsigned threads = 1,
+                                                        const std::string& state = "") {
   dem::Preset p = dem::make_preset(preset, "paper", 1);
   dem::SimulationOptions so;
   so.model = dem::make_contact_model(p.model, dem::make_units(dem::MaterialParameters{}, p.law));
@@ -71,7 +72,22 @@ std::unique_ptr<dem::CompressionProtocol<D>> make_dense(const std::string& prese
   p.protocol.relax_window = 5000;
   p.protocol.max_relax_windows = 1;
   auto proto = std::make_unique<dem::CompressionProtocol<D>>(so, dem::make_grid_packing(p.packing), p.protocol);
+  // --state FILE: the dense state from FILE when it exists (a checkpoint of
+  // an earlier preparation with the same options), else prepared and saved
+  // there; so that a profiler (callgrind) can skip the preparation.
+  if (!state.empty()) {
+    std::ifstream in(state, std::ios::binary);
+    if (in) {
+      proto->simulation().load_state(in);
+      return proto;
+    }
+  }
   proto->run_stage();
+  if (!state.empty()) {
+    std::ofstream out(state, std::ios::binary);
+    proto->simulation().save_state(out);
+    if (!out) throw forcenet::Error("dem_bench: cannot write " + state);
+  }
   return proto;
 }
 
@@ -375,6 +391,7 @@ int main(int argc, char** argv) {
   double rho = 0.85, dt = 0, skin = 0;
   std::uint64_t steps = 20000;
   unsigned threads = 1;
+  std::string state;
   thr->add_option("--preset", preset, "2d-hertz or 3d-hertz")->capture_default_str();
   thr->add_option("--rho", rho, "Packing fraction")->capture_default_str();
   thr->add_option("--steps", steps, "Steps to time")->capture_default_str();
@@ -382,6 +399,7 @@ int main(int argc, char** argv) {
   thr->add_option("--threads", threads, "Threads stepping the system (the rate is then per wall second)")
       ->check(CLI::Range(1u, dem::kMaxThreads))
       ->capture_default_str();
+  thr->add_option("--state", state, "Load the dense state from this checkpoint, or prepare it and save it there");
   thr->add_option("--dt", dt, "Time step (default: the paper's)");
   thr->add_option("--skin", skin, "Verlet-list skin in d_ave (default: the library's; LAMMPS gets the same)");
   thr->add_option("--lammps", lammps,
@@ -395,10 +413,10 @@ int main(int argc, char** argv) {
     if (*thr) {
       const auto kind = dem::parse_integrator(integrator);
       if (preset == "3d-hertz") {
-        auto p = make_dense<3>(preset, rho, kind, dt, skin, threads);
+        auto p = make_dense<3>(preset, rho, kind, dt, skin, threads, state);
         return throughput(*p, steps, lammps, preset.c_str());
       }
-      auto p = make_dense<2>(preset, rho, kind, dt, skin, threads);
+      auto p = make_dense<2>(preset, rho, kind, dt, skin, threads, state);
       return throughput(*p, steps, lammps, preset.c_str());
     }
     // Accuracy: Hertz pair at impact speed v0 (the paper's units), e = 0.5.

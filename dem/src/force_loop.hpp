@@ -183,14 +183,21 @@ void Simulation<D>::compute_forces(Real xi_dt) {
 
 namespace detail {
 
+// The range of a threaded phase: static_partitioner gives each thread one
+// contiguous piece, the same piece in every phase of a step (its particles
+// and pairs stay in that core's cache). The pieces do not change the result
+// (see threaded_forces).
+inline tbb::blocked_range<std::size_t> thread_chunks(std::size_t n, unsigned) { return {0, n}; }
+
 // What each chunk of a threaded phase reports: the largest overlap fraction
 // and the damping-cap count. Both combine exactly in any order (a maximum, a
 // sum of integers), so the totals do not depend on how TBB split the work.
 struct ChunkTally {
   Real worst = 0;
   std::uint64_t limited = 0;
+  Real moved2 = 0;  // the largest value finish() returned
   static ChunkTally join(const ChunkTally& a, const ChunkTally& b) {
-    return {std::max(a.worst, b.worst), a.limited + b.limited};
+    return {std::max(a.worst, b.worst), a.limited + b.limited, std::max(a.moved2, b.moved2)};
   }
 };
 
@@ -209,7 +216,7 @@ struct ChunkTally {
 // whatever the number of threads and however the ranges were split.
 template <int D>
 template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
-void Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
+Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   using detail::ChunkTally;
   const detail::ContactLaw<D, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
   const std::size_t n_pairs = pair_i_.size(), n_particles = radius_.size();
@@ -229,9 +236,7 @@ void Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   touch_k_.resize(n_pairs);
   std::uint32_t* const tk = touch_k_.data();
 
-  const ChunkTally pairs = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n_pairs), ChunkTally{},
-      [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
+  const auto pair_body = [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
         auto law = law0;
         Real worst = 0;
         const std::size_t b = range.begin(), e = range.end();
@@ -266,18 +271,17 @@ void Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
         }
         if constexpr (Friction)
           for (; next < e; ++next) springs[next].setZero();
-        return ChunkTally::join(tally, {worst, law.limited});
-      },
-      ChunkTally::join, tbb::static_partitioner());
+        return ChunkTally::join(tally, {worst, law.limited, 0});
+      };
+  const ChunkTally pairs = tbb::parallel_reduce(detail::thread_chunks(n_pairs, options_.threads), ChunkTally{},
+                                                pair_body, ChunkTally::join, tbb::static_partitioner());
 
   const std::uint32_t* const start = part_start_.data();
   const std::uint32_t* const entries = part_pairs_.data();
   const std::int32_t* const slot = near_slot_.data();
-  const ChunkTally particles = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n_particles), ChunkTally{},
-      [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
+  const auto particle_body = [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
         auto law = law0;
-        Real worst = 0;
+        Real worst = 0, moved2 = 0;
         for (std::size_t p = range.begin(); p != range.end(); ++p) {
           V fp = V::Zero();
           S tp = S::Zero();
@@ -295,14 +299,17 @@ void Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
             const auto q = static_cast<std::size_t>(slot[p]);
             wall_contacts<Law, Friction, false>(law, worst, q, q + 1);
           }
-          finish(p);
+          moved2 = std::max(moved2, finish(p));
         }
-        return ChunkTally::join(tally, {worst, law.limited});
-      },
-      ChunkTally::join, tbb::static_partitioner());
+        return ChunkTally::join(tally, {worst, law.limited, moved2});
+      };
+  const ChunkTally particles = tbb::parallel_reduce(detail::thread_chunks(n_particles, options_.threads),
+                                                    ChunkTally{}, particle_body, ChunkTally::join,
+                                                    tbb::static_partitioner());
 
   worst_overlap_ = std::max({worst_overlap_, pairs.worst, particles.worst});
   counters_.damping_limited += pairs.limited + particles.limited;
+  return particles.moved2;
 }
 
 }  // namespace forcenet::dem

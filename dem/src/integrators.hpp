@@ -24,6 +24,10 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
   const bool gravity = !g.isZero(0.0);
   const std::uint32_t interval = options_.check_interval;
   const bool threaded = options_.threads > 1;
+  // Threaded: whether this step's predictor already ran, fused into the
+  // previous step's last phase, and the largest displacement it measured.
+  bool predicted = false;
+  Real predicted_worst2 = 0;
   for (std::uint64_t s = 0; s < steps; ++s) {
     move_walls();
     // One pass per particle (each particle's arithmetic is the same as in
@@ -36,7 +40,7 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
     S* const w = w_.data();
     const V* const f = f_.data();
     const S* const torque = torque_.data();
-    const V* const xb = x_build_.data();
+    const V* xb = x_build_.data();  // refreshed after a list build (which may move it)
     const Real* const inv_mass = inv_mass_.data();
     const Real* const inv_inertia = inv_inertia_.data();
     V* const d1 = d1_.data();
@@ -50,7 +54,7 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
     V* const acc = acc_.data();
     S* const wacc = wacc_.data();
     // The predictor of one particle; returns its squared displacement since
-    // the last list build.
+    // the last list build. (Threaded steps; one thread has its own loops below.)
     const auto predict = [&](std::size_t p) -> Real {
       if constexpr (Kind == IntegratorKind::Gear) {
         // Taylor (Pascal triangle) on the scaled derivatives.
@@ -106,26 +110,102 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
       }
     };
     if (!threaded) {
+      // One thread: the loops written out, not through the lambdas above
+      // (the same arithmetic, but through them GCC 12 made the one-thread
+      // passes 2.3x the instructions: 400 M against 176 M for 2000 steps of
+      // the dense 2D packing, callgrind). test_threads.cpp checks that both
+      // give the same bits.
       Real worst2 = 0;
-      for (std::size_t p = 0; p < n; ++p) worst2 = std::max(worst2, predict(p));
+      if constexpr (Kind == IntegratorKind::Gear) {
+        // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
+        for (std::size_t p = 0; p < n; ++p) {
+          x[p] += d1_[p] + d2_[p] + d3_[p] + d4_[p];
+          d1_[p] += 2 * d2_[p] + 3 * d3_[p] + 4 * d4_[p];
+          d2_[p] += 3 * d3_[p] + 6 * d4_[p];
+          d3_[p] += 4 * d4_[p];
+          v[p] = d1_[p] * inv_dt;
+          if constexpr (Friction) {
+            s1_[p] += 2 * s2_[p] + 3 * s3_[p] + 4 * s4_[p];
+            s2_[p] += 3 * s3_[p] + 6 * s4_[p];
+            s3_[p] += 4 * s4_[p];
+            w[p] = s1_[p] * inv_dt;
+          }
+          worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
+        }
+      } else {
+        for (std::size_t p = 0; p < n; ++p) {
+          x[p] += v[p] * dt + acc[p] * h2;
+          v[p] += acc[p] * (0.5 * dt);
+          if constexpr (Friction) w[p] += wacc[p] * (0.5 * dt);
+          worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
+        }
+      }
       if (needs_rebuild(worst2)) build_neighbours();
       compute_forces<Law, Friction, Rule, false>(dt);
-      for (std::size_t p = 0; p < n; ++p) correct(p);
+      if constexpr (Kind == IntegratorKind::Gear) {
+        constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
+        for (std::size_t p = 0; p < n; ++p) {
+          V a = f[p] * inv_mass[p];
+          if (gravity) a += g;
+          const V corr = a * h2 - d2_[p];
+          x[p] += c0 * corr;
+          d1_[p] += c1 * corr;
+          d2_[p] += corr;
+          d3_[p] += c3 * corr;
+          d4_[p] += c4 * corr;
+          v[p] = d1_[p] * inv_dt;
+          if constexpr (Friction) {
+            const S scorr = torque[p] * (inv_inertia[p] * h2) - s2_[p];
+            s1_[p] += c1 * scorr;
+            s2_[p] += scorr;
+            s3_[p] += c3 * scorr;
+            s4_[p] += c4 * scorr;
+            w[p] = s1_[p] * inv_dt;
+          }
+        }
+      } else {
+        for (std::size_t p = 0; p < n; ++p) {
+          V a = f[p] * inv_mass[p];
+          if (gravity) a += g;
+          acc[p] = a;
+          v[p] += a * (0.5 * dt);
+          if constexpr (Friction) {
+            const S alpha = torque[p] * inv_inertia[p];
+            wacc[p] = alpha;
+            w[p] += alpha * (0.5 * dt);
+          }
+        }
+      }
     } else {
+      // Out of line, so that the one-thread loops above keep their registers.
+      [&]() __attribute__((noinline)) {
       // The same per particle on options_.threads threads (run() enters
       // their arena): the largest displacement is a maximum, the same
       // whatever the split; the forces are summed per particle in list order
       // (threaded_forces), and each particle is corrected as soon as its sum
-      // is complete.
-      const Real worst2 = tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, n), Real{0},
-          [&](const tbb::blocked_range<std::size_t>& range, Real m) {
-            for (std::size_t p = range.begin(); p != range.end(); ++p) m = std::max(m, predict(p));
-            return m;
-          },
-          [](Real a, Real b) { return std::max(a, b); }, tbb::static_partitioner());
+      // is complete. Unless a health check or the end of the call comes
+      // first, the next step's predictor follows at once, in the same phase
+      // (it reads nothing of other particles, and move_walls reads no
+      // particle), which saves one synchronisation of the threads per step.
+      Real worst2 = predicted_worst2;
+      if (!predicted) {
+        const auto body = [&](const tbb::blocked_range<std::size_t>& range, Real m) {
+          for (std::size_t p = range.begin(); p != range.end(); ++p) m = std::max(m, predict(p));
+          return m;
+        };
+        const auto join = [](Real a, Real b) { return std::max(a, b); };
+        worst2 = tbb::parallel_reduce(detail::thread_chunks(n, options_.threads), Real{0}, body, join,
+                                      tbb::static_partitioner());
+      }
       if (needs_rebuild(worst2)) build_neighbours();
-      threaded_forces<Law, Friction, Rule>(dt, correct);
+      xb = x_build_.data();
+      const bool fuse = s + 1 < steps && (step_ + 1) % interval != 0;
+      predicted_worst2 = threaded_forces<Law, Friction, Rule>(dt, [&](std::size_t p) -> Real {
+        correct(p);
+        return fuse ? predict(p) : Real{0};
+      });
+      predicted = fuse;
+      }();
     }
     ++step_;
     ++counters_.steps;

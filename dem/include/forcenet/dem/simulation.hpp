@@ -183,9 +183,10 @@ private:
   void wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end);
   // The force phase of a threaded step (options_.threads > 1): every pair's
   // force and torque into pair_force_ / pair_torque_; then, per particle,
-  // their sum in list order, its walls and `finish` (the corrector).
+  // their sum in list order, its walls and `finish` (the corrector, and
+  // maybe the next predictor: the largest value it returns is returned).
   template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
-  void threaded_forces(Real xi_dt, const Finish& finish);
+  Real threaded_forces(Real xi_dt, const Finish& finish);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
