@@ -69,7 +69,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"--wall-speed-factor x", "--wall-speed-factor"},
                       BadCase{"--start hexagonal", "--start"},
                       BadCase{"--damping-limit -0.1", "--damping-limit"},
-                      BadCase{"--damping-limit of", "--damping-limit"}));
+                      BadCase{"--damping-limit of", "--damping-limit"}, BadCase{"--threads 0", "--threads"},
+                      BadCase{"--threads 257", "--threads"}, BadCase{"--threads two", "--threads"}));
 
 // "--damping-limit off", as the help says, is no cap: run.txt records 0.
 // (A check-only validator once rewrote "off" where CLI11 does not keep it, so
@@ -81,6 +82,28 @@ TEST(CompressDemoCli, DampingLimitOffIsNoCap) {
                              "--damping-limit off --dt 0.0035 --out-dir " + shell_quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read_text(out / "run.txt").find("\ndamping_limit = 0\n"), std::string::npos) << read_text(out / "run.txt");
+  fs::remove_all(dir);
+}
+
+
+// --threads: the same stage files, byte for byte, and the same run.txt
+// fingerprint (the count is not part of it), on 1 and 2 threads.
+TEST(CompressDemoCli, TwoThreadsWriteTheFilesOfOne) {
+  const auto dir = scratch_dir("compress-demo-threads");
+  std::string text[2][3];
+  for (int t = 0; t < 2; ++t) {
+    const auto out = dir / ("out-" + std::to_string(t + 1));
+    const auto r = run_command(std::string(COMPRESS_DEMO) + " --preset 2d-hertz --size small --no-topology --seed 4 "
+                               "--rho-max 0.6 --relax-window 1000 --threads " + std::to_string(t + 1) +
+                               " --out-dir " + shell_quote(out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    text[t][0] = read_text(out / "stage-005.contacts");
+    text[t][1] = read_text(out / "stage-005.positions");
+    const std::string run = read_text(out / "run.txt");
+    text[t][2] = run.substr(0, run.find("build ="));
+  }
+  EXPECT_FALSE(text[0][0].empty());
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(text[0][k] == text[1][k]) << "file " << k << " differs";
   fs::remove_all(dir);
 }
 
