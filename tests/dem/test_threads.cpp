@@ -214,4 +214,34 @@ TEST(ThreadsOptions, CountOutsideTheRangeIsRefused) {
   }
 }
 
+
+// A run that stops with an error (here an overlap beyond a low limit, found
+// by a health check inside the threaded loop) stops at the same step with the
+// same message on two threads as on one.
+TEST(ThreadsErrors, BlowUpIsTheSameOnTwoThreads) {
+  const Case c{2, NormalLaw::Hertz, true, IntegratorKind::Verlet, ZeroForceRule::Attractive, true};
+  std::string message[2];
+  for (unsigned t = 1; t <= 2; ++t) {
+    auto sim = make_scene<2>(c, t);
+    auto o = sim.options();
+    ASSERT_EQ(o.threads, t);
+    // The same scene with a tight overlap limit: rebuild it with that option.
+    o.max_overlap_fraction = 0.02;
+    o.initial_overlap_tolerance = 0.01;
+    Simulation<2> tight(o, {0, 0, 0}, {sim.box_hi()[0], sim.box_hi()[1], 0});
+    for (std::size_t p = 0; p < sim.size(); ++p)
+      tight.add_particle(sim.position(p), sim.velocity(p), sim.radius(p), sim.mass(p),
+                         0.5 * sim.mass(p) * sim.radius(p) * sim.radius(p), sim.spin(p));
+    tight.set_wall_speed(0.1);
+    try {
+      tight.run(2000);
+      ADD_FAILURE() << t << " threads: no error";
+    } catch (const forcenet::Error& e) {
+      message[t - 1] = e.what();
+    }
+  }
+  EXPECT_NE(message[0].find("overlap"), std::string::npos) << message[0];
+  EXPECT_EQ(message[0], message[1]);
+}
+
 }  // namespace
