@@ -58,7 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(native[k].essential == gudhi[k].essential, "backends: essential classes differ");
     }
     check_well_formed(native);
-    check(ft::estimate_complex(graph, "gudhi").simplices >= static_cast<double>(built), "estimate below the simplex count");
+    check(ft::estimate_complex(graph, *ft::make_backend("gudhi")).simplices >= static_cast<double>(built), "estimate below the simplex count");
   } catch (const forcenet::Error&) {
   }
   return 0;

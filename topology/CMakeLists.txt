@@ -1,4 +1,5 @@
 add_library(forcenet_topology
+  src/cluster_births.cpp
   src/contact_network.cpp
   src/diagram.cpp
   src/distance.cpp

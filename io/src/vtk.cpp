@@ -6,8 +6,6 @@
 #include <cmath>
 #include <string>
 #include <cstdint>
-#include <numeric>
-#include <unordered_map>
 
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
@@ -17,32 +15,6 @@ namespace forcenet::io {
 using topology::ContactNetwork;
 
 namespace {
-
-std::uint64_t pair_key(ParticleIndex a, ParticleIndex b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | b;
-}
-
-class UnionFind {
-public:
-  explicit UnionFind(std::size_t n) : parent_(n), max_(n, 0) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b, Force value) {
-    a = find(a);
-    b = find(b);
-    const Force m = std::max({max_[a], max_[b], value});
-    if (a != b) parent_[b] = a;
-    max_[a] = m;
-  }
-  Force max(std::uint32_t x) { return max_[find(x)]; }
-
-private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<Force> max_;
-};
 
 void put(std::ostream& out, double v) {
   char buf[32];
@@ -71,33 +43,6 @@ void data_array(std::ostream& out, const char* type, const char* name, int compo
 }
 
 }  // namespace
-
-std::vector<Force> contact_cluster_births(const ContactNetwork& network, const topology::FiltrationOptions& options) {
-  const auto graph = topology::build_filtration(network, options);
-  std::unordered_map<std::uint64_t, std::size_t> contact_of;
-  contact_of.reserve(network.contact_count());
-  for (std::size_t c = 0; c < network.contact_count(); ++c)
-    contact_of.emplace(pair_key(network.contact_i(c), network.contact_j(c)), c);
-
-  std::vector<Force> births(network.contact_count(), -1.0);
-  UnionFind uf(graph.vertex_count());
-  const auto& edges = graph.edges;  // decreasing value
-  for (std::size_t begin = 0; begin < edges.size();) {
-    std::size_t end = begin;
-    // Edges of one value enter together: join them all, then read the clusters.
-    while (end < edges.size() && edges[end].value == edges[begin].value) {
-      uf.unite(edges[end].u, edges[end].v, edges[end].value);
-      ++end;
-    }
-    for (std::size_t k = begin; k < end; ++k) {
-      const auto& e = edges[k];
-      const auto key = pair_key(graph.vertex_particle[e.u], graph.vertex_particle[e.v]);
-      births[contact_of.at(key)] = uf.max(e.u);
-    }
-    begin = end;
-  }
-  return births;
-}
 
 void write_vtk_polydata(std::ostream& out, const topology::Snapshot& snapshot, const topology::FiltrationOptions& options,
                         const VtkExtras& extras) {

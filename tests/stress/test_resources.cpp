@@ -39,7 +39,7 @@ double choose(double n, int k) {
 TEST(Resources, BoundIsExactOnCompleteGraphs) {
   for (std::size_t n : {3u, 4u, 7u, 20u}) {
     const auto g = ft::build_filtration(complete(n), raw_options(2, 3));
-    const auto e = ft::estimate_complex(g, "gudhi");
+    const auto e = ft::estimate_complex(g, *ft::make_backend("gudhi"));
     EXPECT_EQ(e.triangles, choose(static_cast<double>(n), 3)) << n;
     EXPECT_EQ(e.tetrahedra, choose(static_cast<double>(n), 4)) << n;
     std::size_t built = 0;
@@ -57,13 +57,13 @@ TEST(Resources, BoundIsAnUpperBoundOnRandomNetworks) {
     const auto g = ft::build_filtration(random_contact_network(spec, seed), raw_options(spec.dim - 1, spec.dim));
     std::size_t built = 0;
     ft::make_backend("gudhi")->compute(g, &built);
-    const auto e = ft::estimate_complex(g, "gudhi");
+    const auto e = ft::estimate_complex(g, *ft::make_backend("gudhi"));
     EXPECT_GE(e.simplices, static_cast<double>(built)) << seed;
     // H0 alone builds nothing above edges, and the bound says so.
     auto h0 = g;
     h0.max_hom = 0;
     h0.max_simplex_dim = 1;
-    EXPECT_EQ(ft::estimate_complex(h0, "native").triangles, 0);
+    EXPECT_EQ(ft::estimate_complex(h0, *ft::make_backend("native")).triangles, 0);
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/topology/measures.hpp"
+#include "forcenet/topology/persistence.hpp"
 #include "forcenet/topology/resources.hpp"
 #include "network_builders.hpp"
 
@@ -292,7 +293,7 @@ TEST(Resources, TheEstimateCountsTheNetworkAndTheFiltration) {
   const auto g = topology::build_filtration(net, raw_options());
   EXPECT_EQ(g.network_bytes, net.memory_bytes());
   EXPECT_GT(g.network_bytes, 4 * (2 * sizeof(ParticleIndex) + 3 * sizeof(Force)));
-  const auto e = topology::estimate_complex(g, "native");
+  const auto e = topology::estimate_complex(g, *topology::make_backend("native"));
   EXPECT_EQ(e.network_bytes, static_cast<double>(g.network_bytes));
   EXPECT_EQ(e.filtration_bytes, static_cast<double>(4 * sizeof(topology::FilteredEdge) +
                                                     4 * (sizeof(ParticleIndex) + sizeof(Force))));
@@ -301,7 +302,7 @@ TEST(Resources, TheEstimateCountsTheNetworkAndTheFiltration) {
   auto small = g;
   small.memory_budget = static_cast<std::size_t>(e.bytes) - 1;
   try {
-    topology::check_memory_budget(small, "native");
+    topology::check_memory_budget(small, *topology::make_backend("native"));
     FAIL() << "expected InputError";
   } catch (const InputError& ex) {
     const std::string what = ex.what();
@@ -310,7 +311,45 @@ TEST(Resources, TheEstimateCountsTheNetworkAndTheFiltration) {
     EXPECT_NE(what.find(", filtration "), std::string::npos) << what;
   }
   small.memory_budget = static_cast<std::size_t>(e.bytes) + 1;
-  EXPECT_NO_THROW(topology::check_memory_budget(small, "native"));
+  EXPECT_NO_THROW(topology::check_memory_budget(small, *topology::make_backend("native")));
+}
+
+// A backend that is neither gudhi nor native: the budget must hold it to its
+// own estimate (the library asks the backend, it does not look at the name).
+class FixedEstimateBackend final : public topology::PersistenceBackend {
+public:
+  explicit FixedEstimateBackend(double bytes) : bytes_(bytes) {}
+  std::string_view name() const noexcept override { return "fixed"; }
+  std::vector<Diagram> compute(const topology::FilteredGraph& graph, std::size_t*) const override {
+    return topology::make_backend("native")->compute(graph);
+  }
+  double working_bytes(const topology::FilteredGraph&, const topology::ComplexEstimate& complex) const override {
+    EXPECT_GT(complex.simplices, 0);  // the counts are there when the backend is asked
+    return bytes_;
+  }
+
+private:
+  double bytes_;
+};
+
+TEST(Resources, EachBackendReportsItsOwnEstimate) {
+  auto net = network_of({{1, 2, 1.0}, {2, 3, 2.0}, {3, 1, 3.0}, {3, 4, 1.5}});
+  const auto g = topology::build_filtration(net, raw_options());
+  const FixedEstimateBackend small_backend(1000), huge_backend(1e12);
+  EXPECT_EQ(topology::estimate_complex(g, small_backend).backend_bytes, 1000);
+  const auto gudhi = topology::estimate_complex(g, *topology::make_backend("gudhi"));
+  const auto native = topology::estimate_complex(g, *topology::make_backend("native"));
+  EXPECT_NE(gudhi.backend_bytes, native.backend_bytes);
+  EXPECT_EQ(gudhi.bytes - gudhi.backend_bytes, native.bytes - native.backend_bytes);
+  auto budgeted = g;
+  budgeted.memory_budget = std::size_t{1} << 30;
+  EXPECT_NO_THROW(topology::compute_persistence(budgeted, small_backend));
+  try {
+    topology::compute_persistence(budgeted, huge_backend);
+    FAIL() << "expected InputError";
+  } catch (const InputError& ex) {
+    EXPECT_EQ(std::string(ex.what()).rfind("the fixed backend would need about ", 0), 0u) << ex.what();
+  }
 }
 
 TEST(ContactNetwork, WallNamesRoundTrip) {

@@ -1,28 +1,29 @@
 #include "gudhi_backend.hpp"
 
-#include <iostream>  // GUDHI 3.7 Persistent_cohomology.h uses std::cout without including it
-
-#include <gudhi/Persistent_cohomology.h>
-#include <gudhi/Simplex_tree.h>
-
 #include <cmath>
 #include <limits>
+
+#include "forcenet/topology/resources.hpp"
+#include "gudhi_complex.hpp"
 
 namespace forcenet::topology {
 
 namespace {
 
-// GUDHI's fast-persistence options store filtration values as float; forces
-// need double to compare diagrams to 1e-12. Vertex ids are 0..n-1 without gaps
-// (build_filtration guarantees it), which contiguous_vertices relies on.
-struct StOptions : Gudhi::Simplex_tree_options_fast_persistence {
-  typedef double Filtration_value;
-};
-using SimplexTree = Gudhi::Simplex_tree<StOptions>;
-using Field = Gudhi::persistent_cohomology::Field_Zp;
-using Cohomology = Gudhi::persistent_cohomology::Persistent_cohomology<SimplexTree, Field>;
+using SimplexTree = detail::GudhiSimplexTree;
+using Cohomology = detail::GudhiCohomology;
+
+// Bytes per simplex, measured (docs/reliability.md: peak RSS of K_100 in 3D,
+// 280-340 bytes per simplex). GUDHI keeps every simplex: a Simplex_tree node
+// in a flat_map, a filtration-order handle and the cohomology's union-find,
+// key and cocycle entries.
+constexpr double kBytesPerSimplex = 300;
 
 }  // namespace
+
+double GudhiBackend::working_bytes(const FilteredGraph&, const ComplexEstimate& complex) const {
+  return kBytesPerSimplex * complex.simplices;
+}
 
 std::vector<Diagram> GudhiBackend::compute(const FilteredGraph& graph, std::size_t* simplices) const {
   std::vector<Diagram> diagrams(static_cast<std::size_t>(graph.max_hom) + 1);
@@ -31,22 +32,9 @@ std::vector<Diagram> GudhiBackend::compute(const FilteredGraph& graph, std::size
   // GUDHI misbehaves on an empty complex; an empty complex has empty diagrams.
   if (graph.vertex_count() == 0) return diagrams;
 
-  // GUDHI filters by sublevel sets, so the superlevel filtration enters as -force.
-  // Vertices go in first at -(max incident force), so no edge ever precedes one
-  // of its vertices (an edge below its vertices is an invalid filtration).
+  // Only the skeleton the query needs is built: H_k needs simplices up to dimension k + 1.
   SimplexTree st;
-  for (std::size_t v = 0; v < graph.vertex_count(); ++v) {
-    const int vertex[1] = {static_cast<int>(v)};
-    st.insert_simplex(vertex, -graph.vertex_value[v]);
-  }
-  for (const auto& e : graph.edges) {
-    const int edge[2] = {static_cast<int>(e.u), static_cast<int>(e.v)};
-    st.insert_simplex(edge, -e.value);
-  }
-  // expansion() gives each clique the latest (most negative = lowest force)
-  // value of its faces, which is the flag rule. Only the skeleton the query
-  // needs is built: H_k needs simplices up to dimension k + 1.
-  if (graph.max_simplex_dim > 1) st.expansion(graph.max_simplex_dim);
+  detail::insert_flag_complex(st, graph, graph.max_simplex_dim);
   if (simplices) *simplices = st.num_simplices();
 
   // persistence_dim_max = true: without it GUDHI skips the top dimension, which

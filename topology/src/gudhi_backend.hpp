@@ -10,6 +10,7 @@ class GudhiBackend final : public PersistenceBackend {
 public:
   std::string_view name() const noexcept override { return "gudhi"; }
   std::vector<Diagram> compute(const FilteredGraph& graph, std::size_t* simplices) const override;
+  double working_bytes(const FilteredGraph& graph, const ComplexEstimate& complex) const override;
 };
 
 }  // namespace forcenet::topology

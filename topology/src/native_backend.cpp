@@ -3,11 +3,14 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "forcenet/error.hpp"
+#include "forcenet/topology/resources.hpp"
 #include "native/cohomology.hpp"
 #include "native/flag_complex.hpp"
+#include "union_find.hpp"
 #include "workspace.hpp"
 
 namespace forcenet::topology {
@@ -25,30 +28,22 @@ using native::Vertex;
 void zero_dimensional(const FilteredGraph& graph, Diagram& diagram, std::vector<bool>& joins) {
   const std::size_t n = graph.vertex_count();
   detail::Pooled<Vertex> parent_pool;
-  std::vector<Vertex>& parent = *parent_pool;
-  parent.resize(n);
-  for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Vertex>(v);
   // The root of a component is its eldest vertex, so its birth is vertex_value[root].
-  auto find = [&](Vertex v) {
-    while (parent[v] != v) {
-      parent[v] = parent[parent[v]];  // path halving
-      v = parent[v];
-    }
-    return v;
-  };
+  detail::UnionFind components(n, std::move(*parent_pool));
   joins.assign(graph.edges.size(), false);
   for (std::size_t r = 0; r < graph.edges.size(); ++r) {
     const auto& e = graph.edges[r];
-    Vertex a = find(e.u), b = find(e.v);
+    Vertex a = components.find(e.u), b = components.find(e.v);
     if (a == b) continue;
     joins[r] = true;
     if (graph.vertex_value[a] < graph.vertex_value[b]) std::swap(a, b);  // a is the elder
-    parent[b] = a;
+    components.merge_into(a, b);
     const Force birth = graph.vertex_value[b];
     if (birth > e.value) diagram.pairs.push_back({birth, e.value});
   }
   for (std::size_t v = 0; v < n; ++v)
-    if (parent[v] == v) diagram.essential.push_back(graph.vertex_value[v]);
+    if (components.is_root(static_cast<Vertex>(v))) diagram.essential.push_back(graph.vertex_value[v]);
+  *parent_pool = std::move(components).release();
 }
 
 // Reduces dimension K (K >= 2) from `columns`, its uncleared K-simplices in
@@ -91,7 +86,25 @@ void reduce_from(const native::FlagComplex& complex, const FilteredGraph& graph,
   reduce_next<K>(complex, graph, reduction, diagrams);
 }
 
+// The backend keeps the adjacency (two 8-byte neighbours per edge plus
+// offsets), the apparent-pair table (4 bytes per edge), the union-find and,
+// for H2 and above, the list of uncleared triangles (8 bytes each, up to 16
+// with the vector's growth) or tetrahedra (12, up to 24). Cochains of
+// non-apparent pairs come on top; they are few on contact networks and are
+// not bounded here.
+constexpr double kBytesPerEdge = 16 + 4 + 1;
+constexpr double kBytesPerVertex = 8 + 4 + 1;
+
 }  // namespace
+
+double NativeBackend::working_bytes(const FilteredGraph& graph, const ComplexEstimate& complex) const {
+  double bytes = kBytesPerEdge * static_cast<double>(complex.edges) + kBytesPerVertex * static_cast<double>(complex.vertices);
+  // Only the top built dimension's simplices are listed (H_k needs the (k+1)-simplices
+  // as cofacets, which are enumerated, never stored; the k-simplices are the columns).
+  if (graph.max_hom >= 2) bytes += 16 * complex.triangles;
+  if (graph.max_hom >= 3) bytes += 24 * complex.tetrahedra;
+  return bytes;
+}
 
 std::vector<Diagram> NativeBackend::compute(const FilteredGraph& graph, std::size_t* simplices) const {
   std::vector<Diagram> diagrams(static_cast<std::size_t>(graph.max_hom) + 1);

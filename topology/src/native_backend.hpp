@@ -14,6 +14,7 @@ public:
   // simplices receives 0: the backend stores no simplex (it keeps the graph's
   // adjacency and the few cochains reduction could not avoid).
   std::vector<Diagram> compute(const FilteredGraph& graph, std::size_t* simplices) const override;
+  double working_bytes(const FilteredGraph& graph, const ComplexEstimate& complex) const override;
 };
 
 }  // namespace forcenet::topology

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "forcenet/error.hpp"
+#include "union_find.hpp"
 
 namespace forcenet::topology {
 
@@ -28,10 +29,9 @@ std::uint8_t wall_bit(Wall w) { return static_cast<std::uint8_t>(1u << static_ca
 class ClusterSweep {
 public:
   explicit ClusterSweep(const StatsGraph& g)
-      : g_(g), parent_(g.graph.vertex_count()), size_(g.graph.vertex_count(), 1),
+      : g_(g), forest_(g.graph.vertex_count()), size_(g.graph.vertex_count(), 1),
         contacts_(g.graph.vertex_count(), 0), walls_(g.graph.vertex_count(), 0),
         active_(g.graph.vertex_count(), 0) {
-    std::iota(parent_.begin(), parent_.end(), 0u);
     if (g.walls == WallRule::Any)
       for (const auto& w : g.wall_contacts) walls_[w.vertex] |= wall_bit(w.wall);
   }
@@ -56,8 +56,8 @@ public:
   // numbered in particle order).
   std::vector<Cluster> collect() {
     std::vector<Cluster> out;
-    std::vector<std::uint32_t> slot(parent_.size(), kNone);
-    for (std::uint32_t v = 0; v < parent_.size(); ++v) {
+    std::vector<std::uint32_t> slot(forest_.size(), kNone);
+    for (std::uint32_t v = 0; v < forest_.size(); ++v) {
       if (!active_[v]) continue;
       const auto r = find(v);
       if (slot[r] != kNone) continue;
@@ -73,13 +73,7 @@ public:
   }
 
 private:
-  std::uint32_t find(std::uint32_t v) {
-    while (parent_[v] != v) {
-      parent_[v] = parent_[parent_[v]];  // path halving
-      v = parent_[v];
-    }
-    return v;
-  }
+  std::uint32_t find(std::uint32_t v) { return forest_.find(v); }
 
   void unite(std::uint32_t a, std::uint32_t b) {
     a = find(a);
@@ -89,14 +83,14 @@ private:
       return;
     }
     if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
+    forest_.merge_into(a, b);
     size_[a] += size_[b];
     contacts_[a] += contacts_[b] + 1;
     walls_[a] |= walls_[b];
   }
 
   const StatsGraph& g_;
-  std::vector<std::uint32_t> parent_;
+  detail::UnionFind forest_;
   std::vector<std::size_t> size_, contacts_;
   std::vector<std::uint8_t> walls_;
   std::vector<unsigned char> active_;

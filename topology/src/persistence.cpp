@@ -25,7 +25,7 @@ std::vector<std::string> backend_names() { return {"gudhi", "native"}; }
 std::string_view default_backend_name() noexcept { return "native"; }
 
 PersistenceResult compute_persistence(const FilteredGraph& graph, const PersistenceBackend& backend) {
-  check_memory_budget(graph, backend.name());  // before anything is built
+  check_memory_budget(graph, backend);  // before anything is built
   PersistenceResult result;
   result.diagrams = backend.compute(graph, &result.simplices);
   result.dim = graph.dim;

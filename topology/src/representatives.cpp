@@ -1,10 +1,5 @@
 #include "forcenet/topology/representatives.hpp"
 
-#include <iostream>  // GUDHI 3.7 Persistent_cohomology.h uses std::cout without including it
-
-#include <gudhi/Persistent_cohomology.h>
-#include <gudhi/Simplex_tree.h>
-
 #include <algorithm>
 #include <array>
 #include <deque>
@@ -15,17 +10,15 @@
 #include <unordered_map>
 
 #include "forcenet/error.hpp"
+#include "adjacency_rows.hpp"
+#include "gudhi_complex.hpp"
 
 namespace forcenet::topology {
 
 namespace {
 
-struct StOptions : Gudhi::Simplex_tree_options_fast_persistence {
-  typedef double Filtration_value;  // forces need double, as in the backend
-};
-using SimplexTree = Gudhi::Simplex_tree<StOptions>;
-using Field = Gudhi::persistent_cohomology::Field_Zp;
-using Cohomology = Gudhi::persistent_cohomology::Persistent_cohomology<SimplexTree, Field>;
+using SimplexTree = detail::GudhiSimplexTree;
+using Cohomology = detail::GudhiCohomology;
 
 }  // namespace
 
@@ -34,30 +27,17 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
   origins_.resize(static_cast<std::size_t>(max_hom_) + 1);
 
   const std::size_t nv = graph.vertex_count();
-  offsets_.assign(nv + 1, 0);
-  for (const auto& e : graph.edges) {
-    ++offsets_[e.u + 1];
-    ++offsets_[e.v + 1];
+  if (nv == 0) {
+    offsets_.assign(1, 0);
+    return;
   }
-  for (std::size_t k = 0; k < nv; ++k) offsets_[k + 1] += offsets_[k];
-  neighbors_.resize(offsets_[nv]);
-  if (nv == 0) return;
 
   // The same superlevel flag filtration as the GUDHI backend (forces enter as
   // -force, vertices before their edges), kept so that each pair's creating
   // simplex can be read back.
-  SimplexTree st;
-  for (std::size_t v = 0; v < nv; ++v) {
-    const int vertex[1] = {static_cast<int>(v)};
-    st.insert_simplex(vertex, -graph.vertex_value[v]);
-  }
-  for (const auto& e : graph.edges) {
-    const int edge[2] = {static_cast<int>(e.u), static_cast<int>(e.v)};
-    st.insert_simplex(edge, -e.value);
-  }
   // H1 needs the triangles that fill 3-cycles (when they are filled); nothing higher.
-  const int top = std::min(graph.max_simplex_dim, max_hom_ + 1);
-  if (top > 1) st.expansion(top);
+  SimplexTree st;
+  detail::insert_flag_complex(st, graph, std::min(graph.max_simplex_dim, max_hom_ + 1));
   Cohomology pcoh(st, /*persistence_dim_max=*/true);
 
   // Ties in force are broken by GUDHI's total order, and a loop's
@@ -131,12 +111,12 @@ Representatives::Representatives(const FilteredGraph& graph) : graph_(&graph) {
       }
     }
   }
-  std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
-  for (const auto& e : graph.edges) {
-    const std::size_t order = edge_order.at(edge_key(e.u, e.v));
-    neighbors_[fill[e.u]++] = {e.v, e.value, order};
-    neighbors_[fill[e.v]++] = {e.u, e.value, order};
-  }
+  std::vector<std::size_t> order_of_rank(graph.edges.size());
+  for (std::size_t r = 0; r < graph.edges.size(); ++r)
+    order_of_rank[r] = edge_order.at(edge_key(graph.edges[r].u, graph.edges[r].v));
+  detail::build_adjacency_rows(graph, offsets_, neighbors_, [&](std::size_t rank, std::uint32_t w) {
+    return Neighbor{w, graph.edges[rank].value, order_of_rank[rank]};
+  });
 
   pcoh.init_coefficients(2);
   pcoh.compute_persistent_cohomology(0.0);

@@ -11,25 +11,7 @@
 
 namespace forcenet::topology {
 
-namespace {
-
-// Bytes per simplex, measured (docs/reliability.md: peak RSS of K_100 in 3D,
-// 280-340 bytes per simplex). GUDHI keeps every simplex: a Simplex_tree node
-// in a flat_map, a filtration-order handle and the cohomology's union-find,
-// key and cocycle entries.
-constexpr double kGudhiBytesPerSimplex = 300;
-// The native backend keeps the adjacency (two 8-byte neighbours per edge plus
-// offsets), the apparent-pair table (4 bytes per edge), the union-find and,
-// for H2 and above, the list of uncleared triangles (8 bytes each, up to 16
-// with the vector's growth) or tetrahedra (12, up to 24). Cochains of
-// non-apparent pairs come on top; they are few on contact networks and are
-// not bounded here.
-constexpr double kNativeBytesPerEdge = 16 + 4 + 1;
-constexpr double kNativeBytesPerVertex = 8 + 4 + 1;
-
-}  // namespace
-
-ComplexEstimate estimate_complex(const FilteredGraph& graph, std::string_view backend) {
+ComplexEstimate estimate_complex(const FilteredGraph& graph, const PersistenceBackend& backend) {
   ComplexEstimate e;
   e.vertices = graph.vertex_count();
   e.edges = graph.edges.size();
@@ -49,16 +31,7 @@ ComplexEstimate estimate_complex(const FilteredGraph& graph, std::string_view ba
     if (graph.max_simplex_dim >= 3) e.tetrahedra = tetrahedron_incidences / 6;
   }
   e.simplices = static_cast<double>(e.vertices) + static_cast<double>(e.edges) + e.triangles + e.tetrahedra;
-  if (backend == "gudhi") {
-    e.backend_bytes = kGudhiBytesPerSimplex * e.simplices;
-  } else {
-    e.backend_bytes = kNativeBytesPerEdge * static_cast<double>(e.edges) +
-                      kNativeBytesPerVertex * static_cast<double>(e.vertices);
-    // Only the top built dimension's simplices are listed (H_k needs the (k+1)-simplices
-    // as cofacets, which are enumerated, never stored; the k-simplices are the columns).
-    if (graph.max_hom >= 2) e.backend_bytes += 16 * e.triangles;
-    if (graph.max_hom >= 3) e.backend_bytes += 24 * e.tetrahedra;
-  }
+  e.backend_bytes = backend.working_bytes(graph, e);
   e.network_bytes = static_cast<double>(graph.network_bytes);
   e.filtration_bytes = static_cast<double>(graph.edges.size() * sizeof(FilteredEdge) +
                                            graph.vertex_particle.size() * sizeof(ParticleIndex) +
@@ -112,16 +85,17 @@ std::size_t parse_memory_size(std::string_view text) {
   return static_cast<std::size_t>(bytes);
 }
 
-void check_memory_budget(const FilteredGraph& graph, std::string_view backend) {
+void check_memory_budget(const FilteredGraph& graph, const PersistenceBackend& backend) {
   if (graph.memory_budget == 0) return;
   const ComplexEstimate e = estimate_complex(graph, backend);
   if (e.bytes <= static_cast<double>(graph.memory_budget)) return;
   char simplices[32];
   std::snprintf(simplices, sizeof simplices, "%.3g", e.simplices);
-  throw InputError("the " + std::string(backend) + " backend would need about " + format_bytes(e.bytes) +
+  const std::string name(backend.name());
+  throw InputError("the " + name + " backend would need about " + format_bytes(e.bytes) +
                    " for this network (" + std::to_string(e.vertices) + " vertices, " + std::to_string(e.edges) +
                    " edges, up to " + simplices + " simplices; network " + format_bytes(e.network_bytes) +
-                   ", filtration " + format_bytes(e.filtration_bytes) + ", " + std::string(backend) + " " +
+                   ", filtration " + format_bytes(e.filtration_bytes) + ", " + name + " " +
                    format_bytes(e.backend_bytes) + "), above the memory budget of " +
                    format_bytes(static_cast<double>(graph.memory_budget)) +
                    " (raise it with --memory-budget, or lower --max-hom)");

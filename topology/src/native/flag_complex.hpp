@@ -25,6 +25,7 @@
 #include <span>
 #include <vector>
 
+#include "../adjacency_rows.hpp"
 #include "../workspace.hpp"
 #include "forcenet/topology/filtration.hpp"
 
@@ -77,36 +78,9 @@ struct Neighbor {
 class Adjacency {
 public:
   explicit Adjacency(const FilteredGraph& graph) {
-    const std::size_t n = graph.vertex_count();
-    offsets_.assign(n + 1, 0);
-    for (const auto& e : graph.edges) {
-      ++offsets_[e.u + 1];
-      ++offsets_[e.v + 1];
-    }
-    for (std::size_t v = 0; v < n; ++v) offsets_[v + 1] += offsets_[v];
-    neighbors_.resize(2 * graph.edges.size());
-    detail::Pooled<std::size_t> fill_pool;
-    std::vector<std::size_t>& fill = *fill_pool;
-    fill.assign(offsets_.begin(), offsets_.end() - 1);
-    const std::size_t m = graph.edges.size();
-    for (std::size_t r = 0; r < m; ++r) {
-      // Edges come in value order, so the rows are touched at random: ask for
-      // the cache lines of a later edge now, so the misses overlap.
-      if (r + kPrefetchDistance < m) {
-        const auto& ahead = graph.edges[r + kPrefetchDistance];
-        __builtin_prefetch(&fill[ahead.u], 1);
-        __builtin_prefetch(&fill[ahead.v], 1);
-      }
-      if (r + kPrefetchDistance / 2 < m) {
-        const auto& ahead = graph.edges[r + kPrefetchDistance / 2];
-        __builtin_prefetch(&neighbors_[fill[ahead.u]], 1);
-        __builtin_prefetch(&neighbors_[fill[ahead.v]], 1);
-      }
-      const auto& e = graph.edges[r];
-      const auto rank = static_cast<EdgeRank>(r);
-      neighbors_[fill[e.u]++] = {e.v, rank};
-      neighbors_[fill[e.v]++] = {e.u, rank};
-    }
+    detail::build_adjacency_rows(graph, offsets_, neighbors_, [](std::size_t rank, std::uint32_t w) {
+      return Neighbor{w, static_cast<EdgeRank>(rank)};
+    });
   }
 
   // The neighbours of v, by increasing edge rank.
@@ -128,7 +102,7 @@ public:
   void prefetch_row(Vertex v) const noexcept { __builtin_prefetch(neighbors_.data() + offsets_[v]); }
 
   // How many edges ahead the loops that walk edges in value order prefetch.
-  static constexpr std::size_t kPrefetchDistance = 16;
+  static constexpr std::size_t kPrefetchDistance = detail::kAdjacencyPrefetchDistance;
 
   std::size_t memory_bytes() const noexcept {
     return offsets_.capacity() * sizeof(std::size_t) + neighbors_.capacity() * sizeof(Neighbor);

@@ -13,21 +13,15 @@
 #include <utility>
 #include <vector>
 
+#include "forcenet/topology/cluster_births.hpp"
 #include "forcenet/topology/filtration.hpp"
 #include "forcenet/topology/snapshot.hpp"
 
 namespace forcenet::io {
 
-// For every contact c of the network (in network order): let f be its force in
-// the filtration's units (normalised as the options say). At thresholds t just
-// below f, c is in K(t); it lies in one connected component there, and by the
-// elder rule that component's H0 class is the one with the largest birth,
-// which is the largest force among the component's contacts (all of force >= f).
-// That birth is the value, so it is >= f and is the birth of a point of the H0
-// diagram (finite or essential). Contacts outside the filtration (removed with
-// a rattler, or of force 0) get -1.
-std::vector<Force> contact_cluster_births(const topology::ContactNetwork& network,
-                                          const topology::FiltrationOptions& options);
+// The H0 cluster each contact belongs to, which the writer stores per contact
+// (cluster_birth): computed by topology, named here for the writer's callers.
+using topology::contact_cluster_births;
 
 // Arrays a caller adds to the network's file (pd-tool vtk --features, --fth):
 // per particle, per contact (network order), and triangles drawn as

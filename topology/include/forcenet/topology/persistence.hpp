@@ -13,6 +13,8 @@
 
 namespace forcenet::topology {
 
+struct ComplexEstimate;  // resources.hpp
+
 class PersistenceBackend {
 public:
   virtual ~PersistenceBackend() = default;
@@ -21,6 +23,11 @@ public:
   // simplices (if not null) receives the number of simplices built.
   virtual std::vector<Diagram> compute(const FilteredGraph& graph,
                                        std::size_t* simplices = nullptr) const = 0;
+  // What compute() is expected to allocate for this graph, in bytes, at most
+  // about, from the bounds on the complex's size in `complex` (its counts are
+  // filled in; its byte figures are not yet). Read by the memory budget
+  // (resources.hpp) before anything is built.
+  virtual double working_bytes(const FilteredGraph& graph, const ComplexEstimate& complex) const = 0;
 };
 
 // "gudhi": GUDHI Simplex_tree + Persistent_cohomology over Z/2 (the reference);

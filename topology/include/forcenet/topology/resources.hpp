@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "forcenet/topology/filtration.hpp"
+#include "forcenet/topology/persistence.hpp"
 
 namespace forcenet::topology {
 
@@ -36,7 +37,9 @@ struct ComplexEstimate {
 // A triangle on edge {u, v} needs a common neighbour, so edge e lies in at most
 // min(deg u, deg v) - 1 triangles and C(min - 1, 2) tetrahedra; every triangle
 // has 3 edges and every tetrahedron 6. Exact for complete graphs. O(edges).
-ComplexEstimate estimate_complex(const FilteredGraph& graph, std::string_view backend);
+// The backend's own structures (backend_bytes) are the backend's estimate
+// (PersistenceBackend::working_bytes).
+ComplexEstimate estimate_complex(const FilteredGraph& graph, const PersistenceBackend& backend);
 
 // "8 GiB", "512 MiB", "1.5 KiB", "17 B".
 std::string format_bytes(double bytes);
@@ -48,6 +51,6 @@ std::size_t parse_memory_size(std::string_view text);
 
 // Throws InputError naming the estimate and the budget when
 // graph.memory_budget != 0 and the estimate exceeds it.
-void check_memory_budget(const FilteredGraph& graph, std::string_view backend);
+void check_memory_budget(const FilteredGraph& graph, const PersistenceBackend& backend);
 
 }  // namespace forcenet::topology
