@@ -5,12 +5,11 @@ project(forcenet VERSION 0.1.0
 
 # Options default on only when forcenet is the top-level project, so a parent
 # project that adds us with add_subdirectory gets the libraries and nothing else.
-string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" FORCENET_IS_TOP_LEVEL)
-option(FORCENET_BUILD_TESTS "Build the test suite" ${FORCENET_IS_TOP_LEVEL})
-option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${FORCENET_IS_TOP_LEVEL})
+option(FORCENET_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(FORCENET_BUILD_APPS "Build pd-tool and the other command-line programs" ${PROJECT_IS_TOP_LEVEL})
 option(FORCENET_BUILD_BENCH "Build the benchmark programs in apps/bench" OFF)
 option(FORCENET_WITH_DEM "Build the built-in DEM front-end (dem/, compress-demo)" ON)
-option(FORCENET_BUILD_PYTHON "Build the forcenet Python package (python/; needs Python 3 with NumPy and pybind11)" ${FORCENET_IS_TOP_LEVEL})
+option(FORCENET_BUILD_PYTHON "Build the forcenet Python package (python/; needs Python 3 with NumPy and pybind11)" ${PROJECT_IS_TOP_LEVEL})
 option(FORCENET_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; instruments everything)" OFF)
 # Tools the tests need: MPI and mpirun, LAMMPS' lmp, python3-gudhi,
 # python3-vtk9, gnuplot, xvfb-run (cmake/ForcenetTestDeps.cmake) and the Python
@@ -45,6 +44,7 @@ if(FORCENET_BUILD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_subdirectory(core)
 add_subdirectory(topology)
 add_subdirectory(io)
 add_subdirectory(ensemble)

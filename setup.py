@@ -12,6 +12,7 @@ tests and programs switched off.
 
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -20,6 +21,15 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = pathlib.Path(__file__).resolve().parent
+
+
+def cmake_version():
+    """The version, from the one place it is written: project(forcenet VERSION X.Y.Z)."""
+    text = (ROOT / "CMakeLists.txt").read_text()
+    found = re.search(r"project\(forcenet\s+VERSION\s+([0-9]+\.[0-9]+\.[0-9]+)", text)
+    if not found:
+        raise RuntimeError("forcenet: no project(forcenet VERSION X.Y.Z) in " + str(ROOT / "CMakeLists.txt"))
+    return found.group(1)
 
 
 class CMakeExtension(Extension):
@@ -52,8 +62,9 @@ class CMakeBuild(build_ext):
 # setup.py where it would litter the clone.
 (ROOT / "build").mkdir(exist_ok=True)
 
-# name, version, licence and dependencies are in pyproject.toml's [project].
+# name, licence and dependencies are in pyproject.toml's [project].
 setup(
+    version=cmake_version(),
     packages=["forcenet"],
     package_dir={"forcenet": "python/forcenet"},
     ext_modules=[CMakeExtension("forcenet._core")],

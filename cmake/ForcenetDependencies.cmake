@@ -7,9 +7,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
-# CGAL (header-only since 5.0) is needed by GUDHI's Bottleneck.h. Like GUDHI it
-# is a private, build-only dependency of forcenet::topology.
-find_package(CGAL REQUIRED)
 
 # GUDHI is header-only and Debian ships no CMake package for it: locate the
 # headers and wrap them in an interface target. It is a private, build-only

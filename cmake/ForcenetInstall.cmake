@@ -3,10 +3,10 @@ include(CMakePackageConfigHelpers)
 
 set(FORCENET_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/forcenet")
 
-install(DIRECTORY topology/include/ io/include/ ensemble/include/
+install(DIRECTORY core/include/ "${PROJECT_BINARY_DIR}/core/include/" topology/include/ io/include/ ensemble/include/
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
         FILES_MATCHING PATTERN "*.hpp")
-set(_forcenet_export_targets forcenet_topology forcenet_io forcenet_ensemble)
+set(_forcenet_export_targets forcenet_core forcenet_topology forcenet_io forcenet_ensemble)
 if(TARGET forcenet_dem)
   install(DIRECTORY dem/include/ DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
           FILES_MATCHING PATTERN "*.hpp")

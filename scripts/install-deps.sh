@@ -17,7 +17,7 @@ build_packages=(
   # toolchain
   g++ cmake ninja-build
   # libraries (all used through their Debian packages, nothing vendored)
-  libgudhi-dev libcgal-dev libboost-graph-dev libeigen3-dev
+  libgudhi-dev libboost-graph-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev
   zlib1g-dev   # gzip-compressed inputs
   libfast-float-dev   # the readers parse numbers with fast_float (io/CMakeLists.txt)

@@ -19,8 +19,10 @@ target_include_directories(forcenet_topology PUBLIC
 target_compile_features(forcenet_topology PUBLIC cxx_std_20)
 # GUDHI is used only inside the library's sources.
 target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:forcenet::gudhi>)
-# CGAL only for GUDHI's Bottleneck.h (src/distance.cpp); TBB for distance matrices.
-target_link_libraries(forcenet_topology PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> TBB::tbb)
+# The exception types (forcenet/error.hpp), shared with io and dem.
+target_link_libraries(forcenet_topology PUBLIC forcenet::core)
+# TBB for distance matrices.
+target_link_libraries(forcenet_topology PRIVATE TBB::tbb)
 include(ForcenetWarnings)
 forcenet_set_warnings(forcenet_topology)
 

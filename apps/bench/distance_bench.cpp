@@ -1,6 +1,6 @@
 // Benchmark of the diagram distances against python3-gudhi on the same
-// diagrams: forcenet's bottleneck (GUDHI's Bottleneck.h plus the exactness
-// certificate) and exact W_1, W_2, against gudhi.bottleneck_distance (e = 0),
+// diagrams: forcenet's exact bottleneck (topology/src/distance.cpp, its own
+// matching with a certificate) and exact W_1, W_2, against gudhi.bottleneck_distance (e = 0),
 // Hera (bottleneck; Wasserstein at the loosest delta whose value agrees with
 // forcenet's exact one to 1e-9 relative) and POT's exact ot.emd2 (W_p as a
 // transport problem), timed in a child process by

@@ -1,12 +1,14 @@
 // Builds a 4-cycle through the installed headers and libraries, prints its
 // Betti numbers, and aggregates it as a one-snapshot ensemble
 // (forcenet::ensemble), all through find_package(forcenet).
+#include <cstring>
 #include <iostream>
 #include <vector>
 
 #include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/persistence.hpp"
+#include "forcenet/version.hpp"
 
 int main() {
   namespace ft = forcenet::topology;
@@ -26,5 +28,7 @@ int main() {
   const auto tables = fe::ensemble_tables(fe::aggregate_ensemble(measures));
   (void)tables;
   std::cout << "ensemble: Z=" << measures[0].z << " B1(F_th=0)=" << measures[0].betti0[1] << "\n";
+  std::cout << "version " << forcenet::kVersion << " (package " << PACKAGE_VERSION_SEEN << ")\n";
+  if (std::strcmp(forcenet::kVersion, PACKAGE_VERSION_SEEN) != 0) return 1;
   return (b0 == 1 && b1 == 1 && measures[0].betti0[1] == 1 && measures[0].z == 2.0) ? 0 : 1;
 }
