@@ -12,7 +12,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/io/input_file.hpp"
 #include "line_reader.hpp"
-#include "repeated_pairs.hpp"
+#include "record_lines.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -105,33 +105,6 @@ bool looks_numeric(std::string_view field) {
                             field[0] == '+' || field[0] == '.');
 }
 
-struct Seen {
-  std::uint64_t key;
-  std::size_t line;
-};
-
-// Reports the later line of the first duplicate key, if any.
-template <class Describe>
-void check_unique(std::vector<Seen>& seen, const std::string& name, Describe describe) {
-  std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) {
-    return a.key != b.key ? a.key < b.key : a.line < b.line;
-  });
-  const Seen* worst = nullptr;
-  const Seen* first = nullptr;
-  for (std::size_t k = 1; k < seen.size(); ++k) {
-    if (seen[k].key != seen[k - 1].key) continue;
-    // Report the duplicate that occurs earliest in the file.
-    if (!worst || seen[k].line < worst->line) {
-      worst = &seen[k];
-      first = &seen[k - 1];
-      while (first != seen.data() && (first - 1)->key == first->key) --first;
-    }
-  }
-  if (worst)
-    throw ParseError(name, worst->line, describe(worst->key) + " appears twice (first on line " +
-                                            std::to_string(first->line) + ")");
-}
-
 }  // namespace
 
 ContactNetwork read_positions(std::istream& in, const std::string& name) {
@@ -179,7 +152,7 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
   std::size_t normal_column = 3, tangential_column = 4;  // 0-based; changed by "# columns:"
   std::vector<std::string_view> fields;
   detail::RecordLines contact_lines;  // line of each particle-particle contact
-  std::vector<Seen> walls_seen;
+  detail::RecordLines wall_lines;     // line of each wall contact
   bool header = false;  // a "# forcenet" line or a directive: the file is a network, even without contacts
 
   detail::SimpleRecord simple;
@@ -249,8 +222,8 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
     };
     const auto pi = index(id_i);
     if (wall) {
+      wall_lines.add(network.wall_contact_count(), line_no);
       network.add_wall_contact(pi, *wall, f, fn, ft);
-      walls_seen.push_back({(std::uint64_t{pi} << 3) | static_cast<std::uint64_t>(*wall), line_no});
     } else {
       if (id_i == id_j) p.fail("particle " + std::to_string(id_i) + " is in contact with itself");
       const auto pj = index(id_j);
@@ -266,7 +239,7 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
                      "no contacts and no '# forcenet contacts' header (the file is empty or only comments); "
                      "a network without contacts needs the header or a positions file");
 
-  if (const auto repeat = detail::first_repeated_pair(network.contact_i(), network.contact_j(), network.particle_count())) {
+  if (const auto repeat = network.first_repeated_contact()) {
     const auto [again, first] = *repeat;
     const auto i = network.contact_i(again), j = network.contact_j(again);
     throw ParseError(name, contact_lines.line(again),
@@ -274,10 +247,13 @@ ContactNetwork read_contacts(std::istream& in, const std::string& name, ContactN
                          std::to_string(network.id(std::max(i, j))) + " appears twice (first on line " +
                          std::to_string(contact_lines.line(first)) + ")");
   }
-  check_unique(walls_seen, name, [&](std::uint64_t key) {
-    return "contact of particle " + std::to_string(network.id(static_cast<ParticleIndex>(key >> 3))) +
-           " with wall " + std::string(topology::wall_name(static_cast<Wall>(key & 7)));
-  });
+  if (const auto repeat = network.first_repeated_wall_contact()) {
+    const auto [again, first] = *repeat;
+    throw ParseError(name, wall_lines.line(again),
+                     "contact of particle " + std::to_string(network.id(network.wall_contact_particle(again))) +
+                         " with wall " + std::string(topology::wall_name(network.wall_contact_wall(again))) +
+                         " appears twice (first on line " + std::to_string(wall_lines.line(first)) + ")");
+  }
   return network;
 }
 

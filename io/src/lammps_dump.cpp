@@ -13,7 +13,6 @@
 #include "dump_reader.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/input_file.hpp"
-#include "repeated_pairs.hpp"
 #include "text_fields.hpp"
 
 namespace forcenet::io {
@@ -469,7 +468,7 @@ struct LammpsDumpSource::State {
              std::to_string(first_row + first) + "; with newton off a pair can be listed twice: use newton on)";
     };
     const auto report_repeat = [&](std::size_t before) {
-      const auto repeat = detail::first_repeated_pair(net.contact_i(), net.contact_j(), net.particle_count());
+      const auto repeat = net.first_repeated_contact();
       if (!repeat || first_row + repeat->first > before) return;
       const auto c = repeat->first;
       local->fail(first_row + c, repeat_message(net.id(net.contact_i(c)), net.id(net.contact_j(c)), repeat->second));

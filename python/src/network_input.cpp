@@ -139,28 +139,27 @@ void visit(const ColumnView& c, F&& f) {
                    " bytes)");
 }
 
-void ids_chunk(const ColumnView& c, std::size_t start, std::size_t count, ParticleId* out) {
+// Rows start .. start + count of a column into out, each element converted
+// by convert(value, row) from the column's own type.
+template <class Out, class Convert>
+void chunk_of(const ColumnView& c, std::size_t start, std::size_t count, Out* out, Convert convert) {
   visit(c, [&](auto tag) {
     using T = decltype(tag);
     const char* p = static_cast<const char*>(c.data) + static_cast<std::ptrdiff_t>(start) * c.stride;
     for (std::size_t k = 0; k < count; ++k, p += c.stride) {
       T v;
       std::memcpy(&v, p, sizeof v);
-      out[k] = as_id(v, c, start + k);
+      out[k] = convert(v, start + k);
     }
   });
 }
 
+void ids_chunk(const ColumnView& c, std::size_t start, std::size_t count, ParticleId* out) {
+  chunk_of(c, start, count, out, [&](auto v, std::size_t row) { return as_id(v, c, row); });
+}
+
 void values_chunk(const ColumnView& c, std::size_t start, std::size_t count, double* out) {
-  visit(c, [&](auto tag) {
-    using T = decltype(tag);
-    const char* p = static_cast<const char*>(c.data) + static_cast<std::ptrdiff_t>(start) * c.stride;
-    for (std::size_t k = 0; k < count; ++k, p += c.stride) {
-      T v;
-      std::memcpy(&v, p, sizeof v);
-      out[k] = static_cast<double>(v);
-    }
-  });
+  chunk_of(c, start, count, out, [](auto v, std::size_t) { return static_cast<double>(v); });
 }
 
 // A normal or tangential part: NaN (not known) or a finite number >= 0, as the
@@ -235,27 +234,19 @@ void add_walls(const NetworkInput& in, ft::ContactNetwork& net, Index&& index) {
     if (walls.size() != wp.size())
       throw InputError("arrays of different lengths: wall_particle has " + std::to_string(wp.size()) + ", wall has " +
                        std::to_string(walls.size()));
-    // A particle touches a wall once, as in the contact format, whose reader
-    // refuses a repeated wall contact: the earliest repeat is named.
-    std::vector<std::pair<std::uint64_t, std::size_t>> keys(wp.size());
     for (std::size_t k = 0; k < wp.size(); ++k) {
       const auto p = index(wp[k], "wall contact", k);
-      keys[k] = {static_cast<std::uint64_t>(p) * 8 + static_cast<std::uint64_t>(walls[k]), k};
       at([&] { return place("wall contact", k); }, [&] { net.add_wall_contact(p, walls[k], wf[k]); });
     }
-    std::sort(keys.begin(), keys.end());
-    std::size_t worst = keys.size(), first = 0;
-    for (std::size_t k = 1; k < keys.size(); ++k)
-      if (keys[k].first == keys[k - 1].first && keys[k].second < worst) {
-        worst = keys[k].second;
-        std::size_t s = k - 1;
-        while (s > 0 && keys[s - 1].first == keys[k].first) --s;
-        first = keys[s].second;
-      }
-    if (worst < keys.size())
+    // A particle touches a wall once, as in the contact format, whose reader
+    // refuses a repeated wall contact: the earliest repeat is named (the
+    // network's rule; wall contact k is row k).
+    if (const auto repeat = net.first_repeated_wall_contact()) {
+      const auto [worst, first] = *repeat;
       throw InputError("wall contact " + std::to_string(worst) + ": the contact of particle " +
                        std::to_string(wp[worst]) + " with wall " + std::string(ft::wall_name(walls[worst])) +
                        " appears twice (first as wall contact " + std::to_string(first) + ")");
+    }
   }
 }
 
@@ -274,8 +265,6 @@ ft::ContactNetwork build_network_reference(const NetworkInput& in) {
     if (auto p = net.find(id)) return *p;
     throw InputError(place(what, k) + ": particle " + std::to_string(id) + " is not among the particles (ids)");
   };
-  std::vector<std::uint64_t> keys;
-  keys.reserve(i.size());
   for (std::size_t k = 0; k < i.size(); ++k) {
     const auto a = index(i[k], "contact", k), b = index(j[k], "contact", k);
     at([&] { return place("contact", k); }, [&] {
@@ -284,30 +273,14 @@ ft::ContactNetwork build_network_reference(const NetworkInput& in) {
       if (in.normal) check_part(fn[k], "normal force");
       if (in.tangential) check_part(ft_[k], "tangential force");
     });
-    keys.push_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
   }
   // Duplicates, reported as the reader reports them: the later row of the
-  // earliest repeated pair. Sorting the bare keys finds out whether there is
-  // one; only then are the rows looked up.
-  std::vector<std::uint64_t> sorted = keys;
-  std::sort(sorted.begin(), sorted.end());
-  std::size_t worst = keys.size(), first = 0;
-  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
-    std::vector<std::uint32_t> order(keys.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-    std::sort(order.begin(), order.end(),
-              [&](auto x, auto y) { return keys[x] != keys[y] ? keys[x] < keys[y] : x < y; });
-    for (std::size_t k = 1; k < order.size(); ++k)
-      if (keys[order[k]] == keys[order[k - 1]] && order[k] < worst) {
-        worst = order[k];
-        std::size_t s = k - 1;
-        while (s > 0 && keys[order[s - 1]] == keys[order[k]]) --s;
-        first = order[s];
-      }
-  }
-  if (worst < keys.size())
+  // earliest repeated pair (the network's rule; row k is contact k).
+  if (const auto repeat = net.first_repeated_contact()) {
+    const auto [worst, first] = *repeat;
     throw InputError("contact " + std::to_string(worst) + ": the contact of particles " + std::to_string(i[worst]) +
                      " and " + std::to_string(j[worst]) + " appears twice (first as contact " + std::to_string(first) + ")");
+  }
 
   add_walls(in, net, index);
   return net;

@@ -3,8 +3,8 @@ forcenet_add_test(test_io_diagram_json SOURCES test_diagram_json.cpp)
 find_package(ZLIB REQUIRED)
 forcenet_add_test(test_io_input_file SOURCES test_input_file.cpp LIBS ZLIB::ZLIB)
 # The readers' private helpers (io/src): number parsers against
-# std::from_chars, the repeated-pair search against a map.
-forcenet_add_test(test_io_detail SOURCES test_text_fields.cpp test_repeated_pairs.cpp)
+# std::from_chars.
+forcenet_add_test(test_io_detail SOURCES test_text_fields.cpp)
 target_include_directories(test_io_detail PRIVATE "${PROJECT_SOURCE_DIR}/io/src")
 find_package(FastFloat 3 CONFIG REQUIRED)
 target_link_libraries(test_io_detail PRIVATE FastFloat::fast_float)

@@ -243,16 +243,17 @@ TEST(ContactNetwork, RejectsImpossibleContacts) {
   EXPECT_THROW(net.add_particle(-4), InputError);
 }
 
-TEST(Filtration, TheSmallestDuplicatedPairIsNamed) {
+TEST(Filtration, TheFirstRepeatedContactIsNamed) {
   // Indices follow first appearance: 1 -> 0, 3 -> 1, 5 -> 2, 6 -> 3. The
-  // 5-6 twin comes first in the list, but the message names the smallest
-  // duplicated index pair, (0, 1), as it always has.
+  // 1-3 pair is the smaller, but the 5-6 twin is the first contact that
+  // repeats an earlier one: the network's rule (first_repeated_contact), the
+  // one the readers name too.
   auto net = network_of({{1, 3, 1.0}, {5, 6, 1.0}, {6, 5, 0.5}, {3, 1, 2.0}, {1, 5, 0.0}});
   try {
     topology::build_filtration(net, raw_options());
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "particles 1 and 3 are in contact twice");
+    EXPECT_STREQ(e.what(), "particles 5 and 6 are in contact twice");
   }
 }
 

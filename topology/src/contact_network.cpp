@@ -187,6 +187,35 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
     }
     return found;
   }
+  const auto lo = [&](std::size_t c) { return std::min(i_[c], j_[c]); };
+  const auto hi = [&](std::size_t c) { return std::max(i_[c], j_[c]); };
+  // Most writers list the contacts particle by particle (lower index first):
+  // then the pairs are already grouped, and when they also rise within each
+  // group no pair can repeat. One sequential pass finds out, and spares the
+  // scratch arrays with their fresh pages (docs/performance.md, "Readers and
+  // writers": for the readers, which check every network they make, fresh
+  // pages cost as much as the parsing).
+  bool grouped = true, rising = true;
+  for (std::size_t c = 1; c < n && grouped; ++c) {
+    const auto a = lo(c - 1), b = lo(c);
+    grouped = a <= b;
+    rising = rising && (a < b || (a == b && hi(c - 1) < hi(c)));
+  }
+  if (grouped && rising) return std::nullopt;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  if (grouped) {
+    // The general pass below with the contacts in their own order: the first
+    // repeat met is the first one in the list.
+    detail::Pooled<std::uint32_t> mark_p;
+    auto& mark = *mark_p;
+    mark.assign(particles, kNone);
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t m = mark[hi(c)];
+      if (m != kNone && lo(m) == lo(c)) return std::pair{c, std::size_t{m}};
+      mark[hi(c)] = static_cast<std::uint32_t>(c);
+    }
+    return std::nullopt;
+  }
   // Contacts grouped by their lower particle index, in contact order within a
   // group (a stable counting sort); within a group a stamp per higher index
   // finds a repeat, and the group's contacts come in increasing order, so the
@@ -202,7 +231,6 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
   rows.resize(n);
   for (std::size_t c = 0; c < n; ++c) rows[start[std::min(i_[c], j_[c])]++] = static_cast<std::uint32_t>(c);
   // start[p] is now the end of group p, the beginning of group p + 1.
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   stamp.assign(particles, kNone);
   first.resize(particles);
   std::size_t repeat = n, earliest = 0;
@@ -226,6 +254,25 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
   }
   if (repeat == n) return std::nullopt;
   return std::pair{repeat, earliest};
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeated_wall_contact() const {
+  const std::size_t n = wall_particle_.size();
+  if (n < 2) return std::nullopt;
+  // Wall contacts are few (a boundary layer): sorting (particle, wall, index) keys is cheap.
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
+  for (std::size_t c = 0; c < n; ++c)
+    keys[c] = {(std::uint64_t{wall_particle_[c]} << 3) | static_cast<std::uint64_t>(wall_[c]), c};
+  std::sort(keys.begin(), keys.end());
+  std::optional<std::pair<std::size_t, std::size_t>> found;
+  for (std::size_t k = 1, first = 0; k < n; ++k) {
+    if (keys[k].first != keys[k - 1].first) {
+      first = k;
+    } else if (k == first + 1 && (!found || keys[k].second < found->first)) {
+      found = std::pair{keys[k].second, keys[first].second};
+    }
+  }
+  return found;
 }
 
 void ContactNetwork::add_wall_contact(ParticleIndex p, Wall wall, Force force, Force normal,

@@ -78,14 +78,20 @@ void contacts_by_pair(const ContactNetwork& network, const std::vector<unsigned 
   }
 }
 
-// The records are sorted by pair, so a duplicate sits next to its twin; the
-// first one found is the smallest duplicated pair, the one the message has
-// always named.
+// The records are sorted by pair, so a duplicate sits next to its twin and
+// finding out costs one pass over what the sort left; which repeat is named is
+// the network's rule (ContactNetwork::first_repeated_contact), as in every
+// builder's message.
 void reject_duplicates(const ContactNetwork& network, const std::vector<FilteredEdge>& ordered) {
   for (std::size_t k = 1; k < ordered.size(); ++k)
-    if (ordered[k - 1].u == ordered[k].u && ordered[k - 1].v == ordered[k].v)
-      throw InputError("particles " + std::to_string(network.id(ordered[k].u)) + " and " +
-                       std::to_string(network.id(ordered[k].v)) + " are in contact twice");
+    if (ordered[k - 1].u == ordered[k].u && ordered[k - 1].v == ordered[k].v) {
+      const auto repeat = network.first_repeated_contact();
+      if (!repeat) throw Error("build_filtration: a repeated pair the network does not find");  // unreachable
+      const auto c = repeat->first;
+      const auto a = std::min(network.contact_i(c), network.contact_j(c)), b = std::max(network.contact_i(c), network.contact_j(c));
+      throw InputError("particles " + std::to_string(network.id(a)) + " and " + std::to_string(network.id(b)) +
+                       " are in contact twice");
+    }
 }
 
 // Byte `byte` (0 = lowest) of the key that orders edges by decreasing value:

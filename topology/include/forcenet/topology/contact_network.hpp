@@ -110,13 +110,22 @@ public:
   std::span<const ParticleIndex> contact_j() const noexcept { return j_; }
   std::span<const Force> forces() const noexcept { return force_; }
 
+  // The rule on repeated contacts, one for every builder (the readers, the
+  // Python arrays, the filtration): a pair of particles is in contact at most
+  // once, and a particle touches a wall at most once. add_contact does not
+  // check it (it would need a lookup per contact); builders ask once, at the
+  // end, and word the error for their input.
+  //
   // The first contact that repeats the pair of particles of an earlier one
   // (in either order), as {repeat, first}: the smallest such contact index and
   // the index of the earliest contact of the same pair; nullopt when every pair
-  // is listed once. Linear in particles plus contacts (a counting sort by the
-  // lower index, scratch arrays kept across calls), for builders that check
-  // what add_contact does not.
+  // is listed once. Linear in particles plus contacts: one pass when the
+  // contacts come grouped by their lower index, else a counting sort by the
+  // lower index (scratch arrays kept across calls).
   std::optional<std::pair<std::size_t, std::size_t>> first_repeated_contact() const;
+  // The same for wall contacts: the first one that repeats the (particle,
+  // wall) of an earlier one, with the earliest of that pair.
+  std::optional<std::pair<std::size_t, std::size_t>> first_repeated_wall_contact() const;
 
   // --- wall contacts -----------------------------------------------------
   void add_wall_contact(ParticleIndex p, Wall wall, Force force, Force normal = kUnknown,
