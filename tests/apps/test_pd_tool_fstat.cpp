@@ -3,6 +3,7 @@
 // text), absent for other inputs, and the single note `series` gives for a run.
 #include <nlohmann/json.hpp>
 
+#include "fstat_samples.hpp"
 #include "pd_tool_fixture.hpp"
 
 namespace forcenet::testing {
@@ -10,19 +11,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Time block t=0.5: a triangle of disks 0 1 2, each pair listed twice as
-// MercuryDPM writes it; 1-2 is opening (fn < 0); 0-3 is a liquid bridge
-// (overlap < 0, and fn < 0 too).
-const std::string kFirst =
-    "# 0.5 1\n# 0 0 0 4 4 0\n# 0.5 0.5 0 0 0 0\n"
-    "0.5 0 1 1.5 1 0 0.01 0 3 4 1 0 0 0 1 0\n"
-    "0.5 1 0 1.5 1 0 0.01 0 3 4 -1 0 0 0 -1 0\n"
-    "0.5 1 2 2 1.5 0 0.002 0 -0.6 0.8 0 1 0 1 0 0\n"
-    "0.5 2 1 2 1.5 0 0.002 0 -0.6 0.8 0 -1 0 -1 0 0\n"
-    "0.5 0 2 1.5 1.5 0 0.01 0 2 0 0 1 0 0 0 0\n"
-    "0.5 2 0 1.5 1.5 0 0.01 0 2 0 0 -1 0 0 0 0\n"
-    "0.5 0 3 1 0.5 0 -0.001 0 -0.02 0 0 -1 0 0 0 0\n"
-    "0.5 3 0 1 0.5 0 -0.001 0 -0.02 0 0 1 0 0 0 0\n";
+// Time block t=0.5: the opening triangle with a liquid bridge (fstat_samples.hpp).
+const std::string& kFirst = kFstatOpeningTriangle;
 // Time block t=1: the same triangle with 1-2 and 0-2 both pulling, no bridge.
 const std::string kSecond =
     "# 1 1\n# 0 0 0 4 4 0\n# 0.5 0.5 0 0 0 0\n"

@@ -12,6 +12,7 @@
 #include "forcenet/error.hpp"
 #include "forcenet/io/mercury.hpp"
 #include "run_command.hpp"
+#include "scratch_test.hpp"
 
 namespace forcenet::io {
 namespace {
@@ -19,16 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using topology::Wall;
 
-class Fstat : public ::testing::Test {
-protected:
-  fs::path dir = forcenet::testing::scratch_dir("fstat");
-  void TearDown() override { fs::remove_all(dir); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const auto p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-};
+using Fstat = forcenet::testing::ScratchTest;
 
 std::string header(const std::string& t, int marker, const std::string& box = "0 0 0 4 4 0") {
   return "# " + t + " " + std::to_string(marker) + "\n# " + box + "\n# 0.5 0.5 0 0 0 0\n";

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "fstat_samples.hpp"
 #include "run_command.hpp"
+#include "scratch_test.hpp"
 
 namespace {
 
@@ -14,14 +16,11 @@ namespace fs = std::filesystem;
 using forcenet::testing::run_command;
 using forcenet::testing::shell_quote;
 
-class PdToolReaders : public ::testing::Test {
+class PdToolReaders : public forcenet::testing::ScratchTest {
 protected:
-  fs::path dir = forcenet::testing::scratch_dir("pd-tool-readers");
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return shell_quote(p.string());
+  // The file, shell-quoted for a command line.
+  std::string write_arg(const std::string& name, const std::string& text) const {
+    return shell_quote(write(name, text).string());
   }
   static forcenet::testing::CommandResult pd(const std::string& arguments) {
     return run_command(shell_quote(PD_TOOL) + " " + arguments);
@@ -32,21 +31,11 @@ protected:
   }
 };
 
-// A triangle of disks 0 1 2 (each pair listed twice, as MercuryDPM does);
-// the 1-2 contact is opening (fn < 0); 0-3 is a liquid bridge (overlap < 0).
-const std::string kFstat =
-    "# 0.5 1\n# 0 0 0 4 4 0\n# 0.5 0.5 0 0 0 0\n"
-    "0.5 0 1 1.5 1 0 0.01 0 3 4 1 0 0 0 1 0\n"
-    "0.5 1 0 1.5 1 0 0.01 0 3 4 -1 0 0 0 -1 0\n"
-    "0.5 1 2 2 1.5 0 0.002 0 -0.6 0.8 0 1 0 1 0 0\n"
-    "0.5 2 1 2 1.5 0 0.002 0 -0.6 0.8 0 -1 0 -1 0 0\n"
-    "0.5 0 2 1.5 1.5 0 0.01 0 2 0 0 1 0 0 0 0\n"
-    "0.5 2 0 1.5 1.5 0 0.01 0 2 0 0 -1 0 0 0 0\n"
-    "0.5 0 3 1 0.5 0 -0.001 0 -0.02 0 0 -1 0 0 0 0\n"
-    "0.5 3 0 1 0.5 0 -0.001 0 -0.02 0 0 1 0 0 0 0\n";
+// The opening triangle with a liquid bridge (fstat_samples.hpp).
+const std::string& kFstat = forcenet::testing::kFstatOpeningTriangle;
 
 TEST_F(PdToolReaders, FstatNormalAndNoncontactChoices) {
-  const auto f = write("run.fstat", kFstat);
+  const auto f = write_arg("run.fstat", kFstat);
   const auto base = pd("summary --rattlers keep " + f);
   EXPECT_EQ(contacts(base), 3u);
   EXPECT_NE(base.err.find("run.fstat t=0.5: 1 of 3 contacts have fn < 0 (a pulling normal force): their force is "
@@ -67,13 +56,13 @@ TEST_F(PdToolReaders, FstatNormalAndNoncontactChoices) {
   const auto bad = pd("summary --fstat-normal abs " + f);
   EXPECT_NE(bad.exit_code, 0);
   // A file without negative forces or bridges gets no note.
-  const auto quiet = pd("summary " + write("quiet.fstat", kFstat.substr(0, kFstat.find("0.5 1 2"))));
+  const auto quiet = pd("summary " + write_arg("quiet.fstat", kFstat.substr(0, kFstat.find("0.5 1 2"))));
   EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
 }
 
 TEST_F(PdToolReaders, ColumnsReadsAContactTable) {
-  const auto csv = write("lab.csv", "frame,ft,b,fn,a\n1,0.3,7,0.4,3\n1,0,9,1.5,7\n1,0.2,3,1,9\n");
+  const auto csv = write_arg("lab.csv", "frame,ft,b,fn,a\n1,0.3,7,0.4,3\n1,0,9,1.5,7\n1,0.2,3,1,9\n");
   const auto r = pd("summary --rattlers keep --columns i=a,j=b,normal=fn,tangential=ft " + csv);
   EXPECT_EQ(contacts(r), 3u);
   // Without --columns the header line is no contact.
@@ -83,7 +72,7 @@ TEST_F(PdToolReaders, ColumnsReadsAContactTable) {
   EXPECT_NE(missing.err.find("lab.csv:1: no column 'c' (j) in the header (columns: frame, ft, b, fn, a)"),
             std::string::npos)
       << missing.err;
-  const auto run = pd("series --columns i=a,j=b,force=fn " + write("run.fstat", kFstat));
+  const auto run = pd("series --columns i=a,j=b,force=fn " + write_arg("run.fstat", kFstat));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--columns: reads one contact table (FILE)"), std::string::npos) << run.err;
 }

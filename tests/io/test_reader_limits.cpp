@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "run_command.hpp"
+#include "scratch_test.hpp"
 
 namespace {
 
@@ -21,16 +22,8 @@ namespace fs = std::filesystem;
 using forcenet::testing::run_command;
 using forcenet::testing::shell_quote;
 
-class ReaderLimits : public ::testing::Test {
+class ReaderLimits : public forcenet::testing::ScratchTest {
 protected:
-  fs::path dir = forcenet::testing::scratch_dir("reader-limits");
-  void TearDown() override { fs::remove_all(dir); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    const auto p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
   fs::path write_gz(const std::string& name, const std::string& text) {
     const auto p = dir / name;
     gzFile f = gzopen(p.string().c_str(), "wb");
