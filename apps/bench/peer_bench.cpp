@@ -53,6 +53,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/topology/persistence.hpp"
@@ -64,20 +65,12 @@ namespace {
 
 // CPU time of this process: on a shared machine wall time measures the other
 // sessions as much as the method (every method here runs on one thread).
-double now_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
+constexpr auto kClock = forcenet::bench::CpuClock::Process;
+double now_ms() { return forcenet::bench::cpu_ms(kClock); }
 
-double best_ms(int reps, const std::function<void()>& f) {
-  double best = 1e300;
-  for (int r = 0; r < reps; ++r) {
-    const double t0 = now_ms();
-    f();
-    best = std::min(best, now_ms() - t0);
-  }
-  return best;
+template <class F>
+double best_ms(int reps, F&& f) {
+  return forcenet::bench::best_of(forcenet::bench::time_runs(reps, kClock, f));
 }
 
 // --- PHAT -------------------------------------------------------------------
@@ -301,13 +294,9 @@ int main(int argc, char** argv) {
   try {
     fs::create_directories(tmp);
     for (const auto& file : files) {
-      double t_read = 1e300;
       ft::ContactNetwork net(2);
-      for (int r = 0; r < reps; ++r) {
-        const double t0 = now_ms();
-        net = forcenet::io::read_contact_file(file, forcenet::io::companion_positions(file));
-        t_read = std::min(t_read, now_ms() - t0);
-      }
+      const double t_read =
+          best_ms(reps, [&] { net = forcenet::io::read_contact_file(file, forcenet::io::companion_positions(file)); });
       if (net.dim() != 2) throw forcenet::InputError(file + ": peer_bench handles 2D networks only");
       ft::FiltrationOptions opts;
       opts.normalize = ft::Normalization::None;

@@ -9,8 +9,6 @@
 // Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), as stage_bench
 // measures, so that a loaded machine's waits do not count; the file is in the
 // page cache after the first repetition, which is what "memory speed" means.
-#include <ctime>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/lammps.hpp"
@@ -27,12 +26,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-
-double cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
 
 struct Count {
   std::size_t snapshots = 0, particles = 0, contacts = 0;
@@ -91,15 +84,9 @@ int main(int argc, char** argv) {
         if (e == std::string::npos) break;
         b = e + 1;
       }
-      std::vector<double> ms;
       Count count;
-      for (int r = 0; r < reps; ++r) {
-        const double t0 = cpu_ms();
-        count = read_once(kind, spec);
-        ms.push_back(cpu_ms() - t0);
-      }
-      std::sort(ms.begin(), ms.end());
-      const double median = ms[ms.size() / 2];
+      const double median = forcenet::bench::median_of(
+          forcenet::bench::time_runs(reps, forcenet::bench::CpuClock::Thread, [&] { count = read_once(kind, spec); }));
       const std::string shown = fs::path(spec.substr(0, spec.find(','))).filename().string();
       std::printf("%-8s %-40s %9.2f %10.2f %9.1f %12zu %10zu\n", kind.c_str(), shown.c_str(), bytes / 1e6, median,
                   bytes / 1e6 / (median / 1e3), count.contacts, count.snapshots);
