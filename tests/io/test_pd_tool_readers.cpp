@@ -12,7 +12,6 @@
 
 namespace {
 
-namespace fs = std::filesystem;
 using forcenet::testing::run_command;
 using forcenet::testing::shell_quote;
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "forcenet/error.hpp"
 #include "workspace.hpp"
@@ -168,6 +170,26 @@ void ContactNetwork::reject_contact(ParticleIndex i, ParticleIndex j, Force forc
   throw Error("ContactNetwork::reject_contact: the contact is valid");  // unreachable: add_contact's test failed
 }
 
+namespace {
+
+// keys[c] = {key of record c, c}: the first record whose key an earlier one
+// has, with the earliest record of that key, by sorting.
+std::optional<std::pair<std::size_t, std::size_t>> first_repeat_by_sorting(
+    std::vector<std::pair<std::uint64_t, std::size_t>> keys) {
+  std::sort(keys.begin(), keys.end());
+  std::optional<std::pair<std::size_t, std::size_t>> found;
+  for (std::size_t k = 1, first = 0; k < keys.size(); ++k) {
+    if (keys[k].first != keys[k - 1].first) {
+      first = k;
+    } else if (k == first + 1 && (!found || keys[k].second < found->first)) {
+      found = std::pair{keys[k].second, keys[first].second};
+    }
+  }
+  return found;
+}
+
+}  // namespace
+
 std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeated_contact() const {
   const std::size_t n = i_.size(), particles = ids_.size();
   if (n < 2) return std::nullopt;
@@ -176,16 +198,7 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
     std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
     for (std::size_t c = 0; c < n; ++c)
       keys[c] = {(std::uint64_t{std::min(i_[c], j_[c])} << 32) | std::max(i_[c], j_[c]), c};
-    std::sort(keys.begin(), keys.end());
-    std::optional<std::pair<std::size_t, std::size_t>> found;
-    for (std::size_t k = 1, first = 0; k < n; ++k) {
-      if (keys[k].first != keys[k - 1].first) {
-        first = k;
-      } else if (k == first + 1 && (!found || keys[k].second < found->first)) {
-        found = std::pair{keys[k].second, keys[first].second};
-      }
-    }
-    return found;
+    return first_repeat_by_sorting(std::move(keys));
   }
   const auto lo = [&](std::size_t c) { return std::min(i_[c], j_[c]); };
   const auto hi = [&](std::size_t c) { return std::max(i_[c], j_[c]); };
@@ -263,16 +276,7 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
   std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
   for (std::size_t c = 0; c < n; ++c)
     keys[c] = {(std::uint64_t{wall_particle_[c]} << 3) | static_cast<std::uint64_t>(wall_[c]), c};
-  std::sort(keys.begin(), keys.end());
-  std::optional<std::pair<std::size_t, std::size_t>> found;
-  for (std::size_t k = 1, first = 0; k < n; ++k) {
-    if (keys[k].first != keys[k - 1].first) {
-      first = k;
-    } else if (k == first + 1 && (!found || keys[k].second < found->first)) {
-      found = std::pair{keys[k].second, keys[first].second};
-    }
-  }
-  return found;
+  return first_repeat_by_sorting(std::move(keys));
 }
 
 void ContactNetwork::add_wall_contact(ParticleIndex p, Wall wall, Force force, Force normal,
