@@ -51,6 +51,7 @@ add_subdirectory(ensemble)
 if(FORCENET_WITH_DEM AND EXISTS "${PROJECT_SOURCE_DIR}/dem/CMakeLists.txt")
   add_subdirectory(dem)
 endif()
+add_subdirectory(frontend)  # what pd-tool, compress-demo and the Python module share
 
 if(FORCENET_BUILD_APPS)
   # compress-demo spreads ensemble realizations over MPI ranks when MPI is found.

@@ -1,7 +1,7 @@
 add_executable(compress-demo main.cpp demo.cpp ensemble_run.cpp eta.cpp run_log.cpp build_id.cpp)
 # run.txt names the commit the binary was built from (docs/ensembles.md).
 forcenet_add_build_id(compress-demo)
-target_link_libraries(compress-demo PRIVATE forcenet::dem forcenet::io forcenet::topology forcenet::ensemble CLI11::CLI11)
+target_link_libraries(compress-demo PRIVATE forcenet::frontend forcenet::dem forcenet::io forcenet::topology forcenet::ensemble CLI11::CLI11)
 forcenet_set_warnings(compress-demo)
 # Ensembles under mpirun (docs/ensembles.md); without MPI a run under mpirun says so.
 if(FORCENET_WITH_MPI)

@@ -60,12 +60,6 @@ std::vector<std::string> recorded_builds(const std::string& run_txt) {
   return ids;
 }
 
-std::string stage_name(std::size_t stage) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stage-%03zu", stage);
-  return buf;
-}
-
 std::string format_seconds(double s) {
   char buf[32];
   if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);

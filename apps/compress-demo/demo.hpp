@@ -11,6 +11,8 @@
 
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/dem/run_setup.hpp"
+#include "forcenet/frontend/options.hpp"
+#include "forcenet/frontend/stage_writer.hpp"
 
 namespace compress_demo {
 
@@ -52,7 +54,7 @@ std::string without_build_lines(const std::string& run_txt);
 std::vector<std::string> recorded_builds(const std::string& run_txt);
 
 std::string read_text(const std::filesystem::path& path);
-std::string stage_name(std::size_t stage);  // "stage-007"
+using forcenet::frontend::stage_name;  // "stage-007"
 std::string format_seconds(double s);
 // A double that reads back exactly (%.17g): arguments and parameter files.
 std::string exact(double v);
@@ -68,7 +70,7 @@ struct EnsembleConfig {
   std::size_t jobs = 1;
   bool analyze = false;
   bool figures = true;
-  std::string thresholds = "0:3:0.1";
+  std::string thresholds = forcenet::frontend::defaults::ensemble_thresholds;
   std::optional<double> mean_force_max;  // newtons
   bool out_dir_given = false;
 };

@@ -30,6 +30,7 @@
 #include "demo.hpp"
 #include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/frontend/thresholds.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
@@ -117,39 +118,10 @@ private:
 
 // --- parameters ------------------------------------------------------------
 
+// --thresholds: the front-ends' one grammar, with the ensemble's rules
+// (increasing, at most 10000: one row per threshold and stage).
 std::vector<double> parse_thresholds(const std::string& text) {
-  auto number = [&](const std::string& s) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || !std::isfinite(v))
-      throw forcenet::InputError("--thresholds: '" + s + "' is not a number (expected LO:HI:STEP or a,b,c)");
-    return v;
-  };
-  std::vector<double> out;
-  if (text.find(':') != std::string::npos) {
-    std::vector<std::string> parts;
-    std::stringstream ss(text);
-    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
-    if (parts.size() != 3) throw forcenet::InputError("--thresholds: expected LO:HI:STEP, got '" + text + "'");
-    const double lo = number(parts[0]), hi = number(parts[1]), step = number(parts[2]);
-    if (lo < 0 || hi < lo || !(step > 0))
-      throw forcenet::InputError("--thresholds: need 0 <= LO <= HI and STEP > 0, got '" + text + "'");
-    if ((hi - lo) / step > 10000) throw forcenet::InputError("--thresholds: more than 10000 thresholds");
-    out = ft::threshold_grid(lo, hi, step);
-  } else {
-    std::stringstream ss(text);
-    for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p));
-    for (std::size_t k = 0; k < out.size(); ++k)
-      if (out[k] < 0 || (k > 0 && out[k] <= out[k - 1]))
-        throw forcenet::InputError("--thresholds: a list must be non-negative and increasing, got '" + text + "'");
-  }
-  if (out.empty()) throw forcenet::InputError("--thresholds: no threshold");
-  return out;
+  return forcenet::frontend::parse_thresholds(text, "--thresholds", forcenet::frontend::ensemble_threshold_rules());
 }
 
 std::string run_dir_name(std::size_t r, std::size_t realizations) {

@@ -46,39 +46,16 @@ using compress_demo::TimeLeft;
 using compress_demo::die_of;
 using compress_demo::pending_stop_signal;
 using compress_demo::signal_name;
+using forcenet::frontend::StageTopology;
+using forcenet::frontend::StageWriter;
 
 namespace {
-
-struct TopologyLine {
-  bool ok = false;
-  std::string error;
-  ft::PersistenceResult result;
-};
-
-TopologyLine topology_of(const ft::ContactNetwork& net, const ft::PersistenceBackend& backend) {
-  TopologyLine t;
-  if (net.contact_count() == 0) {
-    t.error = "no contacts";
-    return t;
-  }
-  try {
-    t.result = ft::compute_persistence(net, ft::FiltrationOptions{}, backend);
-    t.ok = true;
-  } catch (const forcenet::InputError& e) {
-    t.error = e.what();
-  }
-  return t;
-}
 
 // Thrown from the progress report when a stop signal is pending: it unwinds
 // the stage (nothing of it is written) so the run can record why it ended.
 struct Stopped {
   int signal;
 };
-
-const char* kCsvHeader =
-    "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
-    "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,B0,B1,B2,TP0,TP1,TP2\n";
 
 // --vtk: the stage for ParaView as OUT/stage-NNN.vtp (docs/visualization.md,
 // "DEM stages"), from the snapshot and the simulation it was taken of.
@@ -173,6 +150,8 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) { o << compress_demo::run_record(print); });
     fs::remove(checkpoint, ec);
   }
+  StageWriter writer(out, D);
+  writer.keep_rows(std::move(rows));
   auto backend = ft::make_backend(ft::default_backend_name());
   auto& sim = proto.simulation();
   RunLog log(out / "progress.txt", progress_seconds);
@@ -208,7 +187,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
       },
       1000);
   dem::StageResult r;
-  TopologyLine topo;
+  StageTopology topo;
   bool any = false;
   std::size_t ran = 0;
   try {
@@ -235,48 +214,18 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
                                                      log.elapsed());
     log.update(status, true);
     const std::string base = stage_name(r.stage);
-    char provenance[256];
-    std::snprintf(provenance, sizeof provenance, "compress-demo %s %s seed %llu stage %zu rho %.6f step %llu",
-                  preset.name.c_str(), preset.size.c_str(), static_cast<unsigned long long>(cfg.seed), r.stage, r.rho,
-                  static_cast<unsigned long long>(r.total_steps));
-    forcenet::io::write_file_atomically(out / (base + ".contacts"),
-                                        [&](std::ostream& o) { forcenet::io::write_contacts(o, r.network, provenance); });
-    forcenet::io::write_file_atomically(out / (base + ".positions"),
-                                        [&](std::ostream& o) { forcenet::io::write_positions(o, r.network, provenance); });
-    topo = cfg.topology ? topology_of(r.network, *backend) : TopologyLine{};
-    std::array<std::size_t, 3> betti{0, 0, 0};
-    std::array<double, 3> tp{0, 0, 0};
-    if (topo.ok)
-      for (std::size_t k = 0; k < topo.result.diagrams.size() && k < 3; ++k) {
-        betti[k] = ft::betti_number(topo.result.diagrams[k], 0.0);
-        tp[k] = ft::total_persistence(topo.result.diagrams[k]);
-      }
+    writer.write_snapshot(r, StageWriter::provenance(preset.name, preset.size, cfg.seed, r));
+    topo = cfg.topology ? forcenet::frontend::stage_topology(r.network, *backend) : StageTopology{};
+    const auto& betti = topo.betti;
+    const auto& tp = topo.tp;
     // B0..B2 and TP0..TP2 are empty, never 0, when they were not computed:
     // --no-topology, a stage without contacts, and B2/TP2 in 2D (docs/dem.md).
-    char row[640];
-    int n = std::snprintf(row, sizeof row, "%zu,%.6f,%.8f,%.6f,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f",
-                          r.stage, r.target_rho, r.rho, r.mean_contact_number, r.mean_force, r.pressure,
-                          r.kinetic_energy, r.contacts, r.wall_contacts,
-                          static_cast<unsigned long long>(r.compression_steps),
-                          static_cast<unsigned long long>(r.relaxation_steps),
-                          static_cast<unsigned long long>(r.total_steps), r.relax_windows, r.relaxed ? 1 : 0,
-                          r.wall_seconds);
-    for (std::size_t k = 0; k < 3; ++k)
-      n += topo.ok && k < static_cast<std::size_t>(D) ? std::snprintf(row + n, sizeof row - n, ",%zu", betti[k])
-                            : std::snprintf(row + n, sizeof row - n, ",");
-    for (std::size_t k = 0; k < 3; ++k)
-      n += topo.ok && k < static_cast<std::size_t>(D) ? std::snprintf(row + n, sizeof row - n, ",%.8g", tp[k])
-                            : std::snprintf(row + n, sizeof row - n, ",");
-    std::snprintf(row + n, sizeof row - n, "\n");
-    rows.emplace_back(row);
+    writer.add_row(r, topo);
     if (cfg.vtk) {
       write_stage_vtk<D>(out / (base + ".vtp"), r, proto.simulation());
-      write_stages_pvd(out, rows);
+      write_stages_pvd(out, writer.rows());
     }
-    forcenet::io::write_file_atomically(table, [&](std::ostream& o) {
-      o << kCsvHeader;
-      for (const auto& line : rows) o << line;
-    });
+    writer.write_table();
     forcenet::io::write_file_atomically(checkpoint, [&](std::ostream& o) { proto.save(o); });
     status.phase = "stage " + std::to_string(r.stage) + " written";
 

@@ -12,7 +12,7 @@ add_executable(pd-tool
   cmd_distance.cpp
   cmd_locate.cpp
   cmd_track.cpp)
-target_link_libraries(pd-tool PRIVATE forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(pd-tool PRIVATE forcenet::frontend forcenet::io forcenet::topology CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 forcenet_set_warnings(pd-tool)
 # CLI11 is header-only and takes ~7 s to compile in each of pd-tool's twelve
 # files (common.hpp includes it): compile it once.

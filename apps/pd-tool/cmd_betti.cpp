@@ -10,7 +10,7 @@ namespace pdtool {
 void add_betti_command(CLI::App& app) {
   struct State {
     NetworkOptions network;
-    std::string thresholds = "0:3:0.05";
+    std::string thresholds = forcenet::frontend::defaults::thresholds;
     std::string output;
   };
   auto state = std::make_shared<State>();

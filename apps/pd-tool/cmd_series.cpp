@@ -6,6 +6,8 @@
 // whatever the number of threads.
 #include "common.hpp"
 
+#include "forcenet/frontend/tables.hpp"
+
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -32,30 +34,6 @@ namespace ft = forcenet::topology;
 
 namespace {
 
-std::string number(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
-
-// A CSV field: quoted only when it must be.
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string header(int top, const std::vector<double>& thresholds) {
-  std::string h = "snapshot,label,step,time,rho,particles,rattlers_removed,contacts,wall_contacts,mean_force,Z";
-  for (int k = 0; k <= top; ++k) h += ",B" + std::to_string(k) + "_at_0";
-  for (double t : thresholds)
-    for (int k = 0; k <= top; ++k) h += ",B" + std::to_string(k) + "_at_" + number(t);
-  for (int k = 0; k <= top; ++k) h += ",TP" + std::to_string(k);
-  h += ",rough,weak,medium,strong\n";
-  return h;
-}
-
 // Every row has the columns of H0..H_top, top fixed by the first snapshot.
 std::string row(std::size_t index, ft::Snapshot& s, const NetworkOptions& o, int top,
                 const std::vector<double>& thresholds, StageTotals& totals) {
@@ -72,34 +50,7 @@ std::string row(std::size_t index, ft::Snapshot& s, const NetworkOptions& o, int
   const auto r = ft::compute_persistence(graph, *backend);
   timer.lap("persistence");
   totals.count_input();
-  // Appended piece by piece (GCC 12 warns falsely about chains of + on strings).
-  std::string line;
-  auto field = [&line](const std::string& text) {
-    if (!line.empty()) line += ',';
-    line += text;
-  };
-  field(std::to_string(index));
-  field(csv_text(s.label));
-  field(s.step ? std::to_string(*s.step) : std::string());
-  field(s.time ? number(*s.time) : std::string());
-  field(s.packing_fraction ? number(*s.packing_fraction) : std::string());
-  const auto kept = r.particles - r.rattlers_removed;
-  field(std::to_string(r.particles));
-  field(std::to_string(r.rattlers_removed));
-  field(std::to_string(r.contacts));
-  field(std::to_string(s.network.wall_contact_count()));
-  // Not computed is empty, never a number (docs/formats.md): a stage without a
-  // contact has no mean force, and without a particle left no Z.
-  field(r.contacts ? number(r.mean_force) : std::string());
-  field(kept ? number(2.0 * static_cast<double>(r.contacts) / static_cast<double>(kept)) : std::string());
-  for (const auto& d : r.diagrams) field(std::to_string(ft::betti_number(d, 0.0)));
-  for (double t : thresholds)
-    for (const auto& d : r.diagrams) field(std::to_string(ft::betti_number(d, t)));
-  for (const auto& d : r.diagrams) field(number(ft::total_persistence(d)));
-  const auto bins = ft::persistence_bins(r.diagram(0));
-  for (auto n : {bins.rough, bins.weak, bins.medium, bins.strong}) field(std::to_string(n));
-  line += '\n';
-  return line;
+  return forcenet::frontend::series_row(index, s, r, thresholds);
 }
 
 struct Item {
@@ -171,7 +122,7 @@ void add_series_command(CLI::App& app) {
     StageTotals totals;
     InterruptScope interrupt;
     write_output(state->output, [&](std::ostream& out) {
-      out << header(top, thresholds);
+      out << forcenet::frontend::series_header(top, thresholds);
       std::size_t read = 0, written = 0;
       bool exhausted = false;
       auto input = [&](tbb::flow_control& fc) -> Item* {

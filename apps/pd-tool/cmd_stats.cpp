@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "forcenet/error.hpp"
+#include "forcenet/frontend/tables.hpp"
 #include "forcenet/topology/measures.hpp"
 #include "forcenet/topology/network_stats.hpp"
 
@@ -60,15 +61,11 @@ ft::StatsGraph load_stats_graph(const NetworkOptions& o, ft::WallRule walls, boo
   return graph;
 }
 
-// A defined value as a number; an undefined one (a mean over nothing, a ratio
-// without denominator) as an empty field, never as 0 or nan.
-std::string field(const std::optional<double>& value) { return value ? format_number(*value) : std::string(); }
-
 void add_stats(CLI::App& app) {
   struct State {
     NetworkOptions network;
-    std::string thresholds = "0:3:0.05";
-    std::string walls = "threshold";
+    std::string thresholds = forcenet::frontend::defaults::thresholds;
+    std::string walls = forcenet::frontend::defaults::walls;
     std::string output;
   };
   auto state = std::make_shared<State>();
@@ -87,28 +84,16 @@ void add_stats(CLI::App& app) {
                                     /*warn_without_walls=*/true);
     const auto z = ft::contact_number(g);
     const auto rows = ft::cluster_summaries(g, thresholds);
-    write_output(state->output, [&](std::ostream& out) {
-      out << "threshold,N,clusters,particles_in_clusters,contacts_in_clusters,largest_cluster,"
-             "percolating_clusters,percolating_axes,N_per,N_per_over_N,finite_clusters,S_over_N,S_plain_over_N,"
-             "Sp,Sp_cluster_mean,Z,k2,phi_c\n";
-      for (const auto& s : rows) {
-        out << format_number(s.threshold) << ',' << s.particles << ',' << s.clusters << ',' << s.particles_in_clusters << ','
-            << s.contacts_in_clusters << ',' << s.largest_cluster << ',' << s.percolating_clusters << ','
-            << ft::axes_name(s.percolating_axes) << ',' << s.percolating_particles << ','
-            << field(s.percolating_fraction_if_defined()) << ',' << s.finite_clusters << ','
-            << field(s.mean_size_fraction_if_defined()) << ',' << field(s.plain_mean_size_fraction_if_defined()) << ','
-            << field(s.shape_if_defined()) << ',' << field(s.shape_cluster_mean_if_defined()) << ','
-            << field(z.z_if_defined()) << ',' << field(z.k2_if_defined()) << ',' << field(z.phi_c_if_defined())
-            << '\n';
-      }
-    });
+    const auto table = forcenet::frontend::stats_rows(rows, z);
+    write_output(state->output,
+                 [&](std::ostream& out) { forcenet::frontend::write_csv(out, forcenet::frontend::stats_columns(), table); });
   });
 }
 
 void add_pdf(CLI::App& app) {
   struct State {
     NetworkOptions network;
-    std::size_t bins = 50;
+    std::size_t bins = forcenet::frontend::defaults::pdf_bins;
     std::string range;
     std::string output;
   };
@@ -133,12 +118,9 @@ void add_pdf(CLI::App& app) {
     }
     const auto g = load_stats_graph(state->network, ft::WallRule::Threshold, /*warn_without_walls=*/false);
     const auto h = ft::force_pdf(g, options);
-    write_output(state->output, [&](std::ostream& out) {
-      out << "bin_lo,bin_hi,count,density\n";
-      for (std::size_t k = 0; k < h.counts.size(); ++k)
-        out << format_number(h.edges[k]) << ',' << format_number(h.edges[k + 1]) << ',' << h.counts[k] << ','
-            << field(h.density_if_defined(k)) << '\n';
-    });
+    const auto table = forcenet::frontend::pdf_rows(h);
+    write_output(state->output,
+                 [&](std::ostream& out) { forcenet::frontend::write_csv(out, forcenet::frontend::pdf_columns(), table); });
   });
 }
 

@@ -233,57 +233,33 @@ void settle_dimension(ft::ContactNetwork& network, const NetworkOptions& o, cons
 }
 
 ft::FiltrationOptions filtration_options(const NetworkOptions& o) {
-  ft::FiltrationOptions f;
-  f.normalize = o.normalize == "none" ? ft::Normalization::None : ft::Normalization::Mean;
-  f.rattlers = o.rattlers == "keep" ? ft::RattlerPolicy::Keep : ft::RattlerPolicy::Remove;
-  f.three_cycles = o.three_cycles == "keep" ? ft::ThreeCycles::Keep : ft::ThreeCycles::Fill;
-  f.dim = o.dim;
-  f.max_hom = o.max_hom;
-  f.max_simplex_dim = o.max_simplex_dim;
-  f.memory_budget = ft::parse_memory_size(o.memory_budget);
-  return f;
+  forcenet::frontend::FiltrationChoice c;
+  c.normalize = o.normalize;
+  c.rattlers = o.rattlers;
+  c.three_cycles = o.three_cycles;
+  c.dim = o.dim;
+  if (o.max_hom >= 0) c.max_hom = o.max_hom;
+  c.max_simplex_dim = o.max_simplex_dim;
+  c.memory_budget = o.memory_budget;
+  return forcenet::frontend::filtration_options(c, forcenet::frontend::Naming::Cli);
 }
-
-namespace {
-
-ft::Wall wall_option(const std::string& name, const std::string& option) {
-  if (auto w = ft::parse_wall(name)) return *w;
-  throw forcenet::InputError(option + ": unknown wall name '" + name + "' (walls are x- x+ y- y+ z- z+)");
-}
-
-std::pair<std::string, std::string> split_assignment(const std::string& text, const std::string& option) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw forcenet::InputError(option + ": expected WALL=VALUE, got '" + text + "'");
-  return {text.substr(0, eq), text.substr(eq + 1)};
-}
-
-}  // namespace
 
 forcenet::io::SourceOptions source_options(const NetworkOptions& o) {
-  forcenet::io::SourceOptions s;
-  if (!o.positions.empty()) s.positions = o.positions;
-  s.no_positions = o.no_positions;
-  if (!o.atoms.empty()) s.atoms = o.atoms;
-  auto& local = s.lammps.local;
-  local.id1 = o.lammps_id1;
-  local.id2 = o.lammps_id2;
-  local.force = o.lammps_force;
-  local.normal = o.lammps_normal;
-  local.tangential = o.lammps_tangential;
-  for (const auto& w : o.lammps_walls) {
-    auto [wall, fix] = split_assignment(w, "--lammps-wall");
-    s.lammps.atoms.walls.push_back({wall_option(wall, "--lammps-wall"), fix});
-  }
-  for (const auto& w : o.fstat_walls) {
-    auto [wall, j] = split_assignment(w, "--fstat-wall");
-    s.fstat.walls.emplace_back(forcenet::io::parse_fstat_wall_index(j, "--fstat-wall"), wall_option(wall, "--fstat-wall"));
-  }
-  s.fstat.normal = forcenet::io::parse_fstat_normal(o.fstat_normal, "--fstat-normal");
-  s.fstat.keep_noncontact = forcenet::io::parse_fstat_noncontact(o.fstat_noncontact, "--fstat-noncontact");
-  s.lammps.dim = o.dim;
-  s.fstat.dim = o.dim;
-  return s;
+  forcenet::frontend::SourceChoice c;
+  if (!o.positions.empty()) c.positions = o.positions;
+  c.no_positions = o.no_positions;
+  if (!o.atoms.empty()) c.atoms = o.atoms;
+  c.dim = o.dim;
+  c.lammps_id1 = o.lammps_id1;
+  c.lammps_id2 = o.lammps_id2;
+  c.lammps_force = o.lammps_force;
+  c.lammps_normal = o.lammps_normal;
+  c.lammps_tangential = o.lammps_tangential;
+  for (const auto& w : o.lammps_walls) c.lammps_walls.push_back(forcenet::frontend::split_assignment(w, "--lammps-wall"));
+  for (const auto& w : o.fstat_walls) c.fstat_walls.push_back(forcenet::frontend::split_assignment(w, "--fstat-wall"));
+  c.fstat_normal = o.fstat_normal;
+  c.fstat_noncontact = o.fstat_noncontact;
+  return forcenet::frontend::source_options(c, forcenet::frontend::Naming::Cli);
 }
 
 std::unique_ptr<ft::SnapshotSource> open_source(const NetworkOptions& o) {
@@ -369,42 +345,7 @@ ft::PersistenceResult run_persistence(const NetworkOptions& o, StageTotals* tota
 }
 
 std::vector<double> parse_thresholds(const std::string& spec) {
-  const std::string option = typed_option({"-t", "--thresholds"});
-  const bool grid = spec.find(':') != std::string::npos;
-  const char sep = grid ? ':' : ',';
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (true) {
-    const auto end = spec.find(sep, start);
-    const std::string part = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    double value = 0;
-    auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
-    if (part.empty() || ec != std::errc() || ptr != part.data() + part.size())
-      throw forcenet::InputError(option + ": '" + part + "' is not a number (LO:HI:STEP or T1,T2,...)");
-    values.push_back(value);
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  if (grid) {
-    if (values.size() != 3)
-      throw forcenet::InputError(option + ": a grid is LO:HI:STEP, got '" + spec + "'");
-    try {
-      values = ft::threshold_grid(values[0], values[1], values[2]);
-    } catch (const forcenet::InputError& e) {
-      throw forcenet::InputError(option + " " + spec + ": " + e.what());
-    }
-  }
-  for (double t : values)
-    if (!(t >= 0)) throw forcenet::InputError(option + ": thresholds must be non-negative, got " + format_number(t));
-  return values;
-}
-
-std::string format_number(double value) {
-  if (std::isnan(value)) return "nan";
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  (void)ec;
-  return std::string(buffer, end);
+  return forcenet::frontend::parse_thresholds(spec, typed_option({"-t", "--thresholds"}));
 }
 
 void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {

@@ -19,6 +19,8 @@
 #include <ostream>
 #include <string>
 
+#include "forcenet/frontend/options.hpp"
+#include "forcenet/frontend/thresholds.hpp"
 #include "forcenet/io/snapshot_sources.hpp"
 #include "forcenet/topology/contact_network.hpp"
 #include "forcenet/topology/diagram.hpp"
@@ -32,15 +34,16 @@ struct NetworkOptions {
   std::string file;
   std::string positions;       // empty: the companion FILE.positions if it exists
   bool no_positions = false;
-  std::string normalize = "mean";
-  std::string rattlers = "remove";
-  std::string three_cycles = "fill";
+  // Defaults: forcenet::frontend::defaults, as for the Python package.
+  std::string normalize = forcenet::frontend::defaults::normalize;
+  std::string rattlers = forcenet::frontend::defaults::rattlers;
+  std::string three_cycles = forcenet::frontend::defaults::three_cycles;
   int dim = 0;
   int max_hom = -1;
   int max_simplex_dim = 0;  // 0: the full flag complex
   std::string backend;
   // Bytes persistence may need (docs/reliability.md): refused beyond it with the estimate.
-  std::string memory_budget = "8G";
+  std::string memory_budget = forcenet::frontend::defaults::memory_budget;
   bool timing = false;
   // External formats (LAMMPS dumps, MercuryDPM .fstat; docs/lammps.md).
   std::string atoms;                         // LAMMPS atom dump; empty: FILE.atoms if it exists
@@ -48,8 +51,8 @@ struct NetworkOptions {
   std::vector<std::string> lammps_tangential;
   std::vector<std::string> lammps_walls;     // WALL=FIX, e.g. y-=f_wylo
   std::vector<std::string> fstat_walls;      // WALL=J, e.g. y-=-1
-  std::string fstat_normal = "total";        // total, signed, clip, refuse (forcenet::io::FstatNormal)
-  std::string fstat_noncontact = "drop";     // drop or keep the negative-overlap lines
+  std::string fstat_normal = forcenet::frontend::defaults::fstat_normal;          // total, signed, clip, refuse
+  std::string fstat_noncontact = forcenet::frontend::defaults::fstat_noncontact;  // drop or keep the negative-overlap lines
   std::vector<std::string> columns;          // ROLE=NAME: FILE is a contact table with a header (--columns)
 };
 
@@ -113,12 +116,11 @@ std::unique_ptr<forcenet::topology::SnapshotSource> open_source(const NetworkOpt
 forcenet::topology::PersistenceResult run_persistence(const NetworkOptions& options, StageTotals* totals = nullptr,
                                                       std::optional<forcenet::io::FstatCounts>* fstat = nullptr);
 
-// --thresholds: "START:STOP:STEP" (an inclusive grid, forcenet::topology::threshold_grid)
-// or a list "T1,T2,...". Throws InputError for anything else or a negative threshold.
+// -t/--thresholds: forcenet::frontend::parse_thresholds, messages naming the option as typed.
 std::vector<double> parse_thresholds(const std::string& spec);
 
 // The shortest text that reads back as the same double ("nan" for NaN).
-std::string format_number(double value);
+using forcenet::frontend::format_number;
 
 // Writes to `path` through a temporary file and rename, or to stdout when path is empty or "-".
 void write_output(const std::string& path, const std::function<void(std::ostream&)>& write);
