@@ -69,7 +69,7 @@ pybind11_add_module(forcenet_python MODULE NO_EXTRAS src/module.cpp src/convert.
 set_target_properties(forcenet_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${FORCENET_PYTHON_DIR}")
-target_link_libraries(forcenet_python PRIVATE forcenet::topology forcenet::io forcenet::ensemble
+target_link_libraries(forcenet_python PRIVATE forcenet::frontend forcenet::topology forcenet::io forcenet::ensemble
                                               nlohmann_json::nlohmann_json)
 if(TARGET forcenet_dem)
   target_link_libraries(forcenet_python PRIVATE forcenet::dem)
@@ -127,7 +127,7 @@ if(FORCENET_BUILD_TESTS)
     list(APPEND _env "FORCENET_COMPRESS_DEMO=$<TARGET_FILE:compress-demo>")
   endif()
   # One ctest per file, so that ctest -j2 spreads them and a failure names its area.
-  foreach(_t core cli measures errors threads dem examples install diagrams readers)
+  foreach(_t core cli measures errors threads dem examples install diagrams readers frontends)
     add_test(NAME python_${_t}
              COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider
                      "${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${_t}.py"

@@ -109,6 +109,7 @@ add_subdirectory(figures)
 add_subdirectory(report)
 add_subdirectory(docs)  # the docs' examples run (tests/docs)
 add_subdirectory(ensemble)
+add_subdirectory(frontend)  # forcenet::frontend, the layer the three front-ends share
 
 # The docs name no path of the machine that wrote them.
 add_test(NAME docs_have_no_machine_paths

@@ -18,8 +18,6 @@ std::string option_name(const std::string& key, Naming naming) {
   return name;
 }
 
-namespace {
-
 const std::string& one_of(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed,
                           Naming naming) {
   std::string list;
@@ -29,6 +27,8 @@ const std::string& one_of(const std::string& key, const std::string& value, std:
   }
   throw InputError(option_name(key, naming) + ": '" + value + "' is not one of " + list);
 }
+
+namespace {
 
 void check_dim(int dim, Naming naming) {
   if (dim != 0 && dim != 2 && dim != 3)

@@ -23,8 +23,13 @@ __all__ = [
     "dem", "ensemble", "testing",
 ]
 
-_FILTRATION_DEFAULTS = dict(normalize="mean", rattlers="remove", three_cycles="fill", max_hom=None,
-                            max_simplex_dim=None, backend="native", dim=None, memory_budget="8G")
+# Every default of the keywords below is the library's (forcenet::frontend::defaults).
+_D = _core._defaults
+
+# persistence()'s keywords and defaults: those a function passing them on to it accepts.
+_FILTRATION_DEFAULTS = dict(normalize=_D["normalize"], rattlers=_D["rattlers"], three_cycles=_D["three_cycles"],
+                            max_hom=None, max_simplex_dim=None, backend=_D["backend"], dim=None,
+                            memory_budget=_D["memory_budget"])
 
 # "Not given", for keywords whose use must be told from their default.
 _UNSET = object()
@@ -109,8 +114,8 @@ def snapshots(path, **options):
     return _core._Snapshots(_os.fspath(path), options)
 
 
-def persistence(network, *, normalize="mean", rattlers="remove", three_cycles="fill", max_hom=None,
-                max_simplex_dim=None, backend="native", dim=None, memory_budget="8G"):
+def persistence(network, *, normalize=_D["normalize"], rattlers=_D["rattlers"], three_cycles=_D["three_cycles"],
+                max_hom=None, max_simplex_dim=None, backend=_D["backend"], dim=None, memory_budget=_D["memory_budget"]):
     """Persistence diagrams of a network in the superlevel convention of
     docs/conventions.md (the options are pd-tool diagrams' own). The GIL is
     released while the library computes."""
@@ -243,7 +248,8 @@ def summary(network, **options):
     return out
 
 
-def stats(network, thresholds="0:3:0.05", *, walls="threshold", normalize="mean", rattlers="remove", dim=None):
+def stats(network, thresholds=_D["thresholds"], *, walls=_D["walls"], normalize=_D["normalize"],
+          rattlers=_D["rattlers"], dim=None):
     """The paper's network statistics at force thresholds: a Table whose columns
     are those of ``pd-tool stats`` (threshold, N, clusters, ..., Z, k2, phi_c)."""
     _check_network(network)
@@ -251,7 +257,7 @@ def stats(network, thresholds="0:3:0.05", *, walls="threshold", normalize="mean"
                               _text(rattlers, "rattlers"), _dim(dim)))
 
 
-def pdf(network, bins=50, *, range=None, normalize="mean", rattlers="remove", dim=None):
+def pdf(network, bins=_D["pdf_bins"], *, range=None, normalize=_D["normalize"], rattlers=_D["rattlers"], dim=None):
     """The force PDF: a Table bin_lo, bin_hi, count, density, as ``pd-tool pdf``.
     range: (lo, hi); default 0 to the largest force."""
     _check_network(network)
@@ -296,8 +302,8 @@ def distance(a, b, *, metric="bottleneck", p=2, hom_dim=None, essential="match",
     return got
 
 
-def locate(network, hom_dim, *, point=None, top=None, normalize="mean", rattlers="remove", three_cycles="fill",
-           dim=None):
+def locate(network, hom_dim, *, point=None, top=None, normalize=_D["normalize"], rattlers=_D["rattlers"],
+           three_cycles=_D["three_cycles"], dim=None):
     """The particles (original ids) behind diagram points, as ``pd-tool locate``:
     a dict with 'points', each with index, birth, death, essential, persistence
     and, for H0, cluster_at_birth and cluster_before_death, for H1, cycle.

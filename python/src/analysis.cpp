@@ -13,6 +13,9 @@
 
 #include "bindings.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/frontend/options.hpp"
+#include "forcenet/frontend/tables.hpp"
+#include "forcenet/frontend/thresholds.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
 #include "forcenet/io/diagram_file.hpp"
@@ -30,12 +33,7 @@ namespace forcenet::python {
 namespace {
 
 std::string one_of(const std::string& option, const std::string& value, std::initializer_list<const char*> allowed) {
-  std::string list;
-  for (const char* a : allowed) {
-    if (value == a) return value;
-    list += (list.empty() ? "" : ", ") + std::string(a);
-  }
-  throw InputError(option + ": '" + value + "' is not one of " + list);
+  return frontend::one_of(option, value, allowed, frontend::Naming::Python);
 }
 
 }  // namespace
@@ -46,26 +44,26 @@ void reject_keywords(const py::kwargs& extra, const std::string& function) {
                          "'");
 }
 
+frontend::FiltrationChoice filtration_choice(const std::string& normalize, const std::string& rattlers,
+                                            const std::string& three_cycles, int dim, const std::optional<int>& max_hom,
+                                            const std::optional<int>& max_simplex_dim, const std::string& memory_budget) {
+  frontend::FiltrationChoice c;
+  c.normalize = normalize;
+  c.rattlers = rattlers;
+  c.three_cycles = three_cycles;
+  c.dim = dim;
+  c.max_hom = max_hom;
+  c.max_simplex_dim = max_simplex_dim;
+  c.memory_budget = memory_budget;
+  return c;
+}
+
 ft::FiltrationOptions filtration_options(const std::string& normalize, const std::string& rattlers,
                                          const std::string& three_cycles, int dim, const std::optional<int>& max_hom,
                                          const std::optional<int>& max_simplex_dim, const std::string& memory_budget) {
-  ft::FiltrationOptions f;
-  f.normalize = one_of("normalize", normalize, {"mean", "none"}) == "none" ? ft::Normalization::None
-                                                                           : ft::Normalization::Mean;
-  f.rattlers = one_of("rattlers", rattlers, {"remove", "keep"}) == "keep" ? ft::RattlerPolicy::Keep
-                                                                          : ft::RattlerPolicy::Remove;
-  f.three_cycles = one_of("three_cycles", three_cycles, {"fill", "keep"}) == "keep" ? ft::ThreeCycles::Keep
-                                                                                   : ft::ThreeCycles::Fill;
-  if (dim != 0 && dim != 2 && dim != 3) throw InputError("dim must be 2 or 3, got " + std::to_string(dim));
-  f.dim = dim;
-  if (max_hom && (*max_hom < 0 || *max_hom > 3))
-    throw InputError("max_hom must be between 0 and 3, got " + std::to_string(*max_hom));
-  f.max_hom = max_hom ? *max_hom : -1;
-  if (max_simplex_dim && (*max_simplex_dim < 0 || *max_simplex_dim > 4))
-    throw InputError("max_simplex_dim must be between 0 and 4, got " + std::to_string(*max_simplex_dim));
-  f.max_simplex_dim = max_simplex_dim ? *max_simplex_dim : 0;
-  f.memory_budget = ft::parse_memory_size(memory_budget);
-  return f;
+  return frontend::filtration_options(
+      filtration_choice(normalize, rattlers, three_cycles, dim, max_hom, max_simplex_dim, memory_budget),
+      frontend::Naming::Python);
 }
 
 namespace {
@@ -231,39 +229,16 @@ std::string to_json(const Result& r) {
   return out.str();
 }
 
+// thresholds=: a spec string (forcenet::frontend::parse_thresholds, as
+// pd-tool's -t) or numbers, which follow the same rules.
 std::vector<double> thresholds_of(const py::object& spec) {
+  if (py::isinstance<py::str>(spec)) return frontend::parse_thresholds(spec.cast<std::string>(), "thresholds");
   std::vector<double> t;
-  if (py::isinstance<py::str>(spec)) {
-    const auto text = spec.cast<std::string>();
-    std::vector<double> v;
-    std::stringstream in(text);
-    std::string part;
-    const char sep = text.find(':') != std::string::npos ? ':' : ',';
-    while (std::getline(in, part, sep)) {
-      std::size_t used = 0;
-      double x = 0;
-      try {
-        x = std::stod(part, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (part.empty() || used != part.size()) throw InputError("thresholds: '" + part + "' is not a number");
-      v.push_back(x);
-    }
-    if (sep == ':') {
-      if (v.size() != 3) throw InputError("thresholds: a grid is START:STOP:STEP, got '" + text + "'");
-      t = ft::threshold_grid(v[0], v[1], v[2]);
-    } else {
-      t = v;
-    }
-  } else {
-    const auto a = py::array_t<double, py::array::forcecast>::ensure(spec);
-    if (!a || a.ndim() > 1) throw InputError("thresholds: expected numbers or 'START:STOP:STEP'");
-    const auto n = a.ndim() == 0 ? 1 : a.shape(0);
-    for (py::ssize_t k = 0; k < n; ++k) t.push_back(a.data()[k]);
-  }
-  for (double x : t)
-    if (!(x >= 0)) throw InputError("thresholds must be non-negative, got " + std::to_string(x));
+  const auto a = py::array_t<double, py::array::forcecast>::ensure(spec);
+  if (!a || a.ndim() > 1) throw InputError("thresholds: expected numbers or 'LO:HI:STEP'");
+  const auto n = a.ndim() == 0 ? 1 : a.shape(0);
+  for (py::ssize_t k = 0; k < n; ++k) t.push_back(a.data()[k]);
+  frontend::check_thresholds(t, "thresholds");
   return t;
 }
 
@@ -298,11 +273,39 @@ py::dict bins(const Result& r, int hom_dim, double rough_max_lifespan, double me
   return d;
 }
 
+// A table as NumPy columns named as pd-tool's CSV names them: counts as
+// int64, numbers as float64 with NaN where the CSV leaves a field empty (a
+// mean or ratio over nothing), texts as a str array.
+template <class Row>
+py::dict columns_of(const std::vector<frontend::Column<Row>>& columns, const std::vector<Row>& rows) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  const auto nan = std::numeric_limits<double>::quiet_NaN();
+  py::dict d;
+  for (const auto& c : columns) {
+    if (c.kind == frontend::CellKind::Count) {
+      py::array_t<std::int64_t> a(n);
+      for (py::ssize_t k = 0; k < n; ++k)
+        a.mutable_data()[k] = static_cast<std::int64_t>(std::get<std::size_t>(c.get(rows[static_cast<std::size_t>(k)])));
+      d[c.name] = a;
+    } else if (c.kind == frontend::CellKind::Number) {
+      py::array_t<double> a(n);
+      for (py::ssize_t k = 0; k < n; ++k)
+        a.mutable_data()[k] = std::get<std::optional<double>>(c.get(rows[static_cast<std::size_t>(k)])).value_or(nan);
+      d[c.name] = a;
+    } else {
+      py::list text;
+      for (const auto& r : rows) text.append(std::get<std::string>(c.get(r)));
+      d[c.name] = py::module_::import("numpy").attr("array")(text);
+    }
+  }
+  return d;
+}
+
 ft::StatsGraph stats_graph(const NetworkPtr& network, const std::string& walls, const std::string& normalize,
                            const std::string& rattlers, int dim) {
-  ft::StatsOptions o;
-  o.filtration = filtration_options(normalize, rattlers, "fill", dim, std::nullopt, std::nullopt, "0");
-  o.walls = one_of("walls", walls, {"threshold", "any"}) == "any" ? ft::WallRule::Any : ft::WallRule::Threshold;
+  const auto o = frontend::stats_options(
+      filtration_choice(normalize, rattlers, frontend::defaults::three_cycles, dim, std::nullopt, std::nullopt, "0"),
+      walls, frontend::Naming::Python);
   py::gil_scoped_release unlocked;
   return ft::build_stats_graph(*network, o);
 }
@@ -319,39 +322,7 @@ py::dict stats(const NetworkPtr& network, const py::object& thresholds, const st
     z = ft::contact_number(g);
     rows = ft::cluster_summaries(g, t);
   }
-  const auto n = rows.size();
-  auto col = [&](auto get) {
-    using T = decltype(get(rows[0]));
-    py::array_t<T> a(static_cast<py::ssize_t>(n));
-    for (std::size_t k = 0; k < n; ++k) a.mutable_data()[k] = get(rows[k]);
-    return a;
-  };
-  using S = ft::ClusterSummary;
-  auto count = [](std::size_t v) { return static_cast<std::int64_t>(v); };
-  // NaN where pd-tool stats leaves a field empty: a mean or ratio over nothing.
-  const auto nan = std::numeric_limits<double>::quiet_NaN();
-  py::dict d;
-  d["threshold"] = col([](const S& s) { return s.threshold; });
-  d["N"] = col([&](const S& s) { return count(s.particles); });
-  d["clusters"] = col([&](const S& s) { return count(s.clusters); });
-  d["particles_in_clusters"] = col([&](const S& s) { return count(s.particles_in_clusters); });
-  d["contacts_in_clusters"] = col([&](const S& s) { return count(s.contacts_in_clusters); });
-  d["largest_cluster"] = col([&](const S& s) { return count(s.largest_cluster); });
-  d["percolating_clusters"] = col([&](const S& s) { return count(s.percolating_clusters); });
-  py::list axes;
-  for (const auto& s : rows) axes.append(ft::axes_name(s.percolating_axes));
-  d["percolating_axes"] = py::module_::import("numpy").attr("array")(axes);
-  d["N_per"] = col([&](const S& s) { return count(s.percolating_particles); });
-  d["N_per_over_N"] = col([&](const S& s) { return s.percolating_fraction_if_defined().value_or(nan); });
-  d["finite_clusters"] = col([&](const S& s) { return count(s.finite_clusters); });
-  d["S_over_N"] = col([&](const S& s) { return s.mean_size_fraction_if_defined().value_or(nan); });
-  d["S_plain_over_N"] = col([&](const S& s) { return s.plain_mean_size_fraction_if_defined().value_or(nan); });
-  d["Sp"] = col([&](const S& s) { return s.shape_if_defined().value_or(nan); });
-  d["Sp_cluster_mean"] = col([&](const S& s) { return s.shape_cluster_mean_if_defined().value_or(nan); });
-  d["Z"] = col([&](const S&) { return z.z_if_defined().value_or(nan); });
-  d["k2"] = col([&](const S&) { return z.k2_if_defined().value_or(nan); });
-  d["phi_c"] = col([&](const S&) { return z.phi_c_if_defined().value_or(nan); });
-  return d;
+  return columns_of(frontend::stats_columns(), frontend::stats_rows(rows, z));
 }
 
 py::dict pdf(const NetworkPtr& network, std::size_t bins, const std::optional<std::pair<double, double>>& range,
@@ -365,17 +336,7 @@ py::dict pdf(const NetworkPtr& network, std::size_t bins, const std::optional<st
   }
   const auto g = stats_graph(network, "threshold", normalize, rattlers, dim);
   const auto h = ft::force_pdf(g, o);
-  py::dict d;
-  const std::span<const double> edges(h.edges);
-  d["bin_lo"] = to_numpy(edges.first(h.counts.size()));
-  d["bin_hi"] = to_numpy(edges.subspan(1));
-  std::vector<std::int64_t> counts(h.counts.begin(), h.counts.end());
-  d["count"] = to_numpy(counts);
-  std::vector<double> density(h.counts.size());  // NaN (pd-tool pdf: empty) without any force
-  for (std::size_t k = 0; k < density.size(); ++k)
-    density[k] = h.density_if_defined(k).value_or(std::numeric_limits<double>::quiet_NaN());
-  d["density"] = to_numpy(density);
-  return d;
+  return columns_of(frontend::pdf_columns(), frontend::pdf_rows(h));
 }
 
 py::object distance(const Result& a, const Result& b, const std::string& metric, double p,
@@ -493,11 +454,6 @@ std::vector<std::string> strings(const py::handle& v, const std::string& name) {
   }
 }
 
-ft::Wall wall_named(const std::string& name, const std::string& option) {
-  if (auto w = ft::parse_wall(name)) return *w;
-  throw InputError(option + ": unknown wall name '" + name + "' (walls are x- x+ y- y+ z- z+)");
-}
-
 // lammps_wall / fstat_wall: {"y-": "f_floor"} or ["y-=f_floor", ...].
 std::vector<std::pair<std::string, std::string>> assignments(const py::handle& v, const std::string& option) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -505,43 +461,36 @@ std::vector<std::pair<std::string, std::string>> assignments(const py::handle& v
     for (auto [k, x] : v.cast<py::dict>()) out.emplace_back(py::str(k).cast<std::string>(), py::str(x).cast<std::string>());
     return out;
   }
-  for (const auto& text : strings(v, option)) {
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-      throw InputError(option + ": expected WALL=VALUE, got '" + text + "'");
-    out.emplace_back(text.substr(0, eq), text.substr(eq + 1));
-  }
+  for (const auto& text : strings(v, option)) out.push_back(frontend::split_assignment(text, option));
   return out;
 }
 
 ReadOptions read_options(const std::string& path, const py::dict& kw) {
   ReadOptions r;
   r.file = path;
-  auto& s = r.source;
-  int dim = 0;
+  frontend::SourceChoice c;
   for (auto [key_h, v] : kw) {
     const auto key = py::str(key_h).cast<std::string>();
     if (v.is_none()) continue;
-    if (key == "positions") s.positions = py::str(v).cast<std::string>();
-    else if (key == "no_positions") s.no_positions = v.cast<bool>();
-    else if (key == "atoms") s.atoms = py::str(v).cast<std::string>();
-    else if (key == "dim") dim = v.cast<int>();
-    else if (key == "lammps_id1") s.lammps.local.id1 = v.cast<std::string>();
-    else if (key == "lammps_id2") s.lammps.local.id2 = v.cast<std::string>();
-    else if (key == "lammps_force") s.lammps.local.force = v.cast<std::string>();
-    else if (key == "lammps_normal") s.lammps.local.normal = v.cast<std::string>();
-    else if (key == "lammps_tangential") s.lammps.local.tangential = strings(v, key);
+    if (key == "positions") c.positions = py::str(v).cast<std::string>();
+    else if (key == "no_positions") c.no_positions = v.cast<bool>();
+    else if (key == "atoms") c.atoms = py::str(v).cast<std::string>();
+    else if (key == "dim") c.dim = v.cast<int>();
+    else if (key == "lammps_id1") c.lammps_id1 = v.cast<std::string>();
+    else if (key == "lammps_id2") c.lammps_id2 = v.cast<std::string>();
+    else if (key == "lammps_force") c.lammps_force = v.cast<std::string>();
+    else if (key == "lammps_normal") c.lammps_normal = v.cast<std::string>();
+    else if (key == "lammps_tangential") c.lammps_tangential = strings(v, key);
     else if (key == "lammps_wall") {
-      for (const auto& [wall, fix] : assignments(v, key)) s.lammps.atoms.walls.push_back({wall_named(wall, key), fix});
+      for (auto& w : assignments(v, key)) c.lammps_walls.push_back(std::move(w));
     } else if (key == "fstat_wall") {
-      for (const auto& [wall, j] : assignments(v, key))
-        s.fstat.walls.emplace_back(forcenet::io::parse_fstat_wall_index(j, key), wall_named(wall, key));
+      for (auto& w : assignments(v, key)) c.fstat_walls.push_back(std::move(w));
     } else if (key == "fstat_normal") {
       if (!py::isinstance<py::str>(v)) throw InputError(key + ": expected total, signed, clip or refuse");
-      s.fstat.normal = io::parse_fstat_normal(v.cast<std::string>(), key);
+      c.fstat_normal = v.cast<std::string>();
     } else if (key == "fstat_noncontact") {
       if (!py::isinstance<py::str>(v)) throw InputError(key + ": expected drop or keep");
-      s.fstat.keep_noncontact = io::parse_fstat_noncontact(v.cast<std::string>(), key);
+      c.fstat_noncontact = v.cast<std::string>();
     } else if (key == "columns") {
       // {"i": "a", "j": "b", "force": "fn"}, "i=a,j=b,force=fn" or ["i=a", ...].
       std::vector<std::string> entries;
@@ -556,9 +505,7 @@ ReadOptions read_options(const std::string& path, const py::dict& kw) {
       throw InputError("unknown option '" + key + "'");
     }
   }
-  if (dim != 0 && dim != 2 && dim != 3) throw InputError("dim must be 2 or 3, got " + std::to_string(dim));
-  s.lammps.dim = dim;
-  s.fstat.dim = dim;
+  r.source = frontend::source_options(c, frontend::Naming::Python);
   return r;
 }
 
@@ -788,6 +735,17 @@ vertices, edges, simplices.)")
     return py::bytes(o.str());
   });
   m.def("_read_table", &read_table);
+  // Every default of the keyword arguments (forcenet::frontend::defaults), for the pure-Python part.
+  py::dict defaults;
+  defaults["normalize"] = frontend::defaults::normalize;
+  defaults["rattlers"] = frontend::defaults::rattlers;
+  defaults["three_cycles"] = frontend::defaults::three_cycles;
+  defaults["backend"] = std::string(ft::default_backend_name());
+  defaults["memory_budget"] = frontend::defaults::memory_budget;
+  defaults["thresholds"] = frontend::defaults::thresholds;
+  defaults["walls"] = frontend::defaults::walls;
+  defaults["pdf_bins"] = frontend::defaults::pdf_bins;
+  m.attr("_defaults") = defaults;
   m.def("backends", &ft::backend_names,
         "The names of the persistence backends this build has, the values persistence(backend=...) takes");
   py::class_<Snapshots>(m, "_Snapshots")

@@ -8,12 +8,14 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "bindings.hpp"
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/dem/run_setup.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/frontend/stage_writer.hpp"
 #include "forcenet/io/atomic_file.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/topology/measures.hpp"
@@ -26,42 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace dem = forcenet::dem;
 
-// compress-demo's per-stage table (apps/compress-demo/main.cpp).
-const char* kStagesHeader =
-    "stage,target_rho,rho,Z,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
-    "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,B0,B1,B2,TP0,TP1,TP2\n";
-
-std::string stage_name(std::size_t stage) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stage-%03zu", stage);
-  return buf;
-}
-
-struct StageTopology {
-  bool ok = false;
-  std::string error;
-  std::array<std::size_t, 3> betti{0, 0, 0};
-  std::array<double, 3> tp{0, 0, 0};
-};
-
-StageTopology topology_of(const ft::ContactNetwork& net, const ft::PersistenceBackend& backend) {
-  StageTopology t;
-  if (net.contact_count() == 0) {
-    t.error = "no contacts";
-    return t;
-  }
-  try {
-    const auto r = ft::compute_persistence(net, ft::FiltrationOptions{}, backend);
-    for (std::size_t k = 0; k < r.diagrams.size() && k < 3; ++k) {
-      t.betti[k] = ft::betti_number(r.diagrams[k], 0.0);
-      t.tp[k] = ft::total_persistence(r.diagrams[k]);
-    }
-    t.ok = true;
-  } catch (const InputError& e) {
-    t.error = e.what();
-  }
-  return t;
-}
+using frontend::StageTopology;
+using frontend::StageWriter;
 
 class Compression {
 public:
@@ -93,6 +61,7 @@ public:
       io::write_file_atomically(*out_ / "run.txt",
                                 [&](std::ostream& o) { o << print << "build = " << forcenet::python::build_id() << "\n"; });
       fs::remove(*out_ / "checkpoint.bin", ec);
+      writer_.emplace(*out_, D);
     }
   }
 
@@ -107,7 +76,7 @@ public:
     {
       py::gil_scoped_release unlocked;
       r = proto_.run_stage();
-      if (topology_) topo = topology_of(r.network, *backend_);
+      if (topology_) topo = frontend::stage_topology(r.network, *backend_);
       if (out_) write(r, topo);
     }
     py::dict d;
@@ -144,43 +113,16 @@ public:
 
 private:
   std::string provenance(const dem::StageResult& r) const {
-    char text[256];
-    std::snprintf(text, sizeof text, "compress-demo %s %s seed %llu stage %zu rho %.6f step %llu",
-                  setup_.preset.name.c_str(), setup_.preset.size.c_str(), static_cast<unsigned long long>(seed_), r.stage,
-                  r.rho, static_cast<unsigned long long>(r.total_steps));
-    return text;
+    return StageWriter::provenance(setup_.preset.name, setup_.preset.size, seed_, r);
   }
 
   // What compress-demo writes after a stage, in its order: the snapshot, the
   // table so far, the checkpoint; each file whole or not at all.
   void write(const dem::StageResult& r, const StageTopology& topo) {
-    const fs::path& out = *out_;
-    const std::string base = stage_name(r.stage), prov = provenance(r);
-    io::write_file_atomically(out / (base + ".contacts"), [&](std::ostream& o) { io::write_contacts(o, r.network, prov); });
-    io::write_file_atomically(out / (base + ".positions"), [&](std::ostream& o) { io::write_positions(o, r.network, prov); });
-    // As compress-demo's row: B0..B2 and TP0..TP2 empty, never 0, when not
-    // computed (topology off, a stage without contacts, B2/TP2 in 2D).
-    char row[640];
-    int n = std::snprintf(row, sizeof row, "%zu,%.6f,%.8f,%.6f,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f",
-                          r.stage, r.target_rho, r.rho, r.mean_contact_number, r.mean_force, r.pressure,
-                          r.kinetic_energy, r.contacts, r.wall_contacts,
-                          static_cast<unsigned long long>(r.compression_steps),
-                          static_cast<unsigned long long>(r.relaxation_steps),
-                          static_cast<unsigned long long>(r.total_steps), r.relax_windows, r.relaxed ? 1 : 0,
-                          r.wall_seconds);
-    for (std::size_t k = 0; k < 3; ++k)
-      n += topo.ok && k < static_cast<std::size_t>(D) ? std::snprintf(row + n, sizeof row - n, ",%zu", topo.betti[k])
-                            : std::snprintf(row + n, sizeof row - n, ",");
-    for (std::size_t k = 0; k < 3; ++k)
-      n += topo.ok && k < static_cast<std::size_t>(D) ? std::snprintf(row + n, sizeof row - n, ",%.8g", topo.tp[k])
-                            : std::snprintf(row + n, sizeof row - n, ",");
-    std::snprintf(row + n, sizeof row - n, "\n");
-    rows_.emplace_back(row);
-    io::write_file_atomically(out / "stages.csv", [&](std::ostream& o) {
-      o << kStagesHeader;
-      for (const auto& line : rows_) o << line;
-    });
-    io::write_file_atomically(out / "checkpoint.bin", [&](std::ostream& o) { proto_.save(o); });
+    writer_->write_snapshot(r, provenance(r));
+    writer_->add_row(r, topo);
+    writer_->write_table();
+    io::write_file_atomically(*out_ / "checkpoint.bin", [&](std::ostream& o) { proto_.save(o); });
   }
 
   dem::RunSetup setup_;
@@ -190,7 +132,7 @@ private:
   dem::Packing packing_;
   dem::CompressionProtocol<D> proto_;
   std::unique_ptr<ft::PersistenceBackend> backend_;
-  std::vector<std::string> rows_;
+  std::optional<StageWriter> writer_;  // with out_
 };
 
 std::unique_ptr<Compression> start(const std::string& preset, const std::string& size, std::uint64_t seed,

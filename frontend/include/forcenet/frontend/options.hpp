@@ -5,6 +5,7 @@
 // default and no rule of its own.
 #pragma once
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <utility>
@@ -20,6 +21,10 @@ namespace forcenet::frontend {
 enum class Naming { Cli, Python };
 // `key` is the Python spelling (three_cycles); Cli gives "--three-cycles".
 std::string option_name(const std::string& key, Naming naming);
+
+// `value` if it is one of `allowed`, else InputError "KEY: 'value' is not one of a, b".
+const std::string& one_of(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed,
+                          Naming naming);
 
 // Every default of the front-ends, in one place.
 namespace defaults {
