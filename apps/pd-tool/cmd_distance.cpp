@@ -6,6 +6,8 @@
 // the distances along a run, to the previous snapshot and to the first.
 #include "common.hpp"
 
+#include "forcenet/frontend/tables.hpp"
+
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
@@ -52,13 +54,7 @@ std::string number(double value) {
   return std::string(buffer, end);
 }
 
-// A CSV field: quoted when it holds a comma, quote or line break.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
+using forcenet::frontend::csv_quoted;
 
 struct Loaded {
   std::string name;
@@ -174,10 +170,10 @@ void run_matrix(Options& o) {
                  k);
   write_output(o.output, [&](std::ostream& out) {
     out << "file";
-    for (const auto& l : all) out << ',' << csv_field(l.name);
+    for (const auto& l : all) out << ',' << csv_quoted(l.name);
     out << '\n';
     for (std::size_t i = 0; i < n; ++i) {
-      out << csv_field(all[i].name);
+      out << csv_quoted(all[i].name);
       for (std::size_t j = 0; j < n; ++j) out << ',' << number(matrix[i * n + j]);
       out << '\n';
     }
@@ -204,7 +200,7 @@ void run_series(Options& o) {
     for (int k : dims) out << ",H" << k << "_previous,H" << k << "_first";
     out << '\n';
     for (const auto& r : rows) {
-      out << r.index << ',' << csv_field(r.label);
+      out << r.index << ',' << csv_quoted(r.label);
       for (int k : dims) {
         const auto kk = static_cast<std::size_t>(k);
         out << ',' << (r.to_previous.empty() ? std::string() : number(r.to_previous[kk])) << ','

@@ -9,6 +9,13 @@ namespace forcenet::frontend {
 
 namespace ft = forcenet::topology;
 
+std::string csv_quoted(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 std::string csv_field(const Cell& cell) {
   if (const auto* n = std::get_if<std::size_t>(&cell)) return std::to_string(*n);
   if (const auto* x = std::get_if<std::optional<double>>(&cell)) return *x ? format_number(**x) : std::string();
@@ -78,14 +85,6 @@ std::string number(double v) {
   return std::string(buf, end);
 }
 
-// A CSV field: quoted only when it must be.
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 }  // namespace
 
 std::string series_header(int top, const std::vector<double>& thresholds) {
@@ -107,7 +106,7 @@ std::string series_row(std::size_t index, const ft::Snapshot& s, const ft::Persi
     line += text;
   };
   field(std::to_string(index));
-  field(csv_text(s.label));
+  field(csv_quoted(s.label));
   field(s.step ? std::to_string(*s.step) : std::string());
   field(s.time ? number(*s.time) : std::string());
   field(s.packing_fraction ? number(*s.packing_fraction) : std::string());

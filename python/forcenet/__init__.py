@@ -201,8 +201,8 @@ def total_persistence(result, *, superlevel=_UNSET):
     return float(tp[0]) if g.single else tp
 
 
-def bins(result, hom_dim=None, *, rough_max_lifespan=0.1, medium_min_birth=1.0, strong_min_birth=2.5,
-         superlevel=_UNSET):
+def bins(result, hom_dim=None, *, rough_max_lifespan=_D["rough_max_lifespan"], medium_min_birth=_D["medium_min_birth"],
+         strong_min_birth=_D["strong_min_birth"], superlevel=_UNSET):
     """The paper's bins of a diagram: a dict rough, weak, medium, strong.
     hom_dim picks the diagram of a result or list (default H0); a single
     diagram is binned as it is. result: as for betti()."""

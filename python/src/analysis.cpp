@@ -334,7 +334,7 @@ py::dict pdf(const NetworkPtr& network, std::size_t bins, const std::optional<st
     o.lo = range->first;
     o.hi = range->second;
   }
-  const auto g = stats_graph(network, "threshold", normalize, rattlers, dim);
+  const auto g = stats_graph(network, frontend::defaults::walls, normalize, rattlers, dim);
   const auto h = ft::force_pdf(g, o);
   return columns_of(frontend::pdf_columns(), frontend::pdf_rows(h));
 }
@@ -745,6 +745,10 @@ vertices, edges, simplices.)")
   defaults["thresholds"] = frontend::defaults::thresholds;
   defaults["walls"] = frontend::defaults::walls;
   defaults["pdf_bins"] = frontend::defaults::pdf_bins;
+  const ft::BinEdges edges;  // the paper's bins (bins())
+  defaults["rough_max_lifespan"] = edges.rough_max_lifespan;
+  defaults["medium_min_birth"] = edges.medium_min_birth;
+  defaults["strong_min_birth"] = edges.strong_min_birth;
   m.attr("_defaults") = defaults;
   m.def("backends", &ft::backend_names,
         "The names of the persistence backends this build has, the values persistence(backend=...) takes");

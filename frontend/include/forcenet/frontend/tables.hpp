@@ -30,6 +30,9 @@ struct Column {
   std::function<Cell(const Row&)> get;
 };
 
+// A text as a CSV field: quoted (quotes doubled) only when it holds a comma, quote or line break.
+std::string csv_quoted(const std::string& text);
+
 // As a CSV field: a count in decimal, a number by format_number or empty, a text as it is.
 std::string csv_field(const Cell& cell);
 
