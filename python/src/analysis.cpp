@@ -235,7 +235,7 @@ std::vector<double> thresholds_of(const py::object& spec) {
   if (py::isinstance<py::str>(spec)) return frontend::parse_thresholds(spec.cast<std::string>(), "thresholds");
   std::vector<double> t;
   const auto a = py::array_t<double, py::array::forcecast>::ensure(spec);
-  if (!a || a.ndim() > 1) throw InputError("thresholds: expected numbers or 'LO:HI:STEP'");
+  if (!a || a.ndim() > 1) throw InputError("thresholds: expected numbers or 'START:STOP:STEP'");
   const auto n = a.ndim() == 0 ? 1 : a.shape(0);
   for (py::ssize_t k = 0; k < n; ++k) t.push_back(a.data()[k]);
   frontend::check_thresholds(t, "thresholds");
