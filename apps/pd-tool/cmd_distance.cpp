@@ -36,9 +36,9 @@ struct Options {
   std::string series;
   bool matrix = false;
   int hom_dim = -1;  // -1: every dimension (pairs, series); 0 for a matrix
-  std::string metric = "bottleneck";
-  double p = 2;
-  std::string essential = "match";
+  std::string metric = forcenet::frontend::defaults::metric;
+  double p = forcenet::frontend::defaults::wasserstein_p;
+  std::string essential = forcenet::frontend::defaults::essential;
   int jobs = 0;
   std::string output;
   // Network options for contact-file inputs, as in the other subcommands.
@@ -229,13 +229,13 @@ void add_distance_command(CLI::App& app) {
                   "Homology dimension to compare (default: every dimension; 0 for a matrix)")
       ->check(CLI::Range(0, 2));
   cmd->add_option("--metric", o->metric, "Distance")
-      ->check(CLI::IsMember({"bottleneck", "wasserstein"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
   cmd->add_option("--p", o->p, "Order of the Wasserstein distance W_p (p >= 1)")->capture_default_str();
   cmd->add_option("--essential", o->essential,
                   "Essential classes: matched among themselves by birth (match; infinite if their numbers "
                   "differ) or taken as points (b, 0) (cap)")
-      ->check(CLI::IsMember({"match", "cap"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::essential))
       ->capture_default_str();
   add_jobs_option(*cmd, o->jobs, "Threads of a matrix");
   add_output_option(*cmd, o->output);

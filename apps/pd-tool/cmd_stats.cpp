@@ -75,7 +75,7 @@ void add_stats(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--walls", state->walls,
                   "threshold: a wall contact joins a cluster to its wall only if its force > F_th; any: always")
-      ->check(CLI::IsMember({"threshold", "any"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::walls))
       ->capture_default_str();
   add_output_option(*cmd, state->output);
   cmd->callback([state] {

@@ -25,7 +25,7 @@ struct Options {
   NetworkOptions network;
   int hom_dim = 1;
   std::string metric = "wasserstein";
-  double p = 2;
+  double p = forcenet::frontend::defaults::wasserstein_p;
   double min_persistence = 0;
   std::string output;
 };
@@ -130,7 +130,7 @@ void add_track_command(CLI::App& app) {
   add_timing_option(*cmd, n);
   cmd->add_option("--hom-dim", o->hom_dim, "Homology dimension to follow")->check(CLI::Range(0, 2))->capture_default_str();
   cmd->add_option("--metric", o->metric, "Whose optimal matching links consecutive diagrams")
-      ->check(CLI::IsMember({"bottleneck", "wasserstein"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
   cmd->add_option("--p", o->p, "Order of the Wasserstein distance W_p (p >= 1)")->capture_default_str();
   cmd->add_option("--min-persistence", o->min_persistence,

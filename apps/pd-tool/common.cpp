@@ -55,12 +55,12 @@ void add_external_options(CLI::App& cmd, NetworkOptions& o) {
   cmd.add_option("--fstat-normal", o.fstat_normal,
                  "Force of a .fstat contact: total sqrt(fn^2+ft^2), signed fn (fn < 0 left out), clip max(fn,0), "
                  "or refuse a negative fn")
-      ->check(CLI::IsMember({"total", "signed", "clip", "refuse"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::fstat_normal))
       ->capture_default_str()
       ->group(group);
   cmd.add_option("--fstat-noncontact", o.fstat_noncontact,
                  "The .fstat lines with a negative overlap (liquid bridges, no contact): drop or keep")
-      ->check(CLI::IsMember({"drop", "keep"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::fstat_noncontact))
       ->capture_default_str()
       ->group(group);
 }
@@ -74,10 +74,10 @@ void add_input_options(CLI::App& cmd, NetworkOptions& o) {
   cmd.add_flag("--no-positions", o.no_positions, "Ignore any companion positions file");
   cmd.add_option("--normalize", o.normalize,
                  "mean: divide forces by the mean particle-particle force after rattler removal; none: raw forces")
-      ->check(CLI::IsMember({"mean", "none"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::normalize))
       ->capture_default_str();
   cmd.add_option("--rattlers", o.rattlers, "Remove particles with fewer than 2 contacts, or keep them")
-      ->check(CLI::IsMember({"remove", "keep"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::rattlers))
       ->capture_default_str();
   add_dim_option(cmd, o);
   add_external_options(cmd, o);
@@ -85,7 +85,7 @@ void add_input_options(CLI::App& cmd, NetworkOptions& o) {
 
 void add_three_cycles_option(CLI::App& cmd, NetworkOptions& o) {
   cmd.add_option("--three-cycles", o.three_cycles, "Fill 3-cycles (and all cliques), or keep them as loops")
-      ->check(CLI::IsMember({"fill", "keep"}))
+      ->check(CLI::IsMember(forcenet::frontend::choices::three_cycles))
       ->capture_default_str();
 }
 

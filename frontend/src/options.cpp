@@ -1,7 +1,5 @@
 #include "forcenet/frontend/options.hpp"
 
-#include <initializer_list>
-
 #include "forcenet/error.hpp"
 #include "forcenet/io/mercury.hpp"
 #include "forcenet/topology/resources.hpp"
@@ -18,12 +16,12 @@ std::string option_name(const std::string& key, Naming naming) {
   return name;
 }
 
-const std::string& one_of(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed,
+const std::string& one_of(const std::string& key, const std::string& value, const std::vector<std::string>& allowed,
                           Naming naming) {
   std::string list;
-  for (const char* a : allowed) {
+  for (const auto& a : allowed) {
     if (value == a) return value;
-    list += (list.empty() ? "" : ", ") + std::string(a);
+    list += (list.empty() ? "" : ", ") + a;
   }
   throw InputError(option_name(key, naming) + ": '" + value + "' is not one of " + list);
 }
@@ -44,11 +42,11 @@ ft::Wall wall_named(const std::string& name, const std::string& option) {
 
 ft::FiltrationOptions filtration_options(const FiltrationChoice& c, Naming naming) {
   ft::FiltrationOptions f;
-  f.normalize = one_of("normalize", c.normalize, {"mean", "none"}, naming) == "none" ? ft::Normalization::None
+  f.normalize = one_of("normalize", c.normalize, choices::normalize, naming) == "none" ? ft::Normalization::None
                                                                                      : ft::Normalization::Mean;
-  f.rattlers = one_of("rattlers", c.rattlers, {"remove", "keep"}, naming) == "keep" ? ft::RattlerPolicy::Keep
+  f.rattlers = one_of("rattlers", c.rattlers, choices::rattlers, naming) == "keep" ? ft::RattlerPolicy::Keep
                                                                                     : ft::RattlerPolicy::Remove;
-  f.three_cycles = one_of("three_cycles", c.three_cycles, {"fill", "keep"}, naming) == "keep" ? ft::ThreeCycles::Keep
+  f.three_cycles = one_of("three_cycles", c.three_cycles, choices::three_cycles, naming) == "keep" ? ft::ThreeCycles::Keep
                                                                                               : ft::ThreeCycles::Fill;
   check_dim(c.dim, naming);
   f.dim = c.dim;
@@ -66,7 +64,7 @@ ft::FiltrationOptions filtration_options(const FiltrationChoice& c, Naming namin
 ft::StatsOptions stats_options(const FiltrationChoice& c, const std::string& walls, Naming naming) {
   ft::StatsOptions o;
   o.filtration = filtration_options(c, naming);
-  o.walls = one_of("walls", walls, {"threshold", "any"}, naming) == "any" ? ft::WallRule::Any : ft::WallRule::Threshold;
+  o.walls = one_of("walls", walls, choices::walls, naming) == "any" ? ft::WallRule::Any : ft::WallRule::Threshold;
   return o;
 }
 

@@ -273,7 +273,8 @@ def pdf(network, bins=_D["pdf_bins"], *, range=None, normalize=_D["normalize"], 
                             _dim(dim)))
 
 
-def distance(a, b, *, metric="bottleneck", p=2, hom_dim=None, essential="match", superlevel=_UNSET, **options):
+def distance(a, b, *, metric=_D["metric"], p=_D["p"], hom_dim=None, essential=_D["essential"], superlevel=_UNSET,
+             **options):
     """Bottleneck or Wasserstein (W_p) distance between two networks, results,
     diagrams or lists of diagrams (a Diagram, an (n, 2) array, or a list of
     them: H0, H1, ... in order; superlevel=False reads arrays in the sublevel

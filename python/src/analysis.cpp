@@ -33,7 +33,8 @@ namespace forcenet::python {
 namespace {
 
 std::string one_of(const std::string& option, const std::string& value, std::initializer_list<const char*> allowed) {
-  return frontend::one_of(option, value, allowed, frontend::Naming::Python);
+  return frontend::one_of(option, value, std::vector<std::string>(allowed.begin(), allowed.end()),
+                          frontend::Naming::Python);
 }
 
 }  // namespace
@@ -345,10 +346,10 @@ py::object distance(const Result& a, const Result& b, const std::string& metric,
     throw InputError("the first has " + std::string(a.normalization == ft::Normalization::Mean ? "mean-normalised" : "raw") +
                      " forces but the second does not: compare like with like (normalize)");
   ft::DistanceOptions o;
-  o.metric = one_of("metric", metric, {"bottleneck", "wasserstein"}) == "wasserstein" ? ft::Metric::Wasserstein
+  o.metric = frontend::one_of("metric", metric, frontend::choices::metric, frontend::Naming::Python) == "wasserstein" ? ft::Metric::Wasserstein
                                                                                      : ft::Metric::Bottleneck;
   o.p = p;
-  o.essential = one_of("essential", essential, {"match", "cap"}) == "cap" ? ft::EssentialPolicy::Cap
+  o.essential = frontend::one_of("essential", essential, frontend::choices::essential, frontend::Naming::Python) == "cap" ? ft::EssentialPolicy::Cap
                                                                          : ft::EssentialPolicy::Match;
   if (o.metric == ft::Metric::Wasserstein && !(p >= 1 && std::isfinite(p)))
     throw InputError("p must be a finite number >= 1, got " + std::to_string(p));
@@ -745,6 +746,9 @@ vertices, edges, simplices.)")
   defaults["thresholds"] = frontend::defaults::thresholds;
   defaults["walls"] = frontend::defaults::walls;
   defaults["pdf_bins"] = frontend::defaults::pdf_bins;
+  defaults["metric"] = frontend::defaults::metric;
+  defaults["p"] = frontend::defaults::wasserstein_p;
+  defaults["essential"] = frontend::defaults::essential;
   const ft::BinEdges edges;  // the paper's bins (bins())
   defaults["rough_max_lifespan"] = edges.rough_max_lifespan;
   defaults["medium_min_birth"] = edges.medium_min_birth;

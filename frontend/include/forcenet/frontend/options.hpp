@@ -5,7 +5,6 @@
 // default and no rule of its own.
 #pragma once
 
-#include <initializer_list>
 #include <optional>
 #include <string>
 #include <utility>
@@ -23,8 +22,20 @@ enum class Naming { Cli, Python };
 std::string option_name(const std::string& key, Naming naming);
 
 // `value` if it is one of `allowed`, else InputError "KEY: 'value' is not one of a, b".
-const std::string& one_of(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed,
+const std::string& one_of(const std::string& key, const std::string& value, const std::vector<std::string>& allowed,
                           Naming naming);
+
+// The values a named option takes (pd-tool's CLI checks and one_of use the same lists).
+namespace choices {
+inline const std::vector<std::string> normalize{"mean", "none"};
+inline const std::vector<std::string> rattlers{"remove", "keep"};
+inline const std::vector<std::string> three_cycles{"fill", "keep"};
+inline const std::vector<std::string> walls{"threshold", "any"};
+inline const std::vector<std::string> fstat_normal{"total", "signed", "clip", "refuse"};
+inline const std::vector<std::string> fstat_noncontact{"drop", "keep"};
+inline const std::vector<std::string> metric{"bottleneck", "wasserstein"};  // distances
+inline const std::vector<std::string> essential{"match", "cap"};            // distances: essential classes
+}  // namespace choices
 
 // Every default of the front-ends, in one place.
 namespace defaults {
@@ -38,6 +49,9 @@ inline constexpr const char* walls = "threshold";     // stats: threshold or any
 inline constexpr const char* thresholds = "0:3:0.05";  // pd-tool betti and stats, forcenet.stats
 inline constexpr const char* ensemble_thresholds = "0:3:0.1";   // compress-demo --analyze
 inline constexpr int pdf_bins = 50;
+inline constexpr const char* metric = "bottleneck";  // pd-tool distance, forcenet.distance
+inline constexpr int wasserstein_p = 2;               // W_p of the distances
+inline constexpr const char* essential = "match";     // the distances' essential classes
 }  // namespace defaults
 
 // What decides the filtration: the options of pd-tool diagrams and of forcenet.persistence.
