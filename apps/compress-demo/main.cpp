@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "forcenet/version.hpp"
 #include "demo.hpp"
 #include "eta.hpp"
 #include "forcenet/dem/protocol.hpp"
@@ -292,7 +293,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
 
 int main(int argc, char** argv) {
   CLI::App app{"compress-demo: the paper's compression protocol with forcenet's built-in DEM"};
-  app.set_version_flag("--version", "compress-demo (forcenet) 0.1.0");
+  app.set_version_flag("--version", std::string("compress-demo (forcenet) ") + forcenet::kVersion);
   Config cfg;
   compress_demo::EnsembleConfig ens;
   app.add_option("--preset", cfg.preset, "System: 2d-hertz, 2d-linear or 3d-hertz")

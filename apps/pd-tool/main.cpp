@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "forcenet/version.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/atomic_file.hpp"
 
@@ -71,7 +72,7 @@ int usage_error(const std::string& message) {
 int main(int argc, char** argv) {
   CLI::App app{"pd-tool: persistent homology of granular force networks (forcenet)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pd-tool (forcenet) 0.1.0");
+  app.set_version_flag("--version", std::string("pd-tool (forcenet) ") + forcenet::kVersion);
   pdtool::add_diagrams_command(app);
   pdtool::add_betti_command(app);
   pdtool::add_summary_command(app);

@@ -14,7 +14,7 @@ from . import _core
 from ._core import ContactNetwork, Diagram, PersistenceResult, backends
 from ._tables import Table
 
-__version__ = "0.1.0"
+__version__ = _core.__version__  # the build's, from project(VERSION) in CMakeLists.txt
 
 __all__ = [
     "ContactNetwork", "Diagram", "PersistenceResult", "Table", "backends",

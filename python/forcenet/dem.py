@@ -6,7 +6,8 @@ from . import _core
 from . import _whole, _real, _text
 
 # compress-demo's options that compress() takes as keywords.
-_OVERRIDES = ("integrator", "dt", "restitution", "mu", "relax_window", "rho_max", "mean_force_cap", "damping_limit")
+_OVERRIDES = ("integrator", "dt", "restitution", "mu", "relax_window", "rho_max", "mean_force_cap", "damping_limit",
+              "threads")
 
 
 class Stage:
@@ -43,7 +44,9 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
     --relax-window 2000`` byte for byte.
 
     overrides (compress-demo's options): integrator, dt, restitution, mu,
-    relax_window, rho_max, mean_force_cap, damping_limit.
+    relax_window, rho_max, mean_force_cap, damping_limit, threads.
+    threads: threads stepping this one simulation (compress-demo --threads,
+    1 to 256); the stages are bit-identical whatever the count.
     out_dir: also write compress-demo's files there (run.txt, stage-NNN.contacts
     and .positions, stages.csv, checkpoint.bin), each whole or not at all.
     topology: compute B_k and TP_k at 0 of every stage, as compress-demo does
@@ -67,6 +70,8 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
             checked[key] = _text(value, key)
         elif key == "relax_window":
             checked[key] = _whole(value, key, minimum=1)
+        elif key == "threads":
+            checked[key] = _whole(value, key, minimum=1, maximum=256)
         else:
             checked[key] = _real(value, key)
     seed = _whole(seed, "seed", minimum=0, maximum=2**64 - 1)

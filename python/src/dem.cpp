@@ -154,11 +154,12 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
         if (w < 1) throw InputError("relax_window must be a whole number >= 1 (steps), got " + std::to_string(w));
         o.relax_window = static_cast<std::uint64_t>(w);
       }
+      else if (key == "threads") o.threads = v.cast<unsigned>();
       else if (key == "rho_max") o.rho_max = v.cast<double>();
       else if (key == "mean_force_cap") o.mean_force_cap = v.cast<double>();
       else if (key == "damping_limit") o.damping_limit = v.cast<double>();
       else throw InputError("unknown option '" + key + "' (integrator, dt, restitution, mu, relax_window, rho_max, "
-                            "mean_force_cap, damping_limit)");
+                            "mean_force_cap, damping_limit, threads)");
     } catch (const py::cast_error&) {
       throw InputError(key + ": expected a number" + std::string(key == "integrator" ? " (verlet or gear)" : ""));
     }

@@ -4,10 +4,12 @@
 
 #include "bindings.hpp"
 #include "forcenet/error.hpp"
+#include "forcenet/version.hpp"
 
 PYBIND11_MODULE(_core, m) {
   namespace fp = forcenet::python;
   m.doc() = "forcenet's C++ library (bindings; use the forcenet package)";
+  m.attr("__version__") = FORCENET_VERSION;  // forcenet/version.hpp, from project(VERSION)
   // Bad input is a ValueError carrying the library's one-line message, the
   // line pd-tool prints after "pd-tool: ".
   pybind11::register_exception_translator([](std::exception_ptr p) {

@@ -87,6 +87,27 @@ def test_resume_from_a_python_run(python_run, tmp_path):
     assert p.returncode == 0 and "already complete" in p.stderr.decode()
 
 
+def test_two_threads_give_the_same_stages(python_run, tmp_path):
+    # threads steps one simulation on several threads; every file is the same bytes
+    # (stages.csv but its wall_seconds column).
+    out, _ = python_run
+    out2 = tmp_path / "two"
+    list(forcenet.dem.compress(**ARGS, out_dir=out2, threads=2))
+    names = sorted(p.name for p in out2.iterdir())  # out also has the resume test's progress.txt
+    assert "stages.csv" in names and "checkpoint.bin" in names
+    for name in names:
+        if name in ("stages.csv", "run.txt"):
+            continue
+        assert (out / name).read_bytes() == (out2 / name).read_bytes(), name
+
+    def untimed(path):
+        rows = [line.split(",") for line in path.read_text().splitlines() if not line.startswith("#")]
+        drop = rows[0].index("wall_seconds")
+        return [r[:drop] + r[drop + 1:] for r in rows]
+
+    assert untimed(out / "stages.csv") == untimed(out2 / "stages.csv")
+
+
 def test_bad_arguments_fail_at_the_call(tmp_path):
     with pytest.raises(ValueError, match="preset"):
         forcenet.dem.compress(preset="4d-hertz")
@@ -94,6 +115,10 @@ def test_bad_arguments_fail_at_the_call(tmp_path):
         forcenet.dem.compress(speed=3)
     with pytest.raises(ValueError, match=r"integrator: 'euler' is not one of verlet, gear"):
         forcenet.dem.compress(integrator="euler")
+    with pytest.raises(ValueError, match=r"threads must be a whole number >= 1, got 0"):
+        forcenet.dem.compress(threads=0)
+    with pytest.raises(ValueError, match=r"threads must be a whole number <= 256"):
+        forcenet.dem.compress(threads=257)
     with pytest.raises(ValueError):
         forcenet.dem.compress(dt=-1.0)
     out = tmp_path / "nothing"
