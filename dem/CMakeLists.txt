@@ -2,11 +2,8 @@ add_library(forcenet_dem
   src/units.cpp
   src/contact_model.cpp
   src/simulation.cpp
-  src/dispatch.cpp
-  src/dispatch_linear_2d.cpp
-  src/dispatch_linear_3d.cpp
-  src/dispatch_hertz_2d.cpp
-  src/dispatch_hertz_3d.cpp
+  src/dispatch_2d.cpp
+  src/dispatch_3d.cpp
   src/neighbour_list.cpp
   src/walls.cpp
   src/startup_checks.cpp
@@ -19,12 +16,11 @@ add_library(forcenet::dem ALIAS forcenet_dem)
 # Under AddressSanitizer the stepping loops (every Eigen temporary of the
 # inlined loop body poisoned and unpoisoned on each iteration) ran the DEM
 # tests 20x slower than an optimised build; without use-after-scope checks in
-# these four files they run 3.7x faster (DemGolden.HertzGearFrictionless2D:
+# these two files they run 3.7x faster (DemGolden.HertzGearFrictionless2D:
 # 65.5 s -> 17.6 s). Heap, global and stack-overflow checks stay on, and every
 # other file keeps use-after-scope (docs/reliability.md, "Sanitizers in CI").
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
-  set_source_files_properties(src/dispatch_linear_2d.cpp src/dispatch_linear_3d.cpp
-                              src/dispatch_hertz_2d.cpp src/dispatch_hertz_3d.cpp
+  set_source_files_properties(src/dispatch_2d.cpp src/dispatch_3d.cpp
                               PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
 endif()
 set_target_properties(forcenet_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME forcenet_dem)

@@ -8,19 +8,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "contact_laws.hpp"
 #include "forcenet/dem/contact_model.hpp"
 #include "forcenet/dem/types.hpp"
 
 namespace forcenet::dem::detail {
-
-// x^nu (= x^beta) of the two laws; the elastic factor x^delta is x times it.
-// The linear law never calls pow() or sqrt().
-struct LinearLaw {
-  static Real root(Real) noexcept { return 1.0; }
-};
-struct HertzLaw {
-  static Real root(Real x) noexcept { return std::sqrt(x); }
-};
 
 // omega x n (2D: omega about z) and n x f, the two cross products a contact needs.
 inline Vec<2> spin_cross(const Spin<2>& w, const Vec<2>& n) { return Vec<2>(-w[0] * n[1], w[0] * n[0]); }
@@ -38,7 +30,8 @@ inline Real damping_kappa_dt(Real damping_limit, Real dt) { return damping_limit
 // division at the contact.
 inline Real damping_cap(Real kappa_dt, Real inv_mass) { return kappa_dt / inv_mass; }
 
-template <int D, ZeroForceRule Rule>
+// Law: one of contact_laws.hpp.
+template <int D, class Law, ZeroForceRule Rule>
 struct ContactLaw {
   using V = Vec<D>;
 
@@ -65,7 +58,7 @@ struct ContactLaw {
 
   // Along n (pointing to the particle the force acts on); vn > 0 means separating.
   Real normal(Real overlap, Real root, Real vn, Real inv_mass, Real cap) {
-    const Real elastic = k_n * overlap * root;
+    const Real elastic = Law::elastic(k_n, overlap, root);
     const Real damping = -damping_coefficient(gamma_n * root, inv_mass, cap) * vn;
     if constexpr (Rule == ZeroForceRule::Literal) {
       return elastic >= std::abs(damping) ? elastic + damping : 0.0;

@@ -1,5 +1,6 @@
 #include "forcenet/dem/contact_model.hpp"
 
+#include "contact_laws.hpp"
 #include "message_format.hpp"
 
 #include <algorithm>
@@ -37,8 +38,9 @@ void check_non_negative(Real v, const char* name) {
 }  // namespace
 
 void validate(const ContactModel& m) {
-  if (m.law != NormalLaw::Linear && m.law != NormalLaw::Hertz)
-    throw InputError("contact model: law = " + std::to_string(static_cast<int>(m.law)) + " is not linear or hertz");
+  if (!detail::with_law(m.law, [](auto) {}))
+    throw InputError("contact model: law = " + std::to_string(static_cast<int>(m.law)) + " is not " +
+                     detail::law_names());
   if (m.rule != ZeroForceRule::Attractive && m.rule != ZeroForceRule::Literal && m.rule != ZeroForceRule::None)
     throw InputError("contact model: zero-force rule = " + std::to_string(static_cast<int>(m.rule)) +
                      " is not attractive, literal or none");
@@ -53,30 +55,39 @@ void validate(const ContactModel& m) {
                      "'attractive' or 'literal'");
 }
 
+namespace {
+// The law of that id, or InputError naming the caller.
+template <class F>
+void with_known_law(const char* who, NormalLaw law, F&& f) {
+  if (!detail::with_law(law, f))
+    throw InputError(std::string(who) + ": law = " + std::to_string(static_cast<int>(law)) + " is not " +
+                     detail::law_names());
+}
+}  // namespace
+
 Real elastic_duration(NormalLaw law, Real k_n, Real m, Real v) {
-  if (law == NormalLaw::Linear) return std::numbers::pi * std::sqrt(m / k_n);
-  const Real x_max = std::pow(1.25 * m * v * v / k_n, 0.4);
-  return zeta(0.5) * x_max / v;
+  Real t = 0;
+  with_known_law("elastic_duration", law, [&](auto l) { t = decltype(l)::collision_time(k_n, m, v); });
+  return t;
 }
 
 namespace {
 // Empty when the bodies do not separate within 100 elastic durations
 // (overdamped: they come to rest in contact).
-std::optional<CollisionResult> try_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Real gamma_n, Real m,
-                                             Real v) {
-  const bool hertz = law == NormalLaw::Hertz;
+template <class Law>
+std::optional<CollisionResult> try_collision(ZeroForceRule rule, Real k_n, Real gamma_n, Real m, Real v) {
   // Overlap x and closing speed u = dx/dt; repulsive force f = k x^delta + gamma x^nu u.
   auto accel = [&](Real x, Real u) {
     const Real xp = x > 0 ? x : 0;
-    const Real root = hertz ? std::sqrt(xp) : 1.0;
-    const Real elastic = k_n * xp * (hertz ? root : 1.0);
+    const Real root = Law::root(xp);
+    const Real elastic = Law::elastic(k_n, xp, root);
     const Real damping = gamma_n * root * u;
     Real f = elastic + damping;
     if (rule == ZeroForceRule::Attractive) f = f > 0 ? f : 0;
     else if (rule == ZeroForceRule::Literal && elastic < std::abs(damping)) f = 0;
     return -f / m;
   };
-  const Real t_el = elastic_duration(law, k_n, m, v);
+  const Real t_el = Law::collision_time(k_n, m, v);
   const Real h = t_el / 20000.0;
   Real x = 0, u = v, t = 0;
   CollisionResult r;
@@ -117,24 +128,23 @@ CollisionResult solve_collision(NormalLaw law, ZeroForceRule rule, Real k_n, Rea
   check_collision("solve_collision", k_n, m, v);
   if (!(gamma_n >= 0) || !std::isfinite(gamma_n))
     throw InputError("solve_collision: gamma_n = " + number(gamma_n) + " must be finite and >= 0");
-  if (auto r = try_collision(law, rule, k_n, gamma_n, m, v)) return *r;
+  std::optional<CollisionResult> r;
+  with_known_law("solve_collision", law, [&](auto l) { r = try_collision<decltype(l)>(rule, k_n, gamma_n, m, v); });
+  if (r) return *r;
   throw Error("solve_collision: the bodies did not separate within 100 elastic collision times (overdamped)");
 }
 
-Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real m, Real v) {
-  if (!(e > 0) || !(e <= 1))
-    throw InputError("coefficient of restitution e = " + number(e) + " must lie in (0, 1]");
-  if (e == 1) return 0;
-  check_collision("calibrate_gamma_n", k_n, m, v);
+namespace {
+template <class Law>
+Real calibrate(ZeroForceRule rule, Real k_n, Real e, Real m, Real v) {
   auto rest = [&](Real g) {
-    const auto r = try_collision(law, rule, k_n, g, m, v);
+    const auto r = try_collision<Law>(rule, k_n, g, m, v);
     return r ? r->restitution : 0.0;
   };
   // Natural damping scale: the rate that makes the damping force comparable
   // to the elastic one over one elastic duration.
-  const Real t_el = elastic_duration(law, k_n, m, v);
-  const Real x_scale = law == NormalLaw::Hertz ? std::pow(1.25 * m * v * v / k_n, 0.4) : 1.0;
-  const Real g0 = m / (t_el * (law == NormalLaw::Hertz ? std::sqrt(x_scale) : 1.0));
+  const Real t_el = Law::collision_time(k_n, m, v);
+  const Real g0 = m / (t_el * Law::root(Law::collision_overlap(k_n, m, v)));
   // Scan upward on a geometric grid for the first gamma with e(gamma) <= e.
   // Under the literal rule e(gamma) is not monotone: it has a minimum (about
   // 0.69 for the linear law) and rises again, so stop once past it.
@@ -161,10 +171,21 @@ Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real
   }
   return 0.5 * (lo + hi);
 }
+}  // namespace
+
+Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real m, Real v) {
+  if (!(e > 0) || !(e <= 1))
+    throw InputError("coefficient of restitution e = " + number(e) + " must lie in (0, 1]");
+  if (e == 1) return 0;
+  check_collision("calibrate_gamma_n", k_n, m, v);
+  Real gamma = 0;
+  with_known_law("calibrate_gamma_n", law, [&](auto l) { gamma = calibrate<decltype(l)>(rule, k_n, e, m, v); });
+  return gamma;
+}
 
 ContactModel make_contact_model(const ModelSpec& spec, const Units& units) {
-  if (spec.law != NormalLaw::Linear && spec.law != NormalLaw::Hertz)
-    throw InputError("model: law = " + std::to_string(static_cast<int>(spec.law)) + " is not linear or hertz");
+  if (!detail::with_law(spec.law, [](auto) {}))
+    throw InputError("model: law = " + std::to_string(static_cast<int>(spec.law)) + " is not " + detail::law_names());
   if (spec.law != units.law)
     throw InputError("model: law " + law_name(spec.law) + " does not match the units, made for " + law_name(units.law));
   if (!std::isfinite(spec.mu) || spec.mu < 0)

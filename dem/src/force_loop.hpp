@@ -1,5 +1,5 @@
 // The force loop: every pair of the neighbour list, then the walls
-// (internal to dem/src; included by dispatch.cpp, which compiles one copy per
+// (internal to dem/src; included by dispatch_select.hpp, which compiles one copy per
 // contact model). This is the hot loop of the DEM: each step spends most of
 // its time here.
 #pragma once
@@ -108,7 +108,7 @@ void Simulation<D>::compute_forces(Real xi_dt) {
   for (std::size_t p = 0; p < n_particles; ++p) f[p].setZero();
   if constexpr (Friction)
     for (std::size_t p = 0; p < n_particles; ++p) torque[p].setZero();
-  detail::ContactLaw<D, Rule> law(options_.model, options_.damping_limit, options_.dt, xi_dt);
+  detail::ContactLaw<D, Law, Rule> law(options_.model, options_.damping_limit, options_.dt, xi_dt);
   Real worst = worst_overlap_;
   const detail::ParticleArrays<D> arrays{radius_.data(), inv_mass_.data(), lever_.data(), v_.data(),
                                          w_.data(),      f,                torque};
@@ -218,7 +218,7 @@ template <int D>
 template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
 Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   using detail::ChunkTally;
-  const detail::ContactLaw<D, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
+  const detail::ContactLaw<D, Law, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
   const std::size_t n_pairs = pair_i_.size(), n_particles = radius_.size();
   counters_.pair_checks += n_pairs;
   V* const f = f_.data();

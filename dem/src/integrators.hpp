@@ -1,5 +1,5 @@
 // The stepping loop with its two integrators (internal to dem/src; included
-// by dispatch.cpp): Gear's 5-value predictor-corrector and velocity Verlet,
+// by dispatch_select.hpp): Gear's 5-value predictor-corrector and velocity Verlet,
 // on positions and, with friction, on the rotation. Each step: move the
 // walls, predict, rebuild the neighbour list if the skin is used up, compute
 // the forces (force_loop.hpp), correct.

@@ -1,7 +1,8 @@
 // The DEM's state: construction and its checks, particles, the quantities a
 // caller reads (energies, momentum, volumes), and run(), which prepares the
 // first step and then hands over to the compiled loop that the constructor
-// chose (dispatch.cpp). Where the rest lives:
+// chose (dispatch_select.hpp). Where the rest lives:
+//   contact_laws.hpp                                     the normal force laws, listed once
 //   force_loop.hpp, contact_law.hpp, wall_contacts.hpp  the forces (the hot loop)
 //   integrators.hpp                                      Gear and velocity Verlet
 //   neighbour_list.cpp                                   the Verlet list over cells
@@ -20,6 +21,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include "contact_laws.hpp"
 #include "forcenet/error.hpp"
 #include "message_format.hpp"
 #include "pair_sweep.hpp"
@@ -165,9 +167,16 @@ typename Simulation<D>::V Simulation<D>::momentum() const {
 
 template <int D>
 Real Simulation<D>::potential_energy() const {
+  Real e = 0;
+  detail::with_law(options_.model.law, [&](auto law) { e = potential_energy_of<decltype(law)>(); });
+  return e;
+}
+
+template <int D>
+template <class Law>
+Real Simulation<D>::potential_energy_of() const {
   const auto& m = options_.model;
-  const bool hertz = m.law == NormalLaw::Hertz;
-  auto normal = [&](Real x) { return hertz ? 0.4 * m.k_n * x * x * std::sqrt(x) : 0.5 * m.k_n * x * x; };
+  auto normal = [&](Real x) { return Law::energy(m.k_n, x); };
   Real e = 0;
   detail::for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
     e += normal(radius_[i] + radius_[j] - std::sqrt(d2));
@@ -182,7 +191,7 @@ Real Simulation<D>::potential_energy() const {
       e += normal(overlap);
       if (m.friction() && !wall_xi_.empty()) {
         const V& xi = wall_xi_[p * 2 * D + static_cast<std::size_t>(w)];
-        e += 0.5 * m.k_t * (hertz ? std::sqrt(overlap) : 1.0) * xi.squaredNorm();
+        e += 0.5 * m.k_t * Law::root(overlap) * xi.squaredNorm();
       }
     }
   if (m.friction())
@@ -192,7 +201,7 @@ Real Simulation<D>::potential_energy() const {
       const Real r2 = (x_[i] - x_[j]).squaredNorm();
       if (r2 >= dij * dij) continue;
       const Real overlap = dij - std::sqrt(r2);
-      e += 0.5 * m.k_t * (hertz ? std::sqrt(overlap) : 1.0) * xi_[k].squaredNorm();
+      e += 0.5 * m.k_t * Law::root(overlap) * xi_[k].squaredNorm();
     }
   return e;
 }

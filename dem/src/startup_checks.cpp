@@ -7,6 +7,7 @@
 
 #include "forcenet/dem/simulation.hpp"
 #include "forcenet/error.hpp"
+#include "contact_laws.hpp"
 #include "message_format.hpp"
 #include "pair_sweep.hpp"
 
@@ -19,9 +20,16 @@ using detail::wall_name;
 template <int D>
 TimeStepBound Simulation<D>::time_step_bound() const {
   if (radius_.empty()) throw InputError("the simulation has no particles");
+  TimeStepBound b;
+  detail::with_law(options_.model.law, [&](auto law) { b = time_step_bound_of<decltype(law)>(); });
+  return b;
+}
+
+template <int D>
+template <class Law>
+TimeStepBound Simulation<D>::time_step_bound_of() const {
   const auto& m = options_.model;
   const auto& o = options_;
-  const bool hertz = m.law == NormalLaw::Hertz;
   TimeStepBound b;
   // The stiffest contact at the largest overlap the run tolerates (the
   // blow-up limit), between the two lightest particles: a harmonic
@@ -32,8 +40,8 @@ TimeStepBound Simulation<D>::time_step_bound() const {
   const Real r_min = *std::min_element(radius_.begin(), radius_.end());
   const Real reduced = radius_.size() > 1 ? 0.5 * m_min : m_min;
   const Real x_ref = o.max_overlap_fraction * 2 * r_min;
-  const Real root = hertz ? std::sqrt(x_ref) : 1.0;
-  const Real k_eff = (hertz ? 1.5 : 1.0) * m.k_n * root;  // dF/dx of k_n x^delta
+  const Real root = Law::root(x_ref);
+  const Real k_eff = Law::stiffness(m.k_n, root);  // dF/dx of the elastic force
   b.reference_overlap = x_ref;
   b.omega = std::sqrt(k_eff / reduced);
   b.elastic = 1.0 / b.omega;
@@ -55,23 +63,16 @@ TimeStepBound Simulation<D>::time_step_bound() const {
     if (rate > 0) b.damping = 2.0 / rate;
   }
   b.dt_max = std::min(b.elastic, b.damping);
-  char buf[512];
   if (b.damping < b.elastic) {
+    char buf[512];
     std::snprintf(buf, sizeof buf,
                   "damping_limit = 0 leaves the damping uncapped: rate gamma x^nu / m_eff = %.4g at overlap %.4g, "
                   "rate dt <= 2 needs dt <= %.4g",
                   b.damping_rate, x_ref, b.damping);
-  } else if (hertz) {
-    std::snprintf(buf, sizeof buf,
-                  "Hertz stiffness 1.5 k_n x^0.5 = %.4g at the reference overlap x = %.4g (max_overlap_fraction %.3g of "
-                  "the smallest diameter), reduced mass %.4g: omega dt <= 1 needs dt <= %.4g",
-                  k_eff, x_ref, o.max_overlap_fraction, reduced, b.elastic);
+    b.reason = buf;
   } else {
-    std::snprintf(buf, sizeof buf,
-                  "linear stiffness k_n = %.4g, reduced mass %.4g of the lightest pair: omega dt <= 1 needs dt <= %.4g",
-                  k_eff, reduced, b.elastic);
+    b.reason = Law::step_reason(k_eff, x_ref, o.max_overlap_fraction, reduced, b.elastic);
   }
-  b.reason = buf;
   return b;
 }
 

@@ -2,13 +2,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <optional>
 
+#include "contact_laws.hpp"
 #include "forcenet/error.hpp"
 
 namespace forcenet::dem {
 
-Real law_beta(NormalLaw law) noexcept { return law == NormalLaw::Linear ? 0.0 : 0.5; }
+Real law_beta(NormalLaw law) noexcept {
+  Real beta = std::numeric_limits<Real>::quiet_NaN();
+  detail::with_law(law, [&](auto l) { beta = decltype(l)::beta; });
+  return beta;
+}
 
 Real zeta(Real beta) {
   return std::sqrt(std::numbers::pi) * std::tgamma(1.0 / (2.0 + beta)) /
@@ -23,6 +30,8 @@ void require_positive(Real value, const char* name) {
 }  // namespace
 
 Units make_units(const MaterialParameters& m, NormalLaw law) {
+  if (!detail::with_law(law, [](auto) {}))
+    throw InputError("units: law = " + std::to_string(static_cast<int>(law)) + " is not " + detail::law_names());
   require_positive(m.young_modulus, "Young's modulus");
   require_positive(m.mean_diameter, "mean diameter");
   require_positive(m.mean_mass, "mean mass");
@@ -48,22 +57,30 @@ Units make_units(const MaterialParameters& m, NormalLaw law) {
 }
 
 std::string Units::describe() const {
+  const char* delta_text = "?";
+  detail::with_law(law, [&](auto l) { delta_text = decltype(l)::delta_text; });
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "units (%s law): length d_ave = %.6g m, mass m_bar = %.6g kg, time tau_c = %.6g s, "
                 "force m_bar d_ave/tau_c^2 = %.6g N\n"
                 "  k_n = %.6g N/m^%s = %.6g in simulation units; v0 = %.6g d_ave/tau_c\n",
-                law_name(law).c_str(), length, mass, time, force, k_n_si,
-                law == NormalLaw::Linear ? "1" : "1.5", k_n, v0);
+                law_name(law).c_str(), length, mass, time, force, k_n_si, delta_text, k_n, v0);
   return buf;
 }
 
-std::string law_name(NormalLaw law) { return law == NormalLaw::Linear ? "linear" : "hertz"; }
+std::string law_name(NormalLaw law) {
+  std::string name = "law " + std::to_string(static_cast<int>(law));  // no law of the list has this id
+  detail::with_law(law, [&](auto l) { name = decltype(l)::name; });
+  return name;
+}
 
 NormalLaw parse_law(const std::string& name) {
-  if (name == "linear") return NormalLaw::Linear;
-  if (name == "hertz") return NormalLaw::Hertz;
-  throw InputError("unknown normal force law '" + name + "' (expected linear or hertz)");
+  std::optional<NormalLaw> found;
+  detail::for_each_law([&](auto l) {
+    if (name == decltype(l)::name) found = decltype(l)::id;
+  });
+  if (found) return *found;
+  throw InputError("unknown normal force law '" + name + "' (expected " + detail::law_names() + ")");
 }
 
 }  // namespace forcenet::dem

@@ -192,6 +192,10 @@ private:
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void select();
   void select_dispatch();
+  template <class Law>
+  Real potential_energy_of() const;
+  template <class Law>
+  TimeStepBound time_step_bound_of() const;
   void prepare();
   void build_neighbours();
   void build_wall_list();

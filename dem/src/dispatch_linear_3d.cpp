@@ -1,6 +1,0 @@
-// The eight stepping loops of the linear law in 3D (dispatch_select.hpp).
-#include "dispatch_select.hpp"
-
-namespace forcenet::dem {
-FORCENET_DEM_SELECT_LAW(3, detail::LinearLaw)
-}  // namespace forcenet::dem
