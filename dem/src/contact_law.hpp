@@ -30,8 +30,8 @@ inline Real damping_kappa_dt(Real damping_limit, Real dt) { return damping_limit
 // division at the contact.
 inline Real damping_cap(Real kappa_dt, Real inv_mass) { return kappa_dt / inv_mass; }
 
-// Law: one of contact_laws.hpp.
-template <int D, class Law, ZeroForceRule Rule>
+// Law: one of contact_laws.hpp (or a test's own).
+template <int D, NormalForceLaw Law, ZeroForceRule Rule>
 struct ContactLaw {
   using V = Vec<D>;
 

@@ -7,12 +7,16 @@
 // the unit system is built from and the name and units printed (units.cpp);
 // the compiled stepping loops are generated from the list (dispatch_select.hpp).
 //
-// A law is a struct with the members of LinearLaw below. To add one: give it a
-// value in NormalLaw (units.hpp), write its struct here and append it to
-// `Laws`. Nothing else names a law.
+// A law is a struct with the members of LinearLaw below (the concept
+// NormalForceLaw checks them). To add one: give it a value in NormalLaw
+// (units.hpp), write its struct here and append it to `Laws`; nothing else
+// names a law. tests/dem/test_contact_laws.cpp defines a law of its own (a
+// linear law with cohesion) and runs it through the contact kernel of the
+// force loop.
 #pragma once
 
 #include <cmath>
+#include <concepts>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -74,7 +78,23 @@ struct HertzLaw {
   }
 };
 
-template <class... L>
+// What the library asks of a law: the members of LinearLaw.
+template <class L>
+concept NormalForceLaw = requires(Real x) {
+  { L::id } -> std::convertible_to<NormalLaw>;
+  { L::name } -> std::convertible_to<const char*>;
+  { L::delta_text } -> std::convertible_to<const char*>;
+  { L::beta } -> std::convertible_to<Real>;
+  { L::root(x) } -> std::same_as<Real>;
+  { L::elastic(x, x, x) } -> std::same_as<Real>;
+  { L::energy(x, x) } -> std::same_as<Real>;
+  { L::stiffness(x, x) } -> std::same_as<Real>;
+  { L::collision_overlap(x, x, x) } -> std::same_as<Real>;
+  { L::collision_time(x, x, x) } -> std::same_as<Real>;
+  { L::step_reason(x, x, x, x, x) } -> std::same_as<std::string>;
+};
+
+template <NormalForceLaw... L>
 struct LawList {};
 
 // Every law the DEM runs, each once.

@@ -2,6 +2,11 @@ forcenet_add_test(dem_tests
   SOURCES test_units.cpp test_collision.cpp test_contacts.cpp test_protocol.cpp test_sensitivity.cpp test_checkpoint.cpp
   LIBS forcenet::dem)
 
+# The contact laws as types, and a law defined in the test alone, through the
+# library's contact kernel (dem/src headers).
+forcenet_add_test(dem_law_tests SOURCES test_contact_laws.cpp LIBS forcenet::dem)
+target_include_directories(dem_law_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+
 # Input validation: randomized parameter sets (thousands, fixed seeds), the
 # messages, the preset time steps against the stability bound.
 forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forcenet::dem)
