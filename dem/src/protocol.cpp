@@ -7,6 +7,7 @@
 #include <cstring>
 #include <istream>
 #include <ostream>
+#include <sstream>
 #include <vector>
 
 #include "forcenet/error.hpp"
@@ -15,6 +16,15 @@ namespace forcenet::dem {
 
 namespace {
 using detail::number;
+
+constexpr const char* kNoHistory =
+    "resumed from a checkpoint without the refinement's state (made with refinement off): no bracket";
+
+std::string where(std::size_t stage, std::size_t sub_stage, Real target) {
+  if (sub_stage == 0) return "stage " + std::to_string(stage) + " (rho -> " + std::to_string(target) + "): ";
+  return "refinement sub-stage " + std::to_string(sub_stage) + " below stage " + std::to_string(stage) + " (rho -> " +
+         std::to_string(target) + "): ";
+}
 }  // namespace
 
 Preset make_preset(const std::string& name, const std::string& size, std::uint64_t seed) {
@@ -59,6 +69,8 @@ Preset make_preset(const std::string& name, const std::string& size, std::uint64
   // faster (fewer particles, shorter sound crossing), a shorter window keeps
   // them at a few minutes.
   p.protocol.relax_window = paper ? 150000 : 20000;
+  // rho_J to an eighth of a stage (docs/dem.md, "Refining rho_J").
+  p.protocol.refine_step = 0.0025;
   return p;
 }
 
@@ -93,6 +105,9 @@ CompressionProtocol<D>::CompressionProtocol(const SimulationOptions& sim_options
     throw InputError("ke_floor = " + number(o.ke_floor) + " must be finite and >= 0");
   if (o.max_relax_windows == 0) throw InputError("max_relax_windows = 0; must be >= 1");
   if (!(o.mean_force_cap > 0)) throw InputError("mean_force_cap = " + number(o.mean_force_cap) + " must be > 0");
+  if (!(o.refine_step >= 0) || !(o.refine_step < o.delta_rho))
+    throw InputError("refine_step = " + number(o.refine_step) + " must lie in [0, delta_rho = " + number(o.delta_rho) +
+                     ") (0: no refinement)");
   for (std::size_t i = 0; i < packing.size(); ++i) {
     Vec<D> x, v;
     for (int a = 0; a < D; ++a) {
@@ -109,6 +124,7 @@ CompressionProtocol<D>::CompressionProtocol(const SimulationOptions& sim_options
   // writes anything (dt bound, overlaps, particles inside the walls).
   sim_.validate_initial_state();
   first_index_ = static_cast<std::int64_t>(std::floor(rho0 / o.delta_rho + 1e-9)) + 1;
+  refinement_.step = o.refine_step;
 }
 
 template <int D>
@@ -118,22 +134,20 @@ Real CompressionProtocol<D>::next_target() const {
 }
 
 template <int D>
-StageResult CompressionProtocol<D>::run_stage() {
-  if (done_) throw Error("the protocol has finished");
-  const auto start = std::chrono::steady_clock::now();
+StageResult CompressionProtocol<D>::advance(Simulation<D>& sim, Real target, std::size_t stage, std::size_t sub_stage) {
   StageResult r;
-  r.stage = stage_;
-  r.target_rho = next_target();
-  const std::uint64_t step0 = sim_.step_count();
+  r.stage = stage;
+  r.target_rho = target;
+  const std::uint64_t step0 = sim.step_count();
   try {
     // Compression: the box shrinks by 2 v dt per axis and step; estimate the
     // steps to the target, then finish one step at a time (round-off).
-    const Real v = options_.wall_speed, dt = sim_.options().dt;
-    const Real target_volume = sim_.particle_volume() / r.target_rho;
+    const Real v = options_.wall_speed, dt = sim.options().dt;
+    const Real target_volume = sim.particle_volume() / r.target_rho;
     std::uint64_t lo = 0, hi = 1;
     auto volume_after = [&](std::uint64_t k) {
       Real vol = 1;
-      for (int a = 0; a < D; ++a) vol *= std::max<Real>(0, sim_.box_hi()[a] - sim_.box_lo()[a] - 2 * v * dt * static_cast<Real>(k));
+      for (int a = 0; a < D; ++a) vol *= std::max<Real>(0, sim.box_hi()[a] - sim.box_lo()[a] - 2 * v * dt * static_cast<Real>(k));
       return vol;
     };
     while (volume_after(hi) > target_volume) {
@@ -149,31 +163,32 @@ StageResult CompressionProtocol<D>::run_stage() {
       (volume_after(mid) > target_volume ? lo : hi) = mid;
     }
     ProtocolProgress at;
-    at.stage = stage_;
+    at.stage = stage;
+    at.sub_stage = sub_stage;
     at.target_rho = r.target_rho;
     auto report = [&] {
       if (!progress_) return;
-      at.step = sim_.step_count();
+      at.step = sim.step_count();
       at.stage_steps = at.step - step0;
       progress_(at);
     };
     report();
-    sim_.set_wall_speed(v);
+    sim.set_wall_speed(v);
     // In pieces when someone watches (the same trajectory either way).
     for (std::uint64_t left = lo; left > 0;) {
       const std::uint64_t chunk = progress_ ? std::min(left, progress_every_) : left;
-      sim_.run(chunk);
+      sim.run(chunk);
       left -= chunk;
       if (left > 0) report();
     }
-    while (sim_.packing_fraction() < r.target_rho) sim_.run(1);
-    sim_.set_wall_speed(0);
-    r.compression_steps = sim_.step_count() - step0;
+    while (sim.packing_fraction() < r.target_rho) sim.run(1);
+    sim.set_wall_speed(0);
+    r.compression_steps = sim.step_count() - step0;
 
     // Relaxation windows.
     const std::uint64_t window = options_.relax_window;
     const std::uint32_t every = options_.ke_sample_interval;
-    const auto n = static_cast<Real>(sim_.size());
+    const auto n = static_cast<Real>(sim.size());
     std::vector<Real> samples;
     at.relaxing = true;
     for (r.relax_windows = 0; r.relax_windows < options_.max_relax_windows;) {
@@ -183,9 +198,9 @@ StageResult CompressionProtocol<D>::run_stage() {
       std::uint64_t left = window, since_report = 0;
       while (left > 0) {
         const std::uint64_t chunk = std::min<std::uint64_t>(every, left);
-        sim_.run(chunk);
+        sim.run(chunk);
         left -= chunk;
-        samples.push_back(sim_.kinetic_energy());
+        samples.push_back(sim.kinetic_energy());
         since_report += chunk;
         if (progress_ && since_report >= progress_every_ && left > 0) {
           report();
@@ -206,20 +221,20 @@ StageResult CompressionProtocol<D>::run_stage() {
         break;
       }
     }
-    r.relaxation_steps = sim_.step_count() - step0 - r.compression_steps;
+    r.relaxation_steps = sim.step_count() - step0 - r.compression_steps;
   } catch (const InputError& e) {
-    throw InputError("stage " + std::to_string(stage_) + " (rho -> " + std::to_string(r.target_rho) + "): " + e.what());
+    throw InputError(where(stage, sub_stage, r.target_rho) + e.what());
   } catch (const Error& e) {
-    throw Error("stage " + std::to_string(stage_) + " (rho -> " + std::to_string(r.target_rho) + "): " + e.what());
+    throw Error(where(stage, sub_stage, r.target_rho) + e.what());
   }
-  r.total_steps = sim_.step_count();
-  r.rho = sim_.packing_fraction();
-  r.kinetic_energy = sim_.kinetic_energy();
-  r.network = sim_.snapshot();
+  r.total_steps = sim.step_count();
+  r.rho = sim.packing_fraction();
+  r.kinetic_energy = sim.kinetic_energy();
+  r.network = sim.snapshot();
   const auto& net = r.network;
   r.contacts = net.contact_count();
   r.wall_contacts = net.wall_contact_count();
-  r.mean_contact_number = 2.0 * static_cast<Real>(r.contacts) / static_cast<Real>(sim_.size());
+  r.mean_contact_number = 2.0 * static_cast<Real>(r.contacts) / static_cast<Real>(sim.size());
   Real sum = 0;
   for (std::size_t c = 0; c < net.contact_count(); ++c) sum += net.force(c);
   r.mean_force = net.contact_count() ? sum / static_cast<Real>(net.contact_count()) : 0;
@@ -230,20 +245,180 @@ StageResult CompressionProtocol<D>::run_stage() {
   for (int w = 0; w < 2 * D; ++w) {
     Real area = 1;
     for (int a = 0; a < D; ++a)
-      if (a != w / 2) area *= sim_.box_hi()[a] - sim_.box_lo()[a];
+      if (a != w / 2) area *= sim.box_hi()[a] - sim.box_lo()[a];
     pressure += wall_total[static_cast<std::size_t>(w)] / area;
   }
   r.pressure = pressure / (2 * D);
+  return r;
+}
+
+template <int D>
+StageResult CompressionProtocol<D>::run_stage() {
+  if (done_) throw Error("the protocol has finished");
+  const auto start = std::chrono::steady_clock::now();
+  const bool watch = options_.refine_step > 0 && history_;
+  // The state at this stage's start is the previous stage's: kept while this
+  // pair of stages may turn out to be the bracket.
+  std::string start_state;
+  if (watch && has_prev_) {
+    std::ostringstream o;
+    sim_.save_state(o);
+    start_state = o.str();
+  }
+  StageResult r = advance(sim_, next_target(), stage_, 0);
   ++stage_;
   done_ = r.target_rho >= options_.rho_max || r.mean_force > options_.mean_force_cap;
   r.last = done_;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (watch) {
+    if (has_prev_ && r.rho > prev_rho_) {
+      const Real slope = (r.mean_contact_number - prev_z_) / (r.rho - prev_rho_);
+      if (slope > best_slope_) {
+        best_slope_ = slope;
+        best_state_ = std::move(start_state);
+        Refinement& f = refinement_;
+        f.bracketed = true;
+        f.lo_stage = r.stage - 1;
+        f.hi_stage = r.stage;
+        f.lo_target = prev_target_;
+        f.hi_target = r.target_rho;
+        f.lo_rho = prev_rho_;
+        f.hi_rho = r.rho;
+        f.lo_z = prev_z_;
+        f.hi_z = r.mean_contact_number;
+        f.z_half = 0.5 * (f.lo_z + f.hi_z);
+      }
+    }
+    has_prev_ = true;
+    prev_target_ = r.target_rho;
+    prev_rho_ = r.rho;
+    prev_z_ = r.mean_contact_number;
+  }
+  if (done_ && options_.refine_step > 0) refine();
   return r;
+}
+
+template <int D>
+void CompressionProtocol<D>::refine() {
+  Refinement& f = refinement_;
+  if (f.done) return;
+  if (!history_) {
+    f.note = kNoHistory;
+    return;
+  }
+  if (!f.bracketed) {
+    f.note = "Z_all never rose between two consecutive stages: no bracket";
+    return;
+  }
+  // A copy of the simulation, set to the bracket's lower end: the main
+  // simulation is only read.
+  Simulation<D> branch = sim_;
+  {
+    std::istringstream in(best_state_);
+    branch.load_state(in);
+  }
+  f.refined_lo = f.lo_rho;
+  f.refined_hi = f.hi_rho;
+  const Real step = options_.refine_step;
+  const auto count = static_cast<std::size_t>(std::ceil((f.hi_target - f.lo_target) / step - 1e-9));
+  try {
+    for (std::size_t j = 1; j < count; ++j) {
+      const Real target = f.lo_target + static_cast<Real>(j) * step;
+      if (target >= f.hi_target - 1e-12) break;
+      const auto t0 = std::chrono::steady_clock::now();
+      const StageResult s = advance(branch, target, f.hi_stage, j);
+      SubStageResult x;
+      x.sub_stage = j;
+      x.target_rho = s.target_rho;
+      x.rho = s.rho;
+      x.compression_steps = s.compression_steps;
+      x.relaxation_steps = s.relaxation_steps;
+      x.total_steps = s.total_steps;
+      x.relax_windows = s.relax_windows;
+      x.relaxed = s.relaxed;
+      x.kinetic_energy = s.kinetic_energy;
+      x.contacts = s.contacts;
+      x.wall_contacts = s.wall_contacts;
+      x.mean_contact_number = s.mean_contact_number;
+      x.mean_force = s.mean_force;
+      x.pressure = s.pressure;
+      x.jammed = s.mean_contact_number >= f.z_half;
+      x.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      f.sub_stages.push_back(x);
+      if (x.jammed) {
+        f.refined_hi = x.rho;
+        break;
+      }
+      f.refined_lo = x.rho;
+    }
+  } catch (const Error& e) {
+    // A failed branch leaves the main run alone; the bracket so far stands.
+    f.note = std::string("a sub-stage failed, the refined bracket is the one before it: ") + e.what();
+  }
+  f.done = true;
+  best_state_.clear();
+  best_state_.shrink_to_fit();
+}
+
+std::string refinement_csv(const Refinement& f) {
+  std::string out =
+      "sub_stage,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
+      "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,hi_stage,lo_rho,hi_rho,"
+      "lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J\n";
+  char buf[768];
+  for (const auto& x : f.sub_stages) {
+    std::snprintf(buf, sizeof buf,
+                  "%zu,%.6f,%.8f,%.6f,%d,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f,%.6g,%zu,%zu,%.8f,%.8f,%.6f,"
+                  "%.6f,%.6f,%.8f,%.8f,%.8f\n",
+                  x.sub_stage, x.target_rho, x.rho, x.mean_contact_number, x.jammed ? 1 : 0, x.mean_force, x.pressure,
+                  x.kinetic_energy, x.contacts, x.wall_contacts, static_cast<unsigned long long>(x.compression_steps),
+                  static_cast<unsigned long long>(x.relaxation_steps), static_cast<unsigned long long>(x.total_steps),
+                  x.relax_windows, x.relaxed ? 1 : 0, x.wall_seconds, f.step, f.lo_stage, f.hi_stage, f.lo_rho,
+                  f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi, f.rho_j());
+    out += buf;
+  }
+  return out;
 }
 
 namespace {
 constexpr char kProtocolMagic[8] = {'F', 'N', 'D', 'E', 'M', 'P', 'R', '1'};
+constexpr char kRefineMagic[8] = {'F', 'N', 'R', 'E', 'F', 'I', 'N', '1'};
+
+template <class T>
+void put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof v);
 }
+void put_flag(std::ostream& out, bool b) { put(out, static_cast<std::uint8_t>(b ? 1 : 0)); }
+void put_size(std::ostream& out, std::size_t n) { put(out, static_cast<std::uint64_t>(n)); }
+void put_text(std::ostream& out, const std::string& s) {
+  put_size(out, s.size());
+  out.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+
+template <class T>
+void get(std::istream& in, T& v) {
+  in.read(reinterpret_cast<char*>(&v), sizeof v);
+  if (!in) throw InputError("compression checkpoint: the refinement block is truncated");
+}
+bool get_flag(std::istream& in) {
+  std::uint8_t b = 0;
+  get(in, b);
+  if (b > 1) throw InputError("compression checkpoint: the refinement block is corrupt (a flag)");
+  return b != 0;
+}
+std::size_t get_size(std::istream& in, std::uint64_t limit) {
+  std::uint64_t n = 0;
+  get(in, n);
+  if (n > limit) throw InputError("compression checkpoint: the refinement block is corrupt (a count)");
+  return static_cast<std::size_t>(n);
+}
+std::string get_text(std::istream& in, std::uint64_t limit) {
+  std::string s(get_size(in, limit), '\0');
+  in.read(s.data(), static_cast<std::streamsize>(s.size()));
+  if (!in) throw InputError("compression checkpoint: the refinement block is truncated");
+  return s;
+}
+}  // namespace
 
 template <int D>
 void CompressionProtocol<D>::set_progress(std::function<void(const ProtocolProgress&)> report,
@@ -262,6 +437,44 @@ void CompressionProtocol<D>::save(std::ostream& out) const {
   out.write(reinterpret_cast<const char*>(&stage), sizeof stage);
   out.write(reinterpret_cast<const char*>(&done), sizeof done);
   sim_.save_state(out);
+  if (options_.refine_step > 0) {
+    out.write(kRefineMagic, sizeof kRefineMagic);
+    put_flag(out, history_);
+    put_flag(out, has_prev_);
+    put(out, prev_target_);
+    put(out, prev_rho_);
+    put(out, prev_z_);
+    put(out, best_slope_);
+    put_text(out, best_state_);
+    const Refinement& f = refinement_;
+    put(out, f.step);
+    put_flag(out, f.bracketed);
+    put_size(out, f.lo_stage);
+    put_size(out, f.hi_stage);
+    for (Real v : {f.lo_target, f.hi_target, f.lo_rho, f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi})
+      put(out, v);
+    put_flag(out, f.done);
+    put_text(out, f.note);
+    put_size(out, f.sub_stages.size());
+    for (const auto& x : f.sub_stages) {
+      put_size(out, x.sub_stage);
+      put(out, x.target_rho);
+      put(out, x.rho);
+      put(out, x.compression_steps);
+      put(out, x.relaxation_steps);
+      put(out, x.total_steps);
+      put(out, x.relax_windows);
+      put_flag(out, x.relaxed);
+      put(out, x.kinetic_energy);
+      put_size(out, x.contacts);
+      put_size(out, x.wall_contacts);
+      put(out, x.mean_contact_number);
+      put(out, x.mean_force);
+      put(out, x.pressure);
+      put_flag(out, x.jammed);
+      put(out, x.wall_seconds);
+    }
+  }
   if (!out) throw Error("could not write the protocol checkpoint");
 }
 
@@ -282,6 +495,66 @@ void CompressionProtocol<D>::load(std::istream& in) {
   sim_.load_state(in);
   stage_ = stage;
   done_ = done != 0;
+  if (options_.refine_step <= 0) return;  // a refinement block, if any, is not read
+  refinement_ = Refinement{};
+  refinement_.step = options_.refine_step;
+  best_state_.clear();
+  best_slope_ = 0;
+  has_prev_ = false;
+  if (in.peek() == std::char_traits<char>::eof()) {
+    // Made with refinement off: the stages before it were not watched.
+    history_ = stage_ == 0;
+    if (!history_) refinement_.note = kNoHistory;
+    in.clear();
+    return;
+  }
+  char tag[sizeof kRefineMagic];
+  in.read(tag, sizeof tag);
+  if (!in || std::memcmp(tag, kRefineMagic, sizeof tag) != 0)
+    throw InputError("compression checkpoint: unexpected bytes after the simulation state (not a refinement block)");
+  constexpr std::uint64_t kMaxText = std::uint64_t{1} << 34, kMaxCount = std::uint64_t{1} << 20;
+  history_ = get_flag(in);
+  has_prev_ = get_flag(in);
+  get(in, prev_target_);
+  get(in, prev_rho_);
+  get(in, prev_z_);
+  get(in, best_slope_);
+  best_state_ = get_text(in, kMaxText);
+  Refinement& f = refinement_;
+  Real recorded_step = 0;
+  get(in, recorded_step);
+  f.bracketed = get_flag(in);
+  f.lo_stage = get_size(in, kMaxCount);
+  f.hi_stage = get_size(in, kMaxCount);
+  for (Real* v : {&f.lo_target, &f.hi_target, &f.lo_rho, &f.hi_rho, &f.lo_z, &f.hi_z, &f.z_half, &f.refined_lo,
+                  &f.refined_hi})
+    get(in, *v);
+  f.done = get_flag(in);
+  f.note = get_text(in, kMaxCount);
+  f.sub_stages.resize(get_size(in, kMaxCount));
+  for (auto& x : f.sub_stages) {
+    x.sub_stage = get_size(in, kMaxCount);
+    get(in, x.target_rho);
+    get(in, x.rho);
+    get(in, x.compression_steps);
+    get(in, x.relaxation_steps);
+    get(in, x.total_steps);
+    get(in, x.relax_windows);
+    x.relaxed = get_flag(in);
+    get(in, x.kinetic_energy);
+    x.contacts = get_size(in, std::numeric_limits<std::uint64_t>::max());
+    x.wall_contacts = get_size(in, std::numeric_limits<std::uint64_t>::max());
+    get(in, x.mean_contact_number);
+    get(in, x.mean_force);
+    get(in, x.pressure);
+    x.jammed = get_flag(in);
+    get(in, x.wall_seconds);
+  }
+  // Sub-stages still to run use this run's step; those run keep theirs.
+  f.step = f.done ? recorded_step : options_.refine_step;
+  if (!history_) f.note = kNoHistory;
+  if (f.bracketed && !f.done && best_state_.empty() && history_)
+    throw InputError("compression checkpoint: the refinement block has a bracket but not its state");
 }
 
 template class CompressionProtocol<2>;

@@ -1,7 +1,10 @@
 // The compression protocol: snapshots, determinism, checkpoint and resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/error.hpp"
@@ -170,4 +173,232 @@ TEST(DemPresets, PaperSizes) {
   EXPECT_NEAR(mean_m, 1.0, 1e-12);
   EXPECT_THROW(make_preset("2d-foo", "small", 1), forcenet::InputError);
   EXPECT_THROW(make_preset("2d-hertz", "huge", 1), forcenet::InputError);
+}
+
+// --- Refinement of the jamming jump (ProtocolOptions::refine_step) -------------
+
+namespace {
+
+// The tiny system with stages of 0.04 to 0.84 and sub-stages of 0.01.
+Tiny refined_tiny(std::uint64_t seed, Real step) {
+  Tiny t = tiny(seed);
+  t.protocol.delta_rho = 0.04;
+  t.protocol.refine_step = step;
+  return t;
+}
+
+struct RunOut {
+  std::vector<StageResult> stages;
+  std::string state;  // the simulation's state at the end
+  Refinement refinement;
+};
+
+RunOut run_all(const Tiny& t) {
+  CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+  RunOut out;
+  while (!proto.done()) out.stages.push_back(proto.run_stage());
+  std::ostringstream s;
+  proto.simulation().save_state(s);
+  out.state = s.str();
+  out.refinement = proto.refinement();
+  return out;
+}
+
+// The bracket computed from the stage results alone: the consecutive pair
+// with the steepest rise of Z_all (the estimator the page uses, per realization).
+std::size_t steepest_pair(const std::vector<StageResult>& st) {
+  std::size_t best = 0;
+  double slope = 0;
+  for (std::size_t k = 1; k < st.size(); ++k) {
+    const double s = (st[k].mean_contact_number - st[k - 1].mean_contact_number) / (st[k].rho - st[k - 1].rho);
+    if (s > slope) {
+      slope = s;
+      best = k;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(DemRefinement, PresetsRefineToAnEighthOfAStage) {
+  for (const char* name : {"2d-hertz", "2d-linear", "3d-hertz"})
+    for (const char* size : {"small", "paper"}) {
+      const Preset p = make_preset(name, size, 1);
+      EXPECT_DOUBLE_EQ(p.protocol.refine_step, 0.0025) << name << " " << size;
+      EXPECT_DOUBLE_EQ(p.protocol.delta_rho / p.protocol.refine_step, 8.0);
+    }
+  EXPECT_EQ(ProtocolOptions{}.refine_step, 0.0);  // a protocol built by hand: off
+}
+
+TEST(DemRefinement, KnownBracketRefinedInside) {
+  const RunOut on = run_all(refined_tiny(5, 0.01));
+  const Refinement& f = on.refinement;
+  ASSERT_TRUE(f.bracketed) << f.note;
+  ASSERT_TRUE(f.done) << f.note;
+  const std::size_t k = steepest_pair(on.stages);
+  ASSERT_GT(k, 0u);
+  EXPECT_EQ(f.lo_stage, k - 1);
+  EXPECT_EQ(f.hi_stage, k);
+  EXPECT_EQ(f.lo_rho, on.stages[k - 1].rho);
+  EXPECT_EQ(f.hi_rho, on.stages[k].rho);
+  EXPECT_EQ(f.lo_target, on.stages[k - 1].target_rho);
+  EXPECT_EQ(f.hi_target, on.stages[k].target_rho);
+  EXPECT_EQ(f.z_half, 0.5 * (on.stages[k - 1].mean_contact_number + on.stages[k].mean_contact_number));
+  EXPECT_TRUE(f.note.empty()) << f.note;
+  // Sub-stages every 0.01 from the lower stage's target, strictly inside the
+  // bracket, each unjammed but possibly the last; the run stops at the first jammed.
+  ASSERT_FALSE(f.sub_stages.empty());
+  EXPECT_LE(f.sub_stages.size(), 3u);
+  for (std::size_t j = 0; j < f.sub_stages.size(); ++j) {
+    const auto& x = f.sub_stages[j];
+    EXPECT_EQ(x.sub_stage, j + 1);
+    EXPECT_NEAR(x.target_rho, f.lo_target + 0.01 * static_cast<double>(j + 1), 1e-12);
+    EXPECT_GE(x.rho, x.target_rho);
+    EXPECT_LT(x.rho, f.hi_target);
+    EXPECT_EQ(x.jammed, x.mean_contact_number >= f.z_half);
+    if (j + 1 < f.sub_stages.size()) EXPECT_FALSE(x.jammed);
+    EXPECT_GT(x.relaxation_steps, 0u);
+    // The branch starts at the lower stage's step count and goes on from there.
+    EXPECT_EQ(x.total_steps, (j == 0 ? on.stages[k - 1].total_steps : f.sub_stages[j - 1].total_steps) +
+                                 x.compression_steps + x.relaxation_steps);
+  }
+  const auto& last = f.sub_stages.back();
+  if (last.jammed) EXPECT_EQ(f.refined_hi, last.rho);
+  else {
+    EXPECT_EQ(f.sub_stages.size(), 3u);  // every sub-stage below the upper stage's target
+    EXPECT_EQ(f.refined_hi, f.hi_rho);
+  }
+  EXPECT_EQ(f.refined_lo, f.sub_stages.size() >= 2 || !last.jammed
+                              ? f.sub_stages[last.jammed ? f.sub_stages.size() - 2 : f.sub_stages.size() - 1].rho
+                              : f.lo_rho);
+  // The refined rho_J lies inside the stage bracket, in a sub-bracket of one step.
+  EXPECT_GT(f.rho_j(), f.lo_rho);
+  EXPECT_LT(f.rho_j(), f.hi_rho);
+  EXPECT_LE(f.refined_lo, f.refined_hi);
+  EXPECT_LT(f.refined_hi - f.refined_lo, 0.01 + 2e-3);
+  // Same seed, same refinement (bit for bit but the seconds).
+  const RunOut again = run_all(refined_tiny(5, 0.01));
+  ASSERT_EQ(again.refinement.sub_stages.size(), f.sub_stages.size());
+  EXPECT_EQ(again.refinement.rho_j(), f.rho_j());
+  for (std::size_t j = 0; j < f.sub_stages.size(); ++j) {
+    EXPECT_EQ(again.refinement.sub_stages[j].rho, f.sub_stages[j].rho);
+    EXPECT_EQ(again.refinement.sub_stages[j].contacts, f.sub_stages[j].contacts);
+    EXPECT_EQ(again.refinement.sub_stages[j].kinetic_energy, f.sub_stages[j].kinetic_energy);
+  }
+  // The table: a header and one row per sub-stage.
+  const std::string csv = refinement_csv(f);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.sub_stages.size() + 1);
+  EXPECT_EQ(csv.rfind("sub_stage,target_rho,rho,Z,jammed,", 0), 0u);
+}
+
+TEST(DemRefinement, MainTrajectoryUnchangedBitForBit) {
+  const RunOut off = run_all(refined_tiny(5, 0));
+  const RunOut on = run_all(refined_tiny(5, 0.01));
+  ASSERT_FALSE(on.refinement.sub_stages.empty());
+  EXPECT_FALSE(off.refinement.bracketed);
+  EXPECT_TRUE(off.refinement.sub_stages.empty());
+  ASSERT_EQ(off.stages.size(), on.stages.size());
+  for (std::size_t k = 0; k < off.stages.size(); ++k) {
+    EXPECT_EQ(text_of(off.stages[k].network), text_of(on.stages[k].network)) << "stage " << k;
+    EXPECT_EQ(off.stages[k].total_steps, on.stages[k].total_steps);
+    EXPECT_EQ(off.stages[k].kinetic_energy, on.stages[k].kinetic_energy);
+  }
+  EXPECT_EQ(off.state, on.state);
+}
+
+TEST(DemRefinement, OffWritesTodaysCheckpoint) {
+  // refine_step = 0: the checkpoint is the protocol header and the simulation
+  // state, nothing after it (the format before the option existed).
+  const Tiny t = refined_tiny(5, 0);
+  CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+  proto.run_stage();
+  proto.run_stage();
+  std::ostringstream full, sim;
+  proto.save(full);
+  proto.simulation().save_state(sim);
+  const std::string f = full.str(), s = sim.str();
+  ASSERT_GT(f.size(), s.size());
+  EXPECT_EQ(f.size(), 8 + 8 + 8 + 1 + s.size());
+  EXPECT_EQ(f.substr(0, 8), "FNDEMPR1");
+  EXPECT_EQ(f.substr(f.size() - s.size()), s);
+}
+
+TEST(DemRefinement, ResumedRunRefinesTheSame) {
+  const Tiny t = refined_tiny(5, 0.01);
+  const RunOut whole = run_all(t);
+  ASSERT_TRUE(whole.refinement.done);
+  // Stop after every possible stage, resume, and compare.
+  for (std::size_t stop = 1; stop < whole.stages.size(); ++stop) {
+    std::stringstream checkpoint;
+    {
+      CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+      for (std::size_t k = 0; k < stop; ++k) proto.run_stage();
+      proto.save(checkpoint);
+    }
+    CompressionProtocol<2> resumed(t.sim, t.packing, t.protocol);
+    resumed.load(checkpoint);
+    while (!resumed.done()) resumed.run_stage();
+    const Refinement& f = resumed.refinement();
+    ASSERT_EQ(f.sub_stages.size(), whole.refinement.sub_stages.size()) << "stopped after " << stop;
+    EXPECT_EQ(f.lo_stage, whole.refinement.lo_stage);
+    EXPECT_EQ(f.rho_j(), whole.refinement.rho_j()) << "stopped after " << stop;
+    for (std::size_t j = 0; j < f.sub_stages.size(); ++j)
+      EXPECT_EQ(f.sub_stages[j].kinetic_energy, whole.refinement.sub_stages[j].kinetic_energy);
+  }
+  // A finished run's checkpoint carries the refinement.
+  CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+  while (!proto.done()) proto.run_stage();
+  std::stringstream checkpoint;
+  proto.save(checkpoint);
+  CompressionProtocol<2> loaded(t.sim, t.packing, t.protocol);
+  loaded.load(checkpoint);
+  EXPECT_TRUE(loaded.done());
+  EXPECT_EQ(refinement_csv(loaded.refinement()), refinement_csv(proto.refinement()));
+}
+
+TEST(DemRefinement, CheckpointWithoutItSaysSo) {
+  std::stringstream checkpoint;
+  {
+    const Tiny off = refined_tiny(5, 0);
+    CompressionProtocol<2> proto(off.sim, off.packing, off.protocol);
+    proto.run_stage();
+    proto.run_stage();
+    proto.save(checkpoint);
+  }
+  const Tiny on = refined_tiny(5, 0.01);
+  CompressionProtocol<2> resumed(on.sim, on.packing, on.protocol);
+  resumed.load(checkpoint);
+  while (!resumed.done()) resumed.run_stage();
+  EXPECT_FALSE(resumed.refinement().bracketed);
+  EXPECT_TRUE(resumed.refinement().sub_stages.empty());
+  EXPECT_NE(resumed.refinement().note.find("without the refinement"), std::string::npos);
+  // The other way: a checkpoint with the block loads with refinement off.
+  std::stringstream with;
+  {
+    CompressionProtocol<2> proto(on.sim, on.packing, on.protocol);
+    proto.run_stage();
+    proto.save(with);
+  }
+  const Tiny off = refined_tiny(5, 0);
+  CompressionProtocol<2> plain(off.sim, off.packing, off.protocol);
+  EXPECT_NO_THROW(plain.load(with));
+  EXPECT_EQ(plain.stage(), 1u);
+  // Garbage after the simulation state is refused when refinement is on.
+  std::stringstream bad;
+  {
+    CompressionProtocol<2> proto(off.sim, off.packing, off.protocol);
+    proto.run_stage();
+    proto.save(bad);
+    bad << "garbage!";
+  }
+  CompressionProtocol<2> strict(on.sim, on.packing, on.protocol);
+  EXPECT_THROW(strict.load(bad), forcenet::InputError);
+}
+
+TEST(DemRefinement, StepOutsideTheStageRefused) {
+  for (Real step : {-0.001, 0.04, 0.05, std::numeric_limits<Real>::quiet_NaN()}) {
+    const Tiny t = refined_tiny(5, step);
+    EXPECT_THROW(CompressionProtocol<2>(t.sim, t.packing, t.protocol), forcenet::InputError) << step;
+  }
 }

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "forcenet/dem/contact_model.hpp"
 #include "forcenet/dem/packing.hpp"
@@ -33,6 +34,16 @@ struct ProtocolOptions {
   // only has round-off left, whose relative fluctuation never settles).
   Real ke_floor = 1e-24;
   std::uint32_t max_relax_windows = 40;  // give up relaxing after this many windows (reported)
+  // Refinement of the jamming jump (docs/dem.md, "Refining rho_J"); 0: off.
+  // With a step d > 0 the protocol remembers, of every pair of consecutive
+  // stages, the one where Z_all = 2C/N rises most steeply (the steepest-rise
+  // estimator of rho_J, applied to this realization alone), with the state at
+  // its lower end. After the last stage it continues a copy of that state in
+  // measurement-only sub-stages of d (the same compression and relaxation
+  // rule) until a sub-stage is jammed: Z_all at least halfway from the lower
+  // stage's value to the upper stage's. The main trajectory is not touched.
+  // The presets set 0.0025.
+  Real refine_step = 0;
 };
 
 // One protocol stage's outcome.
@@ -54,6 +65,44 @@ struct StageResult {
   topology::ContactNetwork network;
 };
 
+// One measurement-only sub-stage of the refinement (no snapshot is kept).
+struct SubStageResult {
+  std::size_t sub_stage = 0;      // 1, 2, ... above the bracket's lower stage
+  Real target_rho = 0, rho = 0;
+  std::uint64_t compression_steps = 0, relaxation_steps = 0;
+  std::uint64_t total_steps = 0;  // the branch's own step count (it starts at the lower stage's)
+  std::uint32_t relax_windows = 0;
+  bool relaxed = false;
+  Real kinetic_energy = 0;
+  std::size_t contacts = 0, wall_contacts = 0;
+  Real mean_contact_number = 0;   // Z_all = 2 contacts / N
+  Real mean_force = 0, pressure = 0;
+  bool jammed = false;            // mean_contact_number >= Refinement::z_half
+  double wall_seconds = 0;
+};
+
+// Where one realization jammed, to the refinement step.
+struct Refinement {
+  Real step = 0;                   // the refine_step it was made with
+  // The bracket: the consecutive stages with the steepest rise of Z_all.
+  bool bracketed = false;          // false: fewer than two stages, or Z_all never rose
+  std::size_t lo_stage = 0, hi_stage = 0;
+  Real lo_target = 0, hi_target = 0, lo_rho = 0, hi_rho = 0, lo_z = 0, hi_z = 0;
+  Real z_half = 0;                 // the jammed test: Z_all >= (lo_z + hi_z) / 2
+  bool done = false;               // the sub-stages ran (to the first jammed one, or all below hi_target)
+  std::vector<SubStageResult> sub_stages;
+  // The refined bracket: the last unjammed and the first jammed packing
+  // fraction among the lower stage, the sub-stages and the upper stage.
+  Real refined_lo = 0, refined_hi = 0;
+  std::string note;                // why there is no refinement (or why it stopped early)
+  Real rho_j() const { return 0.5 * (refined_lo + refined_hi); }
+};
+
+// Refinement as CSV text (compress-demo's run-rr/refine.csv, docs/ensembles.md):
+// one row per sub-stage, each with the bracket's columns; a header alone when
+// there is no sub-stage, so the file says the refinement was on.
+std::string refinement_csv(const Refinement& r);
+
 // A paper system: "2d-hertz", "2d-linear", "3d-hertz"; size "small" (25x25,
 // 10^3) or "paper" (50x50, 20^3).
 struct Preset {
@@ -73,7 +122,8 @@ Preset make_preset(const std::string& name, const std::string& size, std::uint64
 
 // Where a running stage is, for progress reports and heartbeats.
 struct ProtocolProgress {
-  std::size_t stage = 0;
+  std::size_t stage = 0;           // while refining: the bracket's upper stage
+  std::size_t sub_stage = 0;       // 0: a main stage; else the refinement's sub-stage under way
   Real target_rho = 0;
   bool relaxing = false;           // false: the walls are moving in
   std::uint32_t window = 0;        // while relaxing: the window under way (1-based)
@@ -103,7 +153,16 @@ public:
   // simulation does not notice). It may throw to stop the run.
   void set_progress(std::function<void(const ProtocolProgress&)> report, std::uint64_t every_steps);
 
-  // Protocol position plus the whole simulation state.
+  // The refinement (options.refine_step > 0): filled in by the last stage's
+  // run_stage(); until then bracketed/done say how far it got.
+  const Refinement& refinement() const noexcept { return refinement_; }
+
+  // Protocol position plus the whole simulation state; with refinement on,
+  // a block after it with the refinement's state (the bracket so far, the
+  // state at its lower end, the sub-stages). With refinement off the bytes
+  // are those of a protocol without the option. A checkpoint without that
+  // block (made with refinement off) loads, and the refinement then says it
+  // lacks the history.
   void save(std::ostream& out) const;
   void load(std::istream& in);
 
@@ -115,6 +174,19 @@ private:
   bool done_ = false;
   std::function<void(const ProtocolProgress&)> progress_;
   std::uint64_t progress_every_ = 0;
+
+  // One stage of compression and relaxation of `sim` to `target` (the main
+  // stages and the sub-stages alike).
+  StageResult advance(Simulation<D>& sim, Real target, std::size_t stage, std::size_t sub_stage);
+  void refine();
+
+  // Refinement state (refine_step > 0).
+  bool history_ = true;            // every stage so far was seen (false after loading a checkpoint without it)
+  bool has_prev_ = false;          // the previous stage's values below
+  Real prev_target_ = 0, prev_rho_ = 0, prev_z_ = 0;
+  Real best_slope_ = 0;
+  std::string best_state_;         // save_state() at the bracket's lower end
+  Refinement refinement_;
 };
 
 extern template class CompressionProtocol<2>;
