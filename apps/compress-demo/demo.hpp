@@ -12,6 +12,10 @@
 #include "forcenet/dem/protocol.hpp"
 #include "forcenet/dem/run_setup.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace compress_demo {
 
 namespace dem = forcenet::dem;
@@ -25,12 +29,21 @@ struct Config : dem::RunOptions {
   bool topology = true;
   bool vtk = false;  // also OUT/stage-NNN.vtp and OUT/stages.pvd (ParaView)
   std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
+  double refine_step = -1;     // --refine-step: < 0 the preset's (0.0025), 0 off (ensemble_run.cpp)
 };
 
 using Setup = dem::RunSetup;
 
 // Throws InputError for impossible values (before anything is written).
-inline Setup make_setup(const Config& cfg, std::uint64_t seed) { return dem::make_run_setup(cfg, seed); }
+inline Setup make_setup(const Config& cfg, std::uint64_t seed) {
+  Setup s = dem::make_run_setup(cfg, seed);
+  if (cfg.refine_step >= 0) s.preset.protocol.refine_step = cfg.refine_step;
+  return s;
+}
+
+// Registers --refine-step (the refinement of rho_J, docs/ensembles.md) on the
+// command line (defined in ensemble_run.cpp).
+void add_refine_option(CLI::App& app, Config& cfg);
 
 // Everything that determines the trajectory (run.txt): dem::run_fingerprint.
 inline std::string fingerprint(const dem::Preset& p, const dem::SimulationOptions& so) {

@@ -27,6 +27,8 @@
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "demo.hpp"
 #include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
@@ -199,6 +201,7 @@ struct Realization {
   std::string print;  // expected run.txt
   State state = State::Fresh;
   std::size_t stages = 0;  // stages its checkpoint covers
+  std::optional<dem::Refinement> refinement;  // a complete run's, when refinement is on
 };
 
 template <int D>
@@ -220,6 +223,7 @@ void classify(Realization& r, const Setup& s) {
     proto.load(in);
     r.stages = proto.stage();
     if (proto.done()) r.state = State::Complete;
+    if (proto.done() && s.preset.protocol.refine_step > 0) r.refinement = proto.refinement();
   } catch (const forcenet::Error&) {
   }
 }
@@ -234,10 +238,22 @@ void check_protocol(const Setup& s) {
 }
 
 void classify(Realization& r, const Setup& s) {
+  r.refinement.reset();
   if (s.preset.dim == 2)
     classify<2>(r, s);
   else
     classify<3>(r, s);
+}
+
+// run-rr/refine.csv of a complete realization: the refinement its checkpoint
+// carries (the worker, a plain single run, keeps it there). Not written for a
+// run whose stages were made before refinement was on: it has no bracket.
+void record_refinement(const Realization& r) {
+  if (r.state != State::Complete || !r.refinement || !r.refinement->watched) return;
+  const std::string text = dem::refinement_csv(*r.refinement);
+  const fs::path file = r.dir / "refine.csv";
+  if (fs::exists(file) && read_text(file) == text) return;
+  forcenet::io::write_file_atomically(file, [&](std::ostream& o) { o << text; });
 }
 
 std::string last_line(const fs::path& file) {
@@ -328,7 +344,8 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
   std::error_code ec;
   exe = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec || exe.empty()) throw forcenet::Error("cannot find the program's own executable (/proc/self/exe)");
-  const auto args = single_run_arguments(cfg);
+  auto args = single_run_arguments(cfg);
+  if (cfg.refine_step >= 0) args.insert(args.end(), {"--refine-step", exact(cfg.refine_step)});
   const auto t0 = Clock::now();
   std::vector<Worker> running;
   std::size_t next = 0, finished = 0, failed = 0;
@@ -389,6 +406,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
         continue;
       }
       classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed));
+      record_refinement(r);
       if (r.state != State::Complete) {
         ++stopped;
         std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) stopped after stage %zu of an unfinished run (%s)\n",
@@ -532,6 +550,19 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
       << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n";
   });
 
+  // rho_J refined: every realization's run-rr/refine.csv, when there is one.
+  std::vector<fe::RealizationRefinement> refined;
+  for (const auto& r : all)
+    if (fs::exists(r.dir / "refine.csv"))
+      refined.push_back(fe::read_realization_refinement(r.dir / "refine.csv", static_cast<int>(r.index)));
+  if (!refined.empty()) {
+    const auto table = fe::refinement_table(refined);
+    forcenet::io::write_file_atomically(out / "tables" / "refine.csv", [&](std::ostream& o) { table.write(o); });
+  } else {
+    std::error_code ec;
+    fs::remove(out / "tables" / "refine.csv", ec);  // an older analysis's
+  }
+
   const auto& x = result.transitions;
   std::printf("%s: %s (%s), %zu realizations of %zu particles, %zu stages\n", out.string().c_str(), cfg.preset.c_str(),
               cfg.size.c_str(), x.realizations, x.particles, x.stages);
@@ -542,6 +573,18 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   if (x.jamming)
     std::printf("  tanh fit of Z_all: centre %.4f, width %.4f, rms %.3g%s\n", x.jamming->rho_j, x.jamming->width,
                 x.jamming->rms_residual, x.jamming->bracketed ? "" : ", NOT bracketed");
+  if (!refined.empty()) {
+    const auto f = fe::summarize_refinement(refined);
+    if (f.refined > f.unresolved)
+      std::printf("  rho_J refined (sub-stages of %s in each realization's steepest stage pair, within [%s, %s]): %s "
+                  "+- %s (sd %s over %zu of %zu realizations%s)\n",
+                  opt(f.step, "%.4g").c_str(), opt(f.bracket_lo).c_str(), opt(f.bracket_hi).c_str(),
+                  opt(f.rho_j.mean).c_str(), opt(f.rho_j.se).c_str(), opt(f.rho_j_sd).c_str(),
+                  f.refined - f.unresolved, f.realizations,
+                  f.unresolved ? ("; " + std::to_string(f.unresolved) + " not jammed by the upper stage").c_str() : "");
+    else
+      std::printf("  rho_J refined: none of the %zu realizations has a refined bracket\n", f.realizations);
+  }
   std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
               opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());
   std::printf("  at rho_J: Z = %s, phi_c = %s; first jammed stage (rho = %s): Z = %s, phi_c = %s\n",
@@ -641,6 +684,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     std::size_t complete = 0, resume = 0;
     for (auto* r : mine) {
       classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed));
+      record_refinement(*r);
       if (r->state == State::Complete)
         ++complete;
       else {
@@ -691,6 +735,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     try {
       for (auto& r : all) {
         classify(r, r.index == 1 ? first : make_setup(cfg, r.seed));
+        record_refinement(r);
         if (r.state != State::Complete)
           throw forcenet::InputError(r.dir.string() + ": realization " + std::to_string(r.index) +
                                      " is not complete (on a filesystem every rank shares?)");
@@ -714,6 +759,15 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
 }
 
 }  // namespace
+
+void add_refine_option(CLI::App& app, Config& cfg) {
+  app.add_option("--refine-step", cfg.refine_step,
+                 "Refine each realization's jamming jump with measurement-only sub-stages of this step in packing "
+                 "fraction, from the state at the lower end of its steepest rise of Z (default: the preset's, 0.0025; "
+                 "0: off); the main stages are unchanged; the sub-stages are in the checkpoint, and an ensemble writes them "
+                 "to OUT/run-rr/refine.csv")
+      ->check(CLI::Range(0.0, 1.0));
+}
 
 int run_ensemble(const Config& cfg, const EnsembleConfig& ens, int argc, char** argv) {
   Ranks ranks(argc, argv);

@@ -395,6 +395,7 @@ int main(int argc, char** argv) {
                  "box, so the same rho0)")
       ->check(CLI::IsMember({"grid", "random"}));
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
+  compress_demo::add_refine_option(app, cfg);
   bool no_topology = false, no_figures = false;
   double progress_seconds = 10;
   // Plain flags: the negated form ("!--no-topology") shows as --no-topology{false} in the help.

@@ -320,11 +320,14 @@ void CompressionProtocol<D>::refine() {
   f.refined_lo = f.lo_rho;
   f.refined_hi = f.hi_rho;
   const Real step = options_.refine_step;
+  // Sub-stages up to and including the upper stage's target: the last one
+  // checks that the finer path jams there too.
   const auto count = static_cast<std::size_t>(std::ceil((f.hi_target - f.lo_target) / step - 1e-9));
+  Real last_unjammed = f.lo_rho;
+  bool jammed = false;
   try {
-    for (std::size_t j = 1; j < count; ++j) {
-      const Real target = f.lo_target + static_cast<Real>(j) * step;
-      if (target >= f.hi_target - 1e-12) break;
+    for (std::size_t j = 1; j <= count && !jammed; ++j) {
+      const Real target = j == count ? f.hi_target : f.lo_target + static_cast<Real>(j) * step;
       const auto t0 = std::chrono::steady_clock::now();
       const StageResult s = advance(branch, target, f.hi_stage, j);
       SubStageResult x;
@@ -345,15 +348,20 @@ void CompressionProtocol<D>::refine() {
       x.jammed = s.mean_contact_number >= f.z_half;
       x.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       f.sub_stages.push_back(x);
-      if (x.jammed) {
+      jammed = x.jammed;
+      if (jammed) {
+        f.refined_lo = last_unjammed;
         f.refined_hi = x.rho;
-        break;
+      } else {
+        last_unjammed = x.rho;
       }
-      f.refined_lo = x.rho;
     }
+    if (!jammed)
+      f.note = "the sub-stages are still unjammed at the upper stage's packing fraction (the finer compression jams "
+               "later): the stage bracket stands";
   } catch (const Error& e) {
-    // A failed branch leaves the main run alone; the bracket so far stands.
-    f.note = std::string("a sub-stage failed, the refined bracket is the one before it: ") + e.what();
+    // A failed branch leaves the main run alone; the stage bracket stands.
+    f.note = std::string("a sub-stage failed, the stage bracket stands: ") + e.what();
   }
   f.done = true;
   best_state_.clear();
@@ -504,6 +512,7 @@ void CompressionProtocol<D>::load(std::istream& in) {
   if (in.peek() == std::char_traits<char>::eof()) {
     // Made with refinement off: the stages before it were not watched.
     history_ = stage_ == 0;
+    refinement_.watched = history_;
     if (!history_) refinement_.note = kNoHistory;
     in.clear();
     return;
@@ -552,6 +561,7 @@ void CompressionProtocol<D>::load(std::istream& in) {
   }
   // Sub-stages still to run use this run's step; those run keep theirs.
   f.step = f.done ? recorded_step : options_.refine_step;
+  f.watched = history_;
   if (!history_) f.note = kNoHistory;
   if (f.bracketed && !f.done && best_state_.empty() && history_)
     throw InputError("compression checkpoint: the refinement block has a bracket but not its state");

@@ -510,6 +510,113 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
   return t;
 }
 
+// --- rho_J refined ---------------------------------------------------------------
+
+RealizationRefinement read_realization_refinement(const std::filesystem::path& file, int realization) {
+  const io::CsvTable t = io::read_csv_table(file);
+  RealizationRefinement out;
+  out.realization = realization;
+  for (const char* c : {"sub_stage", "rho", "Z", "jammed", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho",
+                        "lo_Z", "hi_Z", "Z_half", "refined_lo", "refined_hi"})
+    t.column(c);  // every column, even without rows
+  if (t.row_count() == 0) return out;
+  out.refined = true;
+  auto bad = [&](std::size_t row, const std::string& what) {
+    return InputError(file.string() + ": row " + std::to_string(row + 1) + ": " + what);
+  };
+  out.step = t.required(0, "refine_step");
+  out.lo_stage = static_cast<int>(t.required(0, "lo_stage"));
+  out.hi_stage = static_cast<int>(t.required(0, "hi_stage"));
+  out.lo_rho = t.required(0, "lo_rho");
+  out.hi_rho = t.required(0, "hi_rho");
+  out.lo_z = t.required(0, "lo_Z");
+  out.hi_z = t.required(0, "hi_Z");
+  out.z_half = t.required(0, "Z_half");
+  out.refined_lo = t.required(0, "refined_lo");
+  out.refined_hi = t.required(0, "refined_hi");
+  out.sub_stages = t.row_count();
+  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    if (t.required(r, "sub_stage") != static_cast<double>(r + 1)) throw bad(r, "sub-stages must be 1, 2, ... in order");
+    for (const char* c : {"refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "refined_lo", "refined_hi"}) {
+      const double first = t.required(0, c);
+      if (t.required(r, c) != first) throw bad(r, std::string("its ") + c + " differs from the first row's");
+    }
+    const double j = t.required(r, "jammed");
+    if (j != 0 && j != 1) throw bad(r, "jammed must be 0 or 1");
+    if (j == 1 && r + 1 != t.row_count()) throw bad(r, "a jammed sub-stage must be the last");
+    out.jammed_sub_stage = j == 1;
+  }
+  if (!(out.hi_stage == out.lo_stage + 1) || out.lo_stage < 0)
+    throw bad(0, "the bracket's stages must be consecutive");
+  if (!(out.lo_rho < out.hi_rho)) throw bad(0, "lo_rho must be below hi_rho");
+  // Jammed: [the sub-stage before (or lo_rho), the jammed sub-stage]; else the stage bracket.
+  const std::size_t last = t.row_count() - 1;
+  const double want_lo = !out.jammed_sub_stage ? out.lo_rho : last == 0 ? out.lo_rho : t.required(last - 1, "rho");
+  const double want_hi = out.jammed_sub_stage ? t.required(last, "rho") : out.hi_rho;
+  if (out.refined_lo != want_lo || out.refined_hi != want_hi)
+    throw bad(0, "the refined bracket [refined_lo, refined_hi] is not the one its sub-stages give");
+  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    const double x = t.required(r, "rho");
+    if (!(x > out.lo_rho) || (r < last && !(x < out.hi_rho)) || !(x < out.hi_rho + out.step))
+      throw bad(r, "a sub-stage's rho must lie inside [lo_rho, hi_rho]");
+  }
+  return out;
+}
+
+RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs) {
+  RefinedJamming s;
+  s.realizations = runs.size();
+  std::vector<double> rj, width, zl, zh;
+  bool same_step = true;
+  for (const auto& r : runs) {
+    if (!r.refined) continue;
+    ++s.refined;
+    if (!r.jammed_sub_stage) {
+      ++s.unresolved;
+      continue;
+    }
+    if (s.step && *s.step != r.step) same_step = false;
+    if (!s.step) s.step = r.step;
+    s.bracket_lo = s.bracket_lo ? std::min(*s.bracket_lo, r.lo_rho) : r.lo_rho;
+    s.bracket_hi = s.bracket_hi ? std::max(*s.bracket_hi, r.hi_rho) : r.hi_rho;
+    rj.push_back(r.rho_j());
+    width.push_back(r.refined_hi - r.refined_lo);
+    zl.push_back(r.lo_z);
+    zh.push_back(r.hi_z);
+  }
+  if (!same_step) s.step.reset();
+  s.rho_j = mean_se(rj);
+  if (rj.size() >= 2) {
+    double ss = 0;
+    for (double x : rj) ss += (x - *s.rho_j.mean) * (x - *s.rho_j.mean);
+    s.rho_j_sd = std::sqrt(ss / static_cast<double>(rj.size() - 1));
+  }
+  if (!rj.empty()) {
+    s.rho_j_min = *std::min_element(rj.begin(), rj.end());
+    s.rho_j_max = *std::max_element(rj.begin(), rj.end());
+  }
+  s.width = mean_se(width);
+  s.z_lo = mean_se(zl);
+  s.z_hi = mean_se(zh);
+  return s;
+}
+
+io::CsvTable refinement_table(std::span<const RealizationRefinement> runs) {
+  io::CsvTable t({"realization", "refined", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "lo_Z", "hi_Z",
+                  "Z_half", "sub_stages", "jammed_sub_stage", "refined_lo", "refined_hi", "rho_J"});
+  auto num = [](double v) { return std::isnan(v) ? std::string() : csv_number(v); };
+  for (const auto& r : runs) {
+    if (!r.refined) {
+      t.add_row({integer(r.realization), "0", "", "", "", "", "", "", "", "", "0", "", "", "", ""});
+      continue;
+    }
+    t.add_row({integer(r.realization), "1", num(r.step), integer(r.lo_stage), integer(r.hi_stage), num(r.lo_rho),
+               num(r.hi_rho), num(r.lo_z), num(r.hi_z), num(r.z_half), integer(static_cast<long long>(r.sub_stages)),
+               r.jammed_sub_stage ? "1" : "0", num(r.refined_lo), num(r.refined_hi), num(r.rho_j())});
+  }
+  return t;
+}
+
 std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& tables,
                                                          const std::filesystem::path& dir) {
   std::error_code ec;

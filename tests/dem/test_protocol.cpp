@@ -245,17 +245,21 @@ TEST(DemRefinement, KnownBracketRefinedInside) {
   EXPECT_EQ(f.lo_target, on.stages[k - 1].target_rho);
   EXPECT_EQ(f.hi_target, on.stages[k].target_rho);
   EXPECT_EQ(f.z_half, 0.5 * (on.stages[k - 1].mean_contact_number + on.stages[k].mean_contact_number));
-  EXPECT_TRUE(f.note.empty()) << f.note;
-  // Sub-stages every 0.01 from the lower stage's target, strictly inside the
-  // bracket, each unjammed but possibly the last; the run stops at the first jammed.
+  // Sub-stages every 0.01 from the lower stage's target up to the upper
+  // stage's, each unjammed but the last, which is the first jammed one (or,
+  // if none jams, the one at the upper stage's target).
   ASSERT_FALSE(f.sub_stages.empty());
-  EXPECT_LE(f.sub_stages.size(), 3u);
+  EXPECT_LE(f.sub_stages.size(), 4u);
   for (std::size_t j = 0; j < f.sub_stages.size(); ++j) {
     const auto& x = f.sub_stages[j];
     EXPECT_EQ(x.sub_stage, j + 1);
-    EXPECT_NEAR(x.target_rho, f.lo_target + 0.01 * static_cast<double>(j + 1), 1e-12);
+    if (j + 1 < 4) {
+      EXPECT_NEAR(x.target_rho, f.lo_target + 0.01 * static_cast<double>(j + 1), 1e-12);
+      EXPECT_LT(x.rho, f.hi_target);
+    } else {
+      EXPECT_EQ(x.target_rho, f.hi_target);
+    }
     EXPECT_GE(x.rho, x.target_rho);
-    EXPECT_LT(x.rho, f.hi_target);
     EXPECT_EQ(x.jammed, x.mean_contact_number >= f.z_half);
     if (j + 1 < f.sub_stages.size()) EXPECT_FALSE(x.jammed);
     EXPECT_GT(x.relaxation_steps, 0u);
@@ -264,19 +268,21 @@ TEST(DemRefinement, KnownBracketRefinedInside) {
                                  x.compression_steps + x.relaxation_steps);
   }
   const auto& last = f.sub_stages.back();
-  if (last.jammed) EXPECT_EQ(f.refined_hi, last.rho);
-  else {
-    EXPECT_EQ(f.sub_stages.size(), 3u);  // every sub-stage below the upper stage's target
+  if (last.jammed) {
+    EXPECT_EQ(f.refined_hi, last.rho);
+    EXPECT_EQ(f.refined_lo, f.sub_stages.size() >= 2 ? f.sub_stages[f.sub_stages.size() - 2].rho : f.lo_rho);
+    EXPECT_TRUE(f.note.empty()) << f.note;
+  } else {
+    EXPECT_EQ(f.sub_stages.size(), 4u);
+    EXPECT_EQ(f.refined_lo, f.lo_rho);
     EXPECT_EQ(f.refined_hi, f.hi_rho);
+    EXPECT_FALSE(f.note.empty());
   }
-  EXPECT_EQ(f.refined_lo, f.sub_stages.size() >= 2 || !last.jammed
-                              ? f.sub_stages[last.jammed ? f.sub_stages.size() - 2 : f.sub_stages.size() - 1].rho
-                              : f.lo_rho);
   // The refined rho_J lies inside the stage bracket, in a sub-bracket of one step.
   EXPECT_GT(f.rho_j(), f.lo_rho);
   EXPECT_LT(f.rho_j(), f.hi_rho);
   EXPECT_LE(f.refined_lo, f.refined_hi);
-  EXPECT_LT(f.refined_hi - f.refined_lo, 0.01 + 2e-3);
+  if (last.jammed) EXPECT_LT(f.refined_hi - f.refined_lo, 0.01 + 2e-3);
   // Same seed, same refinement (bit for bit but the seconds).
   const RunOut again = run_all(refined_tiny(5, 0.01));
   ASSERT_EQ(again.refinement.sub_stages.size(), f.sub_stages.size());

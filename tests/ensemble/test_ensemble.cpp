@@ -488,3 +488,110 @@ TEST(SteepestRise, RejectsWhatHasNoInflection) {
   const std::vector<double> edge{0, 0.1, 0.2, 0.3}, first_steep{0, 5, 6, 7};
   EXPECT_DOUBLE_EQ(ft::steepest_rise(edge, first_steep), 0.05);
 }
+
+// --- rho_J refined: run-rr/refine.csv, its summary and table ------------------------
+
+namespace {
+
+const char* kRefineHeader =
+    "sub_stage,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
+    "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,hi_stage,lo_rho,hi_rho,"
+    "lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J\n";
+
+// Sub-stage rows of a known bracket [0.80, 0.82] (stages 14, 15), Z 0.6 -> 3.2.
+std::string refine_rows(const std::vector<std::pair<double, int>>& rho_jammed, double lo, double hi) {
+  std::string s = kRefineHeader;
+  for (std::size_t j = 0; j < rho_jammed.size(); ++j) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%zu,%.6f,%.8f,%.6f,%d,1,1,1e-9,100,10,50,20000,400000,1,1,0.5,0.0025,14,15,0.80000100,0.82000100,"
+                  "0.600000,3.200000,1.900000,%.8f,%.8f,%.8f\n",
+                  j + 1, 0.80 + 0.0025 * (j + 1), rho_jammed[j].first, rho_jammed[j].second ? 3.0 : 0.7,
+                  rho_jammed[j].second, lo, hi, 0.5 * (lo + hi));
+    s += buf;
+  }
+  return s;
+}
+
+fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+}  // namespace
+
+TEST(EnsembleRefinement, ReadsABracketAndSummarizes) {
+  const fs::path dir = fs::temp_directory_path() / ("forcenet-refine-read-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  // Realization 1 jams at the third sub-stage, 2 at the first, 3 not even at the upper stage's target.
+  const auto a = fe::read_realization_refinement(
+      write_file(dir, "a.csv", refine_rows({{0.8025, 0}, {0.8050, 0}, {0.8075, 1}}, 0.8050, 0.8075)), 1);
+  const auto b = fe::read_realization_refinement(write_file(dir, "b.csv", refine_rows({{0.8025, 1}}, 0.800001, 0.8025)), 2);
+  std::vector<std::pair<double, int>> seven;
+  for (int j = 1; j <= 8; ++j) seven.push_back({0.80 + 0.0025 * j + 1e-7, 0});
+  const auto c = fe::read_realization_refinement(write_file(dir, "c.csv", refine_rows(seven, 0.800001, 0.820001)), 3);
+  const auto none = fe::read_realization_refinement(write_file(dir, "d.csv", kRefineHeader), 4);
+  EXPECT_TRUE(a.refined);
+  EXPECT_EQ(a.sub_stages, 3u);
+  EXPECT_TRUE(a.jammed_sub_stage);
+  EXPECT_EQ(a.lo_stage, 14);
+  EXPECT_EQ(a.hi_stage, 15);
+  EXPECT_DOUBLE_EQ(a.rho_j(), 0.80625);
+  EXPECT_FALSE(c.jammed_sub_stage);
+  EXPECT_FALSE(none.refined);
+  const std::vector<fe::RealizationRefinement> all{a, b, c, none};
+  const auto s = fe::summarize_refinement(all);
+  EXPECT_EQ(s.realizations, 4u);
+  EXPECT_EQ(s.refined, 3u);
+  EXPECT_EQ(s.unresolved, 1u);
+  ASSERT_TRUE(s.step);
+  EXPECT_DOUBLE_EQ(*s.step, 0.0025);
+  EXPECT_DOUBLE_EQ(*s.bracket_lo, 0.800001);
+  EXPECT_DOUBLE_EQ(*s.bracket_hi, 0.820001);
+  const double m = (a.rho_j() + b.rho_j()) / 2;
+  ASSERT_TRUE(s.rho_j.mean);
+  EXPECT_NEAR(*s.rho_j.mean, m, 1e-15);
+  double ss = 0;
+  for (double x : {a.rho_j(), b.rho_j()}) ss += (x - m) * (x - m);
+  EXPECT_NEAR(*s.rho_j_sd, std::sqrt(ss), 1e-15);
+  EXPECT_NEAR(*s.rho_j.se, std::sqrt(ss) / std::sqrt(2.0), 1e-15);
+  EXPECT_DOUBLE_EQ(*s.rho_j_min, b.rho_j());
+  EXPECT_DOUBLE_EQ(*s.rho_j_max, a.rho_j());
+  const auto t = fe::refinement_table(all);
+  ASSERT_EQ(t.row_count(), 4u);
+  EXPECT_EQ(t.text(3, "refined"), "0");
+  EXPECT_EQ(t.text(3, "rho_J"), "");
+  EXPECT_EQ(t.text(0, "sub_stages"), "3");
+  EXPECT_NEAR(std::stod(t.text(0, "rho_J")), 0.80625, 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleRefinement, InconsistentFilesAreRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("forcenet-refine-bad-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string good = refine_rows({{0.8025, 0}, {0.8050, 1}}, 0.8025, 0.8050);
+  auto refused = [&](const std::string& name, const std::string& text, const std::string& what) {
+    const auto file = write_file(dir, name, text);
+    try {
+      fe::read_realization_refinement(file, 1);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const forcenet::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused("outside.csv", refine_rows({{0.8025, 0}, {0.8050, 1}}, 0.8025, 0.8075), "is not the one");
+  refused("beyond.csv", refine_rows({{0.8025, 0}, {0.8250, 1}}, 0.8025, 0.8250), "inside");
+  refused("jammed-early.csv", refine_rows({{0.8025, 1}, {0.8050, 1}}, 0.800001, 0.8025), "must be the last");
+  std::string swapped = good;
+  swapped.replace(swapped.find("\n1,") + 1, 1, "2");
+  refused("order.csv", swapped, "in order");
+  refused("no-column.csv", "sub_stage,rho\n", "no column");
+  std::string other = good;
+  const auto at = other.rfind(",14,15,");
+  other.replace(at, 7, ",13,15,");
+  refused("bracket.csv", other, "differs");
+  EXPECT_THROW(fe::read_realization_refinement(dir / "missing.csv", 1), forcenet::InputError);
+  fs::remove_all(dir);
+}

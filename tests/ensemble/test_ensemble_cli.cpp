@@ -4,6 +4,7 @@
 // realization is reported by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -262,6 +263,107 @@ TEST(EnsembleCli, BadEnsembleOptionsExitTwoAndWriteNothing) {
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_EQ(count(r.err, "\n"), 1u) << bad << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir / "e")) << bad;
+  }
+  fs::remove_all(dir);
+}
+
+// --- rho_J refined (--refine-step) ------------------------------------------------
+
+namespace {
+
+// A CSV file's text without one column (stages.csv's wall_seconds: no two runs share it).
+std::string without_column(const fs::path& file, const std::string& drop) {
+  const auto t = forcenet::io::read_csv_table(file);
+  std::ostringstream o;
+  for (std::size_t c = 0; c < t.columns().size(); ++c) {
+    if (t.columns()[c] == drop) continue;
+    o << t.columns()[c] << "=";
+    for (std::size_t r = 0; r < t.row_count(); ++r) o << t.text(r, c) << ";";
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+TEST(EnsembleCli, RefinementOnByDefaultLeavesTheStagesAndOffWritesNone) {
+  const auto dir = scratch_dir("ensemble-refine");
+  ran(demo(kSmall + " --realizations 2 --analyze", dir / "on"));
+  ran(demo(kSmall + " --realizations 2 --analyze --refine-step 0", dir / "off"));
+  for (const char* run : {"run-01", "run-02"}) {
+    // The main stages are the same either way ...
+    EXPECT_EQ(without_column(dir / "on" / run / "stages.csv", "wall_seconds"),
+              without_column(dir / "off" / run / "stages.csv", "wall_seconds"))
+        << run;
+    for (const char* f : {"stage-013.contacts", "stage-013.positions"})
+      EXPECT_EQ(read_text(dir / "on" / run / f), read_text(dir / "off" / run / f)) << run << " " << f;
+    // ... off writes what it wrote before the option (no refine.csv, the old
+    // checkpoint), on adds the refinement after the same checkpoint bytes.
+    EXPECT_FALSE(fs::exists(dir / "off" / run / "refine.csv"));
+    const std::string plain = read_text(dir / "off" / run / "checkpoint.bin");
+    const std::string with = read_text(dir / "on" / run / "checkpoint.bin");
+    ASSERT_GT(with.size(), plain.size());
+    EXPECT_EQ(with.substr(0, plain.size()), plain);
+    // The sub-stages lie inside the realization's own steepest stage pair.
+    const auto stages = forcenet::io::read_csv_table(dir / "on" / run / "stages.csv");
+    std::size_t best = 0;
+    double slope = 0;
+    for (std::size_t k = 1; k < stages.row_count(); ++k) {
+      const double s = (stages.required(k, "Z") - stages.required(k - 1, "Z")) /
+                       (stages.required(k, "rho") - stages.required(k - 1, "rho"));
+      if (s > slope) {
+        slope = s;
+        best = k;
+      }
+    }
+    const auto sub = forcenet::io::read_csv_table(dir / "on" / run / "refine.csv");
+    ASSERT_GT(sub.row_count(), 0u) << run;
+    for (std::size_t j = 0; j < sub.row_count(); ++j) {
+      EXPECT_EQ(sub.required(j, "lo_stage"), static_cast<double>(best - 1));
+      EXPECT_EQ(sub.required(j, "lo_rho"), stages.required(best - 1, "rho"));
+      EXPECT_EQ(sub.required(j, "hi_rho"), stages.required(best, "rho"));
+      EXPECT_GT(sub.required(j, "rho"), sub.required(j, "lo_rho"));
+      const double hi_target = stages.required(best, "target_rho");
+      const double target = std::min(stages.required(best - 1, "target_rho") + 0.0025 * static_cast<double>(j + 1), hi_target);
+      EXPECT_NEAR(sub.required(j, "target_rho"), target, 1e-6);
+      if (target < hi_target - 1e-9) EXPECT_LT(sub.required(j, "rho"), sub.required(j, "hi_rho"));
+    }
+  }
+  // The analysis: the same tables, and refine.csv beside them only when on.
+  for (const char* name : kTables) {
+    if (std::string(name) == "transitions.csv")
+      EXPECT_EQ(table_without_times(dir / "on" / "tables" / name), table_without_times(dir / "off" / "tables" / name));
+    else
+      EXPECT_EQ(read_text(dir / "on" / "tables" / name), read_text(dir / "off" / "tables" / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "off" / "tables" / "refine.csv"));
+  const auto refined = forcenet::io::read_csv_table(dir / "on" / "tables" / "refine.csv");
+  ASSERT_EQ(refined.row_count(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(refined.required(r, "refined"), 1.0);
+    EXPECT_EQ(refined.required(r, "refine_step"), 0.0025);
+    const double rj = refined.required(r, "rho_J");
+    EXPECT_GT(rj, refined.required(r, "lo_rho"));
+    EXPECT_LT(rj, refined.required(r, "hi_rho"));
+    if (refined.required(r, "jammed_sub_stage") == 1)
+      EXPECT_LE(refined.required(r, "refined_hi") - refined.required(r, "refined_lo"), 0.0025 + 1e-3);
+  }
+  const auto on = run_command(demo(kSmall + " --realizations 2 --analyze", dir / "on"));
+  EXPECT_EQ(on.exit_code, 0);
+  EXPECT_NE(on.out.find("rho_J refined (sub-stages of 0.0025"), std::string::npos) << on.out;
+  fs::remove_all(dir);
+}
+
+TEST(EnsembleCli, BadRefineStepExitsTwoAndWritesNothing) {
+  const auto dir = scratch_dir("ensemble-refine-bad");
+  for (const std::string& bad : {std::string(" --refine-step 0.02"), std::string(" --refine-step -1"),
+                                 std::string(" --refine-step x")}) {
+    for (const std::string& mode : {std::string(" --realizations 2"), std::string("")}) {
+      const auto r = run_command(mode.empty() ? single_run(kTiny + bad, dir / "e") : demo(kTiny + mode + bad, dir / "e"));
+      EXPECT_EQ(r.exit_code, 2) << bad << mode << ": " << r.err;
+      EXPECT_EQ(count(r.err, "\n"), 1u) << bad << mode << ": " << r.err;
+      EXPECT_FALSE(fs::exists(dir / "e")) << bad << mode;
+    }
   }
   fs::remove_all(dir);
 }

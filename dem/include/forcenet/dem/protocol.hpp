@@ -84,15 +84,19 @@ struct SubStageResult {
 // Where one realization jammed, to the refinement step.
 struct Refinement {
   Real step = 0;                   // the refine_step it was made with
+  bool watched = true;             // false: resumed from a checkpoint made without refinement (no bracket known)
   // The bracket: the consecutive stages with the steepest rise of Z_all.
   bool bracketed = false;          // false: fewer than two stages, or Z_all never rose
   std::size_t lo_stage = 0, hi_stage = 0;
   Real lo_target = 0, hi_target = 0, lo_rho = 0, hi_rho = 0, lo_z = 0, hi_z = 0;
   Real z_half = 0;                 // the jammed test: Z_all >= (lo_z + hi_z) / 2
-  bool done = false;               // the sub-stages ran (to the first jammed one, or all below hi_target)
+  bool done = false;               // the sub-stages ran (to the first jammed one, or up to hi_target)
   std::vector<SubStageResult> sub_stages;
-  // The refined bracket: the last unjammed and the first jammed packing
-  // fraction among the lower stage, the sub-stages and the upper stage.
+  // The refined bracket: the last unjammed packing fraction (the lower stage's
+  // or a sub-stage's) and the first jammed sub-stage's. The sub-stages go up
+  // to the upper stage's target, the last one at that target (its rho is the
+  // upper stage's within a step of wall travel). When none is jammed (or a
+  // sub-stage failed), the stage bracket [lo_rho, hi_rho] stands (note says why).
   Real refined_lo = 0, refined_hi = 0;
   std::string note;                // why there is no refinement (or why it stopped early)
   Real rho_j() const { return 0.5 * (refined_lo + refined_hi); }

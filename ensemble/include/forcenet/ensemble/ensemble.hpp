@@ -220,6 +220,48 @@ struct EnsembleResult {
 // empty list.
 EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, const EnsembleOptions& options = {});
 
+// --- rho_J refined (docs/ensembles.md, "Refined rho_J") ---------------------------
+
+// One realization's refinement of its jump, as compress-demo writes it to
+// run-rr/refine.csv: the bracket (the consecutive stages with the steepest
+// rise of Z_all = 2C/N), the sub-stages run inside it, and the refined
+// bracket, the last unjammed and first jammed packing fraction.
+struct RealizationRefinement {
+  int realization = 0;
+  bool refined = false;           // the file has sub-stages (else every value below is NaN / 0)
+  double step = kUndefined;       // the sub-stage step
+  int lo_stage = -1, hi_stage = -1;  // the bracket's stages, numbered as run-rr/stages.csv (from 0)
+  double lo_rho = kUndefined, hi_rho = kUndefined, lo_z = kUndefined, hi_z = kUndefined, z_half = kUndefined;
+  std::size_t sub_stages = 0;
+  bool jammed_sub_stage = false;  // the last sub-stage is jammed (else the jump is in the last step below hi_rho)
+  double refined_lo = kUndefined, refined_hi = kUndefined;
+  double rho_j() const { return 0.5 * (refined_lo + refined_hi); }
+};
+
+// Reads a run-rr/refine.csv. Throws InputError naming the file (and the row)
+// for a missing column, a non-number, rows that disagree on the bracket, a
+// sub-stage outside it, or a refined bracket other than its sub-stages give.
+RealizationRefinement read_realization_refinement(const std::filesystem::path& file, int realization);
+
+struct RefinedJamming {
+  std::size_t realizations = 0, refined = 0;  // given, and with sub-stages
+  std::size_t unresolved = 0;                 // of those, none jammed up to the upper stage: left out below
+  std::optional<double> step;                 // the common step (empty if they differ or none is refined)
+  // Over the refined realizations whose sub-stages jammed: the widest stage
+  // bracket, and the refined rho_J.
+  std::optional<double> bracket_lo, bracket_hi;
+  MeanSe rho_j;                               // mean and standard error of the per-realization midpoints
+  std::optional<double> rho_j_sd, rho_j_min, rho_j_max;
+  MeanSe width;                               // refined_hi - refined_lo
+  MeanSe z_lo, z_hi;                          // Z_all at the stage bracket's ends
+};
+RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs);
+
+// tables/refine.csv: one row per realization (realization, refined, step,
+// lo_stage, hi_stage, lo_rho, hi_rho, lo_Z, hi_Z, Z_half, sub_stages,
+// jammed_sub_stage, refined_lo, refined_hi, rho_J).
+io::CsvTable refinement_table(std::span<const RealizationRefinement> runs);
+
 // --- tables --------------------------------------------------------------------
 
 struct EnsembleTables {
