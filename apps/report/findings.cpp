@@ -96,6 +96,12 @@ Judgement missing_tables(const std::string& missing) {
 
 const char* yes_no(bool b) { return b ? "yes" : "no"; }
 
+// The rho_J F1 and F3 are judged on: the refined one where the page has it.
+double jam(const System& s) { return s.rho_j_refined ? *s.rho_j_refined : s.rho_j; }
+std::string jam_text(const System& s, int digits) {
+  return fixed(jam(s), digits) + (s.rho_j_refined ? " (refined)" : "");
+}
+
 // --- F1: B1/N = 0 below jamming, rising after ---------------------------------------
 
 std::string b1_below_jamming_criterion(const Criteria& c) {
@@ -103,7 +109,8 @@ std::string b1_below_jamming_criterion(const Criteria& c) {
   cr << "For every system, at F_th = 0 (stages.csv `B1_N`): the largest B1/N over the stages with ρ < ρ_J − "
      << fixed(c.below_gap, 2) << " is below " << general(c.b1_zero) << ", and B1/N at the largest shown ρ is at least "
      << general(c.b1_rise) << " times that bound (≥ " << general(c.b1_rise * c.b1_zero) << ") and at least "
-     << general(c.b1_rise) << " times the largest value below jamming.";
+     << general(c.b1_rise) << " times the largest value below jamming. ρ_J is the refined one (sub-stage "
+        "resolution) where the page has it.";
   return cr.str();
 }
 
@@ -114,9 +121,9 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
   bool all = true, any = false, unmeas = false;
   std::ostringstream why;  // the measured reason: where below jamming the loops are
   for (const auto& s : v) {
-    const auto below = shown_where(s, [&](double r) { return r < s.rho_j - c.below_gap; });
+    const auto below = shown_where(s, [&](double r) { return r < jam(s) - c.below_gap; });
     if (s.shown.empty() || below.empty()) {
-      ev.rows.push_back({s.name, fixed(s.rho_j, 3), "0", "—", "—", "—", "—"});
+      ev.rows.push_back({s.name, jam_text(s, 3), "0", "—", "—", "—", "—"});
       unmeas = true;
       continue;
     }
@@ -142,8 +149,8 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
         }
       const std::size_t first = below[k_first];
       why << s.name << ": B1/N reaches " << general(c.b1_zero) << " at " << with << " of its " << below.size()
-          << " stages below, from ρ = " << fixed(rho(s, first), 3) << ", " << fixed(s.rho_j - rho(s, first), 3)
-          << " under ρ_J = " << fixed(s.rho_j, 3);
+          << " stages below, from ρ = " << fixed(rho(s, first), 3) << ", " << fixed(jam(s) - rho(s, first), 3)
+          << " under ρ_J = " << fixed(jam(s), 3);
       if (k_first > 0)
         why << " (at the stage before, ρ = " << fixed(rho(s, below[k_first - 1]), 3) << ", it is "
             << fixed(s.stages.at(below[k_first - 1], "B1_N"), 4) << ")";
@@ -157,7 +164,7 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     if (!rises)
       why << s.name << ": B1/N at its largest shown ρ is " << fixed(tb, 4) << ", under " << general(c.b1_rise)
           << " times the bound or the value below jamming. ";
-    ev.rows.push_back({s.name, fixed(s.rho_j, 3), std::to_string(below.size()),
+    ev.rows.push_back({s.name, jam_text(s, 3), std::to_string(below.size()),
                        pm(mb, se_at(s.stages, arg, "B1_N"), 4) + " (" + fixed(rho(s, arg), 3) + ")",
                        pm(tb, se_at(s.stages, top, "B1_N"), 4) + " (" + fixed(rho(s, top), 3) + ")", yes_no(zero),
                        yes_no(rises)});
@@ -171,6 +178,9 @@ Judgement b1_below_jamming(const std::vector<System>& v, const Criteria& c) {
     j.verdict = Verdict::fails;
     j.reason = why.str() + "The stages are Δρ = 0.02 apart and \"below jamming\" starts " + fixed(c.below_gap, 2) +
                " under ρ_J: the verdict turns on how many stages just before ρ_J already have loops.";
+    bool refined_all = true;
+    for (const auto& s : v) refined_all = refined_all && s.rho_j_refined.has_value();
+    if (refined_all) j.reason += " Every ρ_J here is the refined one, so this is not a matter of the stage spacing.";
   }
   return j;
 }
@@ -247,7 +257,7 @@ Ridge ridge_of(const System& s, const Criteria& c) {
     const double height = best_v - end;
     const double se = se_at(s.thresholds, *best, "B0_N");
     const double r_peak = rho(s, best_stage_row);
-    const bool near = std::abs(r_peak - s.rho_j) <= c.near + 1e-12;
+    const bool near = std::abs(r_peak - jam(s)) <= c.near + 1e-12;
     const bool interior = best_stage_row != s.shown.back();
     const bool significant = height > 2 * (std::isfinite(se) ? se : 0) && height > 0;
     const bool present = near && interior && significant;
@@ -256,10 +266,10 @@ Ridge ridge_of(const System& s, const Criteria& c) {
       std::ostringstream m;
       m << (out.misses.empty() ? "" : "; ") << "at F_th = " << fixed(s.f_th[k], 2) << " the maximum is at ρ = "
         << fixed(r_peak, 3);
-      if (!near) out.worst_excess = std::max(out.worst_excess, std::abs(r_peak - s.rho_j) - c.near);
+      if (!near) out.worst_excess = std::max(out.worst_excess, std::abs(r_peak - jam(s)) - c.near);
       if (!interior || !significant) out.other_miss = true;
       if (!near)
-        m << ", " << fixed(std::abs(r_peak - s.rho_j), 3) << " from ρ_J = " << fixed(s.rho_j, 3) << " (the window is ±"
+        m << ", " << fixed(std::abs(r_peak - jam(s)), 3) << " from ρ_J = " << jam_text(s, 3) << " (the window is ±"
           << fixed(c.near, 2) << ")";
       if (!interior) m << ", the last shown stage";
       if (!significant) m << ", with a height under twice its standard error";
@@ -282,7 +292,8 @@ std::string b0_ridge_criterion(const Criteria& c) {
      << " of ρ_J, is not at the last shown stage, and its height over B0/N at the largest shown ρ exceeds twice its "
         "standard error. Holds when each nonlinear system (2d-hertz, 3d-hertz) has a ridge at ≥ "
      << fixed(100 * c.majority, 0) << " % of these thresholds, and the mean height of 2d-linear is below "
-     << fixed(100 * c.ridge_ratio, 0) << " % of that of 2d-hertz (\"insignificant\").";
+     << fixed(100 * c.ridge_ratio, 0) << " % of that of 2d-hertz (\"insignificant\"). ρ_J is the refined one "
+        "(sub-stage resolution) where the page has it.";
   return cr.str();
 }
 

@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
   app.add_option("--size-check", size_args,
                  "NAME=DIR: the same preset run at another size (e.g. --size paper, fewer realizations); its rho_J "
                  "and contact numbers are shown beside the main ensemble's (optional, repeatable)");
+  std::vector<std::string> refined_args;
+  app.add_option("--refined", refined_args,
+                 "NAME=DIR: an ensemble run with the refinement of rho_J (DIR/tables/refine.csv); it refines the "
+                 "--system or --size-check of that name with the same particle count (optional, repeatable)");
   std::string sensitivity;
   app.add_option("--sensitivity", sensitivity,
                  "DIR: the sensitivity study, one 2d-hertz ensemble per setting in DIR/SETTING as "
@@ -79,6 +83,12 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
         throw forcenet::InputError("--size-check " + arg + ": expected NAME=DIR");
       options.size_checks.push_back({arg.substr(0, eq), arg.substr(eq + 1)});
+    }
+    for (const auto& arg : refined_args) {
+      const auto eq = arg.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+        throw forcenet::InputError("--refined " + arg + ": expected NAME=DIR");
+      options.refined.push_back({arg.substr(0, eq), arg.substr(eq + 1)});
     }
     for (const auto& [name, dir] : options.capped) {
       bool known = false;

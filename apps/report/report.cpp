@@ -291,6 +291,7 @@ std::string regenerate_arguments(const std::vector<System>& systems, const Optio
   for (const auto& s : systems) a << " --system " << s.name << "=" << shell_word(s.dir.generic_string());
   for (const auto& [name, dir] : options.capped) a << " --capped " << name << "=" << shell_word(dir.generic_string());
   for (const auto& c : options.size_checks) a << " --size-check " << c.name << "=" << shell_word(c.dir.generic_string());
+  for (const auto& r : options.refined) a << " --refined " << r.name << "=" << shell_word(r.dir.generic_string());
   if (options.sensitivity) a << " --sensitivity " << shell_word(options.sensitivity->generic_string());
   for (std::size_t k = 0; k < options.command_args && k < options.commands.size(); ++k)
     a << " --command " << shell_word(options.commands[k]);
@@ -434,8 +435,68 @@ void show_paper_range(System& s) {
     if (rho(s, r) <= top + kRangeSlack) s.shown.push_back(r);
 }
 
+// rho_J at the sub-stage resolution: every --refined set beside the stage
+// estimate of the system it refines.
+std::string refined_section(const std::vector<System>& systems, const std::vector<RefinedRhoJ>& refined,
+                            const Options& options) {
+  std::ostringstream md;
+  md << "### ρ_J at the sub-stage resolution\n\n";
+  if (refined.empty()) {
+    md << "Not measured for the data on this page: no ensemble was given with its refinement (`repro-report "
+          "--refined`, from `compress-demo --refine-step`). The stage estimate above cannot resolve ρ_J finer than "
+          "the stage spacing Δρ = 0.02 where every realization jumps inside one stage.\n\n";
+    return md.str();
+  }
+  md << "Each realization jumps between two consecutive stages Δρ = 0.02 apart: the pair with the steepest rise of "
+        "its own Z_all = 2C/N (the estimator above, applied to one realization), its *stage bracket*. From the state "
+        "at the bracket's lower end, a copy of the run went on in measurement-only sub-stages of δρ (the same "
+        "compression at v0 and the same relaxation rule as a stage) up to the first jammed one, a sub-stage whose "
+        "Z_all is at least halfway from the lower stage's value to the upper stage's (the half-rise crossing: where "
+        "the steepest rise of the finer series lies for a jump), the last at the upper stage's target; the main "
+        "trajectory is the same bits with or without them (`compress-demo --refine-step`, "
+        "[ensembles.md](ensembles.md)). A realization's refined ρ_J is the midpoint of its last unjammed and first "
+        "jammed packing fraction; the table gives their mean ± standard error, the standard deviation between "
+        "realizations and the range, over the realizations whose sub-stages jammed (a realization still unjammed at "
+        "the upper stage's target is counted apart). ";
+  md << "\n\n| system | particles | realizations refined | stage bracket (widest) | Z_all at the bracket's ends "
+        "(mean) | δρ | refined ρ_J | sd between realizations | range | mean refined bracket | stage estimate (above) "
+        "| ρ_J (paper) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : refined) {
+    const System* main = nullptr;
+    for (const auto& s : systems)
+      if (s.name == r.name && s.particles == r.particles) main = &s;
+    std::string stage_estimate = "—";
+    if (main) stage_estimate = fixed(main->rho_j, 3);
+    else
+      for (const auto& c : options.size_checks)
+        if (c.name == r.name) {
+          const System other = load_system(c);
+          if (other.particles == r.particles) stage_estimate = fixed(other.rho_j, 3) + " (size check)";
+        }
+    std::string count = integer(static_cast<double>(r.rho_j.size())) + " of " + integer(r.realizations);
+    if (r.unresolved) count += " (" + integer(static_cast<double>(r.unresolved)) + " unjammed at the upper stage)";
+    md << "| " << r.name << " | " << integer(r.particles) << " | " << count << " | [" << fixed(r.bracket_lo, 3)
+       << ", " << fixed(r.bracket_hi, 3) << "] | " << fixed(r.z_lo, 2) << " → " << fixed(r.z_hi, 2) << " | "
+       << general(r.step, 4) << " | **" << pm(r.mean, r.se, 4) << "** | " << fixed(r.sd, 4) << " | "
+       << fixed(r.min, 4) << " – " << fixed(r.max, 4) << " | " << fixed(r.width, 4) << " | " << stage_estimate
+       << " | " << paper_values(r.name).rho_j << " |\n";
+  }
+  md << "\nF1 and F3 below are judged on the refined ρ_J where this table has one for the system judged (the other "
+        "findings keep the stage estimate).\n\n";
+  return md.str();
+}
+
 std::string build_report(std::vector<System>& systems, const Options& options, double fmax) {
   Criteria crit;
+  // rho_J refined: each set refines the main system of its name and size (the
+  // size checks are matched where they are loaded).
+  std::vector<RefinedRhoJ> refined;
+  for (const auto& in : options.refined) refined.push_back(load_refined(in));
+  auto refine = [&](System& s) {
+    for (const auto& r : refined)
+      if (r.name == s.name && r.particles == s.particles) s.rho_j_refined = r.mean;
+  };
+  for (auto& s : systems) refine(s);
   std::ostringstream md;
   md << "# Reproducing the paper: our numbers next to Kovalcinova, Taranto & Kondic\n\n";
   md << "<!-- Generated by repro-report (apps/report) from the ensemble tables; do not edit by hand. "
@@ -638,6 +699,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           "smaller the system. A wide tanh (its width above) means the contact number rises over several stages; "
           "where it keeps rising after the jump, the tanh's centre lies above the steepest rise.\n\n";
   }
+  md << refined_section(systems, refined, options);
   md << phi_c_by_stage(systems);
 
   // --- findings: over the paper's rho range (primary) and under F_max ---
@@ -651,6 +713,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   std::vector<Alternative> check_verdicts;
   for (const auto& in : options.size_checks) {
     System other = load_system(in);
+    refine(other);
     show_paper_range(other);
     if (named(paper_range, other.name))
       check_verdicts.push_back({other.name + " at " + integer(other.particles) + " particles (" +

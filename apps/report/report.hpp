@@ -32,6 +32,10 @@ struct Options {
   // The same presets run at another size (e.g. --size paper with fewer
   // realizations): their rho_J and contact numbers are set beside the main ones.
   std::vector<SystemInput> size_checks;
+  // Ensembles run with the refinement of rho_J (compress-demo --refine-step,
+  // DIR/tables/refine.csv): each refines the main system or size check of its
+  // name with the same particle count.
+  std::vector<SystemInput> refined;
   // The sensitivity study (docs/sensitivity.md): one 2d-hertz ensemble per
   // setting in DIR/SETTING, as apps/compress-demo/sensitivity.sh copies them.
   std::optional<std::filesystem::path> sensitivity;
@@ -96,7 +100,29 @@ struct System {
   std::map<long, std::map<std::size_t, std::size_t>> threshold_row;  // stage -> (threshold index -> row)
   double rho_j = 0;
   double fmax_own = 0;                          // max over stages of mean_force_si
+  // rho_J at the sub-stage resolution (--refined), where the page has it:
+  // F1 and F3 are judged on it.
+  std::optional<double> rho_j_refined;
 };
+
+// An ensemble's refined rho_J (DIR/tables/refine.csv, docs/ensembles.md):
+// over the realizations whose sub-stages jammed.
+struct RefinedRhoJ {
+  std::string name;
+  std::filesystem::path dir;
+  double particles = 0, realizations = 0;   // of the ensemble (transitions.csv)
+  std::size_t rows = 0, refined = 0, unresolved = 0;  // realizations listed, with sub-stages, not jammed by the upper stage
+  double step = 0;
+  double bracket_lo = 0, bracket_hi = 0;    // the widest stage bracket
+  double z_lo = 0, z_hi = 0;                // mean Z_all at the stage brackets' ends
+  double mean = 0, se = 0, sd = 0, min = 0, max = 0;
+  double width = 0;                         // mean refined_hi - refined_lo
+  std::vector<double> rho_j;                // per realization (resolved ones), in file order
+};
+// Reads DIR/tables/refine.csv and DIR/tables/transitions.csv; throws
+// InputError naming the file when a table or column is missing, a value is
+// not a number, the preset is not NAME, or no realization is resolved.
+RefinedRhoJ load_refined(const SystemInput& input);
 
 // "key = value" lines (run.txt, ensemble.txt); "key: value" and "key value"
 // are accepted too, '#' starts a comment line, the first of a key wins. An

@@ -3,7 +3,9 @@
 // fails, the F_max rule, a missing table, determinism, figures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -882,4 +884,82 @@ TEST(ReproReport, PhiCPooledOverRealizationsBesideThePerRealizationMean) {
   // Far below jamming (Z = 1, k2 = 1.5): pooled 2, mean 2.3.
   EXPECT_NE(md.find("| 2d-hertz | 0.700 | 1.000 | 1.500 | 2.000 | 2.300 ± 0.010 |"), std::string::npos);
   EXPECT_EQ(md.find("nan"), std::string::npos);
+}
+
+// --refined: rho_J at the sub-stage resolution (compress-demo --refine-step).
+namespace {
+
+void write_refined(const fs::path& dir, const std::string& preset, int particles, const std::vector<double>& rho_j,
+                   double lo = 0.78, double hi = 0.80) {
+  CsvTable tr({"preset", "dim", "law", "particles", "realizations"});
+  tr.add_row({preset, "2", "linear", std::to_string(particles), std::to_string(rho_j.size())});
+  CsvTable t({"realization", "refined", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "lo_Z", "hi_Z",
+              "Z_half", "sub_stages", "jammed_sub_stage", "refined_lo", "refined_hi", "rho_J"});
+  for (std::size_t r = 0; r < rho_j.size(); ++r)
+    t.add_row({std::to_string(r + 1), "1", "0.0025", "4", "5", num(lo), num(hi), "0.5", "3.1", "1.8", "3", "1",
+               num(rho_j[r] - 0.00125), num(rho_j[r] + 0.00125), num(rho_j[r])});
+  fs::create_directories(dir / "tables");
+  write_table(dir / "tables" / "transitions.csv", tr);
+  write_table(dir / "tables" / "refine.csv", t);
+}
+
+}  // namespace
+
+TEST(ReproReport, RefinedRhoJJudgesF1AndF3Again) {
+  // Loops at rho = 0.78 only: below the stage estimate 0.80 by 0.02, so F1 fails ...
+  Synth l = make_linear2d();
+  l.b1_below = 0.02;
+  l.b1_below_from = 0.775;
+  Set set = write_set("refined", make_hertz2d(), l, make_hertz3d());
+  EXPECT_EQ(verdict_of(run_report(set), "F1"), "does not hold");
+  // ... and holds with the refined rho_J 0.789, under which 0.78 is no longer "below jamming" (rho < rho_J - 0.01).
+  write_refined(set.root / "refined-l", "2d-linear", 500, {0.7880, 0.7890, 0.7895, 0.7885});
+  // A refined set of another size does not apply to the main system.
+  write_refined(set.root / "refined-l-paper", "2d-linear", 2000, {0.7700, 0.7710}, 0.76, 0.78);
+  const std::string base = set.args;
+  set.args = base + " --refined 2d-linear=" + shell_quote((set.root / "refined-l").string()) +
+             " --refined 2d-linear=" + shell_quote((set.root / "refined-l-paper").string());
+  const std::string md = run_report(set);
+  EXPECT_EQ(verdict_of(md, "F1"), "holds");
+  EXPECT_EQ(verdict_of(md, "F3"), "holds");
+  EXPECT_NE(md.find("### ρ_J at the sub-stage resolution"), std::string::npos);
+  EXPECT_NE(md.find("| 2d-linear | 500 | 4 of 4 | [0.780, 0.800] | 0.50 → 3.10 | 0.0025 | **0.7887 ± 0.0003** | 0.0006 "
+                    "| 0.7880 – 0.7895 | 0.0025 | 0.800 | 0.834 |"),
+            std::string::npos)
+      << md.substr(md.find("### ρ_J at the sub-stage"), 3000);
+  EXPECT_NE(md.find("| 2d-linear | 0.789 (refined) |"), std::string::npos);
+  EXPECT_EQ(md.find("| 2d-hertz | 0.800 (refined) |"), std::string::npos);
+  EXPECT_NE(md.find("--refined 2d-linear="), std::string::npos);  // in the regenerate command
+  // Without --refined the section says it is not measured.
+  set.args = base;
+  EXPECT_NE(run_report(set).find("Not measured for the data on this page"), std::string::npos);
+}
+
+TEST(ReproReport, BadRefinedSetIsAOneLineError) {
+  const Set good = write_set("refined-bad", make_hertz2d(), make_linear2d(), make_hertz3d());
+  struct Case {
+    std::string why;
+    std::function<void(const fs::path&)> make;
+  };
+  const std::vector<Case> cases = {
+      {"rho_J outside", [](const fs::path& d) { write_refined(d, "2d-linear", 500, {0.7950, 0.8050}); }},
+      {"preset", [](const fs::path& d) { write_refined(d, "2d-hertz", 500, {0.79}); }},
+      {"refine.csv", [](const fs::path& d) {
+         write_refined(d, "2d-linear", 500, {0.79});
+         fs::remove(d / "tables" / "refine.csv");
+       }}};
+  for (const auto& c : cases) {
+    Set set = good;
+    const fs::path dir = set.root / ("bad-" + std::to_string(&c - cases.data()));
+    c.make(dir);
+    set.args += " --refined 2d-linear=" + shell_quote(dir.string());
+    std::string err;
+    int code = 0;
+    fs::remove(set.root / "docs" / "reproduction.md");
+    EXPECT_TRUE(run_report(set, &err, &code).empty());
+    EXPECT_EQ(code, 2) << c.why;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << c.why << ": " << err;
+    EXPECT_NE(err.find(c.why), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(set.root / "docs" / "reproduction.md")) << c.why;
+  }
 }
