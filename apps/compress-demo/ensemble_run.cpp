@@ -576,14 +576,20 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   if (!refined.empty()) {
     const auto f = fe::summarize_refinement(refined);
     if (f.refined > f.unresolved)
-      std::printf("  rho_J refined (sub-stages of %s in each realization's steepest stage pair, within [%s, %s]): %s "
+      std::printf("  rho_J refined (probes to %s inside each realization's steepest stage pair, within [%s, %s]): %s "
                   "+- %s (sd %s over %zu of %zu realizations%s)\n",
                   opt(f.step, "%.4g").c_str(), opt(f.bracket_lo).c_str(), opt(f.bracket_hi).c_str(),
                   opt(f.rho_j.mean).c_str(), opt(f.rho_j.se).c_str(), opt(f.rho_j_sd).c_str(),
                   f.refined - f.unresolved, f.realizations,
-                  f.unresolved ? ("; " + std::to_string(f.unresolved) + " not jammed by the upper stage").c_str() : "");
+                  f.unresolved ? ("; " + std::to_string(f.unresolved) + " not narrowed").c_str() : "");
     else
       std::printf("  rho_J refined: none of the %zu realizations has a refined bracket\n", f.realizations);
+    if (f.refined > 0)
+      std::printf("  steps of %s one after the other (a finer protocol): %zu of %zu jammed within a stage spacing "
+                  "past the bracket, rho_J %s +- %s%s\n",
+                  opt(f.step, "%.4g").c_str(), f.fine_jammed, f.refined, opt(f.fine_rho_j.mean).c_str(),
+                  opt(f.fine_rho_j.se).c_str(),
+                  f.fine_unjammed_max ? (", the others unjammed up to rho = " + opt(f.fine_unjammed_max)).c_str() : "");
   }
   std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
               opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());

@@ -310,58 +310,80 @@ void CompressionProtocol<D>::refine() {
     f.note = "Z_all never rose between two consecutive stages: no bracket";
     return;
   }
-  // A copy of the simulation, set to the bracket's lower end: the main
+  // Copies of the simulation, set to the bracket's lower end: the main
   // simulation is only read.
-  Simulation<D> branch = sim_;
-  {
+  auto branch_at_lower_end = [&] {
+    Simulation<D> branch = sim_;
     std::istringstream in(best_state_);
     branch.load_state(in);
-  }
+    return branch;
+  };
+  auto measure = [&](Simulation<D>& branch, Real target, std::size_t j, bool probe) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const StageResult s = advance(branch, target, f.hi_stage, j);
+    SubStageResult x;
+    x.sub_stage = j;
+    x.probe = probe;
+    x.target_rho = s.target_rho;
+    x.rho = s.rho;
+    x.compression_steps = s.compression_steps;
+    x.relaxation_steps = s.relaxation_steps;
+    x.total_steps = s.total_steps;
+    x.relax_windows = s.relax_windows;
+    x.relaxed = s.relaxed;
+    x.kinetic_energy = s.kinetic_energy;
+    x.contacts = s.contacts;
+    x.wall_contacts = s.wall_contacts;
+    x.mean_contact_number = s.mean_contact_number;
+    x.mean_force = s.mean_force;
+    x.pressure = s.pressure;
+    x.jammed = s.mean_contact_number >= f.z_half;
+    x.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    f.sub_stages.push_back(x);
+    return x;
+  };
+  const Real step = options_.refine_step;
+  const auto count = static_cast<std::size_t>(std::ceil((f.hi_target - f.lo_target) / step - 1e-9));
   f.refined_lo = f.lo_rho;
   f.refined_hi = f.hi_rho;
-  const Real step = options_.refine_step;
-  // Sub-stages up to and including the upper stage's target: the last one
-  // checks that the finer path jams there too.
-  const auto count = static_cast<std::size_t>(std::ceil((f.hi_target - f.lo_target) / step - 1e-9));
-  Real last_unjammed = f.lo_rho;
-  bool jammed = false;
+  f.fine_lo = f.lo_rho;
+  f.fine_hi = f.hi_rho;
   try {
-    for (std::size_t j = 1; j <= count && !jammed; ++j) {
-      const Real target = j == count ? f.hi_target : f.lo_target + static_cast<Real>(j) * step;
-      const auto t0 = std::chrono::steady_clock::now();
-      const StageResult s = advance(branch, target, f.hi_stage, j);
-      SubStageResult x;
-      x.sub_stage = j;
-      x.target_rho = s.target_rho;
-      x.rho = s.rho;
-      x.compression_steps = s.compression_steps;
-      x.relaxation_steps = s.relaxation_steps;
-      x.total_steps = s.total_steps;
-      x.relax_windows = s.relax_windows;
-      x.relaxed = s.relaxed;
-      x.kinetic_energy = s.kinetic_energy;
-      x.contacts = s.contacts;
-      x.wall_contacts = s.wall_contacts;
-      x.mean_contact_number = s.mean_contact_number;
-      x.mean_force = s.mean_force;
-      x.pressure = s.pressure;
-      x.jammed = s.mean_contact_number >= f.z_half;
-      x.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      f.sub_stages.push_back(x);
-      jammed = x.jammed;
-      if (jammed) {
-        f.refined_lo = last_unjammed;
+    // Probes: bisection over j in (0, count); j = 0 is the lower stage
+    // (unjammed), j = count the upper one (jammed).
+    for (std::size_t lo = 0, hi = count; hi - lo > 1;) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      Simulation<D> branch = branch_at_lower_end();
+      const SubStageResult x = measure(branch, f.lo_target + static_cast<Real>(mid) * step, mid, true);
+      if (x.jammed) {
+        hi = mid;
         f.refined_hi = x.rho;
       } else {
-        last_unjammed = x.rho;
+        lo = mid;
+        f.refined_lo = x.rho;
       }
     }
-    if (!jammed)
-      f.note = "the sub-stages are still unjammed at the upper stage's packing fraction (the finer compression jams "
-               "later): the stage bracket stands";
+    // Steps: one after the other, to the first jammed, at most one stage
+    // spacing past the upper stage and never past rho_max.
+    Simulation<D> branch = branch_at_lower_end();
+    const Real last_target = std::min(f.hi_target + (f.hi_target - f.lo_target), options_.rho_max);
+    for (std::size_t j = 1;; ++j) {
+      const Real target = std::min(j == count ? f.hi_target : f.lo_target + static_cast<Real>(j) * step, last_target);
+      const SubStageResult x = measure(branch, target, j, false);
+      if (x.jammed) {
+        f.fine_jammed = true;
+        f.fine_hi = x.rho;
+        break;
+      }
+      f.fine_lo = x.rho;
+      if (target >= last_target) break;
+    }
+    if (!f.fine_jammed)
+      f.note = "the steps of " + number(step) + " are still unjammed at rho = " + number(f.fine_lo) +
+               ", one stage spacing past the upper stage (or at rho_max)";
   } catch (const Error& e) {
-    // A failed branch leaves the main run alone; the stage bracket stands.
-    f.note = std::string("a sub-stage failed, the stage bracket stands: ") + e.what();
+    // A failed branch leaves the main run alone; what was measured stands.
+    f.note = std::string("a sub-stage failed: ") + e.what();
   }
   f.done = true;
   best_state_.clear();
@@ -370,19 +392,23 @@ void CompressionProtocol<D>::refine() {
 
 std::string refinement_csv(const Refinement& f) {
   std::string out =
-      "sub_stage,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
-      "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,hi_stage,lo_rho,hi_rho,"
-      "lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J\n";
-  char buf[768];
+      "sub_stage,kind,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,"
+      "compression_steps,relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,"
+      "hi_stage,lo_rho,hi_rho,lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J,fine_jammed,fine_lo,fine_hi,fine_rho_J\n";
+  char buf[1024];
   for (const auto& x : f.sub_stages) {
+    char fine[96] = ",";
+    if (f.fine_jammed) std::snprintf(fine, sizeof fine, "%.8f,%.8f", f.fine_hi, f.fine_rho_j());
     std::snprintf(buf, sizeof buf,
-                  "%zu,%.6f,%.8f,%.6f,%d,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f,%.6g,%zu,%zu,%.8f,%.8f,%.6f,"
-                  "%.6f,%.6f,%.8f,%.8f,%.8f\n",
-                  x.sub_stage, x.target_rho, x.rho, x.mean_contact_number, x.jammed ? 1 : 0, x.mean_force, x.pressure,
-                  x.kinetic_energy, x.contacts, x.wall_contacts, static_cast<unsigned long long>(x.compression_steps),
+                  "%zu,%s,%.6f,%.8f,%.6f,%d,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f,%.6g,%zu,%zu,%.8f,%.8f,"
+                  "%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%d,%.8f,%s\n",
+                  x.sub_stage, x.probe ? "probe" : "step", x.target_rho, x.rho, x.mean_contact_number,
+                  x.jammed ? 1 : 0, x.mean_force, x.pressure, x.kinetic_energy, x.contacts, x.wall_contacts,
+                  static_cast<unsigned long long>(x.compression_steps),
                   static_cast<unsigned long long>(x.relaxation_steps), static_cast<unsigned long long>(x.total_steps),
                   x.relax_windows, x.relaxed ? 1 : 0, x.wall_seconds, f.step, f.lo_stage, f.hi_stage, f.lo_rho,
-                  f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi, f.rho_j());
+                  f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi, f.rho_j(), f.fine_jammed ? 1 : 0,
+                  f.fine_lo, fine);
     out += buf;
   }
   return out;
@@ -390,7 +416,7 @@ std::string refinement_csv(const Refinement& f) {
 
 namespace {
 constexpr char kProtocolMagic[8] = {'F', 'N', 'D', 'E', 'M', 'P', 'R', '1'};
-constexpr char kRefineMagic[8] = {'F', 'N', 'R', 'E', 'F', 'I', 'N', '1'};
+constexpr char kRefineMagic[8] = {'F', 'N', 'R', 'E', 'F', 'I', 'N', '2'};
 
 template <class T>
 void put(std::ostream& out, const T& v) {
@@ -462,10 +488,14 @@ void CompressionProtocol<D>::save(std::ostream& out) const {
     for (Real v : {f.lo_target, f.hi_target, f.lo_rho, f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi})
       put(out, v);
     put_flag(out, f.done);
+    put_flag(out, f.fine_jammed);
+    put(out, f.fine_lo);
+    put(out, f.fine_hi);
     put_text(out, f.note);
     put_size(out, f.sub_stages.size());
     for (const auto& x : f.sub_stages) {
       put_size(out, x.sub_stage);
+      put_flag(out, x.probe);
       put(out, x.target_rho);
       put(out, x.rho);
       put(out, x.compression_steps);
@@ -539,10 +569,14 @@ void CompressionProtocol<D>::load(std::istream& in) {
                   &f.refined_hi})
     get(in, *v);
   f.done = get_flag(in);
+  f.fine_jammed = get_flag(in);
+  get(in, f.fine_lo);
+  get(in, f.fine_hi);
   f.note = get_text(in, kMaxCount);
   f.sub_stages.resize(get_size(in, kMaxCount));
   for (auto& x : f.sub_stages) {
     x.sub_stage = get_size(in, kMaxCount);
+    x.probe = get_flag(in);
     get(in, x.target_rho);
     get(in, x.rho);
     get(in, x.compression_steps);

@@ -516,8 +516,9 @@ RealizationRefinement read_realization_refinement(const std::filesystem::path& f
   const io::CsvTable t = io::read_csv_table(file);
   RealizationRefinement out;
   out.realization = realization;
-  for (const char* c : {"sub_stage", "rho", "Z", "jammed", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho",
-                        "lo_Z", "hi_Z", "Z_half", "refined_lo", "refined_hi"})
+  for (const char* c : {"sub_stage", "kind", "rho", "Z", "jammed", "refine_step", "lo_stage", "hi_stage", "lo_rho",
+                        "hi_rho", "lo_Z", "hi_Z", "Z_half", "refined_lo", "refined_hi", "fine_jammed", "fine_lo",
+                        "fine_hi"})
     t.column(c);  // every column, even without rows
   if (t.row_count() == 0) return out;
   out.refined = true;
@@ -534,49 +535,70 @@ RealizationRefinement read_realization_refinement(const std::filesystem::path& f
   out.z_half = t.required(0, "Z_half");
   out.refined_lo = t.required(0, "refined_lo");
   out.refined_hi = t.required(0, "refined_hi");
-  out.sub_stages = t.row_count();
+  out.fine_lo = t.required(0, "fine_lo");
+  const double fj = t.required(0, "fine_jammed");
+  if (fj != 0 && fj != 1) throw bad(0, "fine_jammed must be 0 or 1");
+  out.fine_jammed = fj == 1;
+  if (out.fine_jammed) out.fine_hi = t.required(0, "fine_hi");
+  if (!(out.hi_stage == out.lo_stage + 1) || out.lo_stage < 0) throw bad(0, "the bracket's stages must be consecutive");
+  if (!(out.lo_rho < out.hi_rho)) throw bad(0, "lo_rho must be below hi_rho");
+  double want_lo = out.lo_rho, want_hi = out.hi_rho, last_step_rho = out.lo_rho;
+  bool steps_jammed = false;
   for (std::size_t r = 0; r < t.row_count(); ++r) {
-    if (t.required(r, "sub_stage") != static_cast<double>(r + 1)) throw bad(r, "sub-stages must be 1, 2, ... in order");
-    for (const char* c : {"refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "refined_lo", "refined_hi"}) {
-      const double first = t.required(0, c);
-      if (t.required(r, c) != first) throw bad(r, std::string("its ") + c + " differs from the first row's");
+    for (const char* c : {"refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "refined_lo", "refined_hi",
+                          "fine_jammed", "fine_lo"}) {
+      if (t.required(r, c) != t.required(0, c)) throw bad(r, std::string("its ") + c + " differs from the first row's");
     }
     const double j = t.required(r, "jammed");
     if (j != 0 && j != 1) throw bad(r, "jammed must be 0 or 1");
-    if (j == 1 && r + 1 != t.row_count()) throw bad(r, "a jammed sub-stage must be the last");
-    out.jammed_sub_stage = j == 1;
-  }
-  if (!(out.hi_stage == out.lo_stage + 1) || out.lo_stage < 0)
-    throw bad(0, "the bracket's stages must be consecutive");
-  if (!(out.lo_rho < out.hi_rho)) throw bad(0, "lo_rho must be below hi_rho");
-  // Jammed: [the sub-stage before (or lo_rho), the jammed sub-stage]; else the stage bracket.
-  const std::size_t last = t.row_count() - 1;
-  const double want_lo = !out.jammed_sub_stage ? out.lo_rho : last == 0 ? out.lo_rho : t.required(last - 1, "rho");
-  const double want_hi = out.jammed_sub_stage ? t.required(last, "rho") : out.hi_rho;
-  if (out.refined_lo != want_lo || out.refined_hi != want_hi)
-    throw bad(0, "the refined bracket [refined_lo, refined_hi] is not the one its sub-stages give");
-  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    const std::string& kind = t.text(r, t.column("kind"));
     const double x = t.required(r, "rho");
-    if (!(x > out.lo_rho) || (r < last && !(x < out.hi_rho)) || !(x < out.hi_rho + out.step))
-      throw bad(r, "a sub-stage's rho must lie inside [lo_rho, hi_rho]");
+    if (kind == "probe") {
+      if (out.steps > 0) throw bad(r, "the probes must come before the steps");
+      ++out.probes;
+      if (!(x > out.lo_rho && x < out.hi_rho)) throw bad(r, "a probe's rho must lie inside [lo_rho, hi_rho]");
+      if (j == 1) want_hi = std::min(want_hi, x);
+      else want_lo = std::max(want_lo, x);
+    } else if (kind == "step") {
+      ++out.steps;
+      if (t.required(r, "sub_stage") != static_cast<double>(out.steps)) throw bad(r, "steps must be 1, 2, ... in order");
+      if (steps_jammed) throw bad(r, "a jammed step must be the last");
+      if (!(x > last_step_rho)) throw bad(r, "a step's rho must exceed the one before");
+      steps_jammed = j == 1;
+      if (!steps_jammed) last_step_rho = x;
+      else if (x != out.fine_hi) throw bad(r, "fine_hi is not the jammed step's rho");
+    } else {
+      throw bad(r, "kind must be probe or step, not '" + kind + "'");
+    }
   }
+  if (out.refined_lo != want_lo || out.refined_hi != want_hi)
+    throw bad(0, "the refined bracket [refined_lo, refined_hi] is not the one its probes give");
+  if (steps_jammed != out.fine_jammed || out.fine_lo != last_step_rho)
+    throw bad(0, "fine_jammed / fine_lo are not what its steps give");
+  out.resolved = out.refined_hi - out.refined_lo < 1.5 * out.step;
   return out;
 }
 
 RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs) {
   RefinedJamming s;
   s.realizations = runs.size();
-  std::vector<double> rj, width, zl, zh;
+  std::vector<double> rj, width, zl, zh, fine;
   bool same_step = true;
   for (const auto& r : runs) {
     if (!r.refined) continue;
     ++s.refined;
-    if (!r.jammed_sub_stage) {
+    if (s.step && *s.step != r.step) same_step = false;
+    if (!s.step) s.step = r.step;
+    if (r.fine_jammed) {
+      ++s.fine_jammed;
+      fine.push_back(r.fine_rho_j());
+    } else {
+      s.fine_unjammed_max = s.fine_unjammed_max ? std::max(*s.fine_unjammed_max, r.fine_lo) : r.fine_lo;
+    }
+    if (!r.resolved) {
       ++s.unresolved;
       continue;
     }
-    if (s.step && *s.step != r.step) same_step = false;
-    if (!s.step) s.step = r.step;
     s.bracket_lo = s.bracket_lo ? std::min(*s.bracket_lo, r.lo_rho) : r.lo_rho;
     s.bracket_hi = s.bracket_hi ? std::max(*s.bracket_hi, r.hi_rho) : r.hi_rho;
     rj.push_back(r.rho_j());
@@ -585,12 +607,14 @@ RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs)
     zh.push_back(r.hi_z);
   }
   if (!same_step) s.step.reset();
-  s.rho_j = mean_se(rj);
-  if (rj.size() >= 2) {
+  auto sd = [](const std::vector<double>& v, const MeanSe& m) -> std::optional<double> {
+    if (v.size() < 2) return std::nullopt;
     double ss = 0;
-    for (double x : rj) ss += (x - *s.rho_j.mean) * (x - *s.rho_j.mean);
-    s.rho_j_sd = std::sqrt(ss / static_cast<double>(rj.size() - 1));
-  }
+    for (double x : v) ss += (x - *m.mean) * (x - *m.mean);
+    return std::sqrt(ss / static_cast<double>(v.size() - 1));
+  };
+  s.rho_j = mean_se(rj);
+  s.rho_j_sd = sd(rj, s.rho_j);
   if (!rj.empty()) {
     s.rho_j_min = *std::min_element(rj.begin(), rj.end());
     s.rho_j_max = *std::max_element(rj.begin(), rj.end());
@@ -598,21 +622,26 @@ RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs)
   s.width = mean_se(width);
   s.z_lo = mean_se(zl);
   s.z_hi = mean_se(zh);
+  s.fine_rho_j = mean_se(fine);
+  s.fine_rho_j_sd = sd(fine, s.fine_rho_j);
   return s;
 }
 
 io::CsvTable refinement_table(std::span<const RealizationRefinement> runs) {
   io::CsvTable t({"realization", "refined", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "lo_Z", "hi_Z",
-                  "Z_half", "sub_stages", "jammed_sub_stage", "refined_lo", "refined_hi", "rho_J"});
+                  "Z_half", "probes", "steps", "refined_lo", "refined_hi", "resolved", "rho_J", "fine_jammed",
+                  "fine_lo", "fine_hi", "fine_rho_J"});
   auto num = [](double v) { return std::isnan(v) ? std::string() : csv_number(v); };
   for (const auto& r : runs) {
     if (!r.refined) {
-      t.add_row({integer(r.realization), "0", "", "", "", "", "", "", "", "", "0", "", "", "", ""});
+      t.add_row({integer(r.realization), "0", "", "", "", "", "", "", "", "", "0", "0", "", "", "", "", "", "", "", ""});
       continue;
     }
     t.add_row({integer(r.realization), "1", num(r.step), integer(r.lo_stage), integer(r.hi_stage), num(r.lo_rho),
-               num(r.hi_rho), num(r.lo_z), num(r.hi_z), num(r.z_half), integer(static_cast<long long>(r.sub_stages)),
-               r.jammed_sub_stage ? "1" : "0", num(r.refined_lo), num(r.refined_hi), num(r.rho_j())});
+               num(r.hi_rho), num(r.lo_z), num(r.hi_z), num(r.z_half), integer(static_cast<long long>(r.probes)),
+               integer(static_cast<long long>(r.steps)), num(r.refined_lo), num(r.refined_hi),
+               r.resolved ? "1" : "0", num(r.rho_j()), r.fine_jammed ? "1" : "0", num(r.fine_lo), num(r.fine_hi),
+               num(r.fine_rho_j())});
   }
   return t;
 }

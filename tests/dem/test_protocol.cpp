@@ -245,44 +245,55 @@ TEST(DemRefinement, KnownBracketRefinedInside) {
   EXPECT_EQ(f.lo_target, on.stages[k - 1].target_rho);
   EXPECT_EQ(f.hi_target, on.stages[k].target_rho);
   EXPECT_EQ(f.z_half, 0.5 * (on.stages[k - 1].mean_contact_number + on.stages[k].mean_contact_number));
-  // Sub-stages every 0.01 from the lower stage's target up to the upper
-  // stage's, each unjammed but the last, which is the first jammed one (or,
-  // if none jams, the one at the upper stage's target).
+  // Probes (the stage from its lower end, stopped at lower target + j 0.01)
+  // by bisection over j = 1..3, then steps of 0.01 one after the other.
   ASSERT_FALSE(f.sub_stages.empty());
-  EXPECT_LE(f.sub_stages.size(), 4u);
-  for (std::size_t j = 0; j < f.sub_stages.size(); ++j) {
-    const auto& x = f.sub_stages[j];
-    EXPECT_EQ(x.sub_stage, j + 1);
-    if (j + 1 < 4) {
-      EXPECT_NEAR(x.target_rho, f.lo_target + 0.01 * static_cast<double>(j + 1), 1e-12);
-      EXPECT_LT(x.rho, f.hi_target);
-    } else {
-      EXPECT_EQ(x.target_rho, f.hi_target);
-    }
+  std::size_t probes = 0;
+  while (probes < f.sub_stages.size() && f.sub_stages[probes].probe) ++probes;
+  EXPECT_EQ(probes, 2u);  // bisection of (0, 4): j = 2, then 1 or 3
+  EXPECT_EQ(f.sub_stages[0].sub_stage, 2u);
+  Real unjammed = f.lo_rho, jammed = f.hi_rho;
+  for (std::size_t p = 0; p < probes; ++p) {
+    const auto& x = f.sub_stages[p];
+    EXPECT_NEAR(x.target_rho, f.lo_target + 0.01 * static_cast<double>(x.sub_stage), 1e-12);
     EXPECT_GE(x.rho, x.target_rho);
+    EXPECT_GT(x.rho, f.lo_rho);
+    EXPECT_LT(x.rho, f.hi_rho);
+    EXPECT_EQ(x.jammed, x.mean_contact_number >= f.z_half);
+    // Each probe starts from the lower stage: its step count is the lower stage's plus its own.
+    EXPECT_EQ(x.total_steps, on.stages[k - 1].total_steps + x.compression_steps + x.relaxation_steps);
+    (x.jammed ? jammed : unjammed) = x.rho;
+  }
+  if (probes == 2) EXPECT_EQ(f.sub_stages[1].sub_stage, f.sub_stages[0].jammed ? 1u : 3u);
+  EXPECT_EQ(f.refined_lo, unjammed);
+  EXPECT_EQ(f.refined_hi, jammed);
+  EXPECT_LT(f.refined_hi - f.refined_lo, 0.01 + 2e-3);
+  // The steps: 1, 2, ... each after the one before, to the first jammed (at
+  // most one stage spacing past the upper stage).
+  ASSERT_GT(f.sub_stages.size(), probes);
+  for (std::size_t j = probes; j < f.sub_stages.size(); ++j) {
+    const auto& x = f.sub_stages[j];
+    const std::size_t n = j - probes + 1;
+    EXPECT_FALSE(x.probe);
+    EXPECT_EQ(x.sub_stage, n);
+    EXPECT_NEAR(x.target_rho, n == 4 ? f.hi_target : std::min(f.lo_target + 0.01 * static_cast<double>(n), 0.84), 1e-12);
     EXPECT_EQ(x.jammed, x.mean_contact_number >= f.z_half);
     if (j + 1 < f.sub_stages.size()) EXPECT_FALSE(x.jammed);
-    EXPECT_GT(x.relaxation_steps, 0u);
-    // The branch starts at the lower stage's step count and goes on from there.
-    EXPECT_EQ(x.total_steps, (j == 0 ? on.stages[k - 1].total_steps : f.sub_stages[j - 1].total_steps) +
+    EXPECT_EQ(x.total_steps, (n == 1 ? on.stages[k - 1].total_steps : f.sub_stages[j - 1].total_steps) +
                                  x.compression_steps + x.relaxation_steps);
   }
   const auto& last = f.sub_stages.back();
+  EXPECT_EQ(f.fine_jammed, last.jammed);
   if (last.jammed) {
-    EXPECT_EQ(f.refined_hi, last.rho);
-    EXPECT_EQ(f.refined_lo, f.sub_stages.size() >= 2 ? f.sub_stages[f.sub_stages.size() - 2].rho : f.lo_rho);
-    EXPECT_TRUE(f.note.empty()) << f.note;
+    EXPECT_EQ(f.fine_hi, last.rho);
+    EXPECT_EQ(f.fine_lo, f.sub_stages.size() - probes >= 2 ? f.sub_stages[f.sub_stages.size() - 2].rho : f.lo_rho);
   } else {
-    EXPECT_EQ(f.sub_stages.size(), 4u);
-    EXPECT_EQ(f.refined_lo, f.lo_rho);
-    EXPECT_EQ(f.refined_hi, f.hi_rho);
+    EXPECT_EQ(f.fine_lo, last.rho);
     EXPECT_FALSE(f.note.empty());
   }
-  // The refined rho_J lies inside the stage bracket, in a sub-bracket of one step.
+  // The refined rho_J lies inside the stage bracket.
   EXPECT_GT(f.rho_j(), f.lo_rho);
   EXPECT_LT(f.rho_j(), f.hi_rho);
-  EXPECT_LE(f.refined_lo, f.refined_hi);
-  if (last.jammed) EXPECT_LT(f.refined_hi - f.refined_lo, 0.01 + 2e-3);
   // Same seed, same refinement (bit for bit but the seconds).
   const RunOut again = run_all(refined_tiny(5, 0.01));
   ASSERT_EQ(again.refinement.sub_stages.size(), f.sub_stages.size());
@@ -295,7 +306,7 @@ TEST(DemRefinement, KnownBracketRefinedInside) {
   // The table: a header and one row per sub-stage.
   const std::string csv = refinement_csv(f);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.sub_stages.size() + 1);
-  EXPECT_EQ(csv.rfind("sub_stage,target_rho,rho,Z,jammed,", 0), 0u);
+  EXPECT_EQ(csv.rfind("sub_stage,kind,target_rho,rho,Z,jammed,", 0), 0u);
 }
 
 TEST(DemRefinement, MainTrajectoryUnchangedBitForBit) {

@@ -494,20 +494,30 @@ TEST(SteepestRise, RejectsWhatHasNoInflection) {
 namespace {
 
 const char* kRefineHeader =
-    "sub_stage,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,compression_steps,"
-    "relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,hi_stage,lo_rho,hi_rho,"
-    "lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J\n";
+    "sub_stage,kind,target_rho,rho,Z,jammed,mean_force,pressure,kinetic_energy,contacts,wall_contacts,"
+    "compression_steps,relaxation_steps,total_steps,relax_windows,relaxed,wall_seconds,refine_step,lo_stage,"
+    "hi_stage,lo_rho,hi_rho,lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J,fine_jammed,fine_lo,fine_hi,fine_rho_J\n";
 
-// Sub-stage rows of a known bracket [0.80, 0.82] (stages 14, 15), Z 0.6 -> 3.2.
-std::string refine_rows(const std::vector<std::pair<double, int>>& rho_jammed, double lo, double hi) {
+struct Row {
+  std::string kind;
+  int j;
+  double rho;
+  int jammed;
+};
+
+// A refine.csv of the stage bracket [0.800001, 0.820001] (stages 14, 15), Z 0.6 -> 3.2.
+std::string refine_rows(const std::vector<Row>& rows, double lo, double hi, int fine_jammed, double fine_lo,
+                        double fine_hi) {
   std::string s = kRefineHeader;
-  for (std::size_t j = 0; j < rho_jammed.size(); ++j) {
-    char buf[512];
+  for (const auto& r : rows) {
+    char fine[64] = ",";
+    if (fine_jammed) std::snprintf(fine, sizeof fine, "%.8f,%.8f", fine_hi, 0.5 * (fine_lo + fine_hi));
+    char buf[640];
     std::snprintf(buf, sizeof buf,
-                  "%zu,%.6f,%.8f,%.6f,%d,1,1,1e-9,100,10,50,20000,400000,1,1,0.5,0.0025,14,15,0.80000100,0.82000100,"
-                  "0.600000,3.200000,1.900000,%.8f,%.8f,%.8f\n",
-                  j + 1, 0.80 + 0.0025 * (j + 1), rho_jammed[j].first, rho_jammed[j].second ? 3.0 : 0.7,
-                  rho_jammed[j].second, lo, hi, 0.5 * (lo + hi));
+                  "%d,%s,%.6f,%.8f,%.6f,%d,1,1,1e-9,100,10,50,20000,400000,1,1,0.5,0.0025,14,15,0.80000100,"
+                  "0.82000100,0.600000,3.200000,1.900000,%.8f,%.8f,%.8f,%d,%.8f,%s\n",
+                  r.j, r.kind.c_str(), 0.80 + 0.0025 * r.j, r.rho, r.jammed ? 3.0 : 0.7, r.jammed, lo, hi,
+                  0.5 * (lo + hi), fine_jammed, fine_lo, fine);
     s += buf;
   }
   return s;
@@ -519,32 +529,45 @@ fs::path write_file(const fs::path& dir, const std::string& name, const std::str
   return dir / name;
 }
 
+// The bisection of realization 1: probes at j = 4 (unjammed), 6 (jammed), 5 (jammed): [rho(4), rho(5)].
+std::vector<Row> probes_4_6_5() {
+  return {{"probe", 4, 0.810001, 0}, {"probe", 6, 0.815001, 1}, {"probe", 5, 0.812501, 1}};
+}
+
 }  // namespace
 
 TEST(EnsembleRefinement, ReadsABracketAndSummarizes) {
   const fs::path dir = fs::temp_directory_path() / ("forcenet-refine-read-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  // Realization 1 jams at the third sub-stage, 2 at the first, 3 not even at the upper stage's target.
+  // 1: probes [0.810001, 0.812501]; steps jam at the third (0.8075).
+  auto rows_a = probes_4_6_5();
+  for (const Row& r : std::vector<Row>{{"step", 1, 0.8025, 0}, {"step", 2, 0.8050, 0}, {"step", 3, 0.8075, 1}})
+    rows_a.push_back(r);
   const auto a = fe::read_realization_refinement(
-      write_file(dir, "a.csv", refine_rows({{0.8025, 0}, {0.8050, 0}, {0.8075, 1}}, 0.8050, 0.8075)), 1);
-  const auto b = fe::read_realization_refinement(write_file(dir, "b.csv", refine_rows({{0.8025, 1}}, 0.800001, 0.8025)), 2);
-  std::vector<std::pair<double, int>> seven;
-  for (int j = 1; j <= 8; ++j) seven.push_back({0.80 + 0.0025 * j + 1e-7, 0});
-  const auto c = fe::read_realization_refinement(write_file(dir, "c.csv", refine_rows(seven, 0.800001, 0.820001)), 3);
+      write_file(dir, "a.csv", refine_rows(rows_a, 0.810001, 0.812501, 1, 0.8050, 0.8075)), 1);
+  // 2: probes at 4 (jammed), 2 (unjammed), 3 (jammed): [rho(2), rho(3)]; steps never jam up to 0.84.
+  std::vector<Row> rows_b = {{"probe", 4, 0.810001, 1}, {"probe", 2, 0.805001, 0}, {"probe", 3, 0.807501, 1}};
+  for (int j = 1; j <= 16; ++j) rows_b.push_back({"step", j, 0.80 + 0.0025 * j + 1e-6, 0});
+  const auto b = fe::read_realization_refinement(
+      write_file(dir, "b.csv", refine_rows(rows_b, 0.805001, 0.807501, 0, 0.84 + 1e-6, 0)), 2);
   const auto none = fe::read_realization_refinement(write_file(dir, "d.csv", kRefineHeader), 4);
   EXPECT_TRUE(a.refined);
-  EXPECT_EQ(a.sub_stages, 3u);
-  EXPECT_TRUE(a.jammed_sub_stage);
+  EXPECT_EQ(a.probes, 3u);
+  EXPECT_EQ(a.steps, 3u);
+  EXPECT_TRUE(a.resolved);
+  EXPECT_TRUE(a.fine_jammed);
   EXPECT_EQ(a.lo_stage, 14);
   EXPECT_EQ(a.hi_stage, 15);
-  EXPECT_DOUBLE_EQ(a.rho_j(), 0.80625);
-  EXPECT_FALSE(c.jammed_sub_stage);
+  EXPECT_DOUBLE_EQ(a.rho_j(), 0.811251);
+  EXPECT_DOUBLE_EQ(a.fine_rho_j(), 0.80625);
+  EXPECT_FALSE(b.fine_jammed);
+  EXPECT_TRUE(std::isnan(b.fine_rho_j()));
   EXPECT_FALSE(none.refined);
-  const std::vector<fe::RealizationRefinement> all{a, b, c, none};
+  const std::vector<fe::RealizationRefinement> all{a, b, none};
   const auto s = fe::summarize_refinement(all);
-  EXPECT_EQ(s.realizations, 4u);
-  EXPECT_EQ(s.refined, 3u);
-  EXPECT_EQ(s.unresolved, 1u);
+  EXPECT_EQ(s.realizations, 3u);
+  EXPECT_EQ(s.refined, 2u);
+  EXPECT_EQ(s.unresolved, 0u);
   ASSERT_TRUE(s.step);
   EXPECT_DOUBLE_EQ(*s.step, 0.0025);
   EXPECT_DOUBLE_EQ(*s.bracket_lo, 0.800001);
@@ -552,25 +575,27 @@ TEST(EnsembleRefinement, ReadsABracketAndSummarizes) {
   const double m = (a.rho_j() + b.rho_j()) / 2;
   ASSERT_TRUE(s.rho_j.mean);
   EXPECT_NEAR(*s.rho_j.mean, m, 1e-15);
-  double ss = 0;
-  for (double x : {a.rho_j(), b.rho_j()}) ss += (x - m) * (x - m);
-  EXPECT_NEAR(*s.rho_j_sd, std::sqrt(ss), 1e-15);
-  EXPECT_NEAR(*s.rho_j.se, std::sqrt(ss) / std::sqrt(2.0), 1e-15);
+  const double sd = std::abs(a.rho_j() - b.rho_j()) / std::sqrt(2.0);
+  EXPECT_NEAR(*s.rho_j_sd, sd, 1e-15);
+  EXPECT_NEAR(*s.rho_j.se, sd / std::sqrt(2.0), 1e-15);
   EXPECT_DOUBLE_EQ(*s.rho_j_min, b.rho_j());
   EXPECT_DOUBLE_EQ(*s.rho_j_max, a.rho_j());
+  EXPECT_EQ(s.fine_jammed, 1u);
+  EXPECT_DOUBLE_EQ(*s.fine_rho_j.mean, 0.80625);
+  EXPECT_DOUBLE_EQ(*s.fine_unjammed_max, 0.84 + 1e-6);
   const auto t = fe::refinement_table(all);
-  ASSERT_EQ(t.row_count(), 4u);
-  EXPECT_EQ(t.text(3, "refined"), "0");
-  EXPECT_EQ(t.text(3, "rho_J"), "");
-  EXPECT_EQ(t.text(0, "sub_stages"), "3");
-  EXPECT_NEAR(std::stod(t.text(0, "rho_J")), 0.80625, 1e-12);
+  ASSERT_EQ(t.row_count(), 3u);
+  EXPECT_EQ(t.text(2, "refined"), "0");
+  EXPECT_EQ(t.text(2, "rho_J"), "");
+  EXPECT_EQ(t.text(0, "probes"), "3");
+  EXPECT_EQ(t.text(1, "fine_rho_J"), "");
+  EXPECT_NEAR(std::stod(t.text(0, "rho_J")), 0.811251, 1e-12);
   fs::remove_all(dir);
 }
 
 TEST(EnsembleRefinement, InconsistentFilesAreRefused) {
   const fs::path dir = fs::temp_directory_path() / ("forcenet-refine-bad-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const std::string good = refine_rows({{0.8025, 0}, {0.8050, 1}}, 0.8025, 0.8050);
   auto refused = [&](const std::string& name, const std::string& text, const std::string& what) {
     const auto file = write_file(dir, name, text);
     try {
@@ -581,14 +606,26 @@ TEST(EnsembleRefinement, InconsistentFilesAreRefused) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  refused("outside.csv", refine_rows({{0.8025, 0}, {0.8050, 1}}, 0.8025, 0.8075), "is not the one");
-  refused("beyond.csv", refine_rows({{0.8025, 0}, {0.8250, 1}}, 0.8025, 0.8250), "inside");
-  refused("jammed-early.csv", refine_rows({{0.8025, 1}, {0.8050, 1}}, 0.800001, 0.8025), "must be the last");
-  std::string swapped = good;
-  swapped.replace(swapped.find("\n1,") + 1, 1, "2");
-  refused("order.csv", swapped, "in order");
+  const auto p = probes_4_6_5();
+  refused("not-probes.csv", refine_rows(p, 0.810001, 0.815001, 0, 0.80, 0), "is not the one its probes give");
+  std::vector<Row> outside = p;
+  outside[0].rho = 0.83;
+  refused("outside.csv", refine_rows(outside, 0.800001, 0.812501, 0, 0.80, 0), "inside");
+  std::vector<Row> steps = p;
+  steps.push_back({"step", 1, 0.8025, 1});
+  steps.push_back({"step", 2, 0.8050, 1});
+  refused("jammed-early.csv", refine_rows(steps, 0.810001, 0.812501, 1, 0.800001, 0.8025), "must be the last");
+  std::vector<Row> order = p;
+  order.push_back({"step", 2, 0.8025, 0});
+  refused("order.csv", refine_rows(order, 0.810001, 0.812501, 0, 0.8025, 0), "in order");
+  std::vector<Row> kind = p;
+  kind[1].kind = "jump";
+  refused("kind.csv", refine_rows(kind, 0.810001, 0.812501, 0, 0.80, 0), "kind must be");
+  std::vector<Row> fine = p;
+  fine.push_back({"step", 1, 0.8025, 0});
+  refused("fine.csv", refine_rows(fine, 0.810001, 0.812501, 1, 0.8025, 0.805), "fine_jammed");
   refused("no-column.csv", "sub_stage,rho\n", "no column");
-  std::string other = good;
+  std::string other = refine_rows(p, 0.810001, 0.812501, 0, 0.800001, 0);
   const auto at = other.rfind(",14,15,");
   other.replace(at, 7, ",13,15,");
   refused("bracket.csv", other, "differs");

@@ -34,14 +34,19 @@ struct ProtocolOptions {
   // only has round-off left, whose relative fluctuation never settles).
   Real ke_floor = 1e-24;
   std::uint32_t max_relax_windows = 40;  // give up relaxing after this many windows (reported)
-  // Refinement of the jamming jump (docs/dem.md, "Refining rho_J"); 0: off.
+  // Refinement of the jamming jump (docs/ensembles.md, "Refined rho_J"); 0: off.
   // With a step d > 0 the protocol remembers, of every pair of consecutive
   // stages, the one where Z_all = 2C/N rises most steeply (the steepest-rise
   // estimator of rho_J, applied to this realization alone), with the state at
-  // its lower end. After the last stage it continues a copy of that state in
-  // measurement-only sub-stages of d (the same compression and relaxation
-  // rule) until a sub-stage is jammed: Z_all at least halfway from the lower
-  // stage's value to the upper stage's. The main trajectory is not touched.
+  // its lower end. After the last stage it measures, on copies of that state
+  // (the main trajectory is not touched), with the stage's compression and
+  // relaxation rule and the jammed test "Z_all at least halfway from the
+  // lower stage's value to the upper stage's":
+  //  - probes: the stage itself stopped early, compressing from the lower
+  //    stage straight to lower target + j d (bisection over j): where the
+  //    main protocol's jump lies, to d;
+  //  - steps: sub-stages of d one after the other (a finer protocol), until
+  //    one is jammed, at most one stage spacing past the upper stage.
   // The presets set 0.0025.
   Real refine_step = 0;
 };
@@ -67,7 +72,8 @@ struct StageResult {
 
 // One measurement-only sub-stage of the refinement (no snapshot is kept).
 struct SubStageResult {
-  std::size_t sub_stage = 0;      // 1, 2, ... above the bracket's lower stage
+  std::size_t sub_stage = 0;      // j: its target is the lower stage's target + j * step (the last step: capped)
+  bool probe = false;             // true: compressed from the lower stage in one go; false: a step after step j - 1
   Real target_rho = 0, rho = 0;
   std::uint64_t compression_steps = 0, relaxation_steps = 0;
   std::uint64_t total_steps = 0;  // the branch's own step count (it starts at the lower stage's)
@@ -90,21 +96,25 @@ struct Refinement {
   std::size_t lo_stage = 0, hi_stage = 0;
   Real lo_target = 0, hi_target = 0, lo_rho = 0, hi_rho = 0, lo_z = 0, hi_z = 0;
   Real z_half = 0;                 // the jammed test: Z_all >= (lo_z + hi_z) / 2
-  bool done = false;               // the sub-stages ran (to the first jammed one, or up to hi_target)
-  std::vector<SubStageResult> sub_stages;
-  // The refined bracket: the last unjammed packing fraction (the lower stage's
-  // or a sub-stage's) and the first jammed sub-stage's. The sub-stages go up
-  // to the upper stage's target, the last one at that target (its rho is the
-  // upper stage's within a step of wall travel). When none is jammed (or a
-  // sub-stage failed), the stage bracket [lo_rho, hi_rho] stands (note says why).
+  bool done = false;               // the sub-stages ran
+  std::vector<SubStageResult> sub_stages;  // the probes, then the steps
+  // The main protocol's jump from the probes: the largest unjammed and the
+  // smallest jammed packing fraction among the lower stage, the probes and
+  // the upper stage (one step apart once the bisection is done).
   Real refined_lo = 0, refined_hi = 0;
-  std::string note;                // why there is no refinement (or why it stopped early)
+  // The finer protocol's jump from the steps: the last unjammed and the first
+  // jammed step; fine_jammed false when no step jammed (fine_lo is then the
+  // last step's rho).
+  bool fine_jammed = false;
+  Real fine_lo = 0, fine_hi = 0;
+  std::string note;                // why there is no refinement, or what stopped it
   Real rho_j() const { return 0.5 * (refined_lo + refined_hi); }
+  Real fine_rho_j() const { return 0.5 * (fine_lo + fine_hi); }
 };
 
 // Refinement as CSV text (compress-demo's run-rr/refine.csv, docs/ensembles.md):
-// one row per sub-stage, each with the bracket's columns; a header alone when
-// there is no sub-stage, so the file says the refinement was on.
+// one row per sub-stage (kind probe or step), each with the bracket's and the
+// results' columns; a header alone when there is no sub-stage.
 std::string refinement_csv(const Refinement& r);
 
 // A paper system: "2d-hertz", "2d-linear", "3d-hertz"; size "small" (25x25,

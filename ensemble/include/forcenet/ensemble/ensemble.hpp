@@ -224,42 +224,53 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
 
 // One realization's refinement of its jump, as compress-demo writes it to
 // run-rr/refine.csv: the bracket (the consecutive stages with the steepest
-// rise of Z_all = 2C/N), the sub-stages run inside it, and the refined
-// bracket, the last unjammed and first jammed packing fraction.
+// rise of Z_all = 2C/N); the probes, the stage compressed from its lower end
+// straight to a packing fraction inside the bracket, which locate the main
+// protocol's jump (refined_lo, refined_hi); and the steps, sub-stages of the
+// step one after the other (a finer protocol), to its own first jammed one
+// (fine_lo, fine_hi).
 struct RealizationRefinement {
   int realization = 0;
   bool refined = false;           // the file has sub-stages (else every value below is NaN / 0)
   double step = kUndefined;       // the sub-stage step
   int lo_stage = -1, hi_stage = -1;  // the bracket's stages, numbered as run-rr/stages.csv (from 0)
   double lo_rho = kUndefined, hi_rho = kUndefined, lo_z = kUndefined, hi_z = kUndefined, z_half = kUndefined;
-  std::size_t sub_stages = 0;
-  bool jammed_sub_stage = false;  // the last sub-stage is jammed (else the jump is in the last step below hi_rho)
+  std::size_t probes = 0, steps = 0;
   double refined_lo = kUndefined, refined_hi = kUndefined;
+  bool resolved = false;          // refined_hi - refined_lo is one step (the bisection finished)
+  bool fine_jammed = false;       // a step jammed (else fine_lo is the last step's rho)
+  double fine_lo = kUndefined, fine_hi = kUndefined;
   double rho_j() const { return 0.5 * (refined_lo + refined_hi); }
+  double fine_rho_j() const { return fine_jammed ? 0.5 * (fine_lo + fine_hi) : kUndefined; }
 };
 
 // Reads a run-rr/refine.csv. Throws InputError naming the file (and the row)
 // for a missing column, a non-number, rows that disagree on the bracket, a
-// sub-stage outside it, or a refined bracket other than its sub-stages give.
+// probe outside it, or a refined bracket other than its sub-stages give.
 RealizationRefinement read_realization_refinement(const std::filesystem::path& file, int realization);
 
 struct RefinedJamming {
   std::size_t realizations = 0, refined = 0;  // given, and with sub-stages
-  std::size_t unresolved = 0;                 // of those, none jammed up to the upper stage: left out below
+  std::size_t unresolved = 0;                 // of those, the probes did not narrow the bracket to a step: left out below
   std::optional<double> step;                 // the common step (empty if they differ or none is refined)
-  // Over the refined realizations whose sub-stages jammed: the widest stage
-  // bracket, and the refined rho_J.
+  // Over the resolved realizations: the widest stage bracket and the main
+  // protocol's refined rho_J (per-realization midpoints).
   std::optional<double> bracket_lo, bracket_hi;
-  MeanSe rho_j;                               // mean and standard error of the per-realization midpoints
+  MeanSe rho_j;
   std::optional<double> rho_j_sd, rho_j_min, rho_j_max;
   MeanSe width;                               // refined_hi - refined_lo
   MeanSe z_lo, z_hi;                          // Z_all at the stage bracket's ends
+  // The finer protocol (steps): how many jammed within a stage spacing past
+  // the upper stage, and their rho_J.
+  std::size_t fine_jammed = 0;
+  MeanSe fine_rho_j;
+  std::optional<double> fine_rho_j_sd, fine_unjammed_max;  // the largest rho a step reached unjammed
 };
 RefinedJamming summarize_refinement(std::span<const RealizationRefinement> runs);
 
 // tables/refine.csv: one row per realization (realization, refined, step,
-// lo_stage, hi_stage, lo_rho, hi_rho, lo_Z, hi_Z, Z_half, sub_stages,
-// jammed_sub_stage, refined_lo, refined_hi, rho_J).
+// lo_stage, hi_stage, lo_rho, hi_rho, lo_Z, hi_Z, Z_half, probes, steps,
+// refined_lo, refined_hi, rho_J, fine_jammed, fine_lo, fine_hi, fine_rho_J).
 io::CsvTable refinement_table(std::span<const RealizationRefinement> runs);
 
 // --- tables --------------------------------------------------------------------
