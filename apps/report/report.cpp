@@ -449,18 +449,19 @@ std::string refined_section(const std::vector<System>& systems, const std::vecto
   }
   md << "Each realization jumps between two consecutive stages Δρ = 0.02 apart: the pair with the steepest rise of "
         "its own Z_all = 2C/N (the estimator above, applied to one realization), its *stage bracket*. From the state "
-        "at the bracket's lower end, a copy of the run went on in measurement-only sub-stages of δρ (the same "
-        "compression at v0 and the same relaxation rule as a stage) up to the first jammed one, a sub-stage whose "
-        "Z_all is at least halfway from the lower stage's value to the upper stage's (the half-rise crossing: where "
-        "the steepest rise of the finer series lies for a jump), the last at the upper stage's target; the main "
-        "trajectory is the same bits with or without them (`compress-demo --refine-step`, "
-        "[ensembles.md](ensembles.md)). A realization's refined ρ_J is the midpoint of its last unjammed and first "
-        "jammed packing fraction; the table gives their mean ± standard error, the standard deviation between "
-        "realizations and the range, over the realizations whose sub-stages jammed (a realization still unjammed at "
-        "the upper stage's target is counted apart). ";
-  md << "\n\n| system | particles | realizations refined | stage bracket (widest) | Z_all at the bracket's ends "
-        "(mean) | δρ | refined ρ_J | sd between realizations | range | mean refined bracket | stage estimate (above) "
-        "| ρ_J (paper) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "at the bracket's lower end, copies of the run (the main trajectory is the same bits with or without them; "
+        "`compress-demo --refine-step`, [ensembles.md](ensembles.md)) measured, with a stage's compression at v0 and "
+        "its relaxation rule, whether a packing is jammed: Z_all at least halfway from the lower stage's value to "
+        "the upper stage's (the half-rise crossing, where the steepest rise lies for a jump). **Probes** compress "
+        "from the lower stage straight to a packing fraction inside the bracket, the stage itself stopped early; a "
+        "bisection over multiples of δρ locates the jump of our protocol to δρ, and a realization's refined ρ_J is "
+        "the midpoint of its largest unjammed and smallest jammed packing fraction. **Steps** are sub-stages of δρ "
+        "one after the other, each compressed and relaxed like a stage: a finer protocol, which goes on to its own "
+        "first jammed sub-stage (at most one stage spacing past the bracket).\n\n";
+  md << "| system | particles | realizations resolved | stage bracket (widest) | Z_all at the bracket's ends "
+        "(mean) | δρ | refined ρ_J (probes) | sd between realizations | range | stage estimate (above) | steps of "
+        "δρ: jammed within a stage spacing past the bracket | ρ_J of the steps | ρ_J (paper) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : refined) {
     const System* main = nullptr;
     for (const auto& s : systems)
@@ -474,15 +475,19 @@ std::string refined_section(const std::vector<System>& systems, const std::vecto
           if (other.particles == r.particles) stage_estimate = fixed(other.rho_j, 3) + " (size check)";
         }
     std::string count = integer(static_cast<double>(r.rho_j.size())) + " of " + integer(r.realizations);
-    if (r.unresolved) count += " (" + integer(static_cast<double>(r.unresolved)) + " unjammed at the upper stage)";
+    if (r.unresolved) count += " (" + integer(static_cast<double>(r.unresolved)) + " not narrowed)";
+    std::string steps = integer(static_cast<double>(r.fine_jammed)) + " of " + integer(static_cast<double>(r.refined));
+    if (std::isfinite(r.fine_unjammed_max))
+      steps += " (the others unjammed up to ρ = " + fixed(r.fine_unjammed_max, 4) + ")";
     md << "| " << r.name << " | " << integer(r.particles) << " | " << count << " | [" << fixed(r.bracket_lo, 3)
        << ", " << fixed(r.bracket_hi, 3) << "] | " << fixed(r.z_lo, 2) << " → " << fixed(r.z_hi, 2) << " | "
        << general(r.step, 4) << " | **" << pm(r.mean, r.se, 4) << "** | " << fixed(r.sd, 4) << " | "
-       << fixed(r.min, 4) << " – " << fixed(r.max, 4) << " | " << fixed(r.width, 4) << " | " << stage_estimate
-       << " | " << paper_values(r.name).rho_j << " |\n";
+       << fixed(r.min, 4) << " – " << fixed(r.max, 4) << " | " << stage_estimate << " | " << steps << " | "
+       << (r.fine_jammed ? pm(r.fine_mean, r.fine_se, 4) : std::string("—")) << " | "
+       << paper_values(r.name).rho_j << " |\n";
   }
-  md << "\nF1 and F3 below are judged on the refined ρ_J where this table has one for the system judged (the other "
-        "findings keep the stage estimate).\n\n";
+  md << "\nF1 and F3 below are judged on the refined ρ_J (probes) where this table has one for the system judged "
+        "(the other findings keep the stage estimate).\n\n";
   return md.str();
 }
 

@@ -106,7 +106,7 @@ struct System {
 };
 
 // An ensemble's refined rho_J (DIR/tables/refine.csv, docs/ensembles.md):
-// over the realizations whose sub-stages jammed.
+// the probes' over the realizations they resolved, and the steps'.
 struct RefinedRhoJ {
   std::string name;
   std::filesystem::path dir;
@@ -118,6 +118,11 @@ struct RefinedRhoJ {
   double mean = 0, se = 0, sd = 0, min = 0, max = 0;
   double width = 0;                         // mean refined_hi - refined_lo
   std::vector<double> rho_j;                // per realization (resolved ones), in file order
+  // The steps (sub-stages one after the other, a finer protocol): how many
+  // jammed within a stage spacing past the bracket, their rho_J, and the
+  // largest rho a step reached still unjammed (NaN when every one jammed).
+  std::size_t fine_jammed = 0;
+  double fine_mean = 0, fine_se = 0, fine_sd = 0, fine_unjammed_max = 0;
 };
 // Reads DIR/tables/refine.csv and DIR/tables/transitions.csv; throws
 // InputError naming the file when a table or column is missing, a value is

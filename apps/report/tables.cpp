@@ -187,53 +187,63 @@ RefinedRhoJ load_refined(const SystemInput& input) {
   out.particles = tr.csv().required(0, "particles");
   out.realizations = tr.csv().required(0, "realizations");
   const Table t(read_required(input.dir, "refine.csv"));
-  require_columns(t, {"realization", "refined", "refine_step", "lo_rho", "hi_rho", "lo_Z", "hi_Z", "jammed_sub_stage",
-                      "refined_lo", "refined_hi", "rho_J"});
+  require_columns(t, {"realization", "refined", "refine_step", "lo_rho", "hi_rho", "lo_Z", "hi_Z", "resolved",
+                      "refined_lo", "refined_hi", "rho_J", "fine_jammed", "fine_lo", "fine_rho_J"});
   out.rows = t.rows();
-  std::vector<double> zl, zh, width;
+  std::vector<double> zl, zh, width, fine;
   bool first = true;
+  out.fine_unjammed_max = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t r = 0; r < t.rows(); ++r) {
     if (t.at(r, "refined") != 1) continue;
     ++out.refined;
     const double lo = t.at(r, "lo_rho"), hi = t.at(r, "hi_rho"), step = t.at(r, "refine_step");
     if (!std::isfinite(lo) || !std::isfinite(hi) || !std::isfinite(step))
       throw ParseError(t.csv().source(), r + 2, "a refined realization without its bracket or step");
-    out.bracket_lo = first ? lo : std::min(out.bracket_lo, lo);
-    out.bracket_hi = first ? hi : std::max(out.bracket_hi, hi);
     out.step = step;
-    first = false;
-    zl.push_back(t.at(r, "lo_Z"));
-    zh.push_back(t.at(r, "hi_Z"));
-    if (t.at(r, "jammed_sub_stage") != 1) {
+    if (t.at(r, "fine_jammed") == 1) {
+      ++out.fine_jammed;
+      fine.push_back(t.at(r, "fine_rho_J"));
+    } else {
+      const double u = t.at(r, "fine_lo");
+      out.fine_unjammed_max = std::isfinite(out.fine_unjammed_max) ? std::max(out.fine_unjammed_max, u) : u;
+    }
+    if (t.at(r, "resolved") != 1) {
       ++out.unresolved;
       continue;
     }
+    out.bracket_lo = first ? lo : std::min(out.bracket_lo, lo);
+    out.bracket_hi = first ? hi : std::max(out.bracket_hi, hi);
+    first = false;
+    zl.push_back(t.at(r, "lo_Z"));
+    zh.push_back(t.at(r, "hi_Z"));
     const double rj = t.at(r, "rho_J");
     if (!(rj > lo && rj < hi)) throw ParseError(t.csv().source(), r + 2, "rho_J outside [lo_rho, hi_rho]");
     out.rho_j.push_back(rj);
     width.push_back(t.at(r, "refined_hi") - t.at(r, "refined_lo"));
   }
-  if (out.rho_j.empty()) throw InputError(t.csv().source() + ": no realization whose sub-stages jammed");
+  if (out.rho_j.empty()) throw InputError(t.csv().source() + ": no realization with a resolved refined bracket");
   auto mean = [](const std::vector<double>& v) {
     double m = 0;
     for (double x : v) m += x;
-    return m / static_cast<double>(v.size());
+    return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m / static_cast<double>(v.size());
+  };
+  auto sd = [](const std::vector<double>& v, double m) {
+    if (v.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+    double ss = 0;
+    for (double x : v) ss += (x - m) * (x - m);
+    return std::sqrt(ss / static_cast<double>(v.size() - 1));
   };
   out.mean = mean(out.rho_j);
+  out.sd = sd(out.rho_j, out.mean);
+  out.se = out.sd / std::sqrt(static_cast<double>(out.rho_j.size()));
   out.z_lo = mean(zl);
   out.z_hi = mean(zh);
   out.width = mean(width);
-  const auto n = static_cast<double>(out.rho_j.size());
-  if (out.rho_j.size() >= 2) {
-    double ss = 0;
-    for (double x : out.rho_j) ss += (x - out.mean) * (x - out.mean);
-    out.sd = std::sqrt(ss / (n - 1));
-    out.se = out.sd / std::sqrt(n);
-  } else {
-    out.sd = out.se = std::numeric_limits<double>::quiet_NaN();
-  }
   out.min = *std::min_element(out.rho_j.begin(), out.rho_j.end());
   out.max = *std::max_element(out.rho_j.begin(), out.rho_j.end());
+  out.fine_mean = mean(fine);
+  out.fine_sd = sd(fine, out.fine_mean);
+  out.fine_se = out.fine_sd / std::sqrt(static_cast<double>(fine.size()));
   return out;
 }
 

@@ -318,16 +318,28 @@ TEST(EnsembleCli, RefinementOnByDefaultLeavesTheStagesAndOffWritesNone) {
     }
     const auto sub = forcenet::io::read_csv_table(dir / "on" / run / "refine.csv");
     ASSERT_GT(sub.row_count(), 0u) << run;
+    const double lo_target = stages.required(best - 1, "target_rho"), hi_target = stages.required(best, "target_rho");
+    std::size_t steps = 0;
     for (std::size_t j = 0; j < sub.row_count(); ++j) {
       EXPECT_EQ(sub.required(j, "lo_stage"), static_cast<double>(best - 1));
       EXPECT_EQ(sub.required(j, "lo_rho"), stages.required(best - 1, "rho"));
       EXPECT_EQ(sub.required(j, "hi_rho"), stages.required(best, "rho"));
       EXPECT_GT(sub.required(j, "rho"), sub.required(j, "lo_rho"));
-      const double hi_target = stages.required(best, "target_rho");
-      const double target = std::min(stages.required(best - 1, "target_rho") + 0.0025 * static_cast<double>(j + 1), hi_target);
-      EXPECT_NEAR(sub.required(j, "target_rho"), target, 1e-6);
-      if (target < hi_target - 1e-9) EXPECT_LT(sub.required(j, "rho"), sub.required(j, "hi_rho"));
+      const double n = sub.required(j, "sub_stage");
+      if (sub.text(j, "kind") == "probe") {
+        // A probe: the stage from its lower end stopped inside the bracket.
+        EXPECT_EQ(steps, 0u) << "probes come first";
+        EXPECT_NEAR(sub.required(j, "target_rho"), lo_target + 0.0025 * n, 1e-6);
+        EXPECT_LT(sub.required(j, "rho"), sub.required(j, "hi_rho"));
+      } else {
+        ++steps;
+        EXPECT_EQ(n, static_cast<double>(steps));
+        EXPECT_NEAR(sub.required(j, "target_rho"), n == 8 ? hi_target : lo_target + 0.0025 * n, 1e-6);
+      }
     }
+    EXPECT_GT(steps, 0u);
+    EXPECT_GT(sub.required(0, "rho_J"), sub.required(0, "lo_rho"));
+    EXPECT_LT(sub.required(0, "rho_J"), sub.required(0, "hi_rho"));
   }
   // The analysis: the same tables, and refine.csv beside them only when on.
   for (const char* name : kTables) {
@@ -341,16 +353,17 @@ TEST(EnsembleCli, RefinementOnByDefaultLeavesTheStagesAndOffWritesNone) {
   ASSERT_EQ(refined.row_count(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
     EXPECT_EQ(refined.required(r, "refined"), 1.0);
+    EXPECT_EQ(refined.required(r, "resolved"), 1.0);
     EXPECT_EQ(refined.required(r, "refine_step"), 0.0025);
+    EXPECT_EQ(refined.required(r, "probes"), 3.0);  // bisection of 8 steps
     const double rj = refined.required(r, "rho_J");
     EXPECT_GT(rj, refined.required(r, "lo_rho"));
     EXPECT_LT(rj, refined.required(r, "hi_rho"));
-    if (refined.required(r, "jammed_sub_stage") == 1)
-      EXPECT_LE(refined.required(r, "refined_hi") - refined.required(r, "refined_lo"), 0.0025 + 1e-3);
+    EXPECT_LE(refined.required(r, "refined_hi") - refined.required(r, "refined_lo"), 0.0025 + 1e-3);
   }
   const auto on = run_command(demo(kSmall + " --realizations 2 --analyze", dir / "on"));
   EXPECT_EQ(on.exit_code, 0);
-  EXPECT_NE(on.out.find("rho_J refined (sub-stages of 0.0025"), std::string::npos) << on.out;
+  EXPECT_NE(on.out.find("rho_J refined (probes to 0.0025"), std::string::npos) << on.out;
   fs::remove_all(dir);
 }
 

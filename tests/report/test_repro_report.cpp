@@ -894,10 +894,14 @@ void write_refined(const fs::path& dir, const std::string& preset, int particles
   CsvTable tr({"preset", "dim", "law", "particles", "realizations"});
   tr.add_row({preset, "2", "linear", std::to_string(particles), std::to_string(rho_j.size())});
   CsvTable t({"realization", "refined", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "lo_Z", "hi_Z",
-              "Z_half", "sub_stages", "jammed_sub_stage", "refined_lo", "refined_hi", "rho_J"});
+              "Z_half", "probes", "steps", "refined_lo", "refined_hi", "resolved", "rho_J", "fine_jammed", "fine_lo",
+              "fine_hi", "fine_rho_J"});
+  // The steps: the first realization never jams up to 0.82, the others a step above the probes' bracket.
   for (std::size_t r = 0; r < rho_j.size(); ++r)
-    t.add_row({std::to_string(r + 1), "1", "0.0025", "4", "5", num(lo), num(hi), "0.5", "3.1", "1.8", "3", "1",
-               num(rho_j[r] - 0.00125), num(rho_j[r] + 0.00125), num(rho_j[r])});
+    t.add_row({std::to_string(r + 1), "1", "0.0025", "4", "5", num(lo), num(hi), "0.5", "3.1", "1.8", "3",
+               r == 0 ? "16" : "6", num(rho_j[r] - 0.00125), num(rho_j[r] + 0.00125), "1", num(rho_j[r]),
+               r == 0 ? "0" : "1", r == 0 ? "0.82" : num(rho_j[r] + 0.00125), r == 0 ? "" : num(rho_j[r] + 0.00375),
+               r == 0 ? "" : num(rho_j[r] + 0.0025)});
   fs::create_directories(dir / "tables");
   write_table(dir / "tables" / "transitions.csv", tr);
   write_table(dir / "tables" / "refine.csv", t);
@@ -924,7 +928,8 @@ TEST(ReproReport, RefinedRhoJJudgesF1AndF3Again) {
   EXPECT_EQ(verdict_of(md, "F3"), "holds");
   EXPECT_NE(md.find("### ρ_J at the sub-stage resolution"), std::string::npos);
   EXPECT_NE(md.find("| 2d-linear | 500 | 4 of 4 | [0.780, 0.800] | 0.50 → 3.10 | 0.0025 | **0.7887 ± 0.0003** | 0.0006 "
-                    "| 0.7880 – 0.7895 | 0.0025 | 0.800 | 0.834 |"),
+                    "| 0.7880 – 0.7895 | 0.800 | 3 of 4 (the others unjammed up to ρ = 0.8200) | 0.7915 ± 0.0003 | "
+                    "0.834 |"),
             std::string::npos)
       << md.substr(md.find("### ρ_J at the sub-stage"), 3000);
   EXPECT_NE(md.find("| 2d-linear | 0.789 (refined) |"), std::string::npos);
