@@ -41,7 +41,7 @@ inline Setup make_setup(const Config& cfg, std::uint64_t seed) {
   return s;
 }
 
-// Registers --refine-step (the refinement of rho_J, docs/ensembles.md) on the
+// Registers --refine-step (the refinement of rho_J, docs/data/README.md) on the
 // command line (defined in ensemble_run.cpp).
 void add_refine_option(CLI::App& app, Config& cfg);
 

@@ -450,7 +450,7 @@ std::string refined_section(const std::vector<System>& systems, const std::vecto
   md << "Each realization jumps between two consecutive stages Δρ = 0.02 apart: the pair with the steepest rise of "
         "its own Z_all = 2C/N (the estimator above, applied to one realization), its *stage bracket*. From the state "
         "at the bracket's lower end, copies of the run (the main trajectory is the same bits with or without them; "
-        "`compress-demo --refine-step`, [ensembles.md](ensembles.md)) measured, with a stage's compression at v0 and "
+        "`compress-demo --refine-step`, [data/README.md](data/README.md), \"Refined ρ_J\") measured, with a stage's compression at v0 and "
         "its relaxation rule, whether a packing is jammed: Z_all at least halfway from the lower stage's value to "
         "the upper stage's (the half-rise crossing, where the steepest rise lies for a jump). **Probes** compress "
         "from the lower stage straight to a packing fraction inside the bracket, the stage itself stopped early; a "

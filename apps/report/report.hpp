@@ -105,7 +105,7 @@ struct System {
   std::optional<double> rho_j_refined;
 };
 
-// An ensemble's refined rho_J (DIR/tables/refine.csv, docs/ensembles.md):
+// An ensemble's refined rho_J (DIR/tables/refine.csv, docs/data/README.md):
 // the probes' over the realizations they resolved, and the steps'.
 struct RefinedRhoJ {
   std::string name;

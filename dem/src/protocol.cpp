@@ -69,7 +69,7 @@ Preset make_preset(const std::string& name, const std::string& size, std::uint64
   // faster (fewer particles, shorter sound crossing), a shorter window keeps
   // them at a few minutes.
   p.protocol.relax_window = paper ? 150000 : 20000;
-  // rho_J to an eighth of a stage (docs/dem.md, "Refining rho_J").
+  // rho_J to an eighth of a stage (docs/data/README.md, "Refined rho_J").
   p.protocol.refine_step = 0.0025;
   return p;
 }

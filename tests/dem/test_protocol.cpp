@@ -419,3 +419,30 @@ TEST(DemRefinement, StepOutsideTheStageRefused) {
     EXPECT_THROW(CompressionProtocol<2>(t.sim, t.packing, t.protocol), forcenet::InputError) << step;
   }
 }
+
+TEST(DemRefinement, RunEndingOneStageAfterTheBracketRefinesTheSame) {
+  // The bracket is the steepest pair over the stages run, and the steps stop
+  // one stage spacing past it: a run ending there (rho_max = upper target +
+  // delta_rho) measures the same bits as the whole run (docs/data: the refined
+  // ensembles ran so).
+  const RunOut whole = run_all(refined_tiny(5, 0.01));
+  const Refinement& f = whole.refinement;
+  ASSERT_TRUE(f.done);
+  ASSERT_LT(f.hi_target + 0.04, 0.84 - 1e-9) << "the test needs a bracket that leaves stages after it";
+  Tiny cut = refined_tiny(5, 0.01);
+  cut.protocol.rho_max = f.hi_target + 0.04;
+  const RunOut part = run_all(cut);
+  EXPECT_LT(part.stages.size(), whole.stages.size());
+  const Refinement& g = part.refinement;
+  EXPECT_EQ(g.lo_stage, f.lo_stage);
+  EXPECT_EQ(g.rho_j(), f.rho_j());
+  EXPECT_EQ(g.fine_jammed, f.fine_jammed);
+  EXPECT_EQ(g.fine_lo, f.fine_lo);
+  EXPECT_EQ(g.fine_hi, f.fine_hi);
+  ASSERT_EQ(g.sub_stages.size(), f.sub_stages.size());
+  for (std::size_t j = 0; j < f.sub_stages.size(); ++j) {
+    EXPECT_EQ(g.sub_stages[j].rho, f.sub_stages[j].rho);
+    EXPECT_EQ(g.sub_stages[j].kinetic_energy, f.sub_stages[j].kinetic_energy);
+    EXPECT_EQ(g.sub_stages[j].contacts, f.sub_stages[j].contacts);
+  }
+}

@@ -34,7 +34,7 @@ struct ProtocolOptions {
   // only has round-off left, whose relative fluctuation never settles).
   Real ke_floor = 1e-24;
   std::uint32_t max_relax_windows = 40;  // give up relaxing after this many windows (reported)
-  // Refinement of the jamming jump (docs/ensembles.md, "Refined rho_J"); 0: off.
+  // Refinement of the jamming jump (docs/data/README.md, "Refined rho_J"); 0: off.
   // With a step d > 0 the protocol remembers, of every pair of consecutive
   // stages, the one where Z_all = 2C/N rises most steeply (the steepest-rise
   // estimator of rho_J, applied to this realization alone), with the state at
@@ -112,7 +112,7 @@ struct Refinement {
   Real fine_rho_j() const { return 0.5 * (fine_lo + fine_hi); }
 };
 
-// Refinement as CSV text (compress-demo's run-rr/refine.csv, docs/ensembles.md):
+// Refinement as CSV text (compress-demo's run-rr/refine.csv, docs/data/README.md):
 // one row per sub-stage (kind probe or step), each with the bracket's and the
 // results' columns; a header alone when there is no sub-stage.
 std::string refinement_csv(const Refinement& r);

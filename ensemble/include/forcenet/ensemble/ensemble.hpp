@@ -220,7 +220,7 @@ struct EnsembleResult {
 // empty list.
 EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, const EnsembleOptions& options = {});
 
-// --- rho_J refined (docs/ensembles.md, "Refined rho_J") ---------------------------
+// --- rho_J refined (docs/data/README.md, "Refined rho_J") ---------------------------
 
 // One realization's refinement of its jump, as compress-demo writes it to
 // run-rr/refine.csv: the bracket (the consecutive stages with the steepest
