@@ -397,16 +397,17 @@ std::string refinement_csv(const Refinement& f) {
       "hi_stage,lo_rho,hi_rho,lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J,fine_jammed,fine_lo,fine_hi,fine_rho_J\n";
   char buf[1024];
   for (const auto& x : f.sub_stages) {
-    char fine[96] = ",";
+    char fine[96] = ",", seconds[32] = "";
     if (f.fine_jammed) std::snprintf(fine, sizeof fine, "%.8f,%.8f", f.fine_hi, f.fine_rho_j());
+    if (std::isfinite(x.wall_seconds)) std::snprintf(seconds, sizeof seconds, "%.3f", x.wall_seconds);
     std::snprintf(buf, sizeof buf,
-                  "%zu,%s,%.6f,%.8f,%.6f,%d,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%.3f,%.6g,%zu,%zu,%.8f,%.8f,"
+                  "%zu,%s,%.6f,%.8f,%.6f,%d,%.8g,%.8g,%.8g,%zu,%zu,%llu,%llu,%llu,%u,%d,%s,%.6g,%zu,%zu,%.8f,%.8f,"
                   "%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%d,%.8f,%s\n",
                   x.sub_stage, x.probe ? "probe" : "step", x.target_rho, x.rho, x.mean_contact_number,
                   x.jammed ? 1 : 0, x.mean_force, x.pressure, x.kinetic_energy, x.contacts, x.wall_contacts,
                   static_cast<unsigned long long>(x.compression_steps),
                   static_cast<unsigned long long>(x.relaxation_steps), static_cast<unsigned long long>(x.total_steps),
-                  x.relax_windows, x.relaxed ? 1 : 0, x.wall_seconds, f.step, f.lo_stage, f.hi_stage, f.lo_rho,
+                  x.relax_windows, x.relaxed ? 1 : 0, seconds, f.step, f.lo_stage, f.hi_stage, f.lo_rho,
                   f.hi_rho, f.lo_z, f.hi_z, f.z_half, f.refined_lo, f.refined_hi, f.rho_j(), f.fine_jammed ? 1 : 0,
                   f.fine_lo, fine);
     out += buf;
@@ -416,7 +417,7 @@ std::string refinement_csv(const Refinement& f) {
 
 namespace {
 constexpr char kProtocolMagic[8] = {'F', 'N', 'D', 'E', 'M', 'P', 'R', '1'};
-constexpr char kRefineMagic[8] = {'F', 'N', 'R', 'E', 'F', 'I', 'N', '2'};
+constexpr char kRefineMagic[8] = {'F', 'N', 'R', 'E', 'F', 'I', 'N', '3'};
 
 template <class T>
 void put(std::ostream& out, const T& v) {
@@ -510,7 +511,7 @@ void CompressionProtocol<D>::save(std::ostream& out) const {
       put(out, x.mean_force);
       put(out, x.pressure);
       put_flag(out, x.jammed);
-      put(out, x.wall_seconds);
+      // Not the seconds: the checkpoint's bytes depend on the input and seed alone.
     }
   }
   if (!out) throw Error("could not write the protocol checkpoint");
@@ -591,7 +592,7 @@ void CompressionProtocol<D>::load(std::istream& in) {
     get(in, x.mean_force);
     get(in, x.pressure);
     x.jammed = get_flag(in);
-    get(in, x.wall_seconds);
+    x.wall_seconds = std::numeric_limits<double>::quiet_NaN();  // not kept (see save)
   }
   // Sub-stages still to run use this run's step; those run keep theirs.
   f.step = f.done ? recorded_step : options_.refine_step;

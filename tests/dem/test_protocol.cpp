@@ -371,7 +371,16 @@ TEST(DemRefinement, ResumedRunRefinesTheSame) {
   CompressionProtocol<2> loaded(t.sim, t.packing, t.protocol);
   loaded.load(checkpoint);
   EXPECT_TRUE(loaded.done());
-  EXPECT_EQ(refinement_csv(loaded.refinement()), refinement_csv(proto.refinement()));
+  // Everything but the measured seconds, which the checkpoint does not keep
+  // (its bytes depend on the input and seed alone: two runs write the same).
+  Refinement expected = proto.refinement();
+  for (auto& x : expected.sub_stages) x.wall_seconds = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refinement_csv(loaded.refinement()), refinement_csv(expected));
+  CompressionProtocol<2> again(t.sim, t.packing, t.protocol);
+  while (!again.done()) again.run_stage();
+  std::stringstream second;
+  again.save(second);
+  EXPECT_EQ(second.str(), checkpoint.str());
 }
 
 TEST(DemRefinement, CheckpointWithoutItSaysSo) {

@@ -84,7 +84,7 @@ struct SubStageResult {
   Real mean_contact_number = 0;   // Z_all = 2 contacts / N
   Real mean_force = 0, pressure = 0;
   bool jammed = false;            // mean_contact_number >= Refinement::z_half
-  double wall_seconds = 0;
+  double wall_seconds = 0;        // NaN after a checkpoint is loaded: it does not keep measured times
 };
 
 // Where one realization jammed, to the refinement step.
