@@ -326,6 +326,13 @@ for p in "${presets[@]}"; do
     [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
   done
 done
+# rho_J refined (docs/data/README.md, "Refined rho_J"): refine-PRESET-SIZE, when there.
+for p in "${presets[@]}"; do
+  for csize in small paper; do
+    d="$data_dir/refine-$p-$csize"
+    [ -f "$d/tables/refine.csv" ] && args+=(--refined "$p=$d")
+  done
+done
 # The sensitivity study (docs/sensitivity.md), when any of it is there.
 if [ -d "$data_dir/sensitivity" ] && ls "$data_dir"/sensitivity/*/ensemble.txt >/dev/null 2>&1; then
   args+=(--sensitivity "$data_dir/sensitivity")
