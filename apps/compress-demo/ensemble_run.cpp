@@ -610,6 +610,8 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
   if (cfg.seed > std::numeric_limits<std::uint64_t>::max() - ens.realizations)
     throw forcenet::InputError("--seed is too large for this many realizations");
   const Setup first = make_setup(cfg, cfg.seed);
+  // An ensemble refines by default with the preset's step, and passes it to its workers.
+  if (cfg.refine_step < 0) cfg.refine_step = first.preset.protocol.refine_step;
   if (first.preset.dim == 2)
     check_protocol<2>(first);
   else
@@ -741,9 +743,9 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
 void add_refine_option(CLI::App& app, Config& cfg) {
   app.add_option("--refine-step", cfg.refine_step,
                  "Refine each realization's jamming jump with measurement-only sub-stages of this step in packing "
-                 "fraction, from the state at the lower end of its steepest rise of Z (default: the preset's, 0.0025; "
-                 "0: off); the main stages are unchanged; the sub-stages are in the checkpoint, and an ensemble writes them "
-                 "to OUT/run-rr/refine.csv")
+                 "fraction, from the state at the lower end of its steepest rise of Z (default: an ensemble the preset's, "
+                 "0.0025; a single run 0, off); the main stages are unchanged; the sub-stages are in the checkpoint, and "
+                 "an ensemble writes them to OUT/run-rr/refine.csv")
       ->check(CLI::Range(0.0, 1.0));
 }
 

@@ -403,6 +403,8 @@ int main(int argc, char** argv) {
       return rc;
     }
     compress_demo::catch_stop_signals();
+    // A single run refines only when asked (an ensemble passes its workers the step).
+    if (cfg.refine_step < 0) cfg.refine_step = 0;
     const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
     const dem::Preset& preset = setup.preset;
     const dem::SimulationOptions& so = setup.sim;

@@ -168,7 +168,8 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
     throw InputError("integrator: '" + o.integrator + "' is not one of verlet, gear");
   if (o.damping_limit < 0 && overrides.contains("damping_limit") && !overrides["damping_limit"].is_none())
     throw InputError("damping_limit must be a number >= 0");
-  const auto setup = dem::make_run_setup(o, seed);
+  auto setup = dem::make_run_setup(o, seed);
+  setup.preset.protocol.refine_step = 0;  // as a single compress-demo run: no refinement of rho_J
   std::optional<fs::path> out;
   if (!out_dir.is_none()) out = py::str(out_dir).cast<std::string>();
   if (setup.preset.dim == 2) return std::make_unique<CompressionOf<2>>(setup, seed, topology, out);
