@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "findings.hpp"
+#include "lammps_protocol.hpp"
 #include "sensitivity.hpp"
 #include "format.hpp"
 #include "forcenet/error.hpp"
@@ -777,6 +778,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     md << sr.markdown;
     sensitivity_verdicts = std::move(sr.alternatives);
   }
+  md << lammps_protocol_section(options);
   md << "## The paper's qualitative findings, one by one\n\n";
   md << "Each finding of Secs. III–V became a criterion that the tables either meet or not. Common definitions: "
         "*below jamming* is ρ < ρ_J − "
