@@ -115,6 +115,13 @@ ProtocolComparison compare_protocol(const fs::path& lammps_dir, const std::strin
     p.rho_jammed_forcenet = fc.rho[kf];
     p.z_jammed_forcenet = fc.z[kf];
     p.stages = std::min(lt.rows(), ft.rows());
+    p.ke_last_lammps = lt.at_or_nan(lt.rows() - 1, "kinetic_energy");
+    p.ke_last_forcenet = ft.at_or_nan(ft.rows() - 1, "kinetic_energy");
+    {
+      const auto setup = read_key_values(dir / "setup.txt");
+      const auto t = setup.find("lammps_seconds");
+      p.lammps_seconds = t == setup.end() ? std::nan("") : std::stod(t->second);
+    }
     for (std::size_t k = 0; k < p.stages; ++k)
       if (lt.at(k, "compression_steps") == ft.at(k, "compression_steps")) ++p.same_compression;
     if (out.pairs.empty()) out.setup = read_key_values(dir / "setup.txt");
@@ -139,12 +146,17 @@ std::string lammps_protocol_section(const Options& options) {
   for (const auto& in : options.systems) consider(in);
   for (const auto& in : options.size_checks) consider(in);
   if (!data) return "";
+  // DIR/SIZE holds the main runs, DIR/SIZE-VARIANT runs with one setup
+  // option changed (its setup.txt says which), paired with the same ensemble.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(*data))
+    if (e.is_directory()) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
   std::vector<ProtocolComparison> comparisons;
-  for (const char* size : {"small", "paper"}) {
-    if (!fs::is_directory(*data / size)) continue;
-    const auto e = ensembles.find(size);
+  for (const auto& name : names) {
+    const auto e = ensembles.find(name.substr(0, name.find('-')));
     if (e == ensembles.end()) continue;
-    comparisons.push_back(compare_protocol(*data, size, e->second));
+    comparisons.push_back(compare_protocol(*data, name, e->second));
   }
   if (comparisons.empty()) return "";
 
@@ -174,20 +186,24 @@ std::string lammps_protocol_section(const Options& options) {
 
   for (const auto& c : comparisons) {
     const std::size_t particles = c.setup.count("count") ? std::stoul(c.setup.at("count")) : 0;
-    md << "**" << particles << " disks (" << c.size << "), " << c.pairs.size()
-       << " seeds, paired with " << c.forcenet_dir.generic_string() << ".**\n\n";
+    md << "**" << particles << " disks (" << c.size << "), " << c.pairs.size() << (c.pairs.size() == 1 ? " seed" : " seeds") << ", paired with "
+       << c.forcenet_dir.generic_string() << "; damping matched at the overlap " << get(c.setup, "reference_overlap")
+       << " d_ave.**\n\n";
     md << "| seed | forcenet ρ_J | LAMMPS ρ_J | LAMMPS − forcenet | first jammed stage ρ (forcenet / LAMMPS) | Z there "
-          "(forcenet / LAMMPS) | LAMMPS Z without rattlers there | LAMMPS network percolates there | stages with "
-          "equal compression steps |\n|---|---|---|---|---|---|---|---|---|\n";
+          "(forcenet / LAMMPS, every particle) | LAMMPS Z without rattlers there | LAMMPS network percolates there | "
+          "stages with equal compression steps | kinetic energy at the last stage (forcenet / LAMMPS) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
     std::vector<double> f, l, d, zf, zl;
+    std::vector<double> seconds;
     std::size_t same_stage = 0, percolating = 0;
     for (const auto& p : c.pairs) {
       md << "| " << p.seed << " | " << fixed(p.rho_j_forcenet, 4) << " | " << fixed(p.rho_j_lammps, 4) << " | "
          << fixed(p.rho_j_lammps - p.rho_j_forcenet, 4) << " | " << fixed(p.rho_jammed_forcenet, 2) << " / "
          << fixed(p.rho_jammed_lammps, 2) << " | " << fixed(p.z_jammed_forcenet, 2) << " / "
          << fixed(p.z_jammed_lammps, 2) << " | " << fixed(p.z_nr_jammed_lammps, 2) << " | "
-         << (p.percolating_jammed_lammps ? "yes" : "no") << " | " << p.same_compression << " of " << p.stages
-         << " |\n";
+         << (p.percolating_jammed_lammps ? "yes" : "no") << " | " << p.same_compression << " of " << p.stages << " | "
+         << general(p.ke_last_forcenet, 2) << " / " << general(p.ke_last_lammps, 2) << " |\n";
+      if (std::isfinite(p.lammps_seconds)) seconds.push_back(p.lammps_seconds);
       f.push_back(p.rho_j_forcenet);
       l.push_back(p.rho_j_lammps);
       d.push_back(p.rho_j_lammps - p.rho_j_forcenet);
@@ -199,7 +215,7 @@ std::string lammps_protocol_section(const Options& options) {
     const double md_ = mean_of(d), se = se_of(d);
     md << "| mean ± se | " << pm(mean_of(f), se_of(f), 4) << " | " << pm(mean_of(l), se_of(l), 4) << " | "
        << pm(md_, se, 4) << " | | " << pm(mean_of(zf), se_of(zf), 2) << " / " << pm(mean_of(zl), se_of(zl), 2)
-       << " | | | |\n\n";
+       << " | | | | |\n\n";
     // Agreement at the protocol's resolution: the stage spacing is 0.02, so
     // two codes whose jumps fall in the same stage interval agree by any
     // estimator; half a stage is the tolerance of the mean difference.
@@ -209,13 +225,19 @@ std::string lammps_protocol_section(const Options& options) {
        << " seeds; the LAMMPS network percolates there in " << percolating << " of " << c.pairs.size()
        << ". The mean paired difference of ρ_J is " << pm(md_, se, 4)
        << " (the stage spacing Δρ = 0.02 is the resolution of either). ";
-    if (agree) {
-      md << "**They agree**: within half a stage, and both stay below the paper's 0.842 (*paper*) by "
-         << fixed(gap_f, 3) << " (forcenet) and " << fixed(gap_l, 3)
-         << " (LAMMPS). A second, independent integrator, contact code and wall implementation on the same start "
-            "and protocol puts the jump where forcenet does, with a different damping form and stiffness per pair "
-            "and LAMMPS' Coulomb rescale. So the 2D gap to the paper is not a defect of forcenet's DEM: it is a "
-            "property of the paper's code or of a choice the paper does not state (what else was tried: the "
+    const bool variant = c.size.find('-') != std::string::npos;
+    if (!seconds.empty())
+      md << "LAMMPS took " << integer(mean_of(seconds)) << " s per seed on one core (mean). ";
+    if (variant) {
+      md << "With this variant's setting LAMMPS' ρ_J is "
+         << (agree ? "still within half a stage of forcenet's." : "more than half a stage from forcenet's.") << "\n\n";
+    } else if (agree) {
+      md << "**They agree**: within half a stage; both stay below the paper's 0.842 (*paper*) by " << fixed(gap_f, 3)
+         << " (forcenet) and " << fixed(gap_l, 3)
+         << " (LAMMPS) at this size. A second, independent integrator, contact code and wall implementation on the "
+            "same start and protocol puts the jump where forcenet does, with a different damping form and stiffness "
+            "per pair and LAMMPS' Coulomb rescale. So the 2D gap to the paper is not a defect of forcenet's DEM: it "
+            "is a property of the paper's code or of a choice the paper does not state (what else was tried: the "
             "section above and docs/sensitivity.md).\n\n";
     } else {
       md << "**They differ** by more than half a stage: LAMMPS " << (md_ > 0 ? "jams later" : "jams earlier")

@@ -23,6 +23,8 @@ struct ProtocolPair {
   double z_nr_jammed_lammps = 0;                 // Z without rattlers there
   bool percolating_jammed_lammps = false;        // the LAMMPS network percolates there (F_th = 0)
   std::size_t stages = 0, same_compression = 0;  // stages of both; those whose compression steps are equal
+  double ke_last_forcenet = 0, ke_last_lammps = 0;  // kinetic energy at the last stage
+  double lammps_seconds = 0;                     // setup.txt lammps_seconds (NaN if absent)
 };
 
 struct ProtocolComparison {

@@ -16,6 +16,7 @@
 // the problem; nothing half-written), 1 anything else.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -223,6 +224,43 @@ std::vector<StageLine> read_stage_lines(const fs::path& path) {
   return out;
 }
 
+// Pairs with centre distance below r_i + r_j, from the network's geometry
+// (positions and radii of the atom dump), by a cell list of side 2 r_max.
+std::size_t touching_pairs(const forcenet::topology::ContactNetwork& net) {
+  const std::size_t n = net.particle_count();
+  if (n == 0) return 0;
+  double rmax = 0, lo[2] = {net.position(0)[0], net.position(0)[1]}, hi[2] = {lo[0], lo[1]};
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto idx = static_cast<forcenet::ParticleIndex>(i);
+    rmax = std::max(rmax, static_cast<double>(net.radius(idx)));
+    for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], static_cast<double>(net.position(idx)[a])),
+                                hi[a] = std::max(hi[a], static_cast<double>(net.position(idx)[a]));
+  }
+  if (!(rmax > 0)) throw InputError("the atom dump gives no radii");
+  const double cell = 2 * rmax;
+  const auto nx = static_cast<std::size_t>((hi[0] - lo[0]) / cell) + 1, ny = static_cast<std::size_t>((hi[1] - lo[1]) / cell) + 1;
+  std::vector<std::vector<std::size_t>> cells(nx * ny);
+  auto cx = [&](std::size_t i, int a) {
+    return static_cast<std::size_t>((net.position(static_cast<forcenet::ParticleIndex>(i))[a] - lo[a]) / cell);
+  };
+  for (std::size_t i = 0; i < n; ++i) cells[cx(i, 0) * ny + cx(i, 1)].push_back(i);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto pi = static_cast<forcenet::ParticleIndex>(i);
+    const std::size_t ci = cx(i, 0), cj = cx(i, 1);
+    for (std::size_t a = ci ? ci - 1 : 0; a <= std::min(ci + 1, nx - 1); ++a)
+      for (std::size_t b = cj ? cj - 1 : 0; b <= std::min(cj + 1, ny - 1); ++b)
+        for (std::size_t j : cells[a * ny + b]) {
+          if (j <= i) continue;
+          const auto pj = static_cast<forcenet::ParticleIndex>(j);
+          const double dx = net.position(pi)[0] - net.position(pj)[0], dy = net.position(pi)[1] - net.position(pj)[1];
+          const double rs = net.radius(pi) + net.radius(pj);
+          if (dx * dx + dy * dy < rs * rs) ++count;
+        }
+  }
+  return count;
+}
+
 int measure(const std::string& dir_arg, const std::string& out_arg) {
   const fs::path dir(dir_arg);
   const auto stages = read_stage_lines(dir / "stages.txt");
@@ -244,9 +282,13 @@ int measure(const std::string& dir_arg, const std::string& out_arg) {
     if (source->next()) throw InputError(local.string() + ": more than one timestep (one dump per stage expected)");
     auto m = forcenet::ensemble::measure_snapshot(snap->network, mo);
     const auto& net = snap->network;
-    if (net.contact_count() != static_cast<std::size_t>(s.lammps_contacts))
+    // Every touching pair of the atom dump must be a contact of the local
+    // dump: counted here from the positions and radii alone (a cell list).
+    const std::size_t touching = touching_pairs(net);
+    if (net.contact_count() != touching)
       throw InputError(local.string() + ": " + std::to_string(net.contact_count()) +
-                       " particle contacts read, LAMMPS counted " + num(s.lammps_contacts) + " at that stage");
+                       " particle contacts read, but the atom dump has " + std::to_string(touching) +
+                       " touching pairs");
     csv << s.stage << ',' << num(s.target) << ',' << num(s.rho) << ','
         << (snap->packing_fraction ? num(*snap->packing_fraction) : std::string()) << ',' << num(m.z_all) << ','
         << num(m.z) << ',' << m.rattlers << ',' << net.contact_count() << ',' << net.wall_contact_count() << ','

@@ -3,7 +3,7 @@
 // dilute start past jamming. Checked against forcenet's own
 // CompressionProtocol on the same start: the stages, their compression steps
 // and packing fractions must be the same, the network forcenet reads from each
-// LAMMPS dump must hold the contacts LAMMPS counted, and both codes must jam
+// LAMMPS dump must hold every touching pair of its atom dump, and both codes must jam
 // (Z jumping to a frictional jammed value) near the same rho. Then the report's
 // reader (compare_protocol) on the two runs, and bad input to the tool.
 #include <gtest/gtest.h>
@@ -92,7 +92,8 @@ TEST(LammpsProtocol, SameStagesAsForcenetAndEveryDumpIsRead) {
     EXPECT_EQ(static_cast<std::uint64_t>(at(k, "compression_steps")), f[k].compression);
     EXPECT_NEAR(at(k, "rho"), f[k].rho, 1e-6);
     EXPECT_NEAR(at(k, "rho"), at(k, "target_rho"), 1e-5);
-    // measure already refuses a dump whose contacts differ from LAMMPS' own count.
+    // measure refuses a dump whose contacts are not the atom dump's touching
+    // pairs; LAMMPS' compute contact/atom agrees in this gentle run.
     EXPECT_EQ(at(k, "contacts"), at(k, "lammps_contacts"));
     EXPECT_EQ(at(k, "relaxed"), 1);
     EXPECT_GE(at(k, "Z"), 0);
@@ -169,21 +170,25 @@ TEST(LammpsProtocol, BadInputIsRefusedWithFileAndLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("stages.txt:25: expected 12 numbers"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(bad / "stages.csv"));
-  // A dump whose contacts do not match LAMMPS' count of that stage.
+  // A local dump that lost a contact the atom dump shows (the last entry
+  // removed, the count adjusted): the reader's network is then incomplete.
+  fs::copy_file(dir / "stages.txt", bad / "stages.txt", fs::copy_options::overwrite_existing);
   {
-    const std::string txt = read_text(dir / "stages.txt");
-    std::istringstream in(txt);
-    std::ofstream out(bad / "stages.txt");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("22 ", 0) == 0) line = line.substr(0, line.rfind(' ')) + " 999";
-      out << line << '\n';
-    }
+    std::istringstream in(read_text(dir / "dumps" / "stage.22.local"));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    ASSERT_GT(lines.size(), 10u);
+    lines.pop_back();
+    for (std::size_t k = 0; k + 1 < lines.size(); ++k)
+      if (lines[k] == "ITEM: NUMBER OF ENTRIES") lines[k + 1] = std::to_string(std::stoul(lines[k + 1]) - 1);
+    std::ofstream out(bad / "dumps" / "stage.22.local");
+    for (const auto& l : lines) out << l << '\n';
   }
   r = run_command(shell_quote(tool()) + " measure " + shell_quote(bad.string()));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("stage.22.local"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("LAMMPS counted 999"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("touching pairs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad / "stages.csv"));
   // 3D presets are not driven.
   r = run_command(shell_quote(tool()) + " setup --preset 3d-hertz -o " + shell_quote((bad / "x").string()));
   EXPECT_EQ(r.exit_code, 2);
