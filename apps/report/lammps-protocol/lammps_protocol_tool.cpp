@@ -53,7 +53,7 @@ struct SetupArgs {
   double box_side = 0;          // 0: the preset's
   std::uint64_t relax_window = 0;  // 0: the preset's
   double rho_max = 0;           // 0: the preset's
-  double reference_overlap = 0.01;
+  double reference_overlap = 0.03;
   std::string out;
 };
 
@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
   su->add_option("--relax-window", sa.relax_window, "steps per kinetic-energy window (default: the preset's)");
   su->add_option("--rho-max", sa.rho_max, "last target (default: the preset's)");
   su->add_option("--reference-overlap", sa.reference_overlap,
-                 "overlap (d_ave) at which LAMMPS' damping rate is matched to forcenet's (default 0.01)");
+                 "overlap (d_ave) at which LAMMPS' damping rate is matched to forcenet's (default 0.03)");
   su->add_option("-o,--out-dir", sa.out, "output directory")->required();
   std::string mdir, mout;
   auto* me = app.add_subcommand("measure", "read DIR/stages.txt and DIR/dumps/stage.NN.local; write DIR/stages.csv");
