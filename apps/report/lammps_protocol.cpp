@@ -225,6 +225,41 @@ std::string lammps_protocol_section(const Options& options) {
        << " seeds; the LAMMPS network percolates there in " << percolating << " of " << c.pairs.size()
        << ". The mean paired difference of ρ_J is " << pm(md_, se, 4)
        << " (the stage spacing Δρ = 0.02 is the resolution of either). ";
+    // Percolation and Z without rattlers: compress-demo's runs keep neither
+    // per realization, so the ensemble's own (tables/transitions.csv, every
+    // realization) stands beside the LAMMPS seeds'.
+    {
+      std::vector<double> znr;
+      for (const auto& p : c.pairs) znr.push_back(p.z_nr_jammed_lammps);
+      std::optional<double> rho_p;
+      std::vector<Table> lts;
+      for (const auto& p : c.pairs) {
+        char name[32];
+        std::snprintf(name, sizeof name, "seed-%02d", p.seed);
+        lts.emplace_back(io::read_csv_table(c.lammps_dir / name / "stages.csv"));
+      }
+      std::size_t rows = lts.front().rows();
+      for (const auto& t : lts) rows = std::min(rows, t.rows());
+      for (std::size_t k = 0; k < rows && !rho_p; ++k) {
+        std::size_t n = 0;
+        for (const auto& t : lts) n += t.at(k, "percolating") > 0.5 ? 1 : 0;
+        if (2 * n >= lts.size()) rho_p = mean_of([&] {
+            std::vector<double> r;
+            for (const auto& t : lts) r.push_back(t.at(k, "rho"));
+            return r;
+          }());
+      }
+      const fs::path tr = c.forcenet_dir / "tables" / "transitions.csv";
+      if (fs::exists(tr)) {
+        const Table t(io::read_csv_table(tr));
+        md << "Without rattlers, Z at the first jammed stage is " << pm(mean_of(znr), se_of(znr), 2)
+           << " in LAMMPS (these seeds) and " << fixed(t.at_or_nan(0, "Z_jammed"), 2) << " in forcenet's ensemble ("
+           << integer(t.at_or_nan(0, "realizations")) << " realizations, its stage mean at ρ "
+           << fixed(t.at_or_nan(0, "rho_jammed"), 2) << ", where some realizations may not have jammed yet); the network at F_th = 0 first percolates in at least half "
+           << "of the realizations at ρ " << (rho_p ? fixed(*rho_p, 2) : std::string("—")) << " (LAMMPS) and "
+           << fixed(t.at_or_nan(0, "rho_p_first"), 2) << " (forcenet). ";
+      }
+    }
     const bool variant = c.size.find('-') != std::string::npos;
     if (!seconds.empty())
       md << "LAMMPS took " << integer(mean_of(seconds)) << " s per seed on one core (mean). ";
