@@ -67,6 +67,17 @@ std::string get(const std::map<std::string, std::string>& m, const std::string& 
   return it == m.end() ? std::string("—") : it->second;
 }
 
+// A number of setup.txt in 3 significant digits (they are written with 17).
+std::string get_short(const std::map<std::string, std::string>& m, const std::string& key) {
+  const auto it = m.find(key);
+  if (it == m.end()) return "—";
+  try {
+    return general(std::stod(it->second), 3);
+  } catch (const std::exception&) {
+    return it->second;
+  }
+}
+
 // The paper's value (its Table / Sec. III), labelled as such on the page.
 constexpr double kPaperRhoJ2dHertz = 0.842;
 
@@ -179,7 +190,7 @@ std::string lammps_protocol_section(const Options& options) {
         "so the stiffness is forcenet's exactly for two mean disks and within √(R/R_ref) (0.94–1.11) for the others. "
         "LAMMPS has no damping cap, and forcenet's uncapped γ_n makes its velocity Verlet lose atoms at dt = 0.02 τ_c, "
         "so the damping rate of the mean pair is matched to forcenet's at the overlap "
-        << get(comparisons.front().setup, "reference_overlap")
+        << get_short(comparisons.front().setup, "reference_overlap")
      << " d_ave (there forcenet's rate is its cap, damping_limit/dt) and grows as √x beyond it, where forcenet's "
         "stays at the cap; in the dilute stages LAMMPS damps collisions less than forcenet. The Coulomb cap rescales "
         "the spring LAMMPS' way (the spring carries the capped force minus the damping).\n\n";
@@ -187,7 +198,7 @@ std::string lammps_protocol_section(const Options& options) {
   for (const auto& c : comparisons) {
     const std::size_t particles = c.setup.count("count") ? std::stoul(c.setup.at("count")) : 0;
     md << "**" << particles << " disks (" << c.size << "), " << c.pairs.size() << (c.pairs.size() == 1 ? " seed" : " seeds") << ", paired with "
-       << c.forcenet_dir.generic_string() << "; damping matched at the overlap " << get(c.setup, "reference_overlap")
+       << c.forcenet_dir.generic_string() << "; damping matched at the overlap " << get_short(c.setup, "reference_overlap")
        << " d_ave.**\n\n";
     md << "| seed | forcenet ρ_J | LAMMPS ρ_J | LAMMPS − forcenet | first jammed stage ρ (forcenet / LAMMPS) | Z there "
           "(forcenet / LAMMPS, every particle) | LAMMPS Z without rattlers there | LAMMPS network percolates there | "
