@@ -145,12 +145,17 @@ TEST(EnsembleCli, InterruptedRealizationsAreResumed) {
 
 TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
   const auto dir = scratch_dir("ensemble-adopt");
-  const auto single = ran(single_run(kTiny + " --seed 2", dir / "single"));
+  // A single run refines only when asked; an ensemble passes its workers the preset's step.
+  const auto single = ran(single_run(kTiny + " --seed 2 --refine-step 0.0025", dir / "single"));
   const auto ens = ran(demo(kTiny + " --realizations 2", dir / "e"));
   for (const char* f : {"run.txt", "stages.csv", "stage-005.contacts", "stage-005.positions", "checkpoint.bin"}) {
     if (std::string(f) == "stages.csv") continue;  // its wall_seconds column is a measured time
     EXPECT_EQ(read_text(dir / "single" / f), read_text(dir / "e" / "run-02" / f)) << f;
   }
+  // Without --refine-step a single run does not refine: its checkpoint has no refinement block.
+  ran(single_run(kTiny + " --seed 2", dir / "plain"));
+  EXPECT_EQ(read_text(dir / "plain" / "checkpoint.bin").find("FNREFIN"), std::string::npos);
+  EXPECT_NE(read_text(dir / "single" / "checkpoint.bin").find("FNREFIN"), std::string::npos);
   // A run made by hand in the layout (with extra files) is adopted as complete.
   fs::create_directories(dir / "adopt");
   fs::copy(dir / "single", dir / "adopt" / "run-02", fs::copy_options::recursive);
