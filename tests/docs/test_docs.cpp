@@ -312,22 +312,15 @@ TEST(DocsLinks, EveryRelativeLinkResolves) {
 }
 
 // The pages say what holds now; which issue a change came from belongs to the
-// commit log and CHANGES.md. Two places are another branch's to edit and are
-// left out until they are rewritten: docs/dem.md and the section
-// "## DEM against LAMMPS" of docs/performance.md.
+// commit log and CHANGES.md.
 TEST(DocsIndex, NoIssueNumbersInThePages) {
   static const std::regex issue(R"(\b[Ii]ssues?\b)");
   std::vector<fs::path> pages{kSource / "README.md"};
   for (const auto& e : fs::directory_iterator(kSource / "docs"))
-    if (e.path().extension() == ".md" && e.path().filename() != "dem.md") pages.push_back(e.path());
+    if (e.path().extension() == ".md") pages.push_back(e.path());
   std::size_t checked = 0;
   for (const auto& page : pages) {
-    std::string text = read_text(page);
-    if (page.filename() == "performance.md") {
-      const auto from = text.find("\n## DEM against LAMMPS");
-      const auto to = from == std::string::npos ? from : text.find("\n## ", from + 1);
-      if (from != std::string::npos) text.erase(from, to == std::string::npos ? std::string::npos : to - from);
-    }
+    const std::string text = read_text(page);
     ++checked;
     const auto lines = lines_of(text);
     for (std::size_t k = 0; k < lines.size(); ++k)
