@@ -33,7 +33,9 @@ start=$(date +%s)
 # the configure step fail, naming MPI and its packages.
 mpi=OFF
 command -v mpicxx >/dev/null 2>&1 && mpi=ON
-cmake --preset release -DFORCENET_BUILD_TESTS=ON -DFORCENET_WITH_MPI=$mpi -DFORCENET_REQUIRE_TEST_DEPS=ON
+# The benchmark programs are built too (not run: benchmarks are not tests), so
+# that apps/bench/*.sh keep compiling against the library.
+cmake --preset release -DFORCENET_BUILD_TESTS=ON -DFORCENET_BUILD_BENCH=ON -DFORCENET_WITH_MPI=$mpi -DFORCENET_REQUIRE_TEST_DEPS=ON
 cmake --build --preset release
 ctest --preset release --label-exclude long --parallel "$jobs" --timeout 900
 stage 1 "optimised build and tests" "$start"
