@@ -96,11 +96,121 @@ constexpr char kMagic[8] = {'F', 'N', 'D', 'E', 'M', 'S', 'T', '1'};
 
 }  // namespace
 
+// The format: a header (magic, dimension, particle count, integrator, dt,
+// k_n, gamma_n, mu, step, started flag), then each state struct's part in
+// the order save_state() writes them. Every load() reads and checks its part
+// into the struct it is called on, which save_state's caller keeps apart
+// from the running simulation until every part is accepted.
+
+template <int D>
+void Simulation<D>::Walls::save(std::ostream& out) const {
+  write_pod(out, speed);
+  write_pod(out, lo);
+  write_pod(out, hi);
+}
+
+template <int D>
+void Simulation<D>::Walls::load(std::istream& in) {
+  read_pod(in, speed);
+  read_pod(in, lo);
+  read_pod(in, hi);
+  // The extent too must be finite: the cell grid is sized from it.
+  if (!std::isfinite(speed) || !lo.allFinite() || !hi.allFinite() || !(hi.array() > lo.array()).all() ||
+      !(hi - lo).allFinite())
+    throw InputError("checkpoint is corrupt (the box or the wall speed)");
+}
+
+template <int D>
+void Simulation<D>::Bodies::save(std::ostream& out) const {
+  write_vector(out, radius);
+  write_vector(out, mass);
+  write_vector(out, inv_inertia);
+}
+
+template <int D>
+void Simulation<D>::Bodies::load(std::istream& in, std::uint64_t n) {
+  read_per_particle(in, radius, n, "a radius");
+  read_per_particle(in, mass, n, "a mass");
+  read_per_particle(in, inv_inertia, n, "an inverse inertia");
+  positive(radius, "a radius");
+  positive(mass, "a mass");
+  positive(inv_inertia, "an inverse inertia");
+  inv_mass.resize(n);
+  lever.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    inv_mass[p] = 1.0 / mass[p];
+    // The expression of add_particle(), so a resumed run has the same bits.
+    lever[p] = radius[p] * radius[p] * inv_inertia[p];
+  }
+  radius_max = *std::max_element(radius.begin(), radius.end());
+}
+
+template <int D>
+void Simulation<D>::Motion::save(std::ostream& out) const {
+  for (const auto* a : {&x, &v, &acc, &d1, &d2, &d3, &d4}) write_vector(out, *a);
+  for (const auto* a : {&w, &wacc, &s1, &s2, &s3, &s4}) write_vector(out, *a);
+}
+
+template <int D>
+void Simulation<D>::Motion::load(std::istream& in, std::uint64_t n) {
+  for (auto* a : {&x, &v, &acc, &d1, &d2, &d3, &d4}) read_per_particle(in, *a, n, "a position or its derivatives");
+  for (auto* a : {&w, &wacc, &s1, &s2, &s3, &s4}) read_per_particle(in, *a, n, "a spin or its derivatives");
+  f.assign(n, V::Zero());
+  torque.assign(n, S::Zero());
+}
+
+template <int D>
+void Simulation<D>::NeighbourList::save(std::ostream& out) const {
+  std::vector<std::uint32_t> ti, tj;
+  std::vector<V> txi;
+  for (std::size_t k = 0; k < pair_i.size(); ++k)
+    if (!xi[k].isZero(0.0)) {
+      ti.push_back(pair_i[k]);
+      tj.push_back(pair_j[k]);
+      txi.push_back(xi[k]);
+    }
+  write_vector(out, ti);
+  write_vector(out, tj);
+  write_vector(out, txi);
+}
+
+template <int D>
+void Simulation<D>::NeighbourList::load(std::istream& in, std::uint64_t n) {
+  // n is the simulation's own count (checked by the caller), so this cannot overflow.
+  const std::uint64_t max_pairs = n * (n - 1) / 2;
+  read_vector(in, pair_i, max_pairs);
+  read_vector(in, pair_j, max_pairs);
+  read_vector(in, xi, max_pairs);
+  if (pair_i.size() != pair_j.size() || pair_i.size() != xi.size())
+    throw InputError("checkpoint is corrupt (spring arrays)");
+  for (std::size_t k = 0; k < pair_i.size(); ++k) {
+    if (!(pair_i[k] < pair_j[k] && pair_j[k] < n)) throw InputError("checkpoint is corrupt (spring particle index)");
+    // save() writes the springs of the sorted pair list; the list merge in
+    // build_neighbours relies on that order.
+    if (k > 0 && !(pair_i[k - 1] < pair_i[k] || (pair_i[k - 1] == pair_i[k] && pair_j[k - 1] < pair_j[k])))
+      throw InputError("checkpoint is corrupt (springs out of order)");
+    if (!xi[k].allFinite()) throw InputError("checkpoint is corrupt (a spring is not finite)");
+  }
+}
+
+template <int D>
+void Simulation<D>::NearWallList::save(std::ostream& out) const {
+  write_vector(out, xi);
+}
+
+template <int D>
+void Simulation<D>::NearWallList::load(std::istream& in, std::uint64_t n) {
+  read_vector(in, xi, n * 2 * D);
+  if (!xi.empty() && xi.size() != n * 2 * D) throw InputError("checkpoint is corrupt (wall springs)");
+  for (const auto& s : xi)
+    if (!s.allFinite()) throw InputError("checkpoint is corrupt (a wall spring is not finite)");
+}
+
 template <int D>
 void Simulation<D>::save_state(std::ostream& out) const {
   out.write(kMagic, sizeof kMagic);
   write_pod(out, static_cast<std::int32_t>(D));
-  write_pod(out, static_cast<std::uint64_t>(radius_.size()));
+  write_pod(out, static_cast<std::uint64_t>(bodies_.size()));
   write_pod(out, static_cast<std::int32_t>(options_.integrator));
   write_pod(out, options_.dt);
   write_pod(out, options_.model.k_n);
@@ -108,33 +218,17 @@ void Simulation<D>::save_state(std::ostream& out) const {
   write_pod(out, options_.model.mu);
   write_pod(out, step_);
   write_pod(out, static_cast<std::uint8_t>(prepared_));
-  write_pod(out, wall_speed_);
-  write_pod(out, lo_);
-  write_pod(out, hi_);
-  write_vector(out, radius_);
-  write_vector(out, mass_);
-  write_vector(out, inv_inertia_);
-  for (const auto* v : {&x_, &v_, &acc_, &d1_, &d2_, &d3_, &d4_}) write_vector(out, *v);
-  for (const auto* v : {&w_, &wacc_, &s1_, &s2_, &s3_, &s4_}) write_vector(out, *v);
-  // Springs: only pairs in touch carry one (the others are zero).
-  std::vector<std::uint32_t> ti, tj;
-  std::vector<V> txi;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k)
-    if (!xi_[k].isZero(0.0)) {
-      ti.push_back(pair_i_[k]);
-      tj.push_back(pair_j_[k]);
-      txi.push_back(xi_[k]);
-    }
-  write_vector(out, ti);
-  write_vector(out, tj);
-  write_vector(out, txi);
-  write_vector(out, wall_xi_);
+  walls_.save(out);
+  bodies_.save(out);
+  motion_.save(out);
+  list_.save(out);
+  near_.save(out);
   if (!out) throw Error("could not write the simulation state");
 }
 
-// Everything is read and checked into locals first: a refused checkpoint
-// leaves the simulation as it was, and an accepted one is a state the
-// stepping loops can run on (every array the right length, every number
+// Everything is read and checked into fresh structs first: a refused
+// checkpoint leaves the simulation as it was, and an accepted one is a state
+// the stepping loops can run on (every array the right length, every number
 // finite, masses and radii positive, springs on distinct pairs in order).
 template <int D>
 void Simulation<D>::load_state(std::istream& in) {
@@ -151,92 +245,33 @@ void Simulation<D>::load_state(std::istream& in) {
   read_pod(in, k_n);
   read_pod(in, gamma_n);
   read_pod(in, mu);
-  if (dim != D || count != radius_.size() || integrator != static_cast<std::int32_t>(options_.integrator) ||
+  if (dim != D || count != bodies_.size() || integrator != static_cast<std::int32_t>(options_.integrator) ||
       dt != options_.dt || k_n != options_.model.k_n || gamma_n != options_.model.gamma_n || mu != options_.model.mu)
     throw InputError("checkpoint was written by a simulation with different parameters");
   if (count == 0) throw InputError("checkpoint is corrupt (no particles)");
   std::uint64_t step = 0;
   std::uint8_t prepared = 0;
-  Real wall_speed = 0;
-  V lo, hi;
   read_pod(in, step);
   read_pod(in, prepared);
-  read_pod(in, wall_speed);
-  read_pod(in, lo);
-  read_pod(in, hi);
   if (prepared > 1) throw InputError("checkpoint is corrupt (the started flag)");
-  // The extent too must be finite: the cell grid is sized from it.
-  if (!std::isfinite(wall_speed) || !lo.allFinite() || !hi.allFinite() || !(hi.array() > lo.array()).all() ||
-      !(hi - lo).allFinite())
-    throw InputError("checkpoint is corrupt (the box or the wall speed)");
-  const std::uint64_t n = count;
-  std::vector<Real> radius, mass, inv_inertia;
-  read_per_particle(in, radius, n, "a radius");
-  read_per_particle(in, mass, n, "a mass");
-  read_per_particle(in, inv_inertia, n, "an inverse inertia");
-  positive(radius, "a radius");
-  positive(mass, "a mass");
-  positive(inv_inertia, "an inverse inertia");
-  std::array<std::vector<V>, 7> vecs;  // x, v, acc, d1..d4 in the order save_state writes them
-  for (auto& v : vecs) read_per_particle(in, v, n, "a position or its derivatives");
-  std::array<std::vector<S>, 6> spins;  // w, wacc, s1..s4
-  for (auto& s : spins) read_per_particle(in, s, n, "a spin or its derivatives");
-  std::vector<std::uint32_t> ti, tj;
-  std::vector<V> txi;
-  // n is the simulation's own count (checked above), so this cannot overflow.
-  const std::uint64_t max_pairs = n * (n - 1) / 2;
-  read_vector(in, ti, max_pairs);
-  read_vector(in, tj, max_pairs);
-  read_vector(in, txi, max_pairs);
-  if (ti.size() != tj.size() || ti.size() != txi.size()) throw InputError("checkpoint is corrupt (spring arrays)");
-  for (std::size_t k = 0; k < ti.size(); ++k) {
-    if (!(ti[k] < tj[k] && tj[k] < n)) throw InputError("checkpoint is corrupt (spring particle index)");
-    // save_state writes the springs of the sorted pair list; the list merge
-    // in build_neighbours relies on that order.
-    if (k > 0 && !(ti[k - 1] < ti[k] || (ti[k - 1] == ti[k] && tj[k - 1] < tj[k])))
-      throw InputError("checkpoint is corrupt (springs out of order)");
-    if (!txi[k].allFinite()) throw InputError("checkpoint is corrupt (a spring is not finite)");
-  }
-  std::vector<V> wall_xi;
-  read_vector(in, wall_xi, n * 2 * D);
-  if (!wall_xi.empty() && wall_xi.size() != n * 2 * D) throw InputError("checkpoint is corrupt (wall springs)");
-  for (const auto& x : wall_xi)
-    if (!x.allFinite()) throw InputError("checkpoint is corrupt (a wall spring is not finite)");
+  Walls walls = walls_;
+  walls.load(in);
+  Bodies bodies;
+  bodies.load(in, count);
+  Motion motion;
+  motion.load(in, count);
+  NeighbourList list;
+  list.load(in, count);
+  NearWallList near;
+  near.load(in, count);
 
   // Accepted: nothing below throws except an allocation failure.
   step_ = step;
-  wall_speed_ = wall_speed;
-  lo_ = lo;
-  hi_ = hi;
-  radius_ = std::move(radius);
-  mass_ = std::move(mass);
-  inv_inertia_ = std::move(inv_inertia);
-  x_ = std::move(vecs[0]);
-  v_ = std::move(vecs[1]);
-  acc_ = std::move(vecs[2]);
-  d1_ = std::move(vecs[3]);
-  d2_ = std::move(vecs[4]);
-  d3_ = std::move(vecs[5]);
-  d4_ = std::move(vecs[6]);
-  w_ = std::move(spins[0]);
-  wacc_ = std::move(spins[1]);
-  s1_ = std::move(spins[2]);
-  s2_ = std::move(spins[3]);
-  s3_ = std::move(spins[4]);
-  s4_ = std::move(spins[5]);
-  wall_xi_ = std::move(wall_xi);
-  inv_mass_.resize(n);
-  lever_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    inv_mass_[p] = 1.0 / mass_[p];
-    lever_[p] = radius_[p] * radius_[p] * inv_inertia_[p];
-  }
-  f_.assign(n, V::Zero());
-  torque_.assign(n, S::Zero());
-  radius_max_ = *std::max_element(radius_.begin(), radius_.end());
-  pair_i_ = std::move(ti);
-  pair_j_ = std::move(tj);
-  xi_ = std::move(txi);
+  walls_ = std::move(walls);
+  bodies_ = std::move(bodies);
+  motion_ = std::move(motion);
+  list_ = std::move(list);
+  near_ = std::move(near);
   prepared_ = prepared != 0;
   // The list is rebuilt from the restored positions; springs carry over.
   // Results do not depend on when the list was built: non-touching pairs
@@ -245,6 +280,18 @@ void Simulation<D>::load_state(std::istream& in) {
   worst_overlap_ = 0;
 }
 
+// The parts (simulation.hpp declares the classes extern, so their members
+// defined here are instantiated here).
+template struct Simulation<2>::Walls;
+template struct Simulation<3>::Walls;
+template struct Simulation<2>::Bodies;
+template struct Simulation<3>::Bodies;
+template struct Simulation<2>::Motion;
+template struct Simulation<3>::Motion;
+template struct Simulation<2>::NeighbourList;
+template struct Simulation<3>::NeighbourList;
+template struct Simulation<2>::NearWallList;
+template struct Simulation<3>::NearWallList;
 template void Simulation<2>::save_state(std::ostream&) const;
 template void Simulation<3>::save_state(std::ostream&) const;
 template void Simulation<2>::load_state(std::istream&);

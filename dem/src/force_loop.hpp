@@ -102,24 +102,25 @@ template <class Law, bool Friction, int D, class Contact>
 template <int D>
 template <class Law, bool Friction, ZeroForceRule Rule, bool Record>
 void Simulation<D>::compute_forces(Real xi_dt) {
-  const std::size_t n_particles = radius_.size();
-  V* const f = f_.data();
-  S* const torque = torque_.data();
+  const std::size_t n_particles = bodies_.radius.size();
+  V* const f = motion_.f.data();
+  S* const torque = motion_.torque.data();
   for (std::size_t p = 0; p < n_particles; ++p) f[p].setZero();
   if constexpr (Friction)
     for (std::size_t p = 0; p < n_particles; ++p) torque[p].setZero();
   detail::ContactLaw<D, Law, Rule> law(options_.model, options_.damping_limit, options_.dt, xi_dt);
   Real worst = worst_overlap_;
-  const detail::ParticleArrays<D> arrays{radius_.data(), inv_mass_.data(), lever_.data(), v_.data(),
-                                         w_.data(),      f,                torque};
-  const Real* const radius = radius_.data();
-  const V* const x = x_.data();
-  const std::uint32_t* const pi = pair_i_.data();
-  const std::uint32_t* const pj = pair_j_.data();
-  const std::array<Real, 2>* const caps = pair_cap_.data();
-  V* const springs = xi_.data();
+  const detail::ParticleArrays<D> arrays{bodies_.radius.data(), bodies_.inv_mass.data(), bodies_.lever.data(),
+                                         motion_.v.data(),      motion_.w.data(),        f,
+                                         torque};
+  const Real* const radius = bodies_.radius.data();
+  const V* const x = motion_.x.data();
+  const std::uint32_t* const pi = list_.pair_i.data();
+  const std::uint32_t* const pj = list_.pair_j.data();
+  const std::array<Real, 2>* const caps = list_.cap.data();
+  V* const springs = list_.xi.data();
 
-  const std::size_t n_pairs = pair_i_.size();
+  const std::size_t n_pairs = list_.pair_i.size();
   counters_.pair_checks += n_pairs;
   if constexpr (Record) {
     // Snapshots: every list pair gets its force (zero when apart).
@@ -130,13 +131,13 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       const Real dij = radius[i] + radius[j];
       if (r2 >= dij * dij) {
         if constexpr (Friction) springs[k].setZero();
-        pair_fn_[k] = pair_ft_[k] = 0;
+        list_.fn[k] = list_.ft[k] = 0;
         continue;
       }
       Real fn = 0;
       const V ft = detail::pair_contact_add<Law, Friction>(law, arrays, i, j, dx, r2, springs[k], caps[k], worst, fn);
-      pair_fn_[k] = fn;
-      pair_ft_[k] = Friction ? ft.norm() : 0.0;
+      list_.fn[k] = fn;
+      list_.ft[k] = Friction ? ft.norm() : 0.0;
     }
   } else {
     // Pass 1: which pairs touch. In a dense packing that is close to a coin
@@ -145,8 +146,8 @@ void Simulation<D>::compute_forces(Real xi_dt) {
     // which only advances for a touching pair). Only the index is stored:
     // storing the separation and spring of every list pair cost more than
     // pass 2 recomputing the separation of the touching ones.
-    touch_k_.resize(n_pairs);
-    std::uint32_t* const tk = touch_k_.data();
+    list_.touch_k.resize(n_pairs);
+    std::uint32_t* const tk = list_.touch_k.data();
     std::size_t m = 0;
     for (std::size_t k = 0; k < n_pairs; ++k) {
       const std::uint32_t i = pi[k], j = pj[k];
@@ -175,7 +176,7 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       for (; next < n_pairs; ++next) springs[next].setZero();
   }
 
-  wall_contacts<Law, Friction, Record>(law, worst, 0, near_wall_.size());
+  wall_contacts<Law, Friction, Record>(law, worst, 0, near_.particle.size());
   worst_overlap_ = worst;
   counters_.damping_limited += law.limited;
 }
@@ -205,10 +206,10 @@ struct ChunkTally {
 
 // A threaded step's forces, in two phases whose arithmetic is that of the
 // one-thread loop above, contact by contact:
-//   pairs      each list pair's force and torque factor into pair_force_ /
-//              pair_torque_ (zero when apart), its spring updated or reset;
+//   pairs      each list pair's force and torque factor into list_.pair_force /
+//              list_.pair_torque (zero when apart), its spring updated or reset;
 //   particles  each particle's force and torque summed over its list pairs
-//              in list order (part_start_ / part_pairs_), exactly the order
+//              in list order (list_.part_start / list_.part_pairs), exactly the order
 //              in which the one-thread loop adds them, then its walls, then
 //              finish(p), the corrector of that particle alone.
 // Adding a zero of an apart pair leaves a sum unchanged (a sum that starts
@@ -219,29 +220,30 @@ template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
 Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   using detail::ChunkTally;
   const detail::ContactLaw<D, Law, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
-  const std::size_t n_pairs = pair_i_.size(), n_particles = radius_.size();
+  const std::size_t n_pairs = list_.pair_i.size(), n_particles = bodies_.radius.size();
   counters_.pair_checks += n_pairs;
-  V* const f = f_.data();
-  S* const torque = torque_.data();
-  const detail::ParticleArrays<D> arrays{radius_.data(), inv_mass_.data(), lever_.data(), v_.data(),
-                                         w_.data(),      f,                torque};
-  const Real* const radius = radius_.data();
-  const V* const x = x_.data();
-  const std::uint32_t* const pi = pair_i_.data();
-  const std::uint32_t* const pj = pair_j_.data();
-  const std::array<Real, 2>* const caps = pair_cap_.data();
-  V* const springs = xi_.data();
-  V* const pf = pair_force_.data();
-  S* const pt = pair_torque_.data();
-  touch_k_.resize(n_pairs);
-  std::uint32_t* const tk = touch_k_.data();
+  V* const f = motion_.f.data();
+  S* const torque = motion_.torque.data();
+  const detail::ParticleArrays<D> arrays{bodies_.radius.data(), bodies_.inv_mass.data(), bodies_.lever.data(),
+                                         motion_.v.data(),      motion_.w.data(),        f,
+                                         torque};
+  const Real* const radius = bodies_.radius.data();
+  const V* const x = motion_.x.data();
+  const std::uint32_t* const pi = list_.pair_i.data();
+  const std::uint32_t* const pj = list_.pair_j.data();
+  const std::array<Real, 2>* const caps = list_.cap.data();
+  V* const springs = list_.xi.data();
+  V* const pf = list_.pair_force.data();
+  S* const pt = list_.pair_torque.data();
+  list_.touch_k.resize(n_pairs);
+  std::uint32_t* const tk = list_.touch_k.data();
 
   const auto pair_body = [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
         auto law = law0;
         Real worst = 0;
         const std::size_t b = range.begin(), e = range.end();
         // The two passes of the one-thread loop, on this range (its own part
-        // of touch_k_).
+        // of list_.touch_k).
         std::size_t m = b;
         for (std::size_t k = b; k < e; ++k) {
           const std::uint32_t i = pi[k], j = pj[k];
@@ -276,9 +278,9 @@ Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   const ChunkTally pairs = tbb::parallel_reduce(detail::thread_chunks(n_pairs, options_.threads), ChunkTally{},
                                                 pair_body, ChunkTally::join, tbb::static_partitioner());
 
-  const std::uint32_t* const start = part_start_.data();
-  const std::uint32_t* const entries = part_pairs_.data();
-  const std::int32_t* const slot = near_slot_.data();
+  const std::uint32_t* const start = list_.part_start.data();
+  const std::uint32_t* const entries = list_.part_pairs.data();
+  const std::int32_t* const slot = near_.slot.data();
   const auto particle_body = [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
         auto law = law0;
         Real worst = 0, moved2 = 0;

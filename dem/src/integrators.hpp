@@ -18,7 +18,7 @@ namespace forcenet::dem {
 template <int D>
 template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
 void Simulation<D>::run_impl(std::uint64_t steps) {
-  const std::size_t n = radius_.size();
+  const std::size_t n = bodies_.radius.size();
   const Real dt = options_.dt, inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
   const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(options_.gravity.data()).template head<D>();
   const bool gravity = !g.isZero(0.0);
@@ -33,26 +33,26 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
     // One pass per particle (each particle's arithmetic is the same as in
     // separate passes, so the bits are too), measuring the displacement since
     // the last list build on the way: the state is read from memory once.
-    // Plain pointers, taken each step (a list build may reallocate x_build_),
+    // Plain pointers, taken each step (a list build may reallocate list_.x_build),
     // so that the passes do not reload them through `this`.
-    V* const x = x_.data();
-    V* const v = v_.data();
-    S* const w = w_.data();
-    const V* const f = f_.data();
-    const S* const torque = torque_.data();
-    const V* xb = x_build_.data();  // refreshed after a list build (which may move it)
-    const Real* const inv_mass = inv_mass_.data();
-    const Real* const inv_inertia = inv_inertia_.data();
-    V* const d1 = d1_.data();
-    V* const d2 = d2_.data();
-    V* const d3 = d3_.data();
-    V* const d4 = d4_.data();
-    S* const s1 = s1_.data();
-    S* const s2 = s2_.data();
-    S* const s3 = s3_.data();
-    S* const s4 = s4_.data();
-    V* const acc = acc_.data();
-    S* const wacc = wacc_.data();
+    V* const x = motion_.x.data();
+    V* const v = motion_.v.data();
+    S* const w = motion_.w.data();
+    const V* const f = motion_.f.data();
+    const S* const torque = motion_.torque.data();
+    const V* xb = list_.x_build.data();  // refreshed after a list build (which may move it)
+    const Real* const inv_mass = bodies_.inv_mass.data();
+    const Real* const inv_inertia = bodies_.inv_inertia.data();
+    V* const d1 = motion_.d1.data();
+    V* const d2 = motion_.d2.data();
+    V* const d3 = motion_.d3.data();
+    V* const d4 = motion_.d4.data();
+    S* const s1 = motion_.s1.data();
+    S* const s2 = motion_.s2.data();
+    S* const s3 = motion_.s3.data();
+    S* const s4 = motion_.s4.data();
+    V* const acc = motion_.acc.data();
+    S* const wacc = motion_.wacc.data();
     // The predictor of one particle; returns its squared displacement since
     // the last list build. (Threaded steps; one thread has its own loops below.)
     const auto predict = [&](std::size_t p) -> Real {
@@ -119,16 +119,16 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
       if constexpr (Kind == IntegratorKind::Gear) {
         // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
         for (std::size_t p = 0; p < n; ++p) {
-          x[p] += d1_[p] + d2_[p] + d3_[p] + d4_[p];
-          d1_[p] += 2 * d2_[p] + 3 * d3_[p] + 4 * d4_[p];
-          d2_[p] += 3 * d3_[p] + 6 * d4_[p];
-          d3_[p] += 4 * d4_[p];
-          v[p] = d1_[p] * inv_dt;
+          x[p] += motion_.d1[p] + motion_.d2[p] + motion_.d3[p] + motion_.d4[p];
+          motion_.d1[p] += 2 * motion_.d2[p] + 3 * motion_.d3[p] + 4 * motion_.d4[p];
+          motion_.d2[p] += 3 * motion_.d3[p] + 6 * motion_.d4[p];
+          motion_.d3[p] += 4 * motion_.d4[p];
+          v[p] = motion_.d1[p] * inv_dt;
           if constexpr (Friction) {
-            s1_[p] += 2 * s2_[p] + 3 * s3_[p] + 4 * s4_[p];
-            s2_[p] += 3 * s3_[p] + 6 * s4_[p];
-            s3_[p] += 4 * s4_[p];
-            w[p] = s1_[p] * inv_dt;
+            motion_.s1[p] += 2 * motion_.s2[p] + 3 * motion_.s3[p] + 4 * motion_.s4[p];
+            motion_.s2[p] += 3 * motion_.s3[p] + 6 * motion_.s4[p];
+            motion_.s3[p] += 4 * motion_.s4[p];
+            w[p] = motion_.s1[p] * inv_dt;
           }
           worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
         }
@@ -147,20 +147,20 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
         for (std::size_t p = 0; p < n; ++p) {
           V a = f[p] * inv_mass[p];
           if (gravity) a += g;
-          const V corr = a * h2 - d2_[p];
+          const V corr = a * h2 - motion_.d2[p];
           x[p] += c0 * corr;
-          d1_[p] += c1 * corr;
-          d2_[p] += corr;
-          d3_[p] += c3 * corr;
-          d4_[p] += c4 * corr;
-          v[p] = d1_[p] * inv_dt;
+          motion_.d1[p] += c1 * corr;
+          motion_.d2[p] += corr;
+          motion_.d3[p] += c3 * corr;
+          motion_.d4[p] += c4 * corr;
+          v[p] = motion_.d1[p] * inv_dt;
           if constexpr (Friction) {
-            const S scorr = torque[p] * (inv_inertia[p] * h2) - s2_[p];
-            s1_[p] += c1 * scorr;
-            s2_[p] += scorr;
-            s3_[p] += c3 * scorr;
-            s4_[p] += c4 * scorr;
-            w[p] = s1_[p] * inv_dt;
+            const S scorr = torque[p] * (inv_inertia[p] * h2) - motion_.s2[p];
+            motion_.s1[p] += c1 * scorr;
+            motion_.s2[p] += scorr;
+            motion_.s3[p] += c3 * scorr;
+            motion_.s4[p] += c4 * scorr;
+            w[p] = motion_.s1[p] * inv_dt;
           }
         }
       } else {
@@ -198,7 +198,7 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
                                       tbb::static_partitioner());
       }
       if (needs_rebuild(worst2)) build_neighbours();
-      xb = x_build_.data();
+      xb = list_.x_build.data();
       const bool fuse = s + 1 < steps && (step_ + 1) % interval != 0;
       predicted_worst2 = threaded_forces<Law, Friction, Rule>(dt, [&](std::size_t p) -> Real {
         correct(p);

@@ -70,10 +70,10 @@ Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Rea
     if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !(hi[a] > lo[a]))
       throw InputError(std::string("box: axis ") + "xyz"[a] + " from " + number(lo[a]) + " to " + number(hi[a]) +
                        "; the side must be finite and > 0");
-    lo_[a] = lo[a];
-    hi_[a] = hi[a];
+    walls_.lo[a] = lo[a];
+    walls_.hi[a] = hi[a];
   }
-  walls_ = o.walls & ((1u << (2 * D)) - 1u);
+  walls_.enabled = o.walls & ((1u << (2 * D)) - 1u);
   select_dispatch();
 }
 
@@ -81,8 +81,8 @@ template <int D>
 std::uint32_t Simulation<D>::add_particle(const V& position, const V& velocity, Real radius, Real mass, Real inertia,
                                           const S& spin) {
   if (prepared_) throw Error("add_particle: particles can only be added before the first step");
-  const std::string who = "particle " + std::to_string(radius_.size());
-  if (radius_.size() >= std::numeric_limits<std::uint32_t>::max())
+  const std::string who = "particle " + std::to_string(bodies_.radius.size());
+  if (bodies_.radius.size() >= std::numeric_limits<std::uint32_t>::max())
     throw InputError(who + ": too many particles (indices are 32-bit)");
   if (!position.allFinite()) throw InputError(who + ": position " + point<D>(position) + " must be finite");
   if (!velocity.allFinite()) throw InputError(who + ": velocity " + point<D>(velocity) + " must be finite");
@@ -91,77 +91,77 @@ std::uint32_t Simulation<D>::add_particle(const V& position, const V& velocity, 
   if (!(mass > 0) || !std::isfinite(mass)) throw InputError(who + ": mass " + number(mass) + " must be finite and > 0");
   if (!(inertia > 0) || !std::isfinite(inertia))
     throw InputError(who + ": moment of inertia " + number(inertia) + " must be finite and > 0");
-  const auto index = static_cast<std::uint32_t>(radius_.size());
-  radius_.push_back(radius);
-  mass_.push_back(mass);
-  inv_mass_.push_back(1.0 / mass);
-  inv_inertia_.push_back(1.0 / inertia);
-  // The same expression as load_state() uses, so a resumed run has the same bits.
-  lever_.push_back(radius * radius * inv_inertia_.back());
-  x_.push_back(position);
-  v_.push_back(velocity);
-  f_.push_back(V::Zero());
-  acc_.push_back(V::Zero());
+  const auto index = static_cast<std::uint32_t>(bodies_.radius.size());
+  bodies_.radius.push_back(radius);
+  bodies_.mass.push_back(mass);
+  bodies_.inv_mass.push_back(1.0 / mass);
+  bodies_.inv_inertia.push_back(1.0 / inertia);
+  // The same expression as Bodies::load() uses, so a resumed run has the same bits.
+  bodies_.lever.push_back(radius * radius * bodies_.inv_inertia.back());
+  motion_.x.push_back(position);
+  motion_.v.push_back(velocity);
+  motion_.f.push_back(V::Zero());
+  motion_.acc.push_back(V::Zero());
   const Real dt = options_.dt;
-  d1_.push_back(velocity * dt);
-  d2_.push_back(V::Zero());
-  d3_.push_back(V::Zero());
-  d4_.push_back(V::Zero());
+  motion_.d1.push_back(velocity * dt);
+  motion_.d2.push_back(V::Zero());
+  motion_.d3.push_back(V::Zero());
+  motion_.d4.push_back(V::Zero());
   const S w = options_.model.friction() ? spin : S::Zero();
-  w_.push_back(w);
-  torque_.push_back(S::Zero());
-  wacc_.push_back(S::Zero());
-  s1_.push_back(w * dt);
-  s2_.push_back(S::Zero());
-  s3_.push_back(S::Zero());
-  s4_.push_back(S::Zero());
+  motion_.w.push_back(w);
+  motion_.torque.push_back(S::Zero());
+  motion_.wacc.push_back(S::Zero());
+  motion_.s1.push_back(w * dt);
+  motion_.s2.push_back(S::Zero());
+  motion_.s3.push_back(S::Zero());
+  motion_.s4.push_back(S::Zero());
   return index;
 }
 
 template <int D>
 Real Simulation<D>::box_volume() const {
   Real v = 1;
-  for (int a = 0; a < D; ++a) v *= hi_[a] - lo_[a];
+  for (int a = 0; a < D; ++a) v *= walls_.hi[a] - walls_.lo[a];
   return v;
 }
 
 template <int D>
 Real Simulation<D>::particle_volume() const {
   Real v = 0;
-  for (Real r : radius_) v += D == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  for (Real r : bodies_.radius) v += D == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
   return v;
 }
 
 template <int D>
 typename Simulation<D>::V Simulation<D>::velocity(std::size_t p) const {
-  return v_[p];
+  return motion_.v[p];
 }
 
 template <int D>
 typename Simulation<D>::S Simulation<D>::spin(std::size_t p) const {
-  return w_[p];
+  return motion_.w[p];
 }
 
 template <int D>
 Real Simulation<D>::kinetic_energy() const {
   Real e = 0;
-  for (std::size_t p = 0; p < radius_.size(); ++p) e += mass_[p] * v_[p].squaredNorm();
+  for (std::size_t p = 0; p < bodies_.radius.size(); ++p) e += bodies_.mass[p] * motion_.v[p].squaredNorm();
   if (options_.model.friction())
-    for (std::size_t p = 0; p < radius_.size(); ++p) e += w_[p].squaredNorm() / inv_inertia_[p];
+    for (std::size_t p = 0; p < bodies_.radius.size(); ++p) e += motion_.w[p].squaredNorm() / bodies_.inv_inertia[p];
   return 0.5 * e;
 }
 
 template <int D>
 Real Simulation<D>::kinetic_energy(std::size_t p) const {
-  Real e = mass_[p] * v_[p].squaredNorm();
-  if (options_.model.friction()) e += w_[p].squaredNorm() / inv_inertia_[p];
+  Real e = bodies_.mass[p] * motion_.v[p].squaredNorm();
+  if (options_.model.friction()) e += motion_.w[p].squaredNorm() / bodies_.inv_inertia[p];
   return 0.5 * e;
 }
 
 template <int D>
 typename Simulation<D>::V Simulation<D>::momentum() const {
   V m = V::Zero();
-  for (std::size_t p = 0; p < radius_.size(); ++p) m += mass_[p] * v_[p];
+  for (std::size_t p = 0; p < bodies_.radius.size(); ++p) m += bodies_.mass[p] * motion_.v[p];
   return m;
 }
 
@@ -178,30 +178,30 @@ Real Simulation<D>::potential_energy_of() const {
   const auto& m = options_.model;
   auto normal = [&](Real x) { return Law::energy(m.k_n, x); };
   Real e = 0;
-  detail::for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
-    e += normal(radius_[i] + radius_[j] - std::sqrt(d2));
+  detail::for_touching_pairs<D>(motion_.x, bodies_.radius, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    e += normal(bodies_.radius[i] + bodies_.radius[j] - std::sqrt(d2));
   });
-  const std::size_t n = radius_.size();
+  const std::size_t n = bodies_.radius.size();
   for (std::size_t p = 0; p < n; ++p)
     for (int w = 0; w < 2 * D; ++w) {
       if (!wall_enabled(w)) continue;
       const int a = w / 2;
-      const Real overlap = radius_[p] - ((w & 1) ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a]);
+      const Real overlap = bodies_.radius[p] - ((w & 1) ? walls_.hi[a] - motion_.x[p][a] : motion_.x[p][a] - walls_.lo[a]);
       if (overlap <= 0) continue;
       e += normal(overlap);
-      if (m.friction() && !wall_xi_.empty()) {
-        const V& xi = wall_xi_[p * 2 * D + static_cast<std::size_t>(w)];
+      if (m.friction() && !near_.xi.empty()) {
+        const V& xi = near_.xi[p * 2 * D + static_cast<std::size_t>(w)];
         e += 0.5 * m.k_t * Law::root(overlap) * xi.squaredNorm();
       }
     }
   if (m.friction())
-    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      const Real dij = radius_[i] + radius_[j];
-      const Real r2 = (x_[i] - x_[j]).squaredNorm();
+    for (std::size_t k = 0; k < list_.pair_i.size(); ++k) {
+      const std::uint32_t i = list_.pair_i[k], j = list_.pair_j[k];
+      const Real dij = bodies_.radius[i] + bodies_.radius[j];
+      const Real r2 = (motion_.x[i] - motion_.x[j]).squaredNorm();
       if (r2 >= dij * dij) continue;
       const Real overlap = dij - std::sqrt(r2);
-      e += 0.5 * m.k_t * Law::root(overlap) * xi_[k].squaredNorm();
+      e += 0.5 * m.k_t * Law::root(overlap) * list_.xi[k].squaredNorm();
     }
   return e;
 }
@@ -209,19 +209,19 @@ Real Simulation<D>::potential_energy_of() const {
 template <int D>
 void Simulation<D>::prepare() {
   validate_initial_state();
-  radius_max_ = *std::max_element(radius_.begin(), radius_.end());
+  bodies_.radius_max = *std::max_element(bodies_.radius.begin(), bodies_.radius.end());
   const auto& m = options_.model;
   const auto& o = options_;
   build_neighbours();
   (this->*forces_)(0.0);
   const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(o.gravity.data()).template head<D>();
   const Real h2 = 0.5 * o.dt * o.dt;
-  for (std::size_t p = 0; p < radius_.size(); ++p) {
-    acc_[p] = f_[p] * inv_mass_[p] + g;
-    d2_[p] = acc_[p] * h2;
+  for (std::size_t p = 0; p < bodies_.radius.size(); ++p) {
+    motion_.acc[p] = motion_.f[p] * bodies_.inv_mass[p] + g;
+    motion_.d2[p] = motion_.acc[p] * h2;
     if (m.friction()) {
-      wacc_[p] = torque_[p] * inv_inertia_[p];
-      s2_[p] = wacc_[p] * h2;
+      motion_.wacc[p] = motion_.torque[p] * bodies_.inv_inertia[p];
+      motion_.s2[p] = motion_.wacc[p] * h2;
     }
   }
   prepared_ = true;
@@ -266,9 +266,9 @@ template <int D>
 void Simulation<D>::check_health(const char*) const {
   const Real ke = kinetic_energy();
   if (!std::isfinite(ke)) blow_up("the kinetic energy is not finite");
-  for (const V& x : x_)
+  for (const V& x : motion_.x)
     if (!x.allFinite()) blow_up("a position is not finite");
-  const Real per = ke / static_cast<Real>(radius_.size());
+  const Real per = ke / static_cast<Real>(bodies_.radius.size());
   if (worst_overlap_ > options_.max_overlap_fraction) {
     // A packing at rest whose overlap still grows is squeezed, not unstable:
     // measured, a disk locked in a box corner by wall friction mu >= 1 trips

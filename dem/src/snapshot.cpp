@@ -13,29 +13,29 @@ topology::ContactNetwork Simulation<D>::snapshot() const {
   else copy.build_neighbours();
   (copy.*copy.recorder_)(0.0);
   topology::ContactNetwork net(D);
-  const std::size_t n = radius_.size();
+  const std::size_t n = bodies_.radius.size();
   for (std::size_t p = 0; p < n; ++p) {
     const auto idx = net.add_particle(static_cast<ParticleId>(p));
     std::array<Coord, 3> pos{0, 0, 0};
-    for (int a = 0; a < D; ++a) pos[a] = x_[p][a];
-    net.set_geometry(idx, pos, radius_[p]);
+    for (int a = 0; a < D; ++a) pos[a] = motion_.x[p][a];
+    net.set_geometry(idx, pos, bodies_.radius[p]);
   }
-  for (std::size_t k = 0; k < copy.pair_i_.size(); ++k) {
-    const std::uint32_t i = copy.pair_i_[k], j = copy.pair_j_[k];
-    const Real dij = radius_[i] + radius_[j];
-    if ((x_[i] - x_[j]).squaredNorm() >= dij * dij) continue;
-    const Real fn = copy.pair_fn_[k], ft = copy.pair_ft_[k];
+  for (std::size_t k = 0; k < copy.list_.pair_i.size(); ++k) {
+    const std::uint32_t i = copy.list_.pair_i[k], j = copy.list_.pair_j[k];
+    const Real dij = bodies_.radius[i] + bodies_.radius[j];
+    if ((motion_.x[i] - motion_.x[j]).squaredNorm() >= dij * dij) continue;
+    const Real fn = copy.list_.fn[k], ft = copy.list_.ft[k];
     net.add_contact(i, j, std::sqrt(fn * fn + ft * ft), fn, ft);
   }
-  for (std::size_t q = 0; q < copy.near_wall_.size(); ++q) {
-    const std::uint32_t i = copy.near_wall_[q];
+  for (std::size_t q = 0; q < copy.near_.particle.size(); ++q) {
+    const std::uint32_t i = copy.near_.particle[q];
     for (int w = 0; w < 2 * D; ++w) {
-      if (!((copy.near_mask_[q] >> w) & 1u)) continue;
+      if (!((copy.near_.mask[q] >> w) & 1u)) continue;
       const int a = w / 2;
-      const Real dist = (w & 1) ? hi_[a] - x_[i][a] : x_[i][a] - lo_[a];
-      if (dist >= radius_[i]) continue;
+      const Real dist = (w & 1) ? walls_.hi[a] - motion_.x[i][a] : motion_.x[i][a] - walls_.lo[a];
+      if (dist >= bodies_.radius[i]) continue;
       const std::size_t slot = static_cast<std::size_t>(i) * 2 * D + w;
-      const Real fn = copy.wall_fn_[slot], ft = copy.wall_ft_[slot];
+      const Real fn = copy.near_.fn[slot], ft = copy.near_.ft[slot];
       net.add_wall_contact(i, static_cast<topology::Wall>(w), std::sqrt(fn * fn + ft * ft), fn, ft);
     }
   }

@@ -19,7 +19,7 @@ using detail::wall_name;
 
 template <int D>
 TimeStepBound Simulation<D>::time_step_bound() const {
-  if (radius_.empty()) throw InputError("the simulation has no particles");
+  if (bodies_.radius.empty()) throw InputError("the simulation has no particles");
   TimeStepBound b;
   detail::with_law(options_.model.law, [&](auto law) { b = time_step_bound_of<decltype(law)>(); });
   return b;
@@ -36,9 +36,9 @@ TimeStepBound Simulation<D>::time_step_bound_of() const {
   // oscillator of frequency omega, which velocity Verlet integrates stably
   // for omega dt < 2. We ask omega dt <= 1, a factor 2 for the several
   // contacts a particle has in a packing (their stiffnesses add).
-  const Real m_min = *std::min_element(mass_.begin(), mass_.end());
-  const Real r_min = *std::min_element(radius_.begin(), radius_.end());
-  const Real reduced = radius_.size() > 1 ? 0.5 * m_min : m_min;
+  const Real m_min = *std::min_element(bodies_.mass.begin(), bodies_.mass.end());
+  const Real r_min = *std::min_element(bodies_.radius.begin(), bodies_.radius.end());
+  const Real reduced = bodies_.radius.size() > 1 ? 0.5 * m_min : m_min;
   const Real x_ref = o.max_overlap_fraction * 2 * r_min;
   const Real root = Law::root(x_ref);
   const Real k_eff = Law::stiffness(m.k_n, root);  // dF/dx of the elastic force
@@ -56,8 +56,8 @@ TimeStepBound Simulation<D>::time_step_bound_of() const {
     Real rate = m.gamma_n * root / reduced;
     if (m.friction() && m.gamma_t > 0) {
       Real worst = 0;
-      for (std::size_t p = 0; p < radius_.size(); ++p) worst = std::max(worst, inv_mass_[p] + lever_[p]);
-      rate = std::max(rate, m.gamma_t * root * (radius_.size() > 1 ? 2 * worst : worst));
+      for (std::size_t p = 0; p < bodies_.radius.size(); ++p) worst = std::max(worst, bodies_.inv_mass[p] + bodies_.lever[p]);
+      rate = std::max(rate, m.gamma_t * root * (bodies_.radius.size() > 1 ? 2 * worst : worst));
     }
     b.damping_rate = rate;
     if (rate > 0) b.damping = 2.0 / rate;
@@ -78,7 +78,7 @@ TimeStepBound Simulation<D>::time_step_bound_of() const {
 
 template <int D>
 void Simulation<D>::validate_initial_state() const {
-  if (radius_.empty()) throw InputError("the simulation has no particles");
+  if (bodies_.radius.empty()) throw InputError("the simulation has no particles");
   const auto& o = options_;
   const TimeStepBound b = time_step_bound();
   if (b.omega * o.dt > 1.0 || b.damping_rate * o.dt > 2.0) {
@@ -88,28 +88,28 @@ void Simulation<D>::validate_initial_state() const {
     throw InputError(buf);
   }
   const Real tol = o.initial_overlap_tolerance;
-  const std::size_t n = radius_.size();
+  const std::size_t n = bodies_.radius.size();
   for (std::size_t p = 0; p < n; ++p)
     for (int w = 0; w < 2 * D; ++w) {
       if (!wall_enabled(w)) continue;
       const int a = w / 2;
       const bool upper = w & 1;
-      const Real dist = upper ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a];
-      const std::string who = "particle " + std::to_string(p) + " at " + point<D>(x_[p]);
+      const Real dist = upper ? walls_.hi[a] - motion_.x[p][a] : motion_.x[p][a] - walls_.lo[a];
+      const std::string who = "particle " + std::to_string(p) + " at " + point<D>(motion_.x[p]);
       if (!(dist > 0))
         throw InputError(who + " is outside the box: its centre is beyond the wall " + wall_name(w) + " at " +
-                         number(upper ? hi_[a] : lo_[a]));
-      const Real overlap = radius_[p] - dist;
-      if (overlap > tol * 2 * radius_[p])
+                         number(upper ? walls_.hi[a] : walls_.lo[a]));
+      const Real overlap = bodies_.radius[p] - dist;
+      if (overlap > tol * 2 * bodies_.radius[p])
         throw InputError(who + " crosses the wall " + wall_name(w) + ": overlap " + number(overlap) + " is " +
-                         number(overlap / (2 * radius_[p])) + " of its diameter, above initial_overlap_tolerance " +
+                         number(overlap / (2 * bodies_.radius[p])) + " of its diameter, above initial_overlap_tolerance " +
                          number(tol));
     }
   std::size_t bad = 0;
   std::uint32_t bi = 0, bj = 0;
   Real worst = -1;
-  detail::for_touching_pairs<D>(x_, radius_, [&](std::uint32_t i, std::uint32_t j, Real d2) {
-    const Real dij = radius_[i] + radius_[j];
+  detail::for_touching_pairs<D>(motion_.x, bodies_.radius, [&](std::uint32_t i, std::uint32_t j, Real d2) {
+    const Real dij = bodies_.radius[i] + bodies_.radius[j];
     const Real fraction = (dij - std::sqrt(d2)) / dij;
     if (!(fraction > tol)) return;
     ++bad;
@@ -120,7 +120,7 @@ void Simulation<D>::validate_initial_state() const {
     }
   });
   if (bad > 0) {
-    const Real dij = radius_[bi] + radius_[bj];
+    const Real dij = bodies_.radius[bi] + bodies_.radius[bj];
     throw InputError("particles " + std::to_string(bi) + " and " + std::to_string(bj) + " overlap by " +
                      number(worst * dij) + " = " + number(worst) + " of their contact distance " + number(dij) +
                      ", above initial_overlap_tolerance " + number(tol) +

@@ -15,22 +15,22 @@ namespace forcenet::dem {
 template <int D>
 template <class Law, bool Friction, bool Record, class Contact>
 void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end) {
-  const Real vw = wall_speed_;
+  const Real vw = walls_.speed;
   const bool wall_friction = options_.wall_friction;
   // Plain pointers and bounds, held in registers (see detail::ParticleArrays).
-  const std::uint32_t* const near = near_wall_.data();
-  const std::uint8_t* const near_mask = near_mask_.data();
-  const std::array<Real, 2>* const caps = near_cap_.data();
-  const Real* const radius = radius_.data();
-  const Real* const inv_mass = inv_mass_.data();
-  const Real* const lever = lever_.data();
-  const V* const x = x_.data();
-  const V* const v = v_.data();
-  const S* const spin = w_.data();
-  V* const f = f_.data();
-  S* const torque = torque_.data();
-  V* const springs = wall_xi_.data();
-  const V lo = lo_, hi = hi_;
+  const std::uint32_t* const near = near_.particle.data();
+  const std::uint8_t* const near_mask = near_.mask.data();
+  const std::array<Real, 2>* const caps = near_.cap.data();
+  const Real* const radius = bodies_.radius.data();
+  const Real* const inv_mass = bodies_.inv_mass.data();
+  const Real* const lever = bodies_.lever.data();
+  const V* const x = motion_.x.data();
+  const V* const v = motion_.v.data();
+  const S* const spin = motion_.w.data();
+  V* const f = motion_.f.data();
+  S* const torque = motion_.torque.data();
+  V* const springs = near_.xi.data();
+  const V lo = walls_.lo, hi = walls_.hi;
   for (std::size_t q = q_begin; q < q_end; ++q) {
     const std::uint32_t i = near[q];
     const Real ri = radius[i];
@@ -46,7 +46,7 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
       V& xi = springs[slot];
       if (overlap <= 0) {
         if constexpr (Friction) xi.setZero();
-        if constexpr (Record) wall_fn_[slot] = wall_ft_[slot] = 0;
+        if constexpr (Record) near_.fn[slot] = near_.ft[slot] = 0;
         continue;
       }
       worst = std::max(worst, overlap / (2 * ri));  // of the diameter, as for pairs (r_i + r_j)
@@ -58,8 +58,8 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
       V force = fn * n;
       if constexpr (Friction) {
         if (!wall_friction) {
-          if constexpr (Record) wall_ft_[slot] = 0;
-          if constexpr (Record) wall_fn_[slot] = fn;
+          if constexpr (Record) near_.ft[slot] = 0;
+          if constexpr (Record) near_.fn[slot] = fn;
           f[i] += force;
           continue;
         }
@@ -68,11 +68,11 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
         const V ft = law.tangential(xi, n, vt, root, fn, inv_mass[i] + lever[i], caps[q][1]);
         force += ft;
         torque[i] -= ri * detail::torque_of(n, ft);
-        if constexpr (Record) wall_ft_[slot] = ft.norm();
+        if constexpr (Record) near_.ft[slot] = ft.norm();
       } else if constexpr (Record) {
-        wall_ft_[slot] = 0;
+        near_.ft[slot] = 0;
       }
-      if constexpr (Record) wall_fn_[slot] = fn;
+      if constexpr (Record) near_.fn[slot] = fn;
       f[i] += force;
     }
   }

@@ -9,45 +9,45 @@ namespace forcenet::dem {
 
 template <int D>
 void Simulation<D>::move_walls() {
-  if (wall_speed_ == 0) return;
-  const Real step = wall_speed_ * options_.dt;
+  if (walls_.speed == 0) return;
+  const Real step = walls_.speed * options_.dt;
   for (int a = 0; a < D; ++a) {
-    if (wall_enabled(2 * a)) lo_[a] += step;
-    if (wall_enabled(2 * a + 1)) hi_[a] -= step;
-    if (!(hi_[a] > lo_[a])) throw InputError("the walls have met: compression went past a zero-size box");
+    if (wall_enabled(2 * a)) walls_.lo[a] += step;
+    if (wall_enabled(2 * a + 1)) walls_.hi[a] -= step;
+    if (!(walls_.hi[a] > walls_.lo[a])) throw InputError("the walls have met: compression went past a zero-size box");
   }
 }
 
 // Springs of walls a particle is no longer near are reset, as pair springs are.
 template <int D>
 void Simulation<D>::build_wall_list() {
-  const std::size_t n = radius_.size();
+  const std::size_t n = bodies_.radius.size();
   const Real skin = options_.skin;
-  near_wall_.clear();
-  near_mask_.clear();
-  near_cap_.clear();
+  near_.particle.clear();
+  near_.mask.clear();
+  near_.cap.clear();
   const Real kappa_dt = detail::damping_kappa_dt(options_.damping_limit, options_.dt);
-  near_slot_.assign(n, -1);
-  wall_xi_.resize(n * 2 * D, V::Zero());
-  wall_fn_.assign(n * 2 * D, 0);
-  wall_ft_.assign(n * 2 * D, 0);
+  near_.slot.assign(n, -1);
+  near_.xi.resize(n * 2 * D, V::Zero());
+  near_.fn.assign(n * 2 * D, 0);
+  near_.ft.assign(n * 2 * D, 0);
   for (std::size_t p = 0; p < n; ++p) {
     unsigned mask = 0;
     for (int w = 0; w < 2 * D; ++w) {
       if (!wall_enabled(w)) continue;
       const int a = w / 2;
-      const Real dist = (w & 1) ? hi_[a] - x_[p][a] : x_[p][a] - lo_[a];
-      if (dist < radius_[p] + skin) mask |= 1u << w;
+      const Real dist = (w & 1) ? walls_.hi[a] - motion_.x[p][a] : motion_.x[p][a] - walls_.lo[a];
+      if (dist < bodies_.radius[p] + skin) mask |= 1u << w;
     }
     if (mask) {
-      near_slot_[p] = static_cast<std::int32_t>(near_wall_.size());
-      near_wall_.push_back(static_cast<std::uint32_t>(p));
-      near_mask_.push_back(static_cast<std::uint8_t>(mask));
-      near_cap_.push_back({detail::damping_cap(kappa_dt, inv_mass_[p]),
-                           detail::damping_cap(kappa_dt, inv_mass_[p] + lever_[p])});
+      near_.slot[p] = static_cast<std::int32_t>(near_.particle.size());
+      near_.particle.push_back(static_cast<std::uint32_t>(p));
+      near_.mask.push_back(static_cast<std::uint8_t>(mask));
+      near_.cap.push_back({detail::damping_cap(kappa_dt, bodies_.inv_mass[p]),
+                           detail::damping_cap(kappa_dt, bodies_.inv_mass[p] + bodies_.lever[p])});
     }
     for (int w = 0; w < 2 * D; ++w)
-      if (!((mask >> w) & 1u)) wall_xi_[p * 2 * D + w].setZero();
+      if (!((mask >> w) & 1u)) near_.xi[p * 2 * D + w].setZero();
   }
 }
 

@@ -131,24 +131,24 @@ public:
   void run(std::uint64_t steps);
 
   // Every enabled wall moves inward at this speed (d_ave / tau_c); 0 stops them.
-  void set_wall_speed(Real inward_speed) noexcept { wall_speed_ = inward_speed; }
-  Real wall_speed() const noexcept { return wall_speed_; }
+  void set_wall_speed(Real inward_speed) noexcept { walls_.speed = inward_speed; }
+  Real wall_speed() const noexcept { return walls_.speed; }
 
-  std::size_t size() const noexcept { return radius_.size(); }
+  std::size_t size() const noexcept { return bodies_.size(); }
   const SimulationOptions& options() const noexcept { return options_; }
   std::uint64_t step_count() const noexcept { return step_; }
   Real time() const noexcept { return static_cast<Real>(step_) * options_.dt; }
-  V box_lo() const { return lo_; }
-  V box_hi() const { return hi_; }
+  V box_lo() const { return walls_.lo; }
+  V box_hi() const { return walls_.hi; }
   Real box_volume() const;
   Real particle_volume() const;  // sum of disk areas (2D) or sphere volumes (3D)
   Real packing_fraction() const { return particle_volume() / box_volume(); }
 
-  const V& position(std::size_t p) const { return x_[p]; }
+  const V& position(std::size_t p) const { return motion_.x[p]; }
   V velocity(std::size_t p) const;
   S spin(std::size_t p) const;
-  Real radius(std::size_t p) const { return radius_[p]; }
-  Real mass(std::size_t p) const { return mass_[p]; }
+  Real radius(std::size_t p) const { return bodies_.radius[p]; }
+  Real mass(std::size_t p) const { return bodies_.mass[p]; }
   Real kinetic_energy() const;   // translational + rotational
   Real kinetic_energy(std::size_t p) const;  // of one particle, the same way
   // Elastic energy stored in the contacts now: normal springs of every
@@ -182,7 +182,7 @@ private:
   template <class Law, bool Friction, bool Record, class Contact>
   void wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end);
   // The force phase of a threaded step (options_.threads > 1): every pair's
-  // force and torque into pair_force_ / pair_torque_; then, per particle,
+  // force and torque into list_.pair_force / pair_torque; then, per particle,
   // their sum in list order, its walls and `finish` (the corrector, and
   // maybe the next predictor: the largest value it returns is returned).
   template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
@@ -205,57 +205,101 @@ private:
   void move_walls();
   void check_health(const char* where) const;
   [[noreturn]] void blow_up(const std::string& why) const;
-  bool wall_enabled(int w) const noexcept { return (walls_ >> w) & 1u; }
+  bool wall_enabled(int w) const noexcept { return walls_.has(w); }
+
+  // The state, one struct per job. Those that carry dynamic state write and
+  // read their part of a checkpoint (checkpoint.cpp); save_state() writes
+  // them in this order, which is the order of the checkpoint format:
+  // header, Walls, Bodies, Motion, NeighbourList, NearWallList.
+
+  // The box and its walls: which exist, where they are, how fast they move.
+  struct Walls {
+    unsigned enabled = 0;  // bits as SimulationOptions::walls, masked to the dimension
+    V lo, hi;
+    Real speed = 0;  // inward, d_ave / tau_c
+    bool has(int w) const noexcept { return (enabled >> w) & 1u; }
+    void save(std::ostream& out) const;  // speed, lo, hi
+    void load(std::istream& in);         // the same, checked; `enabled` is kept
+  };
+
+  // Per particle, fixed once added (struct of arrays).
+  struct Bodies {
+    std::vector<Real> radius, mass, inv_mass, inv_inertia;
+    std::vector<Real> lever;  // r^2 / I: the rotational part of the tangential inverse mass
+    Real radius_max = 0;      // set when the run starts
+    std::size_t size() const noexcept { return radius.size(); }
+    void save(std::ostream& out) const;                // radius, mass, inv_inertia
+    void load(std::istream& in, std::uint64_t count);  // the same, checked; derives the rest
+  };
+
+  // What the integrator advances, per particle: position, velocity, spin,
+  // the force and torque it reads, and each method's history.
+  struct Motion {
+    std::vector<V> x, v, f, acc;  // acc: Verlet's stored acceleration
+    std::vector<V> d1, d2, d3, d4;  // Gear: dt^k/k! times the k-th derivative of x
+    std::vector<S> w, torque, wacc;  // spin, torque, Verlet's angular acceleration
+    std::vector<S> s1, s2, s3, s4;  // Gear on the rotation angle (whose value is never needed)
+    void save(std::ostream& out) const;                // x, v, acc, d1..d4, w, wacc, s1..s4
+    void load(std::istream& in, std::uint64_t count);  // the same, checked; forces zeroed
+  };
+
+  // The Verlet neighbour list (neighbour_list.cpp) and everything the pair
+  // loop keeps per list pair.
+  struct NeighbourList {
+    // Pairs (i < j) sorted by (i, j), with the Cundall-Strack spring of each
+    // (zero while not touching).
+    std::vector<std::uint32_t> pair_i, pair_j;
+    std::vector<V> xi;
+    // Damping caps of each list pair, normal and tangential (contact_law.hpp,
+    // damping_cap): fixed by the pair's masses, so computed at the build.
+    std::vector<std::array<Real, 2>> cap;
+    // Positions and walls at the last build.
+    std::vector<V> x_build;
+    V lo_build, hi_build;
+    // Force loop scratch: the list indices of this step's touching pairs.
+    std::vector<std::uint32_t> touch_k;
+    // Threaded steps only (built with the list when options_.threads > 1):
+    // each particle's list pairs in list order, as 2 k + (1 if it is the
+    // pair's j), from part_start[p] to part_start[p + 1]; each pair's force
+    // on i and torque factor (torque on p = r_p times it), written by the
+    // pair phase.
+    std::vector<std::uint32_t> part_start, part_pairs;
+    std::vector<V> pair_force;
+    std::vector<S> pair_torque;
+    // Cell list scratch.
+    std::vector<std::int32_t> cell_head, cell_next;
+    std::vector<std::uint32_t> scratch;
+    // Filled only by recorder_ (snapshots): each pair's normal and tangential force.
+    std::vector<Real> fn, ft;
+    // The springs of the touching pairs (only those carry one).
+    void save(std::ostream& out) const;
+    // Those springs as the list (pairs and springs only), checked; the list
+    // is rebuilt from them (build_neighbours).
+    void load(std::istream& in, std::uint64_t count);
+  };
+
+  // The particles near enough a wall to touch it before the next neighbour
+  // build (walls.cpp), and the wall springs.
+  struct NearWallList {
+    std::vector<std::uint32_t> particle;
+    std::vector<std::uint8_t> mask;          // the walls each is near, bits as Walls::enabled
+    std::vector<std::array<Real, 2>> cap;    // damping caps of a near-wall particle against a wall
+    std::vector<std::int32_t> slot;          // per particle: its entry in this list, or -1
+    std::vector<V> xi;                       // wall springs, indexed particle * 2D + wall
+    // Filled only by recorder_ (snapshots), indexed as xi.
+    std::vector<Real> fn, ft;
+    void save(std::ostream& out) const;                // the wall springs
+    void load(std::istream& in, std::uint64_t count);  // the same, checked
+  };
 
   SimulationOptions options_;
-  unsigned walls_ = 0;
-  V lo_, hi_;
-  Real wall_speed_ = 0;
+  Walls walls_;
+  Bodies bodies_;
+  Motion motion_;
+  NeighbourList list_;
+  NearWallList near_;
   std::uint64_t step_ = 0;
   bool prepared_ = false;
-  Real radius_max_ = 0;
-
-  // Per particle (struct of arrays).
-  std::vector<Real> radius_, mass_, inv_mass_, inv_inertia_;
-  std::vector<Real> lever_;  // r^2 / I: the rotational part of the tangential inverse mass
-  std::vector<V> x_, v_, f_, acc_;    // acc_: Verlet's stored acceleration
-  std::vector<V> d1_, d2_, d3_, d4_;  // Gear: dt^k/k! times the k-th derivative of x
-  std::vector<S> w_, torque_, wacc_;  // spin, torque, Verlet's angular acceleration
-  std::vector<S> s1_, s2_, s3_, s4_;  // Gear on the rotation angle (whose value is never needed)
-
-  // Neighbour list: pairs (i < j) sorted by (i, j), with the Cundall-Strack
-  // spring of each (zero while not touching) and the last normal and
-  // tangential force magnitude.
-  std::vector<std::uint32_t> pair_i_, pair_j_;
-  std::vector<V> xi_;
-  // Damping caps of each list pair, normal and tangential (contact_law.hpp,
-  // damping_cap): fixed by the pair's masses, so computed at the build.
-  std::vector<std::array<Real, 2>> pair_cap_;
-  std::vector<V> x_build_;
-  V lo_build_, hi_build_;
-  // Particles near enough a wall to touch it before the next build, with a
-  // bit mask of those walls; wall springs indexed particle * 2D + wall.
-  std::vector<std::uint32_t> near_wall_;
-  std::vector<std::uint8_t> near_mask_;
-  std::vector<std::array<Real, 2>> near_cap_;  // damping caps of a near-wall particle against a wall
-  std::vector<V> wall_xi_;
-
-  // Force loop scratch: the list indices of this step's touching pairs.
-  std::vector<std::uint32_t> touch_k_;
-
-  // Threaded steps only (built with the list when options_.threads > 1):
-  // each particle's list pairs in list order, as 2 k + (1 if it is the pair's
-  // j), from part_start_[p] to part_start_[p + 1]; each pair's force on i and
-  // torque factor (torque on p = r_p times it), written by the pair phase.
-  std::vector<std::uint32_t> part_start_, part_pairs_;
-  std::vector<V> pair_force_;
-  std::vector<S> pair_torque_;
-  // Per particle: its entry in the near-wall list, or -1.
-  std::vector<std::int32_t> near_slot_;
-
-  // Cell list scratch.
-  std::vector<std::int32_t> cell_head_, cell_next_;
-  std::vector<std::uint32_t> scratch_;
 
   // Largest overlap / contact distance seen since the last health check.
   Real worst_overlap_ = 0;
@@ -264,9 +308,6 @@ private:
   void (Simulation::*runner_)(std::uint64_t) = nullptr;
   void (Simulation::*forces_)(Real) = nullptr;    // the stepping force loop
   void (Simulation::*recorder_)(Real) = nullptr;  // the same loop, recording per-contact forces
-
-  // Filled only by recorder_ (snapshots): per pair and per particle * 2D + wall.
-  std::vector<Real> pair_fn_, pair_ft_, wall_fn_, wall_ft_;
 };
 
 extern template class Simulation<2>;
