@@ -2,17 +2,18 @@
 // them all (internal to dem/src). Everything that depends on the law reads it
 // from here: the force of one contact (contact_law.hpp, for the compiled pair
 // and wall loops), the stiffness the time-step bound uses and its sentence
-// (startup_checks.cpp), the elastic energy (simulation.cpp), the closed-form
-// collision used to calibrate the damping (contact_model.cpp), the exponent
-// the unit system is built from and the name and units printed (units.cpp);
-// the compiled stepping loops are generated from the list (dispatch_select.hpp).
+// and the elastic energy (law_terms.hpp), the closed-form collision used to
+// calibrate the damping (contact_model.cpp), the exponent the unit system is
+// built from and the name and units printed (units.cpp); the compiled
+// stepping loops are generated from the list (dispatch_select.hpp).
 //
 // A law is a struct with the members of LinearLaw below (the concept
 // NormalForceLaw checks them). To add one: give it a value in NormalLaw
 // (units.hpp), write its struct here and append it to `Laws`; nothing else
-// names a law. tests/dem/test_contact_laws.cpp defines a law of its own (a
-// linear law with cohesion) and runs it through the contact kernel of the
-// force loop.
+// names a law. tests/dem/cohesive_law.hpp defines a law of its own (a linear
+// law with cohesion), which tests/dem/test_law_simulation.cpp runs through a
+// whole Simulation (dispatch_select.hpp, LawDispatch) without any library
+// file knowing it.
 #pragma once
 
 #include <cmath>
@@ -22,8 +23,10 @@
 #include <string>
 #include <type_traits>
 
+#include "forcenet/dem/contact_model.hpp"
 #include "forcenet/dem/types.hpp"
 #include "forcenet/dem/units.hpp"
+#include "forcenet/error.hpp"
 
 namespace forcenet::dem::detail {
 
@@ -120,17 +123,27 @@ void for_each_law(F&& f) {
   for_each_law_in(f, Laws{});
 }
 
-// "linear or hertz": the names, for error messages.
-inline std::string law_names() {
+// "linear or hertz": the names of a list, for error messages.
+template <class... L>
+std::string law_names_in(LawList<L...>) {
   std::string out;
-  int count = 0, total = 0;
-  for_each_law([&](auto) { ++total; });
-  for_each_law([&](auto law) {
-    ++count;
-    if (count > 1) out += count == total ? " or " : ", ";
-    out += decltype(law)::name;
-  });
+  std::size_t count = 0;
+  ((out += (++count == 1 ? "" : count == sizeof...(L) ? " or " : ", "), out += L::name), ...);
   return out;
 }
+inline std::string law_names() { return law_names_in(Laws{}); }
+
+// InputError "WHO: law = N is not linear or hertz" unless a law of the list has this id.
+template <class List>
+void require_law_in(NormalLaw id, const std::string& who, List list) {
+  if (!with_law_in(id, [](auto) {}, list))
+    throw InputError(who + ": law = " + std::to_string(static_cast<int>(id)) + " is not " + law_names_in(list));
+}
+inline void require_law(NormalLaw id, const std::string& who) { require_law_in(id, who, Laws{}); }
+
+// validate(ContactModel) without the law: every other field (contact_model.cpp).
+// A simulation whose law comes from another list (dispatch_select.hpp) checks
+// the law against that list and the rest here.
+void validate_parameters(const ContactModel& model);
 
 }  // namespace forcenet::dem::detail

@@ -38,9 +38,11 @@ void check_non_negative(Real v, const char* name) {
 }  // namespace
 
 void validate(const ContactModel& m) {
-  if (!detail::with_law(m.law, [](auto) {}))
-    throw InputError("contact model: law = " + std::to_string(static_cast<int>(m.law)) + " is not " +
-                     detail::law_names());
+  detail::require_law(m.law, "contact model");
+  detail::validate_parameters(m);
+}
+
+void detail::validate_parameters(const ContactModel& m) {
   if (m.rule != ZeroForceRule::Attractive && m.rule != ZeroForceRule::Literal && m.rule != ZeroForceRule::None)
     throw InputError("contact model: zero-force rule = " + std::to_string(static_cast<int>(m.rule)) +
                      " is not attractive, literal or none");
@@ -59,9 +61,8 @@ namespace {
 // The law of that id, or InputError naming the caller.
 template <class F>
 void with_known_law(const char* who, NormalLaw law, F&& f) {
-  if (!detail::with_law(law, f))
-    throw InputError(std::string(who) + ": law = " + std::to_string(static_cast<int>(law)) + " is not " +
-                     detail::law_names());
+  detail::require_law(law, who);
+  detail::with_law(law, f);
 }
 }  // namespace
 
@@ -184,8 +185,7 @@ Real calibrate_gamma_n(NormalLaw law, ZeroForceRule rule, Real k_n, Real e, Real
 }
 
 ContactModel make_contact_model(const ModelSpec& spec, const Units& units) {
-  if (!detail::with_law(spec.law, [](auto) {}))
-    throw InputError("model: law = " + std::to_string(static_cast<int>(spec.law)) + " is not " + detail::law_names());
+  detail::require_law(spec.law, "model");
   if (spec.law != units.law)
     throw InputError("model: law " + law_name(spec.law) + " does not match the units, made for " + law_name(units.law));
   if (!std::isfinite(spec.mu) || spec.mu < 0)

@@ -24,7 +24,6 @@
 #include "contact_laws.hpp"
 #include "forcenet/error.hpp"
 #include "message_format.hpp"
-#include "pair_sweep.hpp"
 
 namespace forcenet::dem {
 
@@ -39,11 +38,28 @@ IntegratorKind parse_integrator(const std::string& name) {
 using detail::number;
 using detail::point;
 
+namespace {
+// The options, once their law is one of the library's. Checked before the
+// rest, as validate() does, so a model with a bad law and other bad fields
+// is refused for its law.
+const SimulationOptions& library_law(const SimulationOptions& options) {
+  detail::require_law(options.model.law, "contact model");
+  return options;
+}
+}  // namespace
+
 template <int D>
 Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Real, 3>& lo,
                           const std::array<Real, 3>& hi)
+    : Simulation(library_law(options), lo, hi, LawUnchecked{}) {
+  select_dispatch();
+}
+
+template <int D>
+Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Real, 3>& lo,
+                          const std::array<Real, 3>& hi, LawUnchecked)
     : options_(options) {
-  validate(options_.model);
+  detail::validate_parameters(options_.model);
   const auto& o = options_;
   if (o.integrator != IntegratorKind::Gear && o.integrator != IntegratorKind::Verlet)
     throw InputError("integrator = " + std::to_string(static_cast<int>(o.integrator)) + " is not gear or verlet");
@@ -74,7 +90,6 @@ Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Rea
     walls_.hi[a] = hi[a];
   }
   walls_.enabled = o.walls & ((1u << (2 * D)) - 1u);
-  select_dispatch();
 }
 
 template <int D>
@@ -167,43 +182,7 @@ typename Simulation<D>::V Simulation<D>::momentum() const {
 
 template <int D>
 Real Simulation<D>::potential_energy() const {
-  Real e = 0;
-  detail::with_law(options_.model.law, [&](auto law) { e = potential_energy_of<decltype(law)>(); });
-  return e;
-}
-
-template <int D>
-template <class Law>
-Real Simulation<D>::potential_energy_of() const {
-  const auto& m = options_.model;
-  auto normal = [&](Real x) { return Law::energy(m.k_n, x); };
-  Real e = 0;
-  detail::for_touching_pairs<D>(motion_.x, bodies_.radius, [&](std::uint32_t i, std::uint32_t j, Real d2) {
-    e += normal(bodies_.radius[i] + bodies_.radius[j] - std::sqrt(d2));
-  });
-  const std::size_t n = bodies_.radius.size();
-  for (std::size_t p = 0; p < n; ++p)
-    for (int w = 0; w < 2 * D; ++w) {
-      if (!wall_enabled(w)) continue;
-      const int a = w / 2;
-      const Real overlap = bodies_.radius[p] - ((w & 1) ? walls_.hi[a] - motion_.x[p][a] : motion_.x[p][a] - walls_.lo[a]);
-      if (overlap <= 0) continue;
-      e += normal(overlap);
-      if (m.friction() && !near_.xi.empty()) {
-        const V& xi = near_.xi[p * 2 * D + static_cast<std::size_t>(w)];
-        e += 0.5 * m.k_t * Law::root(overlap) * xi.squaredNorm();
-      }
-    }
-  if (m.friction())
-    for (std::size_t k = 0; k < list_.pair_i.size(); ++k) {
-      const std::uint32_t i = list_.pair_i[k], j = list_.pair_j[k];
-      const Real dij = bodies_.radius[i] + bodies_.radius[j];
-      const Real r2 = (motion_.x[i] - motion_.x[j]).squaredNorm();
-      if (r2 >= dij * dij) continue;
-      const Real overlap = dij - std::sqrt(r2);
-      e += 0.5 * m.k_t * Law::root(overlap) * list_.xi[k].squaredNorm();
-    }
-  return e;
+  return (this->*potential_)();
 }
 
 template <int D>

@@ -30,8 +30,7 @@ void require_positive(Real value, const char* name) {
 }  // namespace
 
 Units make_units(const MaterialParameters& m, NormalLaw law) {
-  if (!detail::with_law(law, [](auto) {}))
-    throw InputError("units: law = " + std::to_string(static_cast<int>(law)) + " is not " + detail::law_names());
+  detail::require_law(law, "units");
   require_positive(m.young_modulus, "Young's modulus");
   require_positive(m.mean_diameter, "mean diameter");
   require_positive(m.mean_mass, "mean mass");

@@ -6,6 +6,10 @@ forcenet_add_test(dem_tests
 # library's contact kernel (dem/src headers).
 forcenet_add_test(dem_law_tests SOURCES test_contact_laws.cpp LIBS forcenet::dem)
 target_include_directories(dem_law_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+# The same test law through a whole Simulation (the LawDispatch hook of
+# dem/src/dispatch_select.hpp compiles the stepping loops for it here).
+forcenet_add_test(dem_law_simulation_tests SOURCES test_law_simulation.cpp LIBS forcenet::dem)
+target_include_directories(dem_law_simulation_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 
 # Input validation: randomized parameter sets (thousands, fixed seeds), the
 # messages, the preset time steps against the stability bound.

@@ -1,8 +1,9 @@
-// The contact laws as types (dem/src/contact_laws.hpp). A law defined here,
-// in the tests only, a linear law with a constant cohesive pull, goes
-// through the library's contact kernel (ContactLaw and pair_contact, the body
-// of the force loop) without any change to the library; the laws of the
-// library are checked for the consistency of their members.
+// The contact laws as types (dem/src/contact_laws.hpp). A law defined in the
+// tests only (cohesive_law.hpp), a linear law with a constant cohesive pull,
+// goes through the library's contact kernel (ContactLaw and pair_contact,
+// the body of the force loop) without any change to the library; the laws
+// of the library are checked for the consistency of their members.
+// test_law_simulation.cpp runs the same law through a whole Simulation.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <numbers>
 #include <string>
 
+#include "cohesive_law.hpp"
 #include "contact_law.hpp"
 #include "contact_laws.hpp"
 #include "force_loop.hpp"
@@ -22,32 +24,8 @@ namespace {
 
 using namespace forcenet::dem;
 namespace fd = forcenet::dem::detail;
-
-constexpr Real kCohesion = 0.3;
-
-// k_n x - c while the bodies touch. Under the attractive rule the net force
-// is clipped at zero, so the pull only lowers the repulsion: bodies meeting
-// at speed v fly on, force-free, to x0 = c / k_n, swing half a period of the
-// linear spring about x0 and fly back out.
-struct CohesiveLinearLaw {
-  static constexpr NormalLaw id = static_cast<NormalLaw>(100);  // no library law has it
-  static constexpr const char* name = "cohesive-linear";
-  static constexpr const char* delta_text = "1";
-  static constexpr Real beta = 0.0;
-  static Real root(Real) noexcept { return 1.0; }
-  static Real elastic(Real k_n, Real x, Real root) noexcept { return k_n * x * root - kCohesion; }
-  static Real energy(Real k_n, Real x) noexcept { return 0.5 * k_n * x * x - kCohesion * x; }
-  static Real stiffness(Real k_n, Real root) noexcept { return k_n * root; }
-  static Real collision_overlap(Real k_n, Real m, Real v) { return kCohesion / k_n + v * std::sqrt(m / k_n); }
-  static Real collision_time(Real k_n, Real m, Real v) {
-    return 2 * kCohesion / k_n / v + std::numbers::pi * std::sqrt(m / k_n);
-  }
-  static std::string step_reason(Real k_eff, Real, Real, Real reduced, Real dt) {
-    return "cohesive linear stiffness " + std::to_string(k_eff) + ", reduced mass " + std::to_string(reduced) +
-           ": dt <= " + std::to_string(dt);
-  }
-};
-static_assert(fd::NormalForceLaw<CohesiveLinearLaw>);
+using demtest::CohesiveLinearLaw;
+using demtest::kCohesion;
 
 using TestLaws = fd::LawList<fd::LinearLaw, fd::HertzLaw, CohesiveLinearLaw>;
 

@@ -98,6 +98,17 @@ struct SimulationCounters {
 };
 
 template <int D>
+class Simulation;
+
+namespace detail {
+// The choice of the compiled stepping loops from a list of laws; internal to
+// dem/src (dispatch_select.hpp), where tests instantiate it for a law of
+// their own.
+template <int D, class LawList>
+struct LawDispatch;
+}  // namespace detail
+
+template <int D>
 class Simulation {
   static_assert(D == 2 || D == 3, "the DEM runs in 2 or 3 dimensions");
 
@@ -189,9 +200,17 @@ private:
   Real threaded_forces(Real xi_dt, const Finish& finish);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
-  template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
-  void select();
+  // The loops and law-dependent terms of the model's law, chosen once:
+  // select_dispatch() from the library's laws (dispatch_2d.cpp,
+  // dispatch_3d.cpp), LawDispatch from any list (dispatch_select.hpp).
+  template <int, class>
+  friend struct detail::LawDispatch;
   void select_dispatch();
+  // Every check of the public constructor but the law's, and no loop chosen
+  // (LawDispatch checks the law against its own list, then chooses).
+  struct LawUnchecked {};
+  Simulation(const SimulationOptions& options, const std::array<Real, 3>& lo, const std::array<Real, 3>& hi,
+             LawUnchecked);
   template <class Law>
   Real potential_energy_of() const;
   template <class Law>
@@ -308,6 +327,8 @@ private:
   void (Simulation::*runner_)(std::uint64_t) = nullptr;
   void (Simulation::*forces_)(Real) = nullptr;    // the stepping force loop
   void (Simulation::*recorder_)(Real) = nullptr;  // the same loop, recording per-contact forces
+  Real (Simulation::*potential_)() const = nullptr;            // potential_energy_of<Law>
+  TimeStepBound (Simulation::*step_bound_)() const = nullptr;  // time_step_bound_of<Law>
 };
 
 extern template class Simulation<2>;
