@@ -1,14 +1,19 @@
 // The DEM's state: construction and its checks, particles, the quantities a
 // caller reads (energies, momentum, volumes), and run(), which prepares the
 // first step and then hands over to the compiled loop that the constructor
-// chose (dispatch_select.hpp). Where the rest lives:
+// chose (dispatch_select.hpp). The state itself is five structs declared in
+// simulation.hpp (Walls, Bodies, Motion, NeighbourList, NearWallList). Where
+// the rest lives:
 //   contact_laws.hpp                                     the normal force laws, listed once
+//   dispatch_select.hpp, dispatch_2d/3d.cpp             the choice of the loops from a law list
 //   force_loop.hpp, contact_law.hpp, wall_contacts.hpp  the forces (the hot loop)
 //   integrators.hpp                                      Gear and velocity Verlet
+//   law_terms.hpp                                        elastic energy, time-step bound of a law
 //   neighbour_list.cpp                                   the Verlet list over cells
 //   walls.cpp                                            wall motion, near-wall list
-//   startup_checks.cpp                                   time-step bound, initial state
-//   snapshot.cpp, checkpoint.cpp                         the network now; save/restore
+//   startup_checks.cpp                                   the initial state
+//   snapshot.cpp                                         the network now
+//   checkpoint.cpp                                       save/restore, each struct its part
 #include "forcenet/dem/simulation.hpp"
 
 #include <algorithm>

@@ -1,9 +1,8 @@
 // Start-up checks (docs/dem.md, "Input validation"): the time-step bound of
-// the contact model and the initial state a run may start from.
-#include <algorithm>
+// the contact model (computed for the model's law in law_terms.hpp) and the
+// initial state a run may start from.
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include "forcenet/dem/simulation.hpp"
 #include "forcenet/error.hpp"

@@ -10,11 +10,13 @@
 
 #include <chrono>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dem_test_support.hpp"
 #include "forcenet/error.hpp"
@@ -60,6 +62,107 @@ TEST(Checkpoint, RoundTripGivesTheSameBytes) {
   std::istringstream in(saved);
   other.load_state(in);
   EXPECT_EQ(bytes_of(other), saved);
+}
+
+// The format field by field, read here independently of the library's
+// reader: the header, then each state struct's part in the order of the
+// format (walls, bodies, motion, neighbour springs, wall springs), to the
+// last byte. Whatever struct a field lives in, its place in the file stays.
+class Reader {
+ public:
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  template <class T>
+  T pod() {
+    T value;
+    EXPECT_LE(at_ + sizeof(T), bytes_.size());
+    if (at_ + sizeof(T) > bytes_.size()) return T{};
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+  template <class T>
+  std::vector<T> array() {
+    const auto n = pod<std::uint64_t>();
+    std::vector<T> v;
+    for (std::uint64_t k = 0; k < n && at_ < bytes_.size(); ++k) v.push_back(pod<T>());
+    return v;
+  }
+  std::size_t at() const { return at_; }
+
+ private:
+  const std::string& bytes_;
+  std::size_t at_ = 0;
+};
+
+TEST(Checkpoint, TheLayoutIsTheFormatsFieldByField) {
+  // Four spinning disks in a row on the floor, neighbours pushed together:
+  // pair and wall contacts with springs when the state is saved.
+  SimulationOptions o = options(model(NormalLaw::Hertz, 100.0, 1.0, 0.5, 0.5), 0.005, IntegratorKind::Gear, kAllWalls);
+  o.gravity = {0, -0.1, 0};
+  Simulation<2> sim(o, {0, 0, 0}, {4.2, 3, 0});
+  for (int k = 0; k < 4; ++k)
+    sim.add_particle(Vec<2>(0.6 + k, 0.5), Vec<2>(k % 2 ? -0.02 : 0.02, 0), 0.5, 1.0, 0.1, Spin<2>(0.05 * (k + 1)));
+  sim.set_wall_speed(0.05);
+  sim.run(100);
+  const std::string saved = bytes_of(sim);
+  Reader r(saved);
+  EXPECT_EQ(saved.substr(0, 8), "FNDEMST1");
+  r.pod<std::array<char, 8>>();
+  EXPECT_EQ(r.pod<std::int32_t>(), 2);
+  EXPECT_EQ(r.pod<std::uint64_t>(), 4u);
+  EXPECT_EQ(r.pod<std::int32_t>(), static_cast<std::int32_t>(IntegratorKind::Gear));
+  EXPECT_EQ(r.pod<Real>(), sim.options().dt);
+  EXPECT_EQ(r.pod<Real>(), sim.options().model.k_n);
+  EXPECT_EQ(r.pod<Real>(), sim.options().model.gamma_n);
+  EXPECT_EQ(r.pod<Real>(), sim.options().model.mu);
+  EXPECT_EQ(r.pod<std::uint64_t>(), sim.step_count());
+  EXPECT_EQ(r.pod<std::uint8_t>(), 1u);  // started
+  // Walls: speed, lo, hi.
+  EXPECT_EQ(r.pod<Real>(), 0.05);
+  EXPECT_EQ(r.pod<Vec<2>>(), sim.box_lo());
+  EXPECT_EQ(r.pod<Vec<2>>(), sim.box_hi());
+  EXPECT_EQ(r.at(), kRadiusArray);
+  // Bodies: radius, mass, inverse inertia.
+  const auto radius = r.array<Real>(), mass = r.array<Real>(), inv_inertia = r.array<Real>();
+  ASSERT_EQ(radius.size(), 4u);
+  ASSERT_EQ(mass.size(), 4u);
+  ASSERT_EQ(inv_inertia.size(), 4u);
+  for (std::size_t p = 0; p < 4; ++p) {
+    EXPECT_EQ(radius[p], sim.radius(p));
+    EXPECT_EQ(mass[p], sim.mass(p));
+    EXPECT_EQ(inv_inertia[p], 1.0 / 0.1);
+  }
+  // Motion: x, v, acc, d1..d4, then w, wacc, s1..s4; Gear keeps d1 = v dt.
+  std::vector<std::vector<Vec<2>>> translation;
+  for (int k = 0; k < 7; ++k) translation.push_back(r.array<Vec<2>>());
+  std::vector<std::vector<Spin<2>>> rotation;
+  for (int k = 0; k < 6; ++k) rotation.push_back(r.array<Spin<2>>());
+  for (const auto& a : translation) ASSERT_EQ(a.size(), 4u);
+  for (const auto& a : rotation) ASSERT_EQ(a.size(), 4u);
+  const Real dt = sim.options().dt;
+  for (std::size_t p = 0; p < 4; ++p) {
+    EXPECT_EQ(translation[0][p], sim.position(p));
+    EXPECT_EQ(translation[1][p], sim.velocity(p));
+    EXPECT_EQ(translation[3][p] * (1.0 / dt), sim.velocity(p));
+    EXPECT_EQ(rotation[0][p], sim.spin(p));
+    EXPECT_EQ(rotation[2][p] * (1.0 / dt), sim.spin(p));
+  }
+  // Neighbour springs: pairs i < j in order and their springs, as many as
+  // touching pairs with a spring.
+  const auto ti = r.array<std::uint32_t>(), tj = r.array<std::uint32_t>();
+  const auto springs = r.array<Vec<2>>();
+  ASSERT_EQ(ti.size(), tj.size());
+  ASSERT_EQ(ti.size(), springs.size());
+  EXPECT_GT(ti.size(), 0u) << "the scene should leave a pair in touch with a spring";
+  for (std::size_t k = 0; k < ti.size(); ++k) {
+    EXPECT_LT(ti[k], tj[k]);
+    EXPECT_FALSE(springs[k].isZero(0.0));
+    const Real gap = (sim.position(ti[k]) - sim.position(tj[k])).norm() - sim.radius(ti[k]) - sim.radius(tj[k]);
+    EXPECT_LT(gap, 0.0);
+  }
+  // Wall springs: particle * 4 + wall.
+  EXPECT_EQ(r.array<Vec<2>>().size(), 4u * 4u);
+  EXPECT_EQ(r.at(), saved.size());
 }
 
 TEST(Checkpoint, EveryTruncationIsRefusedAndChangesNothing) {
