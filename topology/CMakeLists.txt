@@ -10,7 +10,8 @@ add_library(forcenet_topology
   src/native_backend.cpp
   src/persistence.cpp
   src/representatives.cpp
-  src/resources.cpp)
+  src/resources.cpp
+  src/shape_conventions.cpp)
 add_library(forcenet::topology ALIAS forcenet_topology)
 set_target_properties(forcenet_topology PROPERTIES EXPORT_NAME topology OUTPUT_NAME forcenet_topology)
 target_include_directories(forcenet_topology PUBLIC

@@ -6,6 +6,7 @@
 #include "findings.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -358,7 +359,20 @@ struct SpNearOne {
   double mean_size = std::numeric_limits<double>::quiet_NaN();
   double tree_sp = std::numeric_limits<double>::quiet_NaN();
   double mean_sp = std::numeric_limits<double>::quiet_NaN();
+  // The same entries under the other readings of the rattler rule
+  // (thresholds.csv Sp_iterated, Sp_per_threshold, Sp_without_pairs, when the
+  // data have them): the mean of the non-zero values and their number.
+  std::array<double, 3> reading_mean{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::quiet_NaN()};
+  std::array<std::size_t, 3> reading_count{0, 0, 0};
+  bool has_readings = false;
 };
+
+// The columns of SpNearOne::reading_mean and how the page names them.
+constexpr std::array<const char*, 3> kSpReadings = {"Sp_iterated", "Sp_per_threshold", "Sp_without_pairs"};
+constexpr std::array<const char*, 3> kSpReadingNames = {"rattlers removed until none is left",
+                                                        "rattlers decided at each F_th",
+                                                        "two-particle clusters left out"};
 
 // S_p of one system over the stages `rows` and the thresholds `keep` accepts,
 // where S_p != 0 (0: fewer than half the realizations have a cluster); adds
@@ -368,11 +382,22 @@ SpNearOne sp_near_one(const System& s, const std::string& name, const std::vecto
                       const Criteria& c, Evidence& ev) {
   double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo, size_sum = 0, tree_sum = 0;
   std::size_t count = 0, inside = 0, sized = 0;
+  SpNearOne out;
+  out.has_readings = std::all_of(kSpReadings.begin(), kSpReadings.end(), [&](const char* n) { return s.thresholds.has(n); });
+  std::array<double, 3> reading_sum{0, 0, 0};
   for (std::size_t r : rows)
     for (std::size_t k = 0; k < s.f_th.size(); ++k) {
       if (!keep(s.f_th[k])) continue;
       auto t = trow(s, r, k);
       if (!t) continue;
+      // The other readings over the same (stage, F_th), each where it is not 0.
+      if (out.has_readings)
+        for (std::size_t q = 0; q < kSpReadings.size(); ++q) {
+          const double v = s.thresholds.at(*t, kSpReadings[q]);
+          if (!std::isfinite(v) || v == 0) continue;
+          reading_sum[q] += v;
+          ++out.reading_count[q];
+        }
       const double sp = s.thresholds.at(*t, "Sp");
       if (!std::isfinite(sp) || sp == 0) continue;
       ++count;
@@ -387,7 +412,8 @@ SpNearOne sp_near_one(const System& s, const std::string& name, const std::vecto
         ++sized;
       }
     }
-  SpNearOne out;
+  for (std::size_t q = 0; q < kSpReadings.size(); ++q)
+    if (out.reading_count[q] > 0) out.reading_mean[q] = reading_sum[q] / static_cast<double>(out.reading_count[q]);
   if (count == 0) {
     ev.rows.push_back({name, "0", "—", "—", "—", "—", "—", "—"});
     return out;
@@ -407,6 +433,44 @@ SpNearOne sp_near_one(const System& s, const std::string& name, const std::vecto
   return out;
 }
 
+// The other readings of the rattler rule over the same entries (when the data
+// have them): which of them, if any, brings every system's mean S_p within
+// the band around 1 that the criterion asks of the mean.
+std::string sp_readings_text(const std::vector<std::pair<std::string, SpNearOne>>& sps, const Criteria& c) {
+  std::ostringstream r;
+  bool any = false;
+  std::array<bool, 3> near{true, true, true};
+  for (const auto& [name, sp] : sps) {
+    if (!sp.measurable || !sp.has_readings) continue;
+    r << (any ? "; " : " Under the other readings of the rattler rule (thresholds.csv Sp_iterated, Sp_per_threshold, "
+                       "Sp_without_pairs), mean S_p over the same entries where it is not 0: ")
+      << name;
+    for (std::size_t q = 0; q < kSpReadings.size(); ++q) {
+      r << (q ? ", " : " ") << kSpReadingNames[q] << " ";
+      if (sp.reading_count[q] == 0) {
+        r << "no value";
+        near[q] = false;
+      } else {
+        r << fixed(sp.reading_mean[q], 3) << " (" << sp.reading_count[q] << ")";
+        near[q] = near[q] && std::abs(sp.reading_mean[q] - 1) <= c.sp_mean_band;
+      }
+    }
+    any = true;
+  }
+  if (!any) return {};
+  std::vector<std::string> good;
+  for (std::size_t q = 0; q < kSpReadings.size(); ++q)
+    if (near[q]) good.push_back(kSpReadingNames[q]);
+  r << ". ";
+  if (good.empty()) r << "None of them gives a mean S_p within 1 ± " << fixed(c.sp_mean_band, 2) << " in every system.";
+  else {
+    r << "Within 1 ± " << fixed(c.sp_mean_band, 2) << " in every system: ";
+    for (std::size_t k = 0; k < good.size(); ++k) r << (k ? "; " : "") << good[k];
+    r << " (the mean alone: the share criterion is not applied to these readings).";
+  }
+  return r.str();
+}
+
 // The measured part of the reason of F4 and F15: systems whose S_p is what
 // open paths of their measured cluster size give (within the band).
 std::string tree_reason(const std::vector<std::pair<std::string, SpNearOne>>& sps, const Criteria& c) {
@@ -422,6 +486,7 @@ std::string tree_reason(const std::vector<std::pair<std::string, SpNearOne>>& sp
   if (any)
     r << ". Where S_p matches 1 − 1/⟨s⟩, the clusters are open paths as the paper says, and S_p is below 1 only "
          "because they are short; S_p ≈ 1 would need paths of ten or more particles (1 − 1/⟨s⟩ ≥ 0.9).";
+  r << sp_readings_text(sps, c);
   return r.str();
 }
 

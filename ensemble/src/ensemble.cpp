@@ -76,6 +76,12 @@ SnapshotMeasures measure_snapshot(const ContactNetwork& network, const MeasureOp
   const auto summaries = cluster_summaries(g, grid);  // checks the thresholds
   m.at_zero = threshold_measures(summaries[0], m.particles);
   for (std::size_t k = 1; k < summaries.size(); ++k) m.thresholds.push_back(threshold_measures(summaries[k], m.particles));
+  const auto readings = shape_conventions(network, g, options.thresholds);
+  for (std::size_t k = 0; k < readings.size(); ++k) {
+    m.thresholds[k].shape_iterated = readings[k].iterated;
+    m.thresholds[k].shape_per_threshold = readings[k].per_threshold;
+    m.thresholds[k].shape_without_pairs = readings[k].without_pairs;
+  }
 
   m.pdf_density.assign(options.pdf.bins, kUndefined);
   if (!g.contact_values.empty()) {
@@ -278,6 +284,14 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
       tr.sp = ensemble_shape_parameter(shape);
       tr.sp_nonzero = nonzero.size();
       if (tr.sp != 0) tr.sp_se = mean_se(nonzero).se;
+      auto reading = [&](double ThresholdMeasures::*field) {
+        std::vector<double> v;
+        for (const auto* m : g) v.push_back(m->thresholds[t].*field);
+        return ensemble_shape_parameter(v);
+      };
+      tr.sp_iterated = reading(&ThresholdMeasures::shape_iterated);
+      tr.sp_per_threshold = reading(&ThresholdMeasures::shape_per_threshold);
+      tr.sp_without_pairs = reading(&ThresholdMeasures::shape_without_pairs);
       tr.in_range = r.in_range;
       out.thresholds.push_back(tr);
     }
@@ -455,6 +469,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
     add(c, "Sp");
     c.push_back("Sp_nonzero");
     c.push_back("in_range");
+    for (const char* n : {"Sp_iterated", "Sp_per_threshold", "Sp_without_pairs"}) c.push_back(n);
     t.thresholds = io::CsvTable(c);
     for (const auto& r : result.thresholds) {
       std::vector<std::string> row{integer(r.stage), csv_number(r.rho), csv_number(r.threshold)};
@@ -467,6 +482,7 @@ EnsembleTables ensemble_tables(const EnsembleResult& result) {
       row.push_back(csv_number(r.sp_se));
       row.push_back(integer(static_cast<long long>(r.sp_nonzero)));
       row.push_back(r.in_range ? "1" : "0");
+      for (double v : {r.sp_iterated, r.sp_per_threshold, r.sp_without_pairs}) row.push_back(csv_number(v));
       t.thresholds.add_row(std::move(row));
     }
   }

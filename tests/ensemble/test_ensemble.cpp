@@ -180,6 +180,36 @@ TEST(Aggregate, ShapeParameterRule) {
   EXPECT_NEAR(*b.sp_se, 0.1, 1e-15);  // sd of {1.2, 1.4} / sqrt 2
 }
 
+TEST(Aggregate, ShapeReadingsFollowTheSameRule) {
+  // Each reading goes through the paper's rule on its own: 0 where at least
+  // half the realizations have 0, else the mean of the non-zero values.
+  std::vector<fe::SnapshotMeasures> ms;
+  const double iterated[] = {0, 0, 0, 1.1};       // 0
+  const double per_threshold[] = {0.5, 0, 0.7, 0};  // half zero: 0
+  const double without_pairs[] = {1.0, 1.2, 0, 1.4};  // 1.2
+  for (int r = 1; r <= 4; ++r) {
+    auto a = make(r, 1, 0.8);
+    a.thresholds[1].shape = 0.9;
+    a.thresholds[1].shape_iterated = iterated[r - 1];
+    a.thresholds[1].shape_per_threshold = per_threshold[r - 1];
+    a.thresholds[1].shape_without_pairs = without_pairs[r - 1];
+    ms.push_back(a);
+  }
+  const auto res = fe::aggregate_ensemble(ms);
+  const auto& row = threshold_row(res, 1, 1.0);
+  EXPECT_DOUBLE_EQ(row.sp, 0.9);
+  EXPECT_EQ(row.sp_iterated, 0.0);
+  EXPECT_EQ(row.sp_per_threshold, 0.0);
+  EXPECT_NEAR(row.sp_without_pairs, 1.2, 1e-15);
+  const auto t = fe::ensemble_tables(res);
+  std::size_t at = t.thresholds.row_count();
+  for (std::size_t k = 0; k < t.thresholds.row_count(); ++k)
+    if (t.thresholds.text(k, "F_th") == "1") at = k;
+  ASSERT_LT(at, t.thresholds.row_count());
+  EXPECT_EQ(t.thresholds.text(at, "Sp_iterated"), "0");
+  EXPECT_EQ(t.thresholds.text(at, "Sp_without_pairs"), "1.2");
+}
+
 TEST(Aggregate, MeanForceCapSetsInRange) {
   std::vector<fe::SnapshotMeasures> ms;
   for (int r = 1; r <= 2; ++r)
@@ -290,7 +320,7 @@ TEST(Tables, HaveEveryDocumentedColumn) {
       {&t.thresholds,
        {"stage", "rho", "F_th", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "S_N", "S_N_se",
         "S_plain_N", "S_plain_N_se", "percolating_share", "Nper_N", "Nper_N_se", "Nper_all_N", "Sp", "Sp_se",
-        "Sp_nonzero", "in_range"}},
+        "Sp_nonzero", "in_range", "Sp_iterated", "Sp_per_threshold", "Sp_without_pairs"}},
       {&t.pdf, {"stage", "rho", "f_lo", "f_hi", "f_mid", "density", "density_se", "in_range"}},
       {&t.transitions,
        {"preset", "dim", "law", "particles", "realizations", "stages", "rho_J", "rho_J_width", "rho_J_base",
@@ -380,6 +410,17 @@ void check_against_library(const ft::ContactNetwork& net) {
   EXPECT_EQ(m.at_zero.percolating, s[0].percolating_clusters > 0);
   EXPECT_DOUBLE_EQ(m.at_zero.nper_N, s[0].percolating_fraction());
   EXPECT_EQ(m.bins.total(), m.h0.size());
+
+  // S_p at every F_th under each reading of the rattler rule, as
+  // shape_conventions gives it on the same statistics graph.
+  const auto readings = ft::shape_conventions(net, g, mo.thresholds);
+  ASSERT_EQ(readings.size(), m.thresholds.size());
+  for (std::size_t k = 0; k < readings.size(); ++k) {
+    EXPECT_EQ(m.thresholds[k].shape, readings[k].single);
+    EXPECT_EQ(m.thresholds[k].shape_iterated, readings[k].iterated);
+    EXPECT_EQ(m.thresholds[k].shape_per_threshold, readings[k].per_threshold);
+    EXPECT_EQ(m.thresholds[k].shape_without_pairs, readings[k].without_pairs);
+  }
 }
 
 }  // namespace

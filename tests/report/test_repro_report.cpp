@@ -51,6 +51,11 @@ struct Synth {
   bool flag_b2_grows = false;
   int particles = 500;
   double phi_c_offset = 0;        // stages.csv phi_c (the per-realization mean) minus the pooled Z/(k2 - Z)
+  // thresholds.csv with the other readings of the rattler rule: Sp_iterated
+  // 0 everywhere (every cluster peels away), Sp_per_threshold 0.9 Sp,
+  // Sp_without_pairs this value.
+  bool readings = false;
+  double sp_without_pairs = 1.0;
 };
 
 Synth make_hertz2d() {
@@ -120,9 +125,12 @@ void write_system(const fs::path& dir, const Synth& s) {
                    "B2_skel_N_se", "TP0_N", "TP0_N_se", "TP1_N", "TP1_N_se", "TP2_N", "TP2_N_se", "TP2_skel_N",
                    "rough_N", "rough_N_se", "weak_N", "weak_N_se", "medium_N", "medium_N_se", "strong_N", "strong_N_se",
                    "percolating_share", "Nper_N", "Nper_N_se", "pdf_above_share", "in_range"});
-  CsvTable thr({"stage", "rho", "F_th", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se", "S_N", "S_N_se",
-                "S_plain_N", "S_plain_N_se", "percolating_share", "Nper_N", "Nper_N_se", "Nper_all_N", "Sp", "Sp_se",
-                "Sp_nonzero", "in_range"});
+  std::vector<std::string> thr_columns{"stage", "rho", "F_th", "B0_N", "B0_N_se", "B1_N", "B1_N_se", "B2_N", "B2_N_se",
+                                       "S_N", "S_N_se", "S_plain_N", "S_plain_N_se", "percolating_share", "Nper_N",
+                                       "Nper_N_se", "Nper_all_N", "Sp", "Sp_se", "Sp_nonzero", "in_range"};
+  if (s.readings)
+    for (const char* c : {"Sp_iterated", "Sp_per_threshold", "Sp_without_pairs"}) thr_columns.push_back(c);
+  CsvTable thr(thr_columns);
   CsvTable pdf({"stage", "rho", "f_lo", "f_hi", "f_mid", "density", "density_se", "in_range"});
   for (int k = 0; k < s.stages; ++k) {
     const double x = rho[k] - s.rho_j;
@@ -157,9 +165,12 @@ void write_system(const fs::path& dir, const Synth& s) {
         sp = s.sp_mid;
       else if (f > 2 + 1e-9)
         sp = 1.0;
-      thr.add_row({st, num(rho[k]), num(f), num(b0f), "0.002", num(b1), "0.001", d3 ? num(flag) : "",
+      std::vector<std::string> row{st, num(rho[k]), num(f), num(b0f), "0.002", num(b1), "0.001", d3 ? num(flag) : "",
                    d3 ? "0.0001" : "", num(sn), "0.001", num(x < 0 && s.s_plain_below >= 0 ? s.s_plain_below : sn / 2), "0.001", percf ? "1" : "0",
-                   percf ? num(nper) : "", percf ? "0.01" : "", percf ? num(nper) : "0", num(sp), "0.01", "4", "1"});
+                   percf ? num(nper) : "", percf ? "0.01" : "", percf ? num(nper) : "0", num(sp), "0.01", "4", "1"};
+      if (s.readings)
+        for (double v : {0.0, 0.9 * sp, s.sp_without_pairs}) row.push_back(num(v));
+      thr.add_row(std::move(row));
     }
     double norm = 0;
     std::vector<double> dens(60);
@@ -380,6 +391,30 @@ TEST(ReproReport, SpAndPercolationCriteriaFail) {
   EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
+}
+
+TEST(ReproReport, SpReadingsOfTheRattlerRuleAreWeighed) {
+  // Short open paths fail F4 under today's rule; left without their
+  // two-particle clusters, both 2D systems are at 1.
+  Synth h = make_hertz2d();
+  h.sp_below = 0.6;
+  h.s_plain_below = 2.5 / 500;
+  h.readings = true;
+  Synth l = make_linear2d();
+  l.readings = true;
+  Synth d = make_hertz3d();
+  d.readings = true;
+  const std::string md = run_report(write_set("readings", h, l, d));
+  EXPECT_EQ(verdict_of(md, "F4"), "does not hold");
+  EXPECT_NE(md.find("mean S_p over the same entries where it is not 0: 2d-hertz rattlers removed until none is left no "
+                    "value, rattlers decided at each F_th 0.540 ("),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Within 1 ± 0.10 in every system: two-particle clusters left out"), std::string::npos);
+  // Without the columns (older data) the sentence is not there.
+  h.readings = false;
+  const std::string plain = run_report(write_set("no-readings", h, make_linear2d(), make_hertz3d()));
+  EXPECT_EQ(plain.find("other readings of the rattler rule"), std::string::npos);
 }
 
 TEST(ReproReport, GrowingFlagB2MatchesToo) {

@@ -74,6 +74,10 @@ struct ThresholdMeasures {
   bool percolating = false;
   double nper_N = 0;                          // N_per / N (0 if none percolates)
   double shape = 0;                           // the snapshot's S_p bar: sum e / sum s over every cluster
+  // The same under the other readings of the rattler rule
+  // (topology::ShapeConventions): iterated removal, removal at F_th, and
+  // without two-particle clusters.
+  double shape_iterated = 0, shape_per_threshold = 0, shape_without_pairs = 0;
 };
 
 struct SnapshotMeasures {
@@ -167,6 +171,9 @@ struct ThresholdRow {
   double sp = 0;              // the paper's S_p rule
   std::optional<double> sp_se;
   std::size_t sp_nonzero = 0;
+  // The paper's rule over realizations applied to the other readings
+  // (ThresholdMeasures::shape_iterated and so on).
+  double sp_iterated = 0, sp_per_threshold = 0, sp_without_pairs = 0;
   bool in_range = true;
 };
 

@@ -177,6 +177,38 @@ std::string axes_name(std::uint8_t axes);
 // Throws InputError for an empty list.
 double ensemble_shape_parameter(std::span<const double> per_realization);
 
+// --- S_p by convention ----------------------------------------------------
+
+// The snapshot's S_p bar (sum e / sum s over its clusters) under the readings
+// of "clusters without rattlers" that a reader of the paper could mean
+// (docs/statistics.md, "S_p by convention"). Every reading uses the scale of
+// the statistics graph (forces / <F> of the contacts the single-pass rule
+// keeps), so a threshold means the same force in all of them; a value is 0
+// when the reading leaves no cluster, as ClusterSummary::shape stores it.
+struct ShapeConventions {
+  Force threshold = 0;
+  // The clusters of the statistics graph: its rattler rule (by default
+  // particles with fewer than 2 contacts, wall contacts counting, dropped
+  // once on the input network). Equals ClusterSummary::shape at F_th.
+  double single = 0;
+  // The rule repeated until every kept particle has at least 2 contacts
+  // with kept particles or walls, so dangling chains peel off whole. This
+  // and the next reading apply whatever the graph's RattlerPolicy.
+  double iterated = 0;
+  // The rule at the threshold itself: a particle is dropped when fewer than
+  // 2 of its contacts exceed F_th (its wall contacts counting as the
+  // graph's WallRule counts them), once, whatever it has below F_th.
+  double per_threshold = 0;
+  // single, leaving out the clusters of two particles.
+  double without_pairs = 0;
+};
+
+// One entry per threshold, in the order given. The network must be the one g
+// was built from. Throws InputError for a negative or NaN threshold, or a
+// network of another size than g's.
+std::vector<ShapeConventions> shape_conventions(const ContactNetwork& network, const StatsGraph& g,
+                                                std::span<const Force> thresholds);
+
 // --- force PDF ---------------------------------------------------------------
 
 struct HistogramOptions {
