@@ -744,8 +744,8 @@ void add_refine_option(CLI::App& app, Config& cfg) {
   app.add_option("--refine-step", cfg.refine_step,
                  "Refine each realization's jamming jump with measurement-only sub-stages of this step in packing "
                  "fraction, from the state at the lower end of its steepest rise of Z (default: an ensemble the preset's, "
-                 "0.0025; a single run 0, off); the main stages are unchanged; the sub-stages are in the checkpoint, and "
-                 "an ensemble writes them to OUT/run-rr/refine.csv")
+                 "0.0025; a single run 0, off); the main stages are unchanged; the sub-stages are in the checkpoint and in "
+                 "OUT/refine.csv (an ensemble: OUT/run-rr/refine.csv)")
       ->check(CLI::Range(0.0, 1.0));
 }
 

@@ -263,6 +263,12 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     return 0;
   }
   log.end(status, "finished");
+  // A run that refined its jamming jump (--refine-step) keeps the sub-stages
+  // beside stages.csv too, as an ensemble keeps its realizations' (run-rr/refine.csv).
+  if (cfg.refine_step > 0 && proto.refinement().watched) {
+    const std::string text = dem::refinement_csv(proto.refinement());
+    forcenet::io::write_file_atomically(out / "refine.csv", [&](std::ostream& o) { o << text; });
+  }
   // The summary of the last snapshot, on stdout.
   std::printf("%s: %dD, %zu particles, rho = %.4f, Z = %.3f, <F> = %.6g (m_bar d_ave / tau_c^2), wall pressure %.6g\n",
               (out / (stage_name(r.stage) + ".contacts")).string().c_str(), D, r.network.particle_count(), r.rho,

@@ -156,6 +156,27 @@ TEST(EnsembleCli, RealizationIsTheSingleRunAndIsAdopted) {
   ran(single_run(kTiny + " --seed 2", dir / "plain"));
   EXPECT_EQ(read_text(dir / "plain" / "checkpoint.bin").find("FNREFIN"), std::string::npos);
   EXPECT_NE(read_text(dir / "single" / "checkpoint.bin").find("FNREFIN"), std::string::npos);
+  // The refining single run writes its sub-stages as the ensemble writes its
+  // realization's, but for the times it measured (the ensemble reads them
+  // back from the checkpoint, which keeps no times: empty there).
+  ASSERT_TRUE(fs::exists(dir / "single" / "refine.csv"));
+  {
+    const auto mine = forcenet::io::read_csv_table(dir / "single" / "refine.csv");
+    const auto theirs = forcenet::io::read_csv_table(dir / "e" / "run-02" / "refine.csv");
+    ASSERT_EQ(mine.columns(), theirs.columns());
+    ASSERT_EQ(mine.row_count(), theirs.row_count());
+    EXPECT_GT(mine.row_count(), 0u);
+    for (std::size_t r = 0; r < mine.row_count(); ++r)
+      for (const auto& c : mine.columns()) {
+        if (c == "wall_seconds") {
+          EXPECT_FALSE(mine.text(r, c).empty());
+          EXPECT_TRUE(theirs.text(r, c).empty());
+        } else {
+          EXPECT_EQ(mine.text(r, c), theirs.text(r, c)) << c << " row " << r;
+        }
+      }
+  }
+  EXPECT_FALSE(fs::exists(dir / "plain" / "refine.csv"));
   // A run made by hand in the layout (with extra files) is adopted as complete.
   fs::create_directories(dir / "adopt");
   fs::copy(dir / "single", dir / "adopt" / "run-02", fs::copy_options::recursive);
