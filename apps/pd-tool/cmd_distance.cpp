@@ -38,6 +38,7 @@ struct Options {
   int hom_dim = -1;  // -1: every dimension (pairs, series); 0 for a matrix
   std::string metric = forcenet::frontend::defaults::metric;
   double p = forcenet::frontend::defaults::wasserstein_p;
+  bool p_given = false;  // --p on the command line (the bottleneck distance has no order)
   std::string essential = forcenet::frontend::defaults::essential;
   int jobs = 0;
   std::string output;
@@ -103,6 +104,9 @@ ft::DistanceOptions distance_options(const Options& o) {
   d.essential = o.essential == "cap" ? ft::EssentialPolicy::Cap : ft::EssentialPolicy::Match;
   if (d.metric == ft::Metric::Wasserstein && !(o.p >= 1 && std::isfinite(o.p)))
     throw forcenet::InputError("--p must be a finite number >= 1, got " + number(o.p));
+  if (d.metric == ft::Metric::Bottleneck && o.p_given)
+    throw forcenet::InputError("--p is the order of the Wasserstein distance; the bottleneck distance has none "
+                               "(drop --p, or add --metric wasserstein)");
   return d;
 }
 
@@ -231,7 +235,14 @@ void add_distance_command(CLI::App& app) {
   cmd->add_option("--metric", o->metric, "Distance")
       ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
-  cmd->add_option("--p", o->p, "Order of the Wasserstein distance W_p (p >= 1)")->capture_default_str();
+  cmd->add_option_function<double>(
+         "--p",
+         [o](double p) {
+           o->p = p;
+           o->p_given = true;
+         },
+         "Order of the Wasserstein distance W_p (p >= 1; only with --metric wasserstein)")
+      ->default_str(std::to_string(forcenet::frontend::defaults::wasserstein_p));
   cmd->add_option("--essential", o->essential,
                   "Essential classes: matched among themselves by birth (match; infinite if their numbers "
                   "differ) or taken as points (b, 0) (cap)")

@@ -26,6 +26,7 @@ struct Options {
   int hom_dim = 1;
   std::string metric = "wasserstein";
   double p = forcenet::frontend::defaults::wasserstein_p;
+  bool p_given = false;  // --p on the command line (the bottleneck matching has no order)
   double min_persistence = 0;
   std::string output;
 };
@@ -61,6 +62,9 @@ std::string number(double v) { return format_number(v); }
 void run(const Options& o) {
   if (!(o.p >= 1 && std::isfinite(o.p))) throw forcenet::InputError("--p must be a finite number >= 1, got " + number(o.p));
   if (!(o.min_persistence >= 0)) throw forcenet::InputError("--min-persistence must be >= 0");
+  if (o.metric == "bottleneck" && o.p_given)
+    throw forcenet::InputError("--p is the order of the Wasserstein distance; the bottleneck matching has none "
+                               "(drop --p, or use --metric wasserstein)");
   ft::DistanceOptions d;
   d.metric = o.metric == "bottleneck" ? ft::Metric::Bottleneck : ft::Metric::Wasserstein;
   d.p = o.p;
@@ -132,7 +136,14 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--metric", o->metric, "Whose optimal matching links consecutive diagrams")
       ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
-  cmd->add_option("--p", o->p, "Order of the Wasserstein distance W_p (p >= 1)")->capture_default_str();
+  cmd->add_option_function<double>(
+         "--p",
+         [o](double p) {
+           o->p = p;
+           o->p_given = true;
+         },
+         "Order of the Wasserstein distance W_p (p >= 1; only with --metric wasserstein)")
+      ->default_str(std::to_string(forcenet::frontend::defaults::wasserstein_p));
   cmd->add_option("--min-persistence", o->min_persistence,
                   "Leave out points shorter than this (in the filtration's force units) before matching")
       ->capture_default_str();

@@ -143,6 +143,7 @@ TEST_F(PdToolDistance, BadInputIsOneLineAndExitTwo) {
   const auto a = write_arg("a.contacts", kA), b = write_arg("b.contacts", kB);
   expect_one_line_error(tool("distance " + a), "at least two inputs");
   expect_one_line_error(tool("distance " + a + " " + b + " --metric wasserstein --p 0.5"), "--p must be");
+  expect_one_line_error(tool("distance " + a + " " + b + " --p 3"), "the bottleneck distance has none");
   expect_one_line_error(tool("distance " + a + " " + write_arg("bad.json", "{\"format\":\"forcenet-diagrams\",\n\"version\":1,\n]")),
                         "bad.json:3: invalid JSON");
   expect_one_line_error(tool("distance " + a + " " + write_arg("bad.contacts", "1 2 abc\n")), "bad.contacts:1: field 3");

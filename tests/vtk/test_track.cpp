@@ -132,6 +132,8 @@ TEST_F(Track, AVineEndsWhenItsPointGoesToTheDiagonal) {
 TEST_F(Track, BadOptionsAreOneLineRefusals) {
   write("run/s0.contacts", std::string("# dim 2\n") + loop(1, 5.0, 1.0));
   expect_one_line_error(tool("track " + shell_quote(path("run")) + " --metric wasserstein --p 0.5"), "--p");
+  expect_one_line_error(tool("track " + shell_quote(path("run")) + " --metric bottleneck --p 3"),
+                        "the bottleneck matching has none");
   expect_one_line_error(tool("track " + shell_quote(path("run")) + " --hom-dim 2"), "--hom-dim 2");
   expect_one_line_error(tool("track " + shell_quote(path("missing"))), "missing");
 }
