@@ -7,7 +7,7 @@ from . import _whole, _real, _text
 
 # compress-demo's options that compress() takes as keywords.
 _OVERRIDES = ("integrator", "dt", "restitution", "mu", "relax_window", "rho_max", "mean_force_cap", "damping_limit",
-              "threads")
+              "threads", "refine_step")
 
 
 class Stage:
@@ -18,7 +18,12 @@ class Stage:
     total_steps, relax_windows, relaxed, wall_seconds, last; betti and
     total_persistence (per dimension at threshold 0, as compress-demo's table, or
     None with topology=False); provenance (the header line of its files); network
-    (a ContactNetwork with positions and radii, in simulation units).
+    (a ContactNetwork with positions and radii, in simulation units);
+    refinement: on the last stage of a run with refine_step, where it jammed
+    (a dict: step, bracketed, note, stages and bracket (the steepest stage pair
+    and its rho), Z, z_half, refined (lo, hi) and rho_J from the probes, fine
+    and fine_rho_J from the steps (None where there is none), sub_stages, one
+    dict each); None otherwise.
     """
 
     def __init__(self, values):
@@ -44,7 +49,11 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
     --relax-window 2000`` byte for byte.
 
     overrides (compress-demo's options): integrator, dt, restitution, mu,
-    relax_window, rho_max, mean_force_cap, damping_limit, threads.
+    relax_window, rho_max, mean_force_cap, damping_limit, threads, refine_step.
+    refine_step: after the last stage, locate the jamming jump to this step in
+    rho with measurement-only sub-stages (compress-demo --refine-step; 0, the
+    default, off); the last Stage's refinement holds the result and out_dir
+    gets refine.csv.
     threads: threads stepping this one simulation (compress-demo --threads,
     1 to 256); the stages are bit-identical whatever the count.
     out_dir: also write compress-demo's files there (run.txt, stage-NNN.contacts

@@ -106,12 +106,49 @@ public:
       d["total_persistence"] = py::none();
     }
     d["topology_error"] = topo.error;
+    d["refinement"] = r.last && setup_.preset.protocol.refine_step > 0 ? refinement_dict(proto_.refinement())
+                                                                        : py::object(py::none());
     d["provenance"] = provenance(r);
     d["network"] = std::make_shared<ft::ContactNetwork>(std::move(r.network));
     return d;
   }
 
 private:
+  // The refinement of the jamming jump (refine_step > 0), after the last stage.
+  static py::dict refinement_dict(const dem::Refinement& f) {
+    py::dict d;
+    d["step"] = f.step;
+    d["bracketed"] = f.bracketed;
+    d["note"] = f.note;
+    d["stages"] = py::make_tuple(f.lo_stage, f.hi_stage);
+    d["bracket"] = py::make_tuple(f.lo_rho, f.hi_rho);
+    d["Z"] = py::make_tuple(f.lo_z, f.hi_z);
+    d["z_half"] = f.z_half;
+    const bool refined = f.bracketed && f.done;
+    d["refined"] = refined ? py::object(py::make_tuple(f.refined_lo, f.refined_hi)) : py::object(py::none());
+    d["rho_J"] = refined ? py::object(py::float_(f.rho_j())) : py::object(py::none());
+    d["fine"] = refined && f.fine_jammed ? py::object(py::make_tuple(f.fine_lo, f.fine_hi)) : py::object(py::none());
+    d["fine_rho_J"] = refined && f.fine_jammed ? py::object(py::float_(f.fine_rho_j())) : py::object(py::none());
+    py::list subs;
+    for (const auto& x : f.sub_stages) {
+      py::dict e;
+      e["sub_stage"] = x.sub_stage;
+      e["kind"] = x.probe ? "probe" : "step";
+      e["target_rho"] = x.target_rho;
+      e["rho"] = x.rho;
+      e["Z"] = x.mean_contact_number;
+      e["jammed"] = x.jammed;
+      e["mean_force"] = x.mean_force;
+      e["pressure"] = x.pressure;
+      e["relax_windows"] = x.relax_windows;
+      e["relaxed"] = x.relaxed;
+      e["wall_seconds"] = x.wall_seconds;
+      subs.append(e);
+    }
+    d["sub_stages"] = subs;
+    return d;
+  }
+
   std::string provenance(const dem::StageResult& r) const {
     return StageWriter::provenance(setup_.preset.name, setup_.preset.size, seed_, r);
   }
@@ -123,6 +160,11 @@ private:
     writer_->add_row(r, topo);
     writer_->write_table();
     io::write_file_atomically(*out_ / "checkpoint.bin", [&](std::ostream& o) { proto_.save(o); });
+    // compress-demo --refine-step's OUT/refine.csv, after the last stage.
+    if (r.last && setup_.preset.protocol.refine_step > 0 && proto_.refinement().watched) {
+      const std::string text = dem::refinement_csv(proto_.refinement());
+      io::write_file_atomically(*out_ / "refine.csv", [&](std::ostream& o) { o << text; });
+    }
   }
 
   dem::RunSetup setup_;
@@ -140,6 +182,7 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
   dem::RunOptions o;
   o.preset = preset;
   o.size = size;
+  double refine_step = 0;  // as a single compress-demo run: no refinement of rho_J unless asked
   for (auto [key_h, v] : overrides) {
     const auto key = py::str(key_h).cast<std::string>();
     if (v.is_none()) continue;
@@ -158,8 +201,9 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
       else if (key == "rho_max") o.rho_max = v.cast<double>();
       else if (key == "mean_force_cap") o.mean_force_cap = v.cast<double>();
       else if (key == "damping_limit") o.damping_limit = v.cast<double>();
+      else if (key == "refine_step") refine_step = v.cast<double>();
       else throw InputError("unknown option '" + key + "' (integrator, dt, restitution, mu, relax_window, rho_max, "
-                            "mean_force_cap, damping_limit, threads)");
+                            "mean_force_cap, damping_limit, threads, refine_step)");
     } catch (const py::cast_error&) {
       throw InputError(key + ": expected a number" + std::string(key == "integrator" ? " (verlet or gear)" : ""));
     }
@@ -169,7 +213,7 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
   if (o.damping_limit < 0 && overrides.contains("damping_limit") && !overrides["damping_limit"].is_none())
     throw InputError("damping_limit must be a number >= 0");
   auto setup = dem::make_run_setup(o, seed);
-  setup.preset.protocol.refine_step = 0;  // as a single compress-demo run: no refinement of rho_J
+  setup.preset.protocol.refine_step = refine_step;
   std::optional<fs::path> out;
   if (!out_dir.is_none()) out = py::str(out_dir).cast<std::string>();
   if (setup.preset.dim == 2) return std::make_unique<CompressionOf<2>>(setup, seed, topology, out);

@@ -108,6 +108,40 @@ def test_two_threads_give_the_same_stages(python_run, tmp_path):
     assert untimed(out / "stages.csv") == untimed(out2 / "stages.csv")
 
 
+def test_refine_step_as_compress_demo(tmp_path):
+    # The refinement of a single run: the same sub-stages as compress-demo
+    # --refine-step (refine.csv but its measured wall_seconds), and the result
+    # on the last stage.
+    tiny = dict(preset="2d-hertz", size="small", seed=2, rho_max=0.60, relax_window=2000)
+    demo = tmp_path / "demo"
+    cli("compress-demo", "--preset", "2d-hertz", "--size", "small", "--seed", 2, "--rho-max", 0.60,
+        "--relax-window", 2000, "--refine-step", 0.0025, "--out-dir", demo)
+    out = tmp_path / "py"
+    stages = list(forcenet.dem.compress(**tiny, refine_step=0.0025, out_dir=out))
+    assert all(s.refinement is None for s in stages[:-1])
+    f = stages[-1].refinement
+    assert f["step"] == 0.0025 and f["bracketed"]
+    lo, hi = f["bracket"]
+    assert lo < f["rho_J"] < hi
+    assert f["refined"][1] - f["refined"][0] <= 0.0025 + 1e-3
+    assert [e["kind"] for e in f["sub_stages"]].count("probe") == 3
+    for name in ("checkpoint.bin", "stage-005.contacts"):
+        assert (out / name).read_bytes() == (demo / name).read_bytes(), name
+
+    def untimed(path):
+        rows = [line.split(",") for line in path.read_text().splitlines()]
+        drop = rows[0].index("wall_seconds")
+        return [r[:drop] + r[drop + 1:] for r in rows]
+
+    assert untimed(out / "refine.csv") == untimed(demo / "refine.csv")
+    # Without it there is no refinement and no refine.csv.
+    plain = tmp_path / "plain"
+    assert list(forcenet.dem.compress(**tiny, out_dir=plain))[-1].refinement is None
+    assert not (plain / "refine.csv").exists()
+    with pytest.raises(ValueError, match="refine_step"):
+        forcenet.dem.compress(**tiny, refine_step=0.05)
+
+
 def test_bad_arguments_fail_at_the_call(tmp_path):
     with pytest.raises(ValueError, match="preset"):
         forcenet.dem.compress(preset="4d-hertz")
