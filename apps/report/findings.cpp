@@ -440,8 +440,13 @@ std::string sp_readings_text(const std::vector<std::pair<std::string, SpNearOne>
   std::ostringstream r;
   bool any = false;
   std::array<bool, 3> near{true, true, true};
+  std::vector<std::string> without;  // measurable systems whose data have no such columns
   for (const auto& [name, sp] : sps) {
-    if (!sp.measurable || !sp.has_readings) continue;
+    if (!sp.measurable) continue;
+    if (!sp.has_readings) {
+      without.push_back(name);
+      continue;
+    }
     r << (any ? "; " : " Under the other readings of the rattler rule (thresholds.csv Sp_iterated, Sp_per_threshold, "
                        "Sp_without_pairs), mean S_p over the same entries where it is not 0: ")
       << name;
@@ -461,10 +466,16 @@ std::string sp_readings_text(const std::vector<std::pair<std::string, SpNearOne>
   std::vector<std::string> good;
   for (std::size_t q = 0; q < kSpReadings.size(); ++q)
     if (near[q]) good.push_back(kSpReadingNames[q]);
+  if (!without.empty()) {
+    r << " (";
+    for (std::size_t k = 0; k < without.size(); ++k) r << (k ? ", " : "") << without[k];
+    r << ": not in " << (without.size() == 1 ? "its" : "their") << " data, which predate these columns)";
+  }
+  const std::string where = without.empty() ? "in every system" : "in every system that has them";
   r << ". ";
-  if (good.empty()) r << "None of them gives a mean S_p within 1 ± " << fixed(c.sp_mean_band, 2) << " in every system.";
+  if (good.empty()) r << "None of them gives a mean S_p within 1 ± " << fixed(c.sp_mean_band, 2) << " " << where << ".";
   else {
-    r << "Within 1 ± " << fixed(c.sp_mean_band, 2) << " in every system: ";
+    r << "Within 1 ± " << fixed(c.sp_mean_band, 2) << " " << where << ": ";
     for (std::size_t k = 0; k < good.size(); ++k) r << (k ? "; " : "") << good[k];
     r << " (the mean alone: the share criterion is not applied to these readings).";
   }

@@ -411,8 +411,13 @@ TEST(ReproReport, SpReadingsOfTheRattlerRuleAreWeighed) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("Within 1 ± 0.10 in every system: two-particle clusters left out"), std::string::npos);
-  // Without the columns (older data) the sentence is not there.
+  // A system without the columns (older data) is named; with none the sentence is not there.
   h.readings = false;
+  const std::string mixed = run_report(write_set("some-readings", h, l, d));
+  EXPECT_NE(mixed.find("(2d-hertz: not in its data, which predate these columns). Within 1 ± 0.10 in every system "
+                       "that has them: rattlers decided at each F_th; two-particle clusters left out"),
+            std::string::npos)
+      << mixed;
   const std::string plain = run_report(write_set("no-readings", h, make_linear2d(), make_hertz3d()));
   EXPECT_EQ(plain.find("other readings of the rattler rule"), std::string::npos);
 }
