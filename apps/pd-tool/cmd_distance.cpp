@@ -104,9 +104,7 @@ ft::DistanceOptions distance_options(const Options& o) {
   d.essential = o.essential == "cap" ? ft::EssentialPolicy::Cap : ft::EssentialPolicy::Match;
   if (d.metric == ft::Metric::Wasserstein && !(o.p >= 1 && std::isfinite(o.p)))
     throw forcenet::InputError("--p must be a finite number >= 1, got " + number(o.p));
-  if (d.metric == ft::Metric::Bottleneck && o.p_given)
-    throw forcenet::InputError("--p is the order of the Wasserstein distance; the bottleneck distance has none "
-                               "(drop --p, or add --metric wasserstein)");
+  if (d.metric == ft::Metric::Bottleneck && o.p_given) reject_bottleneck_p("distance");
   return d;
 }
 
@@ -235,14 +233,7 @@ void add_distance_command(CLI::App& app) {
   cmd->add_option("--metric", o->metric, "Distance")
       ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
-  cmd->add_option_function<double>(
-         "--p",
-         [o](double p) {
-           o->p = p;
-           o->p_given = true;
-         },
-         "Order of the Wasserstein distance W_p (p >= 1; only with --metric wasserstein)")
-      ->default_str(std::to_string(forcenet::frontend::defaults::wasserstein_p));
+  add_wasserstein_p_option(*cmd, o->p, o->p_given);
   cmd->add_option("--essential", o->essential,
                   "Essential classes: matched among themselves by birth (match; infinite if their numbers "
                   "differ) or taken as points (b, 0) (cap)")

@@ -62,9 +62,7 @@ std::string number(double v) { return format_number(v); }
 void run(const Options& o) {
   if (!(o.p >= 1 && std::isfinite(o.p))) throw forcenet::InputError("--p must be a finite number >= 1, got " + number(o.p));
   if (!(o.min_persistence >= 0)) throw forcenet::InputError("--min-persistence must be >= 0");
-  if (o.metric == "bottleneck" && o.p_given)
-    throw forcenet::InputError("--p is the order of the Wasserstein distance; the bottleneck matching has none "
-                               "(drop --p, or use --metric wasserstein)");
+  if (o.metric == "bottleneck" && o.p_given) reject_bottleneck_p("matching");
   ft::DistanceOptions d;
   d.metric = o.metric == "bottleneck" ? ft::Metric::Bottleneck : ft::Metric::Wasserstein;
   d.p = o.p;
@@ -136,14 +134,7 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--metric", o->metric, "Whose optimal matching links consecutive diagrams")
       ->check(CLI::IsMember(forcenet::frontend::choices::metric))
       ->capture_default_str();
-  cmd->add_option_function<double>(
-         "--p",
-         [o](double p) {
-           o->p = p;
-           o->p_given = true;
-         },
-         "Order of the Wasserstein distance W_p (p >= 1; only with --metric wasserstein)")
-      ->default_str(std::to_string(forcenet::frontend::defaults::wasserstein_p));
+  add_wasserstein_p_option(*cmd, o->p, o->p_given);
   cmd->add_option("--min-persistence", o->min_persistence,
                   "Leave out points shorter than this (in the filtration's force units) before matching")
       ->capture_default_str();

@@ -161,6 +161,22 @@ void add_jobs_option(CLI::App& cmd, int& jobs, const std::string& what) {
 
 int thread_count(int jobs) { return jobs > 0 ? jobs : tbb::this_task_arena::max_concurrency(); }
 
+void add_wasserstein_p_option(CLI::App& cmd, double& p, bool& given) {
+  cmd.add_option_function<double>(
+         "--p",
+         [&p, &given](double value) {
+           p = value;
+           given = true;
+         },
+         "Order of the Wasserstein distance W_p (p >= 1; only with --metric wasserstein)")
+      ->default_str(std::to_string(forcenet::frontend::defaults::wasserstein_p));
+}
+
+void reject_bottleneck_p(const std::string& what) {
+  throw forcenet::InputError("--p is the order of the Wasserstein distance; the bottleneck " + what +
+                             " has none (drop --p, or use --metric wasserstein)");
+}
+
 namespace {
 
 // Coin graphs (the contact graphs of non-overlapping disks) are planar, so a

@@ -88,6 +88,11 @@ CLI::Validator spatial_dimension();
 void add_jobs_option(CLI::App& cmd, int& jobs, const std::string& what);
 // The threads to use for -j N.
 int thread_count(int jobs);
+// --p P: the order of the Wasserstein distance; given is set when the command
+// line has it (with the bottleneck metric it is then an error, not ignored).
+void add_wasserstein_p_option(CLI::App& cmd, double& p, bool& given);
+// The error for --p with the bottleneck metric (what: "distance" or "matching").
+[[noreturn]] void reject_bottleneck_p(const std::string& what);
 
 // A network whose dimension neither a header nor positions gave (and no
 // --dim): refused if it cannot be a 2D contact network (more contacts or

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "forcenet/error.hpp"
+#include "rattler_rule.hpp"
 #include "union_find.hpp"
 
 namespace forcenet::topology {
@@ -112,19 +113,8 @@ StatsGraph build_stats_graph(const ContactNetwork& network, const StatsOptions& 
   s.walls = options.walls;
 
   // The rattler rule again, because the degrees below need the kept set that
-  // build_filtration does not return. The check makes the two agree for good.
-  std::vector<unsigned char> keep(network.particle_count(), 1);
-  std::size_t removed = 0;
-  if (f.rattlers == RattlerPolicy::Remove) {
-    const auto degree = network.degrees(/*count_walls=*/true);
-    for (std::size_t p = 0; p < degree.size(); ++p)
-      if (degree[p] < 2) {
-        keep[p] = 0;
-        ++removed;
-      }
-  }
-  if (removed != s.graph.rattlers_removed)
-    throw Error("internal error: statistics and filtration disagree on the rattlers");
+  // build_filtration does not return.
+  const auto keep = detail::rattler_keep(network, f.rattlers, s.graph.rattlers_removed, "statistics");
 
   std::vector<std::uint32_t> kept_index(network.particle_count(), kNone);
   std::uint32_t kept = 0;

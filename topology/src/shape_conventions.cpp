@@ -6,6 +6,7 @@
 
 #include "forcenet/error.hpp"
 #include "forcenet/topology/network_stats.hpp"
+#include "rattler_rule.hpp"
 #include "union_find.hpp"
 
 namespace forcenet::topology {
@@ -13,25 +14,6 @@ namespace forcenet::topology {
 namespace {
 
 using Keep = std::vector<unsigned char>;
-
-// The particles the statistics graph keeps: those at the end of one of its
-// edges or in its degree list are not enough (a kept particle may have only
-// zero-force contacts), so the rule is applied again as the graph applied it
-// and checked against the graph's count.
-Keep single_pass(const ContactNetwork& network, const StatsGraph& g) {
-  Keep keep(network.particle_count(), 1);
-  if (g.graph.rattlers_removed == 0) return keep;
-  const auto degree = network.degrees(/*count_walls=*/true);
-  std::size_t removed = 0;
-  for (std::size_t p = 0; p < degree.size(); ++p)
-    if (degree[p] < 2) {
-      keep[p] = 0;
-      ++removed;
-    }
-  if (removed != g.graph.rattlers_removed)
-    throw Error("internal error: S_p conventions and the statistics graph disagree on the rattlers");
-  return keep;
-}
 
 // Drops particles with fewer than 2 contacts among kept particles (every
 // contact, zero-force ones too, as the single-pass rule counts them) and
@@ -132,7 +114,10 @@ std::vector<ShapeConventions> shape_conventions(const ContactNetwork& network, c
   if (network.particle_count() != g.graph.particles)
     throw InputError("S_p conventions: the network has " + std::to_string(network.particle_count()) +
                      " particles, its statistics graph " + std::to_string(g.graph.particles));
-  const Keep once = single_pass(network, g);
+  // The statistics graph's own kept set: the graph does not record its
+  // policy, but with none removed Remove keeps every particle, as Keep does.
+  const auto policy = g.graph.rattlers_removed > 0 ? RattlerPolicy::Remove : RattlerPolicy::Keep;
+  const Keep once = detail::rattler_keep(network, policy, g.graph.rattlers_removed, "S_p conventions");
   const Keep peeled = iterated(network);
   const Force scale = g.graph.scale;
   std::vector<ShapeConventions> out;
