@@ -4,6 +4,7 @@ add_library(forcenet_dem
   src/simulation.cpp
   src/dispatch_2d.cpp
   src/dispatch_3d.cpp
+  src/pair_kernel.cpp
   src/neighbour_list.cpp
   src/walls.cpp
   src/startup_checks.cpp
@@ -23,6 +24,16 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
   set_source_files_properties(src/dispatch_2d.cpp src/dispatch_3d.cpp
                               PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
 endif()
+# The pair kernel (src/pair_kernel.hpp) runs the contact law over blocks of
+# contacts that the compiler vectorises. None of these flags changes a value:
+# -fno-math-errno lets GCC vectorise std::sqrt (the DEM never reads errno),
+# -fno-trapping-math lets it turn the Coulomb cap's division into a select
+# (the DEM never enables floating-point traps), and -ffp-contract=off keeps
+# every product and sum a separate rounding, so that a build for a CPU with FMA
+# (-march=native, x86-64-v3) gives the same trajectory bits as the portable
+# default (docs/dem.md, "The pair kernel").
+set(FORCENET_DEM_KERNEL_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off CACHE INTERNAL "")
+target_compile_options(forcenet_dem PRIVATE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:${FORCENET_DEM_KERNEL_FLAGS}>)
 set_target_properties(forcenet_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME forcenet_dem)
 target_include_directories(forcenet_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -14,89 +14,10 @@
 
 #include "contact_law.hpp"
 #include "forcenet/dem/simulation.hpp"
+#include "pair_kernel.hpp"
 #include "wall_contacts.hpp"
 
 namespace forcenet::dem {
-
-namespace detail {
-
-// The per-particle arrays a contact reads and writes, as plain pointers held
-// in registers: through the vectors' members the compiler reloaded every
-// data pointer through `this` on each pair, as a store of a force could, for
-// all it knew, have changed them.
-template <int D>
-struct ParticleArrays {
-  const Real* radius;
-  const Real* inv_mass;
-  const Real* lever;
-  const Vec<D>* v;
-  const Spin<D>* w;
-  Vec<D>* f;
-  Spin<D>* torque;
-};
-
-// One touching pair (r2 < (r_i + r_j)^2): Eq. (1) along the normal and,
-// with friction, Cundall-Strack on the spring xi. Returns the force on i
-// (j gets minus it) and sets tq, the torque factor (torque on i is r_i tq,
-// on j r_j tq) and ft, the tangential force (for the snapshots).
-// cap: the pair's damping caps (normal, tangential; damping_cap()).
-template <class Law, bool Friction, int D, class Contact>
-[[gnu::always_inline]] inline Vec<D> pair_contact(Contact& law, const ParticleArrays<D>& a, std::uint32_t i,
-                                                  std::uint32_t j, const Vec<D>& dx, Real r2, Vec<D>& xi,
-                                                  const std::array<Real, 2>& cap, Real& worst, Real& fn_out,
-                                                  Spin<D>& tq, Vec<D>& ft_out) {
-  using V = Vec<D>;
-  const Real ri = a.radius[i], rj = a.radius[j];
-  const Real dij = ri + rj;
-  const Real r = std::sqrt(r2);
-  // In 3D one division and three products instead of three divisions (Eigen
-  // does not vectorise a 3-vector; in 2D the division is one packed
-  // instruction either way, so 2D keeps it and its bits). This changed the 3D
-  // trajectories' last bits (docs/performance.md, "Issue 16, item 2, second
-  // round").
-  V n;
-  if constexpr (D == 3) n = dx * (1.0 / r);
-  else n = dx / r;
-  const Real overlap = dij - r;
-  worst = std::max(worst, overlap / dij);
-  const Real root = Law::root(overlap);
-  const V vrel = a.v[i] - a.v[j];
-  const Real inv_mass = a.inv_mass[i] + a.inv_mass[j];
-  const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass, cap[0]);
-  fn_out = fn;
-  V force = fn * n;
-  if constexpr (Friction) {
-    const V vc = vrel - spin_cross(ri * a.w[i] + rj * a.w[j], n);
-    const V vt = vc - vc.dot(n) * n;
-    const V ft = law.tangential(xi, n, vt, root, fn, inv_mass + a.lever[i] + a.lever[j], cap[1]);
-    force += ft;
-    tq = -torque_of(n, ft);
-    ft_out = ft;
-  } else {
-    ft_out = V::Zero();
-  }
-  return force;
-}
-
-// The same, adding the force and torque to both particles at once (the
-// one-thread loop).
-template <class Law, bool Friction, int D, class Contact>
-[[gnu::always_inline]] inline Vec<D> pair_contact_add(Contact& law, const ParticleArrays<D>& a, std::uint32_t i,
-                                                      std::uint32_t j, const Vec<D>& dx, Real r2, Vec<D>& xi,
-                                                      const std::array<Real, 2>& cap, Real& worst, Real& fn_out) {
-  Spin<D> tq;
-  Vec<D> ft;
-  const Vec<D> force = pair_contact<Law, Friction>(law, a, i, j, dx, r2, xi, cap, worst, fn_out, tq, ft);
-  if constexpr (Friction) {
-    a.torque[i] += a.radius[i] * tq;
-    a.torque[j] += a.radius[j] * tq;
-  }
-  a.f[i] += force;
-  a.f[j] -= force;
-  return ft;
-}
-
-}  // namespace detail
 
 // Record: also keep each contact's normal and tangential force, for snapshot().
 template <int D>
@@ -155,22 +76,24 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       tk[m] = static_cast<std::uint32_t>(k);
       m += r2 >= dij * dij ? 0 : 1;  // as the one-loop test: a NaN distance counts as touching
     }
-    // Pass 2: the contacts, in list order, so every particle's force is
-    // summed in the same order as by one loop over the list. The springs of
-    // the pairs apart (those between two touching ones) are reset on the way.
+    // Pass 2: the contacts, in blocks of detail::kLanes (pair_kernel.hpp),
+    // their forces added in list order, so every particle's force is summed
+    // in the same order as by one loop over the list. The springs of the
+    // pairs apart (those between two touching ones) are reset on the way.
     std::size_t next = 0;  // the first list pair whose spring is not yet settled
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::uint32_t k = tk[q];
-      if constexpr (Friction)
-        for (; next < k; ++next) springs[next].setZero();
-      next = std::size_t{k} + 1;
-      const std::uint32_t i = pi[k], j = pj[k];
-      const V dx = x[i] - x[j];  // the same bits as in pass 1
-      V unused;
-      V& xi = Friction ? springs[k] : unused;
-      Real fn;
-      detail::pair_contact_add<Law, Friction>(law, arrays, i, j, dx, dx.squaredNorm(), xi, caps[k], worst, fn);
-    }
+    const detail::PairInputs<D> in{arrays, x, pi, pj, caps, springs};
+    detail::contact_blocks<Law, Friction>(law, in, tk, 0, m, worst,
+                                          [&](std::uint32_t k, std::uint32_t i, std::uint32_t j, const V& force,
+                                              const S& tq) {
+                                            if constexpr (Friction) {
+                                              for (; next < k; ++next) springs[next].setZero();
+                                              torque[i] += radius[i] * tq;
+                                              torque[j] += radius[j] * tq;
+                                            }
+                                            next = std::size_t{k} + 1;
+                                            f[i] += force;
+                                            f[j] -= force;
+                                          });
     if constexpr (Friction)
       for (; next < n_pairs; ++next) springs[next].setZero();
   }
@@ -253,22 +176,17 @@ Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
           if constexpr (Friction) pt[k].setZero();
         }
         std::size_t next = b;
-        for (std::size_t q = b; q < m; ++q) {
-          const std::uint32_t k = tk[q];
-          if constexpr (Friction)
-            for (; next < k; ++next) springs[next].setZero();
-          next = std::size_t{k} + 1;
-          const std::uint32_t i = pi[k], j = pj[k];
-          const V dx = x[i] - x[j];
-          V unused;
-          V& xi = Friction ? springs[k] : unused;
-          Real fn;
-          S tq;
-          V ft;
-          pf[k] = detail::pair_contact<Law, Friction>(law, arrays, i, j, dx, dx.squaredNorm(), xi, caps[k], worst, fn,
-                                                      tq, ft);
-          if constexpr (Friction) pt[k] = tq;
-        }
+        const detail::PairInputs<D> in{arrays, x, pi, pj, caps, springs};
+        detail::contact_blocks<Law, Friction>(law, in, tk, b, m, worst,
+                                              [&](std::uint32_t k, std::uint32_t, std::uint32_t, const V& force,
+                                                  const S& tq) {
+                                                if constexpr (Friction) {
+                                                  for (; next < k; ++next) springs[next].setZero();
+                                                  pt[k] = tq;
+                                                }
+                                                next = std::size_t{k} + 1;
+                                                pf[k] = force;
+                                              });
         if constexpr (Friction)
           for (; next < e; ++next) springs[next].setZero();
         return ChunkTally::join(tally, {worst, law.limited, 0});

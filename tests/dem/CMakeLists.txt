@@ -7,6 +7,14 @@ forcenet_add_test(dem_tests
 forcenet_add_test(dem_law_tests SOURCES test_contact_laws.cpp LIBS forcenet::dem)
 target_include_directories(dem_law_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 
+# The pair loop's block kernel (dem/src/pair_kernel.hpp) gives the bits of the
+# scalar kernel, compiled with the library's kernel flags (dem/CMakeLists.txt).
+forcenet_add_test(dem_kernel_tests SOURCES test_pair_kernel.cpp LIBS forcenet::dem)
+target_include_directories(dem_kernel_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+# (-O3 as the library, after forcenet_add_test's -O1: the vectoriser runs at -O3 only.)
+target_compile_options(dem_kernel_tests PRIVATE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:${FORCENET_DEM_KERNEL_FLAGS}>
+                       $<$<CONFIG:Release>:-O3>)
+
 # Input validation: randomized parameter sets (thousands, fixed seeds), the
 # messages, the preset time steps against the stability bound.
 forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forcenet::dem)
@@ -16,6 +24,10 @@ forcenet_add_test(dem_thread_tests SOURCES test_threads.cpp LIBS forcenet::dem)
 
 # Trajectories recorded with commit b2ea051 (tests/data/dem-golden), byte for byte.
 forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
+# The same through the baseline (SSE2) block kernel, which a CPU without AVX2
+# runs: the same bytes (dem/src/pair_kernel.hpp).
+add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests)
+set_tests_properties(dem_golden_baseline_kernel PROPERTIES LABELS unit ENVIRONMENT FORCENET_DEM_KERNEL=baseline)
 
 # Energy without damping: a quick version (unit) and a long one (label long).
 forcenet_add_test(dem_energy_tests SOURCES test_dem_energy.cpp LIBS forcenet::dem)
