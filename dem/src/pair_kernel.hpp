@@ -347,11 +347,28 @@ enum class KernelIsa { Baseline, Avx2 };
 // other value is ignored).
 KernelIsa kernel_isa();
 
+// Without AVX2: the scalar kernel, contact after contact (the blocks in SSE2,
+// two lanes per instruction, were slower than it: 20.4 against 25.0 M
+// particle-steps/s on the dense 2D state, as the gathers cost more than the
+// packed arithmetic saves, and Eigen already packs the 2D vectors).
 template <class Law, bool Friction, ZeroForceRule Rule, int D, class Emit>
 [[gnu::noinline]] void contact_blocks_baseline(ContactLaw<D, Law, Rule>& law, const PairInputs<D>& in,
                                                const std::uint32_t* tk, std::size_t q0, std::size_t q1, Real& worst,
                                                Emit& emit) {
-  contact_blocks_body<Law, Friction>(law, in, tk, q0, q1, worst, emit);
+  for (std::size_t q = q0; q < q1; ++q) {
+    const std::uint32_t k = tk[q];
+    const std::uint32_t i = in.pi[k], j = in.pj[k];
+    const Vec<D> dx = in.x[i] - in.x[j];
+    Vec<D> unused;
+    Vec<D>& xi = Friction ? in.springs[k] : unused;
+    Real fn;
+    Spin<D> tq;
+    Vec<D> ft;
+    const Vec<D> force =
+        pair_contact<Law, Friction>(law, in.a, i, j, dx, dx.squaredNorm(), xi, in.caps[k], worst, fn, tq, ft);
+    if constexpr (!Friction) tq.setZero();
+    emit(k, i, j, force, tq);
+  }
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
