@@ -1,11 +1,13 @@
-// The contact law over blocks of touching pairs (internal to dem/src; used by
-// force_loop.hpp). The scalar kernel (pair_contact) evaluates one contact
-// after another, and its 2- or 3-vectors fill at most one SSE register. Here
-// kLanes contacts are gathered into structure-of-arrays lane arrays, the
-// contact law runs as plain loops over the lanes, which the compiler turns
-// into packed instructions (two lanes per SSE2 instruction, four with AVX2),
-// and the forces are handed back one contact at a time in list order, so each
-// particle's force is still summed in the order of the list.
+// The contact kernels of the pair loop (internal to dem/src; used by
+// force_loop.hpp). pair_contact evaluates one contact; its 2- or 3-vectors
+// fill at most one SSE register. contact_blocks runs the same law over
+// blocks of kLanes touching pairs: each lane loads its own pair's inputs
+// (gathered into vector registers), the law runs as one loop over the lanes
+// that the compiler turns into packed AVX2 instructions (four lanes per
+// instruction), and the forces are handed back one contact at a time in list
+// order, so each particle's force is still summed in the order of the list.
+// The AVX2 copy is chosen at run time (kernel_isa()); without AVX2 the pass is
+// the scalar kernel (in SSE2 the blocks were slower than it).
 //
 // Every lane does exactly the arithmetic of pair_contact, operation for
 // operation and in the same order (Eigen's dot products and norms sum their
@@ -13,12 +15,13 @@
 // a value), so a contact gets the bits the scalar kernel gives it:
 // the branches of the scalar kernel are selects here (the damping caps, the
 // zero-force rule, the Coulomb cap) and the `limited` counter a sum of masks.
-// That needs two things of the build (dem/CMakeLists.txt): no contraction of a
-// product and a sum into one fused multiply-add (-ffp-contract=off, so that a
-// build for a CPU with FMA gives the same bits as one for any x86-64), and
-// -fno-math-errno, without which GCC cannot vectorise std::sqrt (it keeps a
-// scalar call for errno). tests/dem/test_pair_kernel.cpp checks the bits
-// against pair_contact.
+// That needs three things of the build (dem/CMakeLists.txt), none of which
+// changes a value: no contraction of a product and a sum into one fused
+// multiply-add (-ffp-contract=off, so that a build for a CPU with FMA gives
+// the same bits as one for any x86-64), -fno-math-errno, without which GCC
+// cannot vectorise std::sqrt, and -fno-trapping-math, without which it keeps
+// the Coulomb cap's division in a branch. tests/dem/test_pair_kernel.cpp
+// checks the bits against pair_contact (docs/dem.md, "The pair kernel").
 #pragma once
 
 #include <algorithm>
@@ -108,10 +111,9 @@ template <class Law, bool Friction, int D, class Contact>
   return ft;
 }
 
-// Contacts per block: 8 doubles are four SSE2 or two AVX2 registers per lane
-// array, enough for the vectoriser to fill either and few enough that a
-// packing's tail (fewer than kLanes contacts, done by the scalar kernel) is
-// short. Measured: docs/performance.md, "DEM against LAMMPS".
+// Contacts per block: 8 doubles are two AVX2 registers per lane value, and
+// the tail of the list (fewer than kLanes contacts, done by the scalar
+// kernel) stays short.
 inline constexpr int kLanes = 8;
 
 // What a block reads per particle and per list pair (plain pointers, see
@@ -148,14 +150,17 @@ template <class Law, bool Friction, ZeroForceRule Rule, int D>
                                                            const std::uint32_t* __restrict tk, PairBlock<D>& b,
                                                            Real& worst) {
   constexpr int T = PairBlock<D>::T;
-  const Real* __restrict const x = in.x[0].data();
-  const Real* __restrict const v = in.a.v[0].data();
-  const Real* __restrict const w = in.a.w[0].data();
+  // The vectors as arrays of doubles (a fixed-size Eigen vector is its D
+  // coefficients, with no padding: sizeof checked below).
+  static_assert(sizeof(Vec<D>) == D * sizeof(Real) && sizeof(Spin<D>) == T * sizeof(Real));
+  const Real* __restrict const x = reinterpret_cast<const Real*>(in.x);
+  const Real* __restrict const v = reinterpret_cast<const Real*>(in.a.v);
+  const Real* __restrict const w = reinterpret_cast<const Real*>(in.a.w);
   const Real* __restrict const radius = in.a.radius;
   const Real* __restrict const inv_mass = in.a.inv_mass;
   const Real* __restrict const lever = in.a.lever;
-  const Real* __restrict const caps = in.caps[0].data();
-  const Real* __restrict const springs = in.springs[0].data();
+  const Real* __restrict const caps = reinterpret_cast<const Real*>(in.caps);
+  const Real* __restrict const springs = reinterpret_cast<const Real*>(in.springs);
   const std::uint32_t* __restrict const pi = in.pi;
   const std::uint32_t* __restrict const pj = in.pj;
   constexpr int W = kLanes;
