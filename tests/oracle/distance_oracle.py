@@ -95,8 +95,10 @@ def read_diagrams(path):
 
 
 def run_matrix(tool, files, dim, metric, p, cap):
-    args = [tool, "distance", "--matrix", "--hom-dim", str(dim), "--metric", metric, "--p", repr(p),
-            "--essential", "cap" if cap else "match"] + files
+    # --p only for W_p: pd-tool refuses an order for the bottleneck distance.
+    order = ["--p", repr(p)] if metric == "wasserstein" else []
+    args = [tool, "distance", "--matrix", "--hom-dim", str(dim), "--metric", metric] + order + [
+        "--essential", "cap" if cap else "match"] + files
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     rows = [line.split(",") for line in out.strip().split("\n")][1:]
     return [[float(v) for v in row[1:]] for row in rows]
