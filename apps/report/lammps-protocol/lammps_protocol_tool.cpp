@@ -54,6 +54,7 @@ struct SetupArgs {
   std::uint64_t relax_window = 0;  // 0: the preset's
   double rho_max = 0;           // 0: the preset's
   double reference_overlap = 0.03;
+  long restart_windows = -1;    // -1: by size (paper 4, small 0)
   std::string out;
 };
 
@@ -107,6 +108,11 @@ int setup(const SetupArgs& a) {
   if (a.rho_max > 0) p.protocol.rho_max = a.rho_max;
   if (!(a.reference_overlap > 0) || !(a.reference_overlap < 0.25))
     throw InputError("--reference-overlap " + num(a.reference_overlap) + " must lie in (0, 0.25)");
+  if (a.restart_windows < -1)
+    throw InputError("--restart-windows " + std::to_string(a.restart_windows) + " must be 0 or more");
+  // Restart points inside a stage's relaxation (in.protocol): a paper-size
+  // window takes 1-3 min here and a stage up to 40 windows, so every 4.
+  const long restart_windows = a.restart_windows >= 0 ? a.restart_windows : (a.size == "paper" ? 4 : 0);
   const dem::Units units = dem::make_units(dem::MaterialParameters{}, p.law);
   dem::SimulationOptions so;  // compress-demo's defaults: damping limit, skin
   so.model = dem::make_contact_model(p.model, units);
@@ -166,6 +172,7 @@ int setup(const SetupArgs& a) {
     << "variable ke_fluct equal " << num(p.protocol.ke_fluctuation) << "\n"
     << "variable ke_floor equal " << num(p.protocol.ke_floor) << "\n"
     << "variable max_windows equal " << p.protocol.max_relax_windows << "\n"
+    << "variable restart_windows equal " << restart_windows << "\n"
     << "variable mu equal " << num(so.model.mu) << "\n"
     << "variable kn equal " << num(pair.kn) << "\nvariable kt equal " << num(pair.kt) << "\n"
     << "variable gn equal " << num(pair.gn) << "\nvariable gt equal " << num(pair.gt) << "\n"
@@ -181,7 +188,7 @@ int setup(const SetupArgs& a) {
     << num(so.model.k_n) << "\nforcenet_gamma_n = " << num(so.model.gamma_n) << "\nforcenet_k_t = "
     << num(so.model.k_t) << "\nforcenet_gamma_t = " << num(so.model.gamma_t) << "\nforcenet_damping_limit = "
     << num(so.damping_limit) << "\nmu = " << num(so.model.mu) << "\nreference_overlap = " << num(a.reference_overlap)
-    << "\nlammps_pair = gran/hertz/history " << num(pair.kn) << ' ' << num(pair.kt) << ' ' << num(pair.gn) << ' '
+    << "\nrestart_windows = " << restart_windows << "\nlammps_pair = gran/hertz/history " << num(pair.kn) << ' ' << num(pair.kt) << ' ' << num(pair.gn) << ' '
     << num(pair.gt) << ' ' << num(so.model.mu) << " 1 limit_damping\nlammps_wall = hertz/history " << num(wall.kn)
     << ' ' << num(wall.kt) << ' ' << num(wall.gn) << ' ' << num(wall.gt) << ' ' << num(so.model.mu)
     << " 1 limit_damping\n";
@@ -317,6 +324,9 @@ int main(int argc, char** argv) {
   su->add_option("--rho-max", sa.rho_max, "last target (default: the preset's)");
   su->add_option("--reference-overlap", sa.reference_overlap,
                  "overlap (d_ave) at which LAMMPS' damping rate is matched to forcenet's (default 0.03)");
+  su->add_option("--restart-windows", sa.restart_windows,
+                 "a restart point every N relaxation windows inside a stage, 0: at the end of each stage only "
+                 "(default: 4 for --size paper, else 0)");
   su->add_option("-o,--out-dir", sa.out, "output directory")->required();
   std::string mdir, mout;
   auto* me = app.add_subcommand("measure", "read DIR/stages.txt and DIR/dumps/stage.NN.local; write DIR/stages.csv");
