@@ -1,7 +1,8 @@
 #!/bin/sh
 # Seeds FIRST..LAST of the LAMMPS protocol, one at a time (run.sh each), and
 # their small tables copied for the report: DATA/seed-NN/{stages.csv,setup.txt}.
-# Usage: ensemble.sh BUILD_DIR RUNS_DIR DATA_DIR FIRST LAST [setup options]
+# Usage: ensemble.sh BUILD_DIR RUNS_DIR DATA_DIR FIRST LAST [--resume] [setup options]
+# (--resume: run.sh --resume for each seed; finished seeds are only copied)
 # e.g.   nice -n 10 taskset -c 1 apps/report/lammps-protocol/ensemble.sh build/release \
 #          runs/lammps-protocol/small docs/data/lammps-protocol/small 1 5
 set -eu

@@ -11,7 +11,7 @@
 # uses), lammps.log, stages.txt, dumps/, the latest restart point
 # (resume.in + restart.STEP.bin), timing.txt and, at the end, stages.csv.
 # --resume continues RUN_DIR from its restart point (from the start if it has
-# none yet); it refuses (exit 2) if RUN_DIR's setup.txt differs from the one
+# no run or no restart point yet); it refuses (exit 2) if RUN_DIR's setup.txt differs from the one
 # the setup options give or the commands of its in.protocol from this
 # directory's.
 # Exit status: lmp's or lammps-protocol's (2: bad input).
@@ -41,8 +41,11 @@ kept=0
 segments=1
 lmp_args=""
 log=lammps.log
+if [ "$resume" = 1 ] && [ ! -f "$run/setup.txt" ]; then
+  echo "run.sh: $run has no run yet; starting it from the beginning" >&2
+  resume=0
+fi
 if [ "$resume" = 1 ]; then
-  [ -f "$run/setup.txt" ] || { echo "run.sh: $run/setup.txt: no run to resume there" >&2; exit 2; }
   if grep -q '^lammps_seconds = ' "$run/setup.txt"; then
     echo "run.sh: $run is complete (setup.txt has lammps_seconds); nothing to resume" >&2
     exit 0
