@@ -295,6 +295,24 @@ template <class Law, bool Friction, ZeroForceRule Rule, int D>
   return limited;
 }
 
+// List pair k by the scalar kernel, handed to emit: the contacts left after
+// the last whole block, and every contact without AVX2.
+template <class Law, bool Friction, int D, class Contact, class Emit>
+[[gnu::always_inline]] inline void scalar_contact(Contact& law, const PairInputs<D>& in, std::uint32_t k, Real& worst,
+                                                  Emit& emit) {
+  const std::uint32_t i = in.pi[k], j = in.pj[k];
+  const Vec<D> dx = in.x[i] - in.x[j];
+  Vec<D> unused;
+  Vec<D>& xi = Friction ? in.springs[k] : unused;
+  Real fn;
+  Spin<D> tq;
+  Vec<D> ft;
+  const Vec<D> force =
+      pair_contact<Law, Friction>(law, in.a, i, j, dx, dx.squaredNorm(), xi, in.caps[k], worst, fn, tq, ft);
+  if constexpr (!Friction) tq.setZero();
+  emit(k, i, j, force, tq);
+}
+
 // The touching pairs tk[q0, q1) of the list: full blocks through the lane
 // kernel, the rest (fewer than kLanes) through pair_contact; then, for each
 // contact in list order, emit(k, i, j, force on i, torque factor). The
@@ -323,20 +341,7 @@ template <class Law, bool Friction, ZeroForceRule Rule, int D, class Emit>
       emit(k, in.pi[k], in.pj[k], force, tq);
     }
   }
-  for (; q < q1; ++q) {
-    const std::uint32_t k = tk[q];
-    const std::uint32_t i = in.pi[k], j = in.pj[k];
-    const Vec<D> dx = in.x[i] - in.x[j];
-    Vec<D> unused;
-    Vec<D>& xi = Friction ? in.springs[k] : unused;
-    Real fn;
-    Spin<D> tq;
-    Vec<D> ft;
-    const Vec<D> force =
-        pair_contact<Law, Friction>(law, in.a, i, j, dx, dx.squaredNorm(), xi, in.caps[k], worst, fn, tq, ft);
-    if constexpr (!Friction) tq.setZero();
-    emit(k, i, j, force, tq);
-  }
+  for (; q < q1; ++q) scalar_contact<Law, Friction>(law, in, tk[q], worst, emit);
 }
 
 // The instruction sets the block kernel is compiled for. Both give the same
@@ -360,20 +365,7 @@ template <class Law, bool Friction, ZeroForceRule Rule, int D, class Emit>
 [[gnu::noinline]] void contact_blocks_baseline(ContactLaw<D, Law, Rule>& law, const PairInputs<D>& in,
                                                const std::uint32_t* tk, std::size_t q0, std::size_t q1, Real& worst,
                                                Emit& emit) {
-  for (std::size_t q = q0; q < q1; ++q) {
-    const std::uint32_t k = tk[q];
-    const std::uint32_t i = in.pi[k], j = in.pj[k];
-    const Vec<D> dx = in.x[i] - in.x[j];
-    Vec<D> unused;
-    Vec<D>& xi = Friction ? in.springs[k] : unused;
-    Real fn;
-    Spin<D> tq;
-    Vec<D> ft;
-    const Vec<D> force =
-        pair_contact<Law, Friction>(law, in.a, i, j, dx, dx.squaredNorm(), xi, in.caps[k], worst, fn, tq, ft);
-    if constexpr (!Friction) tq.setZero();
-    emit(k, i, j, force, tq);
-  }
+  for (std::size_t q = q0; q < q1; ++q) scalar_contact<Law, Friction>(law, in, tk[q], worst, emit);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
