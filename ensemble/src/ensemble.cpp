@@ -284,9 +284,12 @@ EnsembleResult aggregate_ensemble(std::span<const SnapshotMeasures> measures, co
       tr.sp = ensemble_shape_parameter(shape);
       tr.sp_nonzero = nonzero.size();
       if (tr.sp != 0) tr.sp_se = mean_se(nonzero).se;
-      auto reading = [&](double ThresholdMeasures::*field) {
+      // The other readings of the rattler rule through the same rule. (A named
+      // reference: clang 14 cannot capture a structured binding.)
+      const Group& members = g;
+      auto reading = [&members, t](double ThresholdMeasures::*field) {
         std::vector<double> v;
-        for (const auto* m : g) v.push_back(m->thresholds[t].*field);
+        for (const auto* m : members) v.push_back(m->thresholds[t].*field);
         return ensemble_shape_parameter(v);
       };
       tr.sp_iterated = reading(&ThresholdMeasures::shape_iterated);
