@@ -5,7 +5,8 @@
 # copy the small outputs of every ensemble into the repository (--data-dir),
 # and write docs/reproduction.md (with its figures) from that copy alone.
 #
-#   scripts/reproduce.sh [--size small|paper] [--size-for PRESET=SIZE]... [--realizations R] [--jobs N]
+#   scripts/reproduce.sh [--size small|paper] [--size-for PRESET=SIZE]... [--rho-max PRESET=RHO]...
+#                        [--realizations R] [--jobs N]
 #                        [--out-root DIR] [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
 #                        [--paper-check PRESET]... [--size-check NAME=DIR]...
 #                        [--extra-command TEXT]...
@@ -17,7 +18,10 @@
 # --size-for PRESET=SIZE gives one preset's main ensemble another size than
 # --size (e.g. --size small --size-for 2d-hertz=paper: 2d-hertz at the paper's
 # size, the others small); an ensemble of a preset at the other size found in
-# --data-dir is set beside it as a size check. --report-only without either
+# --data-dir is set beside it as a size check. --rho-max PRESET=RHO runs that
+# preset's main ensemble on to RHO instead of the paper's rho_max (e.g. 0.95 in
+# 2D, 0.75 in 3D), so that the F_max rule of step 2, not the preset, decides
+# where its range ends. --report-only without either
 # option takes them from the reproduce.sh line of DATA/commands.txt.
 # Relative --data-dir, --report and --figures-dir are relative to the repository's
 # root, and the page names them so (no machine's paths on it).
@@ -55,6 +59,7 @@ extra=()
 size_checks=()
 paper_checks=()
 size_for=()
+rho_max_for=()
 size_given=0
 data_dir=docs/data
 report_only=0
@@ -64,6 +69,8 @@ while [ $# -gt 0 ]; do
     --size=*) size=${1#*=}; size_given=1; shift ;;
     --size-for) size_for+=("${2:?--size-for needs PRESET=SIZE}"); size_given=1; shift 2 ;;
     --size-for=*) size_for+=("${1#*=}"); size_given=1; shift ;;
+    --rho-max) rho_max_for+=("${2:?--rho-max needs PRESET=RHO}"); shift 2 ;;
+    --rho-max=*) rho_max_for+=("${1#*=}"); shift ;;
     --realizations) realizations=${2:?--realizations needs a value}; shift 2 ;;
     --realizations=*) realizations=${1#*=}; shift ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
@@ -95,6 +102,9 @@ done
 for c in ${size_for[@]+"${size_for[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=(small|paper)$ ]] || { echo "reproduce.sh: --size-for must be PRESET=small or PRESET=paper (PRESET 2d-hertz, 2d-linear or 3d-hertz), not '$c'" >&2; exit 2; }
 done
+for c in ${rho_max_for[@]+"${rho_max_for[@]}"}; do
+  [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=(0?\.[0-9]+)$ ]] || { echo "reproduce.sh: --rho-max must be PRESET=RHO with RHO a packing fraction such as 0.95 (PRESET 2d-hertz, 2d-linear or 3d-hertz), not '$c'" >&2; exit 2; }
+done
 for c in ${size_checks[@]+"${size_checks[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --size-check must be PRESET=DIR, not '$c'" >&2; exit 2; }
   case "${c#*=}" in /*) echo "reproduce.sh: --size-check $c: give DIR relative to the repository's root (the page shows it)" >&2; exit 2 ;; esac
@@ -107,6 +117,14 @@ size_of() {
     if [ "${c%%=*}" = "$1" ]; then found=${c#*=}; fi
   done
   printf '%s' "$found"
+}
+# rho_max_options PRESET: "--rho-max RHO" when --rho-max gave one for PRESET (the last wins), else nothing.
+rho_max_options() {
+  local c found=
+  for c in ${rho_max_for[@]+"${rho_max_for[@]}"}; do
+    if [ "${c%%=*}" = "$1" ]; then found=${c#*=}; fi
+  done
+  [ -z "$found" ] || printf -- '--rho-max %s' "$found"
 }
 for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
   if [ "$(size_of "$p")" = paper ]; then
@@ -170,6 +188,7 @@ size_options() {
   local c
   printf -- '--size %s' "$size"
   for c in ${size_for[@]+"${size_for[@]}"}; do printf -- ' --size-for %s' "$c"; done
+  for c in ${rho_max_for[@]+"${rho_max_for[@]}"}; do printf -- ' --rho-max %s' "$c"; done
 }
 
 # copy_small SRC DST: what the page needs of an ensemble, without its snapshots,
@@ -205,9 +224,10 @@ if [ "$report_only" = 0 ]; then
   for p in "${presets[@]}"; do
     n=$((n + 1))
     say "[$n/3] $p: $realizations realizations ($(size_of "$p")), $jobs at a time -> $(ensemble_dir "$p")"
-    "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" --jobs "$jobs" --analyze \
+    read -ra rho <<< "$(rho_max_options "$p")"
+    "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" --jobs "$jobs" --analyze \
       --out-dir "$(ensemble_dir "$p")"
-    commands+=("compress-demo --preset $p --size $(size_of "$p") --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
+    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
   done
 
   # 2. F_max by the paper's rule (Sec. III): min over systems of max over rho of <F>.
@@ -225,20 +245,21 @@ if [ "$report_only" = 0 ]; then
   for p in "${presets[@]}"; do
     dir=$(ensemble_dir "$p")
     capped="$dir-fmax"
+    read -ra rho <<< "$(rho_max_options "$p")"
     say "$p: analysis with --mean-force-max $fmax in $capped"
     mkdir -p "$capped"
     # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
     # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
-    if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" \
+    if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" \
          --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
       rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
     fi
     for run in "$dir"/run-*; do
       [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
     done
-    "$demo" --preset "$p" --size "$(size_of "$p")" --realizations "$realizations" --jobs "$jobs" --analyze \
+    "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" --jobs "$jobs" --analyze \
       --mean-force-max "$fmax" --out-dir "$capped"
-    commands+=("compress-demo --preset $p --size $(size_of "$p") --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
+    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
   done
 
   # 4. Size checks: one realization at the paper's size, or ensembles made elsewhere.

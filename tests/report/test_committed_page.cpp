@@ -172,7 +172,7 @@ TEST(CommittedPage, DataNameNoMachinePaths) {
   EXPECT_GE(files, 686u) << "docs/data holds fewer files than are committed";
 }
 
-// reproduce.sh refuses bad size options with one line and exit 2, before it
+// reproduce.sh refuses bad size and rho-max options with one line and exit 2, before it
 // builds or runs anything.
 TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
   const std::string script = "bash " + shell_quote((kSource / "scripts" / "reproduce.sh").string());
@@ -185,6 +185,9 @@ TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
       {"--size-for 2d-hertz=paper --paper-check 2d-hertz", "--paper-check 2d-hertz: its main ensemble is already at the paper's size"},
       {"--size paper --paper-check 3d-hertz", "--paper-check 3d-hertz: its main ensemble is already at the paper's size"},
       {"--size huge", "--size must be small or paper"},
+      {"--rho-max 2d-hertz=high", "--rho-max must be PRESET=RHO"},
+      {"--rho-max 2d-hertz=1.5", "--rho-max must be PRESET=RHO"},
+      {"--rho-max 0.95", "--rho-max must be PRESET=RHO"},
   };
   for (const auto& c : cases) {
     const auto r = run_command("FORCENET_BUILD_DIR=/nonexistent " + script + " --no-build " + c.args);
