@@ -347,11 +347,17 @@ for p in "${presets[@]}"; do
     [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
   done
 done
-# rho_J refined (docs/data/README.md, "Refined rho_J"): refine-PRESET-SIZE, when there.
+# rho_J refined (docs/data/README.md, "Refined rho_J"): an ensemble's own
+# refinement (compress-demo refines by default, tables/refine.csv), else a
+# separate refine-PRESET-SIZE set, when there; one set per preset and size.
 for p in "${presets[@]}"; do
   for csize in small paper; do
-    d="$data_dir/refine-$p-$csize"
-    [ -f "$d/tables/refine.csv" ] && args+=(--refined "$p=$d")
+    for d in "$data_dir/$(data_name "$p" "$csize")" "$data_dir/refine-$p-$csize"; do
+      if [ -f "$d/tables/refine.csv" ]; then
+        args+=(--refined "$p=$d")
+        break
+      fi
+    done
   done
 done
 # The sensitivity study (docs/sensitivity.md), when any of it is there.
