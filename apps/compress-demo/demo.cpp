@@ -88,6 +88,9 @@ std::vector<std::string> single_run_arguments(const Config& cfg) {
   if (!cfg.wall_friction) a.insert(a.end(), {"--wall-friction", "off"});
   if (cfg.wall_speed_factor != 1) a.insert(a.end(), {"--wall-speed-factor", exact(cfg.wall_speed_factor)});
   if (!cfg.start.empty()) a.insert(a.end(), {"--start", cfg.start});
+  if (!cfg.spring_at_cap.empty()) a.insert(a.end(), {"--spring-at-cap", cfg.spring_at_cap});
+  if (!cfg.slip_velocity.empty()) a.insert(a.end(), {"--slip-velocity", cfg.slip_velocity});
+  if (!cfg.wall_material.empty()) a.insert(a.end(), {"--wall-material", cfg.wall_material});
   if (!cfg.topology) a.push_back("--no-topology");
   if (cfg.vtk) a.push_back("--vtk");
   if (cfg.stop_after != 0) a.insert(a.end(), {"--stop-after", std::to_string(cfg.stop_after)});

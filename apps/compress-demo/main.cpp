@@ -353,6 +353,20 @@ int main(int argc, char** argv) {
                  "grid (default: the paper's square/cubic grid) or random (random sequential addition in the same "
                  "box, so the same rho0)")
       ->check(CLI::IsMember({"grid", "random"}));
+  // The readings of the contact law (docs/dem.md, "Readings of the contact law").
+  app.add_option("--spring-at-cap", cfg.spring_at_cap,
+                 "Tangential spring when the Coulomb cap acts: rescale (default: by the factor that caps the force), "
+                 "none (the force is capped, the spring kept: the paper read literally) or lammps (the spring alone "
+                 "carries the capped force less the damping, as LAMMPS's gran/hertz/history)")
+      ->check(CLI::IsMember({"rescale", "none", "lammps"}));
+  app.add_option("--slip-velocity", cfg.slip_velocity,
+                 "Tangential relative velocity at contacts and walls: full (default: of the contact points, with "
+                 "the spins' term) or translational (v_i - v_j only; rotation still follows the torques)")
+      ->check(CLI::IsMember({"full", "translational"}));
+  app.add_option("--wall-material", cfg.wall_material,
+                 "Wall contact law: particle (default: the particles' own law) or plexiglass (the paper's walls: "
+                 "k_n of a particle on a flat PMMA wall, 2^(1+beta) the pair's, gamma_n calibrated to e on the wall)")
+      ->check(CLI::IsMember({"particle", "plexiglass"}));
   app.add_option("--mean-force-cap", cfg.mean_force_cap, "Also stop once <F> exceeds this (simulation units)");
   compress_demo::add_refine_option(app, cfg);
   bool no_topology = false, no_figures = false;
@@ -422,6 +436,14 @@ int main(int argc, char** argv) {
                    "gamma_t = %.6g, mu = %.3g\n",
                    preset.model.restitution, dem::rule_name(so.model.rule).c_str(), so.model.gamma_n, so.model.k_t,
                    so.model.gamma_t, so.model.mu);
+      if (so.model.spring_at_cap != dem::SpringAtCap::Rescale || so.model.slip != dem::SlipVelocity::Full)
+        std::fprintf(stderr, "  readings: spring at the Coulomb cap '%s', slip velocity '%s'\n",
+                     dem::spring_at_cap_name(so.model.spring_at_cap).c_str(),
+                     dem::slip_velocity_name(so.model.slip).c_str());
+      if (so.wall_model)
+        std::fprintf(stderr, "  walls (%s): k_n = %.6g, gamma_n = %.6g, k_t = %.6g, gamma_t = %.6g\n",
+                     cfg.wall_material.c_str(), so.wall_model->k_n, so.wall_model->gamma_n, so.wall_model->k_t,
+                     so.wall_model->gamma_t);
     };
     const int rc = preset.dim == 2 ? run<2>(cfg, preset, so, banner, progress_seconds)
                                    : run<3>(cfg, preset, so, banner, progress_seconds);

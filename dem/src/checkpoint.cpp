@@ -206,12 +206,25 @@ void Simulation<D>::NearWallList::load(std::istream& in, std::uint64_t n) {
     if (!s.allFinite()) throw InputError("checkpoint is corrupt (a wall spring is not finite)");
 }
 
+namespace {
+// The header's integrator word: the integrator in the low byte, the readings
+// of the contact law above it (bits 8-9 the spring-at-cap rule, bit 10 the
+// translational slip velocity, bit 11 a wall law of its own). The defaults
+// are all 0, so a default run's checkpoint is the bytes it always was, and a
+// checkpoint of another reading is refused by a simulation of the default
+// (and by binaries that predate the readings) as "different parameters".
+std::int32_t integrator_word(const SimulationOptions& o) {
+  return static_cast<std::int32_t>(o.integrator) | static_cast<std::int32_t>(o.model.spring_at_cap) << 8 |
+         (o.model.slip == SlipVelocity::Translational ? 1 : 0) << 10 | (o.wall_model ? 1 : 0) << 11;
+}
+}  // namespace
+
 template <int D>
 void Simulation<D>::save_state(std::ostream& out) const {
   out.write(kMagic, sizeof kMagic);
   write_pod(out, static_cast<std::int32_t>(D));
   write_pod(out, static_cast<std::uint64_t>(bodies_.size()));
-  write_pod(out, static_cast<std::int32_t>(options_.integrator));
+  write_pod(out, integrator_word(options_));
   write_pod(out, options_.dt);
   write_pod(out, options_.model.k_n);
   write_pod(out, options_.model.gamma_n);
@@ -245,7 +258,7 @@ void Simulation<D>::load_state(std::istream& in) {
   read_pod(in, k_n);
   read_pod(in, gamma_n);
   read_pod(in, mu);
-  if (dim != D || count != bodies_.size() || integrator != static_cast<std::int32_t>(options_.integrator) ||
+  if (dim != D || count != bodies_.size() || integrator != integrator_word(options_) ||
       dt != options_.dt || k_n != options_.model.k_n || gamma_n != options_.model.gamma_n || mu != options_.model.mu)
     throw InputError("checkpoint was written by a simulation with different parameters");
   if (count == 0) throw InputError("checkpoint is corrupt (no particles)");

@@ -42,10 +42,25 @@ struct ContactLaw {
   Real kappa_dt;
   Real xi_dt;                 // the time over which the springs integrate the slip this call
   std::uint64_t limited = 0;  // evaluations where the cap acted
+  // The readings (ContactModel::spring_at_cap, slip): run-time values, not
+  // template parameters, so they add no compiled loops. The block kernel
+  // (pair_kernel.hpp) runs the defaults only and hands the others to the
+  // scalar kernel (default_readings()).
+  SpringAtCap spring_at_cap;
+  bool rotational_slip;  // SlipVelocity::Full
 
   ContactLaw(const ContactModel& m, Real damping_limit, Real dt, Real spring_dt)
       : k_n(m.k_n), gamma_n(m.gamma_n), k_t(m.k_t), gamma_t(m.gamma_t), mu(m.mu),
-        kappa_dt(damping_kappa_dt(damping_limit, dt)), xi_dt(spring_dt) {}
+        kappa_dt(damping_kappa_dt(damping_limit, dt)), xi_dt(spring_dt), spring_at_cap(m.spring_at_cap),
+        rotational_slip(m.slip == SlipVelocity::Full) {}
+
+  bool default_readings() const noexcept { return spring_at_cap == SpringAtCap::Rescale && rotational_slip; }
+
+  // The rotational part of the contact points' relative velocity, w x n with
+  // w = r_i w_i + r_j w_j (a wall: r_i w_i), which the slip velocity
+  // subtracts: vc = vrel - slip_spin(w, n). Zero under
+  // SlipVelocity::Translational (vrel - 0 is vrel to the bit).
+  V slip_spin(const Spin<D>& w, const V& n) const { return rotational_slip ? spin_cross(w, n) : V(V::Zero()); }
 
   // cap: damping_cap(kappa_dt, inv_mass), precomputed.
   Real damping_coefficient(Real coefficient, Real inv_mass, Real cap) {
@@ -68,18 +83,26 @@ struct ContactLaw {
     }
   }
 
-  // Cundall-Strack: integrate, project, test force, Coulomb cap with the
-  // spring rescaled by the same factor.
+  // Cundall-Strack: integrate, project, test force, Coulomb cap; the spring
+  // at the cap as spring_at_cap says (by default rescaled by the force's factor).
   V tangential(V& xi, const V& n, const V& vt, Real root, Real fn, Real inv_mass, Real cap) {
     xi += vt * xi_dt;
     xi -= n * n.dot(xi);
-    V ft = -(k_t * root) * xi - damping_coefficient(gamma_t * root, inv_mass, cap) * vt;
+    const Real c_t = damping_coefficient(gamma_t * root, inv_mass, cap);
+    V ft = -(k_t * root) * xi - c_t * vt;
     const Real coulomb = mu * fn;
     const Real ft2 = ft.squaredNorm();
     if (ft2 > coulomb * coulomb) {
       const Real s = coulomb / std::sqrt(ft2);
       ft *= s;
-      xi *= s;
+      if (spring_at_cap == SpringAtCap::Rescale) {
+        xi *= s;
+      } else if (spring_at_cap == SpringAtCap::Lammps) {
+        // The spring alone carries the capped force less the damping:
+        // -(k_t x^beta) xi - c_t v_t = ft. (No spring constant: nothing to set.)
+        const Real k = k_t * root;
+        if (k > 0) xi = -(ft + c_t * vt) / k;
+      }  // None: the spring stays as integrated.
     }
     return ft;
   }

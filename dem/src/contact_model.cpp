@@ -29,6 +29,36 @@ ZeroForceRule parse_rule(const std::string& name) {
   throw InputError("unknown zero-force rule '" + name + "' (expected attractive, literal or none)");
 }
 
+std::string spring_at_cap_name(SpringAtCap rule) {
+  switch (rule) {
+    case SpringAtCap::Rescale: return "rescale";
+    case SpringAtCap::None: return "none";
+    case SpringAtCap::Lammps: return "lammps";
+  }
+  return "?";
+}
+
+SpringAtCap parse_spring_at_cap(const std::string& name) {
+  if (name == "rescale") return SpringAtCap::Rescale;
+  if (name == "none") return SpringAtCap::None;
+  if (name == "lammps") return SpringAtCap::Lammps;
+  throw InputError("unknown spring-at-cap rule '" + name + "' (expected rescale, none or lammps)");
+}
+
+std::string slip_velocity_name(SlipVelocity slip) {
+  switch (slip) {
+    case SlipVelocity::Full: return "full";
+    case SlipVelocity::Translational: return "translational";
+  }
+  return "?";
+}
+
+SlipVelocity parse_slip_velocity(const std::string& name) {
+  if (name == "full") return SlipVelocity::Full;
+  if (name == "translational") return SlipVelocity::Translational;
+  throw InputError("unknown slip velocity '" + name + "' (expected full or translational)");
+}
+
 namespace {
 using detail::number;
 void check_non_negative(Real v, const char* name) {
@@ -52,6 +82,13 @@ void detail::validate_parameters(const ContactModel& m) {
   check_non_negative(m.k_t, "k_t");
   check_non_negative(m.gamma_t, "gamma_t");
   check_non_negative(m.mu, "mu");
+  if (m.spring_at_cap != SpringAtCap::Rescale && m.spring_at_cap != SpringAtCap::None &&
+      m.spring_at_cap != SpringAtCap::Lammps)
+    throw InputError("contact model: spring-at-cap rule = " + std::to_string(static_cast<int>(m.spring_at_cap)) +
+                     " is not rescale, none or lammps");
+  if (m.slip != SlipVelocity::Full && m.slip != SlipVelocity::Translational)
+    throw InputError("contact model: slip velocity = " + std::to_string(static_cast<int>(m.slip)) +
+                     " is not full or translational");
   if (m.rule == ZeroForceRule::None)
     throw InputError("contact model: the zero-force rule 'none' lets contacts attract; the DEM runs "
                      "'attractive' or 'literal'");
@@ -210,6 +247,40 @@ ContactModel make_contact_model(const ModelSpec& spec, const Units& units) {
   m.k_t = spec.kt_over_kn * m.k_n;
   m.gamma_t = spec.gammat_over_gamman * m.gamma_n;
   m.mu = spec.mu;
+  validate(m);
+  return m;
+}
+
+WallMaterial plexiglass() { return {"plexiglass", 3.0e9, 0.37}; }
+
+WallMaterial parse_wall_material(const std::string& name) {
+  if (name == "plexiglass") return plexiglass();
+  throw InputError("unknown wall material '" + name + "' (expected plexiglass)");
+}
+
+ContactModel make_wall_contact_model(const ModelSpec& spec, const Units& units, const MaterialParameters& particles,
+                                     const WallMaterial& wall) {
+  const ContactModel pair = make_contact_model(spec, units);  // checks spec and units
+  const Real y = particles.young_modulus, s = particles.poisson_ratio;
+  const Real yw = wall.young_modulus, sw = wall.poisson_ratio;
+  if (!std::isfinite(yw) || !(yw > 0))
+    throw InputError("wall material " + wall.name + ": Young's modulus = " + number(yw) + " Pa must be finite and > 0");
+  if (!std::isfinite(sw) || !(sw > -1) || !(sw <= 0.5))
+    throw InputError("wall material " + wall.name + ": Poisson ratio = " + number(sw) + " must lie in (-1, 0.5]");
+  if (!std::isfinite(y) || !(y > 0) || !std::isfinite(s) || !(s > -1) || !(s <= 0.5))
+    throw InputError("wall contact model: the particles' Y = " + number(y) + " Pa and sigma = " + number(s) +
+                     " must be finite, Y > 0 and sigma in (-1, 0.5]");
+  // Effective moduli: two particles, and a particle on the wall.
+  const Real e_pp = y / (2 * (1 - s * s));
+  const Real e_pw = 1 / ((1 - s * s) / y + (1 - sw * sw) / yw);
+  // Radii of curvature at the contact, in d: two mean spheres, a sphere on a plane.
+  const Real r_pp = 0.25, r_pw = 0.5;
+  const Real beta = law_beta(spec.law);
+  ContactModel m = pair;
+  m.k_n = pair.k_n * (e_pw / e_pp) * std::pow(r_pw / r_pp, beta);
+  m.gamma_n = calibrate_gamma_n(spec.law, spec.rule, m.k_n, spec.restitution, 1.0, spec.calibration_speed * units.v0);
+  m.k_t = spec.kt_over_kn * m.k_n;
+  m.gamma_t = spec.gammat_over_gamman * m.gamma_n;
   validate(m);
   return m;
 }

@@ -30,6 +30,9 @@ void Simulation<D>::compute_forces(Real xi_dt) {
   if constexpr (Friction)
     for (std::size_t p = 0; p < n_particles; ++p) torque[p].setZero();
   detail::ContactLaw<D, Law, Rule> law(options_.model, options_.damping_limit, options_.dt, xi_dt);
+  // The walls' own instance, of their own model when they have one
+  // (SimulationOptions::wall_model), else of the particles'.
+  detail::ContactLaw<D, Law, Rule> wall_law(wall_model(), options_.damping_limit, options_.dt, xi_dt);
   Real worst = worst_overlap_;
   const detail::ParticleArrays<D> arrays{bodies_.radius.data(), bodies_.inv_mass.data(), bodies_.lever.data(),
                                          motion_.v.data(),      motion_.w.data(),        f,
@@ -99,9 +102,9 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       for (; next < n_pairs; ++next) springs[next].setZero();
   }
 
-  wall_contacts<Law, Friction, Record>(law, worst, 0, near_.particle.size());
+  wall_contacts<Law, Friction, Record>(wall_law, worst, 0, near_.particle.size());
   worst_overlap_ = worst;
-  counters_.damping_limited += law.limited;
+  counters_.damping_limited += law.limited + wall_law.limited;
 }
 
 
@@ -143,6 +146,8 @@ template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
 Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   using detail::ChunkTally;
   const detail::ContactLaw<D, Law, Rule> law0(options_.model, options_.damping_limit, options_.dt, xi_dt);
+  // The walls' (see compute_forces), used by the particle phase.
+  const detail::ContactLaw<D, Law, Rule> wall_law0(wall_model(), options_.damping_limit, options_.dt, xi_dt);
   const std::size_t n_pairs = list_.pair_i.size(), n_particles = bodies_.radius.size();
   counters_.pair_checks += n_pairs;
   V* const f = motion_.f.data();
@@ -200,7 +205,7 @@ Real Simulation<D>::threaded_forces(Real xi_dt, const Finish& finish) {
   const std::uint32_t* const entries = list_.part_pairs.data();
   const std::int32_t* const slot = near_.slot.data();
   const auto particle_body = [&](const tbb::blocked_range<std::size_t>& range, ChunkTally tally) {
-        auto law = law0;
+        auto law = wall_law0;
         Real worst = 0, moved2 = 0;
         for (std::size_t p = range.begin(); p != range.end(); ++p) {
           V fp = V::Zero();

@@ -20,6 +20,7 @@ template <int D>
 template <class Law>
 Real Simulation<D>::potential_energy_of() const {
   const auto& m = options_.model;
+  const auto& mw = wall_model();
   auto normal = [&](Real x) { return Law::energy(m.k_n, x); };
   Real e = 0;
   detail::for_touching_pairs<D>(motion_.x, bodies_.radius, [&](std::uint32_t i, std::uint32_t j, Real d2) {
@@ -33,10 +34,10 @@ Real Simulation<D>::potential_energy_of() const {
       const Real dist = (w & 1) ? walls_.hi[a] - motion_.x[p][a] : motion_.x[p][a] - walls_.lo[a];
       const Real overlap = bodies_.radius[p] - dist;
       if (overlap <= 0) continue;
-      e += normal(overlap);
+      e += Law::energy(mw.k_n, overlap);
       if (m.friction() && !near_.xi.empty()) {
         const V& xi = near_.xi[p * 2 * D + static_cast<std::size_t>(w)];
-        e += 0.5 * m.k_t * Law::root(overlap) * xi.squaredNorm();
+        e += 0.5 * mw.k_t * Law::root(overlap) * xi.squaredNorm();
       }
     }
   if (m.friction())
@@ -88,6 +89,31 @@ TimeStepBound Simulation<D>::time_step_bound_of() const {
     b.damping_rate = rate;
     if (rate > 0) b.damping = 2.0 / rate;
   }
+  // A wall law of its own (SimulationOptions::wall_model): the lightest
+  // particle on a wall (reduced mass m_min) at the same reference overlap,
+  // when that is stiffer than the pair.
+  bool wall_decides = false;
+  if (o.wall_model) {
+    const ContactModel& w = *o.wall_model;
+    const Real omega_wall = std::sqrt(Law::stiffness(w.k_n, root) / m_min);
+    if (omega_wall > b.omega) {
+      b.omega = omega_wall;
+      b.elastic = 1.0 / omega_wall;
+      wall_decides = true;
+    }
+    if (o.damping_limit == 0) {
+      Real rate = w.gamma_n * root / m_min;
+      if (w.friction() && w.gamma_t > 0) {
+        Real worst = 0;
+        for (std::size_t p = 0; p < bodies_.size(); ++p) worst = std::max(worst, bodies_.inv_mass[p] + bodies_.lever[p]);
+        rate = std::max(rate, w.gamma_t * root * worst);
+      }
+      if (rate > b.damping_rate) {
+        b.damping_rate = rate;
+        b.damping = 2.0 / rate;
+      }
+    }
+  }
   b.dt_max = std::min(b.elastic, b.damping);
   if (b.damping < b.elastic) {
     char buf[512];
@@ -96,6 +122,10 @@ TimeStepBound Simulation<D>::time_step_bound_of() const {
                   "rate dt <= 2 needs dt <= %.4g",
                   b.damping_rate, x_ref, b.damping);
     b.reason = buf;
+  } else if (wall_decides) {
+    b.reason = "the wall law (SimulationOptions::wall_model): " +
+               Law::step_reason(Law::stiffness(o.wall_model->k_n, root), x_ref, o.max_overlap_fraction, m_min,
+                                b.elastic);
   } else {
     b.reason = Law::step_reason(k_eff, x_ref, o.max_overlap_fraction, reduced, b.elastic);
   }

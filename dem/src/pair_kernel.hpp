@@ -7,7 +7,10 @@
 // instruction), and the forces are handed back one contact at a time in list
 // order, so each particle's force is still summed in the order of the list.
 // The AVX2 copy is chosen at run time (kernel_isa()); without AVX2 the pass is
-// the scalar kernel (in SSE2 the blocks were slower than it).
+// the scalar kernel (in SSE2 the blocks were slower than it), and so it is
+// under a reading of the friction law other than the default (ContactLaw::
+// default_readings(): the lanes implement only the default spring rule and
+// slip velocity).
 //
 // Every lane does exactly the arithmetic of pair_contact, operation for
 // operation and in the same order (Eigen's dot products and norms sum their
@@ -81,7 +84,7 @@ template <class Law, bool Friction, int D, class Contact>
   fn_out = fn;
   V force = fn * n;
   if constexpr (Friction) {
-    const V vc = vrel - spin_cross(ri * a.w[i] + rj * a.w[j], n);
+    const V vc = vrel - law.slip_spin(ri * a.w[i] + rj * a.w[j], n);
     const V vt = vc - vc.dot(n) * n;
     const V ft = law.tangential(xi, n, vt, root, fn, inv_mass + a.lever[i] + a.lever[j], cap[1]);
     force += ft;
@@ -385,7 +388,9 @@ inline void contact_blocks(ContactLaw<D, Law, Rule>& law, const PairInputs<D>& i
                            std::size_t q0, std::size_t q1, Real& worst, Emit&& emit,
                            KernelIsa isa = kernel_isa()) {
 #ifdef FORCENET_DEM_HAVE_AVX2_KERNEL
-  if (isa == KernelIsa::Avx2) {
+  // The lanes run the default readings only (ContactLaw::default_readings);
+  // the others take the scalar kernel (docs/dem.md, "Readings of the contact law").
+  if (isa == KernelIsa::Avx2 && (!Friction || law.default_readings())) {
     contact_blocks_avx2<Law, Friction>(law, in, tk, q0, q1, worst, emit);
     return;
   }

@@ -43,6 +43,18 @@ RunSetup make_run_setup(const RunOptions& o, std::uint64_t seed) {
   if (o.damping_limit >= 0) s.sim.damping_limit = o.damping_limit;
   s.sim.wall_friction = o.wall_friction;
   s.sim.threads = o.threads;
+  s.sim.model.spring_at_cap = o.spring_at_cap.empty() ? SpringAtCap::Rescale : parse_spring_at_cap(o.spring_at_cap);
+  s.sim.model.slip = o.slip_velocity.empty() ? SlipVelocity::Full : parse_slip_velocity(o.slip_velocity);
+  if (!o.wall_material.empty() && o.wall_material != "particle") {
+    // The wall law of that material (calibrated as the pair law, under the
+    // preset's rule), then the run's rule and readings, as for the pairs.
+    ContactModel w = make_wall_contact_model(preset.model, s.units, MaterialParameters{},
+                                             parse_wall_material(o.wall_material));
+    w.rule = s.sim.model.rule;
+    w.spring_at_cap = s.sim.model.spring_at_cap;
+    w.slip = s.sim.model.slip;
+    s.sim.wall_model = w;
+  }
   return s;
 }
 
@@ -53,6 +65,29 @@ std::string sensitivity_lines(const Preset& p, const SimulationOptions& so) {
   std::snprintf(buf, sizeof buf, "restitution = %.17g\nwall_friction = %s\nstart = %s\n", p.model.restitution,
                 so.wall_friction ? "on" : "off", start_name(p.packing.start).c_str());
   return buf;
+}
+
+// The readings of the contact law, newest: a line each only when it is not
+// the default (so default runs keep the run.txt they always had, and one of
+// another reading never matches a default run's).
+std::string reading_lines(const SimulationOptions& so) {
+  std::string out;
+  if (so.model.spring_at_cap != SpringAtCap::Rescale)
+    out += "spring_at_cap = " + spring_at_cap_name(so.model.spring_at_cap) + "\n";
+  if (so.model.slip != SlipVelocity::Full) out += "slip_velocity = " + slip_velocity_name(so.model.slip) + "\n";
+  if (so.wall_model) {
+    const ContactModel& w = *so.wall_model;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "wall_model = own\nwall_k_n = %.17g\nwall_gamma_n = %.17g\nwall_k_t = %.17g\nwall_gamma_t = %.17g\n"
+                  "wall_mu = %.17g\n",
+                  w.k_n, w.gamma_n, w.k_t, w.gamma_t, w.mu);
+    out += buf;
+    if (w.spring_at_cap != so.model.spring_at_cap)
+      out += "wall_spring_at_cap = " + spring_at_cap_name(w.spring_at_cap) + "\n";
+    if (w.slip != so.model.slip) out += "wall_slip_velocity = " + slip_velocity_name(w.slip) + "\n";
+  }
+  return out;
 }
 
 }  // namespace
@@ -71,7 +106,7 @@ std::string run_fingerprint(const Preset& p, const SimulationOptions& so) {
                 static_cast<unsigned long long>(p.protocol.relax_window), p.protocol.ke_sample_interval,
                 p.protocol.rho_max, p.protocol.delta_rho, p.protocol.wall_speed, p.protocol.mean_force_cap);
   // The sensitivity knobs (newer than the lines above, which stay as they were).
-  return std::string(buf) + sensitivity_lines(p, so);
+  return std::string(buf) + sensitivity_lines(p, so) + reading_lines(so);
 }
 
 bool fingerprint_matches(const std::string& recorded, const std::string& now, const Preset& preset,

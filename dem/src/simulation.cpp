@@ -80,6 +80,17 @@ Simulation<D>::Simulation(const SimulationOptions& options, const std::array<Rea
   if (o.threads < 1 || o.threads > kMaxThreads)
     throw InputError("threads = " + std::to_string(o.threads) + " must lie in [1, " + std::to_string(kMaxThreads) + "]");
   if (o.check_interval == 0) throw InputError("check_interval = 0 steps; must be at least 1");
+  if (o.wall_model) {
+    const ContactModel& w = *o.wall_model;
+    if (w.law != o.model.law || w.rule != o.model.rule)
+      throw InputError("wall model: law " + law_name(w.law) + ", zero-force rule " + rule_name(w.rule) +
+                       " must be the particles' (" + law_name(o.model.law) + ", " + rule_name(o.model.rule) + ")");
+    try {
+      detail::validate_parameters(w);
+    } catch (const InputError& e) {
+      throw InputError(std::string("wall ") + e.what());
+    }
+  }
   if (!(o.initial_overlap_tolerance >= 0) || !(o.initial_overlap_tolerance <= o.max_overlap_fraction))
     throw InputError("initial_overlap_tolerance = " + number(o.initial_overlap_tolerance) +
                      " must lie in [0, max_overlap_fraction = " + number(o.max_overlap_fraction) + "]");

@@ -33,6 +33,12 @@ struct RunOptions {
   bool wall_friction = true;        // friction at the walls as between particles
   double wall_speed_factor = 1;     // v0 times this
   std::string start;                // empty (the preset's, grid), "grid", "random"
+  // The readings of the contact law (docs/dem.md, "Readings of the contact
+  // law"); empty: the default. Their lines appear in the fingerprint only
+  // when they are not the default, so a default run's run.txt is unchanged.
+  std::string spring_at_cap;  // "rescale" (default), "none", "lammps"
+  std::string slip_velocity;  // "full" (default), "translational"
+  std::string wall_material;  // "particle" (default: the particles' own law), "plexiglass"
   // Threads stepping the one simulation (SimulationOptions::threads); not
   // part of the fingerprint: every count gives the same trajectory.
   unsigned threads = 1;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ struct SimulationOptions {
   // Friction (Cundall-Strack spring and tangential damping) at the walls too,
   // when the model has friction; false: walls push along their normal only.
   bool wall_friction = true;
+  // The walls' own contact law (make_wall_contact_model, e.g. plexiglass);
+  // empty: the walls use `model`, the particles' law (the paper's "same
+  // expression", and the default). Its law and zero-force rule must be
+  // model's (one compiled loop runs both); every constant and reading may
+  // differ.
+  std::optional<ContactModel> wall_model;
   // Blow-up detection: stop when an overlap exceeds this fraction of the
   // contact distance r_i + r_j (a mean diameter; 2 r_i for a wall), ...
   Real max_overlap_fraction = 0.25;
@@ -225,6 +232,10 @@ private:
   void check_health(const char* where) const;
   [[noreturn]] void blow_up(const std::string& why) const;
   bool wall_enabled(int w) const noexcept { return walls_.has(w); }
+  // The walls' contact law: options_.wall_model, or the particles' model.
+  const ContactModel& wall_model() const noexcept {
+    return options_.wall_model ? *options_.wall_model : options_.model;
+  }
 
   // The state, one struct per job. Those that carry dynamic state write and
   // read their part of a checkpoint (checkpoint.cpp); save_state() writes
