@@ -25,6 +25,9 @@ realizations=${SENSITIVITY_REALIZATIONS:-10}
 jobs=${SENSITIVITY_JOBS:-1}
 all="preset mu-0 rule-literal gamma-t-0 damping-0.05 wall-friction-off mu-0.1 mu-1 restitution-0.3 restitution-0.8
 damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
+# The readings of the contact law (docs/sensitivity.md, "The readings not yet tried"): named, not in the
+# default list; run them at the paper's size with the -paper suffix.
+readings="spring-none spring-lammps slip-translational walls-plexiglass wall-speed-0.1"
 [ $# -gt 0 ] || set -- $all
 
 options() {  # setting -> the compress-demo options that differ from the preset
@@ -42,7 +45,11 @@ options() {  # setting -> the compress-demo options that differ from the preset
     wall-speed-*) echo "--wall-speed-factor ${1#wall-speed-}" ;;
     gear) echo "--integrator gear --dt 0.005 --damping-limit 0.05" ;;  # Gear is unstable at the 0.2 cap (docs/sensitivity.md): compare with damping-0.05
     start-random) echo "--start random" ;;
-    *) echo "sensitivity.sh: unknown setting '$1' (known: $all)" >&2; return 2 ;;
+    spring-none) echo "--spring-at-cap none" ;;
+    spring-lammps) echo "--spring-at-cap lammps" ;;
+    slip-translational) echo "--slip-velocity translational" ;;
+    walls-plexiglass) echo "--wall-material plexiglass" ;;
+    *) echo "sensitivity.sh: unknown setting '$1' (known: $all $readings)" >&2; return 2 ;;
   esac
 }
 

@@ -30,9 +30,6 @@ void Simulation<D>::compute_forces(Real xi_dt) {
   if constexpr (Friction)
     for (std::size_t p = 0; p < n_particles; ++p) torque[p].setZero();
   detail::ContactLaw<D, Law, Rule> law(options_.model, options_.damping_limit, options_.dt, xi_dt);
-  // The walls' own instance, of their own model when they have one
-  // (SimulationOptions::wall_model), else of the particles'.
-  detail::ContactLaw<D, Law, Rule> wall_law(wall_model(), options_.damping_limit, options_.dt, xi_dt);
   Real worst = worst_overlap_;
   const detail::ParticleArrays<D> arrays{bodies_.radius.data(), bodies_.inv_mass.data(), bodies_.lever.data(),
                                          motion_.v.data(),      motion_.w.data(),        f,
@@ -102,6 +99,9 @@ void Simulation<D>::compute_forces(Real xi_dt) {
       for (; next < n_pairs; ++next) springs[next].setZero();
   }
 
+  // The walls' own instance, of their own model when they have one
+  // (SimulationOptions::wall_model), else of the particles'.
+  detail::ContactLaw<D, Law, Rule> wall_law(wall_model(), options_.damping_limit, options_.dt, xi_dt);
   wall_contacts<Law, Friction, Record>(wall_law, worst, 0, near_.particle.size());
   worst_overlap_ = worst;
   counters_.damping_limited += law.limited + wall_law.limited;

@@ -378,6 +378,15 @@ template <class Law, bool Friction, ZeroForceRule Rule, int D, class Emit>
                                                                 const PairInputs<D>& in, const std::uint32_t* tk,
                                                                 std::size_t q0, std::size_t q1, Real& worst,
                                                                 Emit& emit) {
+  // The lanes run the default readings only (ContactLaw::default_readings);
+  // the others take the scalar kernel (docs/dem.md, "Readings of the contact
+  // law"). Tested here, inside the kernel: tested by the caller, the flag was
+  // kept in a register across its first pass and cost that loop a move per
+  // list pair (+0.4 % of the 3D step's instructions).
+  if (Friction && !law.default_readings()) {
+    for (std::size_t q = q0; q < q1; ++q) scalar_contact<Law, Friction>(law, in, tk[q], worst, emit);
+    return;
+  }
   contact_blocks_body<Law, Friction>(law, in, tk, q0, q1, worst, emit);
 }
 #endif
@@ -388,9 +397,7 @@ inline void contact_blocks(ContactLaw<D, Law, Rule>& law, const PairInputs<D>& i
                            std::size_t q0, std::size_t q1, Real& worst, Emit&& emit,
                            KernelIsa isa = kernel_isa()) {
 #ifdef FORCENET_DEM_HAVE_AVX2_KERNEL
-  // The lanes run the default readings only (ContactLaw::default_readings);
-  // the others take the scalar kernel (docs/dem.md, "Readings of the contact law").
-  if (isa == KernelIsa::Avx2 && (!Friction || law.default_readings())) {
+  if (isa == KernelIsa::Avx2) {
     contact_blocks_avx2<Law, Friction>(law, in, tk, q0, q1, worst, emit);
     return;
   }

@@ -177,7 +177,7 @@ template <int D>
 Real Simulation<D>::kinetic_energy() const {
   Real e = 0;
   for (std::size_t p = 0; p < bodies_.radius.size(); ++p) e += bodies_.mass[p] * motion_.v[p].squaredNorm();
-  if (options_.model.friction())
+  if (spins_count())
     for (std::size_t p = 0; p < bodies_.radius.size(); ++p) e += motion_.w[p].squaredNorm() / bodies_.inv_inertia[p];
   return 0.5 * e;
 }
@@ -185,7 +185,7 @@ Real Simulation<D>::kinetic_energy() const {
 template <int D>
 Real Simulation<D>::kinetic_energy(std::size_t p) const {
   Real e = bodies_.mass[p] * motion_.v[p].squaredNorm();
-  if (options_.model.friction()) e += motion_.w[p].squaredNorm() / bodies_.inv_inertia[p];
+  if (spins_count()) e += motion_.w[p].squaredNorm() / bodies_.inv_inertia[p];
   return 0.5 * e;
 }
 

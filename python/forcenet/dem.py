@@ -7,7 +7,10 @@ from . import _whole, _real, _text
 
 # compress-demo's options that compress() takes as keywords.
 _OVERRIDES = ("integrator", "dt", "restitution", "mu", "relax_window", "rho_max", "mean_force_cap", "damping_limit",
-              "threads", "refine_step")
+              "threads", "refine_step", "spring_at_cap", "slip_velocity", "wall_material")
+# The readings of the contact law (docs/dem.md, "Readings of the contact law"), each with its values (default first).
+_READINGS = {"spring_at_cap": ("rescale", "none", "lammps"), "slip_velocity": ("full", "translational"),
+             "wall_material": ("particle", "plexiglass")}
 
 
 class Stage:
@@ -49,7 +52,11 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
     --relax-window 2000`` byte for byte.
 
     overrides (compress-demo's options): integrator, dt, restitution, mu,
-    relax_window, rho_max, mean_force_cap, damping_limit, threads, refine_step.
+    relax_window, rho_max, mean_force_cap, damping_limit, threads, refine_step,
+    and the readings of the contact law spring_at_cap ("rescale", the default,
+    "none" or "lammps"), slip_velocity ("full" or "translational") and
+    wall_material ("particle" or "plexiglass"): compress-demo's
+    --spring-at-cap, --slip-velocity and --wall-material.
     refine_step: after the last stage, locate the jamming jump to this step in
     rho with measurement-only sub-stages (compress-demo --refine-step; 0, the
     default, off); the last Stage's refinement holds the result and out_dir
@@ -77,6 +84,11 @@ def compress(preset="2d-hertz", size="small", seed=1, *, progress=None, out_dir=
             continue
         if key == "integrator":
             checked[key] = _text(value, key)
+        elif key in _READINGS:
+            text = _text(value, key)
+            if text not in _READINGS[key]:
+                raise ValueError("{}: '{}' is not one of {}".format(key, text, ", ".join(_READINGS[key])))
+            checked[key] = text
         elif key == "relax_window":
             checked[key] = _whole(value, key, minimum=1)
         elif key == "threads":

@@ -202,12 +202,20 @@ std::unique_ptr<Compression> start(const std::string& preset, const std::string&
       else if (key == "mean_force_cap") o.mean_force_cap = v.cast<double>();
       else if (key == "damping_limit") o.damping_limit = v.cast<double>();
       else if (key == "refine_step") refine_step = v.cast<double>();
+      else if (key == "spring_at_cap") o.spring_at_cap = v.cast<std::string>();
+      else if (key == "slip_velocity") o.slip_velocity = v.cast<std::string>();
+      else if (key == "wall_material") o.wall_material = v.cast<std::string>();
       else throw InputError("unknown option '" + key + "' (integrator, dt, restitution, mu, relax_window, rho_max, "
-                            "mean_force_cap, damping_limit, threads, refine_step)");
+                            "mean_force_cap, damping_limit, threads, refine_step, spring_at_cap, slip_velocity, "
+                            "wall_material)");
     } catch (const py::cast_error&) {
-      throw InputError(key + ": expected a number" + std::string(key == "integrator" ? " (verlet or gear)" : ""));
+      const bool text = key == "integrator" || key == "spring_at_cap" || key == "slip_velocity" || key == "wall_material";
+      throw InputError(key + (text ? ": expected a string" : ": expected a number") +
+                       std::string(key == "integrator" ? " (verlet or gear)" : ""));
     }
   }
+  if (o.wall_material != "" && o.wall_material != "particle" && o.wall_material != "plexiglass")
+    throw InputError("wall_material: '" + o.wall_material + "' is not one of particle, plexiglass");
   if (o.integrator != "" && o.integrator != "verlet" && o.integrator != "gear")
     throw InputError("integrator: '" + o.integrator + "' is not one of verlet, gear");
   if (o.damping_limit < 0 && overrides.contains("damping_limit") && !overrides["damping_limit"].is_none())

@@ -161,6 +161,30 @@ def test_bad_arguments_fail_at_the_call(tmp_path):
     assert not out.exists() or not any(out.iterdir())
 
 
+def test_readings_as_compress_demo(tmp_path):
+    # The readings of the contact law as keywords: the same files as compress-demo's flags.
+    tiny = dict(preset="2d-hertz", size="small", seed=2, rho_max=0.56, relax_window=1000)
+    flags = ["--preset", "2d-hertz", "--size", "small", "--seed", 2, "--rho-max", 0.56, "--relax-window", 1000]
+    for key, value, line in (("spring_at_cap", "none", "spring_at_cap = none"),
+                             ("slip_velocity", "translational", "slip_velocity = translational"),
+                             ("wall_material", "plexiglass", "wall_model = own")):
+        demo = tmp_path / ("demo-" + key)
+        cli("compress-demo", *flags, "--" + key.replace("_", "-"), value, "--no-topology", "--out-dir", demo)
+        out = tmp_path / ("py-" + key)
+        stages = list(forcenet.dem.compress(**tiny, topology=False, out_dir=out, **{key: value}))
+        assert stages
+        name = "stage-{:03d}.contacts".format(stages[-1].stage)
+        assert (out / name).read_bytes() == (demo / name).read_bytes(), key
+        assert line + "\n" in (out / "run.txt").read_text()
+        assert (out / "checkpoint.bin").read_bytes() == (demo / "checkpoint.bin").read_bytes(), key
+    with pytest.raises(ValueError, match=r"spring_at_cap: 'sticky' is not one of rescale, none, lammps"):
+        forcenet.dem.compress(spring_at_cap="sticky")
+    with pytest.raises(ValueError, match=r"slip_velocity: 'rolling' is not one of full, translational"):
+        forcenet.dem.compress(slip_velocity="rolling")
+    with pytest.raises(ValueError, match=r"wall_material: 'steel' is not one of particle, plexiglass"):
+        forcenet.dem.compress(wall_material="steel")
+
+
 def test_ensemble_load():
     loaded = 0
     for d in ("2d", "3d"):

@@ -1,5 +1,6 @@
 forcenet_add_test(dem_tests
   SOURCES test_units.cpp test_collision.cpp test_contacts.cpp test_protocol.cpp test_sensitivity.cpp test_checkpoint.cpp
+          test_readings.cpp
   LIBS forcenet::dem)
 
 # The contact laws as types, and a law defined in the test alone, through the

@@ -70,7 +70,11 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"--start hexagonal", "--start"},
                       BadCase{"--damping-limit -0.1", "--damping-limit"},
                       BadCase{"--damping-limit of", "--damping-limit"}, BadCase{"--threads 0", "--threads"},
-                      BadCase{"--threads 257", "--threads"}, BadCase{"--threads two", "--threads"}));
+                      BadCase{"--threads 257", "--threads"}, BadCase{"--threads two", "--threads"},
+                      BadCase{"--spring-at-cap sticky", "--spring-at-cap"},
+                      BadCase{"--spring-at-cap", "--spring-at-cap"},
+                      BadCase{"--slip-velocity rolling", "--slip-velocity"},
+                      BadCase{"--wall-material steel", "--wall-material"}));
 
 // "--damping-limit off", as the help says, is no cap: run.txt records 0.
 // (A check-only validator once rewrote "off" where CLI11 does not keep it, so
@@ -85,6 +89,49 @@ TEST(CompressDemoCli, DampingLimitOffIsNoCap) {
   fs::remove_all(dir);
 }
 
+// The readings of the contact law: each is named in run.txt (a default run's
+// run.txt has none of their lines), and a run started under one reading
+// refuses to be resumed under another, or under the default, with one line
+// and exit code 2.
+TEST(CompressDemoCli, ReadingsAreRecordedAndResumeRefusesAnother) {
+  const auto dir = scratch_dir("compress-demo-readings");
+  const std::string base = std::string(COMPRESS_DEMO) + " --preset 2d-hertz --size small --no-topology --rho-max 0.62 "
+                           "--relax-window 1000 --stop-after 1 --out-dir ";
+  struct Reading {
+    const char* flags;
+    const char* line;
+  };
+  const Reading readings[] = {{"", nullptr},
+                              {"--spring-at-cap none", "\nspring_at_cap = none\n"},
+                              {"--spring-at-cap lammps", "\nspring_at_cap = lammps\n"},
+                              {"--slip-velocity translational", "\nslip_velocity = translational\n"},
+                              {"--wall-material plexiglass", "\nwall_model = own\n"}};
+  for (std::size_t a = 0; a < std::size(readings); ++a) {
+    const auto out = dir / ("out-" + std::to_string(a));
+    const auto r = run_command(base + shell_quote(out.string()) + " " + readings[a].flags);
+    ASSERT_EQ(r.exit_code, 0) << readings[a].flags << "\n" << r.err;
+    const std::string run = read_text(out / "run.txt");
+    for (const char* key : {"spring_at_cap", "slip_velocity", "wall_model"})
+      if (readings[a].line == nullptr || std::string(readings[a].line).find(key) == std::string::npos)
+        EXPECT_EQ(run.find(key), std::string::npos) << readings[a].flags << ": " << key << "\n" << run;
+    if (readings[a].line != nullptr) EXPECT_NE(run.find(readings[a].line), std::string::npos) << run;
+  }
+  // Each run resumed under the next reading (the last under the default).
+  for (std::size_t a = 0; a < std::size(readings); ++a) {
+    const auto out = dir / ("out-" + std::to_string(a));
+    const char* other = readings[(a + 1) % std::size(readings)].flags;
+    const auto r = run_command(base + shell_quote(out.string()) + " --resume " + other);
+    EXPECT_EQ(r.exit_code, 2) << readings[a].flags << " resumed with '" << other << "'\n" << r.err;
+    EXPECT_NE(r.err.find("compress-demo: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("run.txt: the checkpoint was made with other parameters\n"), std::string::npos) << r.err;
+    const std::string last = r.err.substr(r.err.find("compress-demo: "));
+    EXPECT_EQ(std::count(last.begin(), last.end(), '\n'), 1) << r.err;
+  }
+  // ... and under its own reading it continues.
+  const auto r = run_command(base + shell_quote((dir / "out-1").string()) + " --resume --spring-at-cap none");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  fs::remove_all(dir);
+}
 
 // --threads: the same stage files, byte for byte, and the same run.txt
 // fingerprint (the count is not part of it), on 1 and 2 threads.

@@ -89,9 +89,13 @@ std::vector<fd::KernelIsa> isas() {
 }
 
 template <int D, class Law, bool Friction, ZeroForceRule Rule>
-void expect_block_kernel_matches_scalar(Real damping_limit, std::uint64_t seed, fd::KernelIsa isa) {
+void expect_block_kernel_matches_scalar(Real damping_limit, std::uint64_t seed, fd::KernelIsa isa,
+                                        SpringAtCap spring_at_cap = SpringAtCap::Rescale,
+                                        SlipVelocity slip = SlipVelocity::Full) {
   std::mt19937_64 rng(seed);
   ContactModel m;
+  m.spring_at_cap = spring_at_cap;
+  m.slip = slip;
   m.k_n = 845.56;
   m.gamma_n = 139.0 * 5;  // large enough for the cap to act on some contacts
   m.k_t = m.k_n * 6.0 / 7.0;
@@ -188,6 +192,111 @@ TEST(PairKernel, BlocksGiveTheBitsOfTheScalarKernel3D) {
   for (const auto isa : isas()) {
     SCOPED_TRACE(isa == fd::KernelIsa::Avx2 ? "avx2" : "baseline");
     for (std::uint64_t seed = 1; seed <= 40; seed += 8) all_models<3>(seed, isa);
+  }
+}
+
+// The readings of the friction law other than the default: the block pass
+// hands them to the scalar kernel, so it still gives that kernel's bits.
+TEST(PairKernel, ReadingsGiveTheBitsOfTheScalarKernel) {
+  using fd::HertzLaw;
+  constexpr auto A = ZeroForceRule::Attractive;
+  for (const auto isa : isas()) {
+    SCOPED_TRACE(isa == fd::KernelIsa::Avx2 ? "avx2" : "baseline");
+    for (const auto rule : {SpringAtCap::None, SpringAtCap::Lammps}) {
+      expect_block_kernel_matches_scalar<2, HertzLaw, true, A>(0.2, 11, isa, rule);
+      expect_block_kernel_matches_scalar<3, HertzLaw, true, A>(0.2, 12, isa, rule);
+    }
+    expect_block_kernel_matches_scalar<2, HertzLaw, true, A>(0.2, 13, isa, SpringAtCap::Rescale,
+                                                             SlipVelocity::Translational);
+    expect_block_kernel_matches_scalar<3, HertzLaw, true, A>(0.2, 14, isa, SpringAtCap::Rescale,
+                                                             SlipVelocity::Translational);
+  }
+}
+
+// One sliding contact, worked by hand (linear law: x^beta = 1; no damping
+// cap). n = (1, 0), spring 0, v_t = (0, 1) over xi_dt = 1: the spring is
+// (0, 1), the test force -k_t xi - gamma_t v_t = (0, -1.25) with k_t = 1,
+// gamma_t = 0.25, above the cap mu F_n = 0.5 (mu = 0.5, F_n = 1), so
+// F_t = (0, -0.5) under every rule, and the spring is
+//   rescale  0.4 (0, 1)                              = (0, 0.4)
+//   none     (0, 1), as integrated
+//   lammps   -(F_t + gamma_t v_t) / k_t = (0, 0.25)
+TEST(ContactReadings, SpringAtTheCoulombCapByHand) {
+  ContactModel m;
+  m.k_n = 1;
+  m.k_t = 1;
+  m.gamma_t = 0.25;
+  m.mu = 0.5;
+  const Vec<2> n(1, 0), vt(0, 1);
+  for (const auto [rule, spring] : {std::pair{SpringAtCap::Rescale, 0.4}, std::pair{SpringAtCap::None, 1.0},
+                                    std::pair{SpringAtCap::Lammps, 0.25}}) {
+    SCOPED_TRACE(spring_at_cap_name(rule));
+    m.spring_at_cap = rule;
+    fd::ContactLaw<2, fd::LinearLaw, ZeroForceRule::Attractive> law(m, 0.0, 1.0, 1.0);
+    Vec<2> xi = Vec<2>::Zero();
+    const Vec<2> ft = law.tangential(xi, n, vt, 1.0, 1.0, 1.0, 0.0);
+    EXPECT_DOUBLE_EQ(ft[0], 0.0);
+    EXPECT_DOUBLE_EQ(ft[1], -0.5);
+    EXPECT_DOUBLE_EQ(xi[0], 0.0);
+    EXPECT_DOUBLE_EQ(xi[1], spring);
+    // A second step at the same slip: under 'none' the spring keeps growing
+    // (2), the force stays at the cap; lammps sets it to 0.25 again, rescale
+    // to (0.4 + 1) * 0.5 / (1.4 + 0.25).
+    const Vec<2> ft2 = law.tangential(xi, n, vt, 1.0, 1.0, 1.0, 0.0);
+    EXPECT_DOUBLE_EQ(ft2[1], -0.5);
+    const Real second = rule == SpringAtCap::None ? 2.0 : rule == SpringAtCap::Lammps ? 0.25 : 1.4 * 0.5 / 1.65;
+    EXPECT_DOUBLE_EQ(xi[1], second);
+  }
+  // Below the cap the three rules agree: the spring is as integrated.
+  for (const auto rule : {SpringAtCap::Rescale, SpringAtCap::None, SpringAtCap::Lammps}) {
+    m.spring_at_cap = rule;
+    m.mu = 10;
+    fd::ContactLaw<2, fd::LinearLaw, ZeroForceRule::Attractive> law(m, 0.0, 1.0, 1.0);
+    Vec<2> xi = Vec<2>::Zero();
+    const Vec<2> ft = law.tangential(xi, n, vt, 1.0, 1.0, 1.0, 0.0);
+    EXPECT_DOUBLE_EQ(ft[1], -1.25);
+    EXPECT_DOUBLE_EQ(xi[1], 1.0);
+  }
+}
+
+// A disk spinning at w = 2 (radius 0.5) against a disk at rest, both
+// translating at the same velocity: the contact points slide at
+// r w = 1 across n under the full slip velocity, and not at all under the
+// translational one, which sees v_i - v_j = 0. i at the origin, j at
+// (0.9, 0): n = (-1, 0), r_i w_i x n = (0, -1), so v_t = (0, 1), the spring
+// after one step of xi_dt = 0.01 is (0, 0.01), and the force -k_t x^beta xi
+// - gamma_t x^beta v_t with x = 0.1.
+TEST(ContactReadings, SlipVelocityWithAndWithoutTheSpins) {
+  std::vector<Real> radius{0.5, 0.5}, inv_mass{1, 1}, lever{4, 4};
+  std::vector<Vec<2>> v{Vec<2>(0.3, 0), Vec<2>(0.3, 0)}, f(2, Vec<2>::Zero());
+  std::vector<Spin<2>> w{Spin<2>(2.0), Spin<2>(0.0)}, torque(2, Spin<2>::Zero());
+  const fd::ParticleArrays<2> arr{radius.data(), inv_mass.data(), lever.data(), v.data(),
+                                  w.data(),      f.data(),        torque.data()};
+  ContactModel m;
+  m.k_n = 100;
+  m.k_t = 6;
+  m.gamma_t = 2;
+  m.mu = 100;  // no cap
+  const Vec<2> dx(-0.9, 0);
+  const std::array<Real, 2> caps{0, 0};
+  for (const auto slip : {SlipVelocity::Full, SlipVelocity::Translational}) {
+    SCOPED_TRACE(slip_velocity_name(slip));
+    m.slip = slip;
+    fd::ContactLaw<2, fd::HertzLaw, ZeroForceRule::Attractive> law(m, 0.0, 0.01, 0.01);
+    Vec<2> xi = Vec<2>::Zero(), ft;
+    Real worst = 0, fn = 0;
+    Spin<2> tq;
+    fd::pair_contact<fd::HertzLaw, true>(law, arr, 0, 1, dx, dx.squaredNorm(), xi, caps, worst, fn, tq, ft);
+    const Real root = std::sqrt(0.1);
+    const Real slide = slip == SlipVelocity::Full ? 1.0 : 0.0;
+    EXPECT_NEAR(xi[0], 0.0, 1e-15);
+    EXPECT_NEAR(xi[1], 0.01 * slide, 1e-15);
+    EXPECT_NEAR(ft[1], -(6 * root * 0.01 + 2 * root) * slide, 1e-12);
+    // The normal force does not depend on the reading.
+    EXPECT_NEAR(fn, 100 * 0.1 * root, 1e-12);
+    // The spin's part of the slip velocity, as the walls subtract it.
+    const Vec<2> spin_part = law.slip_spin(Spin<2>(0.5 * 2.0), Vec<2>(-1, 0));
+    EXPECT_EQ(spin_part, slide * Vec<2>(0, -1));
   }
 }
 

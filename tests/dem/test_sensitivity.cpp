@@ -66,9 +66,10 @@ TEST_P(SensitivityKnob, ChangesTheRunAndIsRecorded) {
   const RunSetup s = make_run_setup(o, 3);
   const std::string print = run_fingerprint(s.preset, s.sim);
   std::string line = k.line;
-  if (line == "wall_speed = ") {  // twice the preset's v0, to the bit
+  if (line == "wall_speed = ") {  // the factor times the preset's v0, to the bit
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", 2 * make_run_setup(defaults(), 3).preset.protocol.wall_speed);
+    std::snprintf(buf, sizeof buf, "%.17g",
+                  o.wall_speed_factor * make_run_setup(defaults(), 3).preset.protocol.wall_speed);
     line += buf;
   }
   EXPECT_NE(print.find("\n" + line + "\n"), std::string::npos) << print;
@@ -99,7 +100,13 @@ INSTANTIATE_TEST_SUITE_P(
         Knob{"wall_speed_x2", [](RunOptions& o) { o.wall_speed_factor = 2; }, "wall_speed = "},
         Knob{"gear", [](RunOptions& o) { o.integrator = "gear"; }, "integrator = gear",
              [](RunOptions& o) { o.dt = 0.005; }},
-        Knob{"random_start", [](RunOptions& o) { o.start = "random"; }, "start = random"}),
+        Knob{"random_start", [](RunOptions& o) { o.start = "random"; }, "start = random"},
+        Knob{"spring_not_rescaled", [](RunOptions& o) { o.spring_at_cap = "none"; }, "spring_at_cap = none"},
+        Knob{"spring_lammps", [](RunOptions& o) { o.spring_at_cap = "lammps"; }, "spring_at_cap = lammps"},
+        Knob{"translational_slip", [](RunOptions& o) { o.slip_velocity = "translational"; },
+             "slip_velocity = translational"},
+        Knob{"plexiglass_walls", [](RunOptions& o) { o.wall_material = "plexiglass"; }, "wall_model = own"},
+        Knob{"wall_speed_x01", [](RunOptions& o) { o.wall_speed_factor = 0.1; }, "wall_speed = "}),
     [](const ::testing::TestParamInfo<Knob>& i) { return std::string(i.param.name); });
 
 TEST(SensitivityKnobs, DefaultsAreThePresetsAndMatchOldRunFiles) {
@@ -110,7 +117,11 @@ TEST(SensitivityKnobs, DefaultsAreThePresetsAndMatchOldRunFiles) {
   o.tangential_damping = 1;
   o.wall_speed_factor = 1;
   o.start = "grid";
+  o.spring_at_cap = "rescale";
+  o.slip_velocity = "full";
+  o.wall_material = "particle";
   const RunSetup e = make_run_setup(o, 5);
+  EXPECT_FALSE(e.sim.wall_model.has_value());
   const std::string print = run_fingerprint(d.preset, d.sim);
   EXPECT_EQ(run_fingerprint(e.preset, e.sim), print);
   EXPECT_NE(print.find("\nrestitution = 0.5\nwall_friction = on\nstart = grid\n"), std::string::npos) << print;

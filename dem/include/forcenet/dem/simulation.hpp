@@ -167,7 +167,10 @@ public:
   S spin(std::size_t p) const;
   Real radius(std::size_t p) const { return bodies_.radius[p]; }
   Real mass(std::size_t p) const { return bodies_.mass[p]; }
-  Real kinetic_energy() const;   // translational + rotational
+  // Translational + rotational; the rotational part is left out when no force
+  // depends on the spins (SlipVelocity::Translational everywhere: they are
+  // then passive, see spins_count()).
+  Real kinetic_energy() const;
   Real kinetic_energy(std::size_t p) const;  // of one particle, the same way
   // Elastic energy stored in the contacts now: normal springs of every
   // touching pair and wall (k_n x^2 / 2 linear, 2 k_n x^(5/2) / 5 Hertz) and
@@ -232,6 +235,18 @@ private:
   void check_health(const char* where) const;
   [[noreturn]] void blow_up(const std::string& why) const;
   bool wall_enabled(int w) const noexcept { return walls_.has(w); }
+  // Whether the spins enter the kinetic energy: with friction, unless no
+  // force depends on them (SlipVelocity::Translational at the pairs and at
+  // the walls, or walls without friction). Such spins are passive: the
+  // translational trajectory is that of a model without rotation, and under
+  // a static tangential load (a constant torque) a spin grows without bound,
+  // which would keep every stage from relaxing and trip the blow-up check
+  // (docs/dem.md, "Readings of the contact law").
+  bool spins_count() const noexcept {
+    if (!options_.model.friction()) return false;
+    return options_.model.slip == SlipVelocity::Full ||
+           (options_.wall_friction && wall_model().slip == SlipVelocity::Full);
+  }
   // The walls' contact law: options_.wall_model, or the particles' model.
   const ContactModel& wall_model() const noexcept {
     return options_.wall_model ? *options_.wall_model : options_.model;
