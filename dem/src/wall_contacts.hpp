@@ -50,30 +50,53 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
         continue;
       }
       worst = std::max(worst, overlap / (2 * ri));  // of the diameter, as for pairs (r_i + r_j)
-      V n = V::Zero();
-      n[a] = upper ? -1.0 : 1.0;  // from the wall into the box; the wall moves along n
+      // The normal is +-e_a, from the wall into the box (the wall moves along
+      // it): its products with vectors are one component, with a sign. Each
+      // is exact, so the result is the bits of the full vector products.
+      const Real sgn = upper ? -1.0 : 1.0;
       const Real root = Law::root(overlap);
-      const V vrel = v[i] - vw * n;
-      const Real fn = law.normal(overlap, root, vrel.dot(n), inv_mass[i], caps[q][0]);
-      V force = fn * n;
+      const Real vn = sgn * v[i][a] - vw;  // (v - vw n) . n
+      const Real fn = law.normal(overlap, root, vn, inv_mass[i], caps[q][0]);
       if constexpr (Friction) {
-        if (!wall_friction) {
-          if constexpr (Record) near_.ft[slot] = 0;
-          if constexpr (Record) near_.fn[slot] = fn;
-          f[i] += force;
-          continue;
+        if (wall_friction) {
+          V n = V::Zero();
+          n[a] = sgn;  // the tangential law projects its spring with it
+          // The contact point's velocity, less its normal part: v less the
+          // wall's motion (along n only) and the spin's r w x n, with the
+          // component on axis a set to zero.
+          V vt = v[i];
+          const S ws = ri * spin[i];
+          if constexpr (D == 2) {
+            // w x n for n = sgn e_a: (-w n_1, w n_0).
+            if (a == 0) vt[1] -= ws[0] * sgn;
+            else vt[0] += ws[0] * sgn;
+          } else {
+            // w x (sgn e_a): e_a's two other axes b = a+1, c = a+2 (mod 3):
+            // component b is w_c sgn, component c is -w_b sgn.
+            const int b = (a + 1) % 3, c = (a + 2) % 3;
+            vt[b] -= ws[c] * sgn;
+            vt[c] += ws[b] * sgn;
+          }
+          vt[a] = 0;
+          const V ft = law.tangential(xi, n, vt, root, fn, inv_mass[i] + lever[i], caps[q][1]);
+          // torque -= r (n x ft)
+          if constexpr (D == 2) {
+            torque[i][0] -= ri * (a == 0 ? sgn * ft[1] : -(sgn * ft[0]));
+          } else {
+            const int b = (a + 1) % 3, c = (a + 2) % 3;
+            torque[i][b] -= ri * -(sgn * ft[c]);
+            torque[i][c] -= ri * (sgn * ft[b]);
+          }
+          f[i] += ft;
+          if constexpr (Record) near_.ft[slot] = ft.norm();
+        } else if constexpr (Record) {
+          near_.ft[slot] = 0;
         }
-        const V vc = vrel - detail::spin_cross(ri * spin[i], n);
-        const V vt = vc - vc.dot(n) * n;
-        const V ft = law.tangential(xi, n, vt, root, fn, inv_mass[i] + lever[i], caps[q][1]);
-        force += ft;
-        torque[i] -= ri * detail::torque_of(n, ft);
-        if constexpr (Record) near_.ft[slot] = ft.norm();
       } else if constexpr (Record) {
         near_.ft[slot] = 0;
       }
+      f[i][a] += sgn * fn;
       if constexpr (Record) near_.fn[slot] = fn;
-      f[i] += force;
     }
   }
 }
