@@ -3,6 +3,16 @@
 // on positions and, with friction, on the rotation. Each step: move the
 // walls, predict, rebuild the neighbour list if the skin is used up, compute
 // the forces (force_loop.hpp), correct.
+//
+// Verlet: the predictor is a half-kick, v += a dt/2, and a drift with the
+// half-step velocity, x += v dt; the corrector the second half-kick from the
+// new force. Between two steps of one run() call, unless a health check
+// comes first, the corrector and the next predictor run as one pass per
+// particle (on one thread and on many): v += a dt/2 twice, then x += v dt.
+// The two half-kicks are kept as two additions (not v += a dt), so that the
+// state every observer sees between steps (x, the full-step v, the stored
+// acceleration) continues to the same bits whether or not a run is split
+// into run() calls, stopped at a health check, or saved and resumed.
 #pragma once
 
 #include <algorithm>
@@ -70,8 +80,9 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
           w[p] = s1[p] * inv_dt;
         }
       } else {
-        x[p] += v[p] * dt + acc[p] * h2;
+        // Half-kick, then drift with the half-step velocity.
         v[p] += acc[p] * (0.5 * dt);
+        x[p] += v[p] * dt;
         if constexpr (Friction) w[p] += wacc[p] * (0.5 * dt);
       }
       return (x[p] - xb[p]).squaredNorm();
@@ -114,7 +125,10 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
       // (the same arithmetic, but through them GCC 12 made the one-thread
       // passes 2.3x the instructions: 400 M against 176 M for 2000 steps of
       // the dense 2D packing, callgrind). test_threads.cpp checks that both
-      // give the same bits.
+      // give the same bits. The step and its half are copied here, out of
+      // the lambdas' reach: a value whose address a lambda holds is reloaded
+      // from memory after every store through the particle arrays.
+      const Real step_dt = dt, half_dt = 0.5 * dt;
       Real worst2 = 0;
       if constexpr (Kind == IntegratorKind::Gear) {
         // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
@@ -132,15 +146,20 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
           }
           worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
         }
-      } else {
+      } else if (!predicted) {
         for (std::size_t p = 0; p < n; ++p) {
-          x[p] += v[p] * dt + acc[p] * h2;
-          v[p] += acc[p] * (0.5 * dt);
-          if constexpr (Friction) w[p] += wacc[p] * (0.5 * dt);
-          worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
+          const V vp = v[p] + acc[p] * half_dt;
+          const V xp = x[p] + vp * step_dt;
+          v[p] = vp;
+          x[p] = xp;
+          if constexpr (Friction) w[p] += wacc[p] * half_dt;
+          worst2 = std::max(worst2, (xp - xb[p]).squaredNorm());
         }
+      } else {
+        worst2 = predicted_worst2;
       }
       if (needs_rebuild(worst2)) build_neighbours();
+      xb = list_.x_build.data();
       compute_forces<Law, Friction, Rule, false>(dt);
       if constexpr (Kind == IntegratorKind::Gear) {
         constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
@@ -163,18 +182,44 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
             w[p] = motion_.s1[p] * inv_dt;
           }
         }
+      } else if (s + 1 < steps && (step_ + 1) % interval != 0) {
+        // Fused: this step's second half-kick and the next step's predictor
+        // in one pass (the threaded path's phase does the same per particle).
+        // The two half-kicks stay two additions, so that the bits are those
+        // of the separate passes: a run split into run() calls, or stopped
+        // at a health check, continues to the same bits. The acceleration is
+        // stored only by the unfused corrector, which ends every run() call
+        // (its value is read by the next predictor only).
+        Real m = 0;
+        for (std::size_t p = 0; p < n; ++p) {
+          V a = f[p] * inv_mass[p];
+          if (gravity) a += g;
+          const V kick = a * half_dt;
+          const V vp = (v[p] + kick) + kick;
+          const V xp = x[p] + vp * step_dt;
+          v[p] = vp;
+          x[p] = xp;
+          if constexpr (Friction) {
+            const S spin_kick = (torque[p] * inv_inertia[p]) * half_dt;
+            w[p] = (w[p] + spin_kick) + spin_kick;
+          }
+          m = std::max(m, (xp - xb[p]).squaredNorm());
+        }
+        predicted = true;
+        predicted_worst2 = m;
       } else {
         for (std::size_t p = 0; p < n; ++p) {
           V a = f[p] * inv_mass[p];
           if (gravity) a += g;
           acc[p] = a;
-          v[p] += a * (0.5 * dt);
+          v[p] += a * half_dt;
           if constexpr (Friction) {
             const S alpha = torque[p] * inv_inertia[p];
             wacc[p] = alpha;
-            w[p] += alpha * (0.5 * dt);
+            w[p] += alpha * half_dt;
           }
         }
+        predicted = false;
       }
     } else {
       // Out of line, so that the one-thread loops above keep their registers.
