@@ -26,7 +26,7 @@ forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forc
 # SimulationOptions::threads: 2 and 3 threads give the bits of one.
 forcenet_add_test(dem_thread_tests SOURCES test_threads.cpp LIBS forcenet::dem)
 
-# Trajectories recorded with commit b2ea051 (tests/data/dem-golden), byte for byte.
+# Trajectories recorded with the binaries the golden README names (tests/data/dem-golden), byte for byte.
 forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
 # The same through the baseline (SSE2) block kernel, which a CPU without AVX2
 # runs: the same bytes (dem/src/pair_kernel.hpp).

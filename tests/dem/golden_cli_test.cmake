@@ -1,7 +1,8 @@
 # Runs the compress-demo binary on the first golden case of
 # tests/data/dem-golden/README.md and requires the recorded last-stage files
 # byte for byte: the trajectories of the binary itself (not only of the
-# library) stay those of commit b2ea051. Arguments: DEMO, WORK, GOLDEN.
+# library) stay those the golden files were recorded with (their README says
+# which binary). Arguments: DEMO, WORK, GOLDEN.
 file(REMOVE_RECURSE "${WORK}")
 execute_process(COMMAND "${DEMO}" --preset 2d-hertz --size small --seed 3 --rho-max 0.84 --relax-window 2000
                         --no-topology --out-dir "${WORK}"
