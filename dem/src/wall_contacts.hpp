@@ -64,18 +64,22 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
           // The contact point's velocity, less its normal part: v less the
           // wall's motion (along n only) and the spin's r w x n, with the
           // component on axis a set to zero.
+          // (Under SlipVelocity::Translational, law.rotational_slip is
+          // false and the spin term is left out, as law.slip_spin does.)
           V vt = v[i];
-          const S ws = ri * spin[i];
-          if constexpr (D == 2) {
-            // w x n for n = sgn e_a: (-w n_1, w n_0).
-            if (a == 0) vt[1] -= ws[0] * sgn;
-            else vt[0] += ws[0] * sgn;
-          } else {
-            // w x (sgn e_a): e_a's two other axes b = a+1, c = a+2 (mod 3):
-            // component b is w_c sgn, component c is -w_b sgn.
-            const int b = (a + 1) % 3, c = (a + 2) % 3;
-            vt[b] -= ws[c] * sgn;
-            vt[c] += ws[b] * sgn;
+          if (law.rotational_slip) {
+            const S ws = ri * spin[i];
+            if constexpr (D == 2) {
+              // w x n for n = sgn e_a: (-w n_1, w n_0).
+              if (a == 0) vt[1] -= ws[0] * sgn;
+              else vt[0] += ws[0] * sgn;
+            } else {
+              // w x (sgn e_a): e_a's two other axes b = a+1, c = a+2 (mod 3):
+              // component b is w_c sgn, component c is -w_b sgn.
+              const int b = (a + 1) % 3, c = (a + 2) % 3;
+              vt[b] -= ws[c] * sgn;
+              vt[c] += ws[b] * sgn;
+            }
           }
           vt[a] = 0;
           const V ft = law.tangential(xi, n, vt, root, fn, inv_mass[i] + lever[i], caps[q][1]);
