@@ -11,6 +11,10 @@
 # main 2d-hertz ensemble rather than the small preset; it is never in the
 # default list (a realization costs 10 min or more), and takes
 # SENSITIVITY_PAPER_REALIZATIONS realizations (default 2).
+# SENSITIVITY_DATA (default docs/data/sensitivity) is where the small outputs
+# go and where a finished setting is looked for: a rerun of the whole study on
+# a new binary points it elsewhere (scripts/long-runs.sh), so the committed
+# study is neither skipped nor overwritten until the new one is adopted.
 # Usage: apps/compress-demo/sensitivity.sh COMPRESS_DEMO [SETTING ...]
 #        apps/compress-demo/sensitivity.sh --collect [SETTING ...]
 #   (run from the top of the clone; default: every setting, in the order below)
@@ -21,6 +25,7 @@ set -eu
 demo=${1:?usage: sensitivity.sh COMPRESS_DEMO|--collect [SETTING ...]}
 shift
 runs=${SENSITIVITY_RUNS:-out/sensitivity}
+data_root=${SENSITIVITY_DATA:-docs/data/sensitivity}
 realizations=${SENSITIVITY_REALIZATIONS:-10}
 jobs=${SENSITIVITY_JOBS:-1}
 all="preset mu-0 rule-literal gamma-t-0 damping-0.05 wall-friction-off mu-0.1 mu-1 restitution-0.3 restitution-0.8
@@ -56,7 +61,7 @@ options() {  # setting -> the compress-demo options that differ from the preset
 # Copies a setting's small outputs from the runs folder into docs/data.
 collect() {
   src=$runs/$1
-  data=docs/data/sensitivity/$1
+  data=$data_root/$1
   [ -f "$src/ensemble.txt" ] || return 0
   mkdir -p "$data"
   cp "$src/ensemble.txt" "$data/"
@@ -80,7 +85,7 @@ for setting in "$@"; do
     collect "$setting"
     continue
   fi
-  data=docs/data/sensitivity/$setting
+  data=$data_root/$setting
   if [ -f "$data/tables/transitions.csv" ]; then
     echo "sensitivity.sh: $setting is done ($data)"
     continue

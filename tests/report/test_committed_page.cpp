@@ -197,6 +197,38 @@ TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
   }
 }
 
+// long-runs.sh (the page's DEM runs again, in resumable pieces) refuses bad
+// arguments with one line and exit 2 before it runs anything, and --list
+// prints every step's command without running one.
+TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
+  const std::string script = "bash " + shell_quote((kSource / "scripts" / "long-runs.sh").string());
+  const std::string demo = shell_quote("/bin/true");
+  const struct {
+    std::string args;
+    const char* says;
+  } cases[] = {
+      {"/nonexistent/compress-demo", "is not an executable compress-demo"},
+      {demo + " --jobs 0", "--jobs must be a positive integer"},
+      {demo + " --runs /tmp/x", "give it relative to the repository's root"},
+      {demo + " main-4d-hertz", "unknown step 'main-4d-hertz'"},
+      {demo + " --frobnicate", "unknown option '--frobnicate'"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_command(script + " " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+  const auto listed = run_command(script + " " + demo + " --runs long-runs-list-test --list");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  for (const char* want : {"--preset 2d-hertz --size paper --rho-max 0.95 --realizations 10",
+                           "--preset 3d-hertz --size paper --rho-max 0.75 --realizations 10",
+                           "--preset 2d-linear --size small --realizations 20", "spring-lammps-paper",
+                           "scripts/reproduce.sh --no-build --size paper"})
+    EXPECT_NE(listed.err.find(want), std::string::npos) << want << " in\n" << listed.err;
+  EXPECT_FALSE(fs::exists(kSource / "long-runs-list-test")) << "--list made a run directory";
+}
+
 // reproduce.sh --report-only --size-check PRESET=DIR adopts an ensemble run on
 // its own (a paper-size check that takes hours) without running the main
 // ensembles again: its small outputs go into docs/data, its command and the

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# Every DEM run the reproduction page shows, made again by one compress-demo
+# binary, in resumable pieces and in the order that matters most: the paper's
+# three systems at the paper's size (10 realizations each, run on past the
+# paper's rho_max so that the F_max rule ends their ranges), the readings of
+# the contact law at 2000 disks, the 500-particle size checks, the small
+# sensitivity study; then the adoption into docs/data and the page.
+#
+#   scripts/long-runs.sh COMPRESS_DEMO [--jobs N] [--runs DIR] [--list] [STEP ...]
+#
+# COMPRESS_DEMO is the binary every step uses; copy it out of the build tree
+# first (cp build/release/apps/compress-demo/compress-demo out/bin/), so that a
+# rebuild during the hours of running cannot swap it between realizations.
+# --jobs N: realizations at a time (default 2); --runs DIR: where the run
+# directories go (default runs, relative to the repository's root; never
+# committed). Every DEM step runs under nice -n 19.
+# STEP: one or more of the steps below (default: all, in this order); --list
+# prints them with their commands and what each has done so far.
+# Each step resumes: compress-demo skips complete realizations and continues
+# an interrupted one from its last stage, so the script can be stopped at any
+# time (a session's end) and started again with the same arguments.
+# The adopt step runs only when every DEM step is complete; it rewrites
+# docs/data (ensembles and sensitivity) and docs/reproduction.md.
+set -euo pipefail
+
+usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+
+[ $# -ge 1 ] || { usage >&2; exit 2; }
+case "$1" in -h|--help) usage; exit 0 ;; esac
+demo=$1
+shift
+jobs=2
+runs=runs
+list=0
+steps=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
+    --runs) runs=${2:?--runs needs a directory}; shift 2 ;;
+    --list) list=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    -*) echo "long-runs.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+    *) steps+=("$1"); shift ;;
+  esac
+done
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "long-runs.sh: --jobs must be a positive integer, not '$jobs'" >&2; exit 2; }
+case "$runs" in /*) echo "long-runs.sh: --runs $runs: give it relative to the repository's root" >&2; exit 2 ;; esac
+[ -x "$demo" ] || { echo "long-runs.sh: $demo is not an executable compress-demo" >&2; exit 2; }
+demo=$(cd "$(dirname "$demo")" && pwd)/$(basename "$demo")
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+realizations=10       # per main system at the paper's size
+small_realizations=20
+readings="spring-none-paper spring-lammps-paper slip-translational-paper walls-plexiglass-paper wall-speed-0.1-paper"
+all_steps=(main-2d-hertz readings small main-2d-linear main-3d-hertz sensitivity adopt)
+[ ${#steps[@]} -gt 0 ] || steps=("${all_steps[@]}")
+for s in "${steps[@]}"; do
+  case " ${all_steps[*]} " in *" $s "*) ;; *) echo "long-runs.sh: unknown step '$s' (steps: ${all_steps[*]})" >&2; exit 2 ;; esac
+done
+
+rho_max_of() { case $1 in 3d-*) echo 0.75 ;; *) echo 0.95 ;; esac; }
+say() { printf '[long-runs %s] %s\n' "$(date -u '+%F %H:%M:%S')" "$*" >&2; }
+
+# main_args PRESET: the paper-size ensemble, as scripts/reproduce.sh runs it in the adopt step.
+main_args() {
+  printf '%s\n' --preset "$1" --size paper --rho-max "$(rho_max_of "$1")" --realizations "$realizations" \
+    --jobs "$jobs" --analyze --out-dir "$runs/ens-$1-paper"
+}
+small_args() {
+  printf '%s\n' --preset "$1" --size small --realizations "$small_realizations" --jobs "$jobs" --analyze \
+    --out-dir "$runs/ens-$1-small"
+}
+# done_of DIR N: how many of N realizations in DIR have finished (progress.txt says so).
+done_of() {
+  local n=0 r
+  for r in "$1"/run-*/progress.txt; do
+    [ -f "$r" ] && grep -q '^state = finished' "$r" && n=$((n + 1))
+  done
+  printf '%s of %s' "$n" "$2"
+}
+
+sensitivity_env=(SENSITIVITY_RUNS="$runs/sensitivity" SENSITIVITY_DATA="$runs/sensitivity-data"
+                 SENSITIVITY_JOBS="$jobs" SENSITIVITY_PAPER_REALIZATIONS=2)
+
+run_step() {
+  local p args
+  case $1 in
+    main-*)
+      p=${1#main-}
+      mapfile -t args < <(main_args "$p")
+      say "$1: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-paper" "$realizations") done)"
+      [ "$list" = 1 ] && return 0
+      nice -n 19 "$demo" "${args[@]}" ;;
+    small)
+      for p in 2d-hertz 2d-linear 3d-hertz; do
+        mapfile -t args < <(small_args "$p")
+        say "small: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-small" "$small_realizations") done)"
+        [ "$list" = 1 ] || nice -n 19 "$demo" "${args[@]}"
+      done ;;
+    readings)
+      say "readings: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO $readings"
+      [ "$list" = 1 ] && return 0
+      # shellcheck disable=SC2086
+      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" $readings ;;
+    sensitivity)
+      say "sensitivity: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO (its default list) mu-0-paper"
+      [ "$list" = 1 ] && return 0
+      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo"
+      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" mu-0-paper ;;
+    adopt)
+      local checks=() rho=() q
+      for q in 2d-hertz 2d-linear 3d-hertz; do
+        checks+=(--size-check "$q=$runs/ens-$q-small")
+        rho+=(--rho-max "$q=$(rho_max_of "$q")")
+      done
+      say "adopt: scripts/reproduce.sh --no-build --size paper ${rho[*]} --realizations $realizations --jobs $jobs --out-root $runs ${checks[*]}; $runs/sensitivity-data -> docs/data/sensitivity"
+      [ "$list" = 1 ] && return 0
+      [ -f "$runs/sensitivity-data/preset/tables/transitions.csv" ] ||
+        { echo "long-runs.sh: adopt: the sensitivity study is not complete ($runs/sensitivity-data/preset has no tables): run the other steps first" >&2; exit 1; }
+      [ -x build/release/apps/report/repro-report ] ||
+        { echo "long-runs.sh: adopt: build/release/apps/report/repro-report is not built (cmake --build --preset release --target repro-report)" >&2; exit 1; }
+      # reproduce.sh finds its two programs in a build tree: this binary and the tree's report.
+      mkdir -p "$runs/bin/apps/compress-demo" "$runs/bin/apps/report"
+      ln -sf "$demo" "$runs/bin/apps/compress-demo/compress-demo"
+      ln -sf "$PWD/build/release/apps/report/repro-report" "$runs/bin/apps/report/repro-report"
+      rm -rf docs/data/sensitivity.tmp
+      cp -r "$runs/sensitivity-data" docs/data/sensitivity.tmp
+      rm -rf docs/data/sensitivity
+      mv docs/data/sensitivity.tmp docs/data/sensitivity
+      # The ensembles of the old binary go (git keeps them): every one the page
+      # reads is made again here, and a separate refinement set is no longer
+      # needed (each ensemble refines its own rho_J).
+      rm -rf docs/data/ens-* docs/data/refine-*
+      FORCENET_BUILD_DIR=$runs/bin scripts/reproduce.sh --no-build --size paper \
+        "${rho[@]}" --realizations "$realizations" --jobs "$jobs" --out-root "$runs" "${checks[@]}" ;;
+  esac
+}
+
+for s in "${steps[@]}"; do
+  run_step "$s"
+done
+[ "$list" = 1 ] || say "done: ${steps[*]}"
