@@ -56,10 +56,11 @@ struct ContactLaw {
 
   bool default_readings() const noexcept { return spring_at_cap == SpringAtCap::Rescale && rotational_slip; }
 
-  // The rotational part of the contact points' relative velocity, w x n with
-  // w = r_i w_i + r_j w_j (a wall: r_i w_i), which the slip velocity
-  // subtracts: vc = vrel - slip_spin(w, n). Zero under
-  // SlipVelocity::Translational (vrel - 0 is vrel to the bit).
+  // The rotational part of a pair's relative contact-point velocity, w x n
+  // with w = r_i w_i + r_j w_j, which the slip velocity subtracts:
+  // vc = vrel - slip_spin(w, n). Zero under SlipVelocity::Translational
+  // (vrel - 0 is vrel to the bit). The walls, whose n is an axis, test
+  // rotational_slip themselves (wall_contacts.hpp).
   V slip_spin(const Spin<D>& w, const V& n) const { return rotational_slip ? spin_cross(w, n) : V(V::Zero()); }
 
   // cap: damping_cap(kappa_dt, inv_mass), precomputed.
