@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -308,6 +310,55 @@ private:
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// --- the CPU time of each worker process -----------------------------------
+
+double cpu_seconds(const rusage& ru) {
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(ru.ru_utime) + s(ru.ru_stime);
+}
+
+// Appends one line to OUT/run-rr/cpu.txt for a worker process that ended:
+// its user + system CPU seconds (from wait4), its wall seconds and how it
+// ended. A realization continued by later commands gets one line per process;
+// a process that was killed together with its parent (SIGKILL) has none.
+void record_cpu(const fs::path& dir, double cpu, double wall, const char* how) {
+  const auto file = dir / "cpu.txt";
+  const bool fresh = !fs::exists(file);
+  std::ofstream out(file, std::ios::app);
+  if (fresh)
+    out << "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended\n";
+  char line[96];
+  std::snprintf(line, sizeof line, "%.2f %.2f %s\n", cpu, wall, how);
+  out << line;
+}
+
+// The CPU seconds in OUT/run-rr/cpu.txt and the number of processes they
+// came from; a line that does not parse is skipped (the file is a record, not
+// an input of any result).
+std::pair<double, std::size_t> recorded_cpu(const fs::path& dir) {
+  std::ifstream in(dir / "cpu.txt");
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    double c = 0;
+    if (is >> c && std::isfinite(c) && c >= 0) {
+      sum += c;
+      ++n;
+    }
+  }
+  return {sum, n};
+}
+
+std::string cpu_phrase(const fs::path& dir) {
+  const auto [cpu, n] = recorded_cpu(dir);
+  if (n == 0) return "";
+  std::string s = " (" + format_seconds(cpu) + " CPU";
+  if (n > 1) s += " in " + std::to_string(n) + " processes";
+  return s + ")";
+}
+
 // Runs the realizations that are not complete, `jobs` at a time. Returns the
 // number that failed; stopped counts those that ended early (--stop-after).
 std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, const EnsembleConfig& ens,
@@ -330,7 +381,8 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       for (const auto& w : running) ::kill(w.pid, SIGTERM);
       for (const auto& w : running) {
         int status = 0;
-        ::waitpid(w.pid, &status, 0);
+        rusage ru{};
+        if (::wait4(w.pid, &status, 0, &ru) > 0) record_cpu(w.r->dir, cpu_seconds(ru), seconds_since(w.start), "interrupted");
       }
       throw forcenet::Error("interrupted by signal " + std::to_string(sig) + " (" + strsignal(sig) + "); " +
                             std::to_string(running.size()) +
@@ -353,7 +405,8 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
     bool reaped = false;
     for (std::size_t k = 0; k < running.size();) {
       int status = 0;
-      const pid_t p = ::waitpid(running[k].pid, &status, WNOHANG);
+      rusage ru{};
+      const pid_t p = ::wait4(running[k].pid, &status, WNOHANG, &ru);
       if (p == 0) {
         ++k;
         continue;
@@ -368,6 +421,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       const std::string eta = left == 0 ? "done" : format_seconds(elapsed / static_cast<double>(finished) * static_cast<double>(left));
       const bool ok = p > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (!ok) {
+        if (p > 0) record_cpu(r.dir, cpu_seconds(ru), took, "failed");
         ++failed;
         std::string how = p < 0                ? std::string("could not be waited for")
                           : WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
@@ -379,6 +433,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       }
       classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed));
       record_refinement(r);
+      record_cpu(r.dir, cpu_seconds(ru), took, r.state == State::Complete ? "complete" : "stopped");
       if (r.state != State::Complete) {
         ++stopped;
         std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) stopped after stage %zu of an unfinished run (%s)\n",
@@ -386,9 +441,9 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
                      static_cast<unsigned long long>(r.seed), r.stages, format_seconds(took).c_str());
         continue;
       }
-      std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) done in %s; elapsed %s, ETA %s\n", ranks.who().c_str(),
+      std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) done in %s%s; elapsed %s, ETA %s\n", ranks.who().c_str(),
                    finished, todo.size(), r.dir.filename().string().c_str(), static_cast<unsigned long long>(r.seed),
-                   format_seconds(took).c_str(), format_seconds(elapsed).c_str(), eta.c_str());
+                   format_seconds(took).c_str(), cpu_phrase(r.dir).c_str(), format_seconds(elapsed).c_str(), eta.c_str());
     }
     if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

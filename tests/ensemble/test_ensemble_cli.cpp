@@ -81,6 +81,24 @@ void expect_same_tables(const fs::path& a, const fs::path& b) {
   }
 }
 
+// The data lines of a realization's cpu.txt.
+struct CpuLine {
+  double cpu = -1, wall = -1;
+  std::string how;
+};
+std::vector<CpuLine> cpu_lines(const fs::path& run) {
+  std::ifstream in(run / "cpu.txt");
+  std::vector<CpuLine> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    CpuLine c;
+    is >> c.cpu >> c.wall >> c.how;
+    lines.push_back(c);
+  }
+  return lines;
+}
+
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -95,6 +113,14 @@ TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
   const auto serial = ran(demo(kSmall + " --realizations 3 --analyze", dir / "serial"));
   EXPECT_NE(serial.out.find("rho_J"), std::string::npos) << serial.out;
   EXPECT_EQ(count(serial.err, "done in"), 3u) << serial.err;
+  EXPECT_EQ(count(serial.err, " CPU); elapsed"), 3u) << serial.err;
+  for (const char* run : {"run-01", "run-02", "run-03"}) {
+    const auto lines = cpu_lines(dir / "serial" / run);
+    ASSERT_EQ(lines.size(), 1u) << run;
+    EXPECT_GT(lines[0].cpu, 0.0) << run;
+    EXPECT_GT(lines[0].wall, 0.0) << run;
+    EXPECT_EQ(lines[0].how, "complete") << run;
+  }
   const auto stages = forcenet::io::read_csv_table(dir / "serial" / "tables" / "stages.csv");
   EXPECT_EQ(stages.row_count(), 16u);
   EXPECT_GT(stages.required(15, "Z"), 2.0);  // the last stage has a real contact network
@@ -139,6 +165,12 @@ TEST(EnsembleCli, InterruptedRealizationsAreResumed) {
   const auto resumed = ran(demo(kTiny + " --realizations 2 --analyze", dir / "part"));
   EXPECT_NE(resumed.err.find("0 complete (skipped), 2 to resume, 0 to start"), std::string::npos) << resumed.err;
   EXPECT_NE(read_text(dir / "part" / "run-01" / "log.txt").find("resuming"), std::string::npos);
+  // Each process of the realization has its line in cpu.txt; the progress line sums them.
+  const auto lines = cpu_lines(dir / "part" / "run-01");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].how, "stopped");
+  EXPECT_EQ(lines[1].how, "complete");
+  EXPECT_NE(resumed.err.find(" CPU in 2 processes); elapsed"), std::string::npos) << resumed.err;
   expect_same_tables(dir / "whole", dir / "part");
   fs::remove_all(dir);
 }
@@ -275,6 +307,13 @@ TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
   EXPECT_NE(again.err.find("0 complete (skipped)"), std::string::npos) << again.err;
   EXPECT_EQ(count(again.err, "done in"), 2u) << again.err;
   EXPECT_TRUE(fs::exists(dir / "e" / "run-01" / "stage-015.contacts"));
+  // The stopped workers were waited for, so their CPU time is on record too.
+  for (const char* run : {"run-01", "run-02"}) {
+    const auto lines = cpu_lines(dir / "e" / run);
+    ASSERT_EQ(lines.size(), 2u) << run;
+    EXPECT_EQ(lines[0].how, "interrupted") << run;
+    EXPECT_EQ(lines[1].how, "complete") << run;
+  }
   fs::remove_all(dir);
 }
 
