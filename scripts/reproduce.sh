@@ -26,7 +26,8 @@
 # Relative --data-dir, --report and --figures-dir are relative to the repository's
 # root, and the page names them so (no machine's paths on it).
 # --data-dir receives, per ensemble, ensemble.txt, tables/ (every CSV and
-# analysis.txt) and each run-rr/run.txt and stages.csv -- not the snapshots --
+# analysis.txt) and each run-rr/run.txt, stages.csv, refine.csv and cpu.txt (where the
+# run has them: the refinement's sub-stages, the workers' CPU) -- not the snapshots --
 # plus commands.txt, the commands shown on the page; repro-report reads only
 # that copy, so the page can be regenerated from a clone (--report-only).
 # --paper-check PRESET also runs one realization of PRESET at the paper's size
@@ -206,7 +207,7 @@ copy_small() {
   for run in "$src"/run-*; do
     [ -d "$run" ] && [ ! -L "$run" ] || continue
     mkdir -p "$dst.tmp/$(basename "$run")"
-    for f in run.txt stages.csv; do
+    for f in run.txt stages.csv refine.csv cpu.txt; do
       [ -f "$run/$f" ] && cp "$run/$f" "$dst.tmp/$(basename "$run")/"
     done
   done

@@ -2,7 +2,7 @@
 # The sensitivity study of issue 16 (docs/sensitivity.md): one ensemble per
 # setting of 2d-hertz small, each varying one option from the preset, run one
 # after the other at the lowest priority; the small outputs (run.txt,
-# stages.csv and progress.txt of every realization, the ensemble's tables/*.csv) are copied to
+# stages.csv, progress.txt, refine.csv and cpu.txt of every realization, the ensemble's tables/*.csv) are copied to
 # docs/data/sensitivity/SETTING/. A setting whose tables exist is skipped, and
 # an interrupted ensemble continues where it stopped (compress-demo resumes
 # its realizations), so running the script again continues the study.
@@ -73,6 +73,10 @@ collect() {
     [ -f "$run/stages.csv" ] || continue
     mkdir -p "$data/${run##*/}"
     cp "$run/run.txt" "$run/stages.csv" "$data/${run##*/}/"
+    # The refinement's sub-stages and the workers' CPU, where the run has them (the page's cost).
+    for f in refine.csv cpu.txt; do
+      [ -f "$run/$f" ] && cp "$run/$f" "$data/${run##*/}/"
+    done
     # Why it ended (state = finished, or the DEM's message), for the page.
     [ -f "$run/progress.txt" ] && cp "$run/progress.txt" "$data/${run##*/}/"
   done

@@ -249,6 +249,66 @@ std::string hours(double seconds) {
   return fixed(seconds / 3600, 1) + " h";
 }
 
+// The refinement's time per realization, estimated at the system's own rate
+// in its stages (an ensemble keeps no times for the sub-stages): 0 without
+// a refinement on record, NaN when the stages' times are not all known.
+double refine_time_per(const System& s) {
+  const auto& c = s.cost;
+  if (c.refine_runs == 0 || c.refine_steps == 0) return 0;
+  if (!c.stage_seconds_known || c.stage_steps <= 0) return std::numeric_limits<double>::quiet_NaN();
+  return c.refine_steps / static_cast<double>(c.refine_runs) * (c.stage_seconds / c.stage_steps);
+}
+
+// What the compute times of the cost table stand on: the DEM steps per
+// realization, the refinement's share of them (which the times leave out)
+// and the workers' measured CPU where every realization recorded it. Empty
+// when no system has a refinement or a CPU record (the older data).
+std::string cost_of_steps(const std::vector<System>& systems) {
+  bool refine = false, cpu = false;
+  for (const auto& s : systems) {
+    refine = refine || s.cost.refine_runs > 0;
+    cpu = cpu || (s.cost.runs > 0 && s.cost.cpu_runs == s.cost.runs);
+  }
+  if (!refine && !cpu) return "";
+  std::ostringstream md;
+  const auto millions = [](double steps) { return fixed(steps / 1e6, 2) + " M"; };
+  md << "DEM steps per realization (run-rr/stages.csv" << (refine ? ", run-rr/refine.csv" : "") << "):";
+  std::vector<std::string> parts;
+  for (const auto& s : systems) {
+    const auto& c = s.cost;
+    if (c.runs == 0) continue;
+    std::string part = s.name + " " + millions(c.stage_steps / static_cast<double>(c.runs)) + " in the stages";
+    if (c.refine_runs > 0) {
+      const double per = c.refine_steps / static_cast<double>(c.refine_runs);
+      part += " and " + millions(per) + " in the refinement's sub-stages (" +
+              fixed(100 * per / (per + c.stage_steps / static_cast<double>(c.runs)), 0) + " % of the steps; " +
+              integer(static_cast<double>(c.refine_runs)) + " of " + integer(static_cast<double>(c.runs)) +
+              " realizations)";
+    }
+    parts.push_back(part);
+  }
+  md << " " << join(parts, "; ") << ".";
+  if (refine) {
+    md << " An ensemble keeps no times for the refinement's sub-stages, so the compute times above leave them out; "
+          "at each system's own rate in its stages (their wall_seconds over their steps) the refinement adds about";
+    std::vector<std::string> adds;
+    for (const auto& s : systems)
+      if (s.cost.refine_runs > 0) adds.push_back(s.name + " " + hours(refine_time_per(s)));
+    md << " " << join(adds, ", ") << " per realization (an estimate), which the estimate of the full run below counts.";
+  }
+  if (cpu) {
+    md << " Measured CPU of the workers (run-rr/cpu.txt: the user + system time of every worker process of a "
+          "realization, its stages and refinement together):";
+    std::vector<std::string> cpus;
+    for (const auto& s : systems)
+      if (s.cost.runs > 0 && s.cost.cpu_runs == s.cost.runs)
+        cpus.push_back(s.name + " " + hours(s.cost.cpu_seconds / static_cast<double>(s.cost.cpu_runs)));
+    md << " " << join(cpus, ", ") << " per realization.";
+  }
+  md << "\n\n";
+  return md.str();
+}
+
 struct FigureInfo {
   const char* name;
   const char* caption;
@@ -1083,8 +1143,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
        << integer(seed0 + s.realizations - 1) << " | " << integer(s.particles) << " | " << hours(cpu) << " | "
        << hours(per) << " | " << hours(wall) << " |\n";
     const double window = get_number(s.run, "relax_window");
-    if (std::isfinite(per)) {
-      const double by_particles = per * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
+    if (std::isfinite(per) && std::isfinite(refine_time_per(s))) {
+      const double by_particles =
+          (per + refine_time_per(s)) * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
       full_cost += by_particles;
       if (std::isfinite(window) && window > 0)
         full_cost_window += by_particles * (kPaperRelaxWindow / window);
@@ -1094,7 +1155,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
       cost_known = false;
     }
   }
-  md << "\n";
+  md << "\n" << cost_of_steps(systems);
   // The docs test runs every sh block (docs/README.md, "Examples that run"):
   // these take hours or rewrite this page, so each is marked as a fragment.
   md << "The data on this page were made by:\n\n<!-- fragment: CPU hours of DEM runs -->\n```sh\n";

@@ -103,6 +103,15 @@ struct System {
   // rho_J at the sub-stage resolution (--refined), where the page has it:
   // F1 and F3 are judged on it.
   std::optional<double> rho_j_refined;
+  // The DEM's cost from the realizations' own files, summed over them: the
+  // steps of the stages (run-rr/stages.csv) and of the refinement's sub-stages
+  // (run-rr/refine.csv, where copied), the stages' own times (wall_seconds),
+  // and the workers' CPU (run-rr/cpu.txt, where every realization has one).
+  struct Cost {
+    std::size_t runs = 0, refine_runs = 0, cpu_runs = 0;
+    double stage_steps = 0, refine_steps = 0, stage_seconds = 0, cpu_seconds = 0;
+    bool stage_seconds_known = true;
+  } cost;
 };
 
 // An ensemble's refined rho_J (DIR/tables/refine.csv, docs/data/README.md):

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <sstream>
 #include <string_view>
 
 #include "forcenet/error.hpp"
@@ -94,6 +96,55 @@ void merge_builds(std::vector<std::string>& into, const std::vector<std::string>
     if (std::find(into.begin(), into.end(), b) == into.end()) into.push_back(b);
 }
 
+namespace {
+
+// The DEM steps of a run's stage or sub-stage log: compression + relaxation.
+double dem_steps(const Table& t) {
+  double steps = 0;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double c = t.at_or_nan(r, "compression_steps"), x = t.at_or_nan(r, "relaxation_steps");
+    if (std::isfinite(c)) steps += c;
+    if (std::isfinite(x)) steps += x;
+  }
+  return steps;
+}
+
+void add_stage_cost(System::Cost& cost, const Table& stages) {
+  ++cost.runs;
+  cost.stage_steps += dem_steps(stages);
+  for (std::size_t r = 0; r < stages.rows(); ++r) {
+    const double w = stages.at_or_nan(r, "wall_seconds");
+    if (std::isfinite(w))
+      cost.stage_seconds += w;
+    else
+      cost.stage_seconds_known = false;
+  }
+}
+
+// The CPU seconds a run's cpu.txt records (compress-demo's ensemble mode
+// writes one line per worker process: CPU seconds, wall seconds, how it
+// ended); nullopt when there is no such file or it records nothing.
+std::optional<double> cpu_record(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  double sum = 0;
+  std::size_t lines = 0, number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    double cpu = 0;
+    if (!(is >> cpu) || !std::isfinite(cpu) || cpu < 0)
+      throw InputError(file.string() + ":" + std::to_string(number) + ": not a CPU time in seconds: '" + line + "'");
+    sum += cpu;
+    ++lines;
+  }
+  if (lines == 0) return std::nullopt;
+  return sum;
+}
+
+}  // namespace
+
 System load_system(const SystemInput& input) {
   if (input.name != "2d-hertz" && input.name != "2d-linear" && input.name != "3d-hertz")
     throw InputError("--system " + input.name + ": unknown system (2d-hertz, 2d-linear or 3d-hertz)");
@@ -119,7 +170,16 @@ System load_system(const SystemInput& input) {
       if (fs::exists(run / "stages.csv")) {
         Table t(io::read_csv_table(run / "stages.csv"));
         require_columns(t, {"stage", "contacts", "wall_contacts"});
+        add_stage_cost(s.cost, t);
         s.run_stages.push_back(std::move(t));
+        if (fs::exists(run / "refine.csv")) {
+          s.cost.refine_steps += dem_steps(Table(io::read_csv_table(run / "refine.csv")));
+          ++s.cost.refine_runs;
+        }
+        if (const auto cpu = cpu_record(run / "cpu.txt")) {
+          s.cost.cpu_seconds += *cpu;
+          ++s.cost.cpu_runs;
+        }
       }
       if (fs::exists(run / "run.txt")) merge_builds(s.builds, run_builds(run / "run.txt", s.builds_missing));
     }

@@ -245,6 +245,8 @@ TEST(CommittedPage, ReproduceScriptAdoptsASizeCheck) {
   const fs::path data = root / "docs" / "data";
   ASSERT_TRUE(fs::exists(data / "ens-2d-hertz-small" / "tables" / "transitions.csv"));
   fs::rename(data / "ens-2d-hertz-small", root / "runs" / "check");
+  // A realization's CPU record is one of the small files adopted with it.
+  std::ofstream(root / "runs" / "check" / "run-07" / "cpu.txt") << "# CPU seconds, wall seconds, how it ended\n1.5 2.0 complete\n";
   // The commands as if the check had never been part of them.
   {
     std::istringstream in(read_text(data / "commands.txt"));
@@ -269,6 +271,7 @@ TEST(CommittedPage, ReproduceScriptAdoptsASizeCheck) {
   EXPECT_EQ(read_text(data / "ens-2d-hertz-small" / "run-07" / "stages.csv"),
             read_text(kSource / "docs" / "data" / "ens-2d-hertz-small" / "run-07" / "stages.csv"));
   EXPECT_FALSE(fs::exists(data / "ens-2d-hertz-small" / "run-07" / "checkpoint.bin"));
+  EXPECT_EQ(read_text(data / "ens-2d-hertz-small" / "run-07" / "cpu.txt"), read_text(root / "runs" / "check" / "run-07" / "cpu.txt"));
   const std::string commands = read_text(data / "commands.txt");
   auto count = [&](const std::string& what) {
     std::size_t n = 0;

@@ -661,6 +661,50 @@ TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
   EXPECT_NE(err.find("run-02/stages.csv: no column 'wall_contacts'"), std::string::npos) << err;
 }
 
+// The cost section counts the DEM steps of the stages and of the refinement
+// (run-rr/stages.csv, run-rr/refine.csv), estimates the refinement's time at
+// the stages' own rate, and gives the workers' CPU from run-rr/cpu.txt.
+TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
+  Set set = write_set("cost", make_hertz2d(), make_linear2d(), make_hertz3d());
+  {
+    const std::string md = run_report(set);
+    EXPECT_EQ(md.find("DEM steps per realization"), std::string::npos);  // no such files: no paragraph
+  }
+  for (const char* run : {"run-01", "run-02"}) {
+    const fs::path dir = set.root / "h" / run;
+    fs::create_directories(dir);
+    CsvTable st({"stage", "contacts", "wall_contacts", "compression_steps", "relaxation_steps", "wall_seconds"});
+    st.add_row({"0", "10", "0", "100000", "900000", "100"});
+    st.add_row({"1", "900", "20", "100000", "900000", "100"});
+    write_table(dir / "stages.csv", st);
+    CsvTable rf({"sub_stage", "compression_steps", "relaxation_steps", "wall_seconds"});
+    rf.add_row({"1", "50000", "450000", ""});
+    write_table(dir / "refine.csv", rf);
+  }
+  std::ofstream(set.root / "h" / "run-01" / "cpu.txt") << "# a comment line\n12.5 13.0 stopped\n20.0 21.0 complete\n";
+  std::ofstream(set.root / "h" / "run-02" / "cpu.txt") << "30 31 complete\n";
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("DEM steps per realization");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string para = md.substr(at, md.find("\n", at) - at);
+  EXPECT_NE(para.find("2d-hertz 2.00 M in the stages and 0.50 M in the refinement's sub-stages (20 % of the steps; "
+                      "2 of 2 realizations)"),
+            std::string::npos)
+      << para;
+  EXPECT_NE(para.find("the refinement adds about 2d-hertz 50 s per realization"), std::string::npos) << para;
+  EXPECT_NE(para.find("Measured CPU of the workers"), std::string::npos) << para;
+  EXPECT_NE(para.find("2d-hertz 31 s per realization."), std::string::npos) << para;  // (32.5 + 30) / 2
+  EXPECT_EQ(para.find("2d-linear"), std::string::npos) << para;                     // no files of its own
+  // A CPU record that is not a number is a one-line error naming the file and line.
+  std::ofstream(set.root / "h" / "run-02" / "cpu.txt") << "30 31 complete\nlots 1 complete\n";
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("run-02/cpu.txt:2: not a CPU time in seconds"), std::string::npos) << err;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
