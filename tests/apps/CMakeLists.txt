@@ -7,3 +7,9 @@ foreach(name test_pd_tool test_pd_tool_batch test_pd_tool_stats test_pd_tool_dis
   target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(${name} pd-tool)
 endforeach()
+
+# apps/bench/cpu_sampler.sh (docs/performance.md, "Whole protocol"): a shell
+# tool, tested here so that it does not rot outside the benchmarks' builds.
+add_test(NAME bench.cpu_sampler COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cpu_sampler_test.sh
+                                        ${PROJECT_SOURCE_DIR}/apps/bench/cpu_sampler.sh)
+set_tests_properties(bench.cpu_sampler PROPERTIES LABELS unit TIMEOUT 60)
