@@ -25,6 +25,7 @@
 #include "forcenet/error.hpp"
 #include "integrators.hpp"
 #include "law_terms.hpp"
+#include "threaded_step.hpp"
 
 namespace forcenet::dem {
 

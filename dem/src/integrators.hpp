@@ -17,10 +17,6 @@
 
 #include <algorithm>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/partitioner.h>
-
 #include "forcenet/dem/simulation.hpp"
 
 namespace forcenet::dem {
@@ -33,9 +29,13 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
   const V g = Eigen::Map<const Eigen::Matrix<Real, 3, 1>>(options_.gravity.data()).template head<D>();
   const bool gravity = !g.isZero(0.0);
   const std::uint32_t interval = options_.check_interval;
-  const bool threaded = options_.threads > 1;
-  // Threaded: whether this step's predictor already ran, fused into the
-  // previous step's last phase, and the largest displacement it measured.
+  if (options_.threads > 1) {
+    // Several threads: their own loop (threaded_step.hpp), with these bits.
+    run_threaded<Law, Friction, Rule, Kind>(steps);
+    return;
+  }
+  // Verlet: whether this step's predictor already ran, fused into the
+  // previous step's corrector, and the largest displacement it measured.
   bool predicted = false;
   Real predicted_worst2 = 0;
   for (std::uint64_t s = 0; s < steps; ++s) {
@@ -53,204 +53,106 @@ void Simulation<D>::run_impl(std::uint64_t steps) {
     const V* xb = list_.x_build.data();  // refreshed after a list build (which may move it)
     const Real* const inv_mass = bodies_.inv_mass.data();
     const Real* const inv_inertia = bodies_.inv_inertia.data();
-    V* const d1 = motion_.d1.data();
-    V* const d2 = motion_.d2.data();
-    V* const d3 = motion_.d3.data();
-    V* const d4 = motion_.d4.data();
-    S* const s1 = motion_.s1.data();
-    S* const s2 = motion_.s2.data();
-    S* const s3 = motion_.s3.data();
-    S* const s4 = motion_.s4.data();
     V* const acc = motion_.acc.data();
     S* const wacc = motion_.wacc.data();
-    // The predictor of one particle; returns its squared displacement since
-    // the last list build. (Threaded steps; one thread has its own loops below.)
-    const auto predict = [&](std::size_t p) -> Real {
-      if constexpr (Kind == IntegratorKind::Gear) {
-        // Taylor (Pascal triangle) on the scaled derivatives.
-        x[p] += d1[p] + d2[p] + d3[p] + d4[p];
-        d1[p] += 2 * d2[p] + 3 * d3[p] + 4 * d4[p];
-        d2[p] += 3 * d3[p] + 6 * d4[p];
-        d3[p] += 4 * d4[p];
-        v[p] = d1[p] * inv_dt;
+    // The loops written out, not through per-particle lambdas (the same
+    // arithmetic, but through them GCC 12 made these passes 2.3x the
+    // instructions: 400 M against 176 M for 2000 steps of the dense 2D
+    // packing, callgrind). The step and its half are plain locals: a value
+    // whose address a lambda holds is reloaded from memory after every store
+    // through the particle arrays.
+    const Real step_dt = dt, half_dt = 0.5 * dt;
+    Real worst2 = 0;
+    if constexpr (Kind == IntegratorKind::Gear) {
+      // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
+      for (std::size_t p = 0; p < n; ++p) {
+        x[p] += motion_.d1[p] + motion_.d2[p] + motion_.d3[p] + motion_.d4[p];
+        motion_.d1[p] += 2 * motion_.d2[p] + 3 * motion_.d3[p] + 4 * motion_.d4[p];
+        motion_.d2[p] += 3 * motion_.d3[p] + 6 * motion_.d4[p];
+        motion_.d3[p] += 4 * motion_.d4[p];
+        v[p] = motion_.d1[p] * inv_dt;
         if constexpr (Friction) {
-          s1[p] += 2 * s2[p] + 3 * s3[p] + 4 * s4[p];
-          s2[p] += 3 * s3[p] + 6 * s4[p];
-          s3[p] += 4 * s4[p];
-          w[p] = s1[p] * inv_dt;
+          motion_.s1[p] += 2 * motion_.s2[p] + 3 * motion_.s3[p] + 4 * motion_.s4[p];
+          motion_.s2[p] += 3 * motion_.s3[p] + 6 * motion_.s4[p];
+          motion_.s3[p] += 4 * motion_.s4[p];
+          w[p] = motion_.s1[p] * inv_dt;
         }
-      } else {
-        // Half-kick, then drift with the half-step velocity.
-        v[p] += acc[p] * (0.5 * dt);
-        x[p] += v[p] * dt;
-        if constexpr (Friction) w[p] += wacc[p] * (0.5 * dt);
+        worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
       }
-      return (x[p] - xb[p]).squaredNorm();
-    };
-    // The corrector of one particle, from its force and torque.
-    const auto correct = [&](std::size_t p) {
-      if constexpr (Kind == IntegratorKind::Gear) {
-        constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
+    } else if (!predicted) {
+      for (std::size_t p = 0; p < n; ++p) {
+        const V vp = v[p] + acc[p] * half_dt;
+        const V xp = x[p] + vp * step_dt;
+        v[p] = vp;
+        x[p] = xp;
+        if constexpr (Friction) w[p] += wacc[p] * half_dt;
+        worst2 = std::max(worst2, (xp - xb[p]).squaredNorm());
+      }
+    } else {
+      worst2 = predicted_worst2;
+    }
+    if (needs_rebuild(worst2)) build_neighbours();
+    xb = list_.x_build.data();
+    compute_forces<Law, Friction, Rule, false>(dt);
+    if constexpr (Kind == IntegratorKind::Gear) {
+      constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
+      for (std::size_t p = 0; p < n; ++p) {
         V a = f[p] * inv_mass[p];
         if (gravity) a += g;
-        const V corr = a * h2 - d2[p];
+        const V corr = a * h2 - motion_.d2[p];
         x[p] += c0 * corr;
-        d1[p] += c1 * corr;
-        d2[p] += corr;
-        d3[p] += c3 * corr;
-        d4[p] += c4 * corr;
-        v[p] = d1[p] * inv_dt;
+        motion_.d1[p] += c1 * corr;
+        motion_.d2[p] += corr;
+        motion_.d3[p] += c3 * corr;
+        motion_.d4[p] += c4 * corr;
+        v[p] = motion_.d1[p] * inv_dt;
         if constexpr (Friction) {
-          const S scorr = torque[p] * (inv_inertia[p] * h2) - s2[p];
-          s1[p] += c1 * scorr;
-          s2[p] += scorr;
-          s3[p] += c3 * scorr;
-          s4[p] += c4 * scorr;
-          w[p] = s1[p] * inv_dt;
+          const S scorr = torque[p] * (inv_inertia[p] * h2) - motion_.s2[p];
+          motion_.s1[p] += c1 * scorr;
+          motion_.s2[p] += scorr;
+          motion_.s3[p] += c3 * scorr;
+          motion_.s4[p] += c4 * scorr;
+          w[p] = motion_.s1[p] * inv_dt;
         }
-      } else {
+      }
+    } else if (s + 1 < steps && (step_ + 1) % interval != 0) {
+      // Fused: this step's second half-kick and the next step's predictor
+      // in one pass (the threaded path's phase does the same per particle).
+      // The two half-kicks stay two additions, so that the bits are those
+      // of the separate passes: a run split into run() calls, or stopped
+      // at a health check, continues to the same bits. The acceleration is
+      // stored only by the unfused corrector, which ends every run() call
+      // (its value is read by the next predictor only).
+      Real m = 0;
+      for (std::size_t p = 0; p < n; ++p) {
+        V a = f[p] * inv_mass[p];
+        if (gravity) a += g;
+        const V kick = a * half_dt;
+        const V vp = (v[p] + kick) + kick;
+        const V xp = x[p] + vp * step_dt;
+        v[p] = vp;
+        x[p] = xp;
+        if constexpr (Friction) {
+          const S spin_kick = (torque[p] * inv_inertia[p]) * half_dt;
+          w[p] = (w[p] + spin_kick) + spin_kick;
+        }
+        m = std::max(m, (xp - xb[p]).squaredNorm());
+      }
+      predicted = true;
+      predicted_worst2 = m;
+    } else {
+      for (std::size_t p = 0; p < n; ++p) {
         V a = f[p] * inv_mass[p];
         if (gravity) a += g;
         acc[p] = a;
-        v[p] += a * (0.5 * dt);
+        v[p] += a * half_dt;
         if constexpr (Friction) {
           const S alpha = torque[p] * inv_inertia[p];
           wacc[p] = alpha;
-          w[p] += alpha * (0.5 * dt);
+          w[p] += alpha * half_dt;
         }
       }
-    };
-    if (!threaded) {
-      // One thread: the loops written out, not through the lambdas above
-      // (the same arithmetic, but through them GCC 12 made the one-thread
-      // passes 2.3x the instructions: 400 M against 176 M for 2000 steps of
-      // the dense 2D packing, callgrind). test_threads.cpp checks that both
-      // give the same bits. The step and its half are copied here, out of
-      // the lambdas' reach: a value whose address a lambda holds is reloaded
-      // from memory after every store through the particle arrays.
-      const Real step_dt = dt, half_dt = 0.5 * dt;
-      Real worst2 = 0;
-      if constexpr (Kind == IntegratorKind::Gear) {
-        // Predictor: Taylor (Pascal triangle) on the scaled derivatives.
-        for (std::size_t p = 0; p < n; ++p) {
-          x[p] += motion_.d1[p] + motion_.d2[p] + motion_.d3[p] + motion_.d4[p];
-          motion_.d1[p] += 2 * motion_.d2[p] + 3 * motion_.d3[p] + 4 * motion_.d4[p];
-          motion_.d2[p] += 3 * motion_.d3[p] + 6 * motion_.d4[p];
-          motion_.d3[p] += 4 * motion_.d4[p];
-          v[p] = motion_.d1[p] * inv_dt;
-          if constexpr (Friction) {
-            motion_.s1[p] += 2 * motion_.s2[p] + 3 * motion_.s3[p] + 4 * motion_.s4[p];
-            motion_.s2[p] += 3 * motion_.s3[p] + 6 * motion_.s4[p];
-            motion_.s3[p] += 4 * motion_.s4[p];
-            w[p] = motion_.s1[p] * inv_dt;
-          }
-          worst2 = std::max(worst2, (x[p] - xb[p]).squaredNorm());
-        }
-      } else if (!predicted) {
-        for (std::size_t p = 0; p < n; ++p) {
-          const V vp = v[p] + acc[p] * half_dt;
-          const V xp = x[p] + vp * step_dt;
-          v[p] = vp;
-          x[p] = xp;
-          if constexpr (Friction) w[p] += wacc[p] * half_dt;
-          worst2 = std::max(worst2, (xp - xb[p]).squaredNorm());
-        }
-      } else {
-        worst2 = predicted_worst2;
-      }
-      if (needs_rebuild(worst2)) build_neighbours();
-      xb = list_.x_build.data();
-      compute_forces<Law, Friction, Rule, false>(dt);
-      if constexpr (Kind == IntegratorKind::Gear) {
-        constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3], c4 = kGearCorrector[4];
-        for (std::size_t p = 0; p < n; ++p) {
-          V a = f[p] * inv_mass[p];
-          if (gravity) a += g;
-          const V corr = a * h2 - motion_.d2[p];
-          x[p] += c0 * corr;
-          motion_.d1[p] += c1 * corr;
-          motion_.d2[p] += corr;
-          motion_.d3[p] += c3 * corr;
-          motion_.d4[p] += c4 * corr;
-          v[p] = motion_.d1[p] * inv_dt;
-          if constexpr (Friction) {
-            const S scorr = torque[p] * (inv_inertia[p] * h2) - motion_.s2[p];
-            motion_.s1[p] += c1 * scorr;
-            motion_.s2[p] += scorr;
-            motion_.s3[p] += c3 * scorr;
-            motion_.s4[p] += c4 * scorr;
-            w[p] = motion_.s1[p] * inv_dt;
-          }
-        }
-      } else if (s + 1 < steps && (step_ + 1) % interval != 0) {
-        // Fused: this step's second half-kick and the next step's predictor
-        // in one pass (the threaded path's phase does the same per particle).
-        // The two half-kicks stay two additions, so that the bits are those
-        // of the separate passes: a run split into run() calls, or stopped
-        // at a health check, continues to the same bits. The acceleration is
-        // stored only by the unfused corrector, which ends every run() call
-        // (its value is read by the next predictor only).
-        Real m = 0;
-        for (std::size_t p = 0; p < n; ++p) {
-          V a = f[p] * inv_mass[p];
-          if (gravity) a += g;
-          const V kick = a * half_dt;
-          const V vp = (v[p] + kick) + kick;
-          const V xp = x[p] + vp * step_dt;
-          v[p] = vp;
-          x[p] = xp;
-          if constexpr (Friction) {
-            const S spin_kick = (torque[p] * inv_inertia[p]) * half_dt;
-            w[p] = (w[p] + spin_kick) + spin_kick;
-          }
-          m = std::max(m, (xp - xb[p]).squaredNorm());
-        }
-        predicted = true;
-        predicted_worst2 = m;
-      } else {
-        for (std::size_t p = 0; p < n; ++p) {
-          V a = f[p] * inv_mass[p];
-          if (gravity) a += g;
-          acc[p] = a;
-          v[p] += a * half_dt;
-          if constexpr (Friction) {
-            const S alpha = torque[p] * inv_inertia[p];
-            wacc[p] = alpha;
-            w[p] += alpha * half_dt;
-          }
-        }
-        predicted = false;
-      }
-    } else {
-      // Out of line, so that the one-thread loops above keep their registers.
-      [&]() __attribute__((noinline)) {
-      // The same per particle on options_.threads threads (run() enters
-      // their arena): the largest displacement is a maximum, the same
-      // whatever the split; the forces are summed per particle in list order
-      // (threaded_forces), and each particle is corrected as soon as its sum
-      // is complete. Unless a health check or the end of the call comes
-      // first, the next step's predictor follows at once, in the same phase
-      // (it reads nothing of other particles, and move_walls reads no
-      // particle), which saves one synchronisation of the threads per step.
-      Real worst2 = predicted_worst2;
-      if (!predicted) {
-        const auto body = [&](const tbb::blocked_range<std::size_t>& range, Real m) {
-          for (std::size_t p = range.begin(); p != range.end(); ++p) m = std::max(m, predict(p));
-          return m;
-        };
-        const auto join = [](Real a, Real b) { return std::max(a, b); };
-        worst2 = tbb::parallel_reduce(detail::thread_chunks(n, options_.threads), Real{0}, body, join,
-                                      tbb::static_partitioner());
-      }
-      if (needs_rebuild(worst2)) build_neighbours();
-      xb = list_.x_build.data();
-      const bool fuse = s + 1 < steps && (step_ + 1) % interval != 0;
-      predicted_worst2 = threaded_forces<Law, Friction, Rule>(dt, [&](std::size_t p) -> Real {
-        correct(p);
-        return fuse ? predict(p) : Real{0};
-      });
-      predicted = fuse;
-      }();
+      predicted = false;
     }
     ++step_;
     ++counters_.steps;

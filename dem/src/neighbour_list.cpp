@@ -17,6 +17,7 @@ void Simulation<D>::build_neighbours() {
   const std::size_t n = bodies_.radius.size();
   const Real skin = options_.skin;
   ++counters_.neighbour_builds;
+  ++list_epoch_;
   for (const V& x : motion_.x)
     if (!x.allFinite()) blow_up("a position is not finite");
 
@@ -114,26 +115,6 @@ void Simulation<D>::build_neighbours() {
     list_.cap[k] = {detail::damping_cap(kappa_dt, inv_mass),
                     detail::damping_cap(kappa_dt, inv_mass + bodies_.lever[i] + bodies_.lever[j])};
   }
-  if (options_.threads > 1) {
-    // Each particle's pairs in list order (threaded_forces sums them so),
-    // as 2 k + side in 32 bits.
-    if (list_.pair_i.size() >= (std::size_t{1} << 31)) throw Error("neighbour list: too many pairs for a threaded run");
-    list_.part_start.assign(n + 1, 0);
-    for (std::size_t k = 0; k < list_.pair_i.size(); ++k) {
-      ++list_.part_start[list_.pair_i[k] + 1];
-      ++list_.part_start[list_.pair_j[k] + 1];
-    }
-    for (std::size_t p = 0; p < n; ++p) list_.part_start[p + 1] += list_.part_start[p];
-    list_.part_pairs.resize(2 * list_.pair_i.size());
-    std::vector<std::uint32_t> fill(list_.part_start.begin(), list_.part_start.end() - 1);
-    for (std::size_t k = 0; k < list_.pair_i.size(); ++k) {
-      const auto key = static_cast<std::uint32_t>(2 * k);
-      list_.part_pairs[fill[list_.pair_i[k]]++] = key;
-      list_.part_pairs[fill[list_.pair_j[k]]++] = key + 1;
-    }
-    list_.pair_force.resize(list_.pair_i.size());
-    list_.pair_torque.resize(list_.pair_i.size());
-  }
   list_.fn.assign(list_.pair_i.size(), 0);
   list_.ft.assign(list_.pair_i.size(), 0);
 
@@ -145,11 +126,15 @@ void Simulation<D>::build_neighbours() {
 
 template <int D>
 bool Simulation<D>::needs_rebuild(Real worst2) const {
+  return needs_rebuild(worst2, walls_.lo, walls_.hi);
+}
+
+template <int D>
+bool Simulation<D>::needs_rebuild(Real worst2, const V& lo, const V& hi) const {
   const Real disp = std::sqrt(worst2);
   Real wall_move = 0;
   for (int a = 0; a < D; ++a)
-    wall_move = std::max(
-        {wall_move, std::abs(walls_.lo[a] - list_.lo_build[a]), std::abs(walls_.hi[a] - list_.hi_build[a])});
+    wall_move = std::max({wall_move, std::abs(lo[a] - list_.lo_build[a]), std::abs(hi[a] - list_.hi_build[a])});
   const Real skin = options_.skin;
   return 2 * disp > skin || disp + wall_move > skin;
 }
@@ -158,5 +143,7 @@ template void Simulation<2>::build_neighbours();
 template void Simulation<3>::build_neighbours();
 template bool Simulation<2>::needs_rebuild(Real) const;
 template bool Simulation<3>::needs_rebuild(Real) const;
+template bool Simulation<2>::needs_rebuild(Real, const Vec<2>&, const Vec<2>&) const;
+template bool Simulation<3>::needs_rebuild(Real, const Vec<3>&, const Vec<3>&) const;
 
 }  // namespace forcenet::dem

@@ -21,10 +21,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
-#include <optional>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 
 #include "contact_laws.hpp"
 #include "forcenet/error.hpp"
@@ -225,19 +222,9 @@ void Simulation<D>::prepare() {
 template <int D>
 void Simulation<D>::run(std::uint64_t steps) {
   if (!prepared_) prepare();
-  if (options_.threads > 1) {
-    // The stepping loop's parallel phases run in an arena of this many
-    // threads (a fresh one per call: a Simulation stays a plain copyable value).
-    // More threads than TBB's pool allows (its default: the cores) get the
-    // pool raised for the call, not capped: the count is the user's choice.
-    std::optional<tbb::global_control> pool;
-    if (options_.threads > tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))
-      pool.emplace(tbb::global_control::max_allowed_parallelism, options_.threads);
-    tbb::task_arena arena(static_cast<int>(options_.threads));
-    arena.execute([&] { (this->*runner_)(steps); });
-  } else {
-    (this->*runner_)(steps);
-  }
+  // On several threads the loop uses the Simulation's own team of threads
+  // (threaded_step.hpp), made at its first threaded step.
+  (this->*runner_)(steps);
   check_health("end of run");
 }
 

@@ -15,6 +15,13 @@ namespace forcenet::dem {
 template <int D>
 template <class Law, bool Friction, bool Record, class Contact>
 void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end) {
+  wall_contacts_at<Law, Friction, Record>(law, worst, q_begin, q_end, walls_.lo, walls_.hi);
+}
+
+template <int D>
+template <class Law, bool Friction, bool Record, class Contact>
+void Simulation<D>::wall_contacts_at(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end, const V& lo_at,
+                                     const V& hi_at) {
   const Real vw = walls_.speed;
   const bool wall_friction = options_.wall_friction;
   // Plain pointers and bounds, held in registers (see detail::ParticleArrays).
@@ -30,7 +37,7 @@ void Simulation<D>::wall_contacts(Contact& law, Real& worst, std::size_t q_begin
   V* const f = motion_.f.data();
   S* const torque = motion_.torque.data();
   V* const springs = near_.xi.data();
-  const V lo = walls_.lo, hi = walls_.hi;
+  const V lo = lo_at, hi = hi_at;
   for (std::size_t q = q_begin; q < q_end; ++q) {
     const std::uint32_t i = near[q];
     const Real ri = radius[i];

@@ -202,14 +202,16 @@ private:
   // The walls of the near-wall list entries [q_begin, q_end).
   template <class Law, bool Friction, bool Record, class Contact>
   void wall_contacts(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end);
-  // The force phase of a threaded step (options_.threads > 1): every pair's
-  // force and torque into list_.pair_force / pair_torque; then, per particle,
-  // their sum in list order, its walls and `finish` (the corrector, and
-  // maybe the next predictor: the largest value it returns is returned).
-  template <class Law, bool Friction, ZeroForceRule Rule, class Finish>
-  Real threaded_forces(Real xi_dt, const Finish& finish);
   template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
   void run_impl(std::uint64_t steps);
+  // The threaded stepping loop (options_.threads > 1; threaded_step.hpp):
+  // each thread owns a range of particles and steps it, synchronising with
+  // the others once per step.
+  template <class Law, bool Friction, ZeroForceRule Rule, IntegratorKind Kind>
+  void run_threaded(std::uint64_t steps);
+  // The walls of the near-wall list entries [q_begin, q_end), the walls at lo and hi.
+  template <class Law, bool Friction, bool Record, class Contact>
+  void wall_contacts_at(Contact& law, Real& worst, std::size_t q_begin, std::size_t q_end, const V& lo, const V& hi);
   // The loops and law-dependent terms of the model's law, chosen once:
   // select_dispatch() from the library's laws (dispatch_2d.cpp,
   // dispatch_3d.cpp), LawDispatch from any list (dispatch_select.hpp).
@@ -231,6 +233,8 @@ private:
   // worst2: the largest squared displacement of a particle since the last
   // build (the predictor measures it while it moves the particles).
   bool needs_rebuild(Real worst2) const;
+  // The same for the walls at lo and hi (a threaded step's own copy of them).
+  bool needs_rebuild(Real worst2, const V& lo, const V& hi) const;
   void move_walls();
   void check_health(const char* where) const;
   [[noreturn]] void blow_up(const std::string& why) const;
@@ -303,14 +307,6 @@ private:
     V lo_build, hi_build;
     // Force loop scratch: the list indices of this step's touching pairs.
     std::vector<std::uint32_t> touch_k;
-    // Threaded steps only (built with the list when options_.threads > 1):
-    // each particle's list pairs in list order, as 2 k + (1 if it is the
-    // pair's j), from part_start[p] to part_start[p + 1]; each pair's force
-    // on i and torque factor (torque on p = r_p times it), written by the
-    // pair phase.
-    std::vector<std::uint32_t> part_start, part_pairs;
-    std::vector<V> pair_force;
-    std::vector<S> pair_torque;
     // Cell list scratch.
     std::vector<std::int32_t> cell_head, cell_next;
     std::vector<std::uint32_t> scratch;
@@ -350,6 +346,39 @@ private:
   Real worst_overlap_ = 0;
 
   SimulationCounters counters_;
+  // Incremented by every neighbour build: a threaded step's partition
+  // (threaded_step.hpp) belongs to one list.
+  std::uint64_t list_epoch_ = 0;
+  // The threads of a threaded run and their partition of the particles,
+  // kept from one run() call to the next (threaded_step.hpp). Owned; a copy
+  // of the Simulation starts without (it makes its own at its first
+  // threaded step), so a Simulation stays a plain copyable value.
+  struct TeamSlot {
+    void* team = nullptr;
+    void (*drop)(void*) noexcept = nullptr;
+    TeamSlot() = default;
+    TeamSlot(const TeamSlot&) noexcept {}
+    TeamSlot(TeamSlot&& o) noexcept : team(o.team), drop(o.drop) { o.team = nullptr; }
+    TeamSlot& operator=(const TeamSlot& o) noexcept {
+      if (this != &o) reset();
+      return *this;
+    }
+    TeamSlot& operator=(TeamSlot&& o) noexcept {
+      if (this != &o) {
+        reset();
+        team = o.team;
+        drop = o.drop;
+        o.team = nullptr;
+      }
+      return *this;
+    }
+    ~TeamSlot() { reset(); }
+    void reset() noexcept {
+      if (team != nullptr) drop(team);
+      team = nullptr;
+    }
+  };
+  TeamSlot team_;
   void (Simulation::*runner_)(std::uint64_t) = nullptr;
   void (Simulation::*forces_)(Real) = nullptr;    // the stepping force loop
   void (Simulation::*recorder_)(Real) = nullptr;  // the same loop, recording per-contact forces
