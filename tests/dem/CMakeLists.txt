@@ -26,6 +26,9 @@ forcenet_add_test(dem_validation_tests SOURCES test_dem_validation.cpp LIBS forc
 
 # SimulationOptions::threads: 2 and 3 threads give the bits of one.
 forcenet_add_test(dem_thread_tests SOURCES test_threads.cpp LIBS forcenet::dem)
+# The threaded step on dense packings: 2, 3 and 4 threads, rows and random
+# numbering, uneven run() calls (dem/src/threaded_step.hpp).
+forcenet_add_test(dem_thread_range_tests SOURCES test_threads_ranges.cpp LIBS forcenet::dem)
 
 # Trajectories recorded with the binaries the golden README names (tests/data/dem-golden), byte for byte.
 forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
