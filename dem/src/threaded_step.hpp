@@ -524,7 +524,17 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
           // pair (j beyond the range) is never listed and reads nothing of
           // j, whose owner may be moving it.
           std::size_t m = 0;
-          for (std::size_t k = k0; k < k1; ++k) {
+          // Up to the first cross pair, every pair is internal: the
+          // one-thread test as it is; from there on, the test above.
+          const std::size_t k_mixed = n_cross > n_in ? sh.k[n_in] : k1;
+          for (std::size_t k = k0; k < k_mixed; ++k) {
+            const std::uint32_t i = pi[k], j = pj[k];
+            const Real r2 = (x[i] - x[j]).squaredNorm();
+            const Real dij = radius[i] + radius[j];
+            tk[m] = static_cast<std::uint32_t>(k);
+            m += r2 >= dij * dij ? 0 : 1;
+          }
+          for (std::size_t k = k_mixed; k < k1; ++k) {
             const std::uint32_t i = pi[k], j = pj[k];
             const bool inside = j < p1;
             const std::uint32_t jj = inside ? j : i;
