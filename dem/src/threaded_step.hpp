@@ -471,8 +471,38 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
       std::uint32_t* const ctouch = sh.touch.data();
       V* const cxi = sh.xi.data();
 
+      // The first pass of the one-thread loop on this range's internal pairs:
+      // which touch (into tk; returns their count). It reads this thread's
+      // particles only, so it runs before the wait for the others (below).
+      // A cross pair (j beyond the range) is never listed and reads nothing
+      // of j, whose owner may be moving it.
+      const std::size_t k_mixed = n_cross > n_in ? sh.k[n_in] : k1;  // the range's first cross pair
+      const auto touch_internal = [&]() __attribute__((always_inline)) {
+        std::size_t m = 0;
+        // Up to the first cross pair, every pair is internal: the
+        // one-thread test as it is; from there on, j is checked.
+        for (std::size_t k = k0; k < k_mixed; ++k) {
+          const std::uint32_t i = pi[k], j = pj[k];
+          const Real r2 = (x[i] - x[j]).squaredNorm();
+          const Real dij = radius[i] + radius[j];
+          tk[m] = static_cast<std::uint32_t>(k);
+          m += r2 >= dij * dij ? 0 : 1;  // as the one-thread test: a NaN distance counts as touching
+        }
+        for (std::size_t k = k_mixed; k < k1; ++k) {
+          const std::uint32_t i = pi[k], j = pj[k];
+          const bool inside = j < p1;
+          const std::uint32_t jj = inside ? j : i;
+          const Real r2 = (x[i] - x[jj]).squaredNorm();
+          const Real dij = radius[i] + radius[jj];
+          tk[m] = static_cast<std::uint32_t>(k);
+          m += (r2 >= dij * dij || !inside) ? 0 : 1;
+        }
+        return m;
+      };
+
       std::uint64_t count = base;
       Result r;
+      std::size_t m_internal = touch_internal();
       for (std::uint64_t q = 0;; ++q) {
         const int par = static_cast<int>(count & 1);
         // 1. The cross pairs, from the boundary buffers of this step.
@@ -520,29 +550,9 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
           f[j] -= cforce[c];
         }
         {
-          // The internal pairs: the one-thread loop's two passes. A cross
-          // pair (j beyond the range) is never listed and reads nothing of
-          // j, whose owner may be moving it.
-          std::size_t m = 0;
-          // Up to the first cross pair, every pair is internal: the
-          // one-thread test as it is; from there on, the test above.
-          const std::size_t k_mixed = n_cross > n_in ? sh.k[n_in] : k1;
-          for (std::size_t k = k0; k < k_mixed; ++k) {
-            const std::uint32_t i = pi[k], j = pj[k];
-            const Real r2 = (x[i] - x[j]).squaredNorm();
-            const Real dij = radius[i] + radius[j];
-            tk[m] = static_cast<std::uint32_t>(k);
-            m += r2 >= dij * dij ? 0 : 1;
-          }
-          for (std::size_t k = k_mixed; k < k1; ++k) {
-            const std::uint32_t i = pi[k], j = pj[k];
-            const bool inside = j < p1;
-            const std::uint32_t jj = inside ? j : i;
-            const Real r2 = (x[i] - x[jj]).squaredNorm();
-            const Real dij = radius[i] + radius[jj];
-            tk[m] = static_cast<std::uint32_t>(k);
-            m += (r2 >= dij * dij || !inside) ? 0 : 1;
-          }
+          // The internal pairs touching (listed by touch_internal, below),
+          // through the one-thread kernel and scatter.
+          const std::size_t m = m_internal;
           // Springs of the pairs apart are reset on the way (those of the
           // cross pairs too: the list's copy of them is the one written
           // back at the end of the job).
@@ -653,6 +663,9 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
         team.line(t).moved2[next_par] = moved2;
         ++count;
         team.line(t).step.store(count, std::memory_order_release);
+        // The next step's first pass while the others finish this one (if
+        // the job ends at a list build below, it is not used).
+        m_internal = touch_internal();
         Real m2 = 0;
         for (unsigned u = 0; u < l_T; ++u) {
           detail::StepTeam::Line& line = team.line(u);
