@@ -74,11 +74,14 @@ struct SimulationOptions {
   // this fraction of its contact distance r_i + r_j, a particle a wall by this
   // fraction of its diameter. Must lie in [0, max_overlap_fraction].
   Real initial_overlap_tolerance = 0.01;
-  // Threads that step this one simulation (docs/dem.md, "Threads"): the pair
-  // forces, the per-particle sums and the integrator run on this many TBB
-  // threads. The result does not depend on it: every particle's force is
-  // summed in the same order whatever the count, so 2 gives the same bits as
-  // 1. Not part of a checkpoint or a run's fingerprint. 1 .. kMaxThreads.
+  // Threads that step this one simulation (docs/dem.md, "Threads"): each
+  // owns a contiguous range of particles, computes their pairs, walls and
+  // integration, and waits for the others once per step (dem/src/
+  // threaded_step.hpp). The result does not depend on it: every particle's
+  // force is summed in the same order whatever the count, so 2 gives the
+  // same bits as 1. Not part of a checkpoint or a run's fingerprint.
+  // 1 .. kMaxThreads; more threads than cores work, but slowly (they wait for
+  // each other's time slices).
   unsigned threads = 1;
 };
 
