@@ -579,8 +579,20 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
         }
         wall_contacts_at<Law, Friction, false>(wall_law, worst, sh.q0, sh.q1, lo, hi);
 
+        // The next step's walls (move_walls' additions on this thread's
+        // copy). Where they would meet the job ends, and move_walls says so
+        // where the one-thread loop does: at the start of the next step,
+        // after the fused Verlet predictor (Gear's comes after the walls).
+        V nlo = lo, nhi = hi;
+        bool met = false;
+        if (l_wall_step != 0)
+          for (int a = 0; a < D; ++a) {
+            if ((l_wall_bits >> (2 * a)) & 1u) nlo[a] += l_wall_step;
+            if ((l_wall_bits >> (2 * a + 1)) & 1u) nhi[a] -= l_wall_step;
+            if (!(nhi[a] > nlo[a])) met = true;
+          }
         // 3. Corrector, and the next predictor unless the job ends here.
-        const bool last = q + 1 == l_job_steps;
+        const bool last = q + 1 == l_job_steps || (Kind == IntegratorKind::Gear && met);
         Real moved2 = 0;
         if constexpr (Kind == IntegratorKind::Gear) {
           constexpr Real c0 = kGearCorrector[0], c1 = kGearCorrector[1], c3 = kGearCorrector[3],
@@ -672,16 +684,6 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
           if (u != t) detail::wait_until([&] { return line.step.load(std::memory_order_acquire) >= count; });
           m2 = std::max(m2, line.moved2[next_par]);
         }
-        // The next step's walls (move_walls' additions on this thread's
-        // copy); where they would meet, the job ends and move_walls says so.
-        V nlo = lo, nhi = hi;
-        bool met = false;
-        if (l_wall_step != 0)
-          for (int a = 0; a < D; ++a) {
-            if ((l_wall_bits >> (2 * a)) & 1u) nlo[a] += l_wall_step;
-            if ((l_wall_bits >> (2 * a + 1)) & 1u) nhi[a] -= l_wall_step;
-            if (!(nhi[a] > nlo[a])) met = true;
-          }
         if (met || needs_rebuild(m2, nlo, nhi)) {
           r.done = q + 1;
           r.predicted = true;

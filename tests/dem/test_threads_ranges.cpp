@@ -18,6 +18,7 @@
 
 #include "dem_test_support.hpp"
 #include "forcenet/dem/packing.hpp"
+#include "forcenet/error.hpp"
 
 namespace {
 
@@ -190,6 +191,35 @@ TEST(ThreadsRangesSmall, MoreThreadsThanParticles) {
     out.push_back(state_of(sim) + counters_of(sim));
   }
   EXPECT_TRUE(out[0] == out[1]);
+}
+
+// Walls that meet stop the run with the same error at the same step, the
+// state left as one thread leaves it (Verlet's fused predictor applied,
+// Gear's not yet), whatever the number of threads.
+TEST(ThreadsRangesSmall, WallsThatMeetStopAsOnOneThread) {
+  for (IntegratorKind kind : {IntegratorKind::Verlet, IntegratorKind::Gear}) {
+    std::vector<std::string> out;
+    for (unsigned threads : {1u, 2u, 3u}) {
+      SimulationOptions o = options(model(NormalLaw::Hertz, 400.0, 3.0, 0.5, 1.5), 0.01, kind, kAllWalls);
+      o.threads = threads;
+      o.max_overlap_fraction = 0.9;
+      o.max_kinetic_energy_per_particle = 1e30;
+      Simulation<2> sim(o, {0, 0, 0}, {8, 1.2, 0});
+      for (int k = 0; k < 8; ++k)
+        sim.add_particle(Vec<2>(0.5 + k, 0.6), Vec<2>(0, 0), k % 2 ? 0.45 : 0.4, 1, 0.1);
+      sim.set_wall_speed(3.0);  // the box is 1.2 high: the walls meet in 20 steps
+      std::string what;
+      try {
+        sim.run(1000);
+      } catch (const forcenet::Error& e) {
+        what = e.what();
+      }
+      out.push_back(what + "\n" + std::to_string(sim.step_count()) + "\n" + state_of(sim));
+      EXPECT_NE(what.find("walls have met"), std::string::npos) << threads << " threads: " << what;
+    }
+    for (std::size_t k = 1; k < out.size(); ++k)
+      EXPECT_TRUE(out[k] == out[0]) << integrator_name(kind) << ", " << k + 1 << " threads";
+  }
 }
 
 }  // namespace
