@@ -684,6 +684,21 @@ void Simulation<D>::run_threaded(std::uint64_t steps) {
           if (u != t) detail::wait_until([&] { return line.step.load(std::memory_order_acquire) >= count; });
           m2 = std::max(m2, line.moved2[next_par]);
         }
+        // The other threads' particles that this thread's cross pairs read
+        // next, asked for all at once (each line comes from another core).
+        {
+          const V* const px = th.x[next_par].data();
+          const V* const pv = th.v[next_par].data();
+          const S* const pw = th.w[next_par].data();
+          const std::uint32_t* const bi = sh.bi.data();
+          const std::uint32_t* const bj = sh.bj.data();
+          for (std::size_t c = 0; c < n_cross; ++c) {
+            const std::uint32_t b = c < n_in ? bi[c] : bj[c];
+            __builtin_prefetch(px + b);
+            __builtin_prefetch(pv + b);
+            __builtin_prefetch(pw + b);
+          }
+        }
         if (met || needs_rebuild(m2, nlo, nhi)) {
           r.done = q + 1;
           r.predicted = true;
