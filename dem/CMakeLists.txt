@@ -39,7 +39,8 @@ target_include_directories(forcenet_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(forcenet_dem PUBLIC cxx_std_20)
-# TBB: the threaded stepping loop (SimulationOptions::threads).
-target_link_libraries(forcenet_dem PUBLIC forcenet::topology Eigen3::Eigen PRIVATE TBB::tbb)
+# Threads: the team of the threaded stepping loop (SimulationOptions::threads,
+# dem/src/threaded_step.hpp), std::thread and atomics only (no TBB).
+target_link_libraries(forcenet_dem PUBLIC forcenet::topology Eigen3::Eigen PRIVATE Threads::Threads)
 include(ForcenetWarnings)
 forcenet_set_warnings(forcenet_dem)

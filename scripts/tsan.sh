@@ -5,7 +5,7 @@
 #   pd-tool batch -j 4, pd-tool distance matrices and distance --series
 #   (TBB parallel_for), and
 #   compress-demo ensembles with --jobs 2 (worker processes) and --analyze
-#   (threads).
+#   (threads), and one DEM system stepped on two threads (--threads 2).
 # Any ThreadSanitizer report fails the run (halt_on_error); so does a result
 # that differs from the same command on one thread.
 #
@@ -118,6 +118,23 @@ check ensemble-serial "$compress_demo" "${demo[@]}" --jobs 1 --analyze --out-dir
 for table in "$work"/ensemble-1/tables/*.csv; do
   same "ensemble $(basename "$table")" "$table" "$work/ensemble-2/tables/$(basename "$table")"
 done
+
+# One system on two threads (the DEM's threaded step, --threads), dense enough
+# at its end (Z 3.6, walls pressed) that pairs cross between the threads'
+# particles: the checkpoint, every snapshot and the stage table (timings
+# aside) must be those of one thread.
+dem=(--preset 2d-hertz --size small --rho-max 0.84 --relax-window 500 --no-topology)
+check dem-threads-2 "$compress_demo" "${dem[@]}" --threads 2 --out-dir "$work/dem-2"
+check dem-threads-1 "$compress_demo" "${dem[@]}" --threads 1 --out-dir "$work/dem-1"
+dem_same=1
+for f in "$work"/dem-1/checkpoint.bin "$work"/dem-1/stage-*; do
+  cmp -s "$f" "$work/dem-2/$(basename "$f")" || { dem_same=0; echo "tsan.sh: dem-threads: $(basename "$f") differs"; }
+done
+if ((dem_same)) && [ -f "$work/dem-1/stage-017.contacts" ]; then
+  same "dem-threads stages.csv" "$work/dem-1/stages.csv" "$work/dem-2/stages.csv"
+else
+  echo "tsan.sh: dem-threads: differs from one thread (or stopped early)"; failures=$((failures + 1))
+fi
 
 if ((failures)); then echo "tsan.sh: $failures check(s) failed"; exit 1; fi
 echo "tsan.sh: every parallel path ran without a ThreadSanitizer report"
