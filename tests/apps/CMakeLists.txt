@@ -13,3 +13,9 @@ endforeach()
 add_test(NAME bench.cpu_sampler COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cpu_sampler_test.sh
                                         ${PROJECT_SOURCE_DIR}/apps/bench/cpu_sampler.sh)
 set_tests_properties(bench.cpu_sampler PROPERTIES LABELS unit TIMEOUT 60)
+
+# apps/bench/realization_cost.sh (docs/data/README.md, "The cost of a paper-size
+# realization"): the table of each realization's steps and CPU.
+add_test(NAME bench.realization_cost COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/realization_cost_test.sh
+                                            ${PROJECT_SOURCE_DIR}/apps/bench/realization_cost.sh)
+set_tests_properties(bench.realization_cost PROPERTIES LABELS unit TIMEOUT 60)
