@@ -1,4 +1,5 @@
 #!/bin/sh
+# shellcheck disable=SC2015,SC2046,SC2086  # word splitting of the awk sums is intended
 # What each realization of an ensemble cost: one CSV row per run-rr, to standard output.
 #
 #   apps/bench/realization_cost.sh ENSEMBLE_DIR [SAMPLES.tsv]
@@ -21,7 +22,7 @@
 # ("The cost of a paper-size realization") and docs/performance.md ("Whole
 # protocol") use it; bad arguments exit 2 with one line on standard error.
 set -eu
-usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '3,23p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 [ $# -ge 1 ] && [ $# -le 2 ] || usage
 case $1 in -h | --help) usage ;; esac
 dir=${1%/}
