@@ -332,28 +332,18 @@ void record_cpu(const fs::path& dir, double cpu, double wall, const char* how) {
   out << line;
 }
 
-// The CPU seconds in OUT/run-rr/cpu.txt and the number of processes they
-// came from; a line that does not parse is skipped (the file is a record, not
-// an input of any result).
-std::pair<double, std::size_t> recorded_cpu(const fs::path& dir) {
-  std::ifstream in(dir / "cpu.txt");
-  double sum = 0;
-  std::size_t n = 0;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream is(line);
-    double c = 0;
-    if (is >> c && std::isfinite(c) && c >= 0) {
-      sum += c;
-      ++n;
-    }
-  }
-  return {sum, n};
-}
-
+// The progress line's "(X CPU[ in N processes])" from OUT/run-rr/cpu.txt, or
+// nothing when the record is absent or unreadable (it is a record, not an
+// input of any result: repro-report is the one that refuses a bad line).
 std::string cpu_phrase(const fs::path& dir) {
-  const auto [cpu, n] = recorded_cpu(dir);
-  if (n == 0) return "";
+  std::optional<forcenet::ensemble::RealizationCpu> record;
+  try {
+    record = forcenet::ensemble::read_realization_cpu(dir / "cpu.txt");
+  } catch (const forcenet::InputError&) {
+  }
+  if (!record) return "";
+  const double cpu = record->cpu_seconds;
+  const std::size_t n = record->processes;
   std::string s = " (" + format_seconds(cpu) + " CPU";
   if (n > 1) s += " in " + std::to_string(n) + " processes";
   return s + ")";

@@ -2,7 +2,7 @@
 # The report logic is a small static library so the tests can link it too.
 add_library(forcenet_report_lib STATIC tables.cpp findings.cpp report.cpp sensitivity.cpp lammps_protocol.cpp)
 target_include_directories(forcenet_report_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(forcenet_report_lib PUBLIC forcenet::topology forcenet::io forcenet::figures)
+target_link_libraries(forcenet_report_lib PUBLIC forcenet::ensemble forcenet::topology forcenet::io forcenet::figures)
 forcenet_set_warnings(forcenet_report_lib)
 
 add_executable(repro-report main.cpp)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
 #include "report.hpp"
 
@@ -121,28 +122,6 @@ void add_stage_cost(System::Cost& cost, const Table& stages) {
   }
 }
 
-// The CPU seconds a run's cpu.txt records (compress-demo's ensemble mode
-// writes one line per worker process: CPU seconds, wall seconds, how it
-// ended); nullopt when there is no such file or it records nothing.
-std::optional<double> cpu_record(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  double sum = 0;
-  std::size_t lines = 0, number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream is(line);
-    double cpu = 0;
-    if (!(is >> cpu) || !std::isfinite(cpu) || cpu < 0)
-      throw InputError(file.string() + ":" + std::to_string(number) + ": not a CPU time in seconds: '" + line + "'");
-    sum += cpu;
-    ++lines;
-  }
-  if (lines == 0) return std::nullopt;
-  return sum;
-}
-
 }  // namespace
 
 System load_system(const SystemInput& input) {
@@ -176,8 +155,8 @@ System load_system(const SystemInput& input) {
           s.cost.refine_steps += dem_steps(Table(io::read_csv_table(run / "refine.csv")));
           ++s.cost.refine_runs;
         }
-        if (const auto cpu = cpu_record(run / "cpu.txt")) {
-          s.cost.cpu_seconds += *cpu;
+        if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
+          s.cost.cpu_seconds += cpu->cpu_seconds;
           ++s.cost.cpu_runs;
         }
       }

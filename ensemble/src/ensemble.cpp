@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -684,6 +686,25 @@ std::vector<std::filesystem::path> write_ensemble_tables(const EnsembleTables& t
     written.push_back(path);
   }
   return written;
+}
+
+std::optional<RealizationCpu> read_realization_cpu(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  RealizationCpu out;
+  std::size_t number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    double cpu = 0;
+    if (!(is >> cpu) || !std::isfinite(cpu) || cpu < 0)
+      throw InputError(file.string() + ":" + std::to_string(number) + ": not a CPU time in seconds: '" + line + "'");
+    out.cpu_seconds += cpu;
+    ++out.processes;
+  }
+  if (out.processes == 0) return std::nullopt;
+  return out;
 }
 
 }  // namespace forcenet::ensemble

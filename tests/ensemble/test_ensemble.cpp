@@ -673,3 +673,30 @@ TEST(EnsembleRefinement, InconsistentFilesAreRefused) {
   EXPECT_THROW(fe::read_realization_refinement(dir / "missing.csv", 1), forcenet::InputError);
   fs::remove_all(dir);
 }
+
+// run-rr/cpu.txt, as the ensemble driver writes it (one line per worker
+// process after a comment), read by compress-demo's progress line and by
+// repro-report's cost section.
+TEST(EnsembleCpuRecord, SumsTheProcessesAndRefusesABadLine) {
+  const fs::path dir = fs::temp_directory_path() / ("forcenet-cpu-record-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_FALSE(fe::read_realization_cpu(dir / "missing.txt"));
+  EXPECT_FALSE(fe::read_realization_cpu(write_file(dir, "comments.txt", "# only a comment\n\n")));
+  const auto two = fe::read_realization_cpu(
+      write_file(dir, "two.txt", "# one line per worker process\n12.50 13.00 stopped\n20.25 21.00 complete\n"));
+  ASSERT_TRUE(two);
+  EXPECT_DOUBLE_EQ(two->cpu_seconds, 32.75);
+  EXPECT_EQ(two->processes, 2u);
+  for (const std::string bad : {"lots 1 complete", "-1 2 complete", "nan 2 complete", "inf 1 complete"}) {
+    const auto file = write_file(dir, "bad.txt", "# header\n1.0 1.0 complete\n" + bad + "\n");
+    try {
+      fe::read_realization_cpu(file);
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const forcenet::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string() + ":3: not a CPU time in seconds: '" + bad + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}

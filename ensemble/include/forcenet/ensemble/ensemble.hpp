@@ -256,6 +256,22 @@ struct RealizationRefinement {
 // probe outside it, or a refined bracket other than its sub-stages give.
 RealizationRefinement read_realization_refinement(const std::filesystem::path& file, int realization);
 
+// --- the workers' CPU (docs/ensembles.md) -------------------------------------
+
+// What a realization's worker processes cost, as compress-demo's ensemble
+// driver records it in run-rr/cpu.txt: one line per worker process that ended,
+// "CPU_SECONDS WALL_SECONDS HOW" (user + system time from wait4), after a
+// '#' comment line.
+struct RealizationCpu {
+  double cpu_seconds = 0;     // summed over the lines
+  std::size_t processes = 0;  // the lines
+};
+
+// Reads a run-rr/cpu.txt: std::nullopt when there is no such file or it has no
+// line but comments. Throws InputError "FILE:LINE: not a CPU time in seconds:
+// 'TEXT'" for a line that does not start with a finite non-negative number.
+std::optional<RealizationCpu> read_realization_cpu(const std::filesystem::path& file);
+
 struct RefinedJamming {
   std::size_t realizations = 0, refined = 0;  // given, and with sub-stages
   std::size_t unresolved = 0;                 // of those, the probes did not narrow the bracket to a step: left out below
