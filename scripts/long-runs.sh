@@ -20,10 +20,13 @@
 # an interrupted one from its last stage, so the script can be stopped at any
 # time (a session's end) and started again with the same arguments.
 # The adopt step runs only when every DEM step is complete; it rewrites
-# docs/data (ensembles and sensitivity) and docs/reproduction.md.
+# docs/data (ensembles and sensitivity) and docs/reproduction.md. A binary
+# older than run-rr/cpu.txt records no CPU time: sample it meanwhile with
+#   apps/bench/cpu_sampler.sh 'compress-demo .*--out-dir .*run-[0-9]+( |$)' DIR/cpu-samples.tsv &
+# and the adopt step gives DIR/cpu-samples.tsv to reproduce.sh --cpu-samples.
 set -euo pipefail
 
-usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case "$1" in -h|--help) usage; exit 0 ;; esac
@@ -113,7 +116,7 @@ run_step() {
         checks+=(--size-check "$q=$runs/ens-$q-small")
         rho+=(--rho-max "$q=$(rho_max_of "$q")")
       done
-      say "adopt: scripts/reproduce.sh --no-build --size paper ${rho[*]} --realizations $realizations --jobs $jobs --out-root $runs ${checks[*]}; $runs/sensitivity-data -> docs/data/sensitivity"
+      say "adopt: scripts/reproduce.sh --no-build --size paper ${rho[*]} --realizations $realizations --jobs $jobs --out-root $runs ${checks[*]} [--cpu-samples $runs/cpu-samples.tsv, when there]; $runs/sensitivity-data -> docs/data/sensitivity"
       [ "$list" = 1 ] && return 0
       [ -f "$runs/sensitivity-data/preset/tables/transitions.csv" ] ||
         { echo "long-runs.sh: adopt: the sensitivity study is not complete ($runs/sensitivity-data/preset has no tables): run the other steps first" >&2; exit 1; }
@@ -131,8 +134,13 @@ run_step() {
       # reads is made again here, and a separate refinement set is no longer
       # needed (each ensemble refines its own rho_J).
       rm -rf docs/data/ens-* docs/data/refine-*
+      # The samples of apps/bench/cpu_sampler.sh, when the binary predates run-rr/cpu.txt:
+      # each ensemble's cost.csv then has the CPU of the realizations they saw whole.
+      local samples=()
+      [ ! -f "$runs/cpu-samples.tsv" ] || samples=(--cpu-samples "$runs/cpu-samples.tsv")
       FORCENET_BUILD_DIR=$runs/bin scripts/reproduce.sh --no-build --size paper \
-        "${rho[@]}" --realizations "$realizations" --jobs "$jobs" --out-root "$runs" "${checks[@]}" ;;
+        "${rho[@]}" --realizations "$realizations" --jobs "$jobs" --out-root "$runs" "${checks[@]}" \
+        ${samples[@]+"${samples[@]}"} ;;
   esac
 }
 

@@ -9,7 +9,7 @@
 #                        [--realizations R] [--jobs N]
 #                        [--out-root DIR] [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
 #                        [--paper-check PRESET]... [--size-check NAME=DIR]...
-#                        [--extra-command TEXT]...
+#                        [--extra-command TEXT]... [--cpu-samples FILE]
 #   scripts/reproduce.sh --report-only [--size small|paper] [--size-for PRESET=SIZE]... [--data-dir DIR]
 #                        [--report FILE] [--figures-dir DIR] [--size-check PRESET=DIR]...
 #
@@ -40,13 +40,18 @@
 # running the main ensembles again: its small outputs are copied into --data-dir,
 # its command (rebuilt from DIR/ensemble.txt) and the --size-check are added to
 # commands.txt, and the page is written. DIR must be relative (it is shown).
+# --cpu-samples FILE (the samples of apps/bench/cpu_sampler.sh, for a
+# compress-demo older than run-rr/cpu.txt) also writes each copied ensemble's
+# cost.csv (apps/bench/realization_cost.sh: its realizations' steps and the CPU
+# sampled for those whose every process the sampler saw); the page's cost
+# section reads it.
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. The paper's full
 # ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
 set -euo pipefail
 
 usage() {
-  sed -n '2,35p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,50p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -64,6 +69,7 @@ rho_max_for=()
 size_given=0
 data_dir=docs/data
 report_only=0
+cpu_samples=
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) size=${2:?--size needs a value}; size_given=1; shift 2 ;;
@@ -89,6 +95,8 @@ while [ $# -gt 0 ]; do
     --paper-check) paper_checks+=("${2:?--paper-check needs a preset}"); shift 2 ;;
     --extra-command) extra+=("${2:?--extra-command needs a value}"); shift 2 ;;
     --size-check) size_checks+=("${2:?--size-check needs NAME=DIR}"); shift 2 ;;
+    --cpu-samples) cpu_samples=${2:?--cpu-samples needs a file}; shift 2 ;;
+    --cpu-samples=*) cpu_samples=${1#*=}; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "reproduce.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -97,6 +105,10 @@ case "$size" in small|paper) ;; *) echo "reproduce.sh: --size must be small or p
 [[ "$realizations" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --realizations must be a positive integer, not '$realizations'" >&2; exit 2; }
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce.sh: --jobs must be a positive integer, not '$jobs'" >&2; exit 2; }
 
+if [ -n "$cpu_samples" ]; then
+  [ -r "$cpu_samples" ] || { echo "reproduce.sh: --cpu-samples $cpu_samples: cannot read" >&2; exit 2; }
+  cpu_samples=$(cd "$(dirname "$cpu_samples")" && pwd)/$(basename "$cpu_samples")
+fi
 for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
   case "$p" in 2d-hertz|2d-linear|3d-hertz) ;; *) echo "reproduce.sh: --paper-check must be 2d-hertz, 2d-linear or 3d-hertz, not '$p'" >&2; exit 2 ;; esac
 done
@@ -204,13 +216,18 @@ copy_small() {
     [ -f "$f" ] && cp "$f" "$dst.tmp/tables/"
   done
   # A capped analysis's run-rr are links to the uncapped runs: copied once, there.
+  local copied=0
   for run in "$src"/run-*; do
     [ -d "$run" ] && [ ! -L "$run" ] || continue
+    copied=1
     mkdir -p "$dst.tmp/$(basename "$run")"
     for f in run.txt stages.csv refine.csv cpu.txt; do
       [ -f "$run/$f" ] && cp "$run/$f" "$dst.tmp/$(basename "$run")/"
     done
   done
+  if [ -n "$cpu_samples" ] && [ "$copied" = 1 ]; then
+    sh apps/bench/realization_cost.sh "$src" "$cpu_samples" > "$dst.tmp/cost.csv"
+  fi
   rm -rf "$dst"
   mv "$dst.tmp" "$dst"
 }

@@ -261,15 +261,17 @@ double refine_time_per(const System& s) {
 
 // What the compute times of the cost table stand on: the DEM steps per
 // realization, the refinement's share of them (which the times leave out)
-// and the workers' measured CPU where every realization recorded it. Empty
-// when no system has a refinement or a CPU record (the older data).
+// and the workers' measured CPU where realizations have it (run-rr/cpu.txt, or
+// the sampled CPU of DIR/cost.csv). Empty when no system has a refinement or
+// a measured CPU (the older data).
 std::string cost_of_steps(const std::vector<System>& systems) {
-  bool refine = false, cpu = false;
+  bool refine = false, measured = false, sampled = false;
   for (const auto& s : systems) {
     refine = refine || s.cost.refine_runs > 0;
-    cpu = cpu || (s.cost.runs > 0 && s.cost.cpu_runs == s.cost.runs);
+    measured = measured || s.cost.measured_runs() > 0;
+    sampled = sampled || s.cost.sampled_runs > 0;
   }
-  if (!refine && !cpu) return "";
+  if (!refine && !measured) return "";
   std::ostringstream md;
   const auto millions = [](double steps) { return fixed(steps / 1e6, 2) + " M"; };
   md << "DEM steps per realization (run-rr/stages.csv" << (refine ? ", run-rr/refine.csv" : "") << "):";
@@ -294,16 +296,32 @@ std::string cost_of_steps(const std::vector<System>& systems) {
     std::vector<std::string> adds;
     for (const auto& s : systems)
       if (s.cost.refine_runs > 0) adds.push_back(s.name + " " + hours(refine_time_per(s)));
-    md << " " << join(adds, ", ") << " per realization (an estimate), which the estimate of the full run below counts.";
+    md << " " << join(adds, ", ") << " per realization (an estimate), which the estimate of the full run below counts";
+    md << (measured ? " where no CPU is measured." : ".");
   }
-  if (cpu) {
-    md << " Measured CPU of the workers (run-rr/cpu.txt: the user + system time of every worker process of a "
-          "realization, its stages and refinement together):";
+  if (measured) {
+    md << " Measured CPU of the workers (the user + system time of every worker process of a realization, its "
+          "stages and refinement together: run-rr/cpu.txt";
+    if (sampled)
+      md << ", or, for a compress-demo older than that record, the `sampled` cpu_seconds of the ensemble's cost.csv: "
+            "apps/bench/cpu_sampler.sh read every process's CPU time every 20 s, and apps/bench/realization_cost.sh "
+            "kept the realizations whose every process it saw (each process short by at most one interval)";
+    md << "):";
     std::vector<std::string> cpus;
-    for (const auto& s : systems)
-      if (s.cost.runs > 0 && s.cost.cpu_runs == s.cost.runs)
-        cpus.push_back(s.name + " " + hours(s.cost.cpu_seconds / static_cast<double>(s.cost.cpu_runs)));
-    md << " " << join(cpus, ", ") << " per realization.";
+    for (const auto& s : systems) {
+      const auto& c = s.cost;
+      if (c.measured_runs() == 0) continue;
+      std::string part = s.name + " " + hours(c.measured_per_run()) + " per realization";
+      std::vector<std::string> how;
+      if (c.measured_runs() < c.runs)
+        how.push_back(integer(static_cast<double>(c.measured_runs())) + " of " + integer(static_cast<double>(c.runs)) +
+                      " realizations");
+      if (c.sampled_runs > 0) how.push_back(c.cpu_runs > 0 ? integer(static_cast<double>(c.sampled_runs)) + " sampled"
+                                                           : std::string("sampled"));
+      if (!how.empty()) part += " (" + join(how, ", ") + ")";
+      cpus.push_back(part);
+    }
+    md << " " << join(cpus, ", ") << ".";
   }
   md << "\n\n";
   return md.str();
@@ -1132,6 +1150,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
         "wall time of the command that wrote the tables |\n|---|---|---|---|---|---|---|\n";
   double full_cost = 0, full_cost_window = 0;
   bool cost_known = true, window_known = true;
+  std::vector<std::string> estimated_from_cpu;  // the systems whose realizations have a measured CPU
   for (const auto& s : systems) {
     const double cpu = s.transitions.at_or_nan(0, "cpu_seconds");
     const double wall = s.transitions.at_or_nan(0, "wall_seconds");
@@ -1143,9 +1162,13 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
        << integer(seed0 + s.realizations - 1) << " | " << integer(s.particles) << " | " << hours(cpu) << " | "
        << hours(per) << " | " << hours(wall) << " |\n";
     const double window = get_number(s.run, "relax_window");
-    if (std::isfinite(per) && std::isfinite(refine_time_per(s))) {
-      const double by_particles =
-          (per + refine_time_per(s)) * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
+    // A realization's cost: its workers' measured CPU where some realization has
+    // one, else the stages' compute time and the refinement's estimate.
+    const double measured = s.cost.measured_per_run();
+    if (std::isfinite(measured)) estimated_from_cpu.push_back(s.name);
+    const double one = std::isfinite(measured) ? measured : per + refine_time_per(s);
+    if (std::isfinite(one)) {
+      const double by_particles = one * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
       full_cost += by_particles;
       if (std::isfinite(window) && window > 0)
         full_cost_window += by_particles * (kPaperRelaxWindow / window);
@@ -1175,9 +1198,28 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   md << "```\n\n";
   md << "The paper's full ensemble (20 realizations of each system at the paper's size, *paper*) in one command:\n\n"
         "<!-- fragment: many CPU hours -->\n```sh\nscripts/reproduce.sh --size paper --realizations 20 --jobs 2\n```\n\n";
-  if (cost_known) {
-    md << "**Estimate** of its cost (an estimate, not a measurement): the measured time per realization above, "
-          "scaled by the particle count (≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, gives "
+  bool at_paper_size = !systems.empty();
+  for (const auto& s : systems)
+    at_paper_size = at_paper_size && s.particles >= paper_values(s.name).particles &&
+                    get_number(s.run, "relax_window") == kPaperRelaxWindow;
+  if (cost_known && at_paper_size) {
+    // Every system at the paper's size and window: only the number of realizations is scaled.
+    md << "**Its cost**, from ours: " << (estimated_from_cpu.size() == systems.size() ? "the workers' measured CPU" :
+                                                                                          "the time")
+       << " per realization above";
+    if (!estimated_from_cpu.empty() && estimated_from_cpu.size() < systems.size())
+      md << " (measured CPU for " << join(estimated_from_cpu, ", ")
+         << "; for the others the compute time and the refinement's estimate)";
+    md << ", times 20 realizations, gives **" << hours(full_cost) << "** of CPU time for the three systems, about "
+       << hours(full_cost / 2) << " of wall time with `--jobs 2` on a 2-core machine (no other work on it). "
+       << "docs/performance.md has the measured runs it comes from.\n\n";
+  } else if (cost_known) {
+    md << "**Estimate** of its cost (an estimate, not a measurement): the measured time per realization above";
+    if (!estimated_from_cpu.empty())
+      md << " (the workers' measured CPU for " << join(estimated_from_cpu, ", ")
+         << (estimated_from_cpu.size() == systems.size() ? "" : "; for the others the compute time and the refinement's estimate")
+         << ")";
+    md << ", scaled by the particle count (≈ 2000 / ≈ 4000, *paper*, against ours) and by 20 realizations, gives "
        << hours(full_cost) << " of CPU time in total; this counts the cost per step only and is a lower bound.";
     if (window_known)
       md << " Most steps are relaxation, and the paper-size presets relax in the paper's windows of 1.5 × 10^5 steps "

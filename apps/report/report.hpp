@@ -107,10 +107,18 @@ struct System {
   // steps of the stages (run-rr/stages.csv) and of the refinement's sub-stages
   // (run-rr/refine.csv, where copied), the stages' own times (wall_seconds),
   // and the workers' CPU (run-rr/cpu.txt, where every realization has one).
+  // What the realizations cost: their DEM steps (run-rr/stages.csv,
+  // refine.csv), the stages' wall seconds, and the workers' measured CPU:
+  // run-rr/cpu.txt (cpu_runs), else DIR/cost.csv's sampled CPU
+  // (apps/bench/cpu_sampler.sh samples that saw every process of the
+  // realization, through apps/bench/realization_cost.sh; sampled_runs).
   struct Cost {
-    std::size_t runs = 0, refine_runs = 0, cpu_runs = 0;
-    double stage_steps = 0, refine_steps = 0, stage_seconds = 0, cpu_seconds = 0;
+    std::size_t runs = 0, refine_runs = 0, cpu_runs = 0, sampled_runs = 0;
+    double stage_steps = 0, refine_steps = 0, stage_seconds = 0, cpu_seconds = 0, sampled_seconds = 0;
     bool stage_seconds_known = true;
+    std::size_t measured_runs() const { return cpu_runs + sampled_runs; }
+    // Measured CPU seconds per realization (NaN when none is measured).
+    double measured_per_run() const;
   } cost;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -97,6 +98,11 @@ void merge_builds(std::vector<std::string>& into, const std::vector<std::string>
     if (std::find(into.begin(), into.end(), b) == into.end()) into.push_back(b);
 }
 
+double System::Cost::measured_per_run() const {
+  if (measured_runs() == 0) return std::numeric_limits<double>::quiet_NaN();
+  return (cpu_seconds + sampled_seconds) / static_cast<double>(measured_runs());
+}
+
 namespace {
 
 // The DEM steps of a run's stage or sub-stage log: compression + relaxation.
@@ -108,6 +114,36 @@ double dem_steps(const Table& t) {
     if (std::isfinite(x)) steps += x;
   }
   return steps;
+}
+
+// DIR/cost.csv (apps/bench/realization_cost.sh): the CPU seconds sampled for
+// each realization whose every process the sampler saw, by realization number.
+// Empty without the file; throws InputError for a missing column or a bad value.
+std::map<int, double> sampled_cpu(const fs::path& file) {
+  std::map<int, double> out;
+  if (!fs::exists(file)) return out;
+  const Table t(io::read_csv_table(file));
+  require_columns(t, {"realization", "cpu_seconds", "cpu_source"});
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (t.text(r, "cpu_source") != "sampled") continue;
+    const double n = t.csv().required(r, "realization"), cpu = t.csv().required(r, "cpu_seconds");
+    if (!(n >= 1 && n == std::floor(n)) || !std::isfinite(cpu) || cpu < 0)
+      throw InputError(file.string() + ": row " + std::to_string(r + 1) +
+                       ": realization must be a whole number from 1 and cpu_seconds a CPU time");
+    out[static_cast<int>(n)] = cpu;
+  }
+  return out;
+}
+
+// The realization number of a run-rr folder (0 when the name has none).
+int realization_of(const fs::path& run) {
+  const std::string name = run.filename().string();
+  int n = 0;
+  for (std::size_t k = 4; k < name.size(); ++k) {
+    if (name[k] < '0' || name[k] > '9' || n > 100000000) return 0;
+    n = 10 * n + (name[k] - '0');
+  }
+  return n;
 }
 
 void add_stage_cost(System::Cost& cost, const Table& stages) {
@@ -145,6 +181,7 @@ System load_system(const SystemInput& input) {
     for (const auto& e : fs::directory_iterator(input.dir, ec))
       if (e.path().filename().string().rfind("run-", 0) == 0) runs.push_back(e.path());
     std::sort(runs.begin(), runs.end());
+    const std::map<int, double> sampled = sampled_cpu(input.dir / "cost.csv");
     for (const auto& run : runs) {
       if (fs::exists(run / "stages.csv")) {
         Table t(io::read_csv_table(run / "stages.csv"));
@@ -158,6 +195,9 @@ System load_system(const SystemInput& input) {
         if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
           s.cost.cpu_seconds += cpu->cpu_seconds;
           ++s.cost.cpu_runs;
+        } else if (const auto it = sampled.find(realization_of(run)); it != sampled.end()) {
+          s.cost.sampled_seconds += it->second;
+          ++s.cost.sampled_runs;
         }
       }
       if (fs::exists(run / "run.txt")) merge_builds(s.builds, run_builds(run / "run.txt", s.builds_missing));

@@ -308,5 +308,24 @@ TEST(CommittedPage, ReproduceScriptAdoptsASizeCheck) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << b.arg << ": " << r.err;
   }
   EXPECT_EQ(read_text(data / "commands.txt"), commands);
+
+  // --cpu-samples: the adopted ensemble also gets its cost.csv
+  // (apps/bench/realization_cost.sh), here with run-07's cpu.txt; an unreadable
+  // sample file is one line and exit 2.
+  fs::create_directories(root / "apps" / "bench");
+  fs::copy_file(kSource / "apps" / "bench" / "realization_cost.sh", root / "apps" / "bench" / "realization_cost.sh");
+  std::ofstream(root / "runs" / "samples.tsv") << "1798095248\t9305\truns/elsewhere/run-01\t36\tfresh\n";
+  {
+    const auto r = run_command(script + "--size-check 2d-hertz=runs/check --cpu-samples runs/samples.tsv");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string cost = read_text(data / "ens-2d-hertz-small" / "cost.csv");
+    EXPECT_EQ(cost.rfind("realization,stage_compression_steps,", 0), 0u) << cost;
+    EXPECT_NE(cost.find("\n7,"), std::string::npos) << cost;
+    EXPECT_NE(cost.find(",1.5,cpu.txt\n"), std::string::npos) << cost;
+    const auto none = run_command(script + "--size-check 2d-hertz=runs/check --cpu-samples runs/none.tsv");
+    EXPECT_EQ(none.exit_code, 2);
+    EXPECT_NE(none.err.find("--cpu-samples runs/none.tsv: cannot read"), std::string::npos) << none.err;
+    EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
+  }
   fs::remove_all(root);
 }

@@ -705,6 +705,75 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
   EXPECT_NE(err.find("run-02/cpu.txt:2: not a CPU time in seconds"), std::string::npos) << err;
 }
 
+// A realization without run-rr/cpu.txt (a compress-demo older than it) gets
+// its CPU from the ensemble's cost.csv where the sampler saw it whole
+// (apps/bench/realization_cost.sh, cpu_source "sampled"); with every system
+// at the paper's size and window, the full run's cost is that CPU times 20.
+TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
+  Synth h = make_hertz2d(), l = make_linear2d(), d = make_hertz3d();
+  h.particles = l.particles = 2000;
+  d.particles = 4000;
+  Set set = write_set("sampled", h, l, d);
+  for (const char* sys : {"h", "l", "d"}) {
+    {  // the paper's relaxation window, as the paper-size presets have it
+      const fs::path run_txt = set.root / sys / "run-01" / "run.txt";
+      std::string text = read_text(run_txt);
+      const auto w = text.find("relax_window = 20000");
+      ASSERT_NE(w, std::string::npos);
+      text.replace(w, std::string("relax_window = 20000").size(), "relax_window = 150000");
+      std::ofstream(run_txt) << text;
+    }
+    for (const char* run : {"run-01", "run-02", "run-03"}) {
+      const fs::path dir = set.root / sys / run;
+      fs::create_directories(dir);
+      CsvTable st({"stage", "contacts", "wall_contacts", "compression_steps", "relaxation_steps", "wall_seconds"});
+      st.add_row({"0", "10", "0", "100000", "900000", "1000"});
+      write_table(dir / "stages.csv", st);
+    }
+  }
+  // 2d-hertz: run-01 recorded (60 s), run-02 sampled (90 s), run-03 unknown.
+  std::ofstream(set.root / "h" / "run-01" / "cpu.txt") << "# header\n60 61 complete\n";
+  const std::string header =
+      "realization,stage_compression_steps,stage_relaxation_steps,stage_windows,refine_steps,refine_windows,processes,"
+      "cpu_seconds,cpu_source\n";
+  std::ofstream(set.root / "h" / "cost.csv") << header << "1,100000,900000,6,0,0,1,61,cpu.txt\n"
+                                             << "2,100000,900000,6,0,0,1,90,sampled\n3,100000,900000,6,0,0,2,,\n";
+  // 2d-linear and 3d-hertz: every realization sampled, 120 s and 600 s each.
+  for (const auto& [sys, cpu] : {std::pair{"l", "120"}, std::pair{"d", "600"}}) {
+    std::ofstream out(set.root / sys / "cost.csv");
+    out << header;
+    for (int r = 1; r <= 3; ++r) out << r << ",100000,900000,6,0,0,1," << cpu << ",sampled\n";
+  }
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("DEM steps per realization");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string para = md.substr(at, md.find("\n", at) - at);
+  EXPECT_NE(para.find("the `sampled` cpu_seconds of the ensemble's cost.csv"), std::string::npos) << para;
+  // (60 + 90) / 2 = 75 s over two of three realizations, one of them sampled.
+  EXPECT_NE(para.find("2d-hertz 75 s per realization (2 of 3 realizations, 1 sampled), 2d-linear 2.0 min per "
+                      "realization (sampled), 3d-hertz 10.0 min per realization (sampled)."),
+            std::string::npos)
+      << para;
+  // 20 x (75 s + 120 s + 600 s) = 4.42 h of CPU, 2.21 h of wall time on two cores.
+  EXPECT_NE(md.find("**Its cost**, from ours: the workers' measured CPU per realization above, times 20 realizations, "
+                    "gives **4.4 h** of CPU time for the three systems, about 2.2 h of wall time"),
+            std::string::npos)
+      << md.substr(md.find("## Realizations, cost"));
+  // A cost.csv without its columns, or with a bad value, is a one-line error naming it.
+  std::ofstream(set.root / "d" / "cost.csv") << "realization,cpu_seconds\n1,5\n";
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("cost.csv"), std::string::npos) << err;
+  EXPECT_NE(err.find("cpu_source"), std::string::npos) << err;
+  std::ofstream(set.root / "d" / "cost.csv") << header << "0,1,1,1,0,0,1,5,sampled\n";
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("d/cost.csv: row 1: realization must be a whole number from 1"), std::string::npos) << err;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
