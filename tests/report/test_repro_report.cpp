@@ -661,6 +661,12 @@ TEST(ReproReport, WallContactsFromTheRealizationsStageLogs) {
   EXPECT_NE(err.find("run-02/stages.csv: no column 'wall_contacts'"), std::string::npos) << err;
 }
 
+// The cost section's paragraph on DEM steps and measured CPU ("" when absent).
+std::string cost_paragraph(const std::string& md) {
+  const auto at = md.find("DEM steps per realization");
+  return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+}
+
 // The cost section counts the DEM steps of the stages and of the refinement
 // (run-rr/stages.csv, run-rr/refine.csv), estimates the refinement's time at
 // the stages' own rate, and gives the workers' CPU from run-rr/cpu.txt.
@@ -687,9 +693,8 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
   int code = -1;
   const std::string md = run_report(set, &err, &code);
   ASSERT_EQ(code, 0) << err;
-  const auto at = md.find("DEM steps per realization");
-  ASSERT_NE(at, std::string::npos) << md;
-  const std::string para = md.substr(at, md.find("\n", at) - at);
+  const std::string para = cost_paragraph(md);
+  ASSERT_FALSE(para.empty()) << md;
   EXPECT_NE(para.find("2d-hertz 2.00 M in the stages and 0.50 M in the refinement's sub-stages (20 % of the steps; "
                       "2 of 2 realizations)"),
             std::string::npos)
@@ -748,9 +753,8 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
   int code = -1;
   const std::string md = run_report(set, &err, &code);
   ASSERT_EQ(code, 0) << err;
-  const auto at = md.find("DEM steps per realization");
-  ASSERT_NE(at, std::string::npos) << md;
-  const std::string para = md.substr(at, md.find("\n", at) - at);
+  const std::string para = cost_paragraph(md);
+  ASSERT_FALSE(para.empty()) << md;
   EXPECT_NE(para.find("the `sampled` cpu_seconds of the ensemble's cost.csv"), std::string::npos) << para;
   // (60 + 90) / 2 = 75 s over two of three realizations, one of them sampled.
   EXPECT_NE(para.find("2d-hertz 75 s per realization (2 of 3 realizations, 1 sampled), 2d-linear 2.0 min per "
