@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/csv_table.hpp"
 #include "forcenet/topology/network_stats.hpp"
@@ -50,6 +51,10 @@ struct Setting {
   // From tables/transitions.csv, when the ensemble was analysed with every realization.
   bool tables = false;
   double table_rho_j = nan, z_jammed = nan, phi_c_jammed = nan, phi_c_pooled_jammed = nan;
+  // rho_J refined to the sub-stage step (run-rr/refine.csv, docs/data/README.md
+  // "Refined rho_J"), over the complete realizations whose probes resolved it.
+  std::vector<ensemble::RealizationRefinement> refinements;
+  ensemble::RefinedJamming refined;
 };
 
 double number_or_nan(const std::string& s) {
@@ -112,10 +117,19 @@ Setting load_setting(const fs::path& dir) {
       if (state != progress.end() && state->second.rfind("failed", 0) == 0) r.failed = state->second;
     }
     s.stopped += r.failed.empty() ? 0 : 1;
+    if (r.complete && fs::exists(rd / "refine.csv")) {
+      const std::string digits = r.name.substr(4);
+      const int number = digits.find_first_not_of("0123456789") == std::string::npos && !digits.empty() &&
+                                 digits.size() < 9
+                             ? std::stoi(digits)
+                             : 0;
+      s.refinements.push_back(ensemble::read_realization_refinement(rd / "refine.csv", number));
+    }
     merge_builds(s.builds, run_builds(rd / "run.txt", s.builds_missing));
     s.runs.push_back(std::move(r));
   }
 
+  s.refined = ensemble::summarize_refinement(s.refinements);
   std::vector<double> rj;
   for (const auto& r : s.runs)
     if (r.complete) rj.push_back(r.rho_j);
@@ -263,6 +277,49 @@ std::string stopped_runs(const std::vector<Setting>& settings) {
 
 }  // namespace
 
+// The settings' rho_J at the sub-stage resolution, where their realizations
+// refined it (compress-demo refines by default): the stage estimator above
+// cannot resolve differences under about 0.005, this one resolves the step.
+// Empty when no setting has a refinement (the older data).
+template <class BaseOf>
+std::string refined_table(const std::vector<Setting>& settings, const BaseOf& base_of) {
+  const auto resolved = [](const Setting& s) { return s.refined.refined - s.refined.unresolved; };
+  bool any = false;
+  for (const auto& s : settings) any = any || resolved(s) > 0;
+  if (!any) return "";
+  std::ostringstream md;
+  md << "ρ_J at the sub-stage resolution (run-rr/refine.csv: from the state at the lower end of each realization's "
+        "stage bracket, probes compressed straight into the bracket and a bisection to the sub-stage step, as in "
+        "\"ρ_J at the sub-stage resolution\" above for the main ensembles): the mean ± standard error of the "
+        "resolved realizations' refined ρ_J, and Δ against the same for the setting's base (the preset, or the main "
+        "2d-hertz ensemble for a setting at its size; standard errors added in quadrature).\n\n";
+  md << "| setting | realizations resolved | stage bracket (widest) | step | refined ρ_J ± se | sd | Δ vs base |\n"
+        "|---|---|---|---|---|---|---|\n";
+  const auto mean_of = [](const ensemble::MeanSe& m) { return m.mean ? *m.mean : nan; };
+  const auto se_of = [](const ensemble::MeanSe& m) { return m.se ? *m.se : nan; };
+  for (const auto& s : settings) {
+    const auto& r = s.refined;
+    if (r.refined == 0) continue;
+    std::string delta = "—";
+    const Setting* base = base_of(s);
+    if (base && &s != base && resolved(*base) > 0 && resolved(s) > 0) {
+      const double d = mean_of(r.rho_j) - mean_of(base->refined.rho_j);
+      const double a = se_of(r.rho_j), b = se_of(base->refined.rho_j);
+      const double se = std::hypot(std::isfinite(a) ? a : 0.0, std::isfinite(b) ? b : 0.0);
+      delta = se > 0 ? signed_fixed(d, 4) + " ± " + fixed(se, 4) : signed_fixed(d, 4);
+      if (base->name == kMainName) delta += " (vs main: " + fixed(mean_of(base->refined.rho_j), 4) + ")";
+    }
+    md << "| " << s.name << " | " << resolved(s) << " of " << s.complete << " | "
+       << (r.bracket_lo && r.bracket_hi ? "[" + fixed(*r.bracket_lo, 3) + ", " + fixed(*r.bracket_hi, 3) + "]"
+                                        : std::string("—"))
+       << " | " << (r.step ? general(*r.step, 3) : std::string("—")) << " | "
+       << pm(mean_of(r.rho_j), se_of(r.rho_j), 4) << " | " << (r.rho_j_sd ? fixed(*r.rho_j_sd, 4) : std::string("—"))
+       << " | " << delta << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
 SensitivityResult sensitivity_section(const SensitivityInput& in) {
   SensitivityResult result;
   std::vector<Setting> settings;
@@ -341,6 +398,7 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
        << " |\n";
   }
   md << "\n";
+  md << refined_table(settings, base_of);
   md << stopped_runs(settings);
 
   // The findings with each analysed setting in place of the main 2d-hertz

@@ -954,6 +954,67 @@ TEST(ReproReport, SensitivitySettingAtTheMainSizeAgainstTheMainEnsemble) {
       << md;
 }
 
+// A realization's run-rr/refine.csv with two probes of the stage bracket
+// [0.80, 0.82] (stages 5 and 6 of write_stage_log): sub-stage j unjammed, j + 1
+// jammed, so its refined rho_J is 0.80 + 0.0025 (j + 1/2).
+void write_refine(const fs::path& dir, int j) {
+  std::string text =
+      "sub_stage,kind,target_rho,rho,Z,jammed,compression_steps,relaxation_steps,relax_windows,refine_step,lo_stage,"
+      "hi_stage,lo_rho,hi_rho,lo_Z,hi_Z,Z_half,refined_lo,refined_hi,rho_J,fine_jammed,fine_lo,fine_hi,fine_rho_J\n";
+  const double lo = 0.80 + 0.0025 * j, hi = lo + 0.0025;
+  for (int k : {j, j + 1}) {
+    char row[400];
+    std::snprintf(row, sizeof row, "%d,probe,%.6f,%.6f,%.1f,%d,1000,300000,2,0.0025,5,6,0.8,0.82,1,4,2.5,%.6f,%.6f,%.6f,0,0.8,,\n",
+                  k, 0.80 + 0.0025 * k, 0.80 + 0.0025 * k, k == j ? 1.0 : 3.5, k == j ? 0 : 1, lo, hi, 0.5 * (lo + hi));
+    text += row;
+  }
+  std::ofstream(dir / "refine.csv") << text;
+}
+
+// Where the settings' realizations refined rho_J (run-rr/refine.csv), a second
+// table gives it at the sub-stage step, against the preset's or, for a setting
+// at the main size, the main ensemble's refined rho_J.
+TEST(ReproReport, SensitivityRefinedRhoJAtTheSubStageStep) {
+  Synth big = make_hertz2d();
+  big.particles = 2000;
+  Set set = write_set("sensitivity-refined", big, make_linear2d(), make_hertz3d());
+  std::ofstream(set.root / "h" / "ensemble.txt", std::ios::app) << "count = 2000\nmu = 0.5\nrho_max = 0.9\n";
+  for (int r = 1; r <= 2; ++r) {
+    write_stage_log(set.root / "h" / ("run-0" + std::to_string(r)), 0.80);
+    write_refine(set.root / "h" / ("run-0" + std::to_string(r)), 4);  // 0.81125
+  }
+  const fs::path study = set.root / "sensitivity";
+  write_setting(study / "preset", "0.5", 2);
+  write_setting(study / "spring-none-paper", "0.5", 2, 2000);
+  for (int r = 1; r <= 2; ++r) {
+    write_stage_log(study / "preset" / ("run-0" + std::to_string(r)), 0.80);
+    write_refine(study / "preset" / ("run-0" + std::to_string(r)), r);  // 0.80375, 0.80625
+    write_stage_log(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 0.80);
+    write_refine(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 2 + 2 * r);  // 0.81125, 0.81625
+  }
+  set.args += " --sensitivity " + shell_quote(study.string());
+  std::string err;
+  int code = -1;
+  const std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  const auto at = md.find("ρ_J at the sub-stage resolution (run-rr/refine.csv");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string part = md.substr(at, md.find("\n\n", md.find("| setting |", at)) - at);
+  EXPECT_NE(part.find("| preset | 2 of 2 | [0.800, 0.820] | 0.0025 | 0.8050 ± 0.0013 | 0.0018 | — |"),
+            std::string::npos)
+      << part;
+  // (0.81125 + 0.81625) / 2 - 0.81125 = +0.0025; its se 0.0025 (sd 0.0035 over two), the main one 0.
+  EXPECT_NE(part.find("| spring-none-paper | 2 of 2 | [0.800, 0.820] | 0.0025 | 0.8137 ± 0.0025 | 0.0035 | "
+                      "+0.0025 ± 0.0025 (vs main: 0.8113) |"),
+            std::string::npos)
+      << part;
+  // A refine.csv that contradicts itself is a one-line error naming it.
+  std::ofstream(study / "preset" / "run-02" / "refine.csv", std::ios::app) << "9,jump,0.9,0.9,1,0,1,1,1,0.0025,5,6,0.8,0.82,1,4,2.5,0.8025,0.805,0.80375,0,0.8,,\n";
+  run_report(set, &err, &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(err.find("preset/run-02/refine.csv"), std::string::npos) << err;
+}
+
 // With the 3D system at two sizes, a line sets their contact numbers at the
 // first jammed stage side by side (synthetic Z at rho_J: (z_low + z_high) / 2).
 TEST(ReproReport, ContactNumberIn3DAgainstTheSize) {
