@@ -82,6 +82,22 @@ done_of() {
   printf '%s of %s' "$n" "$2"
 }
 
+# settings_done SETTING...: each sensitivity setting's finished realizations, and
+# "collected" once its tables are in the sensitivity data (sensitivity.sh is done with it).
+settings_done() {
+  local s n out=()
+  for s in "$@"; do
+    case $s in *-paper) n=2 ;; *) n=10 ;; esac
+    if [ -f "$runs/sensitivity-data/$s/tables/transitions.csv" ]; then
+      out+=("$s collected")
+    else
+      out+=("$s $(done_of "$runs/sensitivity/$s" "$n")")
+    fi
+  done
+  local IFS=,
+  printf '%s' "${out[*]}" | sed 's/,/, /g'
+}
+
 sensitivity_env=(SENSITIVITY_RUNS="$runs/sensitivity" SENSITIVITY_DATA="$runs/sensitivity-data"
                  SENSITIVITY_JOBS="$jobs" SENSITIVITY_PAPER_REALIZATIONS=2)
 
@@ -102,12 +118,14 @@ run_step() {
       done ;;
     readings)
       say "readings: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO $readings"
-      [ "$list" = 1 ] && return 0
+      # shellcheck disable=SC2086
+      [ "$list" = 0 ] || { say "  done: $(settings_done $readings)"; return 0; }
       # shellcheck disable=SC2086
       env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" $readings ;;
     sensitivity)
       say "sensitivity: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO (its default list) mu-0-paper"
-      [ "$list" = 1 ] && return 0
+      # shellcheck disable=SC2046
+      [ "$list" = 0 ] || { say "  done: $(settings_done $(apps/compress-demo/sensitivity.sh --settings) mu-0-paper)"; return 0; }
       env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo"
       env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" mu-0-paper ;;
     adopt)

@@ -18,11 +18,13 @@
 # Usage: apps/compress-demo/sensitivity.sh COMPRESS_DEMO [SETTING ...]
 #        apps/compress-demo/sensitivity.sh --collect [SETTING ...]
 #   (run from the top of the clone; default: every setting, in the order below)
+#        apps/compress-demo/sensitivity.sh --settings
 # --collect runs nothing: it copies what the runs folder holds now (the
 # realizations begun so far) into docs/data/sensitivity, so a study that is
 # stopped part-way can be committed and shown on the page as it stands.
+# --settings prints the default list, one setting a line.
 set -eu
-demo=${1:?usage: sensitivity.sh COMPRESS_DEMO|--collect [SETTING ...]}
+demo=${1:?usage: sensitivity.sh COMPRESS_DEMO|--collect [SETTING ...] | --settings}
 shift
 runs=${SENSITIVITY_RUNS:-out/sensitivity}
 data_root=${SENSITIVITY_DATA:-docs/data/sensitivity}
@@ -33,6 +35,12 @@ damping-off window-1.5e5 wall-speed-0.5 wall-speed-2 gear start-random"
 # The readings of the contact law (docs/sensitivity.md, "The readings not yet tried"): named, not in the
 # default list; run them at the paper's size with the -paper suffix.
 readings="spring-none spring-lammps slip-translational walls-plexiglass wall-speed-0.1"
+if [ "$demo" = "--settings" ]; then
+  [ $# -eq 0 ] || { echo "sensitivity.sh: --settings takes no settings" >&2; exit 2; }
+  # shellcheck disable=SC2086
+  printf '%s\n' $all
+  exit 0
+fi
 [ $# -gt 0 ] || set -- $all
 
 options() {  # setting -> the compress-demo options that differ from the preset

@@ -224,7 +224,10 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   for (const char* want : {"--preset 2d-hertz --size paper --rho-max 0.95 --realizations 10",
                            "--preset 3d-hertz --size paper --rho-max 0.75 --realizations 10",
                            "--preset 2d-linear --size small --realizations 20", "spring-lammps-paper",
-                           "scripts/reproduce.sh --no-build --size paper"})
+                           "scripts/reproduce.sh --no-build --size paper",
+                           // each reading's and setting's progress (the default list from sensitivity.sh --settings)
+                           "  done: spring-none-paper 0 of 2, spring-lammps-paper 0 of 2",
+                           "  done: preset 0 of 10, mu-0 0 of 10", "start-random 0 of 10, mu-0-paper 0 of 2\n"})
     EXPECT_NE(listed.err.find(want), std::string::npos) << want << " in\n" << listed.err;
   EXPECT_FALSE(fs::exists(kSource / "long-runs-list-test")) << "--list made a run directory";
 }
