@@ -1117,7 +1117,38 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           "2D states the cap acts on nearly every contact, so the relaxation dynamics there is the cap's; the relaxed "
           "end states are what the snapshots record.\n";
     md << "- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); the small presets use "
-          "shorter windows (below).\n";
+          "shorter windows (below).";
+    {
+      // Whether every stage met the kinetic-energy criterion before the cap of
+      // 40 windows (stages.csv `relaxed`), where the realizations' logs say.
+      std::size_t logged = 0, total = 0;
+      std::vector<std::string> unrelaxed;
+      for (const auto& s : systems) {
+        std::size_t n = 0, bad = 0;
+        bool has = false;
+        for (const auto& t : s.run_stages) {
+          if (!t.has("relaxed")) continue;
+          has = true;
+          for (std::size_t r = 0; r < t.rows(); ++r) {
+            ++n;
+            bad += t.at(r, "relaxed") == 0 ? 1 : 0;
+          }
+        }
+        if (!has) continue;
+        ++logged;
+        total += n;
+        if (bad > 0) unrelaxed.push_back(s.name + " " + std::to_string(bad) + " of " + std::to_string(n));
+      }
+      if (logged > 0 && unrelaxed.empty())
+        md << " Every stage of every realization met the relaxation criterion before the cap of 40 windows "
+              "(run-rr/stages.csv `relaxed`, "
+           << total << " stages of " << logged << (logged == 1 ? " system" : " systems") << ").";
+      else if (!unrelaxed.empty())
+        md << " **Stages that ended at the cap of 40 windows without relaxing** (run-rr/stages.csv `relaxed` = 0; their "
+              "packings were still moving when measured): "
+           << join(unrelaxed, ", ") << ".";
+    }
+    md << "\n";
     bool walls = false;
     for (const auto& s : systems) walls = walls || !s.run_stages.empty();
     md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; compare "

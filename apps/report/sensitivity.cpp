@@ -55,6 +55,10 @@ struct Setting {
   // "Refined rho_J"), over the complete realizations whose probes resolved it.
   std::vector<ensemble::RealizationRefinement> refinements;
   ensemble::RefinedJamming refined;
+  // Stages that ended at the window cap without meeting the relaxation
+  // criterion (stages.csv relaxed = 0), over all its realizations, and their rho range.
+  std::size_t stages = 0, unrelaxed = 0;
+  double unrelaxed_lo = nan, unrelaxed_hi = nan;
 };
 
 double number_or_nan(const std::string& s) {
@@ -117,6 +121,15 @@ Setting load_setting(const fs::path& dir) {
       if (state != progress.end() && state->second.rfind("failed", 0) == 0) r.failed = state->second;
     }
     s.stopped += r.failed.empty() ? 0 : 1;
+    s.stages += n;
+    if (r.stages.has("relaxed"))
+      for (std::size_t row = 0; row < n; ++row)
+        if (r.stages.at(row, "relaxed") == 0) {
+          ++s.unrelaxed;
+          const double x = r.stages.at(row, "target_rho");
+          s.unrelaxed_lo = std::isfinite(s.unrelaxed_lo) ? std::min(s.unrelaxed_lo, x) : x;
+          s.unrelaxed_hi = std::isfinite(s.unrelaxed_hi) ? std::max(s.unrelaxed_hi, x) : x;
+        }
     if (r.complete && fs::exists(rd / "refine.csv")) {
       const std::string digits = r.name.substr(4);
       const int number = digits.find_first_not_of("0123456789") == std::string::npos && !digits.empty() &&
@@ -277,6 +290,24 @@ std::string stopped_runs(const std::vector<Setting>& settings) {
 
 }  // namespace
 
+// The settings whose stages ended at the relaxation cap (40 windows,
+// ProtocolOptions::max_relax_windows) without meeting the kinetic-energy
+// criterion: their packings there are not at rest. Empty when every stage relaxed.
+std::string unrelaxed_stages(const std::vector<Setting>& settings) {
+  std::vector<std::string> parts;
+  for (const auto& s : settings)
+    if (s.unrelaxed > 0)
+      parts.push_back(s.name + " " + std::to_string(s.unrelaxed) + " of its " + std::to_string(s.stages) +
+                      " stages (target ρ " +
+                      (s.unrelaxed_lo == s.unrelaxed_hi ? fixed(s.unrelaxed_lo, 3)
+                                                         : fixed(s.unrelaxed_lo, 3) + "–" + fixed(s.unrelaxed_hi, 3)) +
+                      ")");
+  if (parts.empty()) return "";
+  return "**Stages that did not relax.** These stages ended at the cap of 40 relaxation windows without meeting the "
+         "kinetic-energy criterion (stages.csv `relaxed` = 0), so their packings were still moving when measured: " +
+         join(parts, "; ") + ". Every other stage of the study relaxed.\n\n";
+}
+
 // The settings' rho_J at the sub-stage resolution, where their realizations
 // refined it (compress-demo refines by default): the stage estimator above
 // cannot resolve differences under about 0.005, this one resolves the step.
@@ -399,6 +430,7 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   }
   md << "\n";
   md << refined_table(settings, base_of);
+  md << unrelaxed_stages(settings);
   md << stopped_runs(settings);
 
   // The findings with each analysed setting in place of the main 2d-hertz

@@ -778,6 +778,36 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
   EXPECT_NE(err.find("d/cost.csv: row 1: realization must be a whole number from 1"), std::string::npos) << err;
 }
 
+// The DEM section says whether every stage relaxed before the window cap
+// (run-rr/stages.csv `relaxed`), and names the systems with stages that did not.
+TEST(ReproReport, StagesThatDidNotRelaxAreNamed) {
+  Set set = write_set("unrelaxed", make_hertz2d(), make_linear2d(), make_hertz3d());
+  for (const char* sys : {"h", "l"}) {
+    fs::create_directories(set.root / sys / "run-01");
+    CsvTable st({"stage", "contacts", "wall_contacts", "relaxed"});
+    st.add_row({"0", "10", "0", "1"});
+    st.add_row({"1", "900", "20", std::string(sys) == "h" ? "0" : "1"});
+    write_table(set.root / sys / "run-01" / "stages.csv", st);
+  }
+  std::string err;
+  int code = -1;
+  std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("**Stages that ended at the cap of 40 windows without relaxing** (run-rr/stages.csv `relaxed` = 0; "
+                    "their packings were still moving when measured): 2d-hertz 1 of 2."),
+            std::string::npos)
+      << md;
+  CsvTable ok({"stage", "contacts", "wall_contacts", "relaxed"});
+  ok.add_row({"0", "10", "0", "1"});
+  write_table(set.root / "h" / "run-01" / "stages.csv", ok);
+  md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("Every stage of every realization met the relaxation criterion before the cap of 40 windows "
+                    "(run-rr/stages.csv `relaxed`, 3 stages of 2 systems)."),
+            std::string::npos)
+      << md;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
@@ -816,13 +846,19 @@ namespace {
 // rho = 0.70 in steps of 0.02 (the last at `rho_max` when complete, fewer
 // otherwise); Z = 2C/N jumps from 1 to 4 between `jump` and jump + 0.02, so its
 // steepest rise is at jump + 0.01; 50 wall contacts at every stage.
-void write_stage_log(const fs::path& dir, double jump, int stages = 11, const std::string& build = "") {
+// With unrelaxed_from >= 0 it has a `relaxed` column, 0 from that stage on.
+void write_stage_log(const fs::path& dir, double jump, int stages = 11, const std::string& build = "",
+                     int unrelaxed_from = -1) {
   fs::create_directories(dir);
-  CsvTable t({"stage", "target_rho", "rho", "Z", "contacts", "wall_contacts"});
+  std::vector<std::string> columns{"stage", "target_rho", "rho", "Z", "contacts", "wall_contacts"};
+  if (unrelaxed_from >= 0) columns.push_back("relaxed");
+  CsvTable t(columns);
   for (int k = 0; k < stages; ++k) {
     const double rho = 0.70 + 0.02 * k;
     const double z = rho > jump + 0.01 ? 4.0 : 1.0;
-    t.add_row({std::to_string(k), num(rho), num(rho), num(z), num(z * 500 / 2), "50"});
+    std::vector<std::string> row{std::to_string(k), num(rho), num(rho), num(z), num(z * 500 / 2), "50"};
+    if (unrelaxed_from >= 0) row.push_back(k >= unrelaxed_from ? "0" : "1");
+    t.add_row(row);
   }
   write_table(dir / "stages.csv", t);
   std::ofstream(dir / "run.txt") << "preset = 2d-hertz\nseed = 1\n" << (build.empty() ? "" : "build = " + build + "\n");
@@ -989,7 +1025,8 @@ TEST(ReproReport, SensitivityRefinedRhoJAtTheSubStageStep) {
   for (int r = 1; r <= 2; ++r) {
     write_stage_log(study / "preset" / ("run-0" + std::to_string(r)), 0.80);
     write_refine(study / "preset" / ("run-0" + std::to_string(r)), r);  // 0.80375, 0.80625
-    write_stage_log(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 0.80);
+    // Its stages from 0.82 on (the sixth) never relax, in run-01.
+    write_stage_log(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 0.80, 11, "", r == 1 ? 6 : 99);
     write_refine(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 2 + 2 * r);  // 0.81125, 0.81625
   }
   set.args += " --sensitivity " + shell_quote(study.string());
@@ -1008,6 +1045,13 @@ TEST(ReproReport, SensitivityRefinedRhoJAtTheSubStageStep) {
                       "+0.0025 ± 0.0025 (vs main: 0.8113) |"),
             std::string::npos)
       << part;
+  EXPECT_NE(md.find("**Stages that did not relax.** These stages ended at the cap of 40 relaxation windows"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("still moving when measured: spring-none-paper 5 of its 22 stages (target ρ 0.820–0.900). Every "
+                    "other stage of the study relaxed."),
+            std::string::npos)
+      << md;
   // A refine.csv that contradicts itself is a one-line error naming it.
   std::ofstream(study / "preset" / "run-02" / "refine.csv", std::ios::app) << "9,jump,0.9,0.9,1,0,1,1,1,0.0025,5,6,0.8,0.82,1,4,2.5,0.8025,0.805,0.80375,0,0.8,,\n";
   run_report(set, &err, &code);
