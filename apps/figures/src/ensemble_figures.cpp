@@ -468,12 +468,15 @@ Script fig_b0(const Ensemble& e) {
   return s;
 }
 
+// The persistence bins (rough, weak, medium, strong) and their colours, the same in Figs. 10 and 11.
+const std::vector<std::pair<std::string, std::string>> kBinColours = {
+    {"rough", "#8c8c8c"}, {"weak", "#1f77b4"}, {"medium", "#2ca02c"}, {"strong", "#d62728"}};
+
 Script fig_diagram(const Ensemble& e) {
   Script s("fig10-diagram", "the H0 persistence diagram of one snapshot, points coloured by bin, bin boundaries "
                             "(tables/diagram_example.csv birth, death, bin)");
   common_setup(s);
-  const std::vector<std::pair<std::string, std::string>> bins = {
-      {"rough", "#8c8c8c"}, {"weak", "#1f77b4"}, {"medium", "#2ca02c"}, {"strong", "#d62728"}};
+  const auto& bins = kBinColours;
   double b_max = 3;
   std::vector<std::string> elements;
   for (const auto& [bin, colour] : bins) {
@@ -522,8 +525,7 @@ Script fig_bins(const Ensemble& e) {
   Script s("fig11-bins", "persistence-bin counts N0/N against rho: rough, weak, medium, strong "
                          "(tables/stages.csv rough_N, weak_N, medium_N, strong_N and their _se)");
   common_setup(s);
-  const std::vector<std::pair<std::string, std::string>> bins = {
-      {"rough", "#8c8c8c"}, {"weak", "#1f77b4"}, {"medium", "#2ca02c"}, {"strong", "#d62728"}};
+  const auto& bins = kBinColours;
   std::vector<std::vector<std::string>> panels;
   for (const auto& [bin, colour] : bins) {
     Curve c;
