@@ -1,5 +1,12 @@
 #include "demo.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -15,6 +22,21 @@ std::string read_text(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+void hold_directory_lock(const std::filesystem::path& dir, const char* what) {
+  const std::filesystem::path file = dir / ".lock";
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw forcenet::InputError(file.string() + ": cannot create the lock file: " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EWOULDBLOCK)
+      throw forcenet::InputError(dir.string() + ": in use by another compress-demo (" + what +
+                                 " is being written there); wait for it to end, or use another --out-dir");
+    throw forcenet::InputError(file.string() + ": cannot lock: " + std::strerror(err));
+  }
+  // The descriptor stays open (and the lock held) until the process ends.
 }
 
 namespace {

@@ -67,6 +67,15 @@ std::string without_build_lines(const std::string& run_txt);
 std::vector<std::string> recorded_builds(const std::string& run_txt);
 
 std::string read_text(const std::filesystem::path& path);
+
+// Takes DIR/.lock (flock, exclusive, not waiting) for the rest of the
+// process, so that two compress-demo processes never write one run or
+// ensemble directory at the same time (a command started twice, a batch job
+// beside an interactive one). The lock goes with the process, however it
+// ends. Throws InputError "DIR: in use by another compress-demo (...)" when
+// another process holds it, or naming the file when it cannot be made.
+void hold_directory_lock(const std::filesystem::path& dir, const char* what);
+
 using forcenet::frontend::stage_name;  // "stage-007"
 std::string format_seconds(double s);
 // A double that reads back exactly (%.17g): arguments and parameter files.

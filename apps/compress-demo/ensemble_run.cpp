@@ -677,6 +677,14 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     try {
       const std::string text = ensemble_text(cfg, ens, first);
       const fs::path file = out / "ensemble.txt";
+      {
+        std::error_code ec;
+        fs::create_directories(out, ec);
+        if (ec) throw forcenet::InputError(out.string() + ": cannot create the directory: " + ec.message());
+      }
+      // Rank 0 holds the ensemble's lock for the whole command; each worker
+      // holds its realization's (run-rr/.lock) while it runs.
+      hold_directory_lock(out, "an ensemble");
       if (fs::exists(file)) {
         const std::string there = read_text(file);
         if (!dem::fingerprint_matches(there, text, first.preset, first.sim))

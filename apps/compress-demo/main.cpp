@@ -99,12 +99,15 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
   // before anything is printed or created, so bad input leaves nothing behind.
   const dem::Packing packing = dem::make_packing(preset.packing);
   dem::CompressionProtocol<D> proto(so, packing, preset.protocol);
-  banner();
-
+  // The directory, and its lock, before anything is printed: a run refused
+  // because another process writes there says so in one line.
   const fs::path out(cfg.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw forcenet::InputError(out.string() + ": cannot create the output directory: " + ec.message());
+  compress_demo::hold_directory_lock(out, "a run");
+  banner();
+
   const std::string print = fingerprint(preset, so);
   const fs::path run_file = out / "run.txt", checkpoint = out / "checkpoint.bin", table = out / "stages.csv";
   // The size's nominal box is a lower bound: the initial grid of the largest

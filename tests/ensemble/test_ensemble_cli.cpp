@@ -4,6 +4,10 @@
 // realization is reported by name.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -444,4 +448,31 @@ TEST(EnsembleCli, BadRefineStepExitsTwoAndWritesNothing) {
     }
   }
   fs::remove_all(dir);
+}
+
+// Two compress-demo processes never write one directory at once: while
+// another process holds DIR/.lock (as a running ensemble or run does), an
+// ensemble or a single run there is refused with one line and exit 2 and
+// leaves the directory as it was; once the lock is free the same command runs.
+TEST(EnsembleCli, DirectoryInUseByAnotherProcessIsRefused) {
+  const fs::path root = scratch_dir("ensemble-cli-lock");
+  for (const bool ensemble : {true, false}) {
+    const fs::path out = root / (ensemble ? "ens" : "run");
+    fs::create_directories(out);
+    const int fd = ::open((out / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const std::string command = ensemble ? demo(kTiny + " --realizations 2", out) : single_run(kTiny, out);
+    const auto refused = run_command(command);
+    EXPECT_EQ(refused.exit_code, 2) << refused.err;
+    EXPECT_NE(refused.err.find(out.string() + ": in use by another compress-demo"), std::string::npos) << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    std::size_t entries = 0;
+    for (const auto& e : fs::directory_iterator(out)) entries += e.path().filename() == ".lock" ? 0 : 1;
+    EXPECT_EQ(entries, 0u) << "a refused command wrote into " << out;
+    ::close(fd);
+    ran(command);
+    EXPECT_TRUE(fs::exists(out / (ensemble ? "run-02/stages.csv" : "stages.csv")));
+  }
+  fs::remove_all(root);
 }
