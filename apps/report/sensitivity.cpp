@@ -521,6 +521,34 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     missing = missing || s.builds_missing;
     merge_builds(builds, s.builds);
   }
+  // The acceptance rule for an explanation of the 2D gap (docs/sensitivity.md,
+  // "The readings"): at the main ensemble's size, rho_J near the paper's and
+  // Z (rattlers removed) near 3 at the first jammed stage.
+  if (main_ref) {
+    std::vector<std::string> judged, explain;
+    for (const auto& s : settings) {
+      if (base_of(s) != &*main_ref || s.complete == 0) continue;
+      const auto& r = s.refined;
+      const bool refined = r.refined > r.unresolved && r.rho_j.mean;
+      const double rj = refined ? *r.rho_j.mean : s.rho_j;
+      const bool near = std::abs(rj - in.paper_rho_j) <= 0.015;
+      const bool z_known = s.tables && std::isfinite(s.z_jammed);
+      const bool z3 = z_known && std::abs(s.z_jammed - 3.0) <= 0.5;
+      judged.push_back(s.name + " ρ_J " + fixed(rj, 4) + (refined ? " (refined)" : "") + ", Z " +
+                       (z_known ? fixed(s.z_jammed, 2) : std::string("— (tables not yet made)")));
+      if (near && z3) explain.push_back(s.name);
+    }
+    if (!judged.empty()) {
+      md << " **Which setting at the main size gives the paper's 2D jamming** (ρ_J within ±0.015 of "
+         << fixed(in.paper_rho_j, 3) << " and Z, rattlers removed, within 3 ± 0.5 at the first jammed stage): "
+         << join(judged, "; ") << ". ";
+      if (explain.empty())
+        md << "None does, so none of them explains the gap.";
+      else
+        md << join(explain) << (explain.size() == 1 ? " does" : " do")
+           << "; an explanation must also leave 3D at ≈ 0.57, which only a 3D run of the same setting can show.";
+    }
+  }
   md << " Builds behind these runs (run.txt `build`, `resumed_build`): ";
   md << join(builds, ", ", "`");
   if (missing) md << (builds.empty() ? "" : "; ") << "not recorded for runs made before run.txt named its build";

@@ -988,6 +988,31 @@ TEST(ReproReport, SensitivitySettingAtTheMainSizeAgainstTheMainEnsemble) {
   EXPECT_NE(md.find("| preset | (the preset) | 3 of 3 | 0.7900 ± 0.0000 | — |"), std::string::npos) << md;
   EXPECT_NE(md.find("by more than twice the standard error of the difference: mu-0-paper (+0.040)"), std::string::npos)
       << md;
+  // Near the paper's rho_J, but without its tables there is no Z to judge: not an explanation.
+  EXPECT_NE(md.find("at the first jammed stage): mu-0-paper ρ_J 0.8500, Z — (tables not yet made). None does, so none "
+                    "of them explains the gap."),
+            std::string::npos)
+      << md;
+  // With its tables (every realization in) and Z = 3.1 at the first jammed stage it would be one, pending 3D.
+  write_system(study / "mu-0-paper", make_hertz2d());
+  write_setting(study / "mu-0-paper", "0", 2, 2000);
+  {
+    const fs::path file = study / "mu-0-paper" / "tables" / "transitions.csv";
+    const CsvTable t = forcenet::io::read_csv_table(file);
+    std::vector<std::string> columns = t.columns(), row;
+    columns.push_back("Z_jammed");
+    CsvTable with(columns);
+    for (std::size_t k = 0; k < t.columns().size(); ++k) row.push_back(t.columns()[k] == "realizations" ? "2" : t.text(0, k));
+    row.push_back("3.1");
+    with.add_row(row);
+    write_table(file, with);
+  }
+  const std::string md2 = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md2.find("at the first jammed stage): mu-0-paper ρ_J 0.8500, Z 3.10. mu-0-paper does; an explanation must "
+                     "also leave 3D at ≈ 0.57"),
+            std::string::npos)
+      << md2;
 }
 
 // A realization's run-rr/refine.csv with two probes of the stage bracket
