@@ -144,6 +144,12 @@ run_step() {
       mkdir -p "$runs/bin/apps/compress-demo" "$runs/bin/apps/report"
       ln -sf "$demo" "$runs/bin/apps/compress-demo/compress-demo"
       ln -sf "$PWD/build/release/apps/report/repro-report" "$runs/bin/apps/report/repro-report"
+      # Collected again by this checkout's sensitivity.sh, so that every setting
+      # has the small files it copies now (run-rr/refine.csv and cpu.txt), whichever
+      # version of the script collected it when it finished.
+      # shellcheck disable=SC2046,SC2086
+      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh --collect \
+        $(apps/compress-demo/sensitivity.sh --settings) mu-0-paper $readings >/dev/null
       rm -rf docs/data/sensitivity.tmp
       cp -r "$runs/sensitivity-data" docs/data/sensitivity.tmp
       rm -rf docs/data/sensitivity
