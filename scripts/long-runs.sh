@@ -18,7 +18,9 @@
 # prints them with their commands and what each has done so far.
 # Each step resumes: compress-demo skips complete realizations and continues
 # an interrupted one from its last stage, so the script can be stopped at any
-# time (a session's end) and started again with the same arguments.
+# time (a session's end) and started again with the same arguments. An
+# ensemble with realizations the DEM stopped (a rerun repeats them) does not
+# end the chain: the next steps run, --list counts them, and the script exits 1.
 # The adopt step runs only when every DEM step is complete; it rewrites
 # docs/data (ensembles and sensitivity) and docs/reproduction.md. A binary
 # older than run-rr/cpu.txt records no CPU time: sample it meanwhile with
@@ -26,7 +28,7 @@
 # and the adopt step gives DIR/cpu-samples.tsv to reproduce.sh --cpu-samples.
 set -euo pipefail
 
-usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case "$1" in -h|--help) usage; exit 0 ;; esac
@@ -73,13 +75,30 @@ small_args() {
   printf '%s\n' --preset "$1" --size small --realizations "$small_realizations" --jobs "$jobs" --analyze \
     --out-dir "$runs/ens-$1-small"
 }
-# done_of DIR N: how many of N realizations in DIR have finished (progress.txt says so).
+# done_of DIR N: how many of N realizations in DIR have finished (progress.txt
+# says so), and how many the DEM stopped (state = failed: ..., which a rerun
+# repeats: the same seed gives the same run).
 done_of() {
-  local n=0 r
+  local n=0 f=0 r
   for r in "$1"/run-*/progress.txt; do
-    [ -f "$r" ] && grep -q '^state = finished' "$r" && n=$((n + 1))
+    [ -f "$r" ] || continue
+    if grep -q '^state = finished' "$r"; then n=$((n + 1)); elif grep -q '^state = failed' "$r"; then f=$((f + 1)); fi
   done
-  printf '%s of %s' "$n" "$2"
+  printf '%s of %s done' "$n" "$2"
+  [ "$f" = 0 ] || printf ', %s stopped by the DEM' "$f"
+}
+
+# An ensemble whose realizations the DEM stopped exits 1 (and writes no tables):
+# the steps after it still run, and the script ends with exit 1 naming it.
+failed=()
+dem() {
+  local what=$1
+  shift
+  local code=0
+  nice -n 19 "$demo" "$@" || code=$?
+  [ "$code" != 0 ] || return 0
+  failed+=("$what")
+  say "$what: compress-demo exited $code (run-rr/log.txt of the realizations it names); going on with the next step"
 }
 
 # settings_done SETTING...: each sensitivity setting's finished realizations, and
@@ -107,14 +126,14 @@ run_step() {
     main-*)
       p=${1#main-}
       mapfile -t args < <(main_args "$p")
-      say "$1: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-paper" "$realizations") done)"
+      say "$1: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-paper" "$realizations"))"
       [ "$list" = 1 ] && return 0
-      nice -n 19 "$demo" "${args[@]}" ;;
+      dem "$1" "${args[@]}" ;;
     small)
       for p in 2d-hertz 2d-linear 3d-hertz; do
         mapfile -t args < <(small_args "$p")
-        say "small: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-small" "$small_realizations") done)"
-        [ "$list" = 1 ] || nice -n 19 "$demo" "${args[@]}"
+        say "small: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-small" "$small_realizations"))"
+        [ "$list" = 1 ] || dem "small $p" "${args[@]}"
       done ;;
     readings)
       say "readings: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO $readings"
@@ -171,4 +190,8 @@ run_step() {
 for s in "${steps[@]}"; do
   run_step "$s"
 done
+if [ ${#failed[@]} -gt 0 ]; then
+  say "not complete: ${failed[*]} (some realizations were stopped by the DEM: see --list)"
+  exit 1
+fi
 [ "$list" = 1 ] || say "done: ${steps[*]}"

@@ -226,10 +226,19 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                            "--preset 2d-linear --size small --realizations 20", "spring-lammps-paper",
                            "scripts/reproduce.sh --no-build --size paper",
                            // each reading's and setting's progress (the default list from sensitivity.sh --settings)
-                           "  done: spring-none-paper 0 of 2, spring-lammps-paper 0 of 2",
-                           "  done: preset 0 of 10, mu-0 0 of 10", "start-random 0 of 10, mu-0-paper 0 of 2\n"})
+                           "  done: spring-none-paper 0 of 2 done, spring-lammps-paper 0 of 2 done",
+                           "  done: preset 0 of 10 done, mu-0 0 of 10 done",
+                           "start-random 0 of 10 done, mu-0-paper 0 of 2 done\n", "(0 of 10 done)"})
     EXPECT_NE(listed.err.find(want), std::string::npos) << want << " in\n" << listed.err;
   EXPECT_FALSE(fs::exists(kSource / "long-runs-list-test")) << "--list made a run directory";
+  // A step whose compress-demo fails (realizations stopped by the DEM) does not
+  // end the chain: the next steps run, and the script exits 1 naming them all.
+  const auto failing = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-fail-test small main-2d-hertz");
+  EXPECT_EQ(failing.exit_code, 1) << failing.err;
+  for (const char* want : {"small 2d-linear: compress-demo exited 1", "going on with the next step",
+                           "main-2d-hertz: compress-demo exited 1",
+                           "not complete: small 2d-hertz small 2d-linear small 3d-hertz main-2d-hertz"})
+    EXPECT_NE(failing.err.find(want), std::string::npos) << want << " in\n" << failing.err;
 }
 
 // reproduce.sh --report-only --size-check PRESET=DIR adopts an ensemble run on
