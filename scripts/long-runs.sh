@@ -113,8 +113,8 @@ settings_done() {
       out+=("$s $(done_of "$runs/sensitivity/$s" "$n")")
     fi
   done
-  local IFS=,
-  printf '%s' "${out[*]}" | sed 's/,/, /g'
+  local IFS='|'
+  printf '%s' "${out[*]}" | sed 's/|/, /g'
 }
 
 sensitivity_env=(SENSITIVITY_RUNS="$runs/sensitivity" SENSITIVITY_DATA="$runs/sensitivity-data"
