@@ -157,6 +157,8 @@ std::vector<std::string> run_builds(const std::filesystem::path& run_txt, bool& 
 
 // Appends the ids of `more` not yet in `into`, keeping first-seen order.
 void merge_builds(std::vector<std::string>& into, const std::vector<std::string>& more);
+// The realization number of a run-rr folder (0 when its name has none).
+int realization_of(const std::filesystem::path& run);
 
 // Reads DIR/tables/*.csv (every table of docs/ensembles.md is required) and
 // the optional text files. Throws InputError naming the file on bad input.

@@ -131,12 +131,7 @@ Setting load_setting(const fs::path& dir) {
           s.unrelaxed_hi = std::isfinite(s.unrelaxed_hi) ? std::max(s.unrelaxed_hi, x) : x;
         }
     if (r.complete && fs::exists(rd / "refine.csv")) {
-      const std::string digits = r.name.substr(4);
-      const int number = digits.find_first_not_of("0123456789") == std::string::npos && !digits.empty() &&
-                                 digits.size() < 9
-                             ? std::stoi(digits)
-                             : 0;
-      s.refinements.push_back(ensemble::read_realization_refinement(rd / "refine.csv", number));
+      s.refinements.push_back(ensemble::read_realization_refinement(rd / "refine.csv", realization_of(rd)));
     }
     merge_builds(s.builds, run_builds(rd / "run.txt", s.builds_missing));
     s.runs.push_back(std::move(r));

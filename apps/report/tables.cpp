@@ -93,6 +93,17 @@ std::vector<std::string> run_builds(const fs::path& run_txt, bool& missing) {
   return ids;
 }
 
+// The realization number of a run-rr folder (0 when the name has none).
+int realization_of(const std::filesystem::path& run) {
+  const std::string name = run.filename().string();
+  int n = 0;
+  for (std::size_t k = 4; k < name.size(); ++k) {
+    if (name[k] < '0' || name[k] > '9' || n > 100000000) return 0;
+    n = 10 * n + (name[k] - '0');
+  }
+  return n;
+}
+
 void merge_builds(std::vector<std::string>& into, const std::vector<std::string>& more) {
   for (const auto& b : more)
     if (std::find(into.begin(), into.end(), b) == into.end()) into.push_back(b);
@@ -133,17 +144,6 @@ std::map<int, double> sampled_cpu(const fs::path& file) {
     out[static_cast<int>(n)] = cpu;
   }
   return out;
-}
-
-// The realization number of a run-rr folder (0 when the name has none).
-int realization_of(const fs::path& run) {
-  const std::string name = run.filename().string();
-  int n = 0;
-  for (std::size_t k = 4; k < name.size(); ++k) {
-    if (name[k] < '0' || name[k] > '9' || n > 100000000) return 0;
-    n = 10 * n + (name[k] - '0');
-  }
-  return n;
 }
 
 void add_stage_cost(System::Cost& cost, const Table& stages) {
