@@ -94,6 +94,7 @@ struct EnsembleConfig {
   bool figures = true;
   std::string thresholds = forcenet::frontend::defaults::ensemble_thresholds;
   std::optional<double> mean_force_max;  // newtons
+  bool keep_stopped = false;              // --keep-stopped: realizations the DEM stopped are analysed as they are
   bool out_dir_given = false;
 };
 

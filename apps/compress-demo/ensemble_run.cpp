@@ -166,7 +166,10 @@ std::string first_difference(const std::string& there, const std::string& here) 
 
 // --- realizations ----------------------------------------------------------
 
-enum class State { Fresh, Resume, Complete };
+// Stopped: the DEM stopped it part-way (an overload or a blow-up in a stage,
+// which the same binary and seed repeat) and --keep-stopped keeps it as it is:
+// it is not run again, and the analysis uses the stages it completed.
+enum class State { Fresh, Resume, Complete, Stopped };
 
 struct Realization {
   std::size_t index = 0;  // 1-based
@@ -176,12 +179,31 @@ struct Realization {
   State state = State::Fresh;
   std::size_t stages = 0;  // stages its checkpoint covers
   std::optional<dem::Refinement> refinement;  // a complete run's, when refinement is on
+  std::string stop_reason;  // Stopped: the DEM's message, from run-rr/progress.txt
 };
+
+// Why the DEM stopped a realization part-way, from the last state its
+// progress.txt records ("failed: stage N (rho -> X): ..." or "failed:
+// refinement sub-stage K below stage N (rho -> X): ...": an error raised in a
+// stage's simulation, which the protocol prefixes with the stage), or "" for
+// any other end (finished, a signal, an I/O error, no file).
+std::string dem_stop_reason(const fs::path& dir) {
+  std::ifstream in(dir / "progress.txt");
+  std::string state;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
+  const std::string failed = "failed: ";
+  if (state.rfind(failed, 0) != 0) return "";
+  std::string reason = state.substr(failed.size());
+  if (reason.rfind("stage ", 0) == 0 || reason.rfind("refinement sub-stage ", 0) == 0) return reason;
+  return "";
+}
 
 template <int D>
 void classify(Realization& r, const Setup& s) {
   r.state = State::Fresh;
   r.stages = 0;
+  r.stop_reason.clear();
   const fs::path run_file = r.dir / "run.txt", checkpoint = r.dir / "checkpoint.bin";
   if (!fs::exists(run_file)) return;
   const std::string recorded = without_build_lines(read_text(run_file));
@@ -211,12 +233,18 @@ void check_protocol(const Setup& s) {
   (void)proto;
 }
 
-void classify(Realization& r, const Setup& s) {
+// keep_stopped (--keep-stopped): an unfinished realization that the DEM
+// stopped (dem_stop_reason) is Stopped, with the stages its checkpoint has.
+void classify(Realization& r, const Setup& s, bool keep_stopped) {
   r.refinement.reset();
   if (s.preset.dim == 2)
     classify<2>(r, s);
   else
     classify<3>(r, s);
+  if (keep_stopped && r.state == State::Resume && r.stages > 0) {
+    r.stop_reason = dem_stop_reason(r.dir);
+    if (!r.stop_reason.empty()) r.state = State::Stopped;
+  }
 }
 
 // run-rr/refine.csv of a complete realization: the refinement its checkpoint
@@ -352,7 +380,7 @@ std::string cpu_phrase(const fs::path& dir) {
 // Runs the realizations that are not complete, `jobs` at a time. Returns the
 // number that failed; stopped counts those that ended early (--stop-after).
 std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, const EnsembleConfig& ens,
-                        const Setup& first, const Ranks& ranks, std::size_t& stopped) {
+                        const Setup& first, const Ranks& ranks, std::size_t& stopped, std::size_t& kept) {
   std::string exe;
   std::error_code ec;
   exe = fs::read_symlink("/proc/self/exe", ec).string();
@@ -363,6 +391,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
   std::vector<Worker> running;
   std::size_t next = 0, finished = 0, failed = 0;
   stopped = 0;
+  kept = 0;
   const StopSignals signals;
   g_stop_signal = 0;
   while (next < todo.size() || !running.empty()) {
@@ -412,6 +441,20 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       const bool ok = p > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (!ok) {
         if (p > 0) record_cpu(r.dir, cpu_seconds(ru), took, "failed");
+        // --keep-stopped: a worker that the DEM stopped in a stage (its
+        // progress.txt says so) leaves a Stopped realization, not a failure.
+        if (ens.keep_stopped && p > 0 && WIFEXITED(status)) {
+          classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), true);
+          if (r.state == State::Stopped) {
+            ++kept;
+            std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) was stopped by the DEM after %zu stage%s (%s), kept "
+                                 "(--keep-stopped): %s\n",
+                         ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
+                         static_cast<unsigned long long>(r.seed), r.stages, r.stages == 1 ? "" : "s",
+                         format_seconds(took).c_str(), r.stop_reason.c_str());
+            continue;
+          }
+        }
         ++failed;
         std::string how = p < 0                ? std::string("could not be waited for")
                           : WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
@@ -421,7 +464,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
                      last_line(r.dir / "log.txt").c_str());
         continue;
       }
-      classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed));
+      classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), false);
       record_refinement(r);
       record_cpu(r.dir, cpu_seconds(ru), took, r.state == State::Complete ? "complete" : "stopped");
       if (r.state != State::Complete) {
@@ -535,6 +578,38 @@ std::vector<fe::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& t
   return out;
 }
 
+// tables/stopped.csv: one row per realization the DEM stopped (State::Stopped):
+// its index and seed, the stages it completed and the rho of the last, the
+// stage it stopped in and that stage's target (from the DEM's message), and
+// the cause: overload (a contact squeezed past the overlap limit with the
+// packing at rest), blow-up (the limits with the packing in motion) or error.
+forcenet::io::CsvTable stopped_table(const std::vector<Realization>& all) {
+  forcenet::io::CsvTable t({"realization", "seed", "stages", "rho", "stopped_stage", "stopped_target_rho", "cause"});
+  for (const auto& r : all) {
+    if (r.state != State::Stopped) continue;
+    const auto stages = forcenet::io::read_csv_table(r.dir / "stages.csv");
+    const double rho = stages.required(r.stages - 1, "rho");
+    // "stage N (rho -> X): ..." or "refinement sub-stage K below stage N (rho -> X): ...".
+    const std::string& why = r.stop_reason;
+    const std::string head = why.substr(0, why.find("): ") + 1);  // up to the target's ')'
+    std::string stage, target;
+    if (auto at = head.rfind("stage "); at != std::string::npos) {  // the main stage, after any "sub-stage K"
+      at += 6;
+      stage = head.substr(at, head.find_first_not_of("0123456789", at) - at);
+    }
+    if (auto at = head.find("(rho -> "); at != std::string::npos) {
+      at += 8;
+      target = head.substr(at, head.find(')', at) - at);
+    }
+    const char* cause = why.find("was squeezed") != std::string::npos ? "overload"
+                        : why.find("blew up") != std::string::npos  ? "blow-up"
+                                                                    : "error";
+    t.add_row({std::to_string(r.index), std::to_string(r.seed), std::to_string(r.stages), forcenet::io::csv_number(rho),
+               stage, target, cause});
+  }
+  return t;
+}
+
 std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
   if (!v) return "n/a";
   char buf[64];
@@ -566,6 +641,16 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
       << "thresholds = " << ens.thresholds << "\n"
       << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n";
   });
+
+  // The realizations the DEM stopped (--keep-stopped) and the stages they have:
+  // tables/stopped.csv; the stage tables' `realizations` column counts the rest.
+  const auto kept = stopped_table(all);
+  if (kept.row_count() > 0) {
+    forcenet::io::write_file_atomically(out / "tables" / "stopped.csv", [&](std::ostream& o) { kept.write(o); });
+  } else {
+    std::error_code ec;
+    fs::remove(out / "tables" / "stopped.csv", ec);  // an older analysis's
+  }
 
   // rho_J refined: every realization's run-rr/refine.csv, when there is one.
   std::vector<fe::RealizationRefinement> refined;
@@ -608,6 +693,13 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
                   opt(f.fine_rho_j.se).c_str(),
                   f.fine_unjammed_max ? (", the others unjammed up to rho = " + opt(f.fine_unjammed_max)).c_str() : "");
   }
+  for (std::size_t k = 0; k < kept.row_count(); ++k)
+    std::printf("  stopped by the DEM (kept, --keep-stopped): realization %s (seed %s) after stage %d (rho = %s), in "
+                "stage %s (rho -> %s): %s (its run-rr/progress.txt); the stages after it have fewer realizations\n",
+                kept.text(k, "realization").c_str(), kept.text(k, "seed").c_str(),
+                static_cast<int>(kept.required(k, "stages")) - 1, opt(kept.number(k, "rho")).c_str(),
+                kept.text(k, "stopped_stage").c_str(), kept.text(k, "stopped_target_rho").c_str(),
+                kept.text(k, "cause").c_str());
   std::printf("  rho_p = %s (first stage where >= half percolate at F_th = 0), %s (from then on)\n",
               opt(x.rho_p_first).c_str(), opt(x.rho_p_stable).c_str());
   std::printf("  at rho_J: Z = %s, phi_c = %s; first jammed stage (rho = %s): Z = %s, phi_c = %s\n",
@@ -714,25 +806,36 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     for (auto& r : all)
       if ((r.index - 1) % static_cast<std::size_t>(ranks.size()) == static_cast<std::size_t>(ranks.rank()))
         mine.push_back(&r);
-    std::size_t complete = 0, resume = 0;
+    std::size_t complete = 0, resume = 0, kept = 0, kept_now = 0;
     for (auto* r : mine) {
-      classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed));
+      classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed), ens.keep_stopped);
       record_refinement(*r);
       if (r->state == State::Complete)
         ++complete;
+      else if (r->state == State::Stopped)
+        ++kept;
       else {
         if (r->state == State::Resume) ++resume;
         todo.push_back(r);
       }
     }
-    std::fprintf(stderr, "%s: %zu realization%s in %s: %zu complete (skipped), %zu to resume, %zu to start; %zu at a time\n",
+    const std::string kept_phrase =
+        kept ? ", " + std::to_string(kept) + " stopped by the DEM (kept: --keep-stopped)" : std::string();
+    std::fprintf(stderr, "%s: %zu realization%s in %s: %zu complete (skipped)%s, %zu to resume, %zu to start; %zu at a time\n",
                  ranks.who().c_str(), mine.size(), mine.size() == 1 ? "" : "s", out.string().c_str(), complete,
-                 resume, todo.size() - resume, std::min(ens.jobs, std::max<std::size_t>(todo.size(), 1)));
-    if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped);
+                 kept_phrase.c_str(), resume, todo.size() - resume,
+                 std::min(ens.jobs, std::max<std::size_t>(todo.size(), 1)));
+    if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped, kept_now);
     if (failed) {
+      bool by_dem = false;
+      for (const auto* r : todo) by_dem = by_dem || (r->state != State::Complete && !dem_stop_reason(r->dir).empty());
       std::fprintf(stderr, "%s: %zu of %zu realizations failed (their logs: OUT/run-rr/log.txt); the others are kept; "
-                           "rerun the same command to retry (remove a realization's directory to start it afresh)\n",
-                   ranks.who().c_str(), failed, mine.size());
+                           "rerun the same command to retry (remove a realization's directory to start it afresh)%s\n",
+                   ranks.who().c_str(), failed, mine.size(),
+                   by_dem && !ens.keep_stopped
+                       ? "; a realization the DEM stopped in a stage stops there again: add --keep-stopped to analyse "
+                         "the stages it completed"
+                       : "");
       status = 1;
     }
   } catch (const forcenet::InputError& e) {
@@ -767,9 +870,9 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
   if (ranks.rank() == 0) {
     try {
       for (auto& r : all) {
-        classify(r, r.index == 1 ? first : make_setup(cfg, r.seed));
+        classify(r, r.index == 1 ? first : make_setup(cfg, r.seed), ens.keep_stopped);
         record_refinement(r);
-        if (r.state != State::Complete)
+        if (r.state != State::Complete && r.state != State::Stopped)
           throw forcenet::InputError(r.dir.string() + ": realization " + std::to_string(r.index) +
                                      " is not complete (on a filesystem every rank shares?)");
       }

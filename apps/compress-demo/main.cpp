@@ -397,6 +397,10 @@ int main(int argc, char** argv) {
   app.add_option("--mean-force-max", ens.mean_force_max,
                  "Ensemble: stages whose mean <F> exceeds this many newtons get in_range = 0");
   app.add_flag("--no-figures", no_figures, "Ensemble: write the tables but draw no figures");
+  app.add_flag("--keep-stopped", ens.keep_stopped,
+               "Ensemble: a realization the DEM stopped in a stage (an overload or a blow-up, which a rerun repeats) is "
+               "not run again; --analyze uses the stages it completed and lists it in OUT/tables/stopped.csv (without "
+               "it such a realization is retried and no tables are written)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -413,7 +417,7 @@ int main(int argc, char** argv) {
   ens.active = ens.realizations > 1 || ens.analyze;
   ens.out_dir_given = out_opt->count() > 0;
   if (!ens.active) {
-    for (const char* opt : {"--jobs", "--thresholds", "--mean-force-max", "--no-figures"})
+    for (const char* opt : {"--jobs", "--thresholds", "--mean-force-max", "--no-figures", "--keep-stopped"})
       if (app.get_option(opt)->count() > 0) {
         std::fprintf(stderr, "compress-demo: %s is an ensemble option: add --realizations R (R > 1) or --analyze\n", opt);
         return 2;

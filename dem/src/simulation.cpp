@@ -256,15 +256,18 @@ void Simulation<D>::check_health(const char*) const {
     // measured, a disk locked in a box corner by wall friction mu >= 1 trips
     // the limit at 3e-10 per particle, heated (unstable) packings at 0.03-0.1
     // (docs/sensitivity.md, mu-1 and gear). A smaller dt cannot help the first.
+    // The soft linear law trips it in the bulk at high density: 2d-linear's
+    // largest pair overlap is 0.14-0.24 of d_ave at rho 0.88 (500 disks).
     constexpr Real kAtRest = 1e-6;  // kinetic energy per particle, m d_ave^2 / tau_c^2
     char buf[768];
     if (per < kAtRest) {
       std::snprintf(buf, sizeof buf,
                     "a contact was squeezed to %.3g of its contact distance (limit %.3g) at step %llu (t = %.6g tau_c) "
                     "while the packing was at rest (kinetic energy per particle %.2g): an overload, not an unstable "
-                    "step, so a smaller dt will not help; the usual cause is a particle wedged in a corner of the "
-                    "box, which wall friction mu >= 1 locks so that the walls squeeze it without limit (turn wall "
-                    "friction off or stop at a lower density)",
+                    "step, so a smaller dt will not help; the packing is compressed past what the contact law holds "
+                    "within the limit: a soft law at high density (2d-linear past rho ~ 0.88), or a particle wedged "
+                    "in a corner of the box by wall friction mu >= 1 (stop at a lower density; in the second case "
+                    "turn wall friction off)",
                     worst_overlap_, options_.max_overlap_fraction, static_cast<unsigned long long>(step_), time(),
                     per);
       throw Error(buf);

@@ -288,6 +288,58 @@ TEST(EnsembleCli, FailingRealizationIsReportedAndOthersKept) {
   fs::remove_all(dir);
 }
 
+// A realization the DEM stops in a stage: frictional walls (mu 1) closing at
+// ten times v0 with short windows blow seed 1 up in the stage to rho 0.88
+// (stage 19) in about 2 s, while seed 2 reaches it. Without --keep-stopped the
+// ensemble exits 1 with no tables and suggests the option; with it the stopped
+// realization is not run again, its 19 stages are analysed, and
+// tables/stopped.csv names it, the same whether the worker ran in this command
+// or an earlier one.
+TEST(EnsembleCli, RealizationTheDemStoppedIsKeptWithTheStagesItCompleted) {
+  const auto dir = scratch_dir("ensemble-kept");
+  const std::string args = " --preset 2d-hertz --size small --mu 1 --rho-max 0.88 --relax-window 2000 "
+                           "--wall-speed-factor 10 --refine-step 0 --realizations 2 --jobs 2";
+  const auto a = run_command(demo(args + " --analyze", dir / "a"));
+  ASSERT_EQ(a.exit_code, 1) << a.err;
+  EXPECT_NE(a.err.find("realization 1 ("), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("add --keep-stopped to analyse the stages it completed"), std::string::npos) << a.err;
+  EXPECT_FALSE(fs::exists(dir / "a" / "tables"));
+  const auto lines = cpu_lines(dir / "a" / "run-01");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].how, "failed");
+
+  // The next command with --keep-stopped runs nothing and analyses both.
+  const auto b = ran(demo(args + " --analyze --keep-stopped", dir / "a"));
+  EXPECT_NE(b.err.find("1 complete (skipped), 1 stopped by the DEM (kept: --keep-stopped), 0 to resume, 0 to start"),
+            std::string::npos)
+      << b.err;
+  EXPECT_EQ(cpu_lines(dir / "a" / "run-01").size(), 1u) << "the stopped realization ran again";
+  EXPECT_NE(b.out.find("stopped by the DEM (kept, --keep-stopped): realization 1 (seed 1) after stage 18 (rho = 0.8600), "
+                       "in stage 19 (rho -> 0.880000): blow-up"),
+            std::string::npos)
+      << b.out;
+  const auto stopped = forcenet::io::read_csv_table(dir / "a" / "tables" / "stopped.csv");
+  ASSERT_EQ(stopped.row_count(), 1u);
+  EXPECT_EQ(stopped.text(0, "realization"), "1");
+  EXPECT_EQ(stopped.text(0, "seed"), "1");
+  EXPECT_EQ(stopped.text(0, "stages"), "19");
+  EXPECT_EQ(stopped.text(0, "stopped_stage"), "19");
+  EXPECT_EQ(stopped.text(0, "stopped_target_rho"), "0.880000");
+  EXPECT_EQ(stopped.text(0, "cause"), "blow-up");
+  // The stage tables: both realizations at the stages to 0.86, one at 0.88.
+  const auto stages = forcenet::io::read_csv_table(dir / "a" / "tables" / "stages.csv");
+  ASSERT_EQ(stages.row_count(), 20u);
+  for (std::size_t r = 0; r < stages.row_count(); ++r)
+    EXPECT_EQ(stages.required(r, "realizations"), r + 1 < stages.row_count() ? 2.0 : 1.0) << "row " << r;
+
+  // The same, with the worker stopped by the DEM in this very command.
+  const auto c = ran(demo(args + " --analyze --keep-stopped", dir / "c"));
+  EXPECT_NE(c.err.find("run-01 (seed 1) was stopped by the DEM after 19 stages"), std::string::npos) << c.err;
+  EXPECT_EQ(read_text(dir / "c" / "tables" / "stopped.csv"), read_text(dir / "a" / "tables" / "stopped.csv"));
+  EXPECT_EQ(read_text(dir / "c" / "tables" / "stages.csv"), read_text(dir / "a" / "tables" / "stages.csv"));
+  fs::remove_all(dir);
+}
+
 // SIGTERM to the parent stops its workers too (it waits for them), and a
 // rerun resumes what they had done.
 TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
