@@ -18,17 +18,21 @@
 # prints them with their commands and what each has done so far.
 # Each step resumes: compress-demo skips complete realizations and continues
 # an interrupted one from its last stage, so the script can be stopped at any
-# time (a session's end) and started again with the same arguments. An
-# ensemble with realizations the DEM stopped (a rerun repeats them) does not
-# end the chain: the next steps run, --list counts them, and the script exits 1.
-# The adopt step runs only when every DEM step is complete; it rewrites
-# docs/data (ensembles and sensitivity) and docs/reproduction.md. A binary
+# time (a session's end) and started again with the same arguments. A step
+# whose compress-demo fails (e.g. realizations the DEM stopped) does not end
+# the chain: the next steps run, --list counts them, and the script exits 1.
+# An ensemble whose realizations all finished or were stopped by the DEM is
+# not run again (the same binary would stop them at the same step).
+# The adopt step runs only when every DEM step is complete; it analyses every
+# ensemble with this checkout's compress-demo and --keep-stopped (a realization
+# the DEM stopped keeps the stages it completed) and rewrites docs/data
+# (ensembles and sensitivity) and docs/reproduction.md. A binary
 # older than run-rr/cpu.txt records no CPU time: sample it meanwhile with
 #   apps/bench/cpu_sampler.sh 'compress-demo .*--out-dir .*run-[0-9]+( |$)' DIR/cpu-samples.tsv &
 # and the adopt step gives DIR/cpu-samples.tsv to reproduce.sh --cpu-samples.
 set -euo pipefail
 
-usage() { sed -n '2,28p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,32p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case "$1" in -h|--help) usage; exit 0 ;; esac
@@ -75,17 +79,36 @@ small_args() {
   printf '%s\n' --preset "$1" --size small --realizations "$small_realizations" --jobs "$jobs" --analyze \
     --out-dir "$runs/ens-$1-small"
 }
-# done_of DIR N: how many of N realizations in DIR have finished (progress.txt
-# says so), and how many the DEM stopped (state = failed: ..., which a rerun
-# repeats: the same seed gives the same run).
-done_of() {
-  local n=0 f=0 r
+# tally DIR: in n_done, n_dem and n_failed, how many realizations in DIR have
+# finished (progress.txt says so), how many the DEM stopped in a stage (state =
+# failed: stage N ... or failed: refinement sub-stage ...; the same seed and
+# binary stop there again) and how many ended by another failure.
+tally() {
+  local r state
+  n_done=0 n_dem=0 n_failed=0
   for r in "$1"/run-*/progress.txt; do
     [ -f "$r" ] || continue
-    if grep -q '^state = finished' "$r"; then n=$((n + 1)); elif grep -q '^state = failed' "$r"; then f=$((f + 1)); fi
+    state=$(sed -n 's/^state = //p' "$r" | tail -n 1)
+    case $state in
+      finished*) n_done=$((n_done + 1)) ;;
+      "failed: stage "*|"failed: refinement sub-stage "*) n_dem=$((n_dem + 1)) ;;
+      failed*) n_failed=$((n_failed + 1)) ;;
+    esac
   done
-  printf '%s of %s done' "$n" "$2"
-  [ "$f" = 0 ] || printf ', %s stopped by the DEM' "$f"
+}
+# done_of DIR N: "K of N done[, M stopped by the DEM][, F failed otherwise]".
+done_of() {
+  tally "$1"
+  printf '%s of %s done' "$n_done" "$2"
+  [ "$n_dem" = 0 ] || printf ', %s stopped by the DEM' "$n_dem"
+  [ "$n_failed" = 0 ] || printf ', %s failed otherwise' "$n_failed"
+}
+# settled DIR N: every one of the N realizations finished or was stopped by the
+# DEM, and at least one was stopped: running the binary again would only repeat
+# those stops. The adopt step analyses them with --keep-stopped.
+settled() {
+  tally "$1"
+  [ "$n_dem" -gt 0 ] && [ $((n_done + n_dem)) = "$2" ]
 }
 
 # An ensemble whose realizations the DEM stopped exits 1 (and writes no tables):
@@ -117,6 +140,8 @@ settings_done() {
   printf '%s' "${out[*]}" | sed 's/|/, /g'
 }
 
+settled_note="every realization finished or was stopped by the DEM, which would stop it there again: nothing to run (adopt analyses it with --keep-stopped)"
+
 sensitivity_env=(SENSITIVITY_RUNS="$runs/sensitivity" SENSITIVITY_DATA="$runs/sensitivity-data"
                  SENSITIVITY_JOBS="$jobs" SENSITIVITY_PAPER_REALIZATIONS=2)
 
@@ -128,12 +153,15 @@ run_step() {
       mapfile -t args < <(main_args "$p")
       say "$1: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-paper" "$realizations"))"
       [ "$list" = 1 ] && return 0
+      if settled "$runs/ens-$p-paper" "$realizations"; then say "$1: $settled_note"; return 0; fi
       dem "$1" "${args[@]}" ;;
     small)
       for p in 2d-hertz 2d-linear 3d-hertz; do
         mapfile -t args < <(small_args "$p")
         say "small: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-small" "$small_realizations"))"
-        [ "$list" = 1 ] || dem "small $p" "${args[@]}"
+        [ "$list" = 1 ] && continue
+        if settled "$runs/ens-$p-small" "$small_realizations"; then say "small $p: $settled_note"; continue; fi
+        dem "small $p" "${args[@]}"
       done ;;
     readings)
       say "readings: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO $readings"
@@ -159,9 +187,35 @@ run_step() {
         { echo "long-runs.sh: adopt: the sensitivity study is not complete ($runs/sensitivity-data/preset has no tables): run the other steps first" >&2; exit 1; }
       [ -x build/release/apps/report/repro-report ] ||
         { echo "long-runs.sh: adopt: build/release/apps/report/repro-report is not built (cmake --build --preset release --target repro-report)" >&2; exit 1; }
-      # reproduce.sh finds its two programs in a build tree: this binary and the tree's report.
+      # Every realization of the six ensembles must be done (finished, or
+      # stopped by the DEM): the analysis below runs no DEM step.
+      local d n q2 unsettled=()
+      for q in 2d-hertz 2d-linear 3d-hertz; do
+        for q2 in paper small; do
+          d=$runs/ens-$q-$q2
+          n=$realizations
+          [ "$q2" = paper ] || n=$small_realizations
+          tally "$d"
+          [ $((n_done + n_dem)) = "$n" ] || unsettled+=("$d ($(done_of "$d" "$n"))")
+        done
+      done
+      [ ${#unsettled[@]} = 0 ] ||
+        { echo "long-runs.sh: adopt: not every realization is done: ${unsettled[*]}; run the other steps first" >&2; exit 1; }
+      # The analysis: this checkout's compress-demo (the DEM binary's analysis
+      # is the same code, but it predates --keep-stopped, which analyses the
+      # stages of a realization the DEM stopped). The runs' bits are the DEM
+      # binary's: every realization is done, so nothing is run again.
+      local analyser=$PWD/build/release/apps/compress-demo/compress-demo
+      { [ -x "$analyser" ] && "$analyser" --help | grep -q -- --keep-stopped; } ||
+        { echo "long-runs.sh: adopt: $analyser is not built or predates --keep-stopped (cmake --build --preset release --target compress-demo)" >&2; exit 1; }
+      for q in 2d-hertz 2d-linear 3d-hertz; do
+        mapfile -t args < <(small_args "$q")
+        say "adopt: the size check of $q analysed again: compress-demo ${args[*]} --keep-stopped"
+        nice -n 19 "$analyser" "${args[@]}" --keep-stopped
+      done
+      # reproduce.sh finds its two programs in a build tree: the analysing binary and the tree's report.
       mkdir -p "$runs/bin/apps/compress-demo" "$runs/bin/apps/report"
-      ln -sf "$demo" "$runs/bin/apps/compress-demo/compress-demo"
+      ln -sf "$analyser" "$runs/bin/apps/compress-demo/compress-demo"
       ln -sf "$PWD/build/release/apps/report/repro-report" "$runs/bin/apps/report/repro-report"
       # Collected again by this checkout's sensitivity.sh, so that every setting
       # has the small files it copies now (run-rr/refine.csv and cpu.txt), whichever
@@ -191,7 +245,7 @@ for s in "${steps[@]}"; do
   run_step "$s"
 done
 if [ ${#failed[@]} -gt 0 ]; then
-  say "not complete: ${failed[*]} (some realizations were stopped by the DEM: see --list)"
+  say "not complete: ${failed[*]} (some realizations failed or were stopped by the DEM: see --list and their run-rr/log.txt)"
   exit 1
 fi
 [ "$list" = 1 ] || say "done: ${steps[*]}"

@@ -46,12 +46,16 @@
 # sampled for those whose every process the sampler saw); the page's cost
 # section reads it.
 # A rerun skips the realizations that are complete and resumes interrupted
-# ones, so the command can be stopped and started again. The paper's full
-# ensemble is `scripts/reproduce.sh --size paper --realizations 20`.
+# ones, so the command can be stopped and started again. Every ensemble runs
+# with --keep-stopped: a realization the DEM stopped part-way (an overload,
+# which the same seed repeats) is analysed over the stages it completed, and
+# the page names it (its tables/stopped.csv and run-rr/progress.txt are
+# copied). The paper's full ensemble is
+# `scripts/reproduce.sh --size paper --realizations 20`.
 set -euo pipefail
 
 usage() {
-  sed -n '2,50p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,54p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -224,6 +228,10 @@ copy_small() {
     for f in run.txt stages.csv refine.csv cpu.txt; do
       [ -f "$run/$f" ] && cp "$run/$f" "$dst.tmp/$(basename "$run")/"
     done
+    # A realization the DEM stopped (tables/stopped.csv): its progress.txt has the DEM's message.
+    if [ -f "$run/progress.txt" ] && grep -q '^state = failed: ' "$run/progress.txt"; then
+      cp "$run/progress.txt" "$dst.tmp/$(basename "$run")/"
+    fi
   done
   if [ -n "$cpu_samples" ] && [ "$copied" = 1 ]; then
     sh apps/bench/realization_cost.sh "$src" "$cpu_samples" > "$dst.tmp/cost.csv"
@@ -244,8 +252,8 @@ if [ "$report_only" = 0 ]; then
     say "[$n/3] $p: $realizations realizations ($(size_of "$p")), $jobs at a time -> $(ensemble_dir "$p")"
     read -ra rho <<< "$(rho_max_options "$p")"
     "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" --jobs "$jobs" --analyze \
-      --out-dir "$(ensemble_dir "$p")"
-    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --out-dir $(shown_dir "$p")")
+      --keep-stopped --out-dir "$(ensemble_dir "$p")"
+    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --keep-stopped --out-dir $(shown_dir "$p")")
   done
 
   # 2. F_max by the paper's rule (Sec. III): min over systems of max over rho of <F>.
@@ -269,15 +277,15 @@ if [ "$report_only" = 0 ]; then
     # A capped directory from an earlier run with other parameters (e.g. another R) is refused by
     # compress-demo: start its analysis afresh (the runs are links, nothing is lost).
     if [ -f "$capped/ensemble.txt" ] && ! "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" \
-         --jobs "$jobs" --mean-force-max "$fmax" --out-dir "$capped" --no-figures >/dev/null 2>&1; then
+         --jobs "$jobs" --mean-force-max "$fmax" --keep-stopped --out-dir "$capped" --no-figures >/dev/null 2>&1; then
       rm -rf "$capped/tables" "$capped/figures" "$capped/ensemble.txt"
     fi
     for run in "$dir"/run-*; do
       [ -e "$capped/$(basename "$run")" ] || ln -s "../$(basename "$dir")/$(basename "$run")" "$capped/$(basename "$run")"
     done
     "$demo" --preset "$p" --size "$(size_of "$p")" ${rho[@]+"${rho[@]}"} --realizations "$realizations" --jobs "$jobs" --analyze \
-      --mean-force-max "$fmax" --out-dir "$capped"
-    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
+      --mean-force-max "$fmax" --keep-stopped --out-dir "$capped"
+    commands+=("compress-demo --preset $p --size $(size_of "$p")${rho[*]:+ ${rho[*]}} --realizations $realizations --jobs $jobs --analyze --mean-force-max $fmax --keep-stopped --out-dir $(shown_dir "$p")-fmax   # run-rr: links to $(shown_dir "$p")/run-rr")
   done
 
   # 4. Size checks: one realization at the paper's size, or ensembles made elsewhere.
@@ -285,8 +293,8 @@ if [ "$report_only" = 0 ]; then
   for p in ${paper_checks[@]+"${paper_checks[@]}"}; do
     dir="$out_root_abs/$(data_name "$p" paper)"
     say "$p: one realization at the paper's size -> $dir"
-    "$demo" --preset "$p" --size paper --realizations 1 --analyze --out-dir "$dir"
-    commands+=("compress-demo --preset $p --size paper --realizations 1 --analyze --out-dir ${out_root%/}/$(data_name "$p" paper)   # the size check")
+    "$demo" --preset "$p" --size paper --realizations 1 --analyze --keep-stopped --out-dir "$dir"
+    commands+=("compress-demo --preset $p --size paper --realizations 1 --analyze --keep-stopped --out-dir ${out_root%/}/$(data_name "$p" paper)   # the size check")
     checks+=("$p=$dir")
   done
   checks+=(${size_checks[@]+"${size_checks[@]}"})

@@ -1149,6 +1149,40 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
            << join(unrelaxed, ", ") << ".";
     }
     md << "\n";
+    {
+      // Realizations the DEM stopped part-way (tables/stopped.csv): named, with
+      // where each stopped; their completed stages are in the tables.
+      std::vector<std::string> parts;
+      bool overload = false;
+      auto add = [&](const System& s) {
+        if (s.stopped.empty()) return;
+        std::vector<std::string> each;
+        for (const auto& x : s.stopped) {
+          const std::string why = x.cause == "overload"  ? "an overload at rest"
+                                  : x.cause == "blow-up" ? "an unstable step"
+                                                         : "an error";
+          overload = overload || x.cause == "overload";
+          each.push_back("realization " + std::to_string(x.realization) + " (seed " + x.seed + ") after stage " +
+                         std::to_string(x.stages - 1) + " at ρ = " + fixed(x.rho, 3) + ", in the stage to ρ = " +
+                         fixed(x.stopped_target_rho, 3) + ": " + why);
+        }
+        parts.push_back("`" + s.name + "` at " + integer(s.particles) + " particles, " + std::to_string(s.stopped.size()) +
+                        " of " + integer(s.realizations) + " (" + join(each, "; ") + ")");
+      };
+      for (const auto& s : systems) add(s);
+      for (const auto& s : checks) add(s);
+      if (!parts.empty()) {
+        md << "- **Realizations the DEM stopped.** " << join(parts, "; ")
+           << ". The tables hold the stages each completed (`compress-demo --keep-stopped`, tables/stopped.csv; the "
+              "DEM's message is in its run-rr/progress.txt), so the stages after it average fewer realizations "
+              "(stages.csv `realizations`); the same seed and binary stop at the same step again.";
+        if (overload)
+          md << " An overload is a contact squeezed past the overlap limit (0.25 of the contact distance) while the "
+                "packing is at rest: the contact law's own response to the compression, not an unstable step "
+                "([dem.md](dem.md), \"Why a run ended\").";
+        md << "\n";
+      }
+    }
     bool walls = false;
     for (const auto& s : systems) walls = walls || !s.run_stages.empty();
     md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; compare "

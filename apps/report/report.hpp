@@ -120,6 +120,15 @@ struct System {
     // Measured CPU seconds per realization (NaN when none is measured).
     double measured_per_run() const;
   } cost;
+  // Realizations the DEM stopped part-way whose completed stages the tables
+  // hold (compress-demo --keep-stopped, DIR/tables/stopped.csv), with the
+  // DEM's message from run-rr/progress.txt where it was copied.
+  struct Stopped {
+    int realization = 0, stages = 0, stopped_stage = 0;
+    double rho = 0, stopped_target_rho = 0;
+    std::string seed, cause, message;
+  };
+  std::vector<Stopped> stopped;
 };
 
 // An ensemble's refined rho_J (DIR/tables/refine.csv, docs/data/README.md):

@@ -204,6 +204,31 @@ System load_system(const SystemInput& input) {
     }
   }
 
+  // The realizations the DEM stopped (tables/stopped.csv) and its messages.
+  if (fs::exists(input.dir / "tables" / "stopped.csv")) {
+    const auto t = io::read_csv_table(input.dir / "tables" / "stopped.csv");
+    std::map<int, fs::path> run_of;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(input.dir, ec))
+      if (e.path().filename().string().rfind("run-", 0) == 0) run_of[realization_of(e.path())] = e.path();
+    for (std::size_t r = 0; r < t.row_count(); ++r) {
+      System::Stopped x;
+      x.realization = static_cast<int>(t.required(r, "realization"));
+      x.seed = t.text(r, "seed");
+      x.stages = static_cast<int>(t.required(r, "stages"));
+      x.rho = t.required(r, "rho");
+      x.stopped_stage = static_cast<int>(t.required(r, "stopped_stage"));
+      x.stopped_target_rho = t.required(r, "stopped_target_rho");
+      x.cause = t.text(r, "cause");
+      if (const auto it = run_of.find(x.realization); it != run_of.end()) {
+        std::ifstream in(it->second / "progress.txt");
+        for (std::string line; std::getline(in, line);)
+          if (line.rfind("state = failed: ", 0) == 0) x.message = line.substr(16);
+      }
+      s.stopped.push_back(std::move(x));
+    }
+  }
+
   require_columns(s.stages, {"stage", "target_rho", "rho", "realizations", "Z", "Z_se", "phi_c", "phi_c_se",
                              "mean_force_si", "B0_N", "B1_N", "TP0_N", "TP1_N", "weak_N", "strong_N",
                              "pdf_above_share"});

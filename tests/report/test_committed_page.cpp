@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -239,6 +240,40 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                            "main-2d-hertz: compress-demo exited 1",
                            "not complete: small 2d-hertz small 2d-linear small 3d-hertz main-2d-hertz"})
     EXPECT_NE(failing.err.find(want), std::string::npos) << want << " in\n" << failing.err;
+
+  // An ensemble whose realizations all finished or were stopped by the DEM
+  // (progress.txt) is counted so and not run again: the same binary would stop
+  // them at the same step; other failures are counted apart and retried.
+  const fs::path runs = kSource / "long-runs-settled-test";
+  fs::remove_all(runs);
+  const auto write_state = [&](const std::string& ens, int run, const std::string& state) {
+    char name[16];
+    std::snprintf(name, sizeof name, "run-%02d", run);
+    fs::create_directories(runs / ens / name);
+    std::ofstream(runs / ens / name / "progress.txt") << "# compress-demo progress\nstate = running\nstate = " << state
+                                                       << "\npid = 1\n";
+  };
+  for (int r = 1; r <= 20; ++r) {
+    write_state("ens-2d-linear-small", r,
+                r == 11 ? "failed: stage 20 (rho -> 0.890000): a contact was squeezed to 0.25" : "finished");
+    write_state("ens-3d-hertz-small", r, r == 3 ? "failed: run-03/stage-004.contacts: No space left on device"
+                                                : r == 4 ? "failed: refinement sub-stage 2 below stage 9 (rho -> 0.54): "
+                                                           "the simulation blew up"
+                                                         : "finished");
+  }
+  const std::string settled_runs = demo + " --runs long-runs-settled-test small";
+  const auto counted = run_command(script + " " + settled_runs + " --list");
+  EXPECT_EQ(counted.exit_code, 0) << counted.err;
+  for (const char* want : {"(19 of 20 done, 1 stopped by the DEM)\n",
+                           "(18 of 20 done, 1 stopped by the DEM, 1 failed otherwise)\n", "(0 of 20 done)\n"})
+    EXPECT_NE(counted.err.find(want), std::string::npos) << want << " in\n" << counted.err;
+  const auto skipped = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test small");
+  EXPECT_EQ(skipped.exit_code, 1) << skipped.err;
+  for (const char* want : {"small 2d-linear: every realization finished or was stopped by the DEM",
+                           "not complete: small 2d-hertz small 3d-hertz (some"})
+    EXPECT_NE(skipped.err.find(want), std::string::npos) << want << " in\n" << skipped.err;
+  EXPECT_EQ(skipped.err.find("small 2d-linear: compress-demo exited"), std::string::npos) << skipped.err;
+  fs::remove_all(runs);
 }
 
 // reproduce.sh --report-only --size-check PRESET=DIR adopts an ensemble run on

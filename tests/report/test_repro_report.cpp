@@ -808,6 +808,40 @@ TEST(ReproReport, StagesThatDidNotRelaxAreNamed) {
       << md;
 }
 
+// A realization the DEM stopped part-way (compress-demo --keep-stopped:
+// tables/stopped.csv) is named in the DEM section with where it stopped, and
+// the section says its completed stages are the tables'; a bad row is refused
+// with the file's name.
+TEST(ReproReport, RealizationsTheDemStoppedAreNamed) {
+  Set set = write_set("stopped", make_hertz2d(), make_linear2d(), make_hertz3d());
+  CsvTable t({"realization", "seed", "stages", "rho", "stopped_stage", "stopped_target_rho", "cause"});
+  t.add_row({"2", "2", "21", "0.92000003", "21", "0.940000", "overload"});
+  write_table(set.root / "l" / "tables" / "stopped.csv", t);
+  fs::create_directories(set.root / "l" / "run-02");
+  std::ofstream(set.root / "l" / "run-02" / "progress.txt")
+      << "# compress-demo progress\nstate = failed: stage 21 (rho -> 0.940000): a contact was squeezed to 0.25\n";
+  std::string err;
+  int code = -1;
+  std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("- **Realizations the DEM stopped.** `2d-linear` at "), std::string::npos) << md;
+  EXPECT_NE(md.find(" particles, 1 of "), std::string::npos) << md;
+  EXPECT_NE(md.find("(realization 2 (seed 2) after stage 20 at ρ = 0.920, in the stage to ρ = 0.940: an overload at "
+                    "rest). The tables hold the stages each completed (`compress-demo --keep-stopped`"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("An overload is a contact squeezed past the overlap limit"), std::string::npos) << md;
+  fs::remove(set.root / "l" / "tables" / "stopped.csv");
+  md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_EQ(md.find("Realizations the DEM stopped"), std::string::npos) << md;
+  std::ofstream(set.root / "l" / "tables" / "stopped.csv")
+      << "realization,seed,stages,rho,stopped_stage,stopped_target_rho,cause\n2,2,,0.92,21,0.94,overload\n";
+  md = run_report(set, &err, &code);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(err.find("stopped.csv"), std::string::npos) << err;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
