@@ -6,8 +6,10 @@ import os
 from . import _core
 from ._tables import Table
 
-# The files write_ensemble_tables makes, without their .csv.
-TABLES = ("stages", "thresholds", "pdf", "transitions", "diagram_example")
+# The files the analysis makes, without their .csv: write_ensemble_tables's,
+# then those written only when there is something to say (the refined rho_J,
+# the realizations the DEM stopped: compress-demo --keep-stopped).
+TABLES = ("stages", "thresholds", "pdf", "transitions", "diagram_example", "refine", "stopped")
 
 
 def load(out_dir):

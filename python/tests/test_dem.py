@@ -2,6 +2,7 @@
 forcenet.ensemble.load reads the ensemble tables."""
 
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -201,6 +202,17 @@ def test_ensemble_load():
     assert loaded == 2
     with pytest.raises(ValueError, match="no tables folder"):
         forcenet.ensemble.load(SOURCE / "docs")
+
+
+def test_ensemble_load_reads_the_stopped_realizations(tmp_path):
+    # compress-demo --keep-stopped writes tables/stopped.csv beside the others.
+    shutil.copytree(SOURCE / "tests" / "data" / "ensemble-fixture" / "2d", tmp_path / "e")
+    assert "stopped" not in forcenet.ensemble.load(tmp_path / "e")
+    (tmp_path / "e" / "tables" / "stopped.csv").write_text(
+        "realization,seed,stages,rho,stopped_stage,stopped_target_rho,cause\n3,3,21,0.92,21,0.94,overload\n")
+    stopped = forcenet.ensemble.load(tmp_path / "e")["stopped"]
+    assert len(stopped) == 1 and stopped["stages"][0] == 21.0
+    assert stopped["cause"].dtype.kind == "U" and stopped["cause"][0] == "overload"
 
 
 def test_ctrl_c_leaves_complete_files(demo_dir, tmp_path):
