@@ -637,6 +637,7 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   fe::write_ensemble_tables(tables, out / "tables");
   forcenet::io::write_file_atomically(out / "tables" / "analysis.txt", [&](std::ostream& o) {
     o << "# the analysis options these tables were made with (docs/ensembles.md)\n"
+      << "build = " << build_id() << "\n"
       << "realizations = " << ens.realizations << "\n"
       << "thresholds = " << ens.thresholds << "\n"
       << "mean_force_max = " << (ens.mean_force_max ? exact(*ens.mean_force_max) : std::string("none")) << "\n";

@@ -603,7 +603,20 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   md << "\n";
   md << "The build is the `git describe` of the compress-demo that ran the DEM (run.txt `build`, and `resumed_build` "
-        "where a run was continued by another binary), so a reader can rebuild the same binary.\n\n";
+        "where a run was continued by another binary), so a reader can rebuild the same binary.";
+  {
+    // The analysing binary, where tables/analysis.txt records it (it may be
+    // newer than the DEM's: the analysis reads the runs, it changes none).
+    std::vector<std::string> analysed;
+    for (const auto& s : systems)
+      if (!s.analysis_build.empty())
+        analysed.push_back("`" + s.name + "` `" + s.analysis_build + "`");
+    if (!analysed.empty())
+      md << " The tables were computed from those runs by the analysis of compress-demo (tables/analysis.txt "
+            "`build`; it reads the runs and changes none): "
+         << join(analysed, ", ") << ".";
+  }
+  md << "\n\n";
   bool fewer = false;
   for (const auto& s : systems) fewer = fewer || s.realizations < kPaperRealizations;
   for (const auto& s : systems) {

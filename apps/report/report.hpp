@@ -91,6 +91,7 @@ struct System {
   Table stages, thresholds, pdf, transitions, diagram;
   std::map<std::string, std::string> ensemble;  // DIR/ensemble.txt, if present
   std::map<std::string, std::string> run;       // DIR/run-01/run.txt, if present
+  std::string analysis_build;                   // DIR/tables/analysis.txt `build`: the analysing binary's, if recorded
   std::vector<Table> run_stages;                // DIR/run-rr/stages.csv of every realization present (rr order)
   std::vector<std::string> builds;              // run-rr/run.txt `build`, `resumed_build`: distinct, first seen first
   bool builds_missing = false;                  // some run.txt names no build (made before it recorded one)

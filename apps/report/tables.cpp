@@ -173,6 +173,7 @@ System load_system(const SystemInput& input) {
   s.diagram = read_required(input.dir, "diagram_example.csv");
   s.ensemble = read_key_values(input.dir / "ensemble.txt");
   s.run = read_key_values(input.dir / "run-01" / "run.txt");
+  if (const auto a = read_key_values(input.dir / "tables" / "analysis.txt"); a.count("build")) s.analysis_build = a.at("build");
   // The realizations' own stage logs, for what the tables do not carry (wall
   // contacts), and the builds their run.txt name.
   {

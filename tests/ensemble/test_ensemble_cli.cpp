@@ -326,6 +326,8 @@ TEST(EnsembleCli, RealizationTheDemStoppedIsKeptWithTheStagesItCompleted) {
   EXPECT_EQ(stopped.text(0, "stopped_stage"), "19");
   EXPECT_EQ(stopped.text(0, "stopped_target_rho"), "0.880000");
   EXPECT_EQ(stopped.text(0, "cause"), "blow-up");
+  // The analysing binary is recorded (it may be newer than the DEM's).
+  EXPECT_NE(read_text(dir / "a" / "tables" / "analysis.txt").find("\nbuild = "), std::string::npos);
   // The stage tables: both realizations at the stages to 0.86, one at 0.88.
   const auto stages = forcenet::io::read_csv_table(dir / "a" / "tables" / "stages.csv");
   ASSERT_EQ(stages.row_count(), 20u);

@@ -842,6 +842,24 @@ TEST(ReproReport, RealizationsTheDemStoppedAreNamed) {
   EXPECT_NE(err.find("stopped.csv"), std::string::npos) << err;
 }
 
+// The analysing binary of each system's tables (tables/analysis.txt `build`),
+// where recorded, is named under the data table; without it, nothing is said.
+TEST(ReproReport, AnalysisBuildIsNamedWhereRecorded) {
+  Set set = write_set("analysis-build", make_hertz2d(), make_linear2d(), make_hertz3d());
+  std::string err;
+  int code = -1;
+  std::string md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_EQ(md.find("by the analysis of compress-demo"), std::string::npos) << md;
+  std::ofstream(set.root / "d" / "tables" / "analysis.txt") << "# the analysis options\nbuild = 0123abcd4567\n";
+  md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find("The tables were computed from those runs by the analysis of compress-demo (tables/analysis.txt "
+                    "`build`; it reads the runs and changes none): `3d-hertz` `0123abcd4567`."),
+            std::string::npos)
+      << md;
+}
+
 // The findings are one table: fifteen rules F1 .. F15 in order, each with its
 // texts and both functions; with no system at all every one is unmeasurable.
 TEST(ReproReport, FindingsAreOneTableOfRules) {
