@@ -124,6 +124,18 @@ dem() {
   say "$what: compress-demo exited $code (run-rr/log.txt of the realizations it names); going on with the next step"
 }
 
+# sensitivity WHAT [SETTING...]: sensitivity.sh on these settings (none: its
+# default list); a setting with realizations the DEM stopped makes it exit 1,
+# which, like a failing ensemble, does not end the chain.
+sensitivity() {
+  local what=$1 code=0
+  shift
+  env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" "$@" || code=$?
+  [ "$code" != 0 ] || return 0
+  failed+=("$what")
+  say "$what: sensitivity.sh exited $code (settings with realizations the DEM stopped, or failed: see --list); going on"
+}
+
 # settings_done SETTING...: each sensitivity setting's finished realizations, and
 # "collected" once its tables are in the sensitivity data (sensitivity.sh is done with it).
 settings_done() {
@@ -168,13 +180,13 @@ run_step() {
       # shellcheck disable=SC2086
       [ "$list" = 0 ] || { say "  done: $(settings_done $readings)"; return 0; }
       # shellcheck disable=SC2086
-      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" $readings ;;
+      sensitivity readings $readings ;;
     sensitivity)
       say "sensitivity: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO (its default list) mu-0-paper"
       # shellcheck disable=SC2046
       [ "$list" = 0 ] || { say "  done: $(settings_done $(apps/compress-demo/sensitivity.sh --settings) mu-0-paper)"; return 0; }
-      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo"
-      env "${sensitivity_env[@]}" apps/compress-demo/sensitivity.sh "$demo" mu-0-paper ;;
+      sensitivity sensitivity
+      sensitivity "sensitivity mu-0-paper" mu-0-paper ;;
     adopt)
       local checks=() rho=() q
       for q in 2d-hertz 2d-linear 3d-hertz; do

@@ -5,7 +5,9 @@
 # stages.csv, progress.txt, refine.csv and cpu.txt of every realization, the ensemble's tables/*.csv) are copied to
 # docs/data/sensitivity/SETTING/. A setting whose tables exist is skipped, and
 # an interrupted ensemble continues where it stopped (compress-demo resumes
-# its realizations), so running the script again continues the study.
+# its realizations), so running the script again continues the study. A
+# setting whose realizations all finished or were stopped by the DEM (mu-1:
+# the same binary stops them at the same step again) is collected, not run.
 # A setting named NAME-paper is NAME's options at the paper's size (2000
 # disks, the main ensemble's; e.g. mu-0-paper), compared on the page with the
 # main 2d-hertz ensemble rather than the small preset; it is never in the
@@ -66,6 +68,22 @@ options() {  # setting -> the compress-demo options that differ from the preset
   esac
 }
 
+# settled DIR: how many realizations in DIR finished or were stopped by the DEM
+# in a stage (progress.txt: state = finished, or failed: stage N ... / failed:
+# refinement sub-stage ...), when at least one was stopped; else nothing.
+settled() {
+  n=0
+  stopped=0
+  for p in "$1"/run-*/progress.txt; do
+    [ -f "$p" ] || continue
+    case $(sed -n 's/^state = //p' "$p" | tail -n 1) in
+      finished*) n=$((n + 1)) ;;
+      "failed: stage "*|"failed: refinement sub-stage "*) n=$((n + 1)); stopped=$((stopped + 1)) ;;
+    esac
+  done
+  [ "$stopped" = 0 ] || echo "$n"
+}
+
 # Copies a setting's small outputs from the runs folder into docs/data.
 collect() {
   src=$runs/$1
@@ -105,6 +123,14 @@ for setting in "$@"; do
   size=small
   count=$realizations
   case $setting in *-paper) size=paper; count=${SENSITIVITY_PAPER_REALIZATIONS:-2} ;; esac
+  # Every realization finished or stopped by the DEM (which the same binary
+  # would stop at the same step again, e.g. mu-1): nothing to run, collect it.
+  if [ "$(settled "$runs/$setting")" = "$count" ]; then
+    echo "sensitivity.sh: $setting: every realization finished or was stopped by the DEM; nothing to run" >&2
+    status=1
+    collect "$setting"
+    continue
+  fi
   echo "sensitivity.sh: $setting: compress-demo --preset 2d-hertz --size $size --realizations $count $opts"
   # shellcheck disable=SC2086
   # A setting whose realizations fail (the DEM stops with a message in each

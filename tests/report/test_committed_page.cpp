@@ -273,6 +273,19 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                            "not complete: small 2d-hertz small 3d-hertz (some"})
     EXPECT_NE(skipped.err.find(want), std::string::npos) << want << " in\n" << skipped.err;
   EXPECT_EQ(skipped.err.find("small 2d-linear: compress-demo exited"), std::string::npos) << skipped.err;
+
+  // The same in the sensitivity study (sensitivity.sh): a setting whose
+  // realizations all finished or were stopped by the DEM is collected, not
+  // run; the study's exit 1 does not end the chain before mu-0-paper.
+  for (int r = 1; r <= 10; ++r)
+    write_state("sensitivity/mu-1", r, r <= 2 ? "finished" : "failed: stage 18 (rho -> 0.86): a contact was squeezed");
+  const auto study = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test sensitivity");
+  EXPECT_EQ(study.exit_code, 1) << study.err;
+  for (const char* want : {"sensitivity.sh: mu-1: every realization finished or was stopped by the DEM; nothing to run",
+                           "sensitivity: sensitivity.sh exited 1", "sensitivity.sh: mu-0-paper: some realizations failed",
+                           "sensitivity mu-0-paper: sensitivity.sh exited 1"})
+    EXPECT_NE(study.err.find(want), std::string::npos) << want << " in\n" << study.err;
+  EXPECT_EQ(study.err.find("sensitivity.sh: mu-1: some realizations failed"), std::string::npos) << study.err;
   fs::remove_all(runs);
 }
 
