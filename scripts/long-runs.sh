@@ -218,7 +218,9 @@ run_step() {
       # stages of a realization the DEM stopped). The runs' bits are the DEM
       # binary's: every realization is done, so nothing is run again.
       local analyser=$PWD/build/release/apps/compress-demo/compress-demo
-      { [ -x "$analyser" ] && "$analyser" --help | grep -q -- --keep-stopped; } ||
+      local help=
+      [ ! -x "$analyser" ] || help=$("$analyser" --help 2>/dev/null || true)
+      [[ "$help" == *--keep-stopped* ]] ||
         { echo "long-runs.sh: adopt: $analyser is not built or predates --keep-stopped (cmake --build --preset release --target compress-demo)" >&2; exit 1; }
       for q in 2d-hertz 2d-linear 3d-hertz; do
         mapfile -t args < <(small_args "$q")
