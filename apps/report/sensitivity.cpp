@@ -490,9 +490,24 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
     if (std::abs(s.rho_j - in.paper_rho_j) <= 0.015) reach.push_back(s.name);
     const Setting* base = base_of(s);
     if (base && &s != base && base->complete >= 2) {
-      const double d = s.rho_j - base->rho_j, se = std::hypot(s.rho_j_se, base->rho_j_se);
-      if (std::isfinite(se) && std::abs(d) > 2 * se)
-        moves.push_back(s.name + " (" + signed_fixed(d, 3) + ")");
+      // Where both resolved the sub-stage refinement in two or more
+      // realizations, its means and their standard errors (the stage
+      // estimator cannot read differences under the stage spacing, and its
+      // bootstrap error is 0 where every realization jumps in the same stage);
+      // else the stage estimator's, and a difference that prints as 0.000 is
+      // no move whatever its error.
+      const auto resolved = [](const Setting& x) { return x.refined.refined - x.refined.unresolved; };
+      const auto& a = s.refined.rho_j;
+      const auto& b = base->refined.rho_j;
+      if (resolved(s) >= 2 && resolved(*base) >= 2 && a.mean && b.mean && a.se && b.se) {
+        const double d = *a.mean - *b.mean, se = std::hypot(*a.se, *b.se);
+        if (std::isfinite(se) && std::abs(d) > 2 * se)
+          moves.push_back(s.name + " (" + signed_fixed(d, 4) + ", refined)");
+      } else {
+        const double d = s.rho_j - base->rho_j, se = std::hypot(s.rho_j_se, base->rho_j_se);
+        if (std::isfinite(se) && std::abs(d) > 2 * se && std::abs(d) >= 0.0005)
+          moves.push_back(s.name + " (" + signed_fixed(d, 3) + ")");
+      }
     }
   }
   md << " Of the settings with at least two realizations at ρ_max, ";
@@ -506,7 +521,8 @@ SensitivityResult sensitivity_section(const SensitivityInput& in) {
   if (moves.empty())
     md << "none moves ρ_J from the preset's by more than twice the standard error of the difference";
   else {
-    md << "moving ρ_J from the preset's by more than twice the standard error of the difference: ";
+    md << "moving ρ_J from the preset's by more than twice the standard error of the difference (refined ρ_J where "
+          "both have it): ";
     md << join(moves);
   }
   md << ".";

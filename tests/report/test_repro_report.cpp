@@ -962,7 +962,7 @@ TEST(ReproReport, SensitivityStudyTableFromTheSettingsRuns) {
   EXPECT_NE(section.find("| gamma-t-0 | F1: holds → **does not hold**"), std::string::npos) << section;
   EXPECT_NE(section.find("2 of the 3 settings begun have all their realizations"), std::string::npos) << section;
   EXPECT_NE(section.find("within ±0.015 of the paper's ρ_J: mu-0"), std::string::npos) << section;
-  EXPECT_NE(section.find("by more than twice the standard error of the difference: mu-0 (+0.040)"), std::string::npos)
+  EXPECT_NE(section.find("by more than twice the standard error of the difference (refined ρ_J where both have it): mu-0 (+0.040)"), std::string::npos)
       << section;
   EXPECT_NE(section.find("`abc123`; not recorded for runs made before"), std::string::npos) << section;
   EXPECT_EQ(section.find("nan"), std::string::npos) << section;
@@ -1038,7 +1038,7 @@ TEST(ReproReport, SensitivitySettingAtTheMainSizeAgainstTheMainEnsemble) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| preset | (the preset) | 3 of 3 | 0.7900 ± 0.0000 | — |"), std::string::npos) << md;
-  EXPECT_NE(md.find("by more than twice the standard error of the difference: mu-0-paper (+0.040)"), std::string::npos)
+  EXPECT_NE(md.find("by more than twice the standard error of the difference (refined ρ_J where both have it): mu-0-paper (+0.040)"), std::string::npos)
       << md;
   // Near the paper's rho_J, but without its tables there is no Z to judge: not an explanation.
   EXPECT_NE(md.find("at the first jammed stage): mu-0-paper ρ_J 0.8500, Z — (tables not yet made). None does, so none "
@@ -1122,6 +1122,25 @@ TEST(ReproReport, SensitivityRefinedRhoJAtTheSubStageStep) {
                       "+0.0025 ± 0.0025 (vs main: 0.8113) |"),
             std::string::npos)
       << part;
+  // "Where it stands" judges the move on the refined values where both have
+  // them: +0.0025 against twice 0.0025 is no move.
+  {
+    const auto w = md.find("**Where it stands.**");
+    ASSERT_NE(w, std::string::npos) << md;
+    const std::string stands = md.substr(w, md.find('\n', w) - w);
+    EXPECT_NE(stands.find("none moves ρ_J from the preset's by more than twice the standard error of the difference"),
+              std::string::npos)
+        << stands;
+  }
+  // Both at 0.81625: +0.0050 on the refined values, a move the stage estimator (the same stages) cannot see.
+  {
+    for (int r = 1; r <= 2; ++r) write_refine(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 6);
+    const std::string again = run_report(set, &err, &code);
+    ASSERT_EQ(code, 0) << err;
+    EXPECT_NE(again.find("(refined ρ_J where both have it): spring-none-paper (+0.0050, refined)."), std::string::npos)
+        << again.substr(again.find("**Where it stands.**"), 1200);
+    for (int r = 1; r <= 2; ++r) write_refine(study / "spring-none-paper" / ("run-0" + std::to_string(r)), 2 + 2 * r);
+  }
   EXPECT_NE(md.find("**Stages that did not relax.** These stages ended at the cap of 40 relaxation windows"),
             std::string::npos)
       << md;
