@@ -61,7 +61,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 realizations=10       # per main system at the paper's size
 small_realizations=20
 readings="spring-none-paper spring-lammps-paper slip-translational-paper walls-plexiglass-paper wall-speed-0.1-paper"
-all_steps=(main-2d-hertz readings small main-2d-linear main-3d-hertz sensitivity adopt)
+all_steps=(main-2d-hertz readings small main-2d-linear refine-2d-linear main-3d-hertz sensitivity adopt)
 [ ${#steps[@]} -gt 0 ] || steps=("${all_steps[@]}")
 for s in "${steps[@]}"; do
   case " ${all_steps[*]} " in *" $s "*) ;; *) echo "long-runs.sh: unknown step '$s' (steps: ${all_steps[*]})" >&2; exit 2 ;; esac
@@ -74,6 +74,15 @@ say() { printf '[long-runs %s] %s\n' "$(date -u '+%F %H:%M:%S')" "$*" >&2; }
 main_args() {
   printf '%s\n' --preset "$1" --size paper --rho-max "$(rho_max_of "$1")" --realizations "$realizations" \
     --jobs "$jobs" --analyze --out-dir "$runs/ens-$1-paper"
+}
+# refine_args PRESET: the main ensemble's seeds to rho 0.84, past the jump, each
+# with its refinement of rho_J: the paper-size 2d-linear realizations are
+# stopped by the DEM (an overload at rest, rho 0.92-0.94) before the end of
+# their run, where the refinement comes; up to 0.84 these runs are theirs,
+# bit for bit (reproduce.sh --refined-set checks it).
+refine_args() {
+  printf '%s\n' --preset "$1" --size paper --rho-max 0.84 --realizations "$realizations" --jobs "$jobs" --analyze \
+    --out-dir "$runs/refine-$1-paper"
 }
 small_args() {
   printf '%s\n' --preset "$1" --size small --realizations "$small_realizations" --jobs "$jobs" --analyze \
@@ -167,6 +176,13 @@ run_step() {
       [ "$list" = 1 ] && return 0
       if settled "$runs/ens-$p-paper" "$realizations"; then say "$1: $settled_note"; return 0; fi
       dem "$1" "${args[@]}" ;;
+    refine-*)
+      p=${1#refine-}
+      mapfile -t args < <(refine_args "$p")
+      say "$1: compress-demo ${args[*]} ($(done_of "$runs/refine-$p-paper" "$realizations"))"
+      [ "$list" = 1 ] && return 0
+      if settled "$runs/refine-$p-paper" "$realizations"; then say "$1: $settled_note"; return 0; fi
+      dem "$1" "${args[@]}" ;;
     small)
       for p in 2d-hertz 2d-linear 3d-hertz; do
         mapfile -t args < <(small_args "$p")
@@ -193,7 +209,7 @@ run_step() {
         checks+=(--size-check "$q=$runs/ens-$q-small")
         rho+=(--rho-max "$q=$(rho_max_of "$q")")
       done
-      say "adopt: scripts/reproduce.sh --no-build --size paper ${rho[*]} --realizations $realizations --jobs $jobs --out-root $runs ${checks[*]} [--cpu-samples $runs/cpu-samples.tsv, when there]; $runs/sensitivity-data -> docs/data/sensitivity"
+      say "adopt: scripts/reproduce.sh --no-build --size paper ${rho[*]} --realizations $realizations --jobs $jobs --out-root $runs ${checks[*]} --refined-set 2d-linear=$runs/refine-2d-linear-paper [--cpu-samples $runs/cpu-samples.tsv, when there]; $runs/sensitivity-data -> docs/data/sensitivity"
       [ "$list" = 1 ] && return 0
       [ -f "$runs/sensitivity-data/preset/tables/transitions.csv" ] ||
         { echo "long-runs.sh: adopt: the sensitivity study is not complete ($runs/sensitivity-data/preset has no tables): run the other steps first" >&2; exit 1; }
@@ -201,15 +217,12 @@ run_step() {
         { echo "long-runs.sh: adopt: build/release/apps/report/repro-report is not built (cmake --build --preset release --target repro-report)" >&2; exit 1; }
       # Every realization of the six ensembles must be done (finished, or
       # stopped by the DEM): the analysis below runs no DEM step.
-      local d n q2 unsettled=()
-      for q in 2d-hertz 2d-linear 3d-hertz; do
-        for q2 in paper small; do
-          d=$runs/ens-$q-$q2
-          n=$realizations
-          [ "$q2" = paper ] || n=$small_realizations
-          tally "$d"
-          [ $((n_done + n_dem)) = "$n" ] || unsettled+=("$d ($(done_of "$d" "$n"))")
-        done
+      local d n unsettled=()
+      for d in "$runs"/ens-{2d-hertz,2d-linear,3d-hertz}-{paper,small} "$runs/refine-2d-linear-paper"; do
+        n=$realizations
+        case $d in *-small) n=$small_realizations ;; esac
+        tally "$d"
+        [ $((n_done + n_dem)) = "$n" ] || unsettled+=("$d ($(done_of "$d" "$n"))")
       done
       [ ${#unsettled[@]} = 0 ] ||
         { echo "long-runs.sh: adopt: not every realization is done: ${unsettled[*]}; run the other steps first" >&2; exit 1; }
@@ -251,7 +264,7 @@ run_step() {
       [ ! -f "$runs/cpu-samples.tsv" ] || samples=(--cpu-samples "$runs/cpu-samples.tsv")
       FORCENET_BUILD_DIR=$runs/bin scripts/reproduce.sh --no-build --size paper \
         "${rho[@]}" --realizations "$realizations" --jobs "$jobs" --out-root "$runs" "${checks[@]}" \
-        ${samples[@]+"${samples[@]}"} ;;
+        --refined-set "2d-linear=$runs/refine-2d-linear-paper" ${samples[@]+"${samples[@]}"} ;;
   esac
 }
 

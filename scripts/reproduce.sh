@@ -9,7 +9,7 @@
 #                        [--realizations R] [--jobs N]
 #                        [--out-root DIR] [--data-dir DIR] [--report FILE] [--figures-dir DIR] [--no-build]
 #                        [--paper-check PRESET]... [--size-check NAME=DIR]...
-#                        [--extra-command TEXT]... [--cpu-samples FILE]
+#                        [--extra-command TEXT]... [--cpu-samples FILE] [--refined-set PRESET=DIR]...
 #   scripts/reproduce.sh --report-only [--size small|paper] [--size-for PRESET=SIZE]... [--data-dir DIR]
 #                        [--report FILE] [--figures-dir DIR] [--size-check PRESET=DIR]...
 #
@@ -45,6 +45,12 @@
 # cost.csv (apps/bench/realization_cost.sh: its realizations' steps and the CPU
 # sampled for those whose every process the sampler saw); the page's cost
 # section reads it.
+# --refined-set PRESET=DIR adopts a refinement set: the main ensemble's seeds
+# run by their own compress-demo command to a lower rho_max (each with the
+# refinement of its rho_J), for a main ensemble whose realizations the DEM
+# stopped before their refinement; their stages must equal the main runs' up
+# to there (checked: every column but wall_seconds), and the page's refined
+# rho_J of PRESET then comes from DIR (copied to DATA/refine-PRESET-SIZE).
 # A rerun skips the realizations that are complete and resumes interrupted
 # ones, so the command can be stopped and started again. Every ensemble runs
 # with --keep-stopped: a realization the DEM stopped part-way (an overload,
@@ -55,7 +61,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,54p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,60p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 size=small
@@ -67,6 +73,7 @@ figures_dir=
 build=1
 extra=()
 size_checks=()
+refined_sets=()
 paper_checks=()
 size_for=()
 rho_max_for=()
@@ -99,6 +106,7 @@ while [ $# -gt 0 ]; do
     --paper-check) paper_checks+=("${2:?--paper-check needs a preset}"); shift 2 ;;
     --extra-command) extra+=("${2:?--extra-command needs a value}"); shift 2 ;;
     --size-check) size_checks+=("${2:?--size-check needs NAME=DIR}"); shift 2 ;;
+    --refined-set) refined_sets+=("${2:?--refined-set needs PRESET=DIR}"); shift 2 ;;
     --cpu-samples) cpu_samples=${2:?--cpu-samples needs a file}; shift 2 ;;
     --cpu-samples=*) cpu_samples=${1#*=}; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -121,6 +129,10 @@ for c in ${size_for[@]+"${size_for[@]}"}; do
 done
 for c in ${rho_max_for[@]+"${rho_max_for[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=(0?\.[0-9]+)$ ]] || { echo "reproduce.sh: --rho-max must be PRESET=RHO with RHO a packing fraction such as 0.95 (PRESET 2d-hertz, 2d-linear or 3d-hertz), not '$c'" >&2; exit 2; }
+done
+for c in ${refined_sets[@]+"${refined_sets[@]}"}; do
+  [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --refined-set must be PRESET=DIR, not '$c'" >&2; exit 2; }
+  case "${c#*=}" in /*) echo "reproduce.sh: --refined-set $c: give DIR relative to the repository's root (the page shows it)" >&2; exit 2 ;; esac
 done
 for c in ${size_checks[@]+"${size_checks[@]}"}; do
   [[ "$c" =~ ^(2d-hertz|2d-linear|3d-hertz)=.+ ]] || { echo "reproduce.sh: --size-check must be PRESET=DIR, not '$c'" >&2; exit 2; }
@@ -313,13 +325,42 @@ if [ "$report_only" = 0 ]; then
     [ -n "$csize" ] || csize=check
     copy_small "$dir" "$data_dir/$(data_name "$name" "$csize")"
   done
+  # 6. Refinement sets: the main runs' seeds to a lower rho_max, with their refinement.
+  for c in ${refined_sets[@]+"${refined_sets[@]}"}; do
+    name=${c%%=*}
+    dir=${c#*=}
+    dir=${dir%/}
+    kv() { sed -n "s/^$1 = //p" "$dir/ensemble.txt" | head -n 1; }
+    [ -f "$dir/ensemble.txt" ] && [ -f "$dir/tables/refine.csv" ] ||
+      { echo "reproduce.sh: --refined-set $c: $dir has no ensemble.txt or tables/refine.csv (run compress-demo --realizations R --analyze there first)" >&2; exit 1; }
+    [ "$(kv preset)" = "$name" ] ||
+      { echo "reproduce.sh: --refined-set $c: $dir/ensemble.txt says preset = $(kv preset), not $name" >&2; exit 2; }
+    csize=$(kv size)
+    [ "$csize" = "$(size_of "$name")" ] ||
+      { echo "reproduce.sh: --refined-set $c: $dir is at size '$csize', the main ensemble of $name at $(size_of "$name")" >&2; exit 2; }
+    main=$(ensemble_dir "$name")
+    for run in "$dir"/run-*; do
+      [ -f "$run/stages.csv" ] || continue
+      other=$main/$(basename "$run")/stages.csv
+      # Every column but wall_seconds, over the refinement set's rows.
+      strip() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_seconds") w = i } { s = ""; for (i = 1; i <= NF; i++) if (i != w) s = s $i ","; print s }' "$1"; }
+      rows=$(wc -l < "$run/stages.csv")
+      if [ ! -f "$other" ] || [ "$(strip "$run/stages.csv")" != "$(strip "$other" | head -n "$rows")" ]; then
+        echo "reproduce.sh: --refined-set $c: $run/stages.csv is not the start of $other (a refinement set must rerun the main ensemble's seeds with the same binary and parameters but rho_max)" >&2
+        exit 1
+      fi
+    done
+    say "$name: adopting $dir as the refinement of rho_J -> $data_dir/refine-$name-$csize"
+    copy_small "$dir" "$data_dir/refine-$name-$csize"
+    commands+=("compress-demo --preset $name --size $csize --rho-max $(kv rho_max) --realizations $(kv realizations) --jobs $jobs --analyze --keep-stopped --out-dir $dir   # rho_J refined for $name: the main ensemble's seeds to rho $(kv rho_max), their stages equal to the main runs' up to there (checked by reproduce.sh --refined-set), each with its refinement")
+  done
   {
     for c in "${commands[@]}"; do printf '%s\n' "$c"; done
-    printf '%s\n' "scripts/reproduce.sh $(size_options) --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)$(for c in ${size_checks[@]+"${size_checks[@]}"}; do printf ' --size-check %s' "$c"; done)   # all of the above, then the copy into $data_dir and this page"
+    printf '%s\n' "scripts/reproduce.sh $(size_options) --realizations $realizations --jobs $jobs --out-root ${out_root%/}$(for p in ${paper_checks[@]+"${paper_checks[@]}"}; do printf ' --paper-check %s' "$p"; done)$(for c in ${size_checks[@]+"${size_checks[@]}"}; do printf ' --size-check %s' "$c"; done)$(for c in ${refined_sets[@]+"${refined_sets[@]}"}; do printf ' --refined-set %s' "$c"; done)   # all of the above, then the copy into $data_dir and this page"
   } > "$data_dir/commands.txt"
 fi
 
-# 6. The report, from the copy in the data directory only (relative paths).
+# 7. The report, from the copy in the data directory only (relative paths).
 [ -f "$data_dir/commands.txt" ] || { echo "reproduce.sh: $data_dir/commands.txt is missing (run without --report-only first)" >&2; exit 1; }
 
 # --report-only --size-check: adopt each ensemble into the data and commands.txt.
@@ -373,12 +414,14 @@ for p in "${presets[@]}"; do
     [ -f "$d/tables/transitions.csv" ] && args+=(--size-check "$p=$d")
   done
 done
-# rho_J refined (docs/data/README.md, "Refined rho_J"): an ensemble's own
-# refinement (compress-demo refines by default, tables/refine.csv), else a
-# separate refine-PRESET-SIZE set, when there; one set per preset and size.
+# rho_J refined (docs/data/README.md, "Refined rho_J"): a separate
+# refine-PRESET-SIZE set, when there (--refined-set: made because the
+# ensemble's realizations stopped before their refinement), else the
+# ensemble's own refinement (compress-demo refines by default,
+# tables/refine.csv); one set per preset and size.
 for p in "${presets[@]}"; do
   for csize in small paper; do
-    for d in "$data_dir/$(data_name "$p" "$csize")" "$data_dir/refine-$p-$csize"; do
+    for d in "$data_dir/refine-$p-$csize" "$data_dir/$(data_name "$p" "$csize")"; do
       if [ -f "$d/tables/refine.csv" ]; then
         args+=(--refined "$p=$d")
         break

@@ -189,6 +189,8 @@ TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
       {"--rho-max 2d-hertz=high", "--rho-max must be PRESET=RHO"},
       {"--rho-max 2d-hertz=1.5", "--rho-max must be PRESET=RHO"},
       {"--rho-max 0.95", "--rho-max must be PRESET=RHO"},
+      {"--refined-set runs/refine", "--refined-set must be PRESET=DIR"},
+      {"--refined-set 2d-linear=/tmp/refine", "--refined-set 2d-linear=/tmp/refine: give DIR relative"},
   };
   for (const auto& c : cases) {
     const auto r = run_command("FORCENET_BUILD_DIR=/nonexistent " + script + " --no-build " + c.args);
