@@ -352,7 +352,8 @@ if [ "$report_only" = 0 ]; then
     done
     say "$name: adopting $dir as the refinement of rho_J -> $data_dir/refine-$name-$csize"
     copy_small "$dir" "$data_dir/refine-$name-$csize"
-    commands+=("compress-demo --preset $name --size $csize --rho-max $(kv rho_max) --realizations $(kv realizations) --jobs $jobs --analyze --keep-stopped --out-dir $dir   # rho_J refined for $name: the main ensemble's seeds to rho $(kv rho_max), their stages equal to the main runs' up to there (checked by reproduce.sh --refined-set), each with its refinement")
+    rmax=$(printf '%g' "$(kv rho_max)")
+    commands+=("compress-demo --preset $name --size $csize --rho-max $rmax --realizations $(kv realizations) --jobs $jobs --analyze --keep-stopped --out-dir $dir   # rho_J refined for $name: the main ensemble's seeds to rho $rmax, their stages equal to the main runs' up to there (checked by reproduce.sh --refined-set), each with its refinement")
   done
   {
     for c in "${commands[@]}"; do printf '%s\n' "$c"; done
