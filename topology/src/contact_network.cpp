@@ -252,15 +252,15 @@ std::optional<std::pair<std::size_t, std::size_t>> ContactNetwork::first_repeate
     const std::uint32_t end = start[p];
     for (std::uint32_t k = begin; k < end; ++k) {
       const std::uint32_t c = rows[k];
-      const ParticleIndex hi = std::max(i_[c], j_[c]);
-      if (stamp[hi] == p) {
+      const ParticleIndex q = hi(c);  // the pair's higher particle index
+      if (stamp[q] == p) {
         if (c < repeat) {
           repeat = c;
-          earliest = first[hi];
+          earliest = first[q];
         }
       } else {
-        stamp[hi] = static_cast<std::uint32_t>(p);
-        first[hi] = c;
+        stamp[q] = static_cast<std::uint32_t>(p);
+        first[q] = c;
       }
     }
     begin = end;
