@@ -166,30 +166,33 @@ settled_note="every realization finished or was stopped by the DEM, which would 
 sensitivity_env=(SENSITIVITY_RUNS="$runs/sensitivity" SENSITIVITY_DATA="$runs/sensitivity-data"
                  SENSITIVITY_JOBS="$jobs" SENSITIVITY_PAPER_REALIZATIONS=2)
 
+# ensemble_step WHAT DIR N ARGS...: one ensemble (N realizations in DIR, made by
+# compress-demo ARGS): its command and progress, then, unless --list or every
+# realization is settled, the run.
+ensemble_step() {
+  local what=$1 dir=$2 n=$3
+  shift 3
+  say "$what: compress-demo $* ($(done_of "$dir" "$n"))"
+  [ "$list" = 1 ] && return 0
+  if settled "$dir" "$n"; then say "$what: $settled_note"; return 0; fi
+  dem "$what" "$@"
+}
+
 run_step() {
   local p args
   case $1 in
     main-*)
       p=${1#main-}
       mapfile -t args < <(main_args "$p")
-      say "$1: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-paper" "$realizations"))"
-      [ "$list" = 1 ] && return 0
-      if settled "$runs/ens-$p-paper" "$realizations"; then say "$1: $settled_note"; return 0; fi
-      dem "$1" "${args[@]}" ;;
+      ensemble_step "$1" "$runs/ens-$p-paper" "$realizations" "${args[@]}" ;;
     refine-*)
       p=${1#refine-}
       mapfile -t args < <(refine_args "$p")
-      say "$1: compress-demo ${args[*]} ($(done_of "$runs/refine-$p-paper" "$realizations"))"
-      [ "$list" = 1 ] && return 0
-      if settled "$runs/refine-$p-paper" "$realizations"; then say "$1: $settled_note"; return 0; fi
-      dem "$1" "${args[@]}" ;;
+      ensemble_step "$1" "$runs/refine-$p-paper" "$realizations" "${args[@]}" ;;
     small)
       for p in 2d-hertz 2d-linear 3d-hertz; do
         mapfile -t args < <(small_args "$p")
-        say "small: compress-demo ${args[*]} ($(done_of "$runs/ens-$p-small" "$small_realizations"))"
-        [ "$list" = 1 ] && continue
-        if settled "$runs/ens-$p-small" "$small_realizations"; then say "small $p: $settled_note"; continue; fi
-        dem "small $p" "${args[@]}"
+        ensemble_step "small $p" "$runs/ens-$p-small" "$small_realizations" "${args[@]}"
       done ;;
     readings)
       say "readings: ${sensitivity_env[*]} apps/compress-demo/sensitivity.sh COMPRESS_DEMO $readings"
