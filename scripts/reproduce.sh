@@ -220,6 +220,15 @@ size_options() {
   for c in ${rho_max_for[@]+"${rho_max_for[@]}"}; do printf -- ' --rho-max %s' "$c"; done
 }
 
+# ensemble_value DIR KEY: KEY's value in DIR/ensemble.txt (the first), or nothing.
+ensemble_value() { sed -n "s/^$2 = //p" "$1/ensemble.txt" | head -n 1; }
+# stages_but_wall FILE: a stages.csv without its wall_seconds column (the one
+# column two runs of the same bits do not share).
+stages_but_wall() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_seconds") w = i }
+           { s = ""; for (i = 1; i <= NF; i++) if (i != w) s = s $i ","; print s }' "$1"
+}
+
 # copy_small SRC DST: what the page needs of an ensemble, without its snapshots,
 # checkpoints and figures (a few hundred kB per ensemble). DST is replaced.
 copy_small() {
@@ -330,7 +339,7 @@ if [ "$report_only" = 0 ]; then
     name=${c%%=*}
     dir=${c#*=}
     dir=${dir%/}
-    kv() { sed -n "s/^$1 = //p" "$dir/ensemble.txt" | head -n 1; }
+    kv() { ensemble_value "$dir" "$1"; }
     [ -f "$dir/ensemble.txt" ] && [ -f "$dir/tables/refine.csv" ] ||
       { echo "reproduce.sh: --refined-set $c: $dir has no ensemble.txt or tables/refine.csv (run compress-demo --realizations R --analyze there first)" >&2; exit 1; }
     [ "$(kv preset)" = "$name" ] ||
@@ -343,9 +352,8 @@ if [ "$report_only" = 0 ]; then
       [ -f "$run/stages.csv" ] || continue
       other=$main/$(basename "$run")/stages.csv
       # Every column but wall_seconds, over the refinement set's rows.
-      strip() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_seconds") w = i } { s = ""; for (i = 1; i <= NF; i++) if (i != w) s = s $i ","; print s }' "$1"; }
       rows=$(wc -l < "$run/stages.csv")
-      if [ ! -f "$other" ] || [ "$(strip "$run/stages.csv")" != "$(strip "$other" | head -n "$rows")" ]; then
+      if [ ! -f "$other" ] || [ "$(stages_but_wall "$run/stages.csv")" != "$(stages_but_wall "$other" | head -n "$rows")" ]; then
         echo "reproduce.sh: --refined-set $c: $run/stages.csv is not the start of $other (a refinement set must rerun the main ensemble's seeds with the same binary and parameters but rho_max)" >&2
         exit 1
       fi
@@ -370,7 +378,7 @@ if [ "$report_only" = 1 ]; then
     name=${c%%=*}
     dir=${c#*=}
     dir=${dir%/}
-    kv() { sed -n "s/^$1 = //p" "$dir/ensemble.txt" | head -n 1; }
+    kv() { ensemble_value "$dir" "$1"; }
     [ -f "$dir/ensemble.txt" ] && [ -f "$dir/tables/transitions.csv" ] ||
       { echo "reproduce.sh: --size-check $c: $dir has no ensemble.txt or tables/transitions.csv (run compress-demo --realizations R --analyze there first)" >&2; exit 1; }
     [ "$(kv preset)" = "$name" ] ||

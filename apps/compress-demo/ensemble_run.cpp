@@ -380,7 +380,7 @@ std::string cpu_phrase(const fs::path& dir) {
 // Runs the realizations that are not complete, `jobs` at a time. Returns the
 // number that failed; stopped counts those that ended early (--stop-after).
 std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, const EnsembleConfig& ens,
-                        const Setup& first, const Ranks& ranks, std::size_t& stopped, std::size_t& kept) {
+                        const Setup& first, const Ranks& ranks, std::size_t& stopped) {
   std::string exe;
   std::error_code ec;
   exe = fs::read_symlink("/proc/self/exe", ec).string();
@@ -391,7 +391,6 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
   std::vector<Worker> running;
   std::size_t next = 0, finished = 0, failed = 0;
   stopped = 0;
-  kept = 0;
   const StopSignals signals;
   g_stop_signal = 0;
   while (next < todo.size() || !running.empty()) {
@@ -446,7 +445,6 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
         if (ens.keep_stopped && p > 0 && WIFEXITED(status)) {
           classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), true);
           if (r.state == State::Stopped) {
-            ++kept;
             std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) was stopped by the DEM after %zu stage%s (%s), kept "
                                  "(--keep-stopped): %s\n",
                          ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
@@ -807,7 +805,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     for (auto& r : all)
       if ((r.index - 1) % static_cast<std::size_t>(ranks.size()) == static_cast<std::size_t>(ranks.rank()))
         mine.push_back(&r);
-    std::size_t complete = 0, resume = 0, kept = 0, kept_now = 0;
+    std::size_t complete = 0, resume = 0, kept = 0;
     for (auto* r : mine) {
       classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed), ens.keep_stopped);
       record_refinement(*r);
@@ -826,7 +824,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
                  ranks.who().c_str(), mine.size(), mine.size() == 1 ? "" : "s", out.string().c_str(), complete,
                  kept_phrase.c_str(), resume, todo.size() - resume,
                  std::min(ens.jobs, std::max<std::size_t>(todo.size(), 1)));
-    if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped, kept_now);
+    if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped);
     if (failed) {
       bool by_dem = false;
       for (const auto* r : todo) by_dem = by_dem || (r->state != State::Complete && !dem_stop_reason(r->dir).empty());

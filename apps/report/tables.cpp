@@ -222,9 +222,10 @@ System load_system(const SystemInput& input) {
       x.stopped_target_rho = t.required(r, "stopped_target_rho");
       x.cause = t.text(r, "cause");
       if (const auto it = run_of.find(x.realization); it != run_of.end()) {
-        std::ifstream in(it->second / "progress.txt");
-        for (std::string line; std::getline(in, line);)
-          if (line.rfind("state = failed: ", 0) == 0) x.message = line.substr(16);
+        const auto progress = read_key_values(it->second / "progress.txt");
+        const std::string failed = "failed: ";
+        if (const auto st = progress.find("state"); st != progress.end() && st->second.rfind(failed, 0) == 0)
+          x.message = st->second.substr(failed.size());
       }
       s.stopped.push_back(std::move(x));
     }
