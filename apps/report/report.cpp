@@ -684,9 +684,31 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
        << (std::isfinite(cap) ? general(cap, 5) : std::string("none"))
        << (it_capped(options, s.name) ? " (capped analysis)" : "") << " |\n";
   }
-  md << "\nOur runs end at the paper's largest ρ of each system (the presets' last stage), so the ρ range the paper "
-        "shows is our whole run; a rule that cuts a system earlier than the paper's ρ_max shows that the systems' mean "
-        "forces compare differently in our DEM than in the paper's. ";
+  {
+    // Runs that end at the paper's rho_max (a preset's last stage) leave the
+    // rule only the choice of cutting earlier; runs that go on past it (e.g.
+    // --rho-max 0.95) let the rule, not where a run stops, end the range.
+    std::vector<std::string> past, at;
+    for (const auto& s : systems) {
+      const double last = rho(s, s.order.back());
+      const std::string paper = paper_values(s.name).rho_max;
+      if (last > std::stod(paper) + kRangeSlack)
+        past.push_back("`" + s.name + "` to " + fixed(last, 3) + " (the rule: " +
+                       (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) + "; the paper: " + paper +
+                       ")");
+      else
+        at.push_back("`" + s.name + "`");
+    }
+    if (past.empty())
+      md << "\nOur runs end at the paper's largest ρ of each system (the presets' last stage), so the ρ range the paper "
+            "shows is our whole run and the rule can only cut a system earlier; ";
+    else
+      md << "\nOur runs go on past the paper's largest ρ (" << join(past, ", ")
+         << (at.empty() ? std::string() : "; " + join(at, ", ") + (at.size() == 1 ? " ends" : " end") + " at the paper's")
+         << "), so the rule, not where a run stops, decides how far each system is shown under it; ";
+    md << "a rule that cuts a system earlier than the paper's ρ_max shows that the systems' mean forces compare "
+          "differently in our DEM than in the paper's. ";
+  }
   {
     bool mismatch = false;
     for (const auto& s : systems) {
@@ -1169,15 +1191,30 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
       bool overload = false;
       auto add = [&](const System& s) {
         if (s.stopped.empty()) return;
-        std::vector<std::string> each;
+        // Realizations that stopped in the same stage, at the same rho and for
+        // the same cause are one entry (a paper-size ensemble may stop all ten).
+        struct Group {
+          std::string where;
+          std::vector<std::string> realizations, seeds;
+        };
+        std::vector<Group> groups;
         for (const auto& x : s.stopped) {
           const std::string why = x.cause == "overload"  ? "an overload at rest"
                                   : x.cause == "blow-up" ? "an unstable step"
                                                          : "an error";
           overload = overload || x.cause == "overload";
-          each.push_back("realization " + std::to_string(x.realization) + " (seed " + x.seed + ") after stage " +
-                         std::to_string(x.stages - 1) + " at ρ = " + fixed(x.rho, 3) + ", in the stage to ρ = " +
-                         fixed(x.stopped_target_rho, 3) + ": " + why);
+          const std::string where = "after stage " + std::to_string(x.stages - 1) + " at ρ = " + fixed(x.rho, 3) +
+                                    ", in the stage to ρ = " + fixed(x.stopped_target_rho, 3) + ": " + why;
+          auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& e) { return e.where == where; });
+          if (g == groups.end()) g = groups.insert(groups.end(), Group{where, {}, {}});
+          g->realizations.push_back(std::to_string(x.realization));
+          g->seeds.push_back(x.seed);
+        }
+        std::vector<std::string> each;
+        for (const auto& g : groups) {
+          const bool one = g.realizations.size() == 1;
+          each.push_back((one ? "realization " : "realizations ") + join(g.realizations, ", ") +
+                         (one ? " (seed " : " (seeds ") + join(g.seeds, ", ") + ") " + g.where);
         }
         parts.push_back("`" + s.name + "` at " + integer(s.particles) + " particles, " + std::to_string(s.stopped.size()) +
                         " of " + integer(s.realizations) + " (" + join(each, "; ") + ")");
@@ -1308,6 +1345,29 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   }
   else
     md << "The tables carry no CPU time, so no estimate of the full run's cost is given.\n\n";
+  if (cost_known) {
+    // Our realizations are not quite the command's: they may go on past the
+    // paper's rho_max (--rho-max), and the DEM may have stopped some part-way.
+    std::vector<std::string> past, stopped;
+    for (const auto& s : systems) {
+      const double last = rho(s, s.order.back());
+      if (last > std::stod(paper_values(s.name).rho_max) + kRangeSlack)
+        past.push_back("`" + s.name + "` to " + fixed(last, 3));
+      if (!s.stopped.empty())
+        stopped.push_back(std::to_string(s.stopped.size()) + " of " + integer(s.realizations) + " realizations of `" +
+                          s.name + "`");
+    }
+    if (!past.empty() || !stopped.empty()) {
+      md << "**What these times are of.** They are the cost of our runs, not a measurement of the command above";
+      if (!past.empty())
+        md << ": ours go on past the paper's largest ρ (" << join(past, ", ")
+           << "), where that command stops at the paper's";
+      if (!stopped.empty())
+        md << (past.empty() ? ": " : "; ") << "the DEM stopped " << join(stopped, ", ")
+           << " part-way (above), so their times lack the stages after the stop and the refinement of ρ_J";
+      md << ".\n\n";
+    }
+  }
   {
     std::vector<std::string> small, full;
     for (const auto& s : systems)

@@ -12,6 +12,7 @@
 
 #include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/error.hpp"
+#include "format.hpp"
 #include "report.hpp"
 
 namespace forcenet::report {
@@ -247,6 +248,11 @@ System load_system(const SystemInput& input) {
   s.law = s.transitions.text(0, "law");
   s.particles = s.transitions.csv().required(0, "particles");
   s.realizations = s.transitions.csv().required(0, "realizations");
+  for (std::size_t k = 0; k < s.stopped.size(); ++k)
+    if (s.stopped[k].realization < 1 || s.stopped[k].realization > s.realizations)
+      throw InputError((input.dir / "tables" / "stopped.csv").string() + ": line " + std::to_string(k + 2) +
+                       ": realization " + std::to_string(s.stopped[k].realization) + " is not one of the ensemble's " +
+                       integer(s.realizations));
   s.rho_j = s.transitions.csv().required(0, "rho_J");
 
   const auto& rho = s.stages.col("rho");

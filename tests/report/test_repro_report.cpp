@@ -442,6 +442,22 @@ TEST(ReproReport, FmaxIsTheSmallestMaximumAndCutsTheOthers) {
   EXPECT_NE(md.find("| 3d-hertz | 1.2 | 0.630 | 10 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("| 2d-hertz | 1 | 0.900 | 11 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("--mean-force-max 1`"), std::string::npos);  // no cap in the tables: says how to apply it
+  // 2d-linear's last stage (0.900) is past the paper's 0.890; the others end at the paper's rho_max.
+  EXPECT_NE(md.find("Our runs go on past the paper's largest ρ (`2d-linear` to 0.900 (the rule: 0.860; the paper: "
+                    "0.890); `2d-hertz`, `3d-hertz` end at the paper's), so the rule, not where a run stops, decides "
+                    "how far each system is shown under it; a rule that cuts"),
+            std::string::npos)
+      << md;
+  {
+    Synth l = make_linear2d();
+    l.stages = 10;  // to 0.880: every run ends within the paper's range
+    const std::string at = run_report(write_set("fmax-at", make_hertz2d(), l, make_hertz3d()));
+    EXPECT_NE(at.find("Our runs end at the paper's largest ρ of each system (the presets' last stage), so the ρ range "
+                      "the paper shows is our whole run and the rule can only cut a system earlier; a rule that cuts"),
+              std::string::npos)
+        << at;
+    EXPECT_EQ(at.find("Our runs go on past"), std::string::npos);
+  }
 
   // A capped analysis of 2d-hertz with the same cap: the table says so. 3d-hertz's is missing: an error.
   fs::create_directories(set.root / "hc" / "tables");
@@ -766,6 +782,11 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
                     "gives **4.4 h** of CPU time for the three systems, about 2.2 h of wall time"),
             std::string::npos)
       << md.substr(md.find("## Realizations, cost"));
+  EXPECT_NE(md.find("**What these times are of.** They are the cost of our runs, not a measurement of the command "
+                    "above: ours go on past the paper's largest ρ (`2d-linear` to 0.900), where that command stops at "
+                    "the paper's.\n"),
+            std::string::npos)
+      << md.substr(md.find("## Realizations, cost"));
   // A cost.csv without its columns, or with a bad value, is a one-line error naming it.
   std::ofstream(set.root / "d" / "cost.csv") << "realization,cpu_seconds\n1,5\n";
   run_report(set, &err, &code);
@@ -831,6 +852,24 @@ TEST(ReproReport, RealizationsTheDemStoppedAreNamed) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("An overload is a contact squeezed past the overlap limit"), std::string::npos) << md;
+  // Realizations that stopped alike are one entry, in the order they first appear.
+  t.add_row({"3", "13", "20", "0.90000004", "20", "0.920000", "overload"});
+  t.add_row({"4", "14", "21", "0.92000003", "21", "0.940000", "overload"});
+  t.add_row({"1", "11", "20", "0.90000004", "20", "0.920000", "blow-up"});
+  write_table(set.root / "l" / "tables" / "stopped.csv", t);
+  md = run_report(set, &err, &code);
+  ASSERT_EQ(code, 0) << err;
+  EXPECT_NE(md.find(" particles, 4 of 4 ("), std::string::npos) << md;
+  EXPECT_NE(md.find("; the DEM stopped 4 of 4 realizations of `2d-linear` part-way (above), so their times lack the "
+                    "stages after the stop and the refinement of ρ_J.\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("(realizations 2, 4 (seeds 2, 14) after stage 20 at ρ = 0.920, in the stage to ρ = 0.940: an "
+                    "overload at rest; realization 3 (seed 13) after stage 19 at ρ = 0.900, in the stage to ρ = "
+                    "0.920: an overload at rest; realization 1 (seed 11) after stage 19 at ρ = 0.900, in the stage "
+                    "to ρ = 0.920: an unstable step)"),
+            std::string::npos)
+      << md;
   fs::remove(set.root / "l" / "tables" / "stopped.csv");
   md = run_report(set, &err, &code);
   ASSERT_EQ(code, 0) << err;
@@ -840,6 +879,13 @@ TEST(ReproReport, RealizationsTheDemStoppedAreNamed) {
   md = run_report(set, &err, &code);
   EXPECT_NE(code, 0);
   EXPECT_NE(err.find("stopped.csv"), std::string::npos) << err;
+  // A realization the ensemble does not have (it has 4).
+  std::ofstream(set.root / "l" / "tables" / "stopped.csv")
+      << "realization,seed,stages,rho,stopped_stage,stopped_target_rho,cause\n2,2,21,0.92,21,0.94,overload\n"
+         "5,5,21,0.92,21,0.94,overload\n";
+  md = run_report(set, &err, &code);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(err.find("stopped.csv: line 3: realization 5 is not one of the ensemble's 4"), std::string::npos) << err;
 }
 
 // The analysing binary of each system's tables (tables/analysis.txt `build`),
