@@ -1266,6 +1266,14 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
   double full_cost = 0, full_cost_window = 0;
   bool cost_known = true, window_known = true;
   std::vector<std::string> estimated_from_cpu;  // the systems whose realizations have a measured CPU
+  // A refinement set with runs of its own (not a system's directory): the
+  // same seeds again, for a system whose runs never reached their refinement.
+  // Its measured CPU per realization belongs to that system's cost.
+  auto own_set = [&](const System& s) -> const RefinedRhoJ* {
+    for (const auto& r : refined)
+      if (r.name == s.name && r.particles == s.particles && r.dir != s.dir && r.cost.measured_runs() > 0) return &r;
+    return nullptr;
+  };
   for (const auto& s : systems) {
     const double cpu = s.transitions.at_or_nan(0, "cpu_seconds");
     const double wall = s.transitions.at_or_nan(0, "wall_seconds");
@@ -1281,7 +1289,8 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     // one, else the stages' compute time and the refinement's estimate.
     const double measured = s.cost.measured_per_run();
     if (std::isfinite(measured)) estimated_from_cpu.push_back(s.name);
-    const double one = std::isfinite(measured) ? measured : per + refine_time_per(s);
+    double one = std::isfinite(measured) ? measured : per + refine_time_per(s);
+    if (const auto* r = own_set(s)) one += r->cost.measured_per_run();
     if (std::isfinite(one)) {
       const double by_particles = one * (paper_values(s.name).particles / s.particles) * kPaperRealizations;
       full_cost += by_particles;
@@ -1294,6 +1303,25 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     }
   }
   md << "\n" << cost_of_steps(systems);
+  {
+    std::vector<std::string> sets;
+    for (const auto& s : systems)
+      if (const auto* r = own_set(s)) {
+        const auto& c = r->cost;
+        std::string how = c.measured_runs() < c.runs ? integer(static_cast<double>(c.measured_runs())) + " of " +
+                                                           integer(static_cast<double>(c.runs)) + " realizations"
+                                                     : std::string();
+        if (c.sampled_runs > 0) how += std::string(how.empty() ? "" : ", ") + "sampled";
+        sets.push_back("`" + s.name + "`'s (" + r->dir.generic_string() + ", " + integer(r->realizations) +
+                       " realizations" + (std::isfinite(r->rho_max) ? " to ρ " + fixed(r->rho_max, 2) : std::string()) +
+                       ") " + hours(c.measured_per_run()) +
+                       " per realization" + (how.empty() ? "" : " (" + how + ")"));
+      }
+    if (!sets.empty())
+      md << "The refinement set of a system whose runs the DEM stopped before their refinement ran the same seeds "
+            "again, each with the refinement; its workers' measured CPU: "
+         << join(sets, "; ") << ". The cost below adds it to that system's, per realization.\n\n";
+  }
   // The docs test runs every sh block (docs/README.md, "Examples that run"):
   // these take hours or rewrite this page, so each is marked as a fragment.
   md << "The data on this page were made by:\n\n<!-- fragment: CPU hours of DEM runs -->\n```sh\n";

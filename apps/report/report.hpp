@@ -138,6 +138,8 @@ struct RefinedRhoJ {
   std::string name;
   std::filesystem::path dir;
   double particles = 0, realizations = 0;   // of the ensemble (transitions.csv)
+  double rho_max = 0;                       // its runs' last target (transitions.csv; NaN without the column)
+  System::Cost cost;                        // of its own realizations (run-rr/stages.csv, refine.csv, cpu.txt, cost.csv)
   std::size_t rows = 0, refined = 0, unresolved = 0;  // realizations listed, with sub-stages, not jammed by the upper stage
   double step = 0;
   double bracket_lo = 0, bracket_hi = 0;    // the widest stage bracket

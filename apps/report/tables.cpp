@@ -159,6 +159,33 @@ void add_stage_cost(System::Cost& cost, const Table& stages) {
   }
 }
 
+// One realization's cost: its stage and sub-stage steps and times, and its
+// workers' CPU from run-rr/cpu.txt, else from the sampled CPU of cost.csv.
+void add_run_cost(System::Cost& cost, const fs::path& run, const Table& stages, const std::map<int, double>& sampled) {
+  add_stage_cost(cost, stages);
+  if (fs::exists(run / "refine.csv")) {
+    cost.refine_steps += dem_steps(Table(io::read_csv_table(run / "refine.csv")));
+    ++cost.refine_runs;
+  }
+  if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
+    cost.cpu_seconds += cpu->cpu_seconds;
+    ++cost.cpu_runs;
+  } else if (const auto it = sampled.find(realization_of(run)); it != sampled.end()) {
+    cost.sampled_seconds += it->second;
+    ++cost.sampled_runs;
+  }
+}
+
+// The run-rr folders of an ensemble directory, sorted.
+std::vector<fs::path> run_dirs(const fs::path& dir) {
+  std::vector<fs::path> runs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind("run-", 0) == 0) runs.push_back(e.path());
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
+
 }  // namespace
 
 System load_system(const SystemInput& input) {
@@ -178,29 +205,13 @@ System load_system(const SystemInput& input) {
   // The realizations' own stage logs, for what the tables do not carry (wall
   // contacts), and the builds their run.txt name.
   {
-    std::vector<fs::path> runs;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(input.dir, ec))
-      if (e.path().filename().string().rfind("run-", 0) == 0) runs.push_back(e.path());
-    std::sort(runs.begin(), runs.end());
     const std::map<int, double> sampled = sampled_cpu(input.dir / "cost.csv");
-    for (const auto& run : runs) {
+    for (const auto& run : run_dirs(input.dir)) {
       if (fs::exists(run / "stages.csv")) {
         Table t(io::read_csv_table(run / "stages.csv"));
         require_columns(t, {"stage", "contacts", "wall_contacts"});
-        add_stage_cost(s.cost, t);
+        add_run_cost(s.cost, run, t, sampled);
         s.run_stages.push_back(std::move(t));
-        if (fs::exists(run / "refine.csv")) {
-          s.cost.refine_steps += dem_steps(Table(io::read_csv_table(run / "refine.csv")));
-          ++s.cost.refine_runs;
-        }
-        if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
-          s.cost.cpu_seconds += cpu->cpu_seconds;
-          ++s.cost.cpu_runs;
-        } else if (const auto it = sampled.find(realization_of(run)); it != sampled.end()) {
-          s.cost.sampled_seconds += it->second;
-          ++s.cost.sampled_runs;
-        }
       }
       if (fs::exists(run / "run.txt")) merge_builds(s.builds, run_builds(run / "run.txt", s.builds_missing));
     }
@@ -298,6 +309,12 @@ RefinedRhoJ load_refined(const SystemInput& input) {
                      input.name + "'");
   out.particles = tr.csv().required(0, "particles");
   out.realizations = tr.csv().required(0, "realizations");
+  out.rho_max = tr.at_or_nan(0, "rho_max");
+  {
+    const std::map<int, double> sampled = sampled_cpu(input.dir / "cost.csv");
+    for (const auto& run : run_dirs(input.dir))
+      if (fs::exists(run / "stages.csv")) add_run_cost(out.cost, run, Table(io::read_csv_table(run / "stages.csv")), sampled);
+  }
   const Table t(read_required(input.dir, "refine.csv"));
   require_columns(t, {"realization", "refined", "refine_step", "lo_rho", "hi_rho", "lo_Z", "hi_Z", "resolved",
                       "refined_lo", "refined_hi", "rho_J", "fine_jammed", "fine_lo", "fine_rho_J"});

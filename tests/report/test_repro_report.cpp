@@ -726,6 +726,11 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
   EXPECT_NE(err.find("run-02/cpu.txt:2: not a CPU time in seconds"), std::string::npos) << err;
 }
 
+namespace {
+void write_refined(const fs::path& dir, const std::string& preset, int particles, const std::vector<double>& rho_j,
+                   double lo, double hi);
+}  // namespace
+
 // A realization without run-rr/cpu.txt (a compress-demo older than it) gets
 // its CPU from the ensemble's cost.csv where the sampler saw it whole
 // (apps/bench/realization_cost.sh, cpu_source "sampled"); with every system
@@ -787,6 +792,33 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
                     "the paper's.\n"),
             std::string::npos)
       << md.substr(md.find("## Realizations, cost"));
+  {
+    // A refinement set with runs of its own (the same seeds again, for a
+    // system whose runs the DEM stopped before their refinement): its measured
+    // CPU is named and added to its system's.
+    const fs::path dir = set.root / "refined-l";
+    write_refined(dir, "2d-linear", 2000, {0.785, 0.79}, 0.78, 0.80);
+    for (const char* run : {"run-01", "run-02"}) {
+      fs::create_directories(dir / run);
+      CsvTable st({"stage", "contacts", "wall_contacts", "compression_steps", "relaxation_steps", "wall_seconds"});
+      st.add_row({"0", "10", "0", "100000", "900000", "1000"});
+      write_table(dir / run / "stages.csv", st);
+    }
+    std::ofstream(dir / "cost.csv") << header << "1,100000,900000,6,0,0,1,30,sampled\n2,100000,900000,6,0,0,1,30,sampled\n";
+    Set with = set;
+    with.args += " --refined 2d-linear=" + shell_quote(dir.string());
+    const std::string md2 = run_report(with, &err, &code);
+    ASSERT_EQ(code, 0) << err;
+    EXPECT_NE(md2.find("its workers' measured CPU: `2d-linear`'s (" + dir.generic_string() +
+                       ", 2 realizations) 30 s per realization (sampled). The cost below adds it to that system's, per "
+                       "realization."),
+              std::string::npos)
+        << md2.substr(md2.find("## Realizations, cost"));
+    // 20 x (75 s + (120 s + 30 s) + 600 s) = 4.58 h of CPU, 2.29 h of wall time on two cores.
+    EXPECT_NE(md2.find("gives **4.6 h** of CPU time for the three systems, about 2.3 h of wall time"), std::string::npos)
+        << md2.substr(md2.find("## Realizations, cost"));
+    EXPECT_EQ(md.find("The refinement set of a system"), std::string::npos);  // without the set
+  }
   // A cost.csv without its columns, or with a bad value, is a one-line error naming it.
   std::ofstream(set.root / "d" / "cost.csv") << "realization,cpu_seconds\n1,5\n";
   run_report(set, &err, &code);
