@@ -1151,8 +1151,15 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
           "at the paper's time step in dense packings; the damping of every contact is capped (damping limit). In dense "
           "2D states the cap acts on nearly every contact, so the relaxation dynamics there is the cap's; the relaxed "
           "end states are what the snapshots record.\n";
-    md << "- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); the small presets use "
-          "shorter windows (below).";
+    {
+      bool shorter = false;
+      for (const auto& s : systems) {
+        const double w = get_number(s.run, "relax_window");
+        shorter = shorter || (std::isfinite(w) && w < kPaperRelaxWindow);
+      }
+      md << "- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); "
+         << (shorter ? "the small presets use shorter windows (below)." : "so do ours (below).");
+    }
     {
       // Whether every stage met the kinetic-energy criterion before the cap of
       // 40 windows (stages.csv `relaxed`), where the realizations' logs say.
@@ -1235,12 +1242,29 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     }
     bool walls = false;
     for (const auto& s : systems) walls = walls || !s.run_stages.empty();
-    md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; compare "
-          "ρ_J above"
-       << (walls ? ", and \"Contacts with the walls\" for the share of particles at a wall and the contact number "
-                   "with wall contacts counted"
-                 : "")
-       << ".\n\n";
+    const std::string walls_ref = walls ? ", and \"Contacts with the walls\" for the share of particles at a wall and "
+                                          "the contact number with wall contacts counted"
+                                        : "";
+    for (const auto& s : systems) {
+      if (s.dim != 3) continue;
+      if (s.particles < paper_values(s.name).particles) {
+        md << "- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system; "
+              "compare ρ_J above"
+           << walls_ref << ".\n";
+        continue;
+      }
+      // At the paper's size: how far ours is from the paper's, and the smaller box beside it.
+      md << "- **3D jamming.** At the paper's size (" << integer(s.particles) << " spheres) ours jam at ρ_J = "
+         << fixed(s.rho_j, 3)
+         << (s.rho_j_refined ? " (refined: " + fixed(*s.rho_j_refined, 4) + ")" : std::string()) << " against the paper's "
+         << paper_values(s.name).rho_j << " (*paper*)";
+      for (const auto& c : checks)
+        if (c.name == s.name && c.particles < s.particles)
+          md << "; the " << integer(c.particles) << "-sphere size check jams at " << fixed(c.rho_j, 3)
+             << ", in a box whose walls hold more of its spheres";
+      md << (walls ? " (\"Contacts with the walls\" gives the share of particles at a wall)" : "") << ".\n";
+    }
+    md << "\n";
     md << "The DEM parameters of realization 1 of each system (`run-01/run.txt`):\n\n";
     md << "| system | integrator | dt (τ_c) | zero-force rule | μ | damping limit | relaxation window (steps) | γ_n |\n"
           "|---|---|---|---|---|---|---|---|\n";

@@ -442,6 +442,10 @@ TEST(ReproReport, FmaxIsTheSmallestMaximumAndCutsTheOthers) {
   EXPECT_NE(md.find("| 3d-hertz | 1.2 | 0.630 | 10 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("| 2d-hertz | 1 | 0.900 | 11 of 11 |"), std::string::npos);
   EXPECT_NE(md.find("--mean-force-max 1`"), std::string::npos);  // no cap in the tables: says how to apply it
+  // Small systems: shorter windows, and the small box's early 3D jamming.
+  EXPECT_NE(md.find("; the small presets use shorter windows (below)."), std::string::npos);
+  EXPECT_NE(md.find("- **3D jamming.** Frictional spheres in a small walled box jam earlier than the paper's 3D system"),
+            std::string::npos);
   // 2d-linear's last stage (0.900) is past the paper's 0.890; the others end at the paper's rho_max.
   EXPECT_NE(md.find("Our runs go on past the paper's largest ρ (`2d-linear` to 0.900 (the rule: 0.860; the paper: "
                     "0.890); `2d-hertz`, `3d-hertz` end at the paper's), so the rule, not where a run stops, decides "
@@ -782,6 +786,13 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
                       "realization (sampled), 3d-hertz 10.0 min per realization (sampled)."),
             std::string::npos)
       << para;
+  // Every system at the paper's size and window: the DEM section says so.
+  EXPECT_NE(md.find("- **Relaxation windows.** The paper relaxes in windows of 1.5 × 10^5 steps (*paper*); so do ours "
+                    "(below)."),
+            std::string::npos);
+  EXPECT_NE(md.find("- **3D jamming.** At the paper's size (4000 spheres) ours jam at ρ_J = 0.550 against the paper's "
+                    "0.57 (*paper*) (\"Contacts with the walls\" gives the share of particles at a wall)."),
+            std::string::npos);
   // 20 x (75 s + 120 s + 600 s) = 4.42 h of CPU, 2.21 h of wall time on two cores.
   EXPECT_NE(md.find("**Its cost**, from ours: the workers' measured CPU per realization above, times 20 realizations, "
                     "gives **4.4 h** of CPU time for the three systems, about 2.2 h of wall time"),
