@@ -105,12 +105,28 @@ tally() {
     esac
   done
 }
-# done_of DIR N: "K of N done[, M stopped by the DEM][, F failed otherwise]".
+# under_way DIR: the realizations running now (progress.txt says running and
+# its pid is alive), each with its stage, phase and rho, for --list.
+under_way() {
+  local r pid out=()
+  for r in "$1"/run-*/progress.txt; do
+    [ -f "$r" ] || continue
+    [ "$(sed -n 's/^state = //p' "$r" | tail -n 1)" = running ] || continue
+    pid=$(sed -n 's/^pid = //p' "$r" | tail -n 1)
+    { [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; } || continue
+    out+=("$(basename "$(dirname "$r")") at stage $(sed -n 's/^stage = //p' "$r" | tail -n 1) ($(sed -n 's/^phase = //p' "$r" | tail -n 1)), rho $(sed -n 's/^rho = //p' "$r" | tail -n 1)")
+  done
+  [ ${#out[@]} = 0 ] && return 0
+  local IFS='|'
+  printf '; under way: %s' "${out[*]}" | sed 's/|/; /g'
+}
+# done_of DIR N: "K of N done[, M stopped by the DEM][, F failed otherwise][; under way: ...]".
 done_of() {
   tally "$1"
   printf '%s of %s done' "$n_done" "$2"
   [ "$n_dem" = 0 ] || printf ', %s stopped by the DEM' "$n_dem"
   [ "$n_failed" = 0 ] || printf ', %s failed otherwise' "$n_failed"
+  under_way "$1"
 }
 # settled DIR N: every one of the N realizations finished or was stopped by the
 # DEM, and at least one was stopped: running the binary again would only repeat

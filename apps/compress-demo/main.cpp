@@ -181,9 +181,9 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
         if (const int sig = pending_stop_signal()) throw Stopped{sig};
         status.stage = p.stage;
         status.target_rho = p.target_rho;
-        status.phase = p.relaxing ? "relaxing, window " + std::to_string(p.window) : std::string("compressing");
+        status.phase = compress_demo::progress_phase(p.sub_stage, p.relaxing, p.window);
         status.step = p.step;
-        status.rho = sim.packing_fraction();
+        status.rho = p.rho;
         status.steps_per_second = rate(first_step);
         status.seconds_left =
             time_left.seconds(box_side(), p.target_rho, p.relaxing ? p.window : 0, false, p.step, log.elapsed());

@@ -22,6 +22,15 @@ struct RunStatus {
   std::optional<double> steps_per_second, seconds_left;
 };
 
+// The phase a progress record names: in a main stage "compressing" or
+// "relaxing, window W"; while the refinement of rho_J runs its copies, the
+// same after "refining rho_J, sub-stage J: " (its target_rho and rho are then
+// the copy's, its stage the bracket's upper one).
+inline std::string progress_phase(std::size_t sub_stage, bool relaxing, std::uint32_t window) {
+  const std::string what = relaxing ? "relaxing, window " + std::to_string(window) : std::string("compressing");
+  return sub_stage == 0 ? what : "refining rho_J, sub-stage " + std::to_string(sub_stage) + ": " + what;
+}
+
 class RunLog {
 public:
   // Writes the first record at once. interval: seconds between rewrites.

@@ -170,6 +170,7 @@ StageResult CompressionProtocol<D>::advance(Simulation<D>& sim, Real target, std
       if (!progress_) return;
       at.step = sim.step_count();
       at.stage_steps = at.step - step0;
+      at.rho = sim.packing_fraction();
       progress_(at);
     };
     report();

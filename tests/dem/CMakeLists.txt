@@ -62,6 +62,7 @@ if(TARGET compress-demo)
   forcenet_add_test(compress_demo_progress_tests SOURCES test_compress_demo_progress.cpp)
   target_compile_definitions(compress_demo_progress_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
   add_dependencies(compress_demo_progress_tests compress-demo)
+  target_include_directories(compress_demo_progress_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/compress-demo)
 endif()
 
 # compress-demo's time left (apps/compress-demo/eta.cpp) on synthetic stage

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "run_log.hpp"
 #include "run_command.hpp"
 
 extern char** environ;
@@ -130,6 +131,15 @@ TEST(CompressDemoProgress, KillWithoutWarningLeavesRunningWithThePid) {
   EXPECT_GE(std::stoi(kv.at("stage")), 2);
   EXPECT_NE(kv.at("phase"), "");
   fs::remove_all(dir);
+}
+
+// While the refinement of rho_J runs its copies, the phase says so (the
+// record's target_rho and rho are the copy's then, not the main run's).
+TEST(CompressDemoProgress, PhaseNamesTheRefinementsSubStage) {
+  EXPECT_EQ(compress_demo::progress_phase(0, false, 0), "compressing");
+  EXPECT_EQ(compress_demo::progress_phase(0, true, 3), "relaxing, window 3");
+  EXPECT_EQ(compress_demo::progress_phase(2, false, 0), "refining rho_J, sub-stage 2: compressing");
+  EXPECT_EQ(compress_demo::progress_phase(5, true, 1), "refining rho_J, sub-stage 5: relaxing, window 1");
 }
 
 TEST(CompressDemoProgress, StopAfterAndFailuresAreRecorded) {

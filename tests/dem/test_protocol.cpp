@@ -309,6 +309,38 @@ TEST(DemRefinement, KnownBracketRefinedInside) {
   EXPECT_EQ(csv.rfind("sub_stage,kind,target_rho,rho,Z,jammed,", 0), 0u);
 }
 
+// The progress records name the sub-stage under way and its copy's packing
+// fraction, not the main run's (which sits at its last stage meanwhile).
+TEST(DemRefinement, ProgressReportsTheCopyUnderWay) {
+  const Tiny t = refined_tiny(5, 0.01);
+  CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+  std::vector<ProtocolProgress> seen;
+  proto.set_progress([&](const ProtocolProgress& p) { seen.push_back(p); }, 500);
+  std::vector<StageResult> stages;
+  while (!proto.done()) stages.push_back(proto.run_stage());
+  const Refinement& f = proto.refinement();
+  ASSERT_TRUE(f.done) << f.note;
+  std::size_t main = 0, refining = 0;
+  for (const auto& p : seen) {
+    if (p.sub_stage == 0) {
+      ++main;
+      ASSERT_LT(p.stage, stages.size());
+      // A main stage's record lies between the stage before and its own end.
+      EXPECT_LE(p.rho, stages[p.stage].rho + 1e-12);
+      if (p.stage > 0) EXPECT_GE(p.rho, stages[p.stage - 1].rho - 1e-12);
+    } else {
+      ++refining;
+      // A copy starts at the bracket's lower stage and goes no further than a
+      // stage spacing past the upper one; the main run ended at its last stage.
+      EXPECT_GE(p.rho, f.lo_rho - 1e-12);
+      EXPECT_LE(p.rho, std::min(f.hi_rho + t.protocol.delta_rho, stages.back().rho) + 1e-9);
+      EXPECT_LT(p.rho, stages.back().rho) << "a refinement record carries the main run's rho";
+    }
+  }
+  EXPECT_GT(main, 0u);
+  EXPECT_GT(refining, 0u);
+}
+
 TEST(DemRefinement, MainTrajectoryUnchangedBitForBit) {
   const RunOut off = run_all(refined_tiny(5, 0));
   const RunOut on = run_all(refined_tiny(5, 0.01));

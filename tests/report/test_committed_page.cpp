@@ -4,6 +4,7 @@
 // page edited by hand, data changed without regenerating the page, or a
 // command on the page that no longer reproduces it all fail here.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -263,11 +264,20 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                                                            "the simulation blew up"
                                                          : "finished");
   }
+  // A realization running now (its pid alive: this test's) is listed with where it is;
+  // one whose process is gone (killed without warning) is not.
+  for (const auto& [run, pid] : {std::pair{"run-05", std::to_string(::getpid())}, std::pair{"run-06", std::string("999999999")}}) {
+    fs::create_directories(runs / "ens-2d-hertz-small" / run);
+    std::ofstream(runs / "ens-2d-hertz-small" / run / "progress.txt")
+        << "# compress-demo progress\nstate = running\npid = " << pid
+        << "\nstage = 12\ntarget_rho = 0.74\nphase = relaxing, window 2\nrho = 0.740000\n";
+  }
   const std::string settled_runs = demo + " --runs long-runs-settled-test small";
   const auto counted = run_command(script + " " + settled_runs + " --list");
   EXPECT_EQ(counted.exit_code, 0) << counted.err;
   for (const char* want : {"(19 of 20 done, 1 stopped by the DEM)\n",
-                           "(18 of 20 done, 1 stopped by the DEM, 1 failed otherwise)\n", "(0 of 20 done)\n"})
+                           "(18 of 20 done, 1 stopped by the DEM, 1 failed otherwise)\n",
+                           "(0 of 20 done; under way: run-05 at stage 12 (relaxing, window 2), rho 0.740000)\n"})
     EXPECT_NE(counted.err.find(want), std::string::npos) << want << " in\n" << counted.err;
   const auto skipped = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test small");
   EXPECT_EQ(skipped.exit_code, 1) << skipped.err;

@@ -143,6 +143,7 @@ struct ProtocolProgress {
   std::uint32_t window = 0;        // while relaxing: the window under way (1-based)
   std::uint64_t step = 0;          // total steps so far
   std::uint64_t stage_steps = 0;   // steps of this stage so far
+  Real rho = 0;                    // packing fraction now, of the copy under way while refining
 };
 
 template <int D>
