@@ -445,22 +445,35 @@ TEST(DocsIndex, ReadmeReproductionSummaryIsThePages) {
   }
   EXPECT_EQ(systems, 3u);
 
-  // "2d-hertz at 500 disks makes F1 and F3 hold"
-  static const std::regex readme_size(R"(([23]d-[a-z]+) at (\d+) (?:disks|spheres) makes (F\d+)(?: and (F\d+))? (hold|fail))");
+  // "2d-hertz at 500 disks makes F1 and F3 hold", or with both directions
+  // "2d-hertz at 500 disks makes F1 hold and F3 fail": every verdict that the
+  // size check changes, and a clause for every size check that changes one.
+  static const std::regex readme_size(
+      R"(([23]d-[a-z]+) at (\d+) (?:disks|spheres) makes ((?:F\d+(?: and F\d+)* (?:hold|fail))(?: and F\d+(?: and F\d+)* (?:hold|fail))*))");
+  static const std::regex group(R"((F\d+(?: and F\d+)*) (hold|fail))");
+  static const std::regex finding(R"(F\d+)");
   std::size_t checks = 0;
   for (std::sregex_iterator m(readme.begin(), readme.end(), readme_size), end; m != end; ++m, ++checks) {
     const std::regex row("\\| " + (*m)[1].str() + " at " + (*m)[2].str() + " particles \\([^|]*\\| ([^|\\n]*) \\|");
     const std::string changes = one(page, row, 1, (*m)[1].str() + " size row");
-    std::vector<std::string> named{(*m)[3]};
-    if ((*m)[4].matched) named.push_back((*m)[4]);
-    const std::string verdict = (*m)[5] == "hold" ? "**holds**" : "**does not hold**";
-    for (const auto& f : named)
-      EXPECT_TRUE(std::regex_search(changes, std::regex(f + ": [a-z ]+ → " + std::regex_replace(verdict, std::regex("\\*"), "\\*"))))
-          << f << " in: " << changes;
-    EXPECT_EQ(static_cast<std::size_t>(std::count(changes.begin(), changes.end(), ';')) + 1, named.size())
+    const std::string clause = (*m)[3];
+    std::size_t named = 0;
+    for (std::sregex_iterator g(clause.begin(), clause.end(), group); g != end; ++g) {
+      const std::string ids = (*g)[1];
+      const std::string verdict = (*g)[2] == "hold" ? "\\*\\*holds\\*\\*" : "\\*\\*does not hold\\*\\*";
+      for (std::sregex_iterator f(ids.begin(), ids.end(), finding); f != end; ++f, ++named)
+        EXPECT_TRUE(std::regex_search(changes, std::regex(f->str() + ": [a-z ]+ → " + verdict)))
+            << f->str() << " in: " << changes;
+    }
+    EXPECT_EQ(static_cast<std::size_t>(std::count(changes.begin(), changes.end(), ';')) + 1, named)
         << "the README names every verdict that changes: " << changes;
   }
-  EXPECT_EQ(checks, 3u);
+  // As many clauses as the page has size checks that change a verdict.
+  static const std::regex changing_row(R"(\| [23]d-[a-z]+ at \d+ particles \([^|]*\| (F\d+: [^|\n]*) \|)");
+  const auto rows = static_cast<std::size_t>(
+      std::distance(std::sregex_iterator(page.begin(), page.end(), changing_row), std::sregex_iterator()));
+  EXPECT_GT(rows, 0u);
+  EXPECT_EQ(checks, rows);
 
   // The Fig. 6 caption (docs/how-to-reproduce.md) states F3's verdict as the page does.
   const std::string f3 = one(page, std::regex(R"(\| F3 \| [^|]* \| \*\*([a-z ]+)\*\* \|)"), 1, "F3 row");
