@@ -205,6 +205,7 @@ Judgement b1_larger_3d(const std::vector<System>& v, const Criteria&) {
   ev.columns = {"system", "ρ_max shown", "B1/N there", "3D larger by > 2 se"};
   ev.rows.push_back({"3d-hertz", fixed(rho(d3, t3), 3), pm(b3, s3, 4), ""});
   bool all = true;
+  std::vector<std::string> short_of;
   for (const char* n : {"2d-hertz", "2d-linear"}) {
     const System& s = *find(v, n);
     if (s.shown.empty()) return missing_tables(std::string(n) + " (no shown stage)");
@@ -213,10 +214,16 @@ Judgement b1_larger_3d(const std::vector<System>& v, const Criteria&) {
     const double tol = 2 * combine_se(s3, se);
     const bool larger = b3 - b > (std::isfinite(tol) ? tol : 0);
     all = all && larger;
+    if (!larger)
+      short_of.push_back(std::string(n) + "'s " + fixed(b, 4) + " at ρ = " + fixed(rho(s, t), 3) + " (difference " +
+                         fixed(b3 - b, 4) + ", twice the combined standard error " + fixed(tol, 4) + ")");
     ev.rows.push_back({n, fixed(rho(s, t), 3), pm(b, se, 4), yes_no(larger)});
   }
   j.verdict = all ? Verdict::holds : Verdict::fails;
-  if (!all) j.reason = "the 3D packing is compared at its own ρ_max; with fewer spheres per wall area the loops per particle differ.";
+  if (!all)
+    j.reason = "B1/N of 3d-hertz at its largest shown ρ (" + fixed(b3, 4) + " at ρ = " + fixed(rho(d3, t3), 3) +
+               ") is not above " + join(short_of, " nor ") +
+               " by the margin: each system is compared at its own largest shown ρ, which the range rule sets.";
   return j;
 }
 
@@ -808,10 +815,19 @@ Judgement percolating_small_large_threshold(const std::vector<System>& v, const 
     return j;
   }
   bool ok = mean[0] < c.small_cluster;
+  std::vector<std::string> why;
+  if (!ok) why.push_back("not below " + fixed(c.small_cluster, 2));
+  const char* names[3] = {"3d-hertz", "2d-hertz", "2d-linear"};
   for (int q = 1; q < 3; ++q)
-    if (count[q] > 0) ok = ok && mean[0] < 0.5 * mean[q];
+    if (count[q] > 0 && !(mean[0] < 0.5 * mean[q])) {
+      ok = false;
+      why.push_back("not below half of " + std::string(names[q]) + "'s " + fixed(mean[q], 3));
+    }
   j.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) j.reason = "few strong-force paths span a small box; the share of particles on them depends on the box size.";
+  if (!ok)
+    j.reason = "3d-hertz's percolating cluster at F_th > 2 holds " + fixed(mean[0], 3) +
+               " of the spheres on average over " + std::to_string(count[0]) + " (stage, threshold) entries: " +
+               join(why, ", and ") + ".";
   return j;
 }
 
@@ -1046,7 +1062,36 @@ Judgement tp_sharper_3d(const std::vector<System>& v, const Criteria& c) {
   bool ok = true;
   for (int k = 0; k < 2; ++k) ok = ok && sl[0][k] > sl[1][k] && sl[0][k] > sl[2][k];
   j.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) j.reason = "the 3D jamming transition of a 500-sphere box is spread over several stages (see the tanh width).";
+  if (!ok) {
+    // Which slope misses, against which system, and how wide each jump is
+    // (the tanh width of Z_all, transitions.csv rho_J_width): a secant over
+    // the same window sees less of a wider rise.
+    const char* names[3] = {"3d-hertz", "2d-hertz", "2d-linear"};
+    std::vector<std::string> misses;
+    for (int k = 0; k < 2; ++k) {
+      std::vector<std::string> above;
+      for (int q = 1; q < 3; ++q)
+        if (!(sl[0][k] > sl[q][k])) above.push_back(std::string(names[q]) + "'s (" + fixed(sl[q][k], 2) + ")");
+      if (!above.empty())
+        misses.push_back("dTP" + std::to_string(k) + "/N/dρ of 3d-hertz (" + fixed(sl[0][k], 2) + ") is not above " +
+                         join(above, " nor "));
+    }
+    j.reason = join(misses, "; ") + ".";
+    double w[3];
+    bool widths = true;
+    for (int q = 0; q < 3; ++q) {
+      w[q] = find(v, names[q])->transitions.at_or_nan(0, "rho_J_width");
+      widths = widths && std::isfinite(w[q]);
+    }
+    if (widths) {
+      j.reason += " The tanh width of Z_all (transitions.csv `rho_J_width`) is " + fixed(w[0], 3) + " in 3d-hertz, " +
+                  fixed(w[1], 3) + " in 2d-hertz and " + fixed(w[2], 3) + " in 2d-linear";
+      j.reason += w[0] > w[1] && w[0] > w[2]
+                      ? ": the 3D jump is the widest, so the same window of ±" + fixed(c.near, 2) +
+                            " around ρ_J holds less of its rise."
+                      : ": the 3D jump is not the widest, so the smaller slope is in the rise itself.";
+    }
+  }
   return j;
 }
 
@@ -1067,18 +1112,30 @@ Judgement percolation_at_jamming(const std::vector<System>& v, const Criteria& c
   Evidence& ev = j.evidence;
   ev.columns = {"system", "ρ_J", "ρ_p first", "ρ_p stable", "percolating below (ρ)", "not percolating above (ρ)"};
   bool ok = true, measurable = !v.empty();
+  std::vector<std::string> early, late;  // measured: where each system breaks the rule, and its Z_all there
   for (const auto& s : v) {
     std::string below, above;
     std::size_t n_below = 0, n_above = 0;
     for (std::size_t r : s.shown) {
       const double x = rho(s, r), share = s.stages.at(r, "percolating_share");
       const bool perc = std::isfinite(share) && share >= 0.5;
+      const double z = s.stages.has("Z_all") ? s.stages.at(r, "Z_all") : nan;
+      const std::string where = s.name + " at ρ = " + fixed(x, 3) + " (" + fixed(s.rho_j - x, 3) + " " +
+                                (x < s.rho_j ? "under" : "over") + " ρ_J = " + fixed(s.rho_j, 3) + ", " +
+                                fixed(100 * share, 0) + " % of its realizations percolating" +
+                                (std::isfinite(z) ? ", Z_all " + fixed(z, 2) : std::string()) + ")";
       if (x < s.rho_j - c.below_gap) {
         ++n_below;
-        if (perc) below += (below.empty() ? "" : ", ") + fixed(x, 3);
+        if (perc) {
+          below += (below.empty() ? "" : ", ") + fixed(x, 3);
+          early.push_back(where);
+        }
       } else if (x > s.rho_j + c.below_gap) {
         ++n_above;
-        if (!perc) above += (above.empty() ? "" : ", ") + fixed(x, 3);
+        if (!perc) {
+          above += (above.empty() ? "" : ", ") + fixed(x, 3);
+          late.push_back(where);
+        }
       }
     }
     if (n_below == 0 || n_above == 0) measurable = false;
@@ -1092,9 +1149,13 @@ Judgement percolation_at_jamming(const std::vector<System>& v, const Criteria& c
     j.reason = "a system has no shown stage on one side of ρ_J.";
   } else {
     j.verdict = ok ? Verdict::holds : Verdict::fails;
-    if (!ok)
-      j.reason = "ρ_J is the inflection of a tanh fit between stages Δρ = 0.02 apart, and in a small box a "
-                 "cluster can span the walls before the contact number has risen.";
+    if (!ok) {
+      if (!early.empty())
+        j.reason = "the network spans the box before ρ_J: " + join(early, "; ") +
+                   ". A spanning path needs few contacts, so it can form before the contact number jumps.";
+      if (!late.empty())
+        j.reason += std::string(early.empty() ? "" : " ") + "No spanning cluster past ρ_J: " + join(late, "; ") + ".";
+    }
   }
   return j;
 }
@@ -1144,7 +1205,13 @@ Judgement cluster_size_threshold(const std::vector<System>& v, const Criteria& c
   }
   const bool ok = fs[0] > fs[1] && fs[0] > fs[2];
   j.verdict = ok ? Verdict::holds : Verdict::fails;
-  if (!ok) j.reason = "⟨S⟩/N of a small system is dominated by single large clusters near the percolation threshold.";
+  if (!ok) {
+    std::vector<std::string> not_above;
+    if (!(fs[0] > fs[1])) not_above.push_back("2d-hertz's " + fixed(fs[1], 2));
+    if (!(fs[0] > fs[2])) not_above.push_back("2d-linear's " + fixed(fs[2], 2));
+    j.reason = "the largest ⟨S⟩/N of 3d-hertz beyond jamming lies at F_th = " + fixed(fs[0], 2) + ", not above " +
+               join(not_above, " and ") + " (the table above: the threshold and ρ of each maximum).";
+  }
   return j;
 }
 

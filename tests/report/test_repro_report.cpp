@@ -46,6 +46,7 @@ struct Synth {
   double sp_below = 1.0, sp_mid = 1.2;
   double s_plain_below = -1;     // S_plain_N below jamming; negative: the default sn / 2
   double nper_near = 0.9, nper_high = 0.6;
+  double perc_shift = -0.005;    // the stages with rho - rho_J above this percolate
   double tp_scale = 1.0;
   double s_peak_fth = 1.5;
   bool flag_b2_grows = false;
@@ -144,7 +145,7 @@ void write_system(const fs::path& dir, const Synth& s) {
     const double tp = s.tp_scale * step(x);
     const double weak = s.weak_peak ? 0.01 + s.weak_height * bump(x) : 0.1 * step(x);
     const double strong = s.strong_peak ? 0.01 + 0.1 * bump(x) : 0.1 * step(x);
-    const bool perc = x > -0.005;
+    const bool perc = x > s.perc_shift;
     const std::string st = std::to_string(k + 1);
     stages.add_row({st, num(rho[k]), num(rho[k]), "0.0001", "4", num(z), "0.05", num(k2), "0.1",
                     num(z / (k2 - z) + s.phi_c_offset), "0.01", num(f_si * 100), "0.1", num(f_si), "1", "0.1", "0.05", num(b0),
@@ -391,6 +392,36 @@ TEST(ReproReport, SpAndPercolationCriteriaFail) {
   EXPECT_EQ(verdict_of(md, "F6"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F7"), "does not hold");
   EXPECT_EQ(verdict_of(md, "F8"), "not measurable here");
+}
+
+// A finding that fails names what the tables measured, not a guess about
+// small boxes: F2, F8, F12, F13 and F14 on a 3D system made to miss each.
+TEST(ReproReport, FailingFindingsNameTheirMeasuredCause) {
+  Synth d = make_hertz3d();
+  d.b1_top = 0.2;        // F2: B1/N at the top below the 2D systems' 0.3
+  d.nper_high = 0.9;     // F8: a large percolating cluster above 2<F>
+  d.tp_scale = 0.5;      // F12: a smaller rise of TP0/N and TP1/N
+  d.perc_shift = -0.025; // F13: spanning from the stage at rho_J - 0.02
+  d.s_peak_fth = 1.0;    // F14: the largest <S>/N at a lower threshold
+  const std::string md = run_report(write_set("causes", make_hertz2d(), make_linear2d(), d));
+  for (const char* f : {"F2", "F8", "F12", "F13", "F14"}) EXPECT_EQ(verdict_of(md, f), "does not hold") << f;
+  for (const char* want :
+       {"B1/N of 3d-hertz at its largest shown ρ (0.1929 at ρ = 0.650) is not above 2d-hertz's 0.2893 at ρ = 0.900 "
+        "(difference -0.0964, twice the combined standard error 0.0028) nor 2d-linear's ",
+        "by the margin: each system is compared at its own largest shown ρ, which the range rule sets.",
+        "3d-hertz's percolating cluster at F_th > 2 holds 0.900 of the spheres on average over ",
+        ": not below 0.50, and not below half of 2d-hertz's 0.600, and not below half of 2d-linear's 0.600.",
+        "dTP0/N/dρ of 3d-hertz (8.18) is not above 2d-hertz's (16.36) nor 2d-linear's (16.36); dTP1/N/dρ of 3d-hertz "
+        "(8.18) is not above 2d-hertz's (16.36) nor 2d-linear's (16.36).",
+        "The tanh width of Z_all (transitions.csv `rho_J_width`) is 0.010 in 3d-hertz, 0.010 in 2d-hertz and 0.010 in "
+        "2d-linear: the 3D jump is not the widest, so the smaller slope is in the rise itself.",
+        "the network spans the box before ρ_J: 3d-hertz at ρ = 0.530 (0.020 under ρ_J = 0.550, 100 % of its "
+        "realizations percolating). A spanning path needs few contacts",
+        "the largest ⟨S⟩/N of 3d-hertz beyond jamming lies at F_th = 1.00, not above 2d-hertz's 1.50 and 2d-linear's "
+        "1.20"})
+    EXPECT_NE(md.find(want), std::string::npos) << want;
+  for (const char* old : {"small box", "500-sphere", "tanh fit between stages"})
+    EXPECT_EQ(md.find(old), std::string::npos) << old;
 }
 
 TEST(ReproReport, SpReadingsOfTheRattlerRuleAreWeighed) {
