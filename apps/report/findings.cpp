@@ -915,9 +915,18 @@ Judgement pdf_width(const std::vector<System>& v, const Criteria&) {
   ev.note = std::string("Nonlinear wider than linear: ") + yes_no(nonlinear_wider) + "; 3D widest: " +
                 yes_no(widest_3d) + ".\n";
   j.verdict = nonlinear_wider && widest_3d ? Verdict::holds : Verdict::fails;
-  if (j.verdict == Verdict::fails)
-    j.reason = "the PDFs are compared at each system's largest shown ρ, which the F_max rule sets differently from the "
-               "paper's runs (see F_max above).";
+  if (j.verdict == Verdict::fails) {
+    std::vector<std::string> misses;
+    if (!nonlinear_wider)
+      misses.push_back("2d-hertz's sd of F/⟨F⟩ (" + fixed(h.sd, 3) + " at ρ = " + fixed(h.rho, 3) +
+                       ") is not above 2d-linear's (" + fixed(l.sd, 3) + " at ρ = " + fixed(l.rho, 3) +
+                       ") by twice the combined standard error (" + fixed(tol(h, l), 3) + ")");
+    if (!widest_3d)
+      misses.push_back("3d-hertz's (" + fixed(d.sd, 3) + " at ρ = " + fixed(d.rho, 3) + ") is not above 2d-hertz's (" +
+                       fixed(h.sd, 3) + ") by twice the combined standard error (" + fixed(tol(d, h), 3) + ")");
+    j.reason = join(misses, "; ") +
+               ". Each PDF is taken at its system's largest shown ρ, which the range rule sets (see F_max above).";
+  }
   return j;
 }
 

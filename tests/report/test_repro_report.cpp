@@ -369,6 +369,10 @@ TEST(ReproReport, WiderLinearPdfFailsF9) {
   const Set set = write_set("pdf", make_hertz2d(), l, make_hertz3d());
   const std::string md = run_report(set);
   EXPECT_EQ(verdict_of(md, "F9"), "does not hold");
+  // The measured cause: which width is not above which, at which rho.
+  EXPECT_NE(md.find("Likely reason: 2d-hertz's sd of F/⟨F⟩ ("), std::string::npos) << md;
+  EXPECT_NE(md.find(") by twice the combined standard error ("), std::string::npos);
+  EXPECT_NE(md.find(". Each PDF is taken at its system's largest shown ρ, which the range rule sets"), std::string::npos);
 }
 
 TEST(ReproReport, SpAndPercolationCriteriaFail) {
