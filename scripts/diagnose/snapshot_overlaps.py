@@ -49,6 +49,9 @@ def box_walls(params, r, rho):
 
 def analyse(run, last):
     params = read_run_txt(run)
+    if params.get("preset", "").startswith("3d"):
+        sys.exit("snapshot_overlaps.py: %s: a 3D run (preset %s); this tool places the walls of 2D grid-start runs only"
+                 % (run, params["preset"]))
     rhos = stage_rhos(run)
     stages = sorted(s for s in rhos if os.path.exists(os.path.join(run, "stage-%03d.positions" % s)))
     if last:

@@ -204,6 +204,25 @@ TEST(CommittedPage, ReproduceScriptRefusesBadSizeOptions) {
 // long-runs.sh (the page's DEM runs again, in resumable pieces) refuses bad
 // arguments with one line and exit 2 before it runs anything, and --list
 // prints every step's command without running one.
+// scripts/diagnose/snapshot_overlaps.py places the walls of 2D runs only: a
+// 3D run is refused in one line, not measured against walls it does not have.
+TEST(CommittedPage, OverlapDiagnosisRefusesA3DRun) {
+  const fs::path run = scratch_dir("snapshot-overlaps-3d") / "run-01";
+  fs::create_directories(run);
+  std::ofstream(run / "run.txt") << "preset = 3d-hertz\nsize = paper\nbox_side = 20\n";
+  std::ofstream(run / "stages.csv") << "stage,rho\n0,0.3\n";
+  std::ofstream(run / "stage-000.positions") << "# columns: id x y z r\n0 1 1 1 0.5\n";
+  const auto r = run_command("/usr/bin/python3 " + shell_quote((kSource / "scripts" / "diagnose" / "snapshot_overlaps.py").string()) +
+                             " " + shell_quote(run.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("a 3D run (preset 3d-hertz); this tool places the walls of 2D grid-start runs only"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+  fs::remove_all(run.parent_path());
+}
+
 TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   const std::string script = "bash " + shell_quote((kSource / "scripts" / "long-runs.sh").string());
   const std::string demo = shell_quote("/bin/true");
