@@ -557,7 +557,8 @@ std::string refined_section(const std::vector<System>& systems, const std::vecto
     if (r.unresolved) count += " (" + integer(static_cast<double>(r.unresolved)) + " not narrowed)";
     std::string steps = integer(static_cast<double>(r.fine_jammed)) + " of " + integer(static_cast<double>(r.refined));
     if (std::isfinite(r.fine_unjammed_max))
-      steps += " (the others unjammed up to ρ = " + fixed(r.fine_unjammed_max, 4) + ")";
+      steps += (r.fine_jammed == 0 ? " (none jammed; unjammed up to ρ = " : " (the others unjammed up to ρ = ") +
+               fixed(r.fine_unjammed_max, 4) + ")";
     md << "| " << r.name << " | " << integer(r.particles) << " | " << count << " | [" << fixed(r.bracket_lo, 3)
        << ", " << fixed(r.bracket_hi, 3) << "] | " << fixed(r.z_lo, 2) << " → " << fixed(r.z_hi, 2) << " | "
        << general(r.step, 4) << " | **" << pm(r.mean, r.se, 4) << "** | " << fixed(r.sd, 4) << " | "

@@ -767,7 +767,7 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
 
 namespace {
 void write_refined(const fs::path& dir, const std::string& preset, int particles, const std::vector<double>& rho_j,
-                   double lo, double hi);
+                   double lo, double hi, bool steps_jam);
 }  // namespace
 
 // A realization without run-rr/cpu.txt (a compress-demo older than it) gets
@@ -843,7 +843,7 @@ TEST(ReproReport, CostSectionTakesSampledCpuFromCostCsv) {
     // system whose runs the DEM stopped before their refinement): its measured
     // CPU is named and added to its system's.
     const fs::path dir = set.root / "refined-l";
-    write_refined(dir, "2d-linear", 2000, {0.785, 0.79}, 0.78, 0.80);
+    write_refined(dir, "2d-linear", 2000, {0.785, 0.79}, 0.78, 0.80, true);
     for (const char* run : {"run-01", "run-02"}) {
       fs::create_directories(dir / run);
       CsvTable st({"stage", "contacts", "wall_contacts", "compression_steps", "relaxation_steps", "wall_seconds"});
@@ -1372,18 +1372,20 @@ TEST(ReproReport, PhiCPooledOverRealizationsBesideThePerRealizationMean) {
 namespace {
 
 void write_refined(const fs::path& dir, const std::string& preset, int particles, const std::vector<double>& rho_j,
-                   double lo = 0.78, double hi = 0.80) {
+                   double lo = 0.78, double hi = 0.80, bool steps_jam = true) {
   CsvTable tr({"preset", "dim", "law", "particles", "realizations"});
   tr.add_row({preset, "2", "linear", std::to_string(particles), std::to_string(rho_j.size())});
   CsvTable t({"realization", "refined", "refine_step", "lo_stage", "hi_stage", "lo_rho", "hi_rho", "lo_Z", "hi_Z",
               "Z_half", "probes", "steps", "refined_lo", "refined_hi", "resolved", "rho_J", "fine_jammed", "fine_lo",
               "fine_hi", "fine_rho_J"});
   // The steps: the first realization never jams up to 0.82, the others a step above the probes' bracket.
-  for (std::size_t r = 0; r < rho_j.size(); ++r)
+  for (std::size_t r = 0; r < rho_j.size(); ++r) {
+    const bool unjammed = r == 0 || !steps_jam;
     t.add_row({std::to_string(r + 1), "1", "0.0025", "4", "5", num(lo), num(hi), "0.5", "3.1", "1.8", "3",
-               r == 0 ? "16" : "6", num(rho_j[r] - 0.00125), num(rho_j[r] + 0.00125), "1", num(rho_j[r]),
-               r == 0 ? "0" : "1", r == 0 ? "0.82" : num(rho_j[r] + 0.00125), r == 0 ? "" : num(rho_j[r] + 0.00375),
-               r == 0 ? "" : num(rho_j[r] + 0.0025)});
+               unjammed ? "16" : "6", num(rho_j[r] - 0.00125), num(rho_j[r] + 0.00125), "1", num(rho_j[r]),
+               unjammed ? "0" : "1", unjammed ? "0.82" : num(rho_j[r] + 0.00125), unjammed ? "" : num(rho_j[r] + 0.00375),
+               unjammed ? "" : num(rho_j[r] + 0.0025)});
+  }
   fs::create_directories(dir / "tables");
   write_table(dir / "tables" / "transitions.csv", tr);
   write_table(dir / "tables" / "refine.csv", t);
@@ -1420,6 +1422,10 @@ TEST(ReproReport, RefinedRhoJJudgesF1AndF3Again) {
   // Without --refined the section says it is not measured.
   set.args = base;
   EXPECT_NE(run_report(set).find("Not measured for the data on this page"), std::string::npos);
+  // Steps that never jam (as in the 4000-sphere runs) are said so.
+  write_refined(set.root / "refined-none", "2d-linear", 500, {0.7880, 0.7890}, 0.78, 0.80, false);
+  set.args = base + " --refined 2d-linear=" + shell_quote((set.root / "refined-none").string());
+  EXPECT_NE(run_report(set).find("| 0 of 2 (none jammed; unjammed up to ρ = 0.8200) | — |"), std::string::npos);
 }
 
 TEST(ReproReport, BadRefinedSetIsAOneLineError) {
