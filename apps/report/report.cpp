@@ -58,6 +58,14 @@ const char* system_label(const std::string& name) {
 
 double rho(const System& s, std::size_t row) { return s.stages.at(row, "rho"); }
 
+// The last stage's rho, when the run goes on past the paper's rho_max (e.g.
+// --rho-max 0.95); nullopt for a run that ends there.
+std::optional<double> past_paper_rho_max(const System& s) {
+  const double last = rho(s, s.order.back());
+  if (last > std::stod(paper_values(s.name).rho_max) + kRangeSlack) return last;
+  return std::nullopt;
+}
+
 // Linear interpolation of a stage column at rho = x over all stages (sorted).
 double interp_all(const System& s, const std::string& column, double x) {
   if (!s.stages.has(column)) return nan;
@@ -691,12 +699,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     // --rho-max 0.95) let the rule, not where a run stops, end the range.
     std::vector<std::string> past, at;
     for (const auto& s : systems) {
-      const double last = rho(s, s.order.back());
-      const std::string paper = paper_values(s.name).rho_max;
-      if (last > std::stod(paper) + kRangeSlack)
-        past.push_back("`" + s.name + "` to " + fixed(last, 3) + " (the rule: " +
-                       (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) + "; the paper: " + paper +
-                       ")");
+      if (const auto last = past_paper_rho_max(s))
+        past.push_back("`" + s.name + "` to " + fixed(*last, 3) + " (the rule: " +
+                       (s.shown.empty() ? std::string("—") : fixed(rho(s, s.shown.back()), 3)) + "; the paper: " +
+                       paper_values(s.name).rho_max + ")");
       else
         at.push_back("`" + s.name + "`");
     }
@@ -1403,9 +1409,7 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     // paper's rho_max (--rho-max), and the DEM may have stopped some part-way.
     std::vector<std::string> past, stopped;
     for (const auto& s : systems) {
-      const double last = rho(s, s.order.back());
-      if (last > std::stod(paper_values(s.name).rho_max) + kRangeSlack)
-        past.push_back("`" + s.name + "` to " + fixed(last, 3));
+      if (const auto last = past_paper_rho_max(s)) past.push_back("`" + s.name + "` to " + fixed(*last, 3));
       if (!s.stopped.empty())
         stopped.push_back(std::to_string(s.stopped.size()) + " of " + integer(s.realizations) + " realizations of `" +
                           s.name + "`");

@@ -221,9 +221,7 @@ System load_system(const SystemInput& input) {
   if (fs::exists(input.dir / "tables" / "stopped.csv")) {
     const auto t = io::read_csv_table(input.dir / "tables" / "stopped.csv");
     std::map<int, fs::path> run_of;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(input.dir, ec))
-      if (e.path().filename().string().rfind("run-", 0) == 0) run_of[realization_of(e.path())] = e.path();
+    for (const auto& run : run_dirs(input.dir)) run_of[realization_of(run)] = run;
     for (std::size_t r = 0; r < t.row_count(); ++r) {
       System::Stopped x;
       x.realization = static_cast<int>(t.required(r, "realization"));
