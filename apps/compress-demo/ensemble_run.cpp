@@ -33,6 +33,7 @@
 
 #include "demo.hpp"
 #include "forcenet/ensemble/ensemble.hpp"
+#include "forcenet/ensemble/measures_file.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/frontend/thresholds.hpp"
 #include "forcenet/io/atomic_file.hpp"
@@ -180,18 +181,24 @@ struct Realization {
   std::size_t stages = 0;  // stages its checkpoint covers
   std::optional<dem::Refinement> refinement;  // a complete run's, when refinement is on
   std::string stop_reason;  // Stopped: the DEM's message, from run-rr/progress.txt
+  // Kept without its snapshots and checkpoint (a banked realization,
+  // docs/ensembles.md): run-rr/measures.json stands for its snapshots.
+  bool banked = false;
 };
+
+// run-rr/measures.json: the measures of a realization's snapshots, written by
+// --analyze (and when a worker ends, with --analyze), read in their place.
+fs::path measures_path(const fs::path& dir) { return dir / "measures.json"; }
 
 // Why the DEM stopped a realization part-way, from the last state its
 // progress.txt records ("failed: stage N (rho -> X): ..." or "failed:
 // refinement sub-stage K below stage N (rho -> X): ...": an error raised in a
 // stage's simulation, which the protocol prefixes with the stage), or "" for
 // any other end (finished, a signal, an I/O error, no file).
+std::string last_state(const fs::path& dir);
+
 std::string dem_stop_reason(const fs::path& dir) {
-  std::ifstream in(dir / "progress.txt");
-  std::string state;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
+  const std::string state = last_state(dir);
   const std::string failed = "failed: ";
   if (state.rfind(failed, 0) != 0) return "";
   std::string reason = state.substr(failed.size());
@@ -199,18 +206,56 @@ std::string dem_stop_reason(const fs::path& dir) {
   return "";
 }
 
+// The last `state = ` of run-rr/progress.txt, or "" without one.
+std::string last_state(const fs::path& dir) {
+  std::ifstream in(dir / "progress.txt");
+  std::string state;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
+  return state;
+}
+
+// A banked realization (measures.json, no checkpoint.bin): Complete when its
+// progress.txt says it finished, Resume with the stages of its stages.csv
+// when the DEM stopped it (which --keep-stopped turns into Stopped); it can
+// never be run again, as it has no checkpoint to run from.
+void classify_banked(Realization& r) {
+  r.banked = true;
+  const fs::path stages = r.dir / "stages.csv";
+  if (!fs::exists(stages))
+    throw forcenet::InputError(r.dir.string() + ": a banked realization (measures.json, no checkpoint.bin) without its "
+                               "stages.csv");
+  r.stages = forcenet::io::read_csv_table(stages).row_count();
+  const std::string state = last_state(r.dir);
+  if (state.rfind("finished", 0) == 0)
+    r.state = State::Complete;
+  else if (!dem_stop_reason(r.dir).empty())
+    r.state = State::Resume;
+  else
+    throw forcenet::InputError(r.dir.string() + ": a banked realization (measures.json, no checkpoint.bin) whose "
+                               "progress.txt says '" + state + "': only one that finished or that the DEM stopped "
+                               "can be kept without its checkpoint");
+}
+
 template <int D>
 void classify(Realization& r, const Setup& s) {
   r.state = State::Fresh;
   r.stages = 0;
   r.stop_reason.clear();
+  r.banked = false;
   const fs::path run_file = r.dir / "run.txt", checkpoint = r.dir / "checkpoint.bin";
   if (!fs::exists(run_file)) return;
   const std::string recorded = without_build_lines(read_text(run_file));
   if (!dem::fingerprint_matches(recorded, s.preset, s.sim))
     throw forcenet::InputError(run_file.string() + ": this realization was made with other parameters (" +
                                first_difference(recorded, r.print) + "); use another --out-dir");
-  if (!fs::exists(checkpoint)) return;  // it never finished a stage: start over
+  if (!fs::exists(checkpoint)) {
+    // A banked realization has no checkpoint: its measures file and
+    // progress.txt say what it is. Anything else never finished a stage and
+    // starts over.
+    if (fs::exists(measures_path(r.dir))) classify_banked(r);
+    return;
+  }
   r.state = State::Resume;               // a checkpoint that does not load: the worker says why
   try {
     const dem::Packing packing = dem::make_packing(s.preset.packing);
@@ -377,6 +422,8 @@ std::string cpu_phrase(const fs::path& dir) {
   return s + ")";
 }
 
+void cache_measures(const Realization& r, const EnsembleConfig& ens, const Setup& first);
+
 // Runs the realizations that are not complete, `jobs` at a time. Returns the
 // number that failed; stopped counts those that ended early (--stop-after).
 std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, const EnsembleConfig& ens,
@@ -445,6 +492,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
         if (ens.keep_stopped && p > 0 && WIFEXITED(status)) {
           classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), true);
           if (r.state == State::Stopped) {
+            cache_measures(r, ens, first);
             std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) was stopped by the DEM after %zu stage%s (%s), kept "
                                  "(--keep-stopped): %s\n",
                          ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
@@ -472,6 +520,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
                      static_cast<unsigned long long>(r.seed), r.stages, format_seconds(took).c_str());
         continue;
       }
+      cache_measures(r, ens, first);
       std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) done in %s%s; elapsed %s, ETA %s\n", ranks.who().c_str(),
                    finished, todo.size(), r.dir.filename().string().c_str(), static_cast<unsigned long long>(r.seed),
                    format_seconds(took).c_str(), cpu_phrase(r.dir).c_str(), format_seconds(elapsed).c_str(), eta.c_str());
@@ -513,9 +562,10 @@ struct SnapshotTask {
   double rho = 0, target_rho = 0, pressure = 0, dem_seconds = 0;
 };
 
-std::vector<SnapshotTask> snapshot_tasks(const std::vector<Realization>& all) {
+std::vector<SnapshotTask> snapshot_tasks(const std::vector<const Realization*>& these) {
   std::vector<SnapshotTask> tasks;
-  for (const auto& r : all) {
+  for (const Realization* rp : these) {
+    const Realization& r = *rp;
     const auto table = forcenet::io::read_csv_table(r.dir / "stages.csv");
     if (table.row_count() < r.stages)
       throw forcenet::InputError((r.dir / "stages.csv").string() + ": " + std::to_string(table.row_count()) +
@@ -576,6 +626,87 @@ std::vector<fe::SnapshotMeasures> measure_all(const std::vector<SnapshotTask>& t
   return out;
 }
 
+fe::MeasureOptions measure_options(const EnsembleConfig& ens, const Setup& first) {
+  fe::MeasureOptions mo;
+  mo.thresholds = parse_thresholds(ens.thresholds);
+  mo.filtration.dim = first.preset.dim;
+  return mo;
+}
+
+// The stages (1-based) of an ensemble's first realization whose H0 diagrams
+// its measures file keeps: the example diagram of tables/diagram_example.csv
+// is that realization's first stage at or past rho_J (its last stage when
+// rho_J is not found), so the file keeps the stages around the realization's
+// own steepest rise of Z_all (one below to three above its lower end) and its
+// last. Every other snapshot's diagram is left out: it is most of the bytes.
+std::vector<int> h0_stages(std::span<const fe::SnapshotMeasures> own) {
+  std::vector<int> keep;
+  if (own.empty()) return keep;
+  std::size_t lo = 0;
+  double steepest = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < own.size(); ++k) {
+    const double d = own[k + 1].rho - own[k].rho;
+    const double slope = d > 0 ? (own[k + 1].z_all - own[k].z_all) / d : -std::numeric_limits<double>::infinity();
+    if (slope > steepest) {
+      steepest = slope;
+      lo = k;
+    }
+  }
+  for (std::size_t k = lo == 0 ? 0 : lo - 1; k <= lo + 3 && k < own.size(); ++k) keep.push_back(own[k].stage);
+  if (keep.empty() || keep.back() != own.back().stage) keep.push_back(own.back().stage);
+  return keep;
+}
+
+// Writes run-rr/measures.json for realization r from its snapshots' measures
+// (in stage order).
+void write_measures(const Realization& r, std::span<const fe::SnapshotMeasures> own, const fe::MeasureOptions& mo) {
+  const std::vector<int> h0 = r.index == 1 ? h0_stages(own) : std::vector<int>{};
+  const std::string text = fe::measures_json(own, mo, [&](const fe::SnapshotMeasures& m) {
+    return std::find(h0.begin(), h0.end(), m.stage) != h0.end();
+  });
+  forcenet::io::write_file_atomically(measures_path(r.dir), [&](std::ostream& o) { o << text; });
+}
+
+// Realization r's measures from its measures.json, when that file is there
+// and was made under these options; nothing otherwise (its snapshots are
+// measured then). A banked realization has no snapshots: its file must read.
+std::optional<fe::MeasuresFile> cached_measures(const Realization& r, const fe::MeasureOptions& mo) {
+  const fs::path file = measures_path(r.dir);
+  if (!fs::exists(file)) return std::nullopt;
+  try {
+    fe::MeasuresFile f = fe::read_measures_json(file, mo);
+    if (f.snapshots.size() != r.stages)
+      throw forcenet::InputError(file.string() + ": " + std::to_string(f.snapshots.size()) +
+                                 " snapshots, but the realization has " + std::to_string(r.stages) + " stages");
+    for (std::size_t k = 0; k < f.snapshots.size(); ++k)
+      if (f.snapshots[k].realization != static_cast<int>(r.index) || f.snapshots[k].stage != static_cast<int>(k) + 1)
+        throw forcenet::InputError(file.string() + ": snapshot " + std::to_string(k + 1) + " is not stage " +
+                                   std::to_string(k + 1) + " of realization " + std::to_string(r.index));
+    return f;
+  } catch (const forcenet::InputError& e) {
+    if (r.banked) throw;
+    std::fprintf(stderr, "compress-demo: %s; measuring its snapshots again\n", e.what());
+    return std::nullopt;
+  }
+}
+
+// With --analyze, a realization's measures are kept as soon as its worker
+// ends (finished, or stopped by the DEM and kept), so that a long ensemble
+// can be banked realization by realization (docs/ensembles.md). A failure
+// here is reported and left to the analysis, which measures again.
+void cache_measures(const Realization& r, const EnsembleConfig& ens, const Setup& first) {
+  if (!ens.analyze || (r.state != State::Complete && r.state != State::Stopped)) return;
+  try {
+    const auto mo = measure_options(ens, first);
+    if (cached_measures(r, mo)) return;
+    const auto own = measure_all(snapshot_tasks({&r}), mo, first.units.force, 1);
+    write_measures(r, own, mo);
+  } catch (const forcenet::Error& e) {
+    std::fprintf(stderr, "compress-demo: %s: its measures were not kept (the analysis measures it again): %s\n",
+                 r.dir.string().c_str(), e.what());
+  }
+}
+
 // tables/stopped.csv: one row per realization the DEM stopped (State::Stopped):
 // its index and seed, the stages it completed and the rho of the last, the
 // stage it stopped in and that stage's target (from the DEM's message), and
@@ -617,20 +748,65 @@ std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
 
 int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, std::vector<Realization>& all,
             const fs::path& out, Clock::time_point t0) {
-  const auto thresholds = parse_thresholds(ens.thresholds);
-  fe::MeasureOptions mo;
-  mo.thresholds = thresholds;
-  mo.filtration.dim = first.preset.dim;
-  const auto tasks = snapshot_tasks(all);
-  std::fprintf(stderr, "compress-demo: analysing %zu snapshots of %zu realizations (%zu thread%s)\n", tasks.size(),
-               all.size(), std::min(ens.jobs, std::max<std::size_t>(1, tasks.size())), ens.jobs == 1 ? "" : "s");
-  const auto measures = measure_all(tasks, mo, first.units.force, ens.jobs);
+  const fe::MeasureOptions mo = measure_options(ens, first);
+  // Each realization's measures: from its measures.json when that holds, else
+  // from its snapshots (and then kept in measures.json).
+  std::vector<std::vector<fe::SnapshotMeasures>> per(all.size());
+  std::vector<std::vector<bool>> per_h0(all.size());
+  std::vector<const Realization*> to_measure;
+  std::vector<std::size_t> to_measure_at;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (auto f = cached_measures(all[k], mo)) {
+      per[k] = std::move(f->snapshots);
+      per_h0[k] = std::move(f->has_h0);
+    } else {
+      to_measure.push_back(&all[k]);
+      to_measure_at.push_back(k);
+    }
+  }
+  const auto tasks = snapshot_tasks(to_measure);
+  const std::size_t cached = all.size() - to_measure.size();
+  const std::size_t threads = std::min(ens.jobs, std::max<std::size_t>(1, tasks.size()));
+  std::fprintf(stderr, "compress-demo: analysing %zu snapshots%s%s\n", tasks.size(),
+               to_measure.empty() ? ""
+                                  : (" of " + std::to_string(to_measure.size()) + " realization" +
+                                     (to_measure.size() == 1 ? "" : "s") + " (" +
+                                     std::to_string(threads) + (threads == 1 ? " thread)" : " threads)"))
+                                        .c_str(),
+               cached == 0 ? ""
+                           : ("; the measures of " + std::to_string(cached) + " realization" + (cached == 1 ? "" : "s") +
+                              " from their measures.json")
+                                 .c_str());
+  {
+    const auto measured = measure_all(tasks, mo, first.units.force, ens.jobs);
+    std::size_t at = 0;
+    for (std::size_t j = 0; j < to_measure.size(); ++j) {
+      const Realization& r = *to_measure[j];
+      auto& own = per[to_measure_at[j]];
+      own.assign(measured.begin() + static_cast<std::ptrdiff_t>(at),
+                 measured.begin() + static_cast<std::ptrdiff_t>(at + r.stages));
+      at += r.stages;
+      per_h0[to_measure_at[j]].assign(r.stages, true);
+      write_measures(r, own, mo);
+    }
+  }
+  std::vector<fe::SnapshotMeasures> measures;
+  for (auto& own : per) std::move(own.begin(), own.end(), std::back_inserter(measures));
   fe::EnsembleOptions eo;
   eo.mean_force_cap_si = ens.mean_force_max;
   eo.preset = cfg.preset;
   eo.law = dem::law_name(first.preset.law);
   eo.wall_seconds = seconds_since(t0);
   const fe::EnsembleResult result = fe::aggregate_ensemble(measures, eo);
+  // The example diagram's snapshot must be one whose H0 diagram is at hand.
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (static_cast<int>(all[k].index) != result.transitions.example_realization) continue;
+    const int stage = result.transitions.example_stage;
+    if (stage >= 1 && static_cast<std::size_t>(stage) <= per_h0[k].size() && !per_h0[k][static_cast<std::size_t>(stage) - 1])
+      throw forcenet::InputError(measures_path(all[k].dir).string() + ": the example diagram is stage " +
+                                 std::to_string(stage) + " of this realization, whose H0 diagram the file does not "
+                                 "keep (it keeps the stages around its own jump and its last)");
+  }
   const auto tables = fe::ensemble_tables(result);
   fe::write_ensemble_tables(tables, out / "tables");
   forcenet::io::write_file_atomically(out / "tables" / "analysis.txt", [&](std::ostream& o) {
@@ -813,6 +989,10 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
         ++complete;
       else if (r->state == State::Stopped)
         ++kept;
+      else if (r->banked)
+        throw forcenet::InputError(r->dir.string() + ": a banked realization that the DEM stopped (measures.json, no "
+                                   "checkpoint.bin) cannot be run again: add --keep-stopped to keep the stages it "
+                                   "completed");
       else {
         if (r->state == State::Resume) ++resume;
         todo.push_back(r);

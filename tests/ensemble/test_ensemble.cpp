@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "forcenet/ensemble/ensemble.hpp"
+#include "forcenet/ensemble/measures_file.hpp"
 #include "forcenet/error.hpp"
 #include "forcenet/io/contact_file.hpp"
 #include "forcenet/io/csv_table.hpp"
@@ -696,6 +699,138 @@ TEST(EnsembleCpuRecord, SumsTheProcessesAndRefusesABadLine) {
       EXPECT_NE(std::string(e.what()).find(file.string() + ":3: not a CPU time in seconds: '" + bad + "'"),
                 std::string::npos)
           << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// --- the measures file (run-rr/measures.json) ---------------------------------
+
+namespace {
+
+// Every field of two measures, NaN equal to NaN, doubles bit for bit.
+void expect_same_bits(double a, double b, const char* what) {
+  if (std::isnan(a) || std::isnan(b))
+    EXPECT_TRUE(std::isnan(a) && std::isnan(b)) << what << ": " << a << " vs " << b;
+  else
+    EXPECT_EQ(a, b) << what;
+}
+
+void expect_same_threshold(const fe::ThresholdMeasures& a, const fe::ThresholdMeasures& b) {
+  expect_same_bits(a.threshold, b.threshold, "threshold");
+  EXPECT_EQ(a.betti, b.betti);
+  EXPECT_EQ(a.clusters, b.clusters);
+  expect_same_bits(a.mean_size_N, b.mean_size_N, "mean_size_N");
+  expect_same_bits(a.plain_mean_size_N, b.plain_mean_size_N, "plain_mean_size_N");
+  EXPECT_EQ(a.percolating, b.percolating);
+  expect_same_bits(a.nper_N, b.nper_N, "nper_N");
+  expect_same_bits(a.shape, b.shape, "shape");
+  expect_same_bits(a.shape_iterated, b.shape_iterated, "shape_iterated");
+  expect_same_bits(a.shape_per_threshold, b.shape_per_threshold, "shape_per_threshold");
+  expect_same_bits(a.shape_without_pairs, b.shape_without_pairs, "shape_without_pairs");
+}
+
+void expect_same_measures(const fe::SnapshotMeasures& a, const fe::SnapshotMeasures& b, bool with_h0) {
+  EXPECT_EQ(a.realization, b.realization);
+  EXPECT_EQ(a.stage, b.stage);
+  for (auto [x, y, what] : {std::tuple{a.rho, b.rho, "rho"}, {a.target_rho, b.target_rho, "target_rho"},
+                            {a.pressure, b.pressure, "pressure"}, {a.force_unit_si, b.force_unit_si, "force_unit_si"},
+                            {a.seconds, b.seconds, "seconds"}, {a.mean_force, b.mean_force, "mean_force"},
+                            {a.z, b.z, "z"}, {a.k2, b.k2, "k2"}, {a.z_all, b.z_all, "z_all"},
+                            {a.phi_c, b.phi_c, "phi_c"}, {a.pdf_above_share, b.pdf_above_share, "pdf_above_share"},
+                            {a.pdf.max, b.pdf.max, "pdf.max"}})
+    expect_same_bits(x, y, what);
+  EXPECT_EQ(a.dim, b.dim);
+  EXPECT_EQ(a.particles, b.particles);
+  EXPECT_EQ(a.rattlers, b.rattlers);
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_EQ(a.betti0, b.betti0);
+  for (int d = 0; d < 3; ++d) expect_same_bits(a.total_persistence[d], b.total_persistence[d], "total_persistence");
+  EXPECT_EQ(a.b2_skeleton, b.b2_skeleton);
+  ASSERT_EQ(a.tp2_skeleton.has_value(), b.tp2_skeleton.has_value());
+  if (a.tp2_skeleton) expect_same_bits(*a.tp2_skeleton, *b.tp2_skeleton, "tp2_skeleton");
+  EXPECT_EQ(a.bins.rough, b.bins.rough);
+  EXPECT_EQ(a.bins.weak, b.bins.weak);
+  EXPECT_EQ(a.bins.medium, b.bins.medium);
+  EXPECT_EQ(a.bins.strong, b.bins.strong);
+  expect_same_threshold(a.at_zero, b.at_zero);
+  ASSERT_EQ(a.thresholds.size(), b.thresholds.size());
+  for (std::size_t k = 0; k < a.thresholds.size(); ++k) expect_same_threshold(a.thresholds[k], b.thresholds[k]);
+  ASSERT_EQ(a.pdf_density.size(), b.pdf_density.size());
+  for (std::size_t k = 0; k < a.pdf_density.size(); ++k) expect_same_bits(a.pdf_density[k], b.pdf_density[k], "pdf");
+  EXPECT_EQ(a.pdf.bins, b.pdf.bins);
+  if (with_h0) {
+    EXPECT_EQ(a.h0.dim, b.h0.dim);
+    EXPECT_EQ(a.h0.pairs, b.h0.pairs);
+    EXPECT_EQ(a.h0.essential, b.h0.essential);
+  } else {
+    EXPECT_TRUE(b.h0.pairs.empty() && b.h0.essential.empty());
+  }
+}
+
+}  // namespace
+
+// The measures of real 2D and 3D packings and of a network without contacts
+// (NaN phi_c and PDF) read back bit for bit; H0 only where asked.
+TEST(MeasuresFile, ReadsBackEveryMeasureBitForBit) {
+  const auto dir = forcenet::testing::scratch_dir("measures-file");
+  for (int dim : {2, 3}) {
+    fe::MeasureOptions mo;
+    mo.filtration.dim = dim;
+    std::vector<fe::SnapshotMeasures> ms;
+    ft::ContactNetwork empty(dim);
+    for (int k = 0; k < 5; ++k) empty.add_particle(k);
+    ms.push_back(fe::measure_snapshot(empty, mo));
+    ms.push_back(fe::measure_snapshot(example_network(dim == 2 ? "packing2d-rho085" : "packing3d-rho064"), mo));
+    for (std::size_t k = 0; k < ms.size(); ++k) {
+      ms[k].realization = 3;
+      ms[k].stage = static_cast<int>(k) + 1;
+      ms[k].rho = 0.1 * (1.0 / 3.0 + static_cast<double>(k));
+      ms[k].pressure = k == 0 ? std::numeric_limits<double>::infinity() : 1e-300 / 3;
+      ms[k].seconds = 1.0 / 7.0;
+    }
+    const auto text = fe::measures_json(ms, mo, [](const fe::SnapshotMeasures& m) { return m.stage == 2; });
+    const fs::path file = dir / ("m" + std::to_string(dim) + ".json");
+    std::ofstream(file) << text;
+    const auto back = fe::read_measures_json(file, mo);
+    ASSERT_EQ(back.snapshots.size(), ms.size());
+    EXPECT_EQ(back.has_h0, (std::vector<bool>{false, true}));
+    for (std::size_t k = 0; k < ms.size(); ++k) expect_same_measures(ms[k], back.snapshots[k], back.has_h0[k]);
+    EXPECT_FALSE(ms[1].h0.pairs.empty());
+    EXPECT_TRUE(std::isnan(back.snapshots[0].phi_c));
+    EXPECT_TRUE(std::isinf(back.snapshots[0].pressure));
+
+    // Other options are refused, naming the file and both option lines.
+    fe::MeasureOptions other = mo;
+    other.thresholds = ft::threshold_grid(0, 2, 0.5);
+    try {
+      (void)fe::read_measures_json(file, other);
+      ADD_FAILURE() << "other thresholds were accepted";
+    } catch (const forcenet::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.string() + ": made under other measure options"), std::string::npos) << what;
+    }
+  }
+  // Damaged files: one line each, naming the file.
+  const fe::MeasureOptions mo;
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"{\"format\": \"forcenet measures 1\", \"opt", "not JSON"},
+      {"{\"format\": \"forcenet measures 9\"}", "made by another version"},
+      {"{\"format\": \"forcenet measures 1\", \"options\": \"" + fe::measure_options_key(mo) + "\"}", "no \"snapshots\""},
+      {"{\"format\": \"forcenet measures 1\", \"options\": \"" + fe::measure_options_key(mo) +
+           "\", \"snapshots\": [{\"realization\": 1, \"stage\": 1, \"rho\": \"x\"}]}",
+       "\"rho\" is not a number"}};
+  for (const auto& [text, want] : bad) {
+    const fs::path file = dir / "bad.json";
+    std::ofstream(file) << text;
+    try {
+      (void)fe::read_measures_json(file, mo);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const forcenet::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(want), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   }
   fs::remove_all(dir);

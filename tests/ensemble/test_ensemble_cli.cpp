@@ -342,6 +342,89 @@ TEST(EnsembleCli, RealizationTheDemStoppedIsKeptWithTheStagesItCompleted) {
   fs::remove_all(dir);
 }
 
+// A realization kept without its snapshots and checkpoint (banked: its small
+// files and run-rr/measures.json, docs/ensembles.md) is not run again, and an
+// ensemble of such realizations analyses to the same tables as the one that
+// made them. What a bank cannot stand for is refused in one line.
+TEST(EnsembleCli, BankedRealizationsAreAnalysedFromTheirMeasures) {
+  const auto dir = scratch_dir("ensemble-banked");
+  const std::string args = kSmall + " --realizations 2 --jobs 2 --analyze";
+  const auto a = ran(demo(args, dir / "a"));
+  for (const char* run : {"run-01", "run-02"}) ASSERT_TRUE(fs::exists(dir / "a" / run / "measures.json")) << run;
+  // Kept as soon as each worker ended: the analysis measured no snapshot.
+  EXPECT_NE(a.err.find("analysing 0 snapshots; the measures of 2 realizations from their measures.json"),
+            std::string::npos)
+      << a.err;
+  auto bank = [&](const fs::path& to) {
+    fs::create_directories(to);
+    fs::copy_file(dir / "a" / "ensemble.txt", to / "ensemble.txt");
+    for (const char* run : {"run-01", "run-02"}) {
+      fs::create_directories(to / run);
+      for (const char* f : {"run.txt", "progress.txt", "stages.csv", "refine.csv", "cpu.txt", "measures.json"})
+        if (fs::exists(dir / "a" / run / f)) fs::copy_file(dir / "a" / run / f, to / run / f);
+    }
+  };
+  for (const char* to : {"b", "e", "h"}) bank(dir / to);
+  const auto b = ran(demo(args, dir / "b"));
+  EXPECT_NE(b.err.find("2 complete (skipped), 0 to resume, 0 to start"), std::string::npos) << b.err;
+  EXPECT_EQ(cpu_lines(dir / "b" / "run-01").size(), 1u) << "a banked realization ran again";
+  EXPECT_FALSE(fs::exists(dir / "b" / "run-01" / "stage-000.contacts"));
+  expect_same_tables(dir / "a", dir / "b");
+  EXPECT_EQ(read_text(dir / "a" / "tables" / "refine.csv"), read_text(dir / "b" / "tables" / "refine.csv"));
+
+  // Other thresholds: with snapshots the realization is measured again; without, refused.
+  const auto c = ran(demo(args + " --thresholds 0:2:0.5", dir / "a"));
+  EXPECT_NE(c.err.find("made under other measure options"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("measuring its snapshots again"), std::string::npos) << c.err;
+  const auto d = run_command(demo(args + " --thresholds 0:2:0.5", dir / "b"));
+  EXPECT_EQ(d.exit_code, 2) << d.err;
+  EXPECT_NE(d.err.find((dir / "b" / "run-01" / "measures.json").string() + ": made under other measure options"),
+            std::string::npos)
+      << d.err;
+  EXPECT_FALSE(fs::exists(dir / "b" / "run-01" / "stage-000.contacts"));
+
+  // A banked realization the DEM stopped: kept with --keep-stopped, refused without.
+  {
+    std::ofstream p(dir / "e" / "run-02" / "progress.txt", std::ios::app);
+    p << "state = failed: stage 20 (rho -> 0.820000): a contact was squeezed to 0.25 of its contact distance\n";
+  }
+  const auto e = run_command(demo(args, dir / "e"));
+  EXPECT_EQ(e.exit_code, 2) << e.err;
+  EXPECT_NE(e.err.find("a banked realization that the DEM stopped"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("add --keep-stopped"), std::string::npos) << e.err;
+  const auto f = ran(demo(args + " --keep-stopped", dir / "e"));
+  EXPECT_NE(f.err.find("1 complete (skipped), 1 stopped by the DEM (kept: --keep-stopped)"), std::string::npos) << f.err;
+  const auto stopped = forcenet::io::read_csv_table(dir / "e" / "tables" / "stopped.csv");
+  ASSERT_EQ(stopped.row_count(), 1u);
+  EXPECT_EQ(stopped.text(0, "realization"), "2");
+  EXPECT_EQ(stopped.text(0, "cause"), "overload");
+
+  // One that was still running when it was banked is no bank at all.
+  {
+    std::ofstream p(dir / "e" / "run-02" / "progress.txt", std::ios::app);
+    p << "state = running\n";
+  }
+  const auto g = run_command(demo(args + " --keep-stopped", dir / "e"));
+  EXPECT_EQ(g.exit_code, 2) << g.err;
+  EXPECT_NE(g.err.find("progress.txt says 'running': only one that finished or that the DEM stopped"), std::string::npos)
+      << g.err;
+
+  // The example diagram needs its snapshot's H0 diagram: a file without it is refused.
+  {
+    std::string text = read_text(dir / "h" / "run-01" / "measures.json");
+    for (std::size_t at; (at = text.find(",\"h0\":{")) != std::string::npos;) {
+      const std::size_t end = text.find("]}", text.find("\"essential\":", at));
+      ASSERT_NE(end, std::string::npos);
+      text.erase(at, end + 2 - at);
+    }
+    std::ofstream(dir / "h" / "run-01" / "measures.json", std::ios::trunc) << text;
+  }
+  const auto h = run_command(demo(args, dir / "h"));
+  EXPECT_EQ(h.exit_code, 2) << h.err;
+  EXPECT_NE(h.err.find("run-01/measures.json: the example diagram is stage "), std::string::npos) << h.err;
+  fs::remove_all(dir);
+}
+
 // SIGTERM to the parent stops its workers too (it waits for them), and a
 // rerun resumes what they had done.
 TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
