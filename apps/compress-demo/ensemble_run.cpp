@@ -487,19 +487,23 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       const bool ok = p > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (!ok) {
         if (p > 0) record_cpu(r.dir, cpu_seconds(ru), took, "failed");
-        // --keep-stopped: a worker that the DEM stopped in a stage (its
-        // progress.txt says so) leaves a Stopped realization, not a failure.
-        if (ens.keep_stopped && p > 0 && WIFEXITED(status)) {
+        // A worker that the DEM stopped in a stage (its progress.txt says
+        // so) keeps the measures of the stages it completed, whatever the
+        // options (so that it can be banked); with --keep-stopped it leaves
+        // a Stopped realization, not a failure.
+        bool by_dem = false;
+        if (p > 0 && WIFEXITED(status)) {
           classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), true);
-          if (r.state == State::Stopped) {
-            cache_measures(r, ens, first);
-            std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) was stopped by the DEM after %zu stage%s (%s), kept "
-                                 "(--keep-stopped): %s\n",
-                         ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
-                         static_cast<unsigned long long>(r.seed), r.stages, r.stages == 1 ? "" : "s",
-                         format_seconds(took).c_str(), r.stop_reason.c_str());
-            continue;
-          }
+          by_dem = r.state == State::Stopped;
+          if (by_dem) cache_measures(r, ens, first);
+        }
+        if (ens.keep_stopped && by_dem) {
+          std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) was stopped by the DEM after %zu stage%s (%s), kept "
+                               "(--keep-stopped): %s\n",
+                       ranks.who().c_str(), finished, todo.size(), r.dir.filename().string().c_str(),
+                       static_cast<unsigned long long>(r.seed), r.stages, r.stages == 1 ? "" : "s",
+                       format_seconds(took).c_str(), r.stop_reason.c_str());
+          continue;
         }
         ++failed;
         std::string how = p < 0                ? std::string("could not be waited for")

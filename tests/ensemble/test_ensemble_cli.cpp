@@ -304,6 +304,8 @@ TEST(EnsembleCli, RealizationTheDemStoppedIsKeptWithTheStagesItCompleted) {
   EXPECT_NE(a.err.find("realization 1 ("), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("add --keep-stopped to analyse the stages it completed"), std::string::npos) << a.err;
   EXPECT_FALSE(fs::exists(dir / "a" / "tables"));
+  // Even without --keep-stopped, the stopped realization keeps the measures of its stages (to be banked).
+  EXPECT_TRUE(fs::exists(dir / "a" / "run-01" / "measures.json"));
   const auto lines = cpu_lines(dir / "a" / "run-01");
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_EQ(lines[0].how, "failed");
