@@ -985,7 +985,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     for (auto& r : all)
       if ((r.index - 1) % static_cast<std::size_t>(ranks.size()) == static_cast<std::size_t>(ranks.rank()))
         mine.push_back(&r);
-    std::size_t complete = 0, resume = 0, kept = 0;
+    std::size_t complete = 0, resume = 0, kept = 0, banked_stopped = 0;
     for (auto* r : mine) {
       classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed), ens.keep_stopped);
       record_refinement(*r);
@@ -993,11 +993,14 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
         ++complete;
       else if (r->state == State::Stopped)
         ++kept;
-      else if (r->banked)
-        throw forcenet::InputError(r->dir.string() + ": a banked realization that the DEM stopped (measures.json, no "
-                                   "checkpoint.bin) cannot be run again: add --keep-stopped to keep the stages it "
-                                   "completed");
-      else {
+      else if (r->banked) {
+        // The DEM stopped it, and without a checkpoint it cannot run again:
+        // a failure of this command, as the stop itself was.
+        ++banked_stopped;
+        std::fprintf(stderr, "%s: realization %zu (%s) is a banked realization that the DEM stopped (measures.json, no "
+                             "checkpoint.bin): it is not run again (%s)\n",
+                     ranks.who().c_str(), r->index, r->dir.string().c_str(), dem_stop_reason(r->dir).c_str());
+      } else {
         if (r->state == State::Resume) ++resume;
         todo.push_back(r);
       }
@@ -1009,8 +1012,9 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
                  kept_phrase.c_str(), resume, todo.size() - resume,
                  std::min(ens.jobs, std::max<std::size_t>(todo.size(), 1)));
     if (!todo.empty()) failed = run_workers(todo, cfg, ens, first, ranks, stopped);
+    failed += banked_stopped;
     if (failed) {
-      bool by_dem = false;
+      bool by_dem = banked_stopped > 0;
       for (const auto* r : todo) by_dem = by_dem || (r->state != State::Complete && !dem_stop_reason(r->dir).empty());
       std::fprintf(stderr, "%s: %zu of %zu realizations failed (their logs: OUT/run-rr/log.txt); the others are kept; "
                            "rerun the same command to retry (remove a realization's directory to start it afresh)%s\n",

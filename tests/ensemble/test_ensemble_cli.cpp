@@ -390,10 +390,13 @@ TEST(EnsembleCli, BankedRealizationsAreAnalysedFromTheirMeasures) {
     std::ofstream p(dir / "e" / "run-02" / "progress.txt", std::ios::app);
     p << "state = failed: stage 20 (rho -> 0.820000): a contact was squeezed to 0.25 of its contact distance\n";
   }
+  // Without --keep-stopped it fails this command as the stop did (exit 1, no tables), and is not run.
   const auto e = run_command(demo(args, dir / "e"));
-  EXPECT_EQ(e.exit_code, 2) << e.err;
-  EXPECT_NE(e.err.find("a banked realization that the DEM stopped"), std::string::npos) << e.err;
-  EXPECT_NE(e.err.find("add --keep-stopped"), std::string::npos) << e.err;
+  EXPECT_EQ(e.exit_code, 1) << e.err;
+  EXPECT_NE(e.err.find("run-02) is a banked realization that the DEM stopped"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("add --keep-stopped to analyse the stages it completed"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(dir / "e" / "tables"));
+  EXPECT_EQ(cpu_lines(dir / "e" / "run-02").size(), 1u) << "a banked realization ran again";
   const auto f = ran(demo(args + " --keep-stopped", dir / "e"));
   EXPECT_NE(f.err.find("1 complete (skipped), 1 stopped by the DEM (kept: --keep-stopped)"), std::string::npos) << f.err;
   const auto stopped = forcenet::io::read_csv_table(dir / "e" / "tables" / "stopped.csv");
