@@ -6,7 +6,7 @@
 # the contact law at 2000 disks, the 500-particle size checks, the small
 # sensitivity study; then the adoption into docs/data and the page.
 #
-#   scripts/long-runs.sh COMPRESS_DEMO [--jobs N] [--runs DIR] [--list] [STEP ...]
+#   scripts/long-runs.sh COMPRESS_DEMO [--jobs N] [--runs DIR] [--bank DIR] [--list] [STEP ...]
 #
 # COMPRESS_DEMO is the binary every step uses; copy it out of the build tree
 # first (cp build/release/apps/compress-demo/compress-demo out/bin/), so that a
@@ -14,6 +14,16 @@
 # --jobs N: realizations at a time (default 2); --runs DIR: where the run
 # directories go (default runs, relative to the repository's root; never
 # committed). Every DEM step runs under nice -n 19.
+# --bank DIR (default docs/data/long-runs, relative to the repository's root,
+# or absolute): the committed bank of the realizations done so far, so that
+# the runs continue on another machine. After every step (and in the step
+# `bank`, which runs nothing else) each realization that finished or that the
+# DEM stopped, and has its run-rr/measures.json, is copied there with its small
+# files (run.txt, progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot,
+# no checkpoint), as is every collected sensitivity setting; commit DIR. At
+# the start, whatever the bank holds that the runs folder lacks is copied back,
+# and compress-demo takes such a realization as done (docs/ensembles.md,
+# "Banked realizations").
 # STEP: one or more of the steps below (default: all, in this order); --list
 # prints them with their commands and what each has done so far.
 # Each step resumes: compress-demo skips complete realizations and continues
@@ -40,12 +50,14 @@ demo=$1
 shift
 jobs=2
 runs=runs
+bank=docs/data/long-runs
 list=0
 steps=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
     --runs) runs=${2:?--runs needs a directory}; shift 2 ;;
+    --bank) bank=${2:?--bank needs a directory}; shift 2 ;;
     --list) list=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "long-runs.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -64,7 +76,7 @@ readings="spring-none-paper spring-lammps-paper slip-translational-paper walls-p
 all_steps=(main-2d-hertz readings small main-2d-linear refine-2d-linear main-3d-hertz sensitivity adopt)
 [ ${#steps[@]} -gt 0 ] || steps=("${all_steps[@]}")
 for s in "${steps[@]}"; do
-  case " ${all_steps[*]} " in *" $s "*) ;; *) echo "long-runs.sh: unknown step '$s' (steps: ${all_steps[*]})" >&2; exit 2 ;; esac
+  case " ${all_steps[*]} bank " in *" $s "*) ;; *) echo "long-runs.sh: unknown step '$s' (steps: ${all_steps[*]}; and bank)" >&2; exit 2 ;; esac
 done
 
 rho_max_of() { case $1 in 3d-*) echo 0.75 ;; *) echo 0.95 ;; esac; }
@@ -73,7 +85,7 @@ say() { printf '[long-runs %s] %s\n' "$(date -u '+%F %H:%M:%S')" "$*" >&2; }
 # main_args PRESET: the paper-size ensemble, as scripts/reproduce.sh runs it in the adopt step.
 main_args() {
   printf '%s\n' --preset "$1" --size paper --rho-max "$(rho_max_of "$1")" --realizations "$realizations" \
-    --jobs "$jobs" --analyze --out-dir "$runs/ens-$1-paper"
+    --jobs "$jobs" --analyze --keep-stopped --out-dir "$runs/ens-$1-paper"
 }
 # refine_args PRESET: the main ensemble's seeds to rho 0.84, past the jump, each
 # with its refinement of rho_J: the paper-size 2d-linear realizations are
@@ -82,11 +94,11 @@ main_args() {
 # bit for bit (reproduce.sh --refined-set checks it).
 refine_args() {
   printf '%s\n' --preset "$1" --size paper --rho-max 0.84 --realizations "$realizations" --jobs "$jobs" --analyze \
-    --out-dir "$runs/refine-$1-paper"
+    --keep-stopped --out-dir "$runs/refine-$1-paper"
 }
 small_args() {
   printf '%s\n' --preset "$1" --size small --realizations "$small_realizations" --jobs "$jobs" --analyze \
-    --out-dir "$runs/ens-$1-small"
+    --keep-stopped --out-dir "$runs/ens-$1-small"
 }
 # tally DIR: in n_done, n_dem and n_failed, how many realizations in DIR have
 # finished (progress.txt says so), how many the DEM stopped in a stage (state =
@@ -194,6 +206,84 @@ ensemble_step() {
   dem "$what" "$@"
 }
 
+# The bank (--bank): the small files of every realization that is done.
+bank_files=(run.txt progress.txt stages.csv refine.csv cpu.txt measures.json)
+
+# done_state RUN_DIR: whether its progress.txt says it finished or that the
+# DEM stopped it in a stage (a realization that will not run again).
+done_state() {
+  case $(sed -n 's/^state = //p' "$1/progress.txt" 2>/dev/null | tail -n 1) in
+    finished*|"failed: stage "*|"failed: refinement sub-stage "*) return 0 ;;
+  esac
+  return 1
+}
+
+# bank_runs: copies what is done from the runs folder into the bank, and says how much is new.
+bank_runs() {
+  local e rel run to f n=0
+  while IFS= read -r e; do
+    e=$(dirname "$e")
+    rel=${e#"$runs"/}
+    for run in "$e"/run-*; do
+      { [ -f "$run/measures.json" ] && done_state "$run"; } || continue
+      to=$bank/$rel/${run##*/}
+      if [ -f "$to/measures.json" ] && cmp -s "$run/measures.json" "$to/measures.json"; then continue; fi
+      mkdir -p "$to"
+      for f in "${bank_files[@]}"; do
+        [ ! -f "$run/$f" ] || cp "$run/$f" "$to/$f.tmp.$$"
+      done
+      for f in "${bank_files[@]}"; do
+        [ ! -f "$to/$f.tmp.$$" ] || mv "$to/$f.tmp.$$" "$to/$f"
+      done
+      cp "$e/ensemble.txt" "$bank/$rel/ensemble.txt"
+      n=$((n + 1))
+    done
+  done < <(find "$runs" -name ensemble.txt -not -path "*/sensitivity-data/*" 2>/dev/null | sort)
+  # Collected sensitivity settings (their tables and small files), whole.
+  local s
+  for s in "$runs"/sensitivity-data/*/; do
+    [ -f "$s/ensemble.txt" ] || continue
+    s=${s%/}
+    to=$bank/sensitivity-data/${s##*/}
+    if [ ! -d "$to" ] || ! diff -rq "$s" "$to" >/dev/null 2>&1; then
+      rm -rf "$to.tmp.$$" && mkdir -p "$(dirname "$to")" && cp -r "$s" "$to.tmp.$$" && rm -rf "$to" && mv "$to.tmp.$$" "$to"
+      n=$((n + 1))
+    fi
+  done
+  say "bank: $n new or changed in $bank (commit it)"
+}
+
+# restore_runs: what the bank holds and the runs folder lacks, copied back (a
+# new machine). A realization the runs folder has with its checkpoint or its
+# measures stays as it is.
+restore_runs() {
+  [ -d "$bank" ] || return 0
+  local e rel run to n=0
+  while IFS= read -r e; do
+    e=$(dirname "$e")
+    rel=${e#"$bank"/}
+    case $rel in sensitivity-data/*) continue ;; esac
+    mkdir -p "$runs/$rel"
+    [ -f "$runs/$rel/ensemble.txt" ] || cp "$e/ensemble.txt" "$runs/$rel/ensemble.txt"
+    for run in "$e"/run-*; do
+      to=$runs/$rel/${run##*/}
+      if [ -f "$to/checkpoint.bin" ] || [ -f "$to/measures.json" ]; then continue; fi
+      rm -rf "$to" && mkdir -p "$to" && cp "$run"/* "$to/"
+      n=$((n + 1))
+    done
+  done < <(find "$bank" -name ensemble.txt | sort)
+  local s
+  for s in "$bank"/sensitivity-data/*/; do
+    [ -d "$s" ] || continue
+    s=${s%/}
+    to=$runs/sensitivity-data/${s##*/}
+    [ -d "$to" ] && continue
+    mkdir -p "$runs/sensitivity-data" && cp -r "$s" "$to"
+    n=$((n + 1))
+  done
+  [ "$n" = 0 ] || say "restore: $n realizations or settings copied from the bank $bank into $runs"
+}
+
 run_step() {
   local p args
   case $1 in
@@ -287,8 +377,10 @@ run_step() {
   esac
 }
 
+[ "$list" = 1 ] || restore_runs
 for s in "${steps[@]}"; do
-  run_step "$s"
+  [ "$s" = bank ] || run_step "$s"
+  [ "$list" = 1 ] || [ "$s" = adopt ] || bank_runs
 done
 if [ ${#failed[@]} -gt 0 ]; then
   say "not complete: ${failed[*]} (some realizations failed or were stopped by the DEM: see --list and their run-rr/log.txt)"
