@@ -225,6 +225,9 @@ TEST(CommittedPage, OverlapDiagnosisRefusesA3DRun) {
 
 TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   const std::string script = "bash " + shell_quote((kSource / "scripts" / "long-runs.sh").string());
+  // Every run of the script here banks into a scratch folder, never into the committed bank.
+  const fs::path bank = scratch_dir("long-runs-bank");
+  const std::string in_bank = " --bank " + shell_quote(bank.string());
   const std::string demo = shell_quote("/bin/true");
   const struct {
     std::string args;
@@ -237,12 +240,12 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
       {demo + " --frobnicate", "unknown option '--frobnicate'"},
   };
   for (const auto& c : cases) {
-    const auto r = run_command(script + " " + c.args);
+    const auto r = run_command(script + " " + c.args + in_bank);
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
   }
-  const auto listed = run_command(script + " " + demo + " --runs long-runs-list-test --list");
+  const auto listed = run_command(script + " " + demo + " --runs long-runs-list-test --list" + in_bank);
   ASSERT_EQ(listed.exit_code, 0) << listed.err;
   for (const char* want : {"--preset 2d-hertz --size paper --rho-max 0.95 --realizations 10",
                            "--preset 3d-hertz --size paper --rho-max 0.75 --realizations 10",
@@ -256,7 +259,7 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   EXPECT_FALSE(fs::exists(kSource / "long-runs-list-test")) << "--list made a run directory";
   // A step whose compress-demo fails (realizations stopped by the DEM) does not
   // end the chain: the next steps run, and the script exits 1 naming them all.
-  const auto failing = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-fail-test small main-2d-hertz");
+  const auto failing = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-fail-test small main-2d-hertz" + in_bank);
   EXPECT_EQ(failing.exit_code, 1) << failing.err;
   for (const char* want : {"small 2d-linear: compress-demo exited 1", "going on with the next step",
                            "main-2d-hertz: compress-demo exited 1",
@@ -291,14 +294,14 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
         << "# compress-demo progress\nstate = running\npid = " << pid
         << "\nstage = 12\ntarget_rho = 0.74\nphase = relaxing, window 2\nrho = 0.740000\n";
   }
-  const std::string settled_runs = demo + " --runs long-runs-settled-test small";
+  const std::string settled_runs = demo + " --runs long-runs-settled-test small" + in_bank;
   const auto counted = run_command(script + " " + settled_runs + " --list");
   EXPECT_EQ(counted.exit_code, 0) << counted.err;
   for (const char* want : {"(19 of 20 done, 1 stopped by the DEM)\n",
                            "(18 of 20 done, 1 stopped by the DEM, 1 failed otherwise)\n",
                            "(0 of 20 done; under way: run-05 at stage 12 (relaxing, window 2), rho 0.740000)\n"})
     EXPECT_NE(counted.err.find(want), std::string::npos) << want << " in\n" << counted.err;
-  const auto skipped = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test small");
+  const auto skipped = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test small" + in_bank);
   EXPECT_EQ(skipped.exit_code, 1) << skipped.err;
   for (const char* want : {"small 2d-linear: every realization finished or was stopped by the DEM",
                            "not complete: small 2d-hertz small 3d-hertz (some"})
@@ -310,14 +313,62 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   // run; the study's exit 1 does not end the chain before mu-0-paper.
   for (int r = 1; r <= 10; ++r)
     write_state("sensitivity/mu-1", r, r <= 2 ? "finished" : "failed: stage 18 (rho -> 0.86): a contact was squeezed");
-  const auto study = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test sensitivity");
+  const auto study = run_command(script + " " + shell_quote("/bin/false") + " --runs long-runs-settled-test sensitivity" + in_bank);
   EXPECT_EQ(study.exit_code, 1) << study.err;
   for (const char* want : {"sensitivity.sh: mu-1: every realization finished or was stopped by the DEM; nothing to run",
                            "sensitivity: sensitivity.sh exited 1", "sensitivity.sh: mu-0-paper: some realizations failed",
                            "sensitivity mu-0-paper: sensitivity.sh exited 1"})
     EXPECT_NE(study.err.find(want), std::string::npos) << want << " in\n" << study.err;
   EXPECT_EQ(study.err.find("sensitivity.sh: mu-1: some realizations failed"), std::string::npos) << study.err;
+
+  // The bank: after a step, each realization that is done and has its
+  // measures.json is copied there with its small files (never its snapshots
+  // or checkpoint), and a collected sensitivity setting whole; a runs folder
+  // that lacks them gets them back at the start, while one that has a
+  // realization with its checkpoint keeps it.
+  for (int r : {1, 2, 3}) {
+    const fs::path run = runs / "ens-2d-hertz-small" / ("run-0" + std::to_string(r));
+    fs::create_directories(run);
+    for (const char* f : {"run.txt", "stages.csv", "cpu.txt", "stage-000.contacts", "checkpoint.bin"})
+      std::ofstream(run / f) << f << " of run " << r << "\n";
+    if (r != 3) std::ofstream(run / "measures.json") << "{}\n";  // run-03 ended before its measures were kept
+    std::ofstream(run / "progress.txt") << "state = " << (r == 2 ? "failed: stage 9 (rho -> 0.7): the simulation blew up" : "finished") << "\n";
+  }
+  std::ofstream(runs / "ens-2d-hertz-small" / "ensemble.txt") << "realizations = 20\n";
+  fs::create_directories(runs / "sensitivity-data" / "preset" / "tables");
+  std::ofstream(runs / "sensitivity-data" / "preset" / "ensemble.txt") << "realizations = 10\n";
+  std::ofstream(runs / "sensitivity-data" / "preset" / "tables" / "transitions.csv") << "rho_J\n0.79\n";
+  const auto banked = run_command(script + " " + demo + " --runs long-runs-settled-test bank" + in_bank);
+  EXPECT_EQ(banked.exit_code, 0) << banked.err;
+  EXPECT_NE(banked.err.find("bank: 3 new or changed in "), std::string::npos) << banked.err;  // 2 runs and a setting
+  for (const char* f : {"run.txt", "stages.csv", "cpu.txt", "progress.txt", "measures.json"}) {
+    EXPECT_TRUE(fs::exists(bank / "ens-2d-hertz-small" / "run-01" / f)) << f;
+    EXPECT_TRUE(fs::exists(bank / "ens-2d-hertz-small" / "run-02" / f)) << f;
+  }
+  EXPECT_TRUE(fs::exists(bank / "ens-2d-hertz-small" / "ensemble.txt"));
+  EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-01" / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-01" / "stage-000.contacts"));
+  EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-03"));
+  EXPECT_EQ(read_text(bank / "sensitivity-data" / "preset" / "tables" / "transitions.csv"), "rho_J\n0.79\n");
+  const auto again = run_command(script + " " + demo + " --runs long-runs-settled-test bank" + in_bank);
+  EXPECT_NE(again.err.find("bank: 0 new or changed"), std::string::npos) << again.err;
+  // Another machine: a runs folder with only run-02, still with its checkpoint.
+  const fs::path fresh = kSource / "long-runs-restore-test";
+  fs::remove_all(fresh);
+  fs::create_directories(fresh / "ens-2d-hertz-small" / "run-02");
+  std::ofstream(fresh / "ens-2d-hertz-small" / "run-02" / "checkpoint.bin") << "its own\n";
+  const auto restored = run_command(script + " " + demo + " --runs long-runs-restore-test bank" + in_bank);
+  EXPECT_EQ(restored.exit_code, 0) << restored.err;
+  EXPECT_NE(restored.err.find("restore: 2 realizations or settings copied from the bank"), std::string::npos)
+      << restored.err;
+  EXPECT_EQ(read_text(fresh / "ens-2d-hertz-small" / "run-01" / "run.txt"), "run.txt of run 1\n");
+  EXPECT_TRUE(fs::exists(fresh / "ens-2d-hertz-small" / "ensemble.txt"));
+  EXPECT_TRUE(fs::exists(fresh / "sensitivity-data" / "preset" / "tables" / "transitions.csv"));
+  EXPECT_FALSE(fs::exists(fresh / "ens-2d-hertz-small" / "run-02" / "measures.json")) << "the checkpoint was overwritten";
+  EXPECT_EQ(read_text(fresh / "ens-2d-hertz-small" / "run-02" / "checkpoint.bin"), "its own\n");
+  fs::remove_all(fresh);
   fs::remove_all(runs);
+  fs::remove_all(bank);
 }
 
 // reproduce.sh --report-only --size-check PRESET=DIR adopts an ensemble run on
