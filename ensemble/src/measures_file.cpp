@@ -67,6 +67,49 @@ struct Reader {
   static constexpr std::size_t kAny = std::numeric_limits<std::size_t>::max();
 };
 
+// The plain fields of a snapshot's and of a threshold's measures, by their
+// names in the file: the writer and the reader go through the same lists.
+struct RealField {
+  const char* name;
+  double SnapshotMeasures::*member;
+};
+constexpr RealField kSnapshotReals[] = {
+    {"rho", &SnapshotMeasures::rho},
+    {"target_rho", &SnapshotMeasures::target_rho},
+    {"pressure", &SnapshotMeasures::pressure},
+    {"force_unit_si", &SnapshotMeasures::force_unit_si},
+    {"seconds", &SnapshotMeasures::seconds},
+    {"mean_force", &SnapshotMeasures::mean_force},
+    {"z", &SnapshotMeasures::z},
+    {"k2", &SnapshotMeasures::k2},
+    {"z_all", &SnapshotMeasures::z_all},
+    {"phi_c", &SnapshotMeasures::phi_c},
+    {"pdf_above_share", &SnapshotMeasures::pdf_above_share},
+};
+struct CountField {
+  const char* name;
+  std::size_t SnapshotMeasures::*member;
+};
+constexpr CountField kSnapshotCounts[] = {
+    {"particles", &SnapshotMeasures::particles},
+    {"rattlers", &SnapshotMeasures::rattlers},
+    {"contacts", &SnapshotMeasures::contacts},
+};
+struct ThresholdReal {
+  const char* name;
+  double ThresholdMeasures::*member;
+};
+constexpr ThresholdReal kThresholdReals[] = {
+    {"threshold", &ThresholdMeasures::threshold},
+    {"mean_size_N", &ThresholdMeasures::mean_size_N},
+    {"plain_mean_size_N", &ThresholdMeasures::plain_mean_size_N},
+    {"nper_N", &ThresholdMeasures::nper_N},
+    {"shape", &ThresholdMeasures::shape},
+    {"shape_iterated", &ThresholdMeasures::shape_iterated},
+    {"shape_per_threshold", &ThresholdMeasures::shape_per_threshold},
+    {"shape_without_pairs", &ThresholdMeasures::shape_without_pairs},
+};
+
 }  // namespace
 
 std::string measure_options_key(const MeasureOptions& o) {
@@ -93,20 +136,9 @@ std::string measures_json(std::span<const SnapshotMeasures> snapshots, const Mea
     json s;
     s["realization"] = m.realization;
     s["stage"] = m.stage;
-    s["rho"] = number(m.rho);
-    s["target_rho"] = number(m.target_rho);
-    s["pressure"] = number(m.pressure);
-    s["force_unit_si"] = number(m.force_unit_si);
-    s["seconds"] = number(m.seconds);
+    for (const auto& f : kSnapshotReals) s[f.name] = number(m.*f.member);
+    for (const auto& f : kSnapshotCounts) s[f.name] = m.*f.member;
     s["dim"] = m.dim;
-    s["particles"] = m.particles;
-    s["rattlers"] = m.rattlers;
-    s["contacts"] = m.contacts;
-    s["mean_force"] = number(m.mean_force);
-    s["z"] = number(m.z);
-    s["k2"] = number(m.k2);
-    s["z_all"] = number(m.z_all);
-    s["phi_c"] = number(m.phi_c);
     s["betti0"] = m.betti0;
     s["total_persistence"] = numbers(m.total_persistence);
     s["b2_skeleton"] = m.b2_skeleton ? json(*m.b2_skeleton) : json(nullptr);
@@ -122,22 +154,14 @@ std::string measures_json(std::span<const SnapshotMeasures> snapshots, const Mea
       for (const auto* t : rows) c.push_back(get(*t));
       cols[name] = std::move(c);
     };
-    column("threshold", [](const ThresholdMeasures& t) { return number(t.threshold); });
+    for (const auto& f : kThresholdReals) column(f.name, [&f](const ThresholdMeasures& t) { return number(t.*f.member); });
     column("b0", [](const ThresholdMeasures& t) { return json(t.betti[0]); });
     column("b1", [](const ThresholdMeasures& t) { return json(t.betti[1]); });
     column("b2", [](const ThresholdMeasures& t) { return json(t.betti[2]); });
     column("clusters", [](const ThresholdMeasures& t) { return json(t.clusters); });
-    column("mean_size_N", [](const ThresholdMeasures& t) { return number(t.mean_size_N); });
-    column("plain_mean_size_N", [](const ThresholdMeasures& t) { return number(t.plain_mean_size_N); });
     column("percolating", [](const ThresholdMeasures& t) { return json(t.percolating ? 1 : 0); });
-    column("nper_N", [](const ThresholdMeasures& t) { return number(t.nper_N); });
-    column("shape", [](const ThresholdMeasures& t) { return number(t.shape); });
-    column("shape_iterated", [](const ThresholdMeasures& t) { return number(t.shape_iterated); });
-    column("shape_per_threshold", [](const ThresholdMeasures& t) { return number(t.shape_per_threshold); });
-    column("shape_without_pairs", [](const ThresholdMeasures& t) { return number(t.shape_without_pairs); });
     s["thresholds"] = std::move(cols);
     s["pdf_density"] = numbers(m.pdf_density);
-    s["pdf_above_share"] = number(m.pdf_above_share);
     s["pdf"] = {m.pdf.bins, number(m.pdf.max)};
     if (keep_h0(m)) {
       json h;
@@ -191,22 +215,11 @@ MeasuresFile read_measures_json(const std::filesystem::path& file, const Measure
     if (!realization.is_number_integer() || !stage.is_number_integer()) r.fail("\"realization\" or \"stage\" is not an integer");
     m.realization = realization.get<int>();
     m.stage = stage.get<int>();
-    m.rho = r.real(r.at(s, "rho"), "rho");
-    m.target_rho = r.real(r.at(s, "target_rho"), "target_rho");
-    m.pressure = r.real(r.at(s, "pressure"), "pressure");
-    m.force_unit_si = r.real(r.at(s, "force_unit_si"), "force_unit_si");
-    m.seconds = r.real(r.at(s, "seconds"), "seconds");
+    for (const auto& f : kSnapshotReals) m.*f.member = r.real(r.at(s, f.name), f.name);
+    for (const auto& f : kSnapshotCounts) m.*f.member = r.count(r.at(s, f.name), f.name);
     const json& dim = r.at(s, "dim");
     if (!dim.is_number_integer()) r.fail("\"dim\" is not an integer");
     m.dim = dim.get<int>();
-    m.particles = r.count(r.at(s, "particles"), "particles");
-    m.rattlers = r.count(r.at(s, "rattlers"), "rattlers");
-    m.contacts = r.count(r.at(s, "contacts"), "contacts");
-    m.mean_force = r.real(r.at(s, "mean_force"), "mean_force");
-    m.z = r.real(r.at(s, "z"), "z");
-    m.k2 = r.real(r.at(s, "k2"), "k2");
-    m.z_all = r.real(r.at(s, "z_all"), "z_all");
-    m.phi_c = r.real(r.at(s, "phi_c"), "phi_c");
     const json& b0 = r.array(r.at(s, "betti0"), 3, "betti0");
     const json& tp = r.array(r.at(s, "total_persistence"), 3, "total_persistence");
     for (std::size_t d = 0; d < 3; ++d) {
@@ -227,17 +240,10 @@ MeasuresFile read_measures_json(const std::filesystem::path& file, const Measure
     auto col = [&](const char* name) -> const json& { return r.array(r.at(cols, name), rows, name); };
     std::vector<ThresholdMeasures> t(rows);
     for (std::size_t k = 0; k < rows; ++k) {
-      t[k].threshold = r.real(col("threshold")[k], "threshold");
+      for (const auto& f : kThresholdReals) t[k].*f.member = r.real(col(f.name)[k], f.name);
       t[k].betti = {r.count(col("b0")[k], "b0"), r.count(col("b1")[k], "b1"), r.count(col("b2")[k], "b2")};
       t[k].clusters = r.count(col("clusters")[k], "clusters");
-      t[k].mean_size_N = r.real(col("mean_size_N")[k], "mean_size_N");
-      t[k].plain_mean_size_N = r.real(col("plain_mean_size_N")[k], "plain_mean_size_N");
       t[k].percolating = r.count(col("percolating")[k], "percolating") != 0;
-      t[k].nper_N = r.real(col("nper_N")[k], "nper_N");
-      t[k].shape = r.real(col("shape")[k], "shape");
-      t[k].shape_iterated = r.real(col("shape_iterated")[k], "shape_iterated");
-      t[k].shape_per_threshold = r.real(col("shape_per_threshold")[k], "shape_per_threshold");
-      t[k].shape_without_pairs = r.real(col("shape_without_pairs")[k], "shape_without_pairs");
     }
     m.at_zero = t[0];
     m.thresholds.assign(t.begin() + 1, t.end());
