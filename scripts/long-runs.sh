@@ -377,7 +377,15 @@ run_step() {
   esac
 }
 
-[ "$list" = 1 ] || restore_runs
+if [ "$list" = 1 ]; then
+  # What the bank holds (copied into the runs folder at the next start that runs something).
+  banked=0 settings=0
+  [ ! -d "$bank" ] || banked=$(find "$bank" -name measures.json -path '*/run-*' | wc -l)
+  [ ! -d "$bank/sensitivity-data" ] || settings=$(find "$bank/sensitivity-data" -mindepth 1 -maxdepth 1 -type d | wc -l)
+  say "bank $bank: $banked realizations, $settings collected sensitivity settings"
+else
+  restore_runs
+fi
 for s in "${steps[@]}"; do
   [ "$s" = bank ] || run_step "$s"
   [ "$list" = 1 ] || [ "$s" = adopt ] || bank_runs

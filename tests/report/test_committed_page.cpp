@@ -352,6 +352,8 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   EXPECT_EQ(read_text(bank / "sensitivity-data" / "preset" / "tables" / "transitions.csv"), "rho_J\n0.79\n");
   const auto again = run_command(script + " " + demo + " --runs long-runs-settled-test bank" + in_bank);
   EXPECT_NE(again.err.find("bank: 0 new or changed"), std::string::npos) << again.err;
+  const auto holds = run_command(script + " " + demo + " --runs long-runs-settled-test --list" + in_bank);
+  EXPECT_NE(holds.err.find(": 2 realizations, 1 collected sensitivity settings\n"), std::string::npos) << holds.err;
   // Another machine: a runs folder with only run-02, still with its checkpoint.
   const fs::path fresh = kSource / "long-runs-restore-test";
   fs::remove_all(fresh);
