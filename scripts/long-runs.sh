@@ -16,7 +16,8 @@
 # committed). Every DEM step runs under nice -n 19.
 # --bank DIR (default docs/data/long-runs, relative to the repository's root,
 # or absolute): the committed bank of the realizations done so far, so that
-# the runs continue on another machine. After every step (and in the step
+# the runs continue on another machine, with the binary that made them
+# (scripts/build-at.sh COMMIT builds it; another build is refused). After every step (and in the step
 # `bank`, which runs nothing else) each realization that finished or that the
 # DEM stopped, and has its run-rr/measures.json, is copied there with its small
 # files (run.txt, progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot,
@@ -376,6 +377,26 @@ run_step() {
         --refined-set "2d-linear=$runs/refine-2d-linear-paper" ${samples[@]+"${samples[@]}"} ;;
   esac
 }
+
+# The bank's runs and the ones to come must be one binary's: the build that
+# made the banked realizations (their run.txt `build = `) is the only one
+# that may continue them (scripts/build-at.sh builds it on a new machine).
+dem_steps=0
+for s in "${steps[@]}"; do case $s in bank|adopt) ;; *) dem_steps=1 ;; esac; done
+if [ "$list" = 0 ] && [ "$dem_steps" = 1 ] && [ -d "$bank" ]; then
+  banked_builds=$(find "$bank" -path '*/run-*' -name run.txt -exec sed -n 's/^build = //p' {} + | sort -u | tr '\n' ' ')
+  banked_builds=${banked_builds% }
+  if [ -n "$banked_builds" ]; then
+    probe=$(mktemp -d "${TMPDIR:-/tmp}/forcenet-build-id.XXXXXX")
+    "$demo" --preset 2d-hertz --size small --stop-after 1 --no-topology --relax-window 100 --out-dir "$probe/run" >/dev/null 2>&1 || true
+    mine=$(sed -n 's/^build = //p' "$probe/run/run.txt" 2>/dev/null || true)
+    rm -rf "$probe"
+    if [ "$banked_builds" != "${mine:-unknown}" ]; then
+      echo "long-runs.sh: $demo is build ${mine:-unknown}, but the runs banked in $bank were made by $banked_builds: continue them with that binary (scripts/build-at.sh ${banked_builds%% *} out/bin/compress-demo)" >&2
+      exit 2
+    fi
+  fi
+fi
 
 if [ "$list" = 1 ]; then
   # What the bank holds (copied into the runs folder at the next start that runs something).

@@ -368,6 +368,24 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
   EXPECT_TRUE(fs::exists(fresh / "sensitivity-data" / "preset" / "tables" / "transitions.csv"));
   EXPECT_FALSE(fs::exists(fresh / "ens-2d-hertz-small" / "run-02" / "measures.json")) << "the checkpoint was overwritten";
   EXPECT_EQ(read_text(fresh / "ens-2d-hertz-small" / "run-02" / "checkpoint.bin"), "its own\n");
+  // The banked runs name their build: another binary may not continue them (the step bank alone runs no DEM).
+  std::ofstream(bank / "ens-2d-hertz-small" / "run-01" / "run.txt") << "seed = 1\nbuild = 0123456789ab\n";
+  const auto other = run_command(script + " " + demo + " --runs long-runs-restore-test small" + in_bank);
+  EXPECT_EQ(other.exit_code, 2) << other.err;
+  EXPECT_NE(other.err.find("is build unknown, but the runs banked in " + bank.string() +
+                           " were made by 0123456789ab: continue them with that binary (scripts/build-at.sh "
+                           "0123456789ab out/bin/compress-demo)"),
+            std::string::npos)
+      << other.err;
+  EXPECT_EQ(std::count(other.err.begin(), other.err.end(), '\n'), 1) << other.err;
+  EXPECT_EQ(run_command(script + " " + demo + " --runs long-runs-restore-test bank" + in_bank).exit_code, 0);
+  // scripts/build-at.sh, which builds that binary, refuses what is not a commit before it builds anything.
+  const std::string build_at = "bash " + shell_quote((kSource / "scripts" / "build-at.sh").string());
+  const auto no_commit = run_command(build_at + " no-such-commit-here out/never");
+  EXPECT_EQ(no_commit.exit_code, 2) << no_commit.err;
+  EXPECT_NE(no_commit.err.find("'no-such-commit-here' is not a commit of this repository"), std::string::npos) << no_commit.err;
+  EXPECT_EQ(run_command(build_at).exit_code, 2);
+  EXPECT_FALSE(fs::exists(kSource / "out" / "never"));
   fs::remove_all(fresh);
   fs::remove_all(runs);
   fs::remove_all(bank);
