@@ -73,7 +73,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 realizations=10       # per main system at the paper's size
 small_realizations=20
-readings="spring-none-paper spring-lammps-paper slip-translational-paper walls-plexiglass-paper wall-speed-0.1-paper"
+# The longest (spring-none: some 70 min of CPU per realization) last, so that a session that ends
+# during the readings loses the least.
+readings="spring-lammps-paper slip-translational-paper walls-plexiglass-paper wall-speed-0.1-paper spring-none-paper"
 all_steps=(main-2d-hertz readings small main-2d-linear refine-2d-linear main-3d-hertz sensitivity adopt)
 [ ${#steps[@]} -gt 0 ] || steps=("${all_steps[@]}")
 for s in "${steps[@]}"; do

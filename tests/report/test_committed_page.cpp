@@ -252,7 +252,7 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                            "--preset 2d-linear --size small --realizations 20", "spring-lammps-paper",
                            "scripts/reproduce.sh --no-build --size paper",
                            // each reading's and setting's progress (the default list from sensitivity.sh --settings)
-                           "  done: spring-none-paper 0 of 2 done, spring-lammps-paper 0 of 2 done",
+                           "  done: spring-lammps-paper 0 of 2 done, slip-translational-paper 0 of 2 done",
                            "  done: preset 0 of 10 done, mu-0 0 of 10 done",
                            "start-random 0 of 10 done, mu-0-paper 0 of 2 done\n", "(0 of 10 done)"})
     EXPECT_NE(listed.err.find(want), std::string::npos) << want << " in\n" << listed.err;
