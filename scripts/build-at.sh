@@ -12,7 +12,7 @@
 # `build` line of every run the binary makes.
 set -euo pipefail
 
-[ $# = 2 ] || { sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+[ $# = 2 ] || { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//' >&2; exit 2; }
 commit=$1
 dest=$2
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

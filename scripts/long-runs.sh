@@ -6,7 +6,7 @@
 # the contact law at 2000 disks, the 500-particle size checks, the small
 # sensitivity study; then the adoption into docs/data and the page.
 #
-#   scripts/long-runs.sh COMPRESS_DEMO [--jobs N] [--runs DIR] [--bank DIR] [--list] [STEP ...]
+#   scripts/long-runs.sh COMPRESS_DEMO [--jobs N] [--runs DIR] [--bank DIR] [--bank-every MIN] [--list] [STEP ...]
 #
 # COMPRESS_DEMO is the binary every step uses; copy it out of the build tree
 # first (cp build/release/apps/compress-demo/compress-demo out/bin/), so that a
@@ -17,11 +17,13 @@
 # --bank DIR (default docs/data/long-runs, relative to the repository's root,
 # or absolute): the committed bank of the realizations done so far, so that
 # the runs continue on another machine, with the binary that made them
-# (scripts/build-at.sh COMMIT builds it; another build is refused). After every step (and in the step
-# `bank`, which runs nothing else) each realization that finished or that the
-# DEM stopped, and has its run-rr/measures.json, is copied there with its small
-# files (run.txt, progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot,
-# no checkpoint), as is every collected sensitivity setting; commit DIR. At
+# (scripts/build-at.sh COMMIT builds it; another build is refused). Every
+# --bank-every MIN minutes (default 10; 0: never) while the steps run, after
+# every step, and in the step `bank` (which runs nothing else), each
+# realization that finished or that the DEM stopped, and has its
+# run-rr/measures.json, is copied there with its small files (run.txt,
+# progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot, no
+# checkpoint), as is every collected sensitivity setting; commit DIR. At
 # the start, whatever the bank holds that the runs folder lacks is copied back,
 # and compress-demo takes such a realization as done (docs/ensembles.md,
 # "Banked realizations").
@@ -43,7 +45,7 @@
 # and the adopt step gives DIR/cpu-samples.tsv to reproduce.sh --cpu-samples.
 set -euo pipefail
 
-usage() { sed -n '2,32p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'; }
 
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case "$1" in -h|--help) usage; exit 0 ;; esac
@@ -52,6 +54,7 @@ shift
 jobs=2
 runs=runs
 bank=docs/data/long-runs
+bank_every=10
 list=0
 steps=()
 while [ $# -gt 0 ]; do
@@ -59,6 +62,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
     --runs) runs=${2:?--runs needs a directory}; shift 2 ;;
     --bank) bank=${2:?--bank needs a directory}; shift 2 ;;
+    --bank-every) bank_every=${2:?--bank-every needs minutes}; shift 2 ;;
     --list) list=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "long-runs.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -66,6 +70,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "long-runs.sh: --jobs must be a positive integer, not '$jobs'" >&2; exit 2; }
+[[ "$bank_every" =~ ^[0-9]+$ ]] || { echo "long-runs.sh: --bank-every must be a whole number of minutes (0: only after each step), not '$bank_every'" >&2; exit 2; }
 case "$runs" in /*) echo "long-runs.sh: --runs $runs: give it relative to the repository's root" >&2; exit 2 ;; esac
 [ -x "$demo" ] || { echo "long-runs.sh: $demo is not an executable compress-demo" >&2; exit 2; }
 demo=$(cd "$(dirname "$demo")" && pwd)/$(basename "$demo")
@@ -221,9 +226,14 @@ done_state() {
   return 1
 }
 
-# bank_runs: copies what is done from the runs folder into the bank, and says how much is new.
+# bank_runs [quiet]: copies what is done from the runs folder into the bank,
+# and says how much is new (quiet: only when something is). One banker at a
+# time (the step's and the one in the background share $runs/.bank.lock).
 bank_runs() {
-  local e rel run to f n=0
+  local e rel run to f n=0 lock tmp=tmp.$BASHPID
+  mkdir -p "$runs"
+  exec {lock}>"$runs/.bank.lock"
+  flock "$lock"
   while IFS= read -r e; do
     e=$(dirname "$e")
     rel=${e#"$runs"/}
@@ -233,10 +243,10 @@ bank_runs() {
       if [ -f "$to/measures.json" ] && cmp -s "$run/measures.json" "$to/measures.json"; then continue; fi
       mkdir -p "$to"
       for f in "${bank_files[@]}"; do
-        [ ! -f "$run/$f" ] || cp "$run/$f" "$to/$f.tmp.$$"
+        [ ! -f "$run/$f" ] || cp "$run/$f" "$to/$f.$tmp"
       done
       for f in "${bank_files[@]}"; do
-        [ ! -f "$to/$f.tmp.$$" ] || mv "$to/$f.tmp.$$" "$to/$f"
+        [ ! -f "$to/$f.$tmp" ] || mv "$to/$f.$tmp" "$to/$f"
       done
       cp "$e/ensemble.txt" "$bank/$rel/ensemble.txt"
       n=$((n + 1))
@@ -249,11 +259,12 @@ bank_runs() {
     s=${s%/}
     to=$bank/sensitivity-data/${s##*/}
     if [ ! -d "$to" ] || ! diff -rq "$s" "$to" >/dev/null 2>&1; then
-      rm -rf "$to.tmp.$$" && mkdir -p "$(dirname "$to")" && cp -r "$s" "$to.tmp.$$" && rm -rf "$to" && mv "$to.tmp.$$" "$to"
+      rm -rf "$to.$tmp" && mkdir -p "$(dirname "$to")" && cp -r "$s" "$to.$tmp" && rm -rf "$to" && mv "$to.$tmp" "$to"
       n=$((n + 1))
     fi
   done
-  say "bank: $n new or changed in $bank (commit it)"
+  exec {lock}>&-
+  if [ "${1:-}" != quiet ] || [ "$n" != 0 ]; then say "bank: $n new or changed in $bank (commit it)"; fi
 }
 
 # restore_runs: what the bank holds and the runs folder lacks, copied back (a
@@ -408,6 +419,22 @@ if [ "$list" = 1 ]; then
   say "bank $bank: $banked realizations, $settings collected sensitivity settings"
 else
   restore_runs
+  # Between steps too: a step can take hours, and a stop loses what is not banked.
+  if [ "$bank_every" -gt 0 ]; then
+    # (The banker waits on its sleep, so that when it is stopped it stops the
+    # sleep too and leaves no process behind.)
+    (
+      trap 'kill "$nap" 2>/dev/null; exit 0' TERM
+      while :; do
+        sleep $((bank_every * 60)) >/dev/null 2>&1 &
+        nap=$!
+        wait "$nap" || exit 0
+        bank_runs quiet
+      done
+    ) &
+    banker=$!
+    trap 'kill "$banker" 2>/dev/null || true' EXIT
+  fi
 fi
 for s in "${steps[@]}"; do
   [ "$s" = bank ] || run_step "$s"
