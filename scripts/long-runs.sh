@@ -387,7 +387,8 @@ run_step() {
       [ ! -f "$runs/cpu-samples.tsv" ] || samples=(--cpu-samples "$runs/cpu-samples.tsv")
       FORCENET_BUILD_DIR=$runs/bin scripts/reproduce.sh --no-build --size paper \
         "${rho[@]}" --realizations "$realizations" --jobs "$jobs" --out-root "$runs" "${checks[@]}" \
-        --refined-set "2d-linear=$runs/refine-2d-linear-paper" ${samples[@]+"${samples[@]}"} ;;
+        --refined-set "2d-linear=$runs/refine-2d-linear-paper" ${samples[@]+"${samples[@]}"}
+      say "adopt: done; the page's data are in docs/data now, so the bank has served: git rm -r $bank" ;;
   esac
 }
 
