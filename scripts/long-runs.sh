@@ -23,7 +23,8 @@
 # realization that finished or that the DEM stopped, and has its
 # run-rr/measures.json, is copied there with its small files (run.txt,
 # progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot, no
-# checkpoint), as is every collected sensitivity setting; commit DIR. At
+# checkpoint; and machine.txt, the CPU it ran on), as is every collected
+# sensitivity setting; commit DIR. At
 # the start, whatever the bank holds that the runs folder lacks is copied back,
 # and compress-demo takes such a realization as done (docs/ensembles.md,
 # "Banked realizations").
@@ -226,6 +227,14 @@ done_state() {
   return 1
 }
 
+# cpu_name: this machine's CPU, as /proc/cpuinfo names it (with its family,
+# model and MHz: a virtual machine's name alone is often just the vendor's).
+cpu_name() {
+  awk -F': *' '/^model name/ && !n { n = $2 } /^cpu family/ && !f { f = $2 } /^model[ \t]*:/ && !m { m = $2 }
+               /^cpu MHz/ && !h { h = $2 } END { printf "%s (family %s, model %s, %.0f MHz)", n, f, m, h }' /proc/cpuinfo 2>/dev/null ||
+    echo unknown
+}
+
 # bank_runs [quiet]: copies what is done from the runs folder into the bank,
 # and says how much is new (quiet: only when something is). One banker at a
 # time (the step's and the one in the background share $runs/.bank.lock).
@@ -248,6 +257,8 @@ bank_runs() {
       for f in "${bank_files[@]}"; do
         [ ! -f "$to/$f.$tmp" ] || mv "$to/$f.$tmp" "$to/$f"
       done
+      # The machine it ran on (its cpu.txt's seconds are that machine's).
+      printf 'cpu = %s\ncores = %s\n' "$(cpu_name)" "$(nproc 2>/dev/null || echo unknown)" > "$to/machine.txt"
       cp "$e/ensemble.txt" "$bank/$rel/ensemble.txt"
       n=$((n + 1))
     done

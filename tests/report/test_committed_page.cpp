@@ -346,6 +346,8 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
     EXPECT_TRUE(fs::exists(bank / "ens-2d-hertz-small" / "run-02" / f)) << f;
   }
   EXPECT_TRUE(fs::exists(bank / "ens-2d-hertz-small" / "ensemble.txt"));
+  // ... with the machine it ran on, whose CPU seconds its cpu.txt counts.
+  EXPECT_EQ(read_text(bank / "ens-2d-hertz-small" / "run-01" / "machine.txt").rfind("cpu = ", 0), 0u);
   EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-01" / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-01" / "stage-000.contacts"));
   EXPECT_FALSE(fs::exists(bank / "ens-2d-hertz-small" / "run-03"));
