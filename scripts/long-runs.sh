@@ -216,7 +216,7 @@ ensemble_step() {
 }
 
 # The bank (--bank): the small files of every realization that is done.
-bank_files=(run.txt progress.txt stages.csv refine.csv cpu.txt measures.json)
+bank_files=(run.txt progress.txt stages.csv refine.csv cpu.txt measures.json machine.txt)
 
 # done_state RUN_DIR: whether its progress.txt says it finished or that the
 # DEM stopped it in a stage (a realization that will not run again).
@@ -249,7 +249,12 @@ bank_runs() {
     for run in "$e"/run-*; do
       { [ -f "$run/measures.json" ] && done_state "$run"; } || continue
       to=$bank/$rel/${run##*/}
-      if [ -f "$to/measures.json" ] && cmp -s "$run/measures.json" "$to/measures.json"; then continue; fi
+      # The machine it ran on (its cpu.txt's seconds are that machine's): this
+      # one, unless it came from the bank with its own.
+      [ -f "$run/machine.txt" ] ||
+        printf 'cpu = %s\ncores = %s\n' "$(cpu_name)" "$(nproc 2>/dev/null || echo unknown)" > "$run/machine.txt"
+      if [ -f "$to/measures.json" ] && cmp -s "$run/measures.json" "$to/measures.json" &&
+        cmp -s "$run/machine.txt" "$to/machine.txt"; then continue; fi
       mkdir -p "$to"
       for f in "${bank_files[@]}"; do
         [ ! -f "$run/$f" ] || cp "$run/$f" "$to/$f.$tmp"
@@ -257,8 +262,6 @@ bank_runs() {
       for f in "${bank_files[@]}"; do
         [ ! -f "$to/$f.$tmp" ] || mv "$to/$f.$tmp" "$to/$f"
       done
-      # The machine it ran on (its cpu.txt's seconds are that machine's).
-      printf 'cpu = %s\ncores = %s\n' "$(cpu_name)" "$(nproc 2>/dev/null || echo unknown)" > "$to/machine.txt"
       cp "$e/ensemble.txt" "$bank/$rel/ensemble.txt"
       n=$((n + 1))
     done

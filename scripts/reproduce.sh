@@ -246,7 +246,7 @@ copy_small() {
     [ -d "$run" ] && [ ! -L "$run" ] || continue
     copied=1
     mkdir -p "$dst.tmp/$(basename "$run")"
-    for f in run.txt stages.csv refine.csv cpu.txt; do
+    for f in run.txt stages.csv refine.csv cpu.txt machine.txt; do
       [ -f "$run/$f" ] && cp "$run/$f" "$dst.tmp/$(basename "$run")/"
     done
     # A realization the DEM stopped (tables/stopped.csv): its progress.txt has the DEM's message.

@@ -99,8 +99,9 @@ collect() {
     [ -f "$run/stages.csv" ] || continue
     mkdir -p "$data/${run##*/}"
     cp "$run/run.txt" "$run/stages.csv" "$data/${run##*/}/"
-    # The refinement's sub-stages and the workers' CPU, where the run has them (the page's cost).
-    for f in refine.csv cpu.txt; do
+    # The refinement's sub-stages, the workers' CPU and the machine they ran on
+    # (scripts/long-runs.sh writes it), where the run has them (the page's cost).
+    for f in refine.csv cpu.txt machine.txt; do
       [ -f "$run/$f" ] && cp "$run/$f" "$data/${run##*/}/"
     done
     # Why it ended (state = finished, or the DEM's message), for the page.

@@ -330,6 +330,24 @@ std::string cost_of_steps(const std::vector<System>& systems) {
       cpus.push_back(part);
     }
     md << " " << join(cpus, ", ") << ".";
+    // Seconds are a machine's: where the runs name theirs (run-rr/machine.txt), say which.
+    std::map<std::string, std::size_t> machines;
+    std::size_t named = 0, measured_all = 0;
+    for (const auto& s : systems) {
+      measured_all += s.cost.measured_runs();
+      for (const auto& [cpu, n] : s.cost.machines) {
+        machines[cpu] += n;
+        named += n;
+      }
+    }
+    if (!machines.empty()) {
+      std::vector<std::string> on;
+      for (const auto& [cpu, n] : machines)
+        on.push_back("`" + cpu + "` (" + integer(static_cast<double>(n)) + " realization" + (n == 1 ? "" : "s") + ")");
+      md << " They are the seconds of the machines the realizations ran on (run-rr/machine.txt): " << join(on, ", ");
+      if (named < measured_all) md << "; " << integer(static_cast<double>(measured_all - named)) << " others name none";
+      md << (machines.size() > 1 ? "; a second on one is not a second on another." : ".");
+    }
   }
   md << "\n\n";
   return md.str();

@@ -117,6 +117,9 @@ struct System {
     std::size_t runs = 0, refine_runs = 0, cpu_runs = 0, sampled_runs = 0;
     double stage_steps = 0, refine_steps = 0, stage_seconds = 0, cpu_seconds = 0, sampled_seconds = 0;
     bool stage_seconds_known = true;
+    // The CPU the measured realizations ran on (run-rr/machine.txt `cpu`,
+    // written when scripts/long-runs.sh banked them) and how many ran on each.
+    std::map<std::string, std::size_t> machines;
     std::size_t measured_runs() const { return cpu_runs + sampled_runs; }
     // Measured CPU seconds per realization (NaN when none is measured).
     double measured_per_run() const;

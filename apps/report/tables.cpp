@@ -167,13 +167,19 @@ void add_run_cost(System::Cost& cost, const fs::path& run, const Table& stages, 
     cost.refine_steps += dem_steps(Table(io::read_csv_table(run / "refine.csv")));
     ++cost.refine_runs;
   }
+  bool measured = false;
   if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
     cost.cpu_seconds += cpu->cpu_seconds;
     ++cost.cpu_runs;
+    measured = true;
   } else if (const auto it = sampled.find(realization_of(run)); it != sampled.end()) {
     cost.sampled_seconds += it->second;
     ++cost.sampled_runs;
+    measured = true;
   }
+  if (measured && fs::exists(run / "machine.txt"))
+    if (const auto m = read_key_values(run / "machine.txt"); m.count("cpu") && !m.at("cpu").empty())
+      ++cost.machines[m.at("cpu")];
 }
 
 // The run-rr folders of an ensemble directory, sorted.

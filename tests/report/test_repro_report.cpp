@@ -758,6 +758,21 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
   EXPECT_NE(para.find("Measured CPU of the workers"), std::string::npos) << para;
   EXPECT_NE(para.find("2d-hertz 31 s per realization."), std::string::npos) << para;  // (32.5 + 30) / 2
   EXPECT_EQ(para.find("2d-linear"), std::string::npos) << para;                     // no files of its own
+  EXPECT_EQ(para.find("machine.txt"), std::string::npos) << para;                   // no run names its machine
+  // Where the runs name their machines (banked by scripts/long-runs.sh), the seconds are said to be theirs.
+  std::ofstream(set.root / "h" / "run-01" / "machine.txt") << "cpu = AMD EPYC (family 26, model 2, 2596 MHz)\ncores = 2\n";
+  {
+    const std::string named = cost_paragraph(run_report(set));
+    EXPECT_NE(named.find("They are the seconds of the machines the realizations ran on (run-rr/machine.txt): "
+                         "`AMD EPYC (family 26, model 2, 2596 MHz)` (1 realization); 1 others name none."),
+              std::string::npos)
+        << named;
+    std::ofstream(set.root / "h" / "run-02" / "machine.txt") << "cpu = Intel Xeon\n";
+    const std::string two = cost_paragraph(run_report(set));
+    EXPECT_NE(two.find("(1 realization), `Intel Xeon` (1 realization); a second on one is not a second on another."),
+              std::string::npos)
+        << two;
+  }
   // A CPU record that is not a number is a one-line error naming the file and line.
   std::ofstream(set.root / "h" / "run-02" / "cpu.txt") << "30 31 complete\nlots 1 complete\n";
   run_report(set, &err, &code);
