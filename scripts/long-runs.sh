@@ -240,7 +240,7 @@ cpu_name() {
 # time (the step's and the one in the background share $runs/.bank.lock).
 bank_runs() {
   local e rel run to f n=0 lock tmp=tmp.$BASHPID
-  mkdir -p "$runs"
+  [ -d "$runs" ] || { [ "${1:-}" = quiet ] || say "bank: nothing to bank ($runs does not exist)"; return 0; }
   exec {lock}>"$runs/.bank.lock"
   flock "$lock"
   while IFS= read -r e; do

@@ -265,6 +265,7 @@ TEST(CommittedPage, LongRunsScriptChecksItsArgumentsAndListsItsSteps) {
                            "main-2d-hertz: compress-demo exited 1",
                            "not complete: small 2d-hertz small 2d-linear small 3d-hertz main-2d-hertz"})
     EXPECT_NE(failing.err.find(want), std::string::npos) << want << " in\n" << failing.err;
+  EXPECT_FALSE(fs::exists(kSource / "long-runs-fail-test")) << "a run that ran nothing made a run directory";
 
   // An ensemble whose realizations all finished or were stopped by the DEM
   // (progress.txt) is counted so and not run again: the same binary would stop
