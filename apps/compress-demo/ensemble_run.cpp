@@ -195,7 +195,14 @@ fs::path measures_path(const fs::path& dir) { return dir / "measures.json"; }
 // refinement sub-stage K below stage N (rho -> X): ...": an error raised in a
 // stage's simulation, which the protocol prefixes with the stage), or "" for
 // any other end (finished, a signal, an I/O error, no file).
-std::string last_state(const fs::path& dir);
+// The last `state = ` of run-rr/progress.txt, or "" without one.
+std::string last_state(const fs::path& dir) {
+  std::ifstream in(dir / "progress.txt");
+  std::string state;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
+  return state;
+}
 
 std::string dem_stop_reason(const fs::path& dir) {
   const std::string state = last_state(dir);
@@ -204,15 +211,6 @@ std::string dem_stop_reason(const fs::path& dir) {
   std::string reason = state.substr(failed.size());
   if (reason.rfind("stage ", 0) == 0 || reason.rfind("refinement sub-stage ", 0) == 0) return reason;
   return "";
-}
-
-// The last `state = ` of run-rr/progress.txt, or "" without one.
-std::string last_state(const fs::path& dir) {
-  std::ifstream in(dir / "progress.txt");
-  std::string state;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
-  return state;
 }
 
 // A banked realization (measures.json, no checkpoint.bin): Complete when its
