@@ -28,7 +28,9 @@ build=build/fuzz
 cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DFORCENET_BUILD_FUZZ=ON \
       -DFORCENET_BUILD_TESTS=OFF -DFORCENET_BUILD_APPS=OFF -DFORCENET_WITH_DEM=ON >/dev/null
-cmake --build "$build" -j2
+# The harnesses' targets by name: "all" would build forcenet::ensemble and
+# forcenet::frontend as well, which no harness links.
+cmake --build "$build" -j2 --target "${all[@]/#/fuzz_}"
 
 seed() {  # seed NAME FILES...: copies the seeds into the corpus once
   local corpus=$build/corpus/$1; shift

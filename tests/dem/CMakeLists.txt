@@ -11,6 +11,17 @@ target_include_directories(dem_law_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 # dem/src/dispatch_select.hpp compiles the stepping loops for it here).
 forcenet_add_test(dem_law_simulation_tests SOURCES test_law_simulation.cpp LIBS forcenet::dem)
 target_include_directories(dem_law_simulation_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+# Under AddressSanitizer the stepping loops compiled here (and the kernel's,
+# below) go without use-after-scope checks, as in the library's
+# dispatch_2d/3d.cpp (dem/CMakeLists.txt): with them this file alone took
+# 158 s of CPU to compile under ASan, 81 s without (docs/reliability.md,
+# "Sanitizers in CI").
+set(_forcenet_asan OFF)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(_forcenet_asan ON)
+  set_source_files_properties(test_law_simulation.cpp test_pair_kernel.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
+endif()
 
 # The pair loop's block kernel (dem/src/pair_kernel.hpp) gives the bits of the
 # scalar kernel, compiled with the library's kernel flags (dem/CMakeLists.txt).
@@ -34,7 +45,15 @@ forcenet_add_test(dem_thread_range_tests SOURCES test_threads_ranges.cpp LIBS fo
 forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::dem)
 # The same through the baseline (SSE2) block kernel, which a CPU without AVX2
 # runs: the same bytes (dem/src/pair_kernel.hpp).
-add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests)
+# Under ASan one frictional trajectory is enough: the baseline kernel is the
+# scalar contact loop, which the default kernel runs under ASan too (for each
+# block's remainder, in every golden); the bytes of all four are compared
+# through it in the optimised build.
+if(_forcenet_asan)
+  add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests --gtest_filter=DemGolden.HertzVerlet2D)
+else()
+  add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests)
+endif()
 set_tests_properties(dem_golden_baseline_kernel PROPERTIES LABELS unit ENVIRONMENT FORCENET_DEM_KERNEL=baseline)
 
 # Energy without damping: a quick version (unit) and a long one (label long).
