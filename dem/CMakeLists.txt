@@ -18,11 +18,21 @@ add_library(forcenet::dem ALIAS forcenet_dem)
 # inlined loop body poisoned and unpoisoned on each iteration) ran the DEM
 # tests 20x slower than an optimised build; without use-after-scope checks in
 # these two files they run 3.7x faster (DemGolden.HertzGearFrictionless2D:
-# 65.5 s -> 17.6 s). Heap, global and stack-overflow checks stay on, and every
-# other file keeps use-after-scope (docs/reliability.md, "Sanitizers in CI").
+# 65.5 s -> 17.6 s). UBSan's pointer checks (alignment, null, object size,
+# pointer overflow, non-null arguments, vptr) are left out of them too: a bad
+# pointer there is ASan's to catch (or a fault it reports), and they made the
+# loops 2x slower still (DemGolden.HertzVerlet2D 19.5 s -> 9.7 s) and the two
+# files 2x longer to compile. Heap, global and stack-overflow checks stay on,
+# and UBSan's checks of values (integer overflow, shifts, bounds, bool and
+# enum loads, ...); every other file keeps everything (docs/reliability.md,
+# "Sanitizers in CI"). tests/dem uses the same flags for the test files that
+# compile the loops or the kernel for themselves.
+set(FORCENET_DEM_LOOP_ASAN_FLAGS
+    "-fno-sanitize-address-use-after-scope;-fno-sanitize=alignment,null,object-size,vptr,pointer-overflow,nonnull-attribute,returns-nonnull-attribute"
+    CACHE INTERNAL "")
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
   set_source_files_properties(src/dispatch_2d.cpp src/dispatch_3d.cpp
-                              PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
+                              PROPERTIES COMPILE_OPTIONS "${FORCENET_DEM_LOOP_ASAN_FLAGS}")
 endif()
 # The pair kernel (src/pair_kernel.hpp) runs the contact law over blocks of
 # contacts that the compiler vectorises. None of these flags changes a value:

@@ -12,15 +12,15 @@ target_include_directories(dem_law_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 forcenet_add_test(dem_law_simulation_tests SOURCES test_law_simulation.cpp LIBS forcenet::dem)
 target_include_directories(dem_law_simulation_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 # Under AddressSanitizer the stepping loops compiled here (and the kernel's,
-# below) go without use-after-scope checks, as in the library's
-# dispatch_2d/3d.cpp (dem/CMakeLists.txt): with them this file alone took
-# 158 s of CPU to compile under ASan, 81 s without (docs/reliability.md,
-# "Sanitizers in CI").
+# below) take the flags of the library's dispatch_2d/3d.cpp
+# (dem/CMakeLists.txt: no use-after-scope, no UBSan pointer checks): with
+# use-after-scope this file alone took 158 s of CPU to compile under ASan,
+# 81 s without (docs/reliability.md, "Sanitizers in CI").
 set(_forcenet_asan OFF)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
   set(_forcenet_asan ON)
   set_source_files_properties(test_law_simulation.cpp test_pair_kernel.cpp
-                              PROPERTIES COMPILE_OPTIONS -fno-sanitize-address-use-after-scope)
+                              PROPERTIES COMPILE_OPTIONS "${FORCENET_DEM_LOOP_ASAN_FLAGS}")
 endif()
 
 # The pair loop's block kernel (dem/src/pair_kernel.hpp) gives the bits of the
