@@ -27,10 +27,12 @@ add_library(forcenet::dem ALIAS forcenet_dem)
 # enum loads, ...); every other file keeps everything (docs/reliability.md,
 # "Sanitizers in CI"). tests/dem uses the same flags for the test files that
 # compile the loops or the kernel for themselves.
-set(FORCENET_DEM_LOOP_ASAN_FLAGS
-    "-fno-sanitize-address-use-after-scope;-fno-sanitize=alignment,null,object-size,vptr,pointer-overflow,nonnull-attribute,returns-nonnull-attribute"
-    CACHE INTERNAL "")
+# (Empty without ASan: tests/dem tests it to know the build is one.)
+set(FORCENET_DEM_LOOP_ASAN_FLAGS "" CACHE INTERNAL "")
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(FORCENET_DEM_LOOP_ASAN_FLAGS
+      "-fno-sanitize-address-use-after-scope;-fno-sanitize=alignment,null,object-size,vptr,pointer-overflow,nonnull-attribute,returns-nonnull-attribute"
+      CACHE INTERNAL "")
   set_source_files_properties(src/dispatch_2d.cpp src/dispatch_3d.cpp
                               PROPERTIES COMPILE_OPTIONS "${FORCENET_DEM_LOOP_ASAN_FLAGS}")
 endif()

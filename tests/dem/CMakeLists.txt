@@ -16,9 +16,9 @@ target_include_directories(dem_law_simulation_tests PRIVATE ${PROJECT_SOURCE_DIR
 # (dem/CMakeLists.txt: no use-after-scope, no UBSan pointer checks): with
 # use-after-scope this file alone took 158 s of CPU to compile under ASan,
 # 81 s without (docs/reliability.md, "Sanitizers in CI").
-set(_forcenet_asan OFF)
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
-  set(_forcenet_asan ON)
+set(_forcenet_baseline_goldens "")
+if(FORCENET_DEM_LOOP_ASAN_FLAGS)
+  set(_forcenet_baseline_goldens --gtest_filter=DemGolden.HertzVerlet2D)
   set_source_files_properties(test_law_simulation.cpp test_pair_kernel.cpp
                               PROPERTIES COMPILE_OPTIONS "${FORCENET_DEM_LOOP_ASAN_FLAGS}")
 endif()
@@ -49,11 +49,7 @@ forcenet_add_test(dem_golden_tests SOURCES test_dem_golden.cpp LIBS forcenet::de
 # scalar contact loop, which the default kernel runs under ASan too (for each
 # block's remainder, in every golden); the bytes of all four are compared
 # through it in the optimised build.
-if(_forcenet_asan)
-  add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests --gtest_filter=DemGolden.HertzVerlet2D)
-else()
-  add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests)
-endif()
+add_test(NAME dem_golden_baseline_kernel COMMAND dem_golden_tests ${_forcenet_baseline_goldens})
 set_tests_properties(dem_golden_baseline_kernel PROPERTIES LABELS unit ENVIRONMENT FORCENET_DEM_KERNEL=baseline)
 
 # Energy without damping: a quick version (unit) and a long one (label long).
