@@ -887,8 +887,29 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
                                      opt(x.rho_shown_max))
                                         .c_str()
                                   : "");
-  std::printf("  time: %s CPU (DEM + analysis, summed over realizations), this command %s wall\n",
-              format_seconds(x.cpu_seconds).c_str(), format_seconds(seconds_since(t0)).c_str());
+  // The stages' own DEM time leaves out a realization's refinement and its
+  // start; the workers' CPU (run-rr/cpu.txt) has all of it, where recorded.
+  double worker_cpu = 0;
+  std::size_t with_cpu = 0;
+  for (const auto& r : all) {
+    std::optional<forcenet::ensemble::RealizationCpu> record;
+    try {
+      record = forcenet::ensemble::read_realization_cpu(r.dir / "cpu.txt");
+    } catch (const forcenet::InputError&) {  // a record, not an input of the tables
+    }
+    if (!record) continue;
+    worker_cpu += record->cpu_seconds;
+    ++with_cpu;
+  }
+  std::string workers;
+  if (with_cpu > 0)
+    workers = "; the worker processes " + format_seconds(worker_cpu) + " CPU, refinement included (run-rr/cpu.txt" +
+              (with_cpu < all.size() ? ", " + std::to_string(with_cpu) + " of " + std::to_string(all.size()) +
+                                           " realizations"
+                                     : std::string()) +
+              ")";
+  std::printf("  time: %s (the stages' DEM + analysis, summed over realizations%s), this command %s wall\n",
+              format_seconds(x.cpu_seconds).c_str(), workers.c_str(), format_seconds(seconds_since(t0)).c_str());
   std::printf("  tables: %s\n", (out / "tables").string().c_str());
   std::fflush(stdout);
 

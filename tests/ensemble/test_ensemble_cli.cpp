@@ -118,6 +118,10 @@ TEST(EnsembleCli, SerialJobsAndMpirunGiveIdenticalTables) {
   EXPECT_NE(serial.out.find("rho_J"), std::string::npos) << serial.out;
   EXPECT_EQ(count(serial.err, "done in"), 3u) << serial.err;
   EXPECT_EQ(count(serial.err, " CPU); elapsed"), 3u) << serial.err;
+  // The summary's time line adds the workers' own CPU (all three have a cpu.txt).
+  EXPECT_NE(serial.out.find("; the worker processes "), std::string::npos) << serial.out;
+  EXPECT_NE(serial.out.find(" CPU, refinement included (run-rr/cpu.txt)), this command "), std::string::npos)
+      << serial.out;
   for (const char* run : {"run-01", "run-02", "run-03"}) {
     const auto lines = cpu_lines(dir / "serial" / run);
     ASSERT_EQ(lines.size(), 1u) << run;
