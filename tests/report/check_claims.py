@@ -203,9 +203,54 @@ def cpu_min_per_run(ens):
     return tr(ens, "cpu_seconds") / 60 / tr(ens, "realizations")
 
 
+def _refined_list(ens):
+    """The resolved realizations' refined rho_J: tables/refine.csv, or each
+    run-rr/refine.csv where the ensemble has no tables (a banked one)."""
+    table = f"docs/data/{ens}/tables/refine.csv"
+    if os.path.exists(os.path.join(ROOT, table)):
+        return [float(r["rho_J"]) for r in _csv(table) if r["refined"] == "1" and r["resolved"] == "1"]
+    out = []
+    for r in _runs(ens):
+        path = r + "/refine.csv"
+        if not os.path.exists(os.path.join(ROOT, path)):
+            continue
+        rows = _csv(path)
+        if not rows:
+            continue
+        a = rows[0]
+        if float(a["refined_hi"]) - float(a["refined_lo"]) < 1.5 * float(a["refine_step"]):
+            out.append(float(a["rho_J"]))
+    return out
+
+
+def refined(ens):
+    """Mean refined rho_J (to the sub-stage step) over the resolved realizations."""
+    v = _refined_list(ens)
+    return sum(v) / len(v)
+
+
+def refined_se(ens):
+    v = _refined_list(ens)
+    m = sum(v) / len(v)
+    return math.sqrt(sum((a - m) ** 2 for a in v) / (len(v) - 1) / len(v)) if len(v) > 1 else math.nan
+
+
+def refined_n(ens):
+    return len(_refined_list(ens))
+
+
+def worker_cpu_min(ens):
+    """Mean over realizations of run-rr/cpu.txt (the workers' CPU, refinement included), minutes."""
+    v = []
+    for r in _runs(ens):
+        with open(os.path.join(ROOT, r, "cpu.txt")) as f:
+            v.append(sum(float(line.split()[0]) for line in f if line.strip() and not line.startswith("#")))
+    return sum(v) / len(v) / 60
+
+
 FUNCS = {f.__name__: f for f in (tr, st, pooled_phi, jam_midpoint, first_z6, rj, rj_se, rj_diff_se, complete, runs, stopped,
                                  stopped_last_rho, stopped_progress_rho, wall_share, dem_seconds, final_ke, median, cpu_h,
-                                 cpu_min_per_run)}
+                                 cpu_min_per_run, refined, refined_se, refined_n, worker_cpu_min)}
 FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 
