@@ -35,8 +35,5 @@ rm -f "$log"
 mkdir -p "$(dirname "$dest")"
 cp "$tree/build/release/apps/compress-demo/compress-demo" "$dest.tmp.$$"
 mv "$dest.tmp.$$" "$dest"
-probe=$(mktemp -d "${TMPDIR:-/tmp}/forcenet-build-id.XXXXXX")
-"$dest" --preset 2d-hertz --size small --stop-after 1 --no-topology --relax-window 100 --out-dir "$probe/run" >/dev/null 2>&1
-id=$(sed -n 's/^build = //p' "$probe/run/run.txt")
-rm -rf "$probe"
+id=$(scripts/build-id.sh "$dest")
 echo "build-at.sh: $dest is compress-demo of $commit (build = $id)"

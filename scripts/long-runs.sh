@@ -415,10 +415,7 @@ if [ "$list" = 0 ] && [ "$dem_steps" = 1 ] && [ -d "$bank" ]; then
   banked_builds=$(find "$bank" -path '*/run-*' -name run.txt -exec sed -n 's/^build = //p' {} + | sort -u | tr '\n' ' ')
   banked_builds=${banked_builds% }
   if [ -n "$banked_builds" ]; then
-    probe=$(mktemp -d "${TMPDIR:-/tmp}/forcenet-build-id.XXXXXX")
-    "$demo" --preset 2d-hertz --size small --stop-after 1 --no-topology --relax-window 100 --out-dir "$probe/run" >/dev/null 2>&1 || true
-    mine=$(sed -n 's/^build = //p' "$probe/run/run.txt" 2>/dev/null || true)
-    rm -rf "$probe"
+    mine=$(scripts/build-id.sh "$demo" 2>/dev/null || true)
     if [ "$banked_builds" != "${mine:-unknown}" ]; then
       echo "long-runs.sh: $demo is build ${mine:-unknown}, but the runs banked in $bank were made by $banked_builds: continue them with that binary (scripts/build-at.sh ${banked_builds%% *} out/bin/compress-demo)" >&2
       exit 2

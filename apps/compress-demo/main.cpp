@@ -302,7 +302,9 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
 
 int main(int argc, char** argv) {
   CLI::App app{"compress-demo: the paper's compression protocol with forcenet's built-in DEM"};
-  app.set_version_flag("--version", std::string("compress-demo (forcenet) ") + forcenet::kVersion);
+  // The build id is what run.txt records as `build = ` (scripts/build-id.sh reads it here).
+  app.set_version_flag("--version", std::string("compress-demo (forcenet) ") + forcenet::kVersion + ", build " +
+                                        compress_demo::build_id());
   Config cfg;
   compress_demo::EnsembleConfig ens;
   app.add_option("--preset", cfg.preset, "System: 2d-hertz, 2d-linear or 3d-hertz")

@@ -28,7 +28,8 @@ if(TARGET compress-demo)
   add_dependencies(ensemble_cli_tests compress-demo)
   # run.txt's build lines; the test reads the id compress-demo was built with.
   forcenet_add_test(run_build_tests SOURCES test_run_build.cpp)
-  target_compile_definitions(run_build_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>")
+  target_compile_definitions(run_build_tests PRIVATE COMPRESS_DEMO="$<TARGET_FILE:compress-demo>"
+                                                     FORCENET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(run_build_tests PRIVATE "${PROJECT_BINARY_DIR}/apps/compress-demo/generated")
   add_dependencies(run_build_tests compress-demo)
 endif()

@@ -52,6 +52,27 @@ TEST(RunBuild, RunTxtEndsWithTheBuildOfTheBinary) {
   fs::remove_all(dir);
 }
 
+// --version names the same build, and scripts/build-id.sh (which build-at.sh
+// and long-runs.sh use to match a binary with banked runs) reads it there.
+TEST(RunBuild, VersionAndBuildIdScriptNameTheBuildOfRunTxt) {
+  const auto version = run_command(shell_quote(COMPRESS_DEMO) + " --version");
+  ASSERT_EQ(version.exit_code, 0) << version.err;
+  EXPECT_NE(version.out.find(std::string(", build ") + FORCENET_BUILD_ID + "\n"), std::string::npos) << version.out;
+  const std::string script = "sh " + shell_quote(std::string(FORCENET_SOURCE_DIR) + "/scripts/build-id.sh");
+  const auto id = run_command(script + " " + shell_quote(COMPRESS_DEMO));
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  EXPECT_EQ(id.out, std::string(FORCENET_BUILD_ID) + "\n");
+  // Not a compress-demo: one line, exit 2.
+  const auto dir = scratch_dir("build-id-bad");
+  const auto bad = run_command(script + " " + shell_quote(dir.string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("is not an executable"), std::string::npos) << bad.err;
+  const auto none = run_command(script + " /bin/true");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("/bin/true gives no build id (not a compress-demo?)"), std::string::npos) << none.err;
+  fs::remove_all(dir);
+}
+
 TEST(RunBuild, ResumeBySameBuildAddsNothing) {
   const auto dir = scratch_dir("run-build-same");
   ASSERT_EQ(demo(" --stop-after 1", dir / "run").exit_code, 0);
