@@ -130,16 +130,23 @@ def _rj_list(ens):
     return out
 
 
-def rj(ens):
-    """Mean over the complete realizations of each one's steepest rise of Z = 2C/N (the sensitivity table's ρ_J)."""
-    v = _rj_list(ens)
+def _mean(v):
     return sum(v) / len(v)
 
 
-def rj_se(ens):
-    v = _rj_list(ens)
-    m = sum(v) / len(v)
+def _se(v):
+    """The standard error of the mean (NaN for fewer than two values)."""
+    m = _mean(v)
     return math.sqrt(sum((a - m) ** 2 for a in v) / (len(v) - 1) / len(v)) if len(v) > 1 else math.nan
+
+
+def rj(ens):
+    """Mean over the complete realizations of each one's steepest rise of Z = 2C/N (the sensitivity table's ρ_J)."""
+    return _mean(_rj_list(ens))
+
+
+def rj_se(ens):
+    return _se(_rj_list(ens))
 
 
 def rj_diff_se(a, b):
@@ -225,14 +232,11 @@ def _refined_list(ens):
 
 def refined(ens):
     """Mean refined rho_J (to the sub-stage step) over the resolved realizations."""
-    v = _refined_list(ens)
-    return sum(v) / len(v)
+    return _mean(_refined_list(ens))
 
 
 def refined_se(ens):
-    v = _refined_list(ens)
-    m = sum(v) / len(v)
-    return math.sqrt(sum((a - m) ** 2 for a in v) / (len(v) - 1) / len(v)) if len(v) > 1 else math.nan
+    return _se(_refined_list(ens))
 
 
 def refined_n(ens):
