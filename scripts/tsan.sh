@@ -33,6 +33,7 @@ cc -shared -fPIC -O1 -o "$bridge" "$tsan_dir/tbb_tsan_bridge.c" -ldl
 c++ -std=c++20 -O1 -g -fsanitize=thread -o "$root/build/tsan/tsan_canary" "$tsan_dir/canary.cpp" -ltbb -pthread
 # halt_on_error: the first report ends the program with exit 66.
 export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 history_size=4 suppressions=$tsan_dir/suppressions.txt"
+# shellcheck disable=SC2054  # sync,fsync is one value (a list of groups), not two elements
 tsan_env=(env "LD_PRELOAD=$bridge" "INTEL_LIBITTNOTIFY64=$bridge" INTEL_ITTNOTIFY_GROUPS=sync,fsync)
 
 # Networks: rings of n particles with chords every 4, deterministic forces.
