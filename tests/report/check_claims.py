@@ -239,6 +239,10 @@ def refined_se(ens):
     return _se(_refined_list(ens))
 
 
+def refined_diff_se(a, b):
+    return math.hypot(refined_se(a), refined_se(b))
+
+
 def refined_n(ens):
     return len(_refined_list(ens))
 
@@ -254,7 +258,7 @@ def worker_cpu_min(ens):
 
 FUNCS = {f.__name__: f for f in (tr, st, pooled_phi, jam_midpoint, first_z6, rj, rj_se, rj_diff_se, complete, runs, stopped,
                                  stopped_last_rho, stopped_progress_rho, wall_share, dem_seconds, final_ke, median, cpu_h,
-                                 cpu_min_per_run, refined, refined_se, refined_n, worker_cpu_min)}
+                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min)}
 FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 
