@@ -403,15 +403,20 @@ void record_cpu(const fs::path& dir, double cpu, double wall, const char* how) {
   out << line;
 }
 
-// The progress line's "(X CPU[ in N processes])" from OUT/run-rr/cpu.txt, or
-// nothing when the record is absent or unreadable (it is a record, not an
-// input of any result: repro-report is the one that refuses a bad line).
-std::string cpu_phrase(const fs::path& dir) {
-  std::optional<forcenet::ensemble::RealizationCpu> record;
+// OUT/run-rr/cpu.txt, or nothing when the record is absent or unreadable (it
+// is a record, not an input of any result: repro-report is the one that
+// refuses a bad line).
+std::optional<forcenet::ensemble::RealizationCpu> cpu_record(const fs::path& dir) {
   try {
-    record = forcenet::ensemble::read_realization_cpu(dir / "cpu.txt");
+    return forcenet::ensemble::read_realization_cpu(dir / "cpu.txt");
   } catch (const forcenet::InputError&) {
+    return std::nullopt;
   }
+}
+
+// The progress line's "(X CPU[ in N processes])" from that record.
+std::string cpu_phrase(const fs::path& dir) {
+  const auto record = cpu_record(dir);
   if (!record) return "";
   const double cpu = record->cpu_seconds;
   const std::size_t n = record->processes;
@@ -892,11 +897,7 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
   double worker_cpu = 0;
   std::size_t with_cpu = 0;
   for (const auto& r : all) {
-    std::optional<forcenet::ensemble::RealizationCpu> record;
-    try {
-      record = forcenet::ensemble::read_realization_cpu(r.dir / "cpu.txt");
-    } catch (const forcenet::InputError&) {  // a record, not an input of the tables
-    }
+    const auto record = cpu_record(r.dir);
     if (!record) continue;
     worker_cpu += record->cpu_seconds;
     ++with_cpu;
