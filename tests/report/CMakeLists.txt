@@ -17,7 +17,11 @@ if(Python3_Interpreter_FOUND)
            COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/check_claims.py" "${PROJECT_SOURCE_DIR}")
   add_test(NAME DocsClaims.EveryClaimBreaksWithItsNumber
            COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/check_claims.py" "${PROJECT_SOURCE_DIR}" --mutate)
-  set_tests_properties(DocsClaims.MatchDocsData DocsClaims.EveryClaimBreaksWithItsNumber PROPERTIES LABELS unit TIMEOUT 120)
+  # check_claims.py --update (typing the numbers anew after a rerun) on a made-up page.
+  add_test(NAME DocsClaims.UpdateTypesTheDataAnew
+           COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_check_claims.py")
+  set_tests_properties(DocsClaims.MatchDocsData DocsClaims.EveryClaimBreaksWithItsNumber
+                       DocsClaims.UpdateTypesTheDataAnew PROPERTIES LABELS unit TIMEOUT 120)
 else()
   message(STATUS "forcenet: DocsClaims tests skipped (no Python 3 interpreter)")
 endif()

@@ -19,6 +19,16 @@ and when the data no longer give it.
     python3 check_claims.py ROOT --mutate   check that each claim fails with its
                                             number changed (in the page and the claim
                                             alike), i.e. that no claim is vacuous
+    python3 check_claims.py ROOT --update   after the data change (a rerun adopted):
+                                            type each claim's numbers anew, in its page
+                                            and in claims.txt, as the data give them, to
+                                            the decimals and in the form typed before;
+                                            print every change (read the prose around
+                                            each: a number can outgrow its sentence),
+                                            then check every claim; exit 1 on a failure
+
+--update changes numbers only: a claim whose text is no longer in its page, or
+whose expression fails, is reported and left for a person to fix.
 """
 import csv
 import math
@@ -264,6 +274,7 @@ FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 # --- the claims ----------------------------------------------------------
 
+CLAIMS = "tests/report/claims.txt"
 NUMBER = re.compile(r"\{([^{}]*)\}")
 
 
@@ -273,9 +284,10 @@ def _bad(message):
     sys.exit(2)
 
 
-def parse_claims(path):
+def parse_claims(path, name):
+    """The claims of file PATH, each with its place (NAME:LINE)."""
     if not os.path.isfile(path):
-        _bad(f"{path}: no such file")
+        _bad(f"{name}: no such file")
     claims, page = [], None
     with open(path) as f:
         for n, line in enumerate(f, 1):
@@ -287,9 +299,9 @@ def parse_claims(path):
                 page = m.group(1)
                 continue
             if page is None or " => " not in line:
-                _bad(f"{path}:{n}: expected [PAGE] or 'text => expression'")
+                _bad(f"{name}:{n}: expected [PAGE] or 'text => expression'")
             text, expr = line.split(" => ", 1)
-            claims.append({"where": f"{path}:{n}", "page": page, "text": text.strip(), "expr": expr.strip()})
+            claims.append({"where": f"{name}:{n}", "page": page, "text": text.strip(), "expr": expr.strip()})
     return claims
 
 
@@ -351,14 +363,131 @@ def bump(number):
     return number[:i] + str(digit - 1 if digit == 9 else digit + 1) + number[i + 1 :]
 
 
+# --- --update ------------------------------------------------------------
+
+
+def typed_like(typed, v):
+    """V typed as TYPED was: the same decimals, exponent form and sign style.
+
+    A typed sign (+, or the minus sign U+2212) marks a signed quantity: the new
+    number gets + or −, and none when it rounds to zero. An unsigned number stays
+    unsigned, with − when the value is negative."""
+    sign_typed = typed[:1] in ("+", "−", "-")
+    body = typed[1:] if sign_typed else typed
+    mantissa, e, exponent = body.partition("e") if "e" in body else body.partition("E")
+    d = len(mantissa.split(".", 1)[1]) if "." in mantissa else 0
+    if e:
+        m, x = f"{abs(v):.{d}e}".split("e")
+        text, zero = f"{m}{e}{int(x)}", float(m) == 0
+    else:
+        text = f"{abs(v):.{d}f}"
+        zero = float(text) == 0
+    minus = "-" if typed[:1] == "-" else "−"
+    if zero:
+        return text
+    if v < 0:
+        return minus + text
+    return "+" + text if sign_typed else text
+
+
+def _text_pattern(text, old, new):
+    """A regex for the claim's text in the raw page: any run of white space where
+    the text has one, and each number a group, typed as before or anew (an
+    earlier claim on the same words may have typed some of them already)."""
+    parts = NUMBER.split(squash(text).strip())
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2:
+            out.append("(" + re.escape(old[i // 2]) + "|" + re.escape(new[i // 2]) + ")")
+        else:
+            out.append(r"\s+".join(re.escape(w) for w in part.split(" ")))
+    return re.compile("".join(out))
+
+
+def _write(path, text):
+    """Whole or not at all: a temporary file beside PATH, renamed over it."""
+    tmp = path + ".update.tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def update(claims, claims_path):
+    """Type every claim's numbers anew from docs/data; returns the count of claims
+    it could not update (text not in the page, or an expression that fails)."""
+    raw = {}
+    for c in claims:
+        if c["page"] not in raw:
+            with open(os.path.join(ROOT, c["page"])) as f:
+                raw[c["page"]] = f.read()
+    with open(claims_path) as f:
+        claim_lines = f.read().split("\n")
+    touched, stuck, changes = set(), 0, 0
+    for c in claims:
+        old = NUMBER.findall(c["text"])
+        try:
+            values = eval(c["expr"], dict(FUNCS, __builtins__={}))
+        except Exception as e:
+            print(f"{c['where']}: cannot compute {c['expr']}: {e} (left as it is)")
+            stuck += 1
+            continue
+        if not isinstance(values, tuple):
+            values = (values,)
+        if len(values) != len(old) or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+            print(f"{c['where']}: {len(old)} numbers quoted, computed {values!r} (left as it is)")
+            stuck += 1
+            continue
+        new = [t if abs(v - typed_value(t)) <= tolerance(t) * (1 + 1e-9) else typed_like(t, v)
+               for t, v in zip(old, values)]
+        if new == old:
+            continue
+        page = raw[c["page"]]
+        matches = list(_text_pattern(c["text"], old, new).finditer(page))
+        if not matches:
+            print(f"{c['where']}: not in {c['page']}: \"{squash(NUMBER.sub(lambda m: m.group(1), c['text']))}\" (left as it is)")
+            stuck += 1
+            continue
+        for m in reversed(matches):
+            for g in range(len(old), 0, -1):
+                page = page[: m.start(g)] + new[g - 1] + page[m.end(g):]
+        raw[c["page"]] = page
+        n = int(c["where"].rsplit(":", 1)[1]) - 1
+        line, pos, out = claim_lines[n], 0, []
+        text_end = line.index(" => ")
+        for t, u in zip(old, new):
+            i = line.index("{" + t + "}", pos)
+            assert i < text_end
+            out.append(line[pos:i] + "{" + u + "}")
+            pos = i + len(t) + 2
+        claim_lines[n] = "".join(out) + line[pos:]
+        c["text"] = claim_lines[n].split(" => ", 1)[0].strip()
+        touched.add(c["page"])
+        for t, u in zip(old, new):
+            if t != u:
+                print(f"{c['page']}: {t} -> {u}  ({c['where']})")
+                changes += 1
+    for p in sorted(touched):
+        _write(os.path.join(ROOT, p), raw[p])
+    if touched:
+        _write(claims_path, "\n".join(claim_lines))
+    print(f"{changes} numbers typed anew on {len(touched)} pages, {stuck} claims left for a person")
+    return stuck
+
+
 def main(argv):
     global ROOT
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
     ROOT = argv[1]
-    claims = parse_claims(os.path.join(ROOT, "tests/report/claims.txt"))
+    claims_path = os.path.join(ROOT, CLAIMS)
+    claims = parse_claims(claims_path, CLAIMS)
     pages = load_pages(claims)
+    stuck = 0
+    if "--update" in argv:
+        stuck = update(claims, claims_path)
+        claims = parse_claims(claims_path, CLAIMS)
+        pages = load_pages(claims)
     if "--mutate" in argv:
         vacuous = 0
         for c in claims:
@@ -382,7 +511,7 @@ def main(argv):
             print(f"{c['where']}: {c['page']}: {why}")
             failed += 1
     print(f"{len(claims)} claims on {len(pages)} pages, {failed} failed")
-    return 1 if failed else 0
+    return 1 if failed or stuck else 0
 
 
 if __name__ == "__main__":
