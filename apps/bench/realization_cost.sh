@@ -69,8 +69,9 @@ for run in "$dir"/run-*; do
   [ -f "$run/log.txt" ] && procs=$(grep -c '^compress-demo .*), seed [0-9]' "$run/log.txt" || true)
   cpu='' src=''
   if [ -f "$run/cpu.txt" ]; then
-    set -- $(awk '!/^#/ && NF >= 3 { s += $1; n++ } END { printf "%.1f %d\n", s, n }' "$run/cpu.txt")
-    if [ "$2" -ge "$procs" ] && [ "$2" -gt 0 ]; then cpu=$1 src=cpu.txt; fi
+    # A line "- WALL unmeasured" is a process killed before it was measured: no CPU for the realization then.
+    set -- $(awk '!/^#/ && NF >= 3 { if ($1 == "-") u++; else s += $1; n++ } END { printf "%.1f %d %d\n", s, n, u }' "$run/cpu.txt")
+    if [ "$2" -ge "$procs" ] && [ "$2" -gt 0 ] && [ "$3" = 0 ]; then cpu=$1 src=cpu.txt; fi
   fi
   if [ -z "$cpu" ] && [ -n "$samples" ] && [ "$procs" -gt 0 ]; then
     # A process is a (pid, out-dir) whose CPU never falls (a reused pid starts again from 0).

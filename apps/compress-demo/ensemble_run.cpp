@@ -184,6 +184,9 @@ struct Realization {
   // Kept without its snapshots and checkpoint (a banked realization,
   // docs/ensembles.md): run-rr/measures.json stands for its snapshots.
   bool banked = false;
+  // The wall seconds of its last worker process, when that one was killed
+  // without a record (note_unmeasured_workers), for cpu.txt; "-" when unknown.
+  std::string unmeasured_wall = "-";
 };
 
 // run-rr/measures.json: the measures of a realization's snapshots, written by
@@ -388,21 +391,6 @@ double cpu_seconds(const rusage& ru) {
   return s(ru.ru_utime) + s(ru.ru_stime);
 }
 
-// Appends one line to OUT/run-rr/cpu.txt for a worker process that ended:
-// its user + system CPU seconds (from wait4), its wall seconds and how it
-// ended. A realization continued by later commands gets one line per process;
-// a process that was killed together with its parent (SIGKILL) has none.
-void record_cpu(const fs::path& dir, double cpu, double wall, const char* how) {
-  const auto file = dir / "cpu.txt";
-  const bool fresh = !fs::exists(file);
-  std::ofstream out(file, std::ios::app);
-  if (fresh)
-    out << "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended\n";
-  char line[96];
-  std::snprintf(line, sizeof line, "%.2f %.2f %s\n", cpu, wall, how);
-  out << line;
-}
-
 // OUT/run-rr/cpu.txt, or nothing when the record is absent or unreadable (it
 // is a record, not an input of any result: repro-report is the one that
 // refuses a bad line).
@@ -414,6 +402,89 @@ std::optional<forcenet::ensemble::RealizationCpu> cpu_record(const fs::path& dir
   }
 }
 
+// The worker processes that have run the realization: each one's log starts
+// with its banner ("compress-demo PRESET (SIZE), seed S", main.cpp), appended
+// to run-rr/log.txt.
+std::size_t logged_processes(const fs::path& dir) {
+  std::ifstream in(dir / "log.txt");
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("compress-demo ", 0) == 0 && line.find("), seed ") != std::string::npos) ++n;
+  return n;
+}
+
+// cpu.txt lines for N processes that ran unmeasured, the last with WALL.
+std::string unmeasured_lines(std::size_t n, const std::string& wall) {
+  std::string text;
+  for (std::size_t k = 0; k < n; ++k) text += "- " + (k + 1 == n ? wall : std::string("-")) + " unmeasured\n";
+  return text;
+}
+
+constexpr const char* kCpuHeader =
+    "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended "
+    "('-': not measured)\n";
+
+// A worker process killed together with its parent (SIGKILL: a session's end,
+// the OOM killer) writes no line to cpu.txt, so the record would sum less than
+// the realization cost. Before this command starts any worker: the processes
+// log.txt names beyond the record's lines get "- WALL unmeasured" lines (WALL:
+// the last one's wall seconds, from its progress.txt, when that is still its
+// report, i.e. says running), now where cpu.txt exists, else when the next
+// worker ends (record_cpu). Readers count such a realization's CPU as unknown.
+void note_unmeasured_workers(Realization& r) {
+  r.unmeasured_wall = "-";
+  if (last_state(r.dir) == "running") {
+    std::ifstream in(r.dir / "progress.txt");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("elapsed_seconds = ", 0) == 0) {
+        char* end = nullptr;
+        const double wall = std::strtod(line.c_str() + 18, &end);
+        if (end != line.c_str() + 18 && std::isfinite(wall) && wall >= 0) {
+          char text[32];
+          std::snprintf(text, sizeof text, "%.2f", wall);
+          r.unmeasured_wall = text;
+        }
+      }
+  }
+  const fs::path file = r.dir / "cpu.txt";
+  if (!fs::exists(file)) return;
+  const auto record = cpu_record(r.dir);
+  if (!record) return;  // unreadable: left as it is, for repro-report to refuse
+  const std::size_t logged = logged_processes(r.dir);
+  if (logged <= record->processes) return;
+  std::string text = read_text(file);
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  text += unmeasured_lines(logged - record->processes, r.unmeasured_wall);
+  forcenet::io::write_file_atomically(file, [&](std::ostream& o) { o << text; });
+  r.unmeasured_wall = "-";
+}
+
+// Appends one line to OUT/run-rr/cpu.txt for a worker process that ended:
+// its user + system CPU seconds (from wait4), its wall seconds and how it
+// ended. A realization continued by later commands gets one line per process;
+// one killed together with its parent gets "- WALL unmeasured" from the next
+// command (note_unmeasured_workers, or here, before this process's line, when
+// the realization had no cpu.txt yet).
+void record_cpu(Realization& r, double cpu, double wall, const char* how) {
+  const auto file = r.dir / "cpu.txt";
+  const bool fresh = !fs::exists(file);
+  std::size_t lines = 0;
+  if (!fresh) {
+    const auto record = cpu_record(r.dir);
+    lines = record ? record->processes : 0;
+  }
+  // This process's banner is in log.txt too.
+  const std::size_t logged = logged_processes(r.dir);
+  const std::size_t missing = logged > lines + 1 ? logged - lines - 1 : 0;
+  std::ofstream out(file, std::ios::app);
+  if (fresh) out << kCpuHeader;
+  out << unmeasured_lines(missing, r.unmeasured_wall);
+  r.unmeasured_wall = "-";
+  char line[96];
+  std::snprintf(line, sizeof line, "%.2f %.2f %s\n", cpu, wall, how);
+  out << line;
+}
+
 // The progress line's "(X CPU[ in N processes])" from that record.
 std::string cpu_phrase(const fs::path& dir) {
   const auto record = cpu_record(dir);
@@ -422,6 +493,7 @@ std::string cpu_phrase(const fs::path& dir) {
   const std::size_t n = record->processes;
   std::string s = " (" + format_seconds(cpu) + " CPU";
   if (n > 1) s += " in " + std::to_string(n) + " processes";
+  if (!record->whole()) s += ", " + std::to_string(record->unmeasured) + " of them not measured";
   return s + ")";
 }
 
@@ -450,7 +522,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       for (const auto& w : running) {
         int status = 0;
         rusage ru{};
-        if (::wait4(w.pid, &status, 0, &ru) > 0) record_cpu(w.r->dir, cpu_seconds(ru), seconds_since(w.start), "interrupted");
+        if (::wait4(w.pid, &status, 0, &ru) > 0) record_cpu(*w.r, cpu_seconds(ru), seconds_since(w.start), "interrupted");
       }
       throw forcenet::Error("interrupted by signal " + std::to_string(sig) + " (" + strsignal(sig) + "); " +
                             std::to_string(running.size()) +
@@ -489,7 +561,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       const std::string eta = left == 0 ? "done" : format_seconds(elapsed / static_cast<double>(finished) * static_cast<double>(left));
       const bool ok = p > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (!ok) {
-        if (p > 0) record_cpu(r.dir, cpu_seconds(ru), took, "failed");
+        if (p > 0) record_cpu(r, cpu_seconds(ru), took, "failed");
         // A worker that the DEM stopped in a stage (its progress.txt says
         // so) keeps the measures of the stages it completed, whatever the
         // options (so that it can be banked); with --keep-stopped it leaves
@@ -519,7 +591,7 @@ std::size_t run_workers(std::vector<Realization*>& todo, const Config& cfg, cons
       }
       classify(r, first.preset.packing.seed == r.seed ? first : make_setup(cfg, r.seed), false);
       record_refinement(r);
-      record_cpu(r.dir, cpu_seconds(ru), took, r.state == State::Complete ? "complete" : "stopped");
+      record_cpu(r, cpu_seconds(ru), took, r.state == State::Complete ? "complete" : "stopped");
       if (r.state != State::Complete) {
         ++stopped;
         std::fprintf(stderr, "%s: [%zu/%zu] %s (seed %llu) stopped after stage %zu of an unfinished run (%s)\n",
@@ -893,12 +965,13 @@ int analyze(const Config& cfg, const EnsembleConfig& ens, const Setup& first, st
                                         .c_str()
                                   : "");
   // The stages' own DEM time leaves out a realization's refinement and its
-  // start; the workers' CPU (run-rr/cpu.txt) has all of it, where recorded.
+  // start; the workers' CPU (run-rr/cpu.txt) has all of it, where recorded
+  // for every process of the realization.
   double worker_cpu = 0;
   std::size_t with_cpu = 0;
   for (const auto& r : all) {
     const auto record = cpu_record(r.dir);
-    if (!record) continue;
+    if (!record || !record->whole()) continue;
     worker_cpu += record->cpu_seconds;
     ++with_cpu;
   }
@@ -1009,6 +1082,7 @@ int ensemble_main(const Config& cfg_in, const EnsembleConfig& ens, const Ranks& 
     for (auto* r : mine) {
       classify(*r, r->index == 1 ? first : make_setup(cfg, r->seed), ens.keep_stopped);
       record_refinement(*r);
+      note_unmeasured_workers(*r);
       if (r->state == State::Complete)
         ++complete;
       else if (r->state == State::Stopped)

@@ -267,6 +267,21 @@ double refine_time_per(const System& s) {
   return c.refine_steps / static_cast<double>(c.refine_runs) * (c.stage_seconds / c.stage_steps);
 }
 
+// Which realizations a measured CPU per realization stands on, as " (...)",
+// or "" when on all of them, each measured by its cpu.txt.
+std::string cpu_coverage(const System::Cost& c) {
+  std::vector<std::string> how;
+  if (c.measured_runs() < c.runs)
+    how.push_back(integer(static_cast<double>(c.measured_runs())) + " of " + integer(static_cast<double>(c.runs)) +
+                  " realizations" +
+                  (c.unmeasured_runs > 0 ? "; " + integer(static_cast<double>(c.unmeasured_runs)) +
+                                               " left out, each with a worker process killed before it was measured"
+                                         : std::string()));
+  if (c.sampled_runs > 0)
+    how.push_back(c.cpu_runs > 0 ? integer(static_cast<double>(c.sampled_runs)) + " sampled" : std::string("sampled"));
+  return how.empty() ? "" : " (" + join(how, ", ") + ")";
+}
+
 // What the compute times of the cost table stand on: the DEM steps per
 // realization, the refinement's share of them (which the times leave out)
 // and the workers' measured CPU where realizations have it (run-rr/cpu.txt, or
@@ -319,15 +334,7 @@ std::string cost_of_steps(const std::vector<System>& systems) {
     for (const auto& s : systems) {
       const auto& c = s.cost;
       if (c.measured_runs() == 0) continue;
-      std::string part = s.name + " " + hours(c.measured_per_run()) + " per realization";
-      std::vector<std::string> how;
-      if (c.measured_runs() < c.runs)
-        how.push_back(integer(static_cast<double>(c.measured_runs())) + " of " + integer(static_cast<double>(c.runs)) +
-                      " realizations");
-      if (c.sampled_runs > 0) how.push_back(c.cpu_runs > 0 ? integer(static_cast<double>(c.sampled_runs)) + " sampled"
-                                                           : std::string("sampled"));
-      if (!how.empty()) part += " (" + join(how, ", ") + ")";
-      cpus.push_back(part);
+      cpus.push_back(s.name + " " + hours(c.measured_per_run()) + " per realization" + cpu_coverage(c));
     }
     md << " " << join(cpus, ", ") << ".";
     // Seconds are a machine's: where the runs name theirs (run-rr/machine.txt), say which.
@@ -1356,15 +1363,9 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     std::vector<std::string> sets;
     for (const auto& s : systems)
       if (const auto* r = own_set(s)) {
-        const auto& c = r->cost;
-        std::string how = c.measured_runs() < c.runs ? integer(static_cast<double>(c.measured_runs())) + " of " +
-                                                           integer(static_cast<double>(c.runs)) + " realizations"
-                                                     : std::string();
-        if (c.sampled_runs > 0) how += std::string(how.empty() ? "" : ", ") + "sampled";
         sets.push_back("`" + s.name + "`'s (" + r->dir.generic_string() + ", " + integer(r->realizations) +
                        " realizations" + (std::isfinite(r->rho_max) ? " to ρ " + fixed(r->rho_max, 2) : std::string()) +
-                       ") " + hours(c.measured_per_run()) +
-                       " per realization" + (how.empty() ? "" : " (" + how + ")"));
+                       ") " + hours(r->cost.measured_per_run()) + " per realization" + cpu_coverage(r->cost));
       }
     if (!sets.empty())
       md << "The refinement set of a system whose runs the DEM stopped before their refinement ran the same seeds "

@@ -110,11 +110,13 @@ struct System {
   // and the workers' CPU (run-rr/cpu.txt, where every realization has one).
   // What the realizations cost: their DEM steps (run-rr/stages.csv,
   // refine.csv), the stages' wall seconds, and the workers' measured CPU:
-  // run-rr/cpu.txt (cpu_runs), else DIR/cost.csv's sampled CPU
-  // (apps/bench/cpu_sampler.sh samples that saw every process of the
+  // run-rr/cpu.txt with every process measured (cpu_runs), else DIR/cost.csv's
+  // sampled CPU (apps/bench/cpu_sampler.sh samples that saw every process of the
   // realization, through apps/bench/realization_cost.sh; sampled_runs).
+  // unmeasured_runs: realizations whose cpu.txt has a process not measured
+  // (killed with its parent) and no sample in its place: left out.
   struct Cost {
-    std::size_t runs = 0, refine_runs = 0, cpu_runs = 0, sampled_runs = 0;
+    std::size_t runs = 0, refine_runs = 0, cpu_runs = 0, sampled_runs = 0, unmeasured_runs = 0;
     double stage_steps = 0, refine_steps = 0, stage_seconds = 0, cpu_seconds = 0, sampled_seconds = 0;
     bool stage_seconds_known = true;
     // The CPU the measured realizations ran on (run-rr/machine.txt `cpu`,

@@ -168,7 +168,8 @@ void add_run_cost(System::Cost& cost, const fs::path& run, const Table& stages, 
     ++cost.refine_runs;
   }
   bool measured = false;
-  if (const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt")) {
+  const auto cpu = forcenet::ensemble::read_realization_cpu(run / "cpu.txt");
+  if (cpu && cpu->whole()) {
     cost.cpu_seconds += cpu->cpu_seconds;
     ++cost.cpu_runs;
     measured = true;
@@ -176,6 +177,8 @@ void add_run_cost(System::Cost& cost, const fs::path& run, const Table& stages, 
     cost.sampled_seconds += it->second;
     ++cost.sampled_runs;
     measured = true;
+  } else if (cpu) {
+    ++cost.unmeasured_runs;  // a process of it ran unmeasured: its CPU is not known
   }
   if (measured && fs::exists(run / "machine.txt"))
     if (const auto m = read_key_values(run / "machine.txt"); m.count("cpu") && !m.at("cpu").empty())

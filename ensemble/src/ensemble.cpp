@@ -696,12 +696,16 @@ std::optional<RealizationCpu> read_realization_cpu(const std::filesystem::path& 
   for (std::string line; std::getline(in, line);) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
+    ++out.processes;
+    if (line.rfind("- ", 0) == 0 || line == "-") {
+      ++out.unmeasured;
+      continue;
+    }
     std::istringstream is(line);
     double cpu = 0;
     if (!(is >> cpu) || !std::isfinite(cpu) || cpu < 0)
       throw InputError(file.string() + ":" + std::to_string(number) + ": not a CPU time in seconds: '" + line + "'");
     out.cpu_seconds += cpu;
-    ++out.processes;
   }
   if (out.processes == 0) return std::nullopt;
   return out;

@@ -20,7 +20,7 @@ if(TARGET compress-demo)
   else()
     set(_require 0)
   endif()
-  forcenet_add_test(ensemble_cli_tests SOURCES test_ensemble_cli.cpp LABELS ensemble)
+  forcenet_add_test(ensemble_cli_tests SOURCES test_ensemble_cli.cpp LIBS forcenet::ensemble LABELS ensemble)
   target_compile_definitions(ensemble_cli_tests PRIVATE
     COMPRESS_DEMO="$<TARGET_FILE:compress-demo>"
     FORCENET_MPIRUN="${_mpirun}"

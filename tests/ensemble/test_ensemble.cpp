@@ -690,6 +690,15 @@ TEST(EnsembleCpuRecord, SumsTheProcessesAndRefusesABadLine) {
   ASSERT_TRUE(two);
   EXPECT_DOUBLE_EQ(two->cpu_seconds, 32.75);
   EXPECT_EQ(two->processes, 2u);
+  EXPECT_TRUE(two->whole());
+  // A process killed before it was measured counts as a process with no CPU time.
+  const auto killed = fe::read_realization_cpu(
+      write_file(dir, "killed.txt", "# header\n12.50 13.00 stopped\n- 700.5 unmeasured\n- - unmeasured\n20.25 21.00 complete\n"));
+  ASSERT_TRUE(killed);
+  EXPECT_DOUBLE_EQ(killed->cpu_seconds, 32.75);
+  EXPECT_EQ(killed->processes, 4u);
+  EXPECT_EQ(killed->unmeasured, 2u);
+  EXPECT_FALSE(killed->whole());
   for (const std::string bad : {"lots 1 complete", "-1 2 complete", "nan 2 complete", "inf 1 complete"}) {
     const auto file = write_file(dir, "bad.txt", "# header\n1.0 1.0 complete\n" + bad + "\n");
     try {

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "forcenet/ensemble/ensemble.hpp"
 #include "forcenet/io/csv_table.hpp"
 #include "run_command.hpp"
 
@@ -464,6 +465,71 @@ TEST(EnsembleCli, TerminatedEnsembleStopsItsWorkersAndResumes) {
     EXPECT_EQ(lines[0].how, "interrupted") << run;
     EXPECT_EQ(lines[1].how, "complete") << run;
   }
+  fs::remove_all(dir);
+}
+
+// The raw data lines of a realization's cpu.txt.
+std::vector<std::string> cpu_text_lines(const fs::path& run) {
+  std::ifstream in(run / "cpu.txt");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  return lines;
+}
+
+// SIGKILL to the whole process group (the parent and its workers, as at a
+// session's end): the killed worker writes no cpu.txt line, so the next
+// command on the realization gives it "- WALL unmeasured", and readers count
+// that realization's CPU as unknown.
+TEST(EnsembleCli, KilledWorkerGetsAnUnmeasuredLine) {
+  const auto dir = scratch_dir("ensemble-kill");
+  const std::string two = kSmall + " --realizations 2 --jobs 2";
+  // Starts the ensemble in its own process group and kills the group once
+  // both realizations have written stage-NNN.contacts.
+  const auto killed = [&](const fs::path& out, const std::string& stage) {
+    const std::string f1 = shell_quote((out / "run-01" / stage).string()), f2 = shell_quote((out / "run-02" / stage).string());
+    const auto r = run_command("{ setsid " + demo(two, out) + " & p=$!; for i in $(seq 1200); do [ -e " + f1 + " ] && [ -e " +
+                               f2 + " ] && break; sleep 0.05; done; kill -9 -$p; wait $p; }");
+    EXPECT_NE(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out / "run-01" / stage)) << r.err;
+    EXPECT_TRUE(fs::exists(out / "run-02" / stage)) << r.err;
+  };
+  const auto is_unmeasured = [](const std::string& line) {
+    return line.rfind("- ", 0) == 0 && line.size() > 11 && line.compare(line.size() - 11, 11, " unmeasured") == 0;
+  };
+  // A realization whose first process was killed has no cpu.txt until its next worker ends.
+  killed(dir / "a", "stage-003.contacts");
+  EXPECT_FALSE(fs::exists(dir / "a" / "run-01" / "cpu.txt"));
+  const auto a = ran(demo(two, dir / "a"));
+  EXPECT_NE(a.err.find("0 complete (skipped), 2 to resume"), std::string::npos) << a.err;
+  EXPECT_EQ(count(a.err, " CPU in 2 processes, 1 of them not measured); elapsed"), 2u) << a.err;
+  for (const char* run : {"run-01", "run-02"}) {
+    const auto lines = cpu_text_lines(dir / "a" / run);
+    ASSERT_EQ(lines.size(), 2u) << run;
+    EXPECT_TRUE(is_unmeasured(lines[0])) << lines[0];
+    EXPECT_NE(lines[1].find(" complete"), std::string::npos) << lines[1];
+  }
+  // The summary sums only realizations measured whole: here none.
+  const auto again = ran(demo(two + " --analyze", dir / "a"));
+  EXPECT_NE(again.out.find("  time: "), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("; the worker processes "), std::string::npos) << again.out;
+  EXPECT_EQ(cpu_text_lines(dir / "a" / "run-01").size(), 2u);  // nothing new to account for
+
+  // One whose record exists gets the line when the next command starts.
+  const auto part = ran(demo(two + " --stop-after 2", dir / "b"));
+  EXPECT_NE(part.err.find("stopped"), std::string::npos) << part.err;
+  killed(dir / "b", "stage-004.contacts");
+  ASSERT_EQ(cpu_text_lines(dir / "b" / "run-01").size(), 1u);
+  ran(demo(two, dir / "b"));
+  const auto lines = cpu_text_lines(dir / "b" / "run-01");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[0].find(" stopped"), std::string::npos) << lines[0];
+  EXPECT_TRUE(is_unmeasured(lines[1])) << lines[1];
+  EXPECT_NE(lines[2].find(" complete"), std::string::npos) << lines[2];
+  const auto record = forcenet::ensemble::read_realization_cpu(dir / "b" / "run-01" / "cpu.txt");
+  ASSERT_TRUE(record);
+  EXPECT_EQ(record->processes, 3u);
+  EXPECT_EQ(record->unmeasured, 1u);
   fs::remove_all(dir);
 }
 

@@ -257,18 +257,35 @@ def refined_n(ens):
     return len(_refined_list(ens))
 
 
-def worker_cpu_min(ens):
-    """Mean over realizations of run-rr/cpu.txt (the workers' CPU, refinement included), minutes."""
+def _worker_cpu(ens):
+    """run-rr/cpu.txt's CPU seconds of each realization whose every process was
+    measured (a line "- WALL unmeasured" is a process killed before it was)."""
     v = []
     for r in _runs(ens):
-        with open(os.path.join(ROOT, r, "cpu.txt")) as f:
-            v.append(sum(float(line.split()[0]) for line in f if line.strip() and not line.startswith("#")))
+        path = os.path.join(ROOT, r, "cpu.txt")
+        if not os.path.isfile(path):
+            continue
+        with open(path) as f:
+            first = [line.split()[0] for line in f if line.strip() and not line.startswith("#")]
+        if first and "-" not in first:
+            v.append(sum(float(x) for x in first))
+    return v
+
+
+def worker_cpu_min(ens):
+    """Mean over the realizations measured whole (_worker_cpu) of the workers' CPU, refinement included, minutes."""
+    v = _worker_cpu(ens)
     return sum(v) / len(v) / 60
+
+
+def worker_cpu_n(ens):
+    """How many realizations of ENS have their workers' CPU measured whole."""
+    return len(_worker_cpu(ens))
 
 
 FUNCS = {f.__name__: f for f in (tr, st, pooled_phi, jam_midpoint, first_z6, rj, rj_se, rj_diff_se, complete, runs, stopped,
                                  stopped_last_rho, stopped_progress_rho, wall_share, dem_seconds, final_ke, median, cpu_h,
-                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min)}
+                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min, worker_cpu_n)}
 FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 
@@ -338,7 +355,10 @@ def check(claim, pages):
     if len(values) != len(numbers):
         return f"{len(numbers)} numbers quoted, {len(values)} computed"
     for typed, v in zip(numbers, values):
-        t, tol = typed_value(typed), tolerance(typed)
+        try:
+            t, tol = typed_value(typed), tolerance(typed)
+        except ValueError:
+            return f"{{{typed}}} is not a number"
         if not (isinstance(v, (int, float)) and math.isfinite(v)) or abs(v - t) > tol * (1 + 1e-9):
             return f"typed {typed}, docs/data give {v!r} (allowed: ± {tol:g})"
     return None
@@ -437,8 +457,13 @@ def update(claims, claims_path):
             print(f"{c['where']}: {len(old)} numbers quoted, computed {values!r} (left as it is)")
             stuck += 1
             continue
-        new = [t if abs(v - typed_value(t)) <= tolerance(t) * (1 + 1e-9) else typed_like(t, v)
-               for t, v in zip(old, values)]
+        try:
+            new = [t if abs(v - typed_value(t)) <= tolerance(t) * (1 + 1e-9) else typed_like(t, v)
+                   for t, v in zip(old, values)]
+        except ValueError:
+            print(f"{c['where']}: a {{braced}} text is not a number (left as it is)")
+            stuck += 1
+            continue
         if new == old:
             continue
         page = raw[c["page"]]

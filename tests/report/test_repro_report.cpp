@@ -773,6 +773,16 @@ TEST(ReproReport, CostSectionCountsTheRefinementAndTheWorkersCpu) {
               std::string::npos)
         << two;
   }
+  // A realization with a worker killed before it was measured ("- WALL
+  // unmeasured", compress-demo's next command) is left out of the mean, and said to be.
+  std::ofstream(set.root / "h" / "run-02" / "cpu.txt") << "- 40.0 unmeasured\n30 31 complete\n";
+  {
+    const std::string part = cost_paragraph(run_report(set));
+    EXPECT_NE(part.find("2d-hertz 32 s per realization (1 of 2 realizations; 1 left out, each with a worker process "
+                        "killed before it was measured)."),
+              std::string::npos)
+        << part;  // run-01's 32.5 s alone
+  }
   // A CPU record that is not a number is a one-line error naming the file and line.
   std::ofstream(set.root / "h" / "run-02" / "cpu.txt") << "30 31 complete\nlots 1 complete\n";
   run_report(set, &err, &code);

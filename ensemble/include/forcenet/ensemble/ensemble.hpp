@@ -259,17 +259,24 @@ RealizationRefinement read_realization_refinement(const std::filesystem::path& f
 // --- the workers' CPU (docs/ensembles.md) -------------------------------------
 
 // What a realization's worker processes cost, as compress-demo's ensemble
-// driver records it in run-rr/cpu.txt: one line per worker process that ended,
+// driver records it in run-rr/cpu.txt: one line per worker process,
 // "CPU_SECONDS WALL_SECONDS HOW" (user + system time from wait4), after a
-// '#' comment line.
+// '#' comment line. A process that ran but was never measured (killed with
+// its parent by SIGKILL, e.g. at a session's end, before the parent could wait
+// for it) gets "- WALL unmeasured" from the next command on that realization,
+// WALL its wall seconds where its last progress report gave them, else "-".
 struct RealizationCpu {
-  double cpu_seconds = 0;     // summed over the lines
-  std::size_t processes = 0;  // the lines
+  double cpu_seconds = 0;      // summed over the measured lines
+  std::size_t processes = 0;   // the lines
+  std::size_t unmeasured = 0;  // of them, the lines without a CPU time ("-")
+  // Every process measured: cpu_seconds is the realization's whole CPU.
+  bool whole() const { return unmeasured == 0; }
 };
 
 // Reads a run-rr/cpu.txt: std::nullopt when there is no such file or it has no
 // line but comments. Throws InputError "FILE:LINE: not a CPU time in seconds:
-// 'TEXT'" for a line that does not start with a finite non-negative number.
+// 'TEXT'" for a line that does not start with a finite non-negative number or
+// "-".
 std::optional<RealizationCpu> read_realization_cpu(const std::filesystem::path& file);
 
 struct RefinedJamming {
