@@ -773,7 +773,10 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
      << " ([statistics.md](statistics.md), [ensembles.md](ensembles.md)); its ± is a parametric bootstrap: the estimate repeated "
      << options.bootstrap
      << " times on the stage means with each Z drawn from N(Z, Z_se) (stages drawn independently, so the correlation "
-        "of a realization's stages is ignored and the ± is a lower bound on the realization-to-realization spread). "
+        "of a realization's stages is ignored and the ± is a lower bound on the realization-to-realization spread; "
+        "nor can it see the stage spacing). Where sub-stages refined a system's ρ_J (\"ρ_J at the sub-stage "
+        "resolution\" below), the table leads with the refined value, ± its standard error over the realizations, "
+        "and gives the stage estimate beside it. "
         "⟨k⟩ = Z (non-rattlers) is the stage mean interpolated at ρ_J (± the interpolated standard error), and, "
         "where the tables have it, its value at the first stage with ρ ≥ ρ_J, the first jammed packing (the paper "
         "quotes ⟨k⟩ \"close to jamming\"). φ_c = ⟨k⟩/(⟨k²⟩ − ⟨k⟩) is given twice: **pooled**, the ratio of the "
@@ -787,10 +790,26 @@ std::string build_report(std::vector<System>& systems, const Options& options, d
     const RhoJError e = rho_j_error(s, options.bootstrap);
     const double width = s.transitions.at_or_nan(0, "rho_J_width");
     const double bracketed = s.transitions.at_or_nan(0, "rho_J_bracketed");
-    std::string rj = pm(s.rho_j, e.se, 3);
+    // Where the sub-stages refined it, the refined rho_J leads (its ± the
+    // standard error over realizations); the stage estimate's bootstrap ±
+    // cannot see the stage spacing, so it is said to be blind to it.
+    const RefinedRhoJ* own = nullptr;
+    for (const auto& r : refined)
+      if (r.name == s.name && r.particles == s.particles) own = &r;
+    std::string rj;
+    std::vector<std::string> notes;
+    if (own) {
+      rj = "**" + pm(own->mean, own->se, 4) + "**";
+      notes.push_back("refined, ± its standard error over realizations; stage estimate " + fixed(s.rho_j, 3) +
+                      " in the stage bracket [" + fixed(own->bracket_lo, 3) + ", " + fixed(own->bracket_hi, 3) + "]");
+    } else {
+      rj = pm(s.rho_j, e.se, 3);
+      notes.push_back("stage estimate, its ± blind to the stage spacing Δρ = 0.02");
+    }
     const double centre = s.transitions.at_or_nan(0, "rho_J_tanh");
-    if (std::isfinite(centre)) rj += " (tanh fit: centre " + fixed(centre, 3) + ", width " + fixed(width, 3) + ")";
-    else if (std::isfinite(width)) rj += " (tanh width " + fixed(width, 3) + ")";
+    if (std::isfinite(centre)) notes.push_back("tanh fit: centre " + fixed(centre, 3) + ", width " + fixed(width, 3));
+    else if (std::isfinite(width)) notes.push_back("tanh width " + fixed(width, 3));
+    rj += " (" + join(notes, "; ") + ")";
     if (std::isfinite(bracketed) && bracketed == 0) rj += ", not bracketed by data";
     md << "| " << s.name << " | ρ_J | " << rj << " | " << pv.rho_j << " |\n";
     md << "| " << s.name << " | largest ρ shown (F_max rule) | "

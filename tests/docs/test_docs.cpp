@@ -430,18 +430,18 @@ TEST(DocsIndex, ReadmeReproductionSummaryIsThePages) {
   EXPECT_EQ(one(readme, readme_score, 3, "README score"), one(page, page_score, 2, "page score"));
   EXPECT_EQ(one(readme, readme_score, 4, "README score"), one(page, page_score, 3, "page score"));
 
-  // "0.811 against 0.842 (2d-hertz, 2000 disks)"
+  // "0.8108 against 0.842 (2d-hertz, 2000 disks)": the page's headline rho_J
+  // (the refined one, in bold, where sub-stages refined it).
   static const std::regex readme_rho(R"(([0-9.]+) against ([0-9.]+) \(([23]d-[a-z]+), (\d+) (disks|spheres)\))");
   std::size_t systems = 0;
   for (std::sregex_iterator m(readme.begin(), readme.end(), readme_rho), end; m != end; ++m, ++systems) {
     const std::string sys = (*m)[3];
-    const std::regex row("\\| " + sys + " \\| ρ_J \\| ([0-9.]+) ± [^|]*\\| ([0-9.]+) \\|");
+    const std::regex row("\\| " + sys + " \\| ρ_J \\| (?:\\*\\*)?([0-9.]+) ± [^|]*\\| ([0-9.]+) \\|");
     EXPECT_EQ((*m)[1].str(), one(page, row, 1, sys + " rho_J row")) << sys;
     EXPECT_EQ((*m)[2].str(), one(page, row, 2, sys + " rho_J row")) << sys;
-    // The particle count: the size table lists the main system's rho_J at that count.
-    const std::regex size_row("\\| " + sys + " \\| " + (*m)[4].str() + " \\| \\d+ \\| " +
-                              std::regex_replace((*m)[1].str(), std::regex("\\."), "\\.") + " \\|");
-    EXPECT_TRUE(std::regex_search(page, size_row)) << sys << " at " << (*m)[4] << " particles";
+    // The particle count: the main system's, the first of its rows in the size table.
+    const std::regex size_row("\\| " + sys + " \\| (\\d+) \\| \\d+ \\| [0-9.]+ \\|");
+    EXPECT_EQ((*m)[4].str(), one(page, size_row, 1, sys + " size row")) << sys << " at " << (*m)[4] << " particles";
   }
   EXPECT_EQ(systems, 3u);
 

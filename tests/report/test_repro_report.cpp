@@ -1443,6 +1443,13 @@ TEST(ReproReport, RefinedRhoJJudgesF1AndF3Again) {
       << md.substr(md.find("### ρ_J at the sub-stage"), 3000);
   EXPECT_NE(md.find("| 2d-linear | 0.789 (refined) |"), std::string::npos);
   EXPECT_EQ(md.find("| 2d-hertz | 0.800 (refined) |"), std::string::npos);
+  // The headline table leads with the refined rho_J where the system has one, the stage estimate beside it.
+  EXPECT_NE(md.find("| 2d-linear | ρ_J | **0.7887 ± 0.0003** (refined, ± its standard error over realizations; "
+                    "stage estimate 0.800 in the stage bracket [0.780, 0.800]"),
+            std::string::npos)
+      << md.substr(md.find("| 2d-linear | ρ_J |"), 400);
+  EXPECT_NE(md.find("| 2d-hertz | ρ_J | 0.800 ± "), std::string::npos);
+  EXPECT_NE(md.find("(stage estimate, its ± blind to the stage spacing Δρ = 0.02"), std::string::npos);
   EXPECT_NE(md.find("--refined 2d-linear="), std::string::npos);  // in the regenerate command
   // Without --refined the section says it is not measured.
   set.args = base;
