@@ -32,6 +32,7 @@ struct Config : dem::RunOptions {
   bool vtk = false;  // also OUT/stage-NNN.vtp and OUT/stages.pvd (ParaView)
   std::size_t stop_after = 0;  // 0: run to the end; else stop after this many stages (as if killed)
   double refine_step = -1;     // --refine-step: < 0 the preset's (0.0025), 0 off (ensemble_run.cpp)
+  bool refine_only = false;    // --refine-only: with --resume, refine a run the DEM stopped (main.cpp)
 };
 
 using Setup = dem::RunSetup;

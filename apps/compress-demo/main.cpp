@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
+#include <sys/resource.h>
 #include <cstring>
 #include <csignal>
 #include <cstdlib>
@@ -92,6 +93,68 @@ void write_stages_pvd(const fs::path& out, const std::vector<std::string>& rows)
   forcenet::io::write_pvd_file(out / "stages.pvd", entries);
 }
 
+// --resume --refine-only: a run the DEM stopped in a stage (its progress.txt
+// says "failed: stage ..."), whose checkpoint is that of its last completed
+// stage and still holds the refinement's bracket, gets the refinement of its
+// jamming jump as its last stage would have run it: OUT/refine.csv, and the
+// checkpoint with the refinement done. The stages, the snapshots and
+// progress.txt (so an ensemble still counts it as stopped by the DEM) stay as
+// they are; the process's CPU goes to OUT/cpu.txt as an ensemble worker's
+// would ("refined"), its banner to OUT/log.txt.
+template <int D>
+int refine_stopped_run(dem::CompressionProtocol<D>& proto, const Config& cfg, const dem::Preset& preset,
+                       const fs::path& out) {
+  const std::string state = [&] {
+    std::ifstream in(out / "progress.txt");
+    std::string s;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("state = ", 0) == 0) s = line.substr(8);
+    return s;
+  }();
+  if (state.rfind("failed: stage ", 0) != 0 && state.rfind("failed: refinement sub-stage ", 0) != 0)
+    throw forcenet::InputError((out / "progress.txt").string() + ": --refine-only is for a run the DEM stopped in a "
+                               "stage (state = failed: stage ...), not one whose state is '" + state + "'");
+  if (proto.done()) throw forcenet::InputError(cfg.out_dir + ": the run finished; its refinement came with its last stage");
+  const auto& f = proto.refinement();
+  if (f.done) {
+    std::fprintf(stderr, "%s: already refined (refine.csv)\n", cfg.out_dir.c_str());
+    return 0;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "refining the jamming jump of %s (stopped at: %s), from its checkpoint at stage %zu\n",
+               cfg.out_dir.c_str(), state.c_str(), proto.stage());
+  proto.refine_stopped();
+  if (!f.watched || !f.done) throw forcenet::Error(cfg.out_dir + ": no refinement: " + f.note);
+  const std::string text = dem::refinement_csv(f);
+  forcenet::io::write_file_atomically(out / "refine.csv", [&](std::ostream& o) { o << text; });
+  const fs::path checkpoint = out / "checkpoint.bin";
+  forcenet::io::write_file_atomically(checkpoint, [&](std::ostream& o) { proto.save(o); });
+  rusage ru{};
+  ::getrusage(RUSAGE_SELF, &ru);
+  const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                     1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // As an ensemble worker's: its banner in log.txt, its CPU in cpu.txt.
+  char banner[160];
+  std::snprintf(banner, sizeof banner, "compress-demo %s (%s), seed %llu: --refine-only\n", preset.name.c_str(),
+                preset.size.c_str(), static_cast<unsigned long long>(cfg.seed));
+  { std::ofstream(out / "log.txt", std::ios::app) << banner; }
+  {
+    const bool fresh = !fs::exists(out / "cpu.txt");
+    std::ofstream o(out / "cpu.txt", std::ios::app);
+    if (fresh)
+      o << "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended "
+           "('-': not measured)\n";
+    char line[96];
+    std::snprintf(line, sizeof line, "%.2f %.2f refined\n", cpu, wall);
+    o << line;
+  }
+  std::printf("%s: refined rho_J = %.4f (probes in [%.4f, %.4f], step %.4g, %zu sub-stages)%s\n", cfg.out_dir.c_str(),
+              f.rho_j(), f.refined_lo, f.refined_hi, f.step, f.sub_stages.size(),
+              f.note.empty() ? "" : ("; " + f.note).c_str());
+  return 0;
+}
+
 template <int D>
 int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptions& so,
         const std::function<void()>& banner, double progress_seconds) {
@@ -154,6 +217,7 @@ int run(const Config& cfg, const dem::Preset& preset, const dem::SimulationOptio
     forcenet::io::write_file_atomically(run_file, [&](std::ostream& o) { o << compress_demo::run_record(print); });
     fs::remove(checkpoint, ec);
   }
+  if (cfg.refine_only) return refine_stopped_run(proto, cfg, preset, out);
   StageWriter writer(out, D);
   writer.keep_rows(std::move(rows));
   auto backend = ft::make_backend(ft::default_backend_name());
@@ -382,6 +446,9 @@ int main(int argc, char** argv) {
                "Also write each stage as OUT/stage-NNN.vtp and the series as OUT/stages.pvd, time = rho "
                "(ParaView; docs/visualization.md)");
   app.add_option("--stop-after", cfg.stop_after, "Stop after this many stages, as an interruption would (for testing --resume)");
+  app.add_flag("--refine-only", cfg.refine_only,
+               "With --resume and --refine-step: a run the DEM stopped in a stage gets the refinement of its jamming "
+               "jump from its checkpoint (OUT/refine.csv); its stages stay as they are");
   app.add_option("--progress-every", progress_seconds,
                  "Seconds between rewrites of OUT/progress.txt, where the run is and why it ended (docs/dem.md)")
       ->check(CLI::Range(0.0, 86400.0))
@@ -434,6 +501,10 @@ int main(int argc, char** argv) {
     compress_demo::catch_stop_signals();
     // A single run refines only when asked (an ensemble passes its workers the step).
     if (cfg.refine_step < 0) cfg.refine_step = 0;
+    if (cfg.refine_only && (!cfg.resume || !(cfg.refine_step > 0))) {
+      std::fprintf(stderr, "compress-demo: --refine-only needs --resume and --refine-step S (S > 0)\n");
+      return 2;
+    }
     const compress_demo::Setup setup = compress_demo::make_setup(cfg, cfg.seed);
     const dem::Preset& preset = setup.preset;
     const dem::SimulationOptions& so = setup.sim;

@@ -300,6 +300,11 @@ StageResult CompressionProtocol<D>::run_stage() {
 }
 
 template <int D>
+void CompressionProtocol<D>::refine_stopped() {
+  if (options_.refine_step > 0 && !done_) refine();
+}
+
+template <int D>
 void CompressionProtocol<D>::refine() {
   Refinement& f = refinement_;
   if (f.done) return;

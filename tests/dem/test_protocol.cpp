@@ -461,6 +461,50 @@ TEST(DemRefinement, StepOutsideTheStageRefused) {
   }
 }
 
+// A run the DEM stopped in a stage (refine_stopped from the checkpoint of its
+// last completed stage, compress-demo --refine-only) measures the same bits
+// as a run that ended there by rho_max, one stage spacing past the bracket.
+TEST(DemRefinement, StoppedRunRefinedFromItsCheckpointRefinesTheSame) {
+  const RunOut whole = run_all(refined_tiny(5, 0.01));
+  const Refinement& f = whole.refinement;
+  ASSERT_TRUE(f.done);
+  Tiny cut = refined_tiny(5, 0.01);
+  cut.protocol.rho_max = f.hi_target + 0.04;
+  const RunOut ended = run_all(cut);
+  // The whole run's stages up to that target, then a stop (as the DEM's
+  // would leave it: the checkpoint of the last completed stage), refined.
+  const Tiny t = refined_tiny(5, 0.01);
+  std::stringstream checkpoint;
+  {
+    CompressionProtocol<2> proto(t.sim, t.packing, t.protocol);
+    for (std::size_t k = 0; k < ended.stages.size(); ++k) proto.run_stage();
+    ASSERT_FALSE(proto.done());
+    EXPECT_FALSE(proto.refinement().done);
+    proto.save(checkpoint);
+  }
+  CompressionProtocol<2> stopped(t.sim, t.packing, t.protocol);
+  stopped.load(checkpoint);
+  const std::size_t stage = stopped.stage();
+  stopped.refine_stopped();
+  const Refinement& g = stopped.refinement();
+  ASSERT_TRUE(g.done) << g.note;
+  EXPECT_EQ(stopped.stage(), stage);  // no stage run
+  EXPECT_FALSE(stopped.done());
+  Refinement a = ended.refinement, b = g;
+  for (auto* r : {&a, &b})
+    for (auto& x : r->sub_stages) x.wall_seconds = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refinement_csv(b), refinement_csv(a));
+  // Its checkpoint now says refined, and a second call does nothing.
+  std::stringstream again;
+  stopped.save(again);
+  CompressionProtocol<2> loaded(t.sim, t.packing, t.protocol);
+  loaded.load(again);
+  EXPECT_TRUE(loaded.refinement().done);
+  const std::size_t rows = loaded.refinement().sub_stages.size();
+  loaded.refine_stopped();
+  EXPECT_EQ(loaded.refinement().sub_stages.size(), rows);
+}
+
 TEST(DemRefinement, RunEndingOneStageAfterTheBracketRefinesTheSame) {
   // The bracket is the steepest pair over the stages run, and the steps stop
   // one stage spacing past it: a run ending there (rho_max = upper target +

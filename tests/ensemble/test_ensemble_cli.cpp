@@ -533,6 +533,63 @@ TEST(EnsembleCli, KilledWorkerGetsAnUnmeasuredLine) {
   fs::remove_all(dir);
 }
 
+// --resume --refine-only: a run the DEM stopped in a stage gets the
+// refinement its last stage would have run, from its checkpoint. The stop is
+// emulated here (a --stop-after run whose progress.txt then says what a DEM
+// stop writes); tests/dem (DemRefinement.StoppedRun...) has the protocol's
+// side. Against a run that ended at the same stage by rho_max.
+TEST(EnsembleCli, RefineOnlyRefinesARunTheDemStopped) {
+  const auto dir = scratch_dir("refine-only");
+  const std::string base = " --preset 2d-hertz --size small --relax-window 2000 --no-topology --seed 2 --refine-step 0.0025";
+  ran(single_run(base + " --rho-max 0.82", dir / "ended"));
+  const std::size_t stages = forcenet::io::read_csv_table(dir / "ended" / "stages.csv").row_count();
+  ran(single_run(base + " --rho-max 0.86 --stop-after " + std::to_string(stages), dir / "stopped"));
+  EXPECT_FALSE(fs::exists(dir / "stopped" / "refine.csv"));
+  // Not a DEM stop: refused.
+  auto r = run_command(single_run(base + " --rho-max 0.86 --resume --refine-only", dir / "stopped"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--refine-only is for a run the DEM stopped in a stage"), std::string::npos) << r.err;
+  {
+    std::string progress = read_text(dir / "stopped" / "progress.txt");
+    const auto at = progress.find("\nstate = ") + 1;  // not the comment's "# state = ..."
+    progress.replace(at, progress.find('\n', at) - at,
+                     "state = failed: stage " + std::to_string(stages) + " (rho -> 0.840000): a test's stop");
+    std::ofstream(dir / "stopped" / "progress.txt", std::ios::trunc) << progress;
+  }
+  const std::string stages_before = read_text(dir / "stopped" / "stages.csv");
+  const auto done = ran(single_run(base + " --rho-max 0.86 --resume --refine-only", dir / "stopped"));
+  EXPECT_NE(done.out.find("refined rho_J = "), std::string::npos) << done.out;
+  // The same sub-stages as the run that ended there, all but their measured seconds.
+  const auto without_seconds = [](const fs::path& file) {
+    const auto t = forcenet::io::read_csv_table(file);
+    std::ostringstream o;
+    for (std::size_t c = 0; c < t.columns().size(); ++c) {
+      if (t.columns()[c] == "wall_seconds") continue;
+      for (std::size_t k = 0; k < t.row_count(); ++k) o << t.text(k, c) << ",";
+      o << "\n";
+    }
+    return o.str();
+  };
+  ASSERT_TRUE(fs::exists(dir / "stopped" / "refine.csv"));
+  EXPECT_EQ(without_seconds(dir / "stopped" / "refine.csv"), without_seconds(dir / "ended" / "refine.csv"));
+  // The stages and the stop stay; the process is on record as an ensemble worker would be.
+  EXPECT_EQ(read_text(dir / "stopped" / "stages.csv"), stages_before);
+  EXPECT_NE(read_text(dir / "stopped" / "progress.txt").find("state = failed: stage "), std::string::npos);
+  const auto lines = cpu_text_lines(dir / "stopped");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find(" refined"), std::string::npos) << lines[0];
+  EXPECT_NE(read_text(dir / "stopped" / "log.txt").find("compress-demo 2d-hertz (small), seed 2: --refine-only"),
+            std::string::npos);
+  // Again: nothing more to do.
+  const auto again = ran(single_run(base + " --rho-max 0.86 --resume --refine-only", dir / "stopped"));
+  EXPECT_NE(again.err.find("already refined"), std::string::npos) << again.err;
+  // Without --resume, or without a step: one line, exit 2.
+  r = run_command(single_run(base + " --rho-max 0.86 --refine-only", dir / "other"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--refine-only needs --resume and --refine-step S (S > 0)"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 TEST(EnsembleCli, BadEnsembleOptionsExitTwoAndWriteNothing) {
   const auto dir = scratch_dir("ensemble-bad");
   for (const std::string& bad : {std::string(" --realizations 2 --thresholds 3:1:0.1"),

@@ -172,6 +172,14 @@ public:
   // run_stage(); until then bracketed/done say how far it got.
   const Refinement& refinement() const noexcept { return refinement_; }
 
+  // For a run the DEM stopped in a stage (an overload, which its seed
+  // repeats): the refinement on the bracket of the stages so far, as the
+  // last stage would have run it, typically after load() of the checkpoint of
+  // the last completed stage. It works on copies of the state at the
+  // bracket's lower end, so the stages and the main simulation stay as they
+  // are. Does nothing with refinement off or once it is done.
+  void refine_stopped();
+
   // Protocol position plus the whole simulation state; with refinement on,
   // a block after it with the refinement's state (the bracket so far, the
   // state at its lower end, the sub-stages). With refinement off the bytes
