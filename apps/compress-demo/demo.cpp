@@ -1,6 +1,7 @@
 #include "demo.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -117,6 +118,32 @@ std::vector<std::string> single_run_arguments(const Config& cfg) {
   if (cfg.vtk) a.push_back("--vtk");
   if (cfg.stop_after != 0) a.insert(a.end(), {"--stop-after", std::to_string(cfg.stop_after)});
   return a;
+}
+
+std::string last_state(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "progress.txt");
+  std::string state;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
+  return state;
+}
+
+double cpu_seconds(const rusage& ru) {
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(ru.ru_utime) + s(ru.ru_stime);
+}
+
+void append_cpu_line(const std::filesystem::path& dir, const std::string& before, double cpu, double wall,
+                     const char* how) {
+  const auto file = dir / "cpu.txt";
+  const bool fresh = !std::filesystem::exists(file);
+  std::ofstream out(file, std::ios::app);
+  if (fresh)
+    out << "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended "
+           "('-': not measured)\n";
+  char line[96];
+  std::snprintf(line, sizeof line, "%.2f %.2f %s\n", cpu, wall, how);
+  out << before << line;
 }
 
 }  // namespace compress_demo

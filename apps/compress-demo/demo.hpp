@@ -17,6 +17,7 @@
 namespace CLI {
 class App;
 }
+struct rusage;
 
 namespace compress_demo {
 
@@ -68,6 +69,21 @@ std::string without_build_lines(const std::string& run_txt);
 std::vector<std::string> recorded_builds(const std::string& run_txt);
 
 std::string read_text(const std::filesystem::path& path);
+
+// The last `state = ` line of DIR/progress.txt ("running", "finished ...",
+// "failed: ..."), or "" without one.
+std::string last_state(const std::filesystem::path& dir);
+
+// User + system CPU seconds of a getrusage/wait4 record.
+double cpu_seconds(const rusage& ru);
+
+// DIR/cpu.txt, the CPU record of a run: one line per process that ran it,
+// "CPU WALL HOW" (user + system seconds, wall seconds, how it ended; '-' for
+// what was not measured). Appends `before` (whole lines, for processes that
+// ran unmeasured) and then this process's line, with the header first when
+// the file is new.
+void append_cpu_line(const std::filesystem::path& dir, const std::string& before, double cpu, double wall,
+                     const char* how);
 
 // Takes DIR/.lock (flock, exclusive, not waiting) for the rest of the
 // process, so that two compress-demo processes never write one run or

@@ -198,15 +198,6 @@ fs::path measures_path(const fs::path& dir) { return dir / "measures.json"; }
 // refinement sub-stage K below stage N (rho -> X): ...": an error raised in a
 // stage's simulation, which the protocol prefixes with the stage), or "" for
 // any other end (finished, a signal, an I/O error, no file).
-// The last `state = ` of run-rr/progress.txt, or "" without one.
-std::string last_state(const fs::path& dir) {
-  std::ifstream in(dir / "progress.txt");
-  std::string state;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("state = ", 0) == 0) state = line.substr(8);
-  return state;
-}
-
 std::string dem_stop_reason(const fs::path& dir) {
   const std::string state = last_state(dir);
   const std::string failed = "failed: ";
@@ -386,11 +377,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 // --- the CPU time of each worker process -----------------------------------
 
-double cpu_seconds(const rusage& ru) {
-  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return s(ru.ru_utime) + s(ru.ru_stime);
-}
-
 // OUT/run-rr/cpu.txt, or nothing when the record is absent or unreadable (it
 // is a record, not an input of any result: repro-report is the one that
 // refuses a bad line).
@@ -419,10 +405,6 @@ std::string unmeasured_lines(std::size_t n, const std::string& wall) {
   for (std::size_t k = 0; k < n; ++k) text += "- " + (k + 1 == n ? wall : std::string("-")) + " unmeasured\n";
   return text;
 }
-
-constexpr const char* kCpuHeader =
-    "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended "
-    "('-': not measured)\n";
 
 // A worker process killed together with its parent (SIGKILL: a session's end,
 // the OOM killer) writes no line to cpu.txt, so the record would sum less than
@@ -466,23 +448,16 @@ void note_unmeasured_workers(Realization& r) {
 // command (note_unmeasured_workers, or here, before this process's line, when
 // the realization had no cpu.txt yet).
 void record_cpu(Realization& r, double cpu, double wall, const char* how) {
-  const auto file = r.dir / "cpu.txt";
-  const bool fresh = !fs::exists(file);
   std::size_t lines = 0;
-  if (!fresh) {
+  if (fs::exists(r.dir / "cpu.txt")) {
     const auto record = cpu_record(r.dir);
     lines = record ? record->processes : 0;
   }
   // This process's banner is in log.txt too.
   const std::size_t logged = logged_processes(r.dir);
   const std::size_t missing = logged > lines + 1 ? logged - lines - 1 : 0;
-  std::ofstream out(file, std::ios::app);
-  if (fresh) out << kCpuHeader;
-  out << unmeasured_lines(missing, r.unmeasured_wall);
+  append_cpu_line(r.dir, unmeasured_lines(missing, r.unmeasured_wall), cpu, wall, how);
   r.unmeasured_wall = "-";
-  char line[96];
-  std::snprintf(line, sizeof line, "%.2f %.2f %s\n", cpu, wall, how);
-  out << line;
 }
 
 // The progress line's "(X CPU[ in N processes])" from that record.

@@ -104,13 +104,7 @@ void write_stages_pvd(const fs::path& out, const std::vector<std::string>& rows)
 template <int D>
 int refine_stopped_run(dem::CompressionProtocol<D>& proto, const Config& cfg, const dem::Preset& preset,
                        const fs::path& out) {
-  const std::string state = [&] {
-    std::ifstream in(out / "progress.txt");
-    std::string s;
-    for (std::string line; std::getline(in, line);)
-      if (line.rfind("state = ", 0) == 0) s = line.substr(8);
-    return s;
-  }();
+  const std::string state = compress_demo::last_state(out);
   if (state.rfind("failed: stage ", 0) != 0 && state.rfind("failed: refinement sub-stage ", 0) != 0)
     throw forcenet::InputError((out / "progress.txt").string() + ": --refine-only is for a run the DEM stopped in a "
                                "stage (state = failed: stage ...), not one whose state is '" + state + "'");
@@ -131,24 +125,14 @@ int refine_stopped_run(dem::CompressionProtocol<D>& proto, const Config& cfg, co
   forcenet::io::write_file_atomically(checkpoint, [&](std::ostream& o) { proto.save(o); });
   rusage ru{};
   ::getrusage(RUSAGE_SELF, &ru);
-  const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                     1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  const double cpu = compress_demo::cpu_seconds(ru);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // As an ensemble worker's: its banner in log.txt, its CPU in cpu.txt.
   char banner[160];
   std::snprintf(banner, sizeof banner, "compress-demo %s (%s), seed %llu: --refine-only\n", preset.name.c_str(),
                 preset.size.c_str(), static_cast<unsigned long long>(cfg.seed));
   { std::ofstream(out / "log.txt", std::ios::app) << banner; }
-  {
-    const bool fresh = !fs::exists(out / "cpu.txt");
-    std::ofstream o(out / "cpu.txt", std::ios::app);
-    if (fresh)
-      o << "# one line per worker process of this realization: user+system CPU seconds, wall seconds, how it ended "
-           "('-': not measured)\n";
-    char line[96];
-    std::snprintf(line, sizeof line, "%.2f %.2f refined\n", cpu, wall);
-    o << line;
-  }
+  compress_demo::append_cpu_line(out, "", cpu, wall, "refined");
   std::printf("%s: refined rho_J = %.4f (probes in [%.4f, %.4f], step %.4g, %zu sub-stages)%s\n", cfg.out_dir.c_str(),
               f.rho_j(), f.refined_lo, f.refined_hi, f.step, f.sub_stages.size(),
               f.note.empty() ? "" : ("; " + f.note).c_str());
