@@ -117,7 +117,29 @@ int refine_stopped_run(dem::CompressionProtocol<D>& proto, const Config& cfg, co
   const auto t0 = std::chrono::steady_clock::now();
   std::fprintf(stderr, "refining the jamming jump of %s (stopped at: %s), from its checkpoint at stage %zu\n",
                cfg.out_dir.c_str(), state.c_str(), proto.stage());
-  proto.refine_stopped();
+  // progress.txt stays as the DEM left it, so the progress goes to stderr: a
+  // line as each sub-stage starts and one a minute between. A stop signal
+  // ends the refinement with nothing written (the checkpoint is as it was).
+  auto last_line = t0;
+  std::size_t last_sub_stage = 0;
+  proto.set_progress(
+      [&](const dem::ProtocolProgress& p) {
+        if (const int sig = pending_stop_signal()) throw Stopped{sig};
+        const auto now = std::chrono::steady_clock::now();
+        if (p.sub_stage == last_sub_stage && now - last_line < std::chrono::seconds(60)) return;
+        std::fprintf(stderr, "  %s (rho -> %.4f): rho %.5f, step %llu, %s\n",
+                     compress_demo::progress_phase(p.sub_stage, p.relaxing, p.window).c_str(), p.target_rho, p.rho,
+                     static_cast<unsigned long long>(p.step),
+                     format_seconds(std::chrono::duration<double>(now - t0).count()).c_str());
+        last_line = now;
+        last_sub_stage = p.sub_stage;
+      },
+      1000);
+  try {
+    proto.refine_stopped();
+  } catch (const Stopped& s) {
+    die_of(s.signal);
+  }
   if (!f.watched || !f.done) throw forcenet::Error(cfg.out_dir + ": no refinement: " + f.note);
   const std::string text = dem::refinement_csv(f);
   forcenet::io::write_file_atomically(out / "refine.csv", [&](std::ostream& o) { o << text; });

@@ -557,6 +557,25 @@ TEST(EnsembleCli, RefineOnlyRefinesARunTheDemStopped) {
     std::ofstream(dir / "stopped" / "progress.txt", std::ios::trunc) << progress;
   }
   const std::string stages_before = read_text(dir / "stopped" / "stages.csv");
+  {
+    // A stop signal during the refinement ends it at once, leaving every file as it was; its progress
+    // goes to stderr as each sub-stage starts.
+    const std::string checkpoint = read_text(dir / "stopped" / "checkpoint.bin");
+    const std::string log = read_text(dir / "stopped" / "log.txt");
+    const std::string err = (dir / "refine-err.txt").string();
+    const auto stopped = run_command(
+        "sh -c " + shell_quote(single_run(base + " --rho-max 0.86 --resume --refine-only", dir / "stopped") + " 2>" +
+                               shell_quote(err) + " & p=$!; i=0; until grep -q 'refining rho_J, sub-stage 1' " +
+                               shell_quote(err) + " || [ $i -ge 3000 ]; do sleep 0.02; i=$((i+1)); done; "
+                               "kill -TERM $p; wait $p"));
+    EXPECT_EQ(stopped.exit_code, 128 + 15) << read_text(err);
+    EXPECT_NE(read_text(err).find("  refining rho_J, sub-stage 1: compressing (rho -> 0."), std::string::npos)
+        << read_text(err);
+    EXPECT_FALSE(fs::exists(dir / "stopped" / "refine.csv"));
+    EXPECT_FALSE(fs::exists(dir / "stopped" / "cpu.txt"));
+    EXPECT_EQ(read_text(dir / "stopped" / "checkpoint.bin"), checkpoint);
+    EXPECT_EQ(read_text(dir / "stopped" / "log.txt"), log);
+  }
   const auto done = ran(single_run(base + " --rho-max 0.86 --resume --refine-only", dir / "stopped"));
   EXPECT_NE(done.out.find("refined rho_J = "), std::string::npos) << done.out;
   // The same sub-stages as the run that ended there, all but their measured seconds.
