@@ -88,13 +88,16 @@ def test_resume_from_a_python_run(python_run, tmp_path):
     assert p.returncode == 0 and "already complete" in p.stderr.decode()
 
 
-def test_two_threads_give_the_same_stages(python_run, tmp_path):
+def test_two_threads_give_the_same_stages(tmp_path):
     # threads steps one simulation on several threads; every file is the same bytes
-    # (stages.csv but its wall_seconds column).
-    out, _ = python_run
-    out2 = tmp_path / "two"
-    list(forcenet.dem.compress(**ARGS, out_dir=out2, threads=2))
-    names = sorted(p.name for p in out2.iterdir())  # out also has the resume test's progress.txt
+    # (stages.csv but its wall_seconds column). A short run: threads that wait for
+    # each other once per step are slow wherever the cores are shared (ctest -j2),
+    # and the dense stages' thread checks are the C++ suite's (tests/dem/test_threads.cpp).
+    short = dict(ARGS, rho_max=0.60, relax_window=1000)
+    out, out2 = tmp_path / "one", tmp_path / "two"
+    list(forcenet.dem.compress(**short, out_dir=out, threads=1))
+    list(forcenet.dem.compress(**short, out_dir=out2, threads=2))
+    names = sorted(p.name for p in out2.iterdir())
     assert "stages.csv" in names and "checkpoint.bin" in names
     for name in names:
         if name in ("stages.csv", "run.txt"):
