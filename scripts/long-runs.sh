@@ -23,7 +23,8 @@
 # realization that finished or that the DEM stopped, and has its
 # run-rr/measures.json, is copied there with its small files (run.txt,
 # progress.txt, stages.csv, refine.csv, cpu.txt: no snapshot, no
-# checkpoint; and machine.txt, the CPU it ran on), as is every collected
+# checkpoint; and machine.txt, the CPU it ran on), and again whenever one of
+# those files changes (a later --refine-only), as is every collected
 # sensitivity setting; commit DIR. At
 # the start, whatever the bank holds that the runs folder lacks is copied back,
 # and compress-demo takes such a realization as done (docs/ensembles.md,
@@ -253,8 +254,13 @@ bank_runs() {
       # one, unless it came from the bank with its own.
       [ -f "$run/machine.txt" ] ||
         printf 'cpu = %s\ncores = %s\n' "$(cpu_name)" "$(nproc 2>/dev/null || echo unknown)" > "$run/machine.txt"
-      if [ -f "$to/measures.json" ] && cmp -s "$run/measures.json" "$to/measures.json" &&
-        cmp -s "$run/machine.txt" "$to/machine.txt"; then continue; fi
+      # Banked already, unless one of its files changed since (a refinement
+      # run later with --refine-only adds refine.csv and a cpu.txt line).
+      local same=1
+      for f in "${bank_files[@]}"; do
+        [ ! -f "$run/$f" ] || cmp -s "$run/$f" "$to/$f" || { same=0; break; }
+      done
+      [ "$same" = 0 ] || continue
       mkdir -p "$to"
       for f in "${bank_files[@]}"; do
         [ ! -f "$run/$f" ] || cp "$run/$f" "$to/$f.$tmp"

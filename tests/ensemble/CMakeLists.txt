@@ -34,6 +34,13 @@ if(TARGET compress-demo)
   add_dependencies(run_build_tests compress-demo)
 endif()
 
+# scripts/long-runs.sh's bank step copies a realization again when any of its
+# banked files changes (a later --refine-only), not only its measures.
+add_test(NAME LongRuns.BankCopiesARealizationAgainWhenAFileChanges
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/long_runs_bank.sh" "${PROJECT_SOURCE_DIR}"
+                 "${CMAKE_CURRENT_BINARY_DIR}/long-runs-bank")
+set_tests_properties(LongRuns.BankCopiesARealizationAgainWhenAFileChanges PROPERTIES LABELS unit TIMEOUT 120)
+
 # Layering: nothing under topology/ includes forcenet/io/ or forcenet/dem/
 # (checked on the sources when the test runs, so a new include fails it), and
 # the check itself fails on a fixture tree that does.
