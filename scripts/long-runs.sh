@@ -383,6 +383,11 @@ run_step() {
         say "adopt: the size check of $q analysed again: compress-demo ${args[*]} --keep-stopped"
         nice -n 19 "$analyser" "${args[@]}" --keep-stopped
       done
+      # The refinement set too: restored from the bank on another machine, it has
+      # its realizations but not the tables (tables/refine.csv) reproduce.sh reads.
+      mapfile -t args < <(refine_args 2d-linear)
+      say "adopt: the refinement set of 2d-linear analysed again: compress-demo ${args[*]}"
+      nice -n 19 "$analyser" "${args[@]}"
       # reproduce.sh finds its two programs in a build tree: the analysing binary and the tree's report.
       mkdir -p "$runs/bin/apps/compress-demo" "$runs/bin/apps/report"
       ln -sf "$analyser" "$runs/bin/apps/compress-demo/compress-demo"
