@@ -278,6 +278,11 @@ def worker_cpu_min(ens):
     return sum(v) / len(v) / 60
 
 
+def worker_cpu_s(ens):
+    """The workers' CPU seconds of each realization of ENS measured whole (_worker_cpu)."""
+    return _worker_cpu(ens)
+
+
 def worker_cpu_n(ens):
     """How many realizations of ENS have their workers' CPU measured whole."""
     return len(_worker_cpu(ens))
@@ -285,7 +290,7 @@ def worker_cpu_n(ens):
 
 FUNCS = {f.__name__: f for f in (tr, st, pooled_phi, jam_midpoint, first_z6, rj, rj_se, rj_diff_se, complete, runs, stopped,
                                  stopped_last_rho, stopped_progress_rho, wall_share, dem_seconds, final_ke, median, cpu_h,
-                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min, worker_cpu_n)}
+                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min, worker_cpu_s, worker_cpu_n)}
 FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 
