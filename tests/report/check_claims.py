@@ -257,7 +257,7 @@ def refined_n(ens):
     return len(_refined_list(ens))
 
 
-def _worker_cpu(ens):
+def worker_cpu_s(ens):
     """run-rr/cpu.txt's CPU seconds of each realization whose every process was
     measured (a line "- WALL unmeasured" is a process killed before it was)."""
     v = []
@@ -273,24 +273,24 @@ def _worker_cpu(ens):
 
 
 def worker_cpu_min(ens):
-    """Mean over the realizations measured whole (_worker_cpu) of the workers' CPU, refinement included, minutes."""
-    v = _worker_cpu(ens)
+    """Mean over the realizations measured whole (worker_cpu_s) of the workers' CPU, refinement included, minutes."""
+    v = worker_cpu_s(ens)
     return sum(v) / len(v) / 60
 
 
-def worker_cpu_s(ens):
-    """The workers' CPU seconds of each realization of ENS measured whole (_worker_cpu)."""
-    return _worker_cpu(ens)
+def worker_cpu_min_sum(*ens):
+    """The sum of worker_cpu_min over several ensembles: one realization of each, minutes."""
+    return sum(worker_cpu_min(e) for e in ens)
 
 
 def worker_cpu_n(ens):
     """How many realizations of ENS have their workers' CPU measured whole."""
-    return len(_worker_cpu(ens))
+    return len(worker_cpu_s(ens))
 
 
 FUNCS = {f.__name__: f for f in (tr, st, pooled_phi, jam_midpoint, first_z6, rj, rj_se, rj_diff_se, complete, runs, stopped,
                                  stopped_last_rho, stopped_progress_rho, wall_share, dem_seconds, final_ke, median, cpu_h,
-                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min, worker_cpu_s, worker_cpu_n)}
+                                 cpu_min_per_run, refined, refined_se, refined_diff_se, refined_n, worker_cpu_min, worker_cpu_min_sum, worker_cpu_s, worker_cpu_n)}
 FUNCS.update(min=min, max=max, abs=abs, len=len, sum=sum)
 
 
